@@ -1,0 +1,28 @@
+"""ament_python package pilot_interface: executables land in install/pilot_interface/lib/pilot_interface/ where `ros2 run` looks."""
+from setuptools import find_packages, setup
+
+PACKAGE = "pilot_interface"
+
+setup(
+    name=PACKAGE,
+    version="0.1.0",
+    packages=find_packages(exclude=["test"]),
+    data_files=[
+        ("share/ament_index/resource_index/packages", ["resource/" + PACKAGE]),
+        ("share/" + PACKAGE, ["package.xml"]),
+    ],
+    install_requires=["setuptools"],
+    zip_safe=True,
+    maintainer="tiltwing maintainers",
+    maintainer_email="maintainers@tiltwing.dev",
+    description="Pilot sources for tiltwing: scripted mission pilot (YAML), sensor_msgs/Joy and local joystick input, keyboard input.",
+    license="Apache-2.0",
+    entry_points={
+        "console_scripts": [
+            "scripted_pilot = pilot_interface.scripted_pilot_node:main",
+            "joy_pilot = pilot_interface.joy_pilot_node:main",
+            "joystick_pilot = pilot_interface.joystick_pilot_node:main",
+            "keyboard_pilot = pilot_interface.keyboard_pilot_node:main",
+        ],
+    },
+)

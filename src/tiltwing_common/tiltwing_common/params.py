@@ -1,0 +1,260 @@
+"""Parameter files in the ROS format (``node_name: ros__parameters: {...}``), declared and validated.
+
+A core declares its parameters once as a :class:`Schema` of :class:`Param` entries (name,
+default, allowed range, unit, meaning). The same schema serves three uses:
+
+* :func:`load_params_file` reads a ``params/*.yaml`` file, flattens nested keys to dotted names
+  (as ROS does), checks each value's type and range and rejects unknown keys, raising a
+  :class:`ParamError` whose message names the file, the key and the allowed range;
+* nodes declare the schema's parameters on a ROS node (see ``tiltwing_common.ros``);
+* tests and batch runs build a parameter set in memory with :meth:`Schema.resolve`.
+
+No rclpy import here: this module is part of the pure cores.
+"""
+from __future__ import annotations
+
+import math
+import os
+from dataclasses import dataclass, field
+from typing import Any, Iterable, Mapping, Sequence
+
+import yaml
+
+__all__ = ["Param", "Schema", "ParamError", "load_params_file", "flatten", "find_params_dir"]
+
+
+class ParamError(ValueError):
+    """A parameter file or value is malformed; the message names file, key and allowed range."""
+
+
+@dataclass(frozen=True)
+class Param:
+    """One parameter: its default, allowed range and meaning.
+
+    ``default`` fixes the type: float, int, bool, str, or a list of floats/ints/strs.
+    ``lo``/``hi`` bound numbers (and every element of a numeric list); ``choices`` bounds strings;
+    ``length`` fixes a list's length. ``unit`` and ``doc`` say what the value means.
+    """
+
+    name: str
+    default: Any
+    lo: float | None = None
+    hi: float | None = None
+    unit: str = ""
+    doc: str = ""
+    choices: Sequence[str] | None = None
+    length: int | None = None
+
+    def allowed(self) -> str:
+        """Human-readable allowed range, for error messages and ``--help``."""
+        if self.choices is not None:
+            return "one of " + ", ".join(repr(c) for c in self.choices)
+        kind = _kind(self.default)
+        if kind == "bool":
+            return "true or false"
+        if kind == "str":
+            return "a string"
+        lo = "-inf" if self.lo is None else f"{self.lo:g}"
+        hi = "inf" if self.hi is None else f"{self.hi:g}"
+        rng = f"[{lo}, {hi}]" + (f" {self.unit}" if self.unit else "")
+        if kind.startswith("list"):
+            n = f"{self.length} " if self.length is not None else ""
+            return f"a list of {n}numbers, each in {rng}"
+        return f"a {'whole number' if kind == 'int' else 'number'} in {rng}"
+
+    def check(self, value: Any, where: str) -> Any:
+        """Return ``value`` converted to this parameter's type, or raise ParamError naming ``where``."""
+        kind = _kind(self.default)
+
+        def fail(why: str) -> ParamError:
+            return ParamError(f"{where}: {self.name} = {value!r} {why}; allowed: {self.allowed()}"
+                              + (f" ({self.doc})" if self.doc else ""))
+
+        if kind == "bool":
+            if not isinstance(value, bool):
+                raise fail("is not a boolean")
+            return value
+        if kind == "str":
+            if not isinstance(value, str):
+                raise fail("is not a string")
+            if self.choices is not None and value not in self.choices:
+                raise fail("is not allowed")
+            return value
+        if kind.startswith("list"):
+            if not isinstance(value, (list, tuple)):
+                raise fail("is not a list")
+            if self.length is not None and len(value) != self.length:
+                raise fail(f"has {len(value)} elements, not {self.length}")
+            if kind == "list_str":
+                if not all(isinstance(v, str) for v in value):
+                    raise fail("holds a non-string")
+                return list(value)
+            out = []
+            for v in value:
+                out.append(self._number(v, kind == "list_int", fail))
+            return out
+        return self._number(value, kind == "int", fail)
+
+    def _number(self, v: Any, integer: bool, fail) -> float | int:
+        if isinstance(v, bool) or not isinstance(v, (int, float)):
+            raise fail("is not a number")
+        if integer and not float(v).is_integer():
+            raise fail("is not a whole number")
+        if not math.isfinite(float(v)):
+            raise fail("is not finite")
+        if (self.lo is not None and v < self.lo) or (self.hi is not None and v > self.hi):
+            raise fail("is out of range")
+        return int(v) if integer else float(v)
+
+
+def _kind(default: Any) -> str:
+    if isinstance(default, bool):
+        return "bool"
+    if isinstance(default, int):
+        return "int"
+    if isinstance(default, float):
+        return "float"
+    if isinstance(default, str):
+        return "str"
+    if isinstance(default, (list, tuple)):
+        if default and all(isinstance(v, str) for v in default):
+            return "list_str"
+        if default and all(isinstance(v, int) and not isinstance(v, bool) for v in default):
+            return "list_int"
+        return "list_float"
+    raise TypeError(f"unsupported parameter default {default!r}")
+
+
+@dataclass
+class Schema:
+    """The declared parameters of one node (or core), by dotted name."""
+
+    node: str
+    params: list[Param] = field(default_factory=list)
+
+    def __post_init__(self) -> None:
+        self._by_name = {p.name: p for p in self.params}
+        if len(self._by_name) != len(self.params):
+            raise ValueError(f"duplicate parameter names in schema {self.node}")
+
+    def __iter__(self):
+        return iter(self.params)
+
+    def names(self) -> list[str]:
+        return list(self._by_name)
+
+    def get(self, name: str) -> Param:
+        return self._by_name[name]
+
+    def defaults(self) -> dict[str, Any]:
+        return {p.name: (list(p.default) if isinstance(p.default, (list, tuple)) else p.default)
+                for p in self.params}
+
+    def resolve(self, overrides: Mapping[str, Any] | None = None, where: str = "parameters",
+                defaults: bool = True) -> dict[str, Any]:
+        """Defaults (or, with ``defaults=False``, nothing) updated by ``overrides`` (flat dotted
+        names), each checked; unknown keys rejected."""
+        values = self.defaults() if defaults else {}
+        for key, value in (overrides or {}).items():
+            if key not in self._by_name:
+                raise ParamError(f"{where}: unknown parameter {key!r} for node {self.node!r}"
+                                 + _close_match(key, self.names()))
+            values[key] = self._by_name[key].check(value, where)
+        return values
+
+
+def _close_match(key: str, names: Iterable[str]) -> str:
+    import difflib
+
+    m = difflib.get_close_matches(key, list(names), n=1)
+    return f" (did you mean {m[0]!r}?)" if m else ""
+
+
+def flatten(tree: Mapping[str, Any], prefix: str = "") -> dict[str, Any]:
+    """Nested mapping -> flat dict with dotted keys, the way ROS names nested parameters."""
+    out: dict[str, Any] = {}
+    for k, v in tree.items():
+        name = f"{prefix}.{k}" if prefix else str(k)
+        if isinstance(v, Mapping):
+            out.update(flatten(v, name))
+        else:
+            out[name] = v
+    return out
+
+
+def read_params_section(path: str | os.PathLike, node: str) -> dict[str, Any]:
+    """The flat ``ros__parameters`` of ``node`` in a ROS parameter file ({} if the node is absent).
+
+    Accepts the node under its plain name, with a leading slash, or under the wildcard ``/**``.
+    Raises ParamError naming the file when it cannot be read or is not a ROS parameter file.
+    """
+    path = os.fspath(path)
+    try:
+        with open(path, encoding="utf-8") as fh:
+            doc = yaml.safe_load(fh)
+    except OSError as exc:
+        raise ParamError(f"{path}: cannot read parameter file: {exc.strerror}") from exc
+    except yaml.YAMLError as exc:
+        raise ParamError(f"{path}: not valid YAML: {exc}") from exc
+    if doc is None:
+        return {}
+    if not isinstance(doc, Mapping):
+        raise ParamError(f"{path}: a ROS parameter file maps node names to 'ros__parameters'")
+    out: dict[str, Any] = {}
+    for key in ("/**", node, "/" + node.lstrip("/")):
+        section = doc.get(key)
+        if section is None:
+            continue
+        if not isinstance(section, Mapping) or "ros__parameters" not in section:
+            raise ParamError(f"{path}: {key}: expected a mapping with the key 'ros__parameters'")
+        params = section["ros__parameters"]
+        if not isinstance(params, Mapping):
+            raise ParamError(f"{path}: {key}.ros__parameters: expected a mapping of parameters")
+        out.update(flatten(params))
+    return out
+
+
+def load_params_file(path: str | os.PathLike, schema: Schema, base: Mapping[str, Any] | None = None,
+                     allow_unknown: Sequence[str] = ("use_sim_time",)) -> dict[str, Any]:
+    """Validated parameters of ``schema.node`` from one ROS parameter file.
+
+    Starts from ``base`` (default: the schema defaults), applies the file's values and checks each
+    (type, range, unknown keys). Keys in ``allow_unknown`` (ROS's own, such as use_sim_time) pass.
+    """
+    raw = read_params_section(path, schema.node)
+    values = dict(base) if base is not None else schema.defaults()
+    values.update(schema.resolve({k: v for k, v in raw.items() if k not in allow_unknown},
+                                 where=os.fspath(path), defaults=False))
+    return values
+
+
+def load_params_files(paths: Sequence[str | os.PathLike], schema: Schema) -> dict[str, Any]:
+    """Parameters of ``schema.node`` from several files, later files overriding earlier ones."""
+    values = schema.defaults()
+    for p in paths:
+        values = load_params_file(p, schema, base=values)
+    return values
+
+
+def find_params_dir() -> str:
+    """The workspace's ``params/`` folder: $TILTWING_PARAMS_DIR, else the installed share copy,
+    else the source tree's top-level ``params/`` found upward from this file."""
+    env = os.environ.get("TILTWING_PARAMS_DIR")
+    if env:
+        return env
+    here = os.path.dirname(os.path.realpath(__file__))
+    d = here
+    for _ in range(8):
+        cand = os.path.join(d, "params")
+        if os.path.isfile(os.path.join(cand, "aircraft.yaml")):
+            return cand
+        d = os.path.dirname(d)
+    try:
+        from ament_index_python.packages import get_package_share_directory
+
+        cand = os.path.join(get_package_share_directory("tiltwing_common"), "params")
+        if os.path.isdir(cand):
+            return cand
+    except Exception:  # noqa: BLE001 - ament index absent outside a sourced workspace
+        pass
+    raise FileNotFoundError("cannot find the params/ folder; set TILTWING_PARAMS_DIR")

@@ -1,0 +1,97 @@
+"""ROS glue shared by every tiltwing node: safe DDS defaults, validated parameters, a main().
+
+* :func:`apply_ros_env_defaults` keeps DDS on this machine unless the user says otherwise
+  (``ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST``); it must run before ``rclpy.init``.
+* :func:`declare_and_validate` declares a :class:`~tiltwing_common.params.Schema` on a node,
+  validates every ``--params-file`` given on the command line against it (the error names file,
+  key and allowed range) and returns the checked values, ``-p`` overrides included.
+* :func:`run_node` is the body of every executable's ``main``: init, spin, clean shutdown on
+  Ctrl-C/SIGTERM, and exit status 2 with a one-line message for a bad parameter.
+"""
+from __future__ import annotations
+
+import os
+import sys
+from typing import Any, Callable, Sequence
+
+from .params import ParamError, Schema, load_params_file
+
+DISCOVERY_ENV = "ROS_AUTOMATIC_DISCOVERY_RANGE"
+
+
+def apply_ros_env_defaults(environ: dict | None = None) -> None:
+    """Set ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST unless the user already chose a value."""
+    env = os.environ if environ is None else environ
+    env.setdefault(DISCOVERY_ENV, "LOCALHOST")
+
+
+def params_files_from_argv(argv: Sequence[str]) -> list[str]:
+    """Every path given as ``--params-file PATH`` in a ROS argument list, in order."""
+    files = []
+    for i, arg in enumerate(argv):
+        if arg == "--params-file" and i + 1 < len(argv):
+            files.append(argv[i + 1])
+    return files
+
+
+def declare_and_validate(node, schema: Schema, argv: Sequence[str] | None = None) -> dict[str, Any]:
+    """Declare ``schema`` on ``node`` and return the validated values.
+
+    Each ``--params-file`` in ``argv`` (default: sys.argv) is checked against the schema first, so
+    that a wrong key or value is reported with the file's name; then the values the node actually
+    holds (files and ``-p`` overrides merged by rclpy) are checked once more.
+    Raises ParamError.
+    """
+    from rclpy.parameter import Parameter
+
+    argv = sys.argv if argv is None else argv
+    for path in params_files_from_argv(argv):
+        load_params_file(path, schema)
+    for p in schema:
+        default = list(p.default) if isinstance(p.default, (list, tuple)) else p.default
+        node.declare_parameter(p.name, default)
+    values = {}
+    for p in schema:
+        value = node.get_parameter(p.name).value
+        if isinstance(value, Parameter):  # pragma: no cover - defensive
+            value = value.value
+        if isinstance(value, tuple):
+            value = list(value)
+        values[p.name] = p.check(value, f"node {node.get_name()!r} parameter")
+    return values
+
+
+def run_node(make_node: Callable[[], Any], argv: Sequence[str] | None = None,
+             executor_factory: Callable[[], Any] | None = None) -> int:
+    """Init rclpy, build the node with ``make_node()``, spin until Ctrl-C/SIGTERM, shut down.
+
+    Returns the process exit status: 0 on a normal stop, 2 for a parameter error (printed as one
+    line to stderr), 1 for a node that raised.
+    """
+    import rclpy
+    from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
+
+    apply_ros_env_defaults()
+    rclpy.init(args=list(sys.argv if argv is None else argv))
+    node = None
+    status = 0
+    try:
+        node = make_node()
+        executor = (executor_factory or SingleThreadedExecutor)()
+        executor.add_node(node)
+        executor.spin()
+    except (KeyboardInterrupt, ExternalShutdownException):
+        pass
+    except ParamError as exc:
+        print(f"error: {exc}", file=sys.stderr, flush=True)
+        status = 2
+    except SystemExit as exc:
+        status = exc.code if isinstance(exc.code, int) else 1
+    finally:
+        close = getattr(node, "close", None)
+        if callable(close):
+            close()
+        if node is not None:
+            node.destroy_node()
+        rclpy.try_shutdown()
+    return status

@@ -1,0 +1,26 @@
+"""ament_python package tiltwing_fcs: executables land in install/tiltwing_fcs/lib/tiltwing_fcs/ where `ros2 run` looks."""
+from setuptools import find_packages, setup
+
+PACKAGE = "tiltwing_fcs"
+
+setup(
+    name=PACKAGE,
+    version="0.1.0",
+    packages=find_packages(exclude=["test"]),
+    data_files=[
+        ("share/ament_index/resource_index/packages", ["resource/" + PACKAGE]),
+        ("share/" + PACKAGE, ["package.xml"]),
+    ],
+    install_requires=["setuptools"],
+    zip_safe=True,
+    maintainer="tiltwing maintainers",
+    maintainer_email="maintainers@tiltwing.dev",
+    description="Flight control of the tandem tilt-wing: pilot command filters, reference models, hybrid NDI, OSQP control allocation; the command_filter and controller nodes and the in-process runner.",
+    license="Apache-2.0",
+    entry_points={
+        "console_scripts": [
+            "controller = tiltwing_fcs.controller_node:main",
+            "command_filter = tiltwing_fcs.command_filter_node:main",
+        ],
+    },
+)

@@ -1,0 +1,25 @@
+<?xml version="1.0"?>
+<?xml-model href="http://download.ros.org/schema/package_format3.xsd" schematypens="http://www.w3.org/2001/XMLSchema"?>
+<package format="3">
+  <name>tiltwing_fdm</name>
+  <version>0.1.0</version>
+  <description>Flight dynamics of the tandem tilt-wing eVTOL: 6-DoF rigid body, strip aerodynamics, propellers, tilt wings, elevons, air brake, actuators, ground contact, trim; and the fdm node.</description>
+  <maintainer email="maintainers@tiltwing.dev">tiltwing maintainers</maintainer>
+  <license>Apache-2.0</license>
+
+  <exec_depend>rclpy</exec_depend>
+  <exec_depend>python3-numpy</exec_depend>
+  <exec_depend>tiltwing_msgs</exec_depend>
+  <exec_depend>tiltwing_common</exec_depend>
+  <exec_depend>std_msgs</exec_depend>
+  <exec_depend>geometry_msgs</exec_depend>
+  <exec_depend>nav_msgs</exec_depend>
+  <exec_depend>rosgraph_msgs</exec_depend>
+  <exec_depend>tf2_msgs</exec_depend>
+
+  <test_depend>python3-pytest</test_depend>
+
+  <export>
+    <build_type>ament_python</build_type>
+  </export>
+</package>

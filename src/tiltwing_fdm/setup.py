@@ -1,0 +1,26 @@
+"""ament_python package tiltwing_fdm: executables land in install/tiltwing_fdm/lib/tiltwing_fdm/ where `ros2 run` looks."""
+from setuptools import find_packages, setup
+
+PACKAGE = "tiltwing_fdm"
+
+setup(
+    name=PACKAGE,
+    version="0.1.0",
+    packages=find_packages(exclude=["test"]),
+    data_files=[
+        ("share/ament_index/resource_index/packages", ["resource/" + PACKAGE]),
+        ("share/" + PACKAGE, ["package.xml"]),
+    ],
+    install_requires=["setuptools"],
+    zip_safe=True,
+    maintainer="tiltwing maintainers",
+    maintainer_email="maintainers@tiltwing.dev",
+    description="Flight dynamics of the tandem tilt-wing eVTOL: 6-DoF rigid body, strip aerodynamics, propellers, tilt wings, elevons, air brake, actuators, ground contact, trim; and the fdm node.",
+    license="Apache-2.0",
+    entry_points={
+        "console_scripts": [
+            "fdm = tiltwing_fdm.fdm_node:main",
+            "trim_table = tiltwing_fdm.trim_table:main",
+        ],
+    },
+)
