@@ -15,6 +15,9 @@ ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 VENV="${TILTWING_VENV:-$ROOT/.venv}"
 STAMPS="$ROOT/.setup-stamps"
 mkdir -p "$STAMPS"
+# One set-up at a time per workspace (two shells building at once would corrupt build/).
+exec 9>"$STAMPS/lock"
+flock 9
 
 say() { printf '[setup] %s\n' "$*"; }
 die() { printf '[setup] FAILED: %s\n' "$1" >&2; shift; for hint in "$@"; do printf '[setup]   -> %s\n' "$hint" >&2; done; exit 1; }
