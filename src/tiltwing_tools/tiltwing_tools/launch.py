@@ -1,0 +1,230 @@
+"""``tiltwing launch``: start the whole graph, each node its own process, and stop it cleanly.
+
+Starts the recorder first (so it misses nothing), then fdm, controller, command_filter,
+active_stick and the chosen pilot, each with its parameter file from ``params/``; waits until
+every graph topic has its publisher; prints where logs and the bag go; reports progress; and on
+Ctrl-C or SIGTERM (or when the scripted mission ends) stops the nodes in order, pilot first and
+recorder last so its file is finished, leaving no process behind. Exits non-zero, naming the
+node, when a node dies.
+"""
+from __future__ import annotations
+
+import argparse
+import datetime as _dt
+import os
+import signal
+import sys
+import time
+from dataclasses import dataclass
+from pathlib import Path
+
+from tiltwing_common.params import find_params_dir
+from tiltwing_common.ros import apply_ros_env_defaults
+
+from .processes import ManagedProcess, NodeSpec
+
+PILOTS = {"scripted": "scripted_pilot", "joy": "joy_pilot", "joystick": "joystick_pilot",
+          "keyboard": "keyboard_pilot"}
+GRAPH_TOPICS = ["/fdm/state", "/fcs/command", "/fcs/actuator_command", "/pilot/stick",
+                "/pilot/hand", "/force_feedback/cue", "/fcs/status", "/clock"]
+# stop order: the source of inputs first, the recorder last
+STOP_ORDER = ["pilot", "active_stick", "command_filter", "controller", "fdm", "recorder"]
+
+
+def add_arguments(p: argparse.ArgumentParser) -> None:
+    p.add_argument("--pilot", choices=sorted(PILOTS), default="scripted",
+                   help="pilot source (default: scripted, the paper mission)")
+    p.add_argument("--mission", type=Path, default=None,
+                   help="mission script for the scripted pilot (default: params/missions/paper_mission.yaml)")
+    p.add_argument("--stick", choices=["virtual", "evdev"], default="virtual",
+                   help="active-stick backend (default: virtual stick model)")
+    p.add_argument("--mode", choices=["lockstep", "realtime"], default="lockstep",
+                   help="lockstep: as fast as the graph allows, deterministic; realtime: wall-clock paced")
+    p.add_argument("--rate-hz", type=float, default=100.0, help="integration and control rate, Hz (default 100)")
+    p.add_argument("--duration", type=float, default=None, metavar="S",
+                   help="stop after S seconds of simulation time (default: until the mission ends or Ctrl-C)")
+    p.add_argument("--out", type=Path, default=None,
+                   help="run folder for logs and bag (default: runs/<date-time>)")
+    p.add_argument("--no-record", action="store_true", help="do not start the recorder")
+    p.add_argument("--params-dir", type=Path, default=None, help="folder of the parameter files (default: params/)")
+    p.add_argument("--startup-timeout", type=float, default=60.0, metavar="S",
+                   help="wall seconds to wait for every node's topics (default 60)")
+    p.add_argument("--quiet", action="store_true", help="no progress lines")
+
+
+@dataclass
+class LaunchResult:
+    status: int                 # 0 on success
+    run_dir: Path
+    bag: Path | None
+    reason: str
+    sim_time_s: float
+    wall_time_s: float
+
+
+def default_run_dir() -> Path:
+    root = Path(os.environ.get("TILTWING_ROOT", Path.cwd()))
+    return root / "runs" / _dt.datetime.now().strftime("%Y%m%d-%H%M%S")
+
+
+def graph_specs(opts, params_dir: Path, run_dir: Path) -> list[NodeSpec]:
+    """The node processes of one run, in start order."""
+    sim = ["-p", "use_sim_time:=true"]
+    rate = f"{opts.rate_hz:g}"
+    specs = []
+    if not opts.no_record:
+        specs.append(NodeSpec("recorder", "tiltwing_tools", "recorder",
+                              args=["--output", str(run_dir / "bag.mcap"),
+                                    "--params-files", *[str(p) for p in sorted(params_dir.glob("*.yaml"))]]))
+    specs += [
+        NodeSpec("fdm", "tiltwing_fdm", "fdm", [params_dir / "aircraft.yaml"],
+                 ["-p", f"mode:={opts.mode}", "-p", f"rate_hz:={rate}"]),
+        NodeSpec("controller", "tiltwing_fcs", "controller", [params_dir / "controller.yaml"], sim),
+        NodeSpec("command_filter", "tiltwing_fcs", "command_filter", [params_dir / "command_filter.yaml"], sim),
+        NodeSpec("active_stick", "force_feedback", "active_stick", [params_dir / "force_feedback.yaml"],
+                 sim + ["-p", f"backend:={opts.stick}"]),
+    ]
+    pilot_args = list(sim)
+    if opts.pilot == "scripted":
+        mission = opts.mission or params_dir / "missions" / "paper_mission.yaml"
+        pilot_args += ["-p", f"script_path:={Path(mission).resolve()}", "-p", "exit_when_done:=true"]
+    specs.append(NodeSpec(PILOTS[opts.pilot], "pilot_interface", PILOTS[opts.pilot],
+                          [params_dir / "pilot.yaml"], pilot_args, ends_run=opts.pilot == "scripted"))
+    return specs
+
+
+class _Stop(Exception):
+    pass
+
+
+def _role(spec: NodeSpec) -> str:
+    return "pilot" if spec.pkg == "pilot_interface" else spec.name
+
+
+def run(opts, progress=None) -> LaunchResult:
+    """Launch, supervise and stop the graph; ``progress(state_msg)`` is called on new states."""
+    apply_ros_env_defaults()
+    params_dir = Path(opts.params_dir or find_params_dir())
+    run_dir = Path(opts.out or default_run_dir())
+    (run_dir / "logs").mkdir(parents=True, exist_ok=True)
+    specs = graph_specs(opts, params_dir, run_dir)
+    for spec in specs:
+        for p in spec.params:
+            if not Path(p).is_file():
+                raise SystemExit(f"error: parameter file {p} not found")
+    bag = None if opts.no_record else run_dir / "bag.mcap"
+    print(f"[launch] run folder {run_dir}\n[launch] logs in {run_dir / 'logs'}"
+          + (f"\n[launch] bag {bag}" if bag else ""), flush=True)
+
+    import rclpy
+    from rclpy.qos import QoSProfile, ReliabilityPolicy
+    from tiltwing_msgs.msg import AircraftState
+
+    def on_signal(signum, frame):
+        raise _Stop("interrupted" if signum == signal.SIGINT else "terminated")
+
+    old = {s: signal.signal(s, on_signal) for s in (signal.SIGINT, signal.SIGTERM)}
+    procs: dict[str, ManagedProcess] = {}
+    rclpy.init(args=[], signal_handler_options=rclpy.signals.SignalHandlerOptions.NO)
+    node = rclpy.create_node("tiltwing_launch")
+    last = {"t": 0.0, "msg": None}
+
+    def on_state(msg):
+        last["t"] = msg.header.stamp.sec + 1e-9 * msg.header.stamp.nanosec
+        last["msg"] = msg
+
+    node.create_subscription(AircraftState, "/fdm/state", on_state,
+                             QoSProfile(depth=5, reliability=ReliabilityPolicy.BEST_EFFORT))
+    t_wall0 = time.monotonic()
+    status, reason = 0, "stopped"
+    try:
+        for spec in specs:
+            keyboard = spec.pkg == "pilot_interface" and opts.pilot == "keyboard"
+            procs[_role(spec)] = ManagedProcess(spec, run_dir / "logs" / f"{spec.name}.log",
+                                                stdin_tty=keyboard)
+            if spec.name == "recorder":
+                time.sleep(0.5)
+        _wait_up(node, procs, specs, opts.startup_timeout)
+        print(f"[launch] graph up after {time.monotonic() - t_wall0:.1f} s: "
+              + ", ".join(f"{s.name} (pid {procs[_role(s)].proc.pid})" for s in specs), flush=True)
+        next_report = 0.0
+        while True:
+            rclpy.spin_once(node, timeout_sec=0.05)
+            for spec in specs:
+                rc = procs[_role(spec)].returncode
+                if rc is None:
+                    continue
+                if spec.ends_run and rc == 0:
+                    raise _Stop(f"{spec.name} finished")
+                raise _Stop(f"node {spec.name} died with exit status {rc}:\n"
+                            + procs[_role(spec)].tail())
+            if opts.duration is not None and last["t"] >= opts.duration:
+                raise _Stop(f"reached {opts.duration:g} s of simulation time")
+            if last["msg"] is not None and last["t"] >= next_report:
+                if progress:
+                    progress(last["msg"])
+                next_report = last["t"] + 10.0
+    except _Stop as stop:
+        reason = str(stop)
+        if reason.startswith("node "):
+            status = 1
+        elif reason in ("interrupted", "terminated"):
+            status = 130 if reason == "interrupted" else 143
+    finally:
+        for s, h in old.items():
+            signal.signal(s, signal.SIG_IGN)
+        print(f"[launch] stopping ({reason.splitlines()[0]})", flush=True)
+        for role in STOP_ORDER:
+            if role in procs:
+                rc = procs[role].stop(grace_s=10.0 if role == "recorder" else 5.0)
+                if rc not in (0, -2, 130, None) and status == 0 and not procs[role].spec.ends_run:
+                    print(f"[launch] {role} exited with status {rc} on stop", flush=True)
+        node.destroy_node()
+        rclpy.try_shutdown()
+        for s, h in old.items():
+            signal.signal(s, h)
+    if status == 1:
+        print(f"[launch] FAILED: {reason}", file=sys.stderr, flush=True)
+    return LaunchResult(status, run_dir, bag, reason, last["t"], time.monotonic() - t_wall0)
+
+
+def _wait_up(node, procs, specs, timeout_s: float) -> None:
+    import rclpy
+
+    needed = ["/fdm/state", "/fcs/command", "/fcs/actuator_command", "/pilot/stick", "/pilot/hand"]
+    end = time.monotonic() + timeout_s
+    while time.monotonic() < end:
+        rclpy.spin_once(node, timeout_sec=0.1)
+        for spec in specs:
+            rc = procs[_role(spec)].returncode
+            if rc is not None:
+                raise _Stop(f"node {spec.name} died with exit status {rc} during start-up:\n"
+                            + procs[_role(spec)].tail())
+        if all(node.count_publishers(t) > 0 for t in needed):
+            return
+    missing = [t for t in needed if node.count_publishers(t) == 0]
+    raise _Stop(f"node graph did not come up within {timeout_s:g} s; no publisher on {', '.join(missing)}")
+
+
+def print_progress(msg) -> None:
+    t = msg.header.stamp.sec + 1e-9 * msg.header.stamp.nanosec
+    phase = {0: "hover", 1: "transition", 2: "cruise"}.get(msg.phase, "?")
+    import math
+
+    print(f"[sim {t:7.1f} s] {phase:10s} h {msg.altitude_m:7.1f} m  v_x {msg.v_c_mps.x:6.1f} m/s  "
+          f"phi {math.degrees(msg.euler_rad.x):6.1f} deg  psi {math.degrees(msg.euler_rad.z):7.1f} deg", flush=True)
+
+
+def main(argv=None) -> int:
+    p = argparse.ArgumentParser(prog="tiltwing launch", description=__doc__,
+                                formatter_class=argparse.RawDescriptionHelpFormatter)
+    add_arguments(p)
+    opts = p.parse_args(argv)
+    result = run(opts, progress=None if opts.quiet else print_progress)
+    print(f"[launch] {result.sim_time_s:.1f} s simulated in {result.wall_time_s:.1f} s wall"
+          + (f"; bag {result.bag}" if result.bag else ""), flush=True)
+    return result.status
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,123 @@
+"""Time series of a flown mission, from an MCAP bag, and the mission summary computed from them.
+
+The series are what fig:results_sim plots: forward velocity v^C_x, altitude h, roll phi, heading
+psi, load factor n^B and the inceptors, each actual (from /fdm/state, /pilot/stick) and commanded
+(from /fcs/command). Times are simulation seconds (message header stamps), SI units, radians.
+The bag is decoded with mcap-ros2-support from the schemas it carries, so no message package has
+to be importable.
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+PHASE_NAMES = {0: "hover", 1: "transition", 2: "cruise"}
+
+
+def _stamp(msg) -> float:
+    return msg.header.stamp.sec + 1e-9 * msg.header.stamp.nanosec
+
+
+def series_from_bag(path: str | Path) -> dict[str, np.ndarray]:
+    """Arrays keyed 'state.<signal>', 'cmd.<signal>', 'stick.<signal>' (each with its own '.t_s')."""
+    from mcap_ros2.reader import read_ros2_messages
+
+    rows: dict[str, list] = {"state": [], "cmd": [], "stick": []}
+    for m in read_ros2_messages(str(path), topics=["/fdm/state", "/fcs/command", "/pilot/stick"]):
+        msg = m.ros_msg
+        if m.channel.topic == "/fdm/state":
+            rows["state"].append((_stamp(msg), msg.v_c_mps.x, msg.v_c_mps.y, msg.v_c_mps.z, msg.altitude_m,
+                                  msg.euler_rad.x, msg.euler_rad.y, msg.euler_rad.z, msg.n_b.x, msg.n_b.y,
+                                  msg.n_b.z, msg.v_n_mps.z, msg.v_gnd_mps, float(msg.on_ground),
+                                  float(msg.phase), msg.beta_rad, msg.h_hat_m, float(msg.seq)))
+        elif m.channel.topic == "/fcs/command":
+            rows["cmd"].append((_stamp(msg), msg.v_c_d_mps.x, msg.h_com_m, msg.euler_d_rad.x,
+                                msg.euler_d_rad.z, msg.v_c_d_mps.z, float(msg.phase)))
+        else:
+            rows["stick"].append((_stamp(msg), msg.dx, msg.dy, msg.dz, msg.dh))
+    names = {
+        "state": ["t_s", "v_c_x", "v_c_y", "v_c_z", "h", "phi", "theta", "psi", "n_x", "n_y", "n_z", "v_n_z",
+                  "v_gnd", "on_ground", "phase", "beta", "h_hat", "seq"],
+        "cmd": ["t_s", "v_c_x", "h", "phi", "psi", "v_c_z", "phase"],
+        "stick": ["t_s", "dx", "dy", "dz", "dh"],
+    }
+    out: dict[str, np.ndarray] = {}
+    for group, cols in names.items():
+        data = np.array(sorted(rows[group]), dtype=float).reshape(-1, len(cols))
+        for i, col in enumerate(cols):
+            out[f"{group}.{col}"] = data[:, i]
+    return out
+
+
+@dataclass
+class MissionSummary:
+    """Figures of one flown mission (SI units; angles in degrees only in ``lines()``)."""
+
+    duration_s: float = 0.0
+    phase_time_s: dict = field(default_factory=dict)
+    max_abs_phi_rad: float = 0.0
+    max_abs_theta_rad: float = 0.0
+    max_abs_n_z: float = 0.0
+    max_abs_beta_rad: float = 0.0
+    max_altitude_m: float = 0.0
+    heading_change_rad: float = 0.0
+    liftoff_t_s: float | None = None
+    touchdown_t_s: float | None = None
+    touchdown_v_down_mps: float | None = None
+    touchdown_v_gnd_mps: float | None = None
+    segments: list = field(default_factory=list)     # (name, reached: bool, t_s or None)
+
+    def lines(self) -> list[str]:
+        out = [f"simulated time        {self.duration_s:8.1f} s"]
+        out += [f"  in {name:18s}{t:8.1f} s" for name, t in self.phase_time_s.items()]
+        out += [f"max altitude          {self.max_altitude_m:8.1f} m",
+                f"max |phi|             {math.degrees(self.max_abs_phi_rad):8.1f} deg",
+                f"max |theta|           {math.degrees(self.max_abs_theta_rad):8.1f} deg",
+                f"max |n_z|             {self.max_abs_n_z:8.2f} g",
+                f"max |beta| airborne   {math.degrees(self.max_abs_beta_rad):8.1f} deg",
+                f"heading change        {math.degrees(self.heading_change_rad):8.1f} deg"]
+        if self.liftoff_t_s is not None:
+            out.append(f"lift-off at           {self.liftoff_t_s:8.1f} s")
+        if self.touchdown_t_s is not None:
+            out += [f"touchdown at          {self.touchdown_t_s:8.1f} s",
+                    f"touchdown sink rate   {self.touchdown_v_down_mps:8.2f} m/s",
+                    f"touchdown ground spd  {self.touchdown_v_gnd_mps:8.2f} m/s"]
+        else:
+            out.append("touchdown             not reached")
+        for name, reached, t in self.segments:
+            out.append(f"segment {name:24s} " + (f"reached at {t:7.1f} s" if reached else "NOT reached"))
+        return out
+
+
+def summarize(s: dict[str, np.ndarray], segments=()) -> MissionSummary:
+    """Mission figures from the series of :func:`series_from_bag`."""
+    t = s["state.t_s"]
+    out = MissionSummary(segments=list(segments))
+    if t.size < 2:
+        return out
+    dt = np.diff(t, append=t[-1])
+    out.duration_s = float(t[-1] - t[0])
+    out.phase_time_s = {PHASE_NAMES[p]: float(dt[s["state.phase"] == p].sum()) for p in PHASE_NAMES}
+    out.max_abs_phi_rad = float(np.max(np.abs(s["state.phi"])))
+    out.max_abs_theta_rad = float(np.max(np.abs(s["state.theta"])))
+    out.max_abs_n_z = float(np.max(np.abs(s["state.n_z"])))
+    out.max_altitude_m = float(np.max(s["state.h"]))
+    psi = np.unwrap(s["state.psi"])
+    out.heading_change_rad = float(psi[-1] - psi[0])
+    on = s["state.on_ground"] > 0.5
+    airborne = ~on & (s["state.h_hat"] > 0.5)
+    if airborne.any():
+        out.max_abs_beta_rad = float(np.max(np.abs(s["state.beta"][airborne & (s["state.v_c_x"] > 20.0)],
+                                                   initial=0.0)))
+        first_air = int(np.argmax(~on))
+        out.liftoff_t_s = float(t[first_air])
+        later = np.nonzero(on[first_air:])[0]
+        if later.size:
+            k = first_air + int(later[0])
+            out.touchdown_t_s = float(t[k])
+            out.touchdown_v_down_mps = float(s["state.v_n_z"][max(k - 1, 0)])
+            out.touchdown_v_gnd_mps = float(s["state.v_gnd"][max(k - 1, 0)])
+    return out
