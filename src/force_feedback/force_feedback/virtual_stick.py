@@ -1,0 +1,153 @@
+"""Virtual active side stick: per axis a mass-spring-damper around the cue's zero point.
+
+Force-Feedback subsection of sec:pilotcontrol: the stick's spring pulls each axis (x, y, z;
+deflection delta in [-1, 1], dimensionless) to the zero point delta_0, with a stiffness that grows
+with the resistance R on top of the base resistance r_0 (cue.base_resistance, paper 0.25):
+
+    k(R) = k_max (r_0 + (1 - r_0) R)                       [N per full deflection]
+    m delta'' = -k (delta - delta_0) - c delta' + f_hand,   c = 2 zeta sqrt(k m)
+
+so a released stick (f_hand = 0) returns to delta_0 by itself as a second-order system with
+natural frequency sqrt(k/m) and the given damping ratio zeta (what case 2c of sec:res:ocp relies
+on). The hand either pushes (MODE_FORCE: f_hand = force_n) or holds a position p through a grip of
+stiffness k_g and damping c_g = 2 zeta_g sqrt(k_g m) (MODE_POSITION:
+f_hand = k_g (p - delta) - c_g delta'); the equilibrium is then (k delta_0 + k_g p)/(k + k_g).
+The felt force reported is f_hand, the force the hand exerts (and feels back), in N.
+
+Discretisation: with the inputs held over a step (zero-order hold) the linear system is propagated
+exactly (closed-form transition of the damped oscillator), so any step size and grip stiffness
+is stable and the samples equal the continuous response. Hard stops at +-1 are inelastic.
+The heave switch dh is a three-position switch (-1, 0, +1, threshold stick.heave_threshold) with
+no feedback; it stays where the hand set it, also with the hand off the stick. No rclpy here.
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from typing import Any, Mapping, Sequence
+
+from tiltwing_common.params import Param, Schema
+
+from .cue_laws import CUE_SCHEMA
+from .hand import MODE_POSITION, validate_hand
+
+__all__ = ["STICK_SCHEMA", "StickOutput", "VirtualStick", "heave_switch", "propagate"]
+
+STICK_SCHEMA = Schema("active_stick", [
+    Param("stick.mass_kg", 0.2, 1e-4, 100.0, "kg",
+          "equivalent grip mass referred to a full deflection (N s^2 per unit deflection)"),
+    Param("stick.stiffness_max_n", 40.0, 0.01, 1e5, "N", "spring stiffness at resistance 1, N per full deflection"),
+    Param("stick.damping_ratio", 0.7, 0.0, 10.0, "", "damping ratio zeta of the released stick"),
+    Param("stick.grip_stiffness_n", 400.0, 0.01, 1e7, "N", "hand grip stiffness in MODE_POSITION, N per full deflection"),
+    Param("stick.grip_damping_ratio", 0.7, 0.0, 10.0, "", "grip damping ratio zeta_g (c_g = 2 zeta_g sqrt(k_g m))"),
+    Param("stick.heave_threshold", 0.5, 0.01, 1.0, "", "|dh| from which the heave switch leaves its centre"),
+])
+
+
+def heave_switch(dh: float, threshold: float = 0.5) -> float:
+    """Three-position heave switch: -1 (sink), 0 (hold), +1 (climb) from a hand value dh."""
+    return 1.0 if dh >= threshold else -1.0 if dh <= -threshold else 0.0
+
+
+def _cs(w2: float, t: float) -> tuple[float, float]:
+    """(C, S) with C = cos(sqrt(w2) t), S = sin(sqrt(w2) t)/sqrt(w2), continued to w2 <= 0."""
+    if w2 * t * t > 1e-8:
+        w = math.sqrt(w2)
+        return math.cos(w * t), math.sin(w * t) / w
+    if w2 * t * t < -1e-8:
+        w = math.sqrt(-w2)
+        return math.cosh(w * t), math.sinh(w * t) / w
+    return 1.0 - 0.5 * w2 * t * t, t - w2 * t ** 3 / 6.0
+
+
+def propagate(x: float, v: float, m: float, c: float, k: float, u: float, dt: float) -> tuple[float, float]:
+    """Exact solution after dt of m x'' + c x' + k x = u (u constant) from (x, v); k > 0, m > 0."""
+    x_eq = u / k
+    e = x - x_eq
+    sigma = 0.5 * c / m
+    wn2 = k / m
+    cc, ss = _cs(wn2 - sigma * sigma, dt)
+    decay = math.exp(-sigma * dt)
+    e1 = decay * (e * cc + (v + sigma * e) * ss)
+    v1 = decay * (v * cc - (sigma * v + wn2 * e) * ss)
+    return x_eq + e1, v1
+
+
+@dataclass
+class StickOutput:
+    """Stick deflections [dx, dy, dz] in [-1, 1], heave switch dh, rates (1/s), felt force (N)."""
+
+    deflection: list = field(default_factory=lambda: [0.0] * 3)
+    rate_per_s: list = field(default_factory=lambda: [0.0] * 3)
+    felt_force_n: list = field(default_factory=lambda: [0.0] * 3)
+    dh: float = 0.0
+    hand_on: bool = False
+
+
+class VirtualStick:
+    """Three-axis virtual active stick stepped at a fixed dt_s (see module docstring)."""
+
+    def __init__(self, params: Mapping[str, Any] | None = None, dt_s: float = 0.01):
+        names = set(STICK_SCHEMA.names()) | {"cue.base_resistance"}
+        own = {k: v for k, v in (params or {}).items() if k in names}
+        p = STICK_SCHEMA.resolve({k: v for k, v in own.items() if k.startswith("stick.")}, where="stick")
+        self.base_resistance = CUE_SCHEMA.get("cue.base_resistance").check(
+            own.get("cue.base_resistance", CUE_SCHEMA.get("cue.base_resistance").default), "stick")
+        if not (dt_s > 0.0 and math.isfinite(dt_s)):
+            raise ValueError(f"virtual stick: dt_s = {dt_s!r} must be a positive number of seconds")
+        self.dt_s = float(dt_s)
+        self.m = p["stick.mass_kg"]
+        self.k_max = p["stick.stiffness_max_n"]
+        self.zeta = p["stick.damping_ratio"]
+        self.k_g = p["stick.grip_stiffness_n"]
+        self.c_g = 2.0 * p["stick.grip_damping_ratio"] * math.sqrt(self.k_g * self.m)
+        self.heave_threshold = p["stick.heave_threshold"]
+        self.x = [0.0] * 3
+        self.v = [0.0] * 3
+        self.dh = 0.0
+
+    def reset(self, deflection: Sequence[float] = (0.0, 0.0, 0.0), dh: float = 0.0) -> None:
+        """Put the stick at rest at ``deflection`` (clipped to [-1, 1])."""
+        self.x = [max(-1.0, min(1.0, float(d))) for d in deflection]
+        self.v = [0.0] * 3
+        self.dh = heave_switch(dh, self.heave_threshold)
+
+    def stiffness(self, resistance: float) -> float:
+        """Spring stiffness k(R) = k_max (r_0 + (1 - r_0) R), N per full deflection (R clipped to [0, 1])."""
+        r = min(1.0, max(0.0, resistance)) if math.isfinite(resistance) else 1.0
+        return self.k_max * (self.base_resistance + (1.0 - self.base_resistance) * r)
+
+    def step(self, hand, zero_point: Sequence[float], resistance: Sequence[float]) -> StickOutput:
+        """Advance dt_s with the hand (HandInput-like) and the cue held constant; return the stick.
+
+        Raises ValueError for an unusable hand input (NaN, bad mode); a NaN zero point counts as 0.
+        """
+        validate_hand(hand)
+        out = StickOutput(hand_on=bool(hand.hand_on))
+        for i in range(3):
+            d0 = float(zero_point[i]) if math.isfinite(zero_point[i]) else 0.0
+            d0 = max(-1.0, min(1.0, d0))
+            k = self.stiffness(float(resistance[i]))
+            c = 2.0 * self.zeta * math.sqrt(k * self.m)
+            kk, cc, u = k, c, k * d0
+            if hand.hand_on and int(hand.mode[i]) == MODE_POSITION:
+                p = max(-1.0, min(1.0, float(hand.position[i])))
+                kk, cc, u = k + self.k_g, c + self.c_g, u + self.k_g * p
+            elif hand.hand_on:
+                u += float(hand.force_n[i])
+            x, v = propagate(self.x[i], self.v[i], self.m, cc, kk, u, self.dt_s)
+            if abs(x) >= 1.0:
+                x = math.copysign(1.0, x)
+                if v * x > 0.0:
+                    v = 0.0
+            self.x[i], self.v[i] = x, v
+            if hand.hand_on and int(hand.mode[i]) == MODE_POSITION:
+                f = self.k_g * (p - x) - self.c_g * v
+            elif hand.hand_on:
+                f = float(hand.force_n[i])
+            else:
+                f = 0.0
+            out.deflection[i], out.rate_per_s[i], out.felt_force_n[i] = x, v, f
+        self.dh = heave_switch(float(hand.dh), self.heave_threshold)
+        out.dh = self.dh
+        return out
