@@ -1,0 +1,119 @@
+"""Reference models (sec:refmodel, eq:pt2_filter): step response, limits, derivative consistency."""
+import math
+
+import numpy as np
+import pytest
+
+from tiltwing_fcs.reference_model import G_MPS2, InnerReference, LimitedSecondOrder, coordination_rate
+
+BIG = 1e9
+
+
+def unlimited(omega, zeta, dt):
+    return LimitedSecondOrder([omega], [zeta], dt, -BIG, BIG, -BIG, BIG, -BIG, BIG)
+
+
+def pt2_step(t, omega, zeta):
+    """Analytic unit-step response of eq:pt2_filter for zeta < 1."""
+    wd = omega * math.sqrt(1.0 - zeta ** 2)
+    return 1.0 - np.exp(-zeta * omega * t) * (np.cos(wd * t) + zeta * omega / wd * np.sin(wd * t))
+
+
+@pytest.mark.parametrize("omega,zeta", [(2.0, 0.7), (0.8, 0.4), (5.0, 0.9)])
+def test_step_response_matches_pt2(omega, zeta):
+    dt = 1e-3
+    rm = unlimited(omega, zeta, dt)
+    n = int(round(8.0 / omega / dt))
+    y = np.array([rm.step([1.0]).sigma[0] for _ in range(n)])
+    t = np.arange(n) * dt
+    assert np.max(np.abs(y - pt2_step(t, omega, zeta))) < 2e-3
+    # overshoot of a second-order system: exp(-pi zeta / sqrt(1 - zeta^2))
+    assert y.max() - 1.0 == pytest.approx(math.exp(-math.pi * zeta / math.sqrt(1 - zeta ** 2)),
+                                          abs=2e-3)
+
+
+def test_critically_damped_step_has_no_overshoot_and_rise_time():
+    dt = 1e-3
+    omega = 3.0
+    rm = unlimited(omega, 1.0, dt)
+    y = np.array([rm.step([1.0]).sigma[0] for _ in range(4000)])
+    t = np.arange(4000) * dt
+    assert y.max() <= 1.0 + 1e-9
+    np.testing.assert_allclose(y, 1.0 - (1.0 + omega * t) * np.exp(-omega * t), atol=2e-3)
+
+
+def test_rate_and_acceleration_limits_hold_and_are_reached():
+    dt = 0.01
+    rm = LimitedSecondOrder([2.0], [0.8], dt, -5.0, 55.0, -2.5, 5.0, -5.0, 5.0)
+    outs = [rm.step([50.0]) for _ in range(2000)]
+    rate = np.array([o.sigma_dot[0] for o in outs])
+    acc = np.array([o.sigma_ddot[0] for o in outs])
+    assert rate.max() <= 5.0 + 1e-12 and rate.min() >= -2.5 - 1e-12
+    assert np.abs(acc).max() <= 5.0 + 1e-12
+    assert rate.max() == pytest.approx(5.0)          # the rate limit is active on a big step
+    assert acc.max() == pytest.approx(5.0)
+    assert outs[-1].sigma[0] == pytest.approx(50.0, abs=1e-3)
+    # desired beyond the value bound: clipped to hi
+    rm.reset([0.0])
+    for _ in range(3000):
+        o = rm.step([80.0])
+    assert o.sigma[0] == pytest.approx(55.0, abs=1e-3)
+
+
+def test_derivatives_match_finite_differences():
+    dt = 0.01
+    rm = LimitedSecondOrder([1.5, 3.0], [0.7, 1.0], dt, -1.0, 1.0, -0.6, 0.6, -2.0, 2.0)
+    rng = np.random.default_rng(3)
+    sig_d = np.repeat(rng.uniform(-1.2, 1.2, (20, 2)), 40, axis=0)
+    hedge = np.where(np.arange(800)[:, None] % 200 < 50, 0.3, 0.0) * np.ones((1, 2))
+    outs = [rm.step(sig_d[k], 0.0, hedge[k]) for k in range(800)]
+    s = np.array([o.sigma for o in outs])
+    sd = np.array([o.sigma_dot for o in outs])
+    sdd = np.array([o.sigma_ddot for o in outs])
+    # forward differences equal the step's mean rate and the held acceleration exactly
+    np.testing.assert_allclose((s[1:] - s[:-1]) / dt, 0.5 * (sd[1:] + sd[:-1]), atol=1e-9)
+    np.testing.assert_allclose((sd[1:] - sd[:-1]) / dt, sdd[:-1], atol=1e-9)
+    # central difference of sigma against sigma_dot (second-order accurate)
+    np.testing.assert_allclose((s[2:] - s[:-2]) / (2 * dt), sd[1:-1], atol=2.0 * dt)
+
+
+def test_hedging_slows_the_reference():
+    dt = 0.01
+    a = unlimited(2.0, 0.7, dt)
+    b = unlimited(2.0, 0.7, dt)
+    for _ in range(100):
+        ya = a.step([1.0]).sigma[0]
+        yb = b.step([1.0], 0.0, [0.5]).sigma[0]
+    # a constant hedge h lowers the response by the integral of h through 1/s^2 (minus feedback)
+    assert yb < ya - 0.05
+
+
+def test_rate_feedforward_removes_ramp_lag():
+    dt = 0.01
+    rm = unlimited(1.0, 0.9, dt)
+    for k in range(3000):
+        o = rm.step([0.5 * k * dt], 0.5)
+    assert o.sigma[0] == pytest.approx(0.5 * 2999 * dt, abs=1e-3)
+
+
+def test_turn_coordination_rate():
+    phi = math.radians(20.0)
+    assert coordination_rate(phi, 50.0, 10.0, 20.0) == pytest.approx(G_MPS2 * math.tan(phi) / 50.0)
+    assert coordination_rate(phi, 5.0, 10.0, 20.0) == 0.0          # hover: roll means sideward motion
+    assert coordination_rate(phi, 15.0, 10.0, 20.0) == pytest.approx(0.5 * G_MPS2 * math.tan(phi) / 15.0)
+    assert coordination_rate(phi, -3.0, 10.0, 20.0) == 0.0
+
+
+def test_inner_reference_turns_heading_with_roll_in_cruise():
+    dt = 0.01
+    big = dict(lo=-BIG, hi=BIG, rate_lo=-BIG, rate_hi=BIG, acc_lo=-BIG, acc_hi=BIG)
+    ref = InnerReference(dt, dict(omega_rad_s=[1.0] * 3, zeta=[1.0] * 3, **big),
+                         dict(omega_rad_s=[3.0] * 3, zeta=[1.0] * 3, **big), 10.0, 20.0)
+    ref.reset([50.0, 0.0, 0.0], [0.0, 0.0, 3.0])
+    phi = math.radians(15.0)
+    for _ in range(1000):
+        v, e = ref.step([50.0, 0, 0], np.zeros(3), [phi, 0.0, 3.0], np.zeros(3), np.zeros(6))
+    rate = G_MPS2 * math.tan(phi) / 50.0
+    assert e.sigma_dot[2] == pytest.approx(rate, rel=1e-3)
+    # heading passed +pi without a jump back (psi_d is unwrapped, psi_ref grows continuously)
+    assert e.sigma[2] > 3.0 + 0.8 * rate * 10.0
