@@ -1,0 +1,41 @@
+"""Stick conditioning on entry to the command filter (sec:pilotcontrol, Pilot Control Interface).
+
+Each deflection delta in [-1, 1] (dimensionless) passes a dead zone from -d to d (d = 0.1),
+is rescaled by 1/(1 - d) (= 1/0.9) so that full deflection stays 1, and is smoothed by the
+first-order low-pass 1/(tau s + 1) with tau = 0.1 s, discretised exactly for a held input
+(y_k+1 = y_k + (1 - exp(-dt/tau)) (u_k - y_k)).
+"""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+
+def dead_zone(delta: np.ndarray | float, width: float) -> np.ndarray:
+    """Dead zone with rescale: 0 for |delta| <= width, else sign(delta) (|delta| - width)/(1 - width)."""
+    d = np.asarray(delta, dtype=float)
+    mag = np.clip((np.abs(d) - width) / (1.0 - width), 0.0, None)
+    return np.sign(d) * mag
+
+
+class StickConditioner:
+    """Dead zone, rescale and low-pass of the four stick channels dx, dy, dz, dh."""
+
+    def __init__(self, dead_zone_width: float = 0.1, tau_s: float = 0.1, n: int = 4):
+        self.width = float(dead_zone_width)
+        self.tau_s = float(tau_s)
+        self.y = np.zeros(n)
+
+    def reset(self, value: np.ndarray | None = None) -> None:
+        """Set the low-pass state (default: zero, the released stick)."""
+        self.y = np.zeros_like(self.y) if value is None else np.array(value, dtype=float)
+
+    def step(self, stick: np.ndarray, dt_s: float) -> np.ndarray:
+        """Conditioned stick after one step of dt_s seconds with the raw deflections ``stick``."""
+        u = dead_zone(np.clip(np.asarray(stick, dtype=float), -1.0, 1.0), self.width)
+        if self.tau_s <= 0.0:
+            self.y = u
+        else:
+            self.y = self.y + (1.0 - math.exp(-dt_s / self.tau_s)) * (u - self.y)
+        return self.y.copy()

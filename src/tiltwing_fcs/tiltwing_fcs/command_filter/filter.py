@@ -1,0 +1,132 @@
+"""CommandFilter: the pilot command filter of sec:command_filtering (fig:comfilter_architecture).
+
+Chains stick conditioning, the HAT funnel, the forward, altitude, lateral and yaw/course filters
+and the optional position hold, and returns the desired values for the controller's reference
+models (tiltwing_fcs.interfaces.FilterOutput; control frame C of eq:vc, SI units, radians).
+The flight phase (sec:config) is reported only; no command semantics depends on it.
+Channel modes follow tab:inceptor_assignment: v_x is a velocity command while hover damping holds
+(v^C_x,d <= V_h/t) and an acceleration command above; psi is a rate command while the yaw stick
+is effective (v^C_x < V_h/t), else heading/course hold; the rest are velocity/angle commands.
+A released (or invalid, stale) stick is a centred stick: hover converges to stationary hover,
+transition and cruise keep speed, altitude and wings-level heading (requirement 2 of sec:req).
+"""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from tiltwing_common.phases import PhaseBoundaries, flight_phase
+from tiltwing_fdm.outputs import AircraftOutputs
+from tiltwing_fdm.layout import TILT
+
+from ..interfaces import CMD_ACCELERATION, CMD_ANGLE, CMD_RATE, CMD_VELOCITY, FilterOutput
+from .altitude import AltitudeFilter
+from .conditioning import StickConditioner
+from .forward import ForwardFilter
+from .funnel import funnel_eta
+from .lateral import LateralFilter
+from .position_hold import PositionHold
+from .schema import COMMAND_FILTER_SCHEMA
+from .yaw import YawFilter, wind_correction_angle, yaw_fade
+
+
+def _check_finite(out: AircraftOutputs) -> None:
+    for name in ("v_c_mps", "euler_rad", "r_n_m"):
+        if not np.all(np.isfinite(np.asarray(getattr(out, name), dtype=float))):
+            raise ValueError(f"aircraft state {name} = {getattr(out, name)} is not finite")
+    for name in ("altitude_m", "h_hat_m", "chi_rad"):
+        if not math.isfinite(float(getattr(out, name))):
+            raise ValueError(f"aircraft state {name} = {getattr(out, name)} is not finite")
+    if not np.all(np.isfinite(np.asarray(out.actuators, dtype=float)[TILT])):
+        raise ValueError(f"aircraft state tilt = {out.actuators[TILT]} is not finite")
+
+
+class CommandFilter:
+    """Stick + aircraft outputs -> FilterOutput, one call per controller step."""
+
+    def __init__(self, params: dict | None = None, dt_s: float | None = None):
+        p = COMMAND_FILTER_SCHEMA.resolve(params or {})
+        self.p = p
+        self.dt_s = float(p["dt_s"] if dt_s is None else dt_s)
+        self.bounds = PhaseBoundaries(p["phase.v_min_mps"], p["phase.v_ht_mps"], p["phase.v_tc_mps"],
+                                      p["phase.v_max_mps"], p["phase.tilt_cruise_max_rad"])
+        self.cond = StickConditioner(p["stick.dead_zone"], p["stick.tau_s"])
+        self.forward = ForwardFilter(p["forward.vdot_max_mps2"], p["forward.vdot_min_mps2"],
+                                     p["forward.delta_th"], p["forward.k_omega"], p["phase.v_ht_mps"],
+                                     p["phase.v_min_mps"], p["phase.v_max_mps"])
+        self.altitude = AltitudeFilter(p)
+        self.lateral = LateralFilter(p)
+        self.yaw = YawFilter(p)
+        self.hold = PositionHold(p["position_hold.k_p"], p["position_hold.v_max_mps"],
+                                 p["position_hold.capture_speed_mps"])
+        self._phi_prev: float | None = None
+        self.initialised = False
+
+    def reset(self, outputs: AircraftOutputs) -> None:
+        """Initialise every filter state with the current aircraft state (sec:pilotcontrol)."""
+        _check_finite(outputs)
+        v = np.asarray(outputs.v_c_mps, dtype=float)
+        phi, _, psi = (float(a) for a in outputs.euler_rad)
+        self.cond.reset()
+        self.forward.reset(v[0])
+        self.lateral.reset(v[1])
+        self.altitude.reset(outputs.altitude_m)
+        self.yaw.reset(psi, wind_correction_angle(psi, outputs.chi_rad), v[0])
+        self.hold.reset()
+        self._phi_prev = None
+        self.initialised = True
+
+    def step(self, stick, outputs: AircraftOutputs, released: bool = False,
+             dt_s: float | None = None) -> FilterOutput:
+        """One step of dt_s (default the nominal step) with stick = (dx, dy, dz, dh) in [-1, 1]."""
+        if not self.initialised:
+            self.reset(outputs)
+        _check_finite(outputs)
+        dt = self.dt_s if dt_s is None else float(dt_s)
+        p = self.p
+        raw = np.asarray(stick, dtype=float).reshape(4)
+        if released or not np.all(np.isfinite(raw)):
+            released = True
+            self.cond.reset()
+            dx = dy = dz = dh = 0.0
+            cond = np.zeros(4)
+        else:
+            cond = self.cond.step(raw, dt)
+            dx, dy, dz, dh = (float(c) for c in cond)
+        v = np.asarray(outputs.v_c_mps, dtype=float)
+        phi, _, psi = (float(a) for a in outputs.euler_rad)
+        tilt = float(np.mean(np.asarray(outputs.actuators, dtype=float)[TILT]))
+        eta = funnel_eta(max(0.0, float(outputs.h_hat_m)), p["funnel.h_f_m"])
+
+        v_x_d, vdot_x_d = self.forward.step(dx, eta, dt)
+        v_z_d, vdot_z_d = self.altitude.step(dh, eta, vdot_x_d, outputs.altitude_m, outputs.h_hat_m,
+                                             v[2], dt)
+        hold_active = (p["position_hold.enabled"] and dx == 0.0 and dy == 0.0
+                       and self.forward.damped() and v[0] <= p["phase.v_ht_mps"])
+        dv = self.hold.step(hold_active, outputs.r_n_m, psi, v[:2])
+        phi_d = self.lateral.step(dy, eta, v[0], v[1], vdot_z_d, dt, v_y_offset=float(dv[1]))
+        beta_k = wind_correction_angle(psi, outputs.chi_rad)
+        psi_d, psi_dot_d = self.yaw.step(dz, v[0], beta_k, self.lateral.psi_dot_c, dt)
+
+        phi_dot_max = p["limits.phi_dot_max_radps"]
+        phi_dot_d = 0.0 if self._phi_prev is None else (phi_d - self._phi_prev) / dt
+        self._phi_prev = phi_d
+        return FilterOutput(
+            t_s=float(outputs.t_s),
+            v_c_d_mps=np.array([min(max(v_x_d + dv[0], p["phase.v_min_mps"]), p["phase.v_max_mps"]),
+                                self.lateral.v_y_d + dv[1], v_z_d]),
+            v_c_dot_d_mps2=np.array([vdot_x_d, self.lateral.v_y_d_dot, vdot_z_d]),
+            euler_d_rad=np.array([phi_d, 0.0, psi_d]),
+            euler_dot_d_radps=np.array([min(max(phi_dot_d, -phi_dot_max), phi_dot_max), 0.0, psi_dot_d]),
+            channel_mode=[CMD_VELOCITY if self.forward.damped() else CMD_ACCELERATION,
+                          CMD_VELOCITY, CMD_VELOCITY, CMD_ANGLE, CMD_ANGLE,
+                          CMD_RATE if yaw_fade(v[0], p["phase.v_ht_mps"]) > 0.0 else CMD_ANGLE],
+            h_com_m=self.altitude.h_com,
+            h_dot_com_mps=self.altitude.hdot_com,
+            psi_dot_c_radps=self.lateral.psi_dot_c,
+            phase=flight_phase(v[0], tilt, self.bounds),
+            hat_funnel_eta=eta,
+            stick_conditioned=cond,
+            stick_released=bool(released),
+        )
