@@ -61,6 +61,7 @@ class CommandFilter:
         self.hold = PositionHold(p["position_hold.k_p"], p["position_hold.v_max_mps"],
                                  p["position_hold.capture_speed_mps"])
         self._phi_prev: float | None = None
+        self._t_prev: float | None = None
         self.initialised = False
 
     def reset(self, outputs: AircraftOutputs) -> None:
@@ -75,15 +76,27 @@ class CommandFilter:
         self.yaw.reset(psi, wind_correction_angle(psi, outputs.chi_rad), v[0])
         self.hold.reset()
         self._phi_prev = None
+        self._t_prev = float(outputs.t_s)
         self.initialised = True
 
     def step(self, stick, outputs: AircraftOutputs, released: bool = False,
              dt_s: float | None = None) -> FilterOutput:
-        """One step of dt_s (default the nominal step) with stick = (dx, dy, dz, dh) in [-1, 1]."""
-        if not self.initialised:
+        """One step with stick = (dx, dy, dz, dh) in [-1, 1] and the aircraft outputs at t_s.
+
+        The step length is ``dt_s`` if given, else the time since the previous outputs when that is
+        in (0, 10 dt_nominal], else the nominal dt_s. Outputs older than the previous ones (a
+        restarted simulation) re-initialise the filter with the current state.
+        """
+        t = float(outputs.t_s)
+        if not self.initialised or (self._t_prev is not None and t < self._t_prev):
             self.reset(outputs)
         _check_finite(outputs)
-        dt = self.dt_s if dt_s is None else float(dt_s)
+        if dt_s is None:
+            gap = t - self._t_prev
+            dt = gap if 0.0 < gap <= 10.0 * self.dt_s else self.dt_s
+        else:
+            dt = float(dt_s)
+        self._t_prev = t
         p = self.p
         raw = np.asarray(stick, dtype=float).reshape(4)
         if released or not np.all(np.isfinite(raw)):
