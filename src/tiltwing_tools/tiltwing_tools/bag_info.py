@@ -1,0 +1,174 @@
+"""``tiltwing bag info``: summary of an MCAP bag (topics, types, counts, duration, size, compression).
+
+Reads only the file's summary section through mcap's seeking reader (fast for large files). A
+file that is missing, not MCAP, truncated (e.g. after SIGKILL) or corrupt raises :class:`BagError`
+with a one-line message that suggests ``tiltwing bag repair``. No rclpy import here.
+"""
+from __future__ import annotations
+
+import argparse
+import datetime as _dt
+import os
+import sys
+from dataclasses import dataclass, field
+
+__all__ = ["BagError", "BagSummary", "TopicInfo", "read_summary", "format_summary", "main"]
+
+
+class BagError(Exception):
+    """A bag cannot be read; the message is one line, fit for the user."""
+
+
+def repair_hint(path: str) -> str:
+    return f"run `tiltwing bag repair {path}` to recover the messages written so far"
+
+
+@dataclass
+class TopicInfo:
+    topic: str
+    type_name: str
+    count: int
+    message_encoding: str = "cdr"
+    metadata: dict = field(default_factory=dict)
+
+
+@dataclass
+class BagSummary:
+    """What the summary section of an MCAP file says; times in ns since the epoch."""
+
+    path: str
+    size_bytes: int
+    profile: str
+    library: str
+    compression: list
+    chunk_count: int
+    message_count: int
+    start_ns: int
+    end_ns: int
+    topics: list
+    metadata: dict
+
+    @property
+    def duration_s(self) -> float:
+        return max(0, self.end_ns - self.start_ns) * 1e-9
+
+
+def _open_error(path: str, exc: BaseException) -> BagError:
+    detail = str(exc).splitlines()[0] if str(exc) else type(exc).__name__
+    return BagError(f"{path}: not a complete MCAP file (truncated or corrupt: {detail}); "
+                    + repair_hint(path))
+
+
+def read_summary(path: str | os.PathLike, with_metadata: bool = True) -> BagSummary:
+    """The summary of a finished, indexed MCAP file; raises BagError otherwise."""
+    from mcap.reader import make_reader
+
+    path = os.fspath(path)
+    if os.path.isdir(path):
+        cands = sorted(f for f in os.listdir(path) if f.endswith(".mcap"))
+        if not cands:
+            raise BagError(f"{path}: directory holds no .mcap file")
+        path = os.path.join(path, cands[0])
+    try:
+        fh = open(path, "rb")  # noqa: SIM115 - closed below
+    except OSError as exc:
+        raise BagError(f"{path}: cannot open: {exc.strerror}") from None
+    try:
+        size = os.fstat(fh.fileno()).st_size
+        if size == 0:
+            raise BagError(f"{path}: empty file (the recorder was killed before its first flush)")
+        try:
+            reader = make_reader(fh)
+            header = reader.get_header()
+            summary = reader.get_summary()
+            if summary is None:
+                raise BagError(f"{path}: MCAP file without a summary section; " + repair_hint(path))
+            metadata = {}
+            if with_metadata:
+                for rec in reader.iter_metadata():
+                    metadata[rec.name] = dict(rec.metadata)
+        except BagError:
+            raise
+        except Exception as exc:  # noqa: BLE001 - any reader failure means a damaged file
+            raise _open_error(path, exc) from None
+    finally:
+        fh.close()
+    stats = summary.statistics
+    counts = dict(stats.channel_message_counts) if stats else {}
+    topics = []
+    for cid, ch in sorted(summary.channels.items()):
+        schema = summary.schemas.get(ch.schema_id)
+        topics.append(TopicInfo(ch.topic, schema.name if schema else "?", counts.get(cid, 0),
+                                ch.message_encoding, dict(ch.metadata)))
+    compression = sorted({ci.compression or "none" for ci in summary.chunk_indexes})
+    return BagSummary(path=path, size_bytes=size, profile=header.profile, library=header.library,
+                      compression=compression or ["none"], chunk_count=len(summary.chunk_indexes),
+                      message_count=stats.message_count if stats else sum(counts.values()),
+                      start_ns=stats.message_start_time if stats else 0,
+                      end_ns=stats.message_end_time if stats else 0,
+                      topics=topics, metadata=metadata)
+
+
+def _stamp(ns: int) -> str:
+    t = _dt.datetime.fromtimestamp(ns * 1e-9, tz=_dt.timezone.utc)
+    return f"{t.strftime('%Y-%m-%d %H:%M:%S.%f')[:-3]} UTC ({ns * 1e-9:.9f})"
+
+
+def _size(n: int) -> str:
+    for unit in ("B", "KiB", "MiB", "GiB"):
+        if n < 1024 or unit == "GiB":
+            return f"{n:.1f} {unit}" if unit != "B" else f"{n} B"
+        n /= 1024
+    return f"{n} B"  # pragma: no cover
+
+
+def format_summary(s: BagSummary) -> str:
+    """Human-readable summary, in the spirit of ``ros2 bag info``."""
+    lines = [
+        f"Files:             {s.path}",
+        f"Bag size:          {_size(s.size_bytes)}",
+        f"Storage id:        mcap (profile {s.profile or 'none'}, written by {s.library or '?'})",
+        f"Duration:          {s.duration_s:.3f} s",
+        f"Start:             {_stamp(s.start_ns) if s.message_count else '-'}",
+        f"End:               {_stamp(s.end_ns) if s.message_count else '-'}",
+        f"Messages:          {s.message_count}",
+        f"Chunks:            {s.chunk_count} ({', '.join(s.compression)} compression)",
+        f"Topics:            {len(s.topics)}",
+    ]
+    if s.topics:
+        wt = max(len(t.topic) for t in s.topics)
+        wy = max(len(t.type_name) for t in s.topics)
+        for t in s.topics:
+            rate = t.count / s.duration_s if s.duration_s > 0 else 0.0
+            lines.append(f"  {t.topic:<{wt}}  {t.type_name:<{wy}}  {t.count:>8} msgs  "
+                         f"{rate:8.1f} Hz  {t.message_encoding}")
+    if s.metadata:
+        lines.append(f"Metadata:          {', '.join(sorted(s.metadata))}")
+        ver = s.metadata.get("tiltwing_version", {})
+        if ver.get("git_describe"):
+            lines.append(f"Software version:  {ver['git_describe']}")
+    return "\n".join(lines)
+
+
+def build_parser(parser: argparse.ArgumentParser | None = None) -> argparse.ArgumentParser:
+    p = parser or argparse.ArgumentParser(prog="tiltwing bag info",
+                                          description="Summarise an MCAP bag.")
+    p.add_argument("bag", help="MCAP file (or a directory holding one)")
+    return p
+
+
+def run(args: argparse.Namespace) -> int:
+    try:
+        print(format_summary(read_summary(args.bag)))
+    except BagError as exc:
+        print(f"error: {exc}", file=sys.stderr)
+        return 1
+    return 0
+
+
+def main(argv: list[str] | None = None) -> int:
+    return run(build_parser().parse_args(argv))
+
+
+if __name__ == "__main__":
+    sys.exit(main())

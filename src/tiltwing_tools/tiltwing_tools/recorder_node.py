@@ -1,0 +1,158 @@
+"""Recorder node: every graph topic (or a chosen set) to a rosbag2-style MCAP file.
+
+Subscribes raw (serialized CDR, no decoding) with keep-last ``qos_depth`` (1000) and the
+reliability/durability its publishers offer, polls the graph every ``discovery_period_s`` for new
+topics, and hands each message with its receive (log) and send (publish) time in ns to
+:class:`~tiltwing_tools.mcap_writer.BagWriter`, which flushes and fsyncs every ``flush_period_s``.
+Ctrl-C/SIGTERM finish a complete indexed file. Metadata records: ``tiltwing_version`` (git
+describe, package versions), ``tiltwing_params`` (text of every ``--params-file``) and
+``tiltwing_recorder`` (its own parameters and command line).
+"""
+from __future__ import annotations
+
+import argparse
+import datetime as _dt
+import fnmatch
+import os
+import sys
+
+import yaml
+from rclpy.node import Node
+from tiltwing_common.params import Param, ParamError, Schema
+from tiltwing_common.ros import declare_and_validate, params_files_from_argv, run_node
+
+from .mcap_writer import BagWriter, file_contents, software_version
+from .msg_definitions import DefinitionError
+from .topic_tools import adapted_qos, import_message_class, qos_to_dict, type_hash_str
+
+SCHEMA = Schema("recorder", [
+    Param("output", "", doc="MCAP file or directory to write; '' = runs/<UTC time>/bag.mcap"),
+    Param("topics", ["*"], doc="topics to record (fnmatch patterns); ['*'] = every topic"),
+    Param("exclude", ["/parameter_events"], doc="topics never recorded (fnmatch patterns)"),
+    Param("compression", "zstd", choices=["zstd", "lz4", "none"], doc="chunk compression"),
+    Param("chunk_size", 1 << 20, 4096, 1 << 30, "B", "largest chunk before it is written"),
+    Param("flush_period_s", 0.2, 0.01, 60.0, "s", "flush+fsync period (data safe after SIGKILL)"),
+    Param("discovery_period_s", 0.5, 0.05, 60.0, "s", "how often the graph is polled for topics"),
+    Param("qos_depth", 1000, 1, 1_000_000, "", "keep-last depth of every subscription"),
+])
+
+
+def resolve_output(output: str) -> str:
+    """The MCAP path to write: ``output``, ``output/bag.mcap`` for a directory, or by default
+    ``$TILTWING_ROOT/runs/<UTC yyyymmdd-hhmmss>/bag.mcap``. Raises ParamError if it exists."""
+    if not output:
+        root = os.environ.get("TILTWING_ROOT") or os.getcwd()
+        stamp = _dt.datetime.now(_dt.timezone.utc).strftime("%Y%m%d-%H%M%S")
+        output = os.path.join(root, "runs", stamp, "bag.mcap")
+    elif output.endswith(os.sep) or os.path.isdir(output):
+        output = os.path.join(output, "bag.mcap")
+    if os.path.exists(output):
+        raise ParamError(f"recorder output {output} exists already; choose another path")
+    return output
+
+
+class RecorderNode(Node):
+    """Subscribes to the selected topics as they appear and writes them to one MCAP file."""
+
+    def __init__(self, argv: list[str] | None = None, overrides: dict | None = None,
+                 extra_files: list[str] = ()):
+        super().__init__("recorder")
+        argv = sys.argv if argv is None else argv
+        self.p = declare_and_validate(self, SCHEMA, argv)
+        self.p.update(overrides or {})
+        path = resolve_output(self.p["output"])
+        try:
+            self.writer = BagWriter(path, self.p["compression"], self.p["chunk_size"],
+                                    self.p["flush_period_s"])
+        except OSError as exc:
+            raise ParamError(f"recorder output {path}: cannot write: {exc.strerror}") from None
+        self.writer.add_metadata("tiltwing_version", software_version())
+        self.writer.add_metadata("tiltwing_params", file_contents(
+            [*params_files_from_argv(argv), *extra_files]))
+        self.writer.add_metadata("tiltwing_recorder", {
+            "parameters": yaml.safe_dump(self.p, sort_keys=False), "argv": " ".join(argv),
+            "started_utc": _dt.datetime.now(_dt.timezone.utc).isoformat()})
+        self._subs: dict[str, object] = {}
+        self._skipped: set[str] = set()
+        print(f"recorder: writing {path}", flush=True)
+        self._discover()
+        self.create_timer(self.p["discovery_period_s"], self._discover)
+        self.create_timer(self.p["flush_period_s"], self.writer.maybe_flush)
+
+    def _wanted(self, topic: str) -> bool:
+        match = lambda pats: any(fnmatch.fnmatchcase(topic, p) for p in pats if p)  # noqa: E731
+        return match(self.p["topics"]) and not match(self.p["exclude"])
+
+    def _discover(self) -> None:
+        for topic, types in self.get_topic_names_and_types():
+            if topic in self._subs or topic in self._skipped or not self._wanted(topic):
+                continue
+            pubs = self.get_publishers_info_by_topic(topic)
+            if not pubs:  # wait for a publisher: its QoS decides ours
+                continue
+            try:
+                cls = import_message_class(types[0])
+                cid = self.writer.add_topic(topic, types[0], [qos_to_dict(i.qos_profile) for i in pubs],
+                                            type_hash_str(pubs[0].topic_type_hash))
+            except (LookupError, DefinitionError) as exc:
+                self.get_logger().warning(f"not recording {topic}: {exc}")
+                self._skipped.add(topic)
+                continue
+            self._subs[topic] = self.create_subscription(
+                cls, topic, self._writer_for(cid), adapted_qos(pubs, self.p["qos_depth"]), raw=True)
+            self.get_logger().info(f"recording {topic} ({types[0]})")
+
+    def _writer_for(self, channel_id: int):
+        write = self.writer.write
+
+        def on_message(data: bytes, info: dict) -> None:
+            write(channel_id, data, info["received_timestamp"], info["source_timestamp"])
+        return on_message
+
+    def close(self) -> None:
+        """Finish the file (summary, index, rosbag2 metadata); called once on shutdown."""
+        if not self.writer.closed:
+            self.writer.close()
+            print(f"recorder: wrote {self.writer.path}: {self.writer.message_count} messages on "
+                  f"{len(self.writer.topics)} topics", flush=True)
+
+
+def build_parser(parser: argparse.ArgumentParser | None = None) -> argparse.ArgumentParser:
+    """Command-line options (before ``--ros-args``); each overrides the parameter of its name."""
+    p = parser or argparse.ArgumentParser(prog="recorder")
+    p.description = ("Record ROS 2 topics to a rosbag2-style MCAP file (every topic by default). "
+                     "Ctrl-C or SIGTERM finishes the file. Options override the node's parameters "
+                     "(" + ", ".join(SCHEMA.names()) + "), which also work as -p name:=value.")
+    p.add_argument("topics", nargs="*", help="topics or fnmatch patterns (default: all topics)")
+    p.add_argument("-o", "--output", help="MCAP file or directory (default runs/<UTC time>/bag.mcap)")
+    p.add_argument("-x", "--exclude", nargs="+", metavar="PATTERN", help="topics not to record")
+    p.add_argument("--compression", choices=["zstd", "lz4", "none"])
+    p.add_argument("--params-files", nargs="+", default=[], metavar="FILE",
+                   help="parameter files of the run, stored in the bag as metadata")
+    return p
+
+
+def overrides_from(opts: argparse.Namespace) -> dict:
+    """Checked parameter values given as command-line options."""
+    given = {"output": opts.output, "topics": opts.topics or None, "exclude": opts.exclude,
+             "compression": opts.compression}
+    return {k: SCHEMA.get(k).check(v, f"recorder option --{k}") for k, v in given.items()
+            if v is not None}
+
+
+def main(argv: list[str] | None = None) -> int:
+    from rclpy.utilities import remove_ros_args
+
+    argv = list(sys.argv if argv is None else argv)
+    prog = os.path.basename(argv[0]) if argv else "recorder"
+    opts = build_parser(argparse.ArgumentParser(prog=prog)).parse_args(remove_ros_args(argv)[1:])
+    try:
+        overrides = overrides_from(opts)
+    except ParamError as exc:
+        print(f"error: {exc}", file=sys.stderr)
+        return 2
+    return run_node(lambda: RecorderNode(argv, overrides, opts.params_files), argv)
+
+
+if __name__ == "__main__":
+    sys.exit(main())

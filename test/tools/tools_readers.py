@@ -1,0 +1,87 @@
+"""Independent readers for the bags the tools write: ``rosbags`` (with the tiltwing_msgs types
+registered from their installed .msg text) and ``mcap-ros2-support`` (decoding from the schema the
+bag carries). Both yield plain nested dicts/lists so that values compare across libraries."""
+from __future__ import annotations
+
+import dataclasses
+import os
+from pathlib import Path
+
+import numpy as np
+
+
+def plain(v):
+    """A message from rclpy, rosbags or mcap_ros2 as nested dicts/lists of Python scalars."""
+    if hasattr(v, "get_fields_and_field_types"):          # rclpy
+        return {f: plain(getattr(v, f)) for f in v.get_fields_and_field_types()}
+    if dataclasses.is_dataclass(v):                        # rosbags
+        return {f.name: plain(getattr(v, f.name)) for f in dataclasses.fields(v)
+                if not f.name.startswith("__") and not f.name.isupper()}  # constants
+    if hasattr(v, "__slots__") and hasattr(v, "__dict__"):  # mcap_ros2 (SimpleNamespace + slots)
+        return {s: plain(getattr(v, s)) for s in v.__slots__}
+    if isinstance(v, (bytes, bytearray)):
+        return list(v)
+    if isinstance(v, np.ndarray):
+        return [plain(x) for x in v.tolist()]
+    if isinstance(v, (list, tuple)) or type(v).__name__ == "array":
+        return [plain(x) for x in v]
+    if isinstance(v, np.generic):
+        return v.item()
+    return v
+
+
+def rosbags_typestore():
+    """Jazzy's standard types plus every tiltwing_msgs type, parsed from its own .msg file."""
+    from ament_index_python.packages import get_package_share_directory
+    from rosbags.typesys import Stores, get_types_from_msg, get_typestore
+
+    store = get_typestore(Stores.ROS2_JAZZY)
+    msg_dir = Path(get_package_share_directory("tiltwing_msgs")) / "msg"
+    types = {}
+    for f in sorted(msg_dir.glob("*.msg")):
+        types.update(get_types_from_msg(f.read_text(), f"tiltwing_msgs/msg/{f.stem}"))
+    store.register(types)
+    return store
+
+
+def read_rosbags(path) -> dict[str, list]:
+    """{topic: [(log_time_ns, plain message), ...]} read with rosbags' AnyReader."""
+    from rosbags.highlevel import AnyReader
+
+    out: dict[str, list] = {}
+    with AnyReader([Path(path)], default_typestore=rosbags_typestore()) as reader:
+        for con, t, raw in reader.messages():
+            out.setdefault(con.topic, []).append((t, plain(reader.deserialize(raw, con.msgtype))))
+    return out
+
+
+def read_mcap_ros2(path) -> dict[str, list]:
+    """{topic: [(log_time_ns, publish_time_ns, plain message), ...]} read with mcap-ros2-support."""
+    from mcap_ros2.reader import read_ros2_messages
+
+    out: dict[str, list] = {}
+    for m in read_ros2_messages(os.fspath(path)):
+        out.setdefault(m.channel.topic, []).append(
+            (m.log_time_ns, m.publish_time_ns, plain(m.ros_msg)))
+    return out
+
+
+def first_difference(a, b, path: str = "") -> str | None:
+    """Dotted path and values of the first difference between two plain forms, or None."""
+    if isinstance(a, dict) and isinstance(b, dict):
+        if set(a) != set(b):
+            return f"{path}: fields {sorted(a)} != {sorted(b)}"
+        for key in a:
+            d = first_difference(a[key], b[key], f"{path}.{key}" if path else key)
+            if d:
+                return d
+        return None
+    if isinstance(a, list) and isinstance(b, list):
+        if len(a) != len(b):
+            return f"{path}: length {len(a)} != {len(b)}"
+        for i, (x, y) in enumerate(zip(a, b)):
+            d = first_difference(x, y, f"{path}[{i}]")
+            if d:
+                return d
+        return None
+    return None if a == b else f"{path}: {a!r} != {b!r}"
