@@ -11,6 +11,9 @@
   <exec_depend>python3-yaml</exec_depend>
   <exec_depend>tiltwing_msgs</exec_depend>
   <exec_depend>tiltwing_common</exec_depend>
+  <exec_depend>tiltwing_fdm</exec_depend>
+  <exec_depend>force_feedback</exec_depend>
+  <exec_depend>python3-evdev</exec_depend>
   <exec_depend>sensor_msgs</exec_depend>
   <exec_depend>std_msgs</exec_depend>
 
