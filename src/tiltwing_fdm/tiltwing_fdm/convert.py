@@ -1,0 +1,165 @@
+"""Conversion between the fdm core and ROS messages (no rclpy import; message classes only).
+
+* AircraftOutputs <-> tiltwing_msgs/AircraftState (outputs_to_state_msg, state_msg_to_outputs),
+* u (15, tiltwing_fdm.layout) <-> tiltwing_msgs/ActuatorCommand,
+* AircraftOutputs -> nav_msgs/Odometry and a TF transform in the ROS convention (REP 103/105):
+  world frame 'map' East-North-Up, child 'base_link' Forward-Left-Up, converted from N (NED) and
+  B (FRD) used everywhere else.
+"""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from .layout import AIRBRAKE, ELEVON, N_U, THRUST, TILT
+from .outputs import AircraftOutputs
+
+WORLD_FRAME, BODY_FRAME, NED_FRAME = "map", "base_link", "ned"
+_ENU_FROM_NED = np.array([[0.0, 1.0, 0.0], [1.0, 0.0, 0.0], [0.0, 0.0, -1.0]])
+_FRD_FROM_FLU = np.diag([1.0, -1.0, -1.0])
+_G = 9.81  # 1 g of AircraftState.n_b
+
+
+def stamp(t_s: float):
+    """builtin_interfaces/Time of a simulation time in seconds (>= 0)."""
+    from builtin_interfaces.msg import Time
+
+    ns = int(round(t_s * 1e9))
+    return Time(sec=ns // 1_000_000_000, nanosec=ns % 1_000_000_000)
+
+
+def stamp_to_s(t) -> float:
+    return t.sec + 1e-9 * t.nanosec
+
+
+def _stamp(t):
+    return stamp(t) if isinstance(t, (int, float)) else t
+
+
+def _vec(msg, v) -> None:
+    msg.x, msg.y, msg.z = float(v[0]), float(v[1]), float(v[2])
+
+
+def _arr(msg) -> np.ndarray:
+    return np.array([msg.x, msg.y, msg.z])
+
+
+def outputs_to_state_msg(outputs: AircraftOutputs, stamp_t):
+    """tiltwing_msgs/AircraftState of the outputs; stamp_t: builtin_interfaces/Time or seconds."""
+    from tiltwing_msgs.msg import AircraftState
+
+    o = outputs
+    m = AircraftState()
+    m.header.stamp = _stamp(stamp_t)
+    m.header.frame_id = NED_FRAME
+    m.seq = int(o.seq)
+    _vec(m.r_n_m, o.r_n_m)
+    for name in ("euler_rad", "v_b_mps", "omega_b_radps", "v_c_mps", "v_n_mps", "n_b"):
+        _vec(getattr(m, name), getattr(o, name))
+    for name in ("v_cas_mps", "v_tas_mps", "v_gnd_mps", "gamma_rad", "chi_rad", "alpha_rad",
+                 "beta_rad", "altitude_m", "h_hat_m"):
+        setattr(m, name, float(getattr(o, name)))
+    m.on_ground = bool(o.on_ground)
+    m.phase = int(o.phase)
+    a = m.actuators
+    a.header.stamp = m.header.stamp
+    u = np.asarray(o.actuators, dtype=float)
+    a.thrust_n, a.tilt_rad, a.elevon_rad = u[THRUST].copy(), u[TILT].copy(), u[ELEVON].copy()
+    a.airbrake_rad = float(u[AIRBRAKE])
+    return m
+
+
+def state_msg_to_outputs(msg) -> AircraftOutputs:
+    """AircraftOutputs of a tiltwing_msgs/AircraftState. d v^B/dt is recovered from eq:loadfactor:
+    v_b_dot = g n^B + R_BN (0, 0, g) with g = 9.81 m/s^2."""
+    euler = _arr(msg.euler_rad)
+    phi, th = euler[0], euler[1]
+    g_b = _G * np.array([-math.sin(th), math.sin(phi) * math.cos(th), math.cos(phi) * math.cos(th)])
+    n_b = _arr(msg.n_b)
+    a = msg.actuators
+    u = np.concatenate([np.asarray(a.thrust_n, float), np.asarray(a.tilt_rad, float),
+                        np.asarray(a.elevon_rad, float), [float(a.airbrake_rad)]])
+    return AircraftOutputs(
+        t_s=stamp_to_s(msg.header.stamp), seq=int(msg.seq), r_n_m=_arr(msg.r_n_m), euler_rad=euler,
+        v_b_mps=_arr(msg.v_b_mps), omega_b_radps=_arr(msg.omega_b_radps), v_c_mps=_arr(msg.v_c_mps),
+        v_n_mps=_arr(msg.v_n_mps), v_b_dot_mps2=_G * n_b + g_b, n_b=n_b,
+        v_cas_mps=msg.v_cas_mps, v_tas_mps=msg.v_tas_mps, v_gnd_mps=msg.v_gnd_mps,
+        gamma_rad=msg.gamma_rad, chi_rad=msg.chi_rad, alpha_rad=msg.alpha_rad, beta_rad=msg.beta_rad,
+        altitude_m=msg.altitude_m, h_hat_m=msg.h_hat_m, on_ground=bool(msg.on_ground),
+        phase=int(msg.phase), actuators=u)
+
+
+def actuator_msg_to_u(msg) -> np.ndarray:
+    """u (15, tiltwing_fdm.layout) of a tiltwing_msgs/ActuatorCommand (values not checked)."""
+    return np.concatenate([np.asarray(msg.thrust_n, float), np.asarray(msg.tilt_rad, float),
+                           np.asarray(msg.elevon_rad, float), [float(msg.airbrake_rad)]])
+
+
+def u_to_actuator_msg(u, stamp_t, state_seq: int):
+    """tiltwing_msgs/ActuatorCommand of u (15) answering AircraftState.seq == state_seq."""
+    from tiltwing_msgs.msg import ActuatorCommand
+
+    u = np.asarray(u, dtype=float)
+    if u.shape != (N_U,):
+        raise ValueError(f"u must have {N_U} entries (tiltwing_fdm.layout)")
+    m = ActuatorCommand()
+    m.header.stamp = _stamp(stamp_t)
+    m.thrust_n, m.tilt_rad, m.elevon_rad = u[THRUST].copy(), u[TILT].copy(), u[ELEVON].copy()
+    m.airbrake_rad = float(u[AIRBRAKE])
+    m.state_seq = int(state_seq)
+    return m
+
+
+def _quat(R: np.ndarray) -> tuple[float, float, float, float]:
+    """(x, y, z, w) unit quaternion of a rotation matrix (Shepperd's method)."""
+    t = np.trace(R)
+    if t > 0:
+        s = 2.0 * math.sqrt(1.0 + t)
+        return ((R[2, 1] - R[1, 2]) / s, (R[0, 2] - R[2, 0]) / s, (R[1, 0] - R[0, 1]) / s, 0.25 * s)
+    i = int(np.argmax(np.diag(R)))
+    j, k = (i + 1) % 3, (i + 2) % 3
+    s = 2.0 * math.sqrt(1.0 + R[i, i] - R[j, j] - R[k, k])
+    q = [0.0, 0.0, 0.0]
+    q[i] = 0.25 * s
+    q[j] = (R[j, i] + R[i, j]) / s
+    q[k] = (R[k, i] + R[i, k]) / s
+    return q[0], q[1], q[2], (R[k, j] - R[j, k]) / s
+
+
+def ros_pose(outputs: AircraftOutputs) -> tuple[np.ndarray, tuple]:
+    """(position ENU (3), orientation quaternion (x, y, z, w) of base_link FLU in map ENU)."""
+    from .rigid_body import rotation_nb_matrix
+
+    R = _ENU_FROM_NED @ rotation_nb_matrix(outputs.euler_rad) @ _FRD_FROM_FLU
+    return _ENU_FROM_NED @ np.asarray(outputs.r_n_m), _quat(R)
+
+
+def outputs_to_odometry(outputs: AircraftOutputs, stamp_t):
+    """nav_msgs/Odometry: pose of base_link (FLU) in map (ENU), twist in base_link."""
+    from nav_msgs.msg import Odometry
+
+    m = Odometry()
+    m.header.stamp = _stamp(stamp_t)
+    m.header.frame_id, m.child_frame_id = WORLD_FRAME, BODY_FRAME
+    pos, q = ros_pose(outputs)
+    _vec(m.pose.pose.position, pos)
+    o = m.pose.pose.orientation
+    o.x, o.y, o.z, o.w = q
+    _vec(m.twist.twist.linear, _FRD_FROM_FLU @ np.asarray(outputs.v_b_mps))
+    _vec(m.twist.twist.angular, _FRD_FROM_FLU @ np.asarray(outputs.omega_b_radps))
+    return m
+
+
+def outputs_to_transform(outputs: AircraftOutputs, stamp_t):
+    """geometry_msgs/TransformStamped map -> base_link (for /tf)."""
+    from geometry_msgs.msg import TransformStamped
+
+    m = TransformStamped()
+    m.header.stamp = _stamp(stamp_t)
+    m.header.frame_id, m.child_frame_id = WORLD_FRAME, BODY_FRAME
+    pos, q = ros_pose(outputs)
+    _vec(m.transform.translation, pos)
+    r = m.transform.rotation
+    r.x, r.y, r.z, r.w = q
+    return m

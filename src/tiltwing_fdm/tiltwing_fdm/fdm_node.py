@@ -1,0 +1,103 @@
+"""fdm node: steps the flight dynamics (FdmCore) and publishes state, /clock, odometry and TF.
+
+Sub /fcs/actuator_command (tiltwing_msgs/ActuatorCommand). Pub /fdm/state (AircraftState),
+/clock, /fdm/odom (nav_msgs/Odometry), /tf (if tf2_msgs is importable) at every step.
+mode 'realtime': a steady wall-clock timer at rate_hz. mode 'lockstep': step when the command for
+the last published state seq arrives, or after lockstep_timeout_s with the last valid command;
+until the first command, state 0 is republished every 0.5 s. Timers run on the steady clock
+(the fdm is the source of simulation time).
+"""
+from __future__ import annotations
+
+import time
+
+from rclpy.clock import Clock, ClockType
+from rclpy.node import Node
+from rclpy.qos import QoSProfile, ReliabilityPolicy
+
+from tiltwing_common.ros import declare_and_validate, run_node
+
+from .convert import (actuator_msg_to_u, outputs_to_odometry, outputs_to_state_msg,
+                      outputs_to_transform, stamp)
+from .fdm_core import FdmCore
+from .vehicle import FDM_SCHEMA, RUN_SCHEMA, vehicle_from_params
+
+
+class FdmNode(Node):
+    def __init__(self) -> None:
+        super().__init__("fdm")
+        from rosgraph_msgs.msg import Clock as ClockMsg
+        from nav_msgs.msg import Odometry
+        from tiltwing_msgs.msg import ActuatorCommand, AircraftState
+
+        p = declare_and_validate(self, FDM_SCHEMA)
+        self.core = FdmCore(vehicle_from_params(p), {k: p[k] for k in RUN_SCHEMA.names()})
+        self.lockstep = p["mode"] == "lockstep"
+        self.timeout_s = p["lockstep_timeout_s"]
+        qos = QoSProfile(depth=10, reliability=ReliabilityPolicy.RELIABLE)
+        self.pub_state = self.create_publisher(AircraftState, "/fdm/state", qos)
+        self.pub_clock = self.create_publisher(ClockMsg, "/clock", qos)
+        self.pub_odom = self.create_publisher(Odometry, "/fdm/odom", qos)
+        self._clock_msg = ClockMsg
+        try:
+            from tf2_msgs.msg import TFMessage
+            self.pub_tf, self._tf_msg = self.create_publisher(TFMessage, "/tf", qos), TFMessage
+        except ImportError:
+            self.pub_tf = None
+            self.get_logger().warn("tf2_msgs is not installed: /tf is not published")
+        self.create_subscription(ActuatorCommand, "/fcs/actuator_command", self.on_command, qos)
+        steady = Clock(clock_type=ClockType.STEADY_TIME)
+        self._last_pub_wall = time.monotonic()
+        if self.lockstep:
+            self.create_timer(0.5, self.on_republish, clock=steady)
+            self.create_timer(min(0.05, self.timeout_s / 4.0), self.on_watchdog, clock=steady)
+        else:
+            self.create_timer(self.core.dt_s, self.do_step, clock=steady)
+        self.publish(self.core.outputs())
+        self.get_logger().info(f"fdm running in {p['mode']} mode at {p['rate_hz']:g} Hz")
+
+    def on_command(self, msg) -> None:
+        why = self.core.on_command(actuator_msg_to_u(msg), msg.state_seq)
+        if why is not None:
+            self.get_logger().warn(f"rejected actuator command ({why}); holding the last valid one",
+                                   throttle_duration_sec=2.0)
+        elif self.lockstep and self.core.matched:
+            self.do_step()
+
+    def on_republish(self) -> None:
+        if not self.core.have_command and not self.core.stopped:
+            self.publish(self.core.outputs())
+
+    def on_watchdog(self) -> None:
+        if self.core.have_command and time.monotonic() - self._last_pub_wall > self.timeout_s:
+            self.get_logger().warn(f"no command for state {self.core.seq} within {self.timeout_s:g} s; "
+                                   "stepping with the last valid command", throttle_duration_sec=5.0)
+            self.do_step()
+
+    def do_step(self) -> None:
+        if self.core.stopped:
+            return
+        out = self.core.step()
+        if out is None:
+            self.get_logger().error(f"flight dynamics stopped: {self.core.stopped}")
+            return
+        self.publish(out)
+
+    def publish(self, out) -> None:
+        if out is None:
+            return
+        t = stamp(out.t_s)
+        self.pub_state.publish(outputs_to_state_msg(out, t))
+        self.pub_clock.publish(self._clock_msg(clock=t))
+        self.pub_odom.publish(outputs_to_odometry(out, t))
+        if self.pub_tf is not None:
+            self.pub_tf.publish(self._tf_msg(transforms=[outputs_to_transform(out, t)]))
+        self._last_pub_wall = time.monotonic()
+
+
+def main(argv=None) -> int:
+    return run_node(FdmNode, argv)
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

@@ -1,0 +1,47 @@
+"""Actuator position and rate limits in the layout of tiltwing_fdm.layout (sec:config, tab:Vars).
+
+u = [T_1..8 (N), delta_w,1..2 (rad), delta_e,1..4 (rad), delta_ab (rad)].
+"""
+from __future__ import annotations
+
+import numpy as np
+
+from .layout import AIRBRAKE, ELEVON, N_U, THRUST, TILT
+
+
+def actuator_limits(vehicle) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """(lo[15], hi[15], rate_max[15]) in SI units: N, rad and N/s, rad/s."""
+    p = vehicle.p
+    lo, hi, rate = np.zeros(N_U), np.zeros(N_U), np.zeros(N_U)
+    lo[THRUST], hi[THRUST], rate[THRUST] = 0.0, p["act.thrust_max_n"], p["act.thrust_rate_nps"]
+    lo[TILT], hi[TILT], rate[TILT] = p["act.tilt_min_rad"], p["act.tilt_max_rad"], p["act.tilt_rate_radps"]
+    e = p["act.elevon_max_rad"]
+    lo[ELEVON], hi[ELEVON], rate[ELEVON] = -e, e, p["act.elevon_rate_radps"]
+    lo[AIRBRAKE], hi[AIRBRAKE], rate[AIRBRAKE] = 0.0, p["act.airbrake_max_rad"], p["act.airbrake_rate_radps"]
+    return lo, hi, rate
+
+
+def actuator_time_constants(vehicle) -> np.ndarray:
+    """First-order time constants (s) of the 15 actuators (motor/servo bandwidth)."""
+    p = vehicle.p
+    tau = np.zeros(N_U)
+    tau[THRUST] = p["act.thrust_tau_s"]
+    tau[TILT] = p["act.tilt_tau_s"]
+    tau[ELEVON] = p["act.elevon_tau_s"]
+    tau[AIRBRAKE] = p["act.airbrake_tau_s"]
+    return tau
+
+
+def idle_actuators(vehicle) -> np.ndarray:
+    """On-ground idle: zero thrust, wings at the hover tilt limit, surfaces and air brake neutral."""
+    lo, hi, _ = actuator_limits(vehicle)
+    u = np.zeros(N_U)
+    u[TILT] = hi[TILT]
+    return u
+
+
+def within_limits(u, vehicle, tol: float = 1e-9) -> np.ndarray:
+    """Boolean mask of the 15 entries of u that are finite and inside [lo - tol, hi + tol]."""
+    lo, hi, _ = actuator_limits(vehicle)
+    u = np.asarray(u, dtype=float)
+    return np.isfinite(u) & (u >= lo - tol) & (u <= hi + tol)
