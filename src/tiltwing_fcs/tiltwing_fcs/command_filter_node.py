@@ -16,6 +16,7 @@ from tiltwing_msgs.msg import AircraftState, FcsCommand, Inceptor
 
 from .command_filter import COMMAND_FILTER_SCHEMA, CommandFilter, InceptorGuard
 from .command_filter.convert import filter_output_to_msg
+from .command_filter.guard import NO_SAMPLE, NONFINITE, STALE
 
 WARN_PERIOD_S = 2.0
 
@@ -35,13 +36,17 @@ class CommandFilterNode(Node):
         return self.get_clock().now().nanoseconds * 1e-9
 
     def on_stick(self, msg: Inceptor) -> None:
-        warning = self.guard.accept((msg.dx, msg.dy, msg.dz, msg.dh), msg.hand_on, self._now_s())
-        if warning:
+        kind, warning = self.guard.accept((msg.dx, msg.dy, msg.dz, msg.dh), msg.hand_on, self._now_s())
+        if kind == NONFINITE:   # one call site per kind: each kind has its own throttle
+            self.get_logger().warn(warning, throttle_duration_sec=WARN_PERIOD_S)
+        elif kind:
             self.get_logger().warn(warning, throttle_duration_sec=WARN_PERIOD_S)
 
     def on_state(self, msg: AircraftState) -> None:
         g = self.guard.evaluate(self._now_s())
-        if g.reason:
+        if g.kind == STALE:     # NONFINITE was reported on receipt, HAND_OFF is normal
+            self.get_logger().warn(f"{g.reason}: stick released", throttle_duration_sec=WARN_PERIOD_S)
+        elif g.kind == NO_SAMPLE:
             self.get_logger().warn(f"{g.reason}: stick released", throttle_duration_sec=WARN_PERIOD_S)
         try:
             out = self.core.step(g.stick, state_msg_to_outputs(msg), released=g.released)

@@ -15,13 +15,15 @@ from dataclasses import dataclass
 import numpy as np
 
 AXES = ("dx", "dy", "dz", "dh")
+NONFINITE, CLIPPED, STALE, NO_SAMPLE, HAND_OFF = "nonfinite", "clipped", "stale", "no_sample", "hand_off"
 
 
 @dataclass
 class GuardResult:
     stick: np.ndarray   # dx, dy, dz, dh in [-1, 1] (zeros when released)
     released: bool
-    reason: str         # why released ("" when valid)
+    reason: str         # why released, for a warning ("" when valid or the hand is off)
+    kind: str = ""      # NO_SAMPLE, STALE, NONFINITE, HAND_OFF or "" (valid)
 
 
 class InceptorGuard:
@@ -36,38 +38,40 @@ class InceptorGuard:
         self._t_s: float | None = None
         self._stale = False
 
-    def accept(self, values, hand_on: bool, t_s: float) -> str:
-        """Take one inceptor sample received at t_s (s); returns a warning text ("" if none)."""
+    def accept(self, values, hand_on: bool, t_s: float) -> tuple[str, str]:
+        """Take one inceptor sample received at t_s (s); returns (kind, warning text): kind is
+        NONFINITE, CLIPPED or "" (valid sample, empty text)."""
         v = np.asarray(values, dtype=float).reshape(4)
         self._t_s, self._hand_on = float(t_s), bool(hand_on)
         if not np.all(np.isfinite(v)):
             self.n_nonfinite += 1
             self._valid = False
             bad = ", ".join(f"{a}={x}" for a, x in zip(AXES, v) if not math.isfinite(x))
-            return f"inceptor sample with {bad} counted as released ({self.n_nonfinite} so far)"
+            return NONFINITE, f"inceptor sample with {bad} counted as released ({self.n_nonfinite} so far)"
         self._valid = True
         clipped = np.clip(v, -1.0, 1.0)
         self._stick = clipped
         if np.any(clipped != v):
             self.n_clipped += 1
             bad = ", ".join(f"{a}={x:g}" for a, x, c in zip(AXES, v, clipped) if x != c)
-            return f"inceptor {bad} outside [-1, 1]: clipped ({self.n_clipped} so far)"
-        return ""
+            return CLIPPED, f"inceptor {bad} outside [-1, 1]: clipped ({self.n_clipped} so far)"
+        return "", ""
 
     def evaluate(self, now_s: float) -> GuardResult:
         """The stick to use at now_s (s, same clock as accept)."""
         if self._t_s is None:
-            return GuardResult(np.zeros(4), True, "no inceptor sample yet")
+            return GuardResult(np.zeros(4), True, "no inceptor sample yet", NO_SAMPLE)
         age = now_s - self._t_s
         if age > self.timeout_s:
             if not self._stale:
                 self.n_stale += 1
             self._stale = True
             return GuardResult(np.zeros(4), True,
-                               f"inceptor stale: last sample {age:.2f} s old (timeout {self.timeout_s:g} s)")
+                               f"inceptor stale: last sample {age:.2f} s old (timeout {self.timeout_s:g} s)",
+                               STALE)
         self._stale = False
         if not self._valid:
-            return GuardResult(np.zeros(4), True, "last inceptor sample not finite")
+            return GuardResult(np.zeros(4), True, "last inceptor sample not finite", NONFINITE)
         if not self._hand_on:
-            return GuardResult(np.zeros(4), True, "")
+            return GuardResult(np.zeros(4), True, "", HAND_OFF)
         return GuardResult(self._stick.copy(), False, "")
