@@ -7,6 +7,9 @@ in the limited form of fig:referencemodel (after Milz2022):
     sigma_ddot_c  = clip(2 zeta omega_0 (sigma_dot_c - sigma_dot_ref), acc_lo, acc_hi)
     sigma_ddot_ref = sigma_ddot_c - sigma_hdg                      (pseudo-control hedging, PCH)
 
+(for channels whose pseudo-control is the rate, the velocities, the hedge acts on sigma_dot instead:
+sigma moves at sigma_dot - sigma_hdg).
+
 Unlimited and without feed-forward sigma_dot_d, the two loops multiply out to exactly eq:pt2_filter.
 The desired value is clipped to [lo, hi] first (envelope bounds of tab:Vars). The hedge sigma_hdg is
 the part of the commanded acceleration the aircraft could not deliver in the last step (Johnson2000):
@@ -76,18 +79,23 @@ class LimitedSecondOrder:
         sd = np.zeros_like(self.sigma) if sigma_dot is None else np.asarray(sigma_dot, float)
         self.sigma_dot = np.clip(sd, self.rate_lo, self.rate_hi).copy()
 
-    def step(self, sigma_d, sigma_dot_d=0.0, hedge=0.0) -> RefOutput:
+    def step(self, sigma_d, sigma_dot_d=0.0, hedge=0.0, hedge_rate=0.0) -> RefOutput:
         """Outputs at the current step for desired sigma_d (with feed-forward sigma_dot_d) and the
-        hedge sigma_hdg (acceleration units); then advances the state by dt."""
+        hedge sigma_hdg; then advances the state by dt.
+
+        ``hedge`` acts on sigma_ddot (a channel whose pseudo-control is the second derivative, the
+        Euler angles); ``hedge_rate`` on sigma_dot (a channel whose pseudo-control is the first
+        derivative, the velocities: sigma moves at sigma_dot - hedge_rate, and that is the rate
+        reported)."""
         s, sd = self.sigma, self.sigma_dot
         e = np.clip(sigma_d, self.lo, self.hi) - s
         rate_c = np.clip(self._k_rate * e + sigma_dot_d, self.rate_lo, self.rate_hi)
         acc = np.clip(self._k_acc * (rate_c - sd), self.acc_lo, self.acc_hi) - hedge
         # keep sigma_dot within its bounds after the step: exact rate limit
         acc = np.clip(acc, (self.rate_lo - sd) / self.dt, (self.rate_hi - sd) / self.dt)
-        out = RefOutput(s.copy(), sd.copy(), acc)
+        out = RefOutput(s.copy(), sd - hedge_rate, acc)
         sd_next = sd + acc * self.dt
-        self.sigma = s + 0.5 * (sd + sd_next) * self.dt
+        self.sigma = s + (0.5 * (sd + sd_next) - hedge_rate) * self.dt
         self.sigma_dot = sd_next
         return out
 
@@ -140,7 +148,7 @@ class InnerReference:
     def step(self, v_c_d, v_c_dot_d, euler_d, euler_dot_d, hedge6) -> tuple[RefOutput, RefOutput]:
         """(velocity reference, Euler reference) at this step; hedge6 = [v_x, v_y, v_z (m/s^2),
         phi, theta, psi (rad/s^2)] from the last step's pseudo-control deficit."""
-        vref = self.vel.step(v_c_d, v_c_dot_d, hedge6[:3])
+        vref = self.vel.step(v_c_d, v_c_dot_d, 0.0, hedge6[:3])
         psi_model = self.ang.sigma[2]
         e_d = np.array([euler_d[0], euler_d[1],
                         psi_model + wrap_pi(euler_d[2] - psi_model)])

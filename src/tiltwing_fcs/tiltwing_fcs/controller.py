@@ -1,0 +1,245 @@
+"""The inner flight controller of the tandem tilt-wing (sec:fdm, fig:cascade, sec:fcinterface).
+
+One law from hover to cruise, no mode switch: per step
+  1. reference models (reference_model.InnerReference) for v^C and the Euler angles from the
+     command filter's desired values, hedged by the last step's pseudo-control deficit, with turn
+     coordination; the pitch input carries the pitch support of the last step;
+  2. hybrid NDI (ndi.py): incremental velocity loop -> body specific force f_x, f_z; model-based
+     angular-rate loop -> moments (see ndi.py for which loop is which and why);
+  3. tilt from the desired force direction with pitch-supported tilting (tilt_control.py);
+  4. OSQP allocation of the remaining pseudo-control change onto thrusts, elevons, air brake
+     (allocation.py), effectiveness from the onboard model at the current state
+     (tiltwing_fdm.effectiveness.pseudo_control_effectiveness);
+  5. hedge for the next step: the deficit nu_desired - nu_achieved, as control-frame
+     acceleration (v channels) and Euler acceleration (angle channels).
+Lateral: body y force is not allocated; in hover the v^C_y error adds a roll correction
+atan(k_vy e_vy / g) at the roll reference input, faded out with the turn coordination (in cruise a
+roll angle turns the aircraft instead, sec:command_filtering).
+Parameters: CONTROLLER_SCHEMA (node 'controller', params/controller.yaml). SI units, radians.
+"""
+from __future__ import annotations
+
+import math
+import time
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from tiltwing_common.params import Param, Schema
+from tiltwing_fdm.effectiveness import pseudo_control_effectiveness
+from tiltwing_fdm.layout import AIRBRAKE, ELEVON, N_U, NAMES, THRUST, TILT
+from tiltwing_fdm.limits import actuator_limits
+
+from .allocation import SOLVER_SOLVED, Allocator, AllocatorConfig
+from .interfaces import FilterOutput
+from .ndi import (desired_moment, euler_accel_deficit, euler_rate_matrix, r_cb,
+                  required_specific_force_b, specific_force_measured)
+from .reference_model import InnerReference, wrap_pi
+from .tilt_control import TiltControl
+
+D2R = math.pi / 180.0
+P = Param
+CONTROLLER_SCHEMA = Schema("controller", [
+    # reference models (sec:refmodel, eq:pt2_filter); bounds after tab:Vars (reference-model rows)
+    P("ref.vel.omega_radps", [1.2, 1.5, 1.5], 0.05, 20.0, "rad/s", "omega_0 of v^C_x, v^C_y, v^C_z"),
+    P("ref.vel.zeta", [0.9, 0.9, 0.9], 0.1, 3.0, "", "zeta of v^C_x, v^C_y, v^C_z"),
+    P("ref.vel.lo_mps", [-5.0, -5.0, -5.0], -100.0, 0.0, "m/s", "lower bound of v^C_d (tab:Vars)"),
+    P("ref.vel.hi_mps", [70.0, 5.0, 5.0], 0.0, 100.0, "m/s", "upper bound of v^C_d (V_max 70, tab:Vars)"),
+    P("ref.vel.rate_lo_mps2", [-2.5, -2.5, -5.0], -50.0, 0.0, "m/s^2", "lower bound of d v^C_ref/dt (tab:Vars)"),
+    P("ref.vel.rate_hi_mps2", [5.0, 2.5, 5.0], 0.0, 50.0, "m/s^2", "upper bound of d v^C_ref/dt (tab:Vars)"),
+    P("ref.vel.acc_max_mps3", [5.0, 5.0, 5.0], 0.01, 100.0, "m/s^3", "bound of d^2 v^C_ref/dt^2 (tab:Vars RC of v_dot_d)"),
+    P("ref.att.omega_radps", [2.5, 2.0, 1.5], 0.05, 30.0, "rad/s", "omega_0 of phi, theta, psi"),
+    P("ref.att.zeta", [0.9, 0.9, 0.9], 0.1, 3.0, "", "zeta of phi, theta, psi"),
+    P("ref.att.max_rad", [45 * D2R, 15 * D2R], 0.0, 1.5, "rad", "bound of |phi_d|, |theta_d| (tab:Vars 45, 15 deg)", length=2),
+    P("ref.att.rate_max_radps", [30 * D2R, 5 * D2R, 15 * D2R], 0.001, 5.0, "rad/s", "bound of the Euler reference rates (tab:Vars 30, 5, 15 deg/s)"),
+    P("ref.att.acc_max_radps2", [10 * D2R, 10 * D2R, 10 * D2R], 0.001, 50.0, "rad/s^2", "bound of the Euler reference accelerations (tab:Vars 10 deg/s^2)"),
+    P("ref.coord_v_min_mps", 10.0, 0.1, 70.0, "m/s", "turn coordination off at and below this v^C_x,ref (V_h/t)"),
+    P("ref.coord_v_full_mps", 20.0, 0.1, 70.0, "m/s", "turn coordination fully on from this v^C_x,ref"),
+    # hybrid NDI gains
+    P("ndi.k_v_per_s", [1.2, 1.0, 1.5], 0.0, 20.0, "1/s", "velocity error gain K_v (x, y, z in C)"),
+    P("ndi.k_i_v_per_s2", [0.2, 0.0, 0.3], 0.0, 20.0, "1/s^2", "velocity error integral gain K_i (x, y, z)"),
+    P("ndi.int_max_mps", 3.0, 0.0, 50.0, "m/s", "bound of each velocity error integral"),
+    P("ndi.k_p_att_per_s2", [16.0, 16.0, 6.0], 0.0, 400.0, "1/s^2", "Euler angle error gain K_p"),
+    P("ndi.k_d_att_per_s", [7.0, 7.0, 4.5], 0.0, 50.0, "1/s", "Euler rate error gain K_d"),
+    P("ndi.k_vy_roll_per_s", 0.5, 0.0, 10.0, "1/s", "hover roll correction per v^C_y error: atan(k e_vy / g)"),
+    P("ndi.roll_corr_max_rad", 10 * D2R, 0.0, 0.8, "rad", "bound of the hover roll correction"),
+    # tilt and pitch support (fig:pitch)
+    P("tilt.pitch_support_gain", 1.0, 0.0, 2.0, "", "pitch per radian of tilt deficit (0 disables pitch support)"),
+    P("tilt.pitch_support_max_rad", 10 * D2R, 0.0, 0.5, "rad", "bound of the pitch support"),
+    P("tilt.newton_step_max_rad", 30 * D2R, 0.0, 1.6, "rad", "bound of the tilt demand relative to the actual tilt"),
+    # allocation (allocation.py)
+    P("alloc.priority_weights", [1.0, 10.0, 100.0, 100.0, 10.0], 1e-3, 1e4, "", "axis weights [f_x, f_z, m_x, m_y, m_z]; larger = kept longer (f_x gives first)", length=5),
+    P("alloc.nu_scale", [7355.0, 7355.0, 4000.0, 4000.0, 4000.0], 1.0, 1e6, "N, N m", "row scales of [f_x, f_z, m_x, m_y, m_z]", length=5),
+    P("alloc.pref_weight_thrust", 1e-3, 1e-6, 1.0, "", "weight of thrusts at their common mean"),
+    P("alloc.pref_weight_elevon", 1e-3, 1e-6, 1.0, "", "weight of elevons at 0"),
+    P("alloc.pref_weight_airbrake", 1e-2, 1e-6, 1.0, "", "weight of the air brake at 0"),
+    P("alloc.eps_abs", 1e-5, 1e-9, 1e-1, "", "OSQP absolute tolerance (scaled variables)"),
+    P("alloc.eps_rel", 1e-5, 1e-9, 1e-1, "", "OSQP relative tolerance"),
+    P("alloc.max_iter", 4000, 1, 100000, "", "OSQP iteration limit; beyond it the fallback is used"),
+    P("alloc.rho", 0.1, 1e-6, 1e6, "", "OSQP ADMM step rho"),
+    # hedging
+    P("hedge.max", [3.0, 3.0, 3.0, 1.0, 1.0, 1.0], 0.0, 100.0, "m/s^2, rad/s^2", "bound of the hedge per channel [v_x, v_y, v_z, phi, theta, psi]", length=6),
+    # node
+    P("command_wait_s", 0.2, 0.0, 10.0, "s", "wall time to wait for the FcsCommand of a state before using the latest one"),
+])
+
+ALLOC_IDX = np.r_[np.arange(8), np.arange(10, 14), 14]       # thrusts, elevons, air brake in u
+
+
+@dataclass
+class ControllerStatusData:
+    """One step's controller status (mirrors tiltwing_msgs/ControllerStatus)."""
+
+    t_s: float = 0.0
+    state_seq: int = 0
+    nu_desired: np.ndarray = field(default_factory=lambda: np.zeros(5))
+    nu_achieved: np.ndarray = field(default_factory=lambda: np.zeros(5))
+    residual_norm: float = 0.0
+    solver_status: int = SOLVER_SOLVED
+    solver_status_text: str = ""
+    iterations: int = 0
+    solve_time_s: float = 0.0
+    hedge: np.ndarray = field(default_factory=lambda: np.zeros(6))
+    tilt_desired_rad: float = 0.0
+    pitch_support_rad: float = 0.0
+    saturated: list = field(default_factory=list)
+    # references (not in the message; logged by the runner)
+    v_c_ref_mps: np.ndarray = field(default_factory=lambda: np.zeros(3))
+    euler_ref_rad: np.ndarray = field(default_factory=lambda: np.zeros(3))
+
+
+def _vec(params, key, n=3):
+    v = np.asarray(params[key], float)
+    return np.broadcast_to(v, (n,)).copy() if v.size == 1 else v
+
+
+class Controller:
+    """Hybrid NDI + tilt feedback + OSQP allocation (module docstring), step dt_s."""
+
+    def __init__(self, vehicle, params: dict | None = None, dt_s: float = 0.01):
+        p = CONTROLLER_SCHEMA.resolve(params or {}, where="Controller params")
+        self.p, self.dt, self.vehicle = p, float(dt_s), vehicle
+        self.m, self.g = float(vehicle.mass_kg), float(vehicle.g_mps2)
+        self.J = np.asarray(vehicle.inertia_kgm2, float)
+        self.J_inv = np.linalg.inv(self.J)
+        lo, hi, rate = actuator_limits(vehicle)
+        self.u_lo, self.u_hi = lo, hi
+        att_max, rate_att, acc_att = p["ref.att.max_rad"], _vec(p, "ref.att.rate_max_radps"), _vec(p, "ref.att.acc_max_radps2")
+        big = 1e9
+        att_lim = np.array([att_max[0], att_max[1], big])
+        self.ref = InnerReference(
+            self.dt,
+            dict(omega_rad_s=p["ref.vel.omega_radps"], zeta=p["ref.vel.zeta"], lo=p["ref.vel.lo_mps"],
+                 hi=p["ref.vel.hi_mps"], rate_lo=p["ref.vel.rate_lo_mps2"], rate_hi=p["ref.vel.rate_hi_mps2"],
+                 acc_lo=-_vec(p, "ref.vel.acc_max_mps3"), acc_hi=_vec(p, "ref.vel.acc_max_mps3")),
+            dict(omega_rad_s=p["ref.att.omega_radps"], zeta=p["ref.att.zeta"], lo=-att_lim, hi=att_lim,
+                 rate_lo=-rate_att, rate_hi=rate_att, acc_lo=-acc_att, acc_hi=acc_att),
+            p["ref.coord_v_min_mps"], p["ref.coord_v_full_mps"])
+        self.k_v, self.k_i = _vec(p, "ndi.k_v_per_s"), _vec(p, "ndi.k_i_v_per_s2")
+        self.k_p, self.k_d = _vec(p, "ndi.k_p_att_per_s2"), _vec(p, "ndi.k_d_att_per_s")
+        self.hedge_max = np.asarray(p["hedge.max"], float)
+        w = self.m * self.g
+        self.tilt = TiltControl(lo[8], hi[8], rate[8], self.dt, p["tilt.pitch_support_gain"],
+                                p["tilt.pitch_support_max_rad"], p["tilt.newton_step_max_rad"], w)
+        pref = np.r_[np.full(8, p["alloc.pref_weight_thrust"]), np.full(4, p["alloc.pref_weight_elevon"]),
+                     p["alloc.pref_weight_airbrake"]]
+        self.alloc = Allocator(AllocatorConfig(
+            lo=lo[ALLOC_IDX], hi=hi[ALLOC_IDX], rate_max=rate[ALLOC_IDX], nu_scale=p["alloc.nu_scale"],
+            priority_weights=p["alloc.priority_weights"], pref_weights=pref, eps_abs=p["alloc.eps_abs"],
+            eps_rel=p["alloc.eps_rel"], max_iter=p["alloc.max_iter"], rho=p["alloc.rho"]), self.dt)
+        self.u_prev = np.zeros(N_U)
+        self.int_v = np.zeros(3)
+        self.hedge = np.zeros(6)
+        self.theta_support = 0.0
+
+    def reset(self, outputs) -> None:
+        """Start from the aircraft's current state: references at rest on v^C and the attitude,
+        last command = actual actuators, integrators and hedge zero."""
+        self.ref.reset(outputs.v_c_mps, outputs.euler_rad)
+        self.u_prev = np.array(outputs.actuators, float)
+        self.tilt.reset(float(np.mean(self.u_prev[TILT])))
+        self.int_v[:] = 0.0
+        self.hedge[:] = 0.0
+        self.theta_support = 0.0
+
+    def step(self, cmd: FilterOutput, outputs) -> tuple[np.ndarray, ControllerStatusData]:
+        """Actuator command u (15, tiltwing_fdm.layout) and status for one step."""
+        p, m, g = self.p, self.m, self.g
+        euler = np.asarray(outputs.euler_rad, float)
+        phi, th = float(euler[0]), float(euler[1])
+        v_c = np.asarray(outputs.v_c_mps, float)
+        omega = np.asarray(outputs.omega_b_radps, float)
+        v_b = np.asarray(outputs.v_b_mps, float)
+        u_act = np.asarray(outputs.actuators, float)
+
+        # 1. reference models (hedged), roll correction from the v_y error, pitch support
+        fade = min(max((self.ref.vel.sigma[0] - p["ref.coord_v_min_mps"])
+                       / (p["ref.coord_v_full_mps"] - p["ref.coord_v_min_mps"]), 0.0), 1.0)
+        e_vy = self.ref.vel.sigma[1] - v_c[1]
+        lim = p["ndi.roll_corr_max_rad"]
+        roll_corr = (1.0 - fade) * min(max(math.atan(p["ndi.k_vy_roll_per_s"] * e_vy / g), -lim), lim)
+        euler_d = np.array([cmd.euler_d_rad[0] + roll_corr, cmd.euler_d_rad[1] + self.theta_support,
+                            cmd.euler_d_rad[2]])
+        vref, aref = self.ref.step(np.asarray(cmd.v_c_d_mps, float), np.asarray(cmd.v_c_dot_d_mps2, float),
+                                   euler_d, np.asarray(cmd.euler_dot_d_radps, float), self.hedge)
+
+        # 2a. velocity loop (incremental): required and measured specific force in B
+        e_v = vref.sigma - v_c
+        self.int_v = np.clip(self.int_v + e_v * self.dt, -p["ndi.int_max_mps"], p["ndi.int_max_mps"])
+        a_c = vref.sigma_dot + self.k_v * e_v + self.k_i * self.int_v
+        W = euler_rate_matrix(phi, th)
+        e_dot = W @ omega
+        s_des = required_specific_force_b(a_c, v_c, float(e_dot[2]), phi, th, g)
+        R_cb = r_cb(phi, th)
+        g_b = R_cb.T @ np.array([0.0, 0.0, g])
+        s_meas = specific_force_measured(outputs.v_b_dot_mps2, omega, v_b, g_b)
+
+        # 2b. angular-rate loop (model-based)
+        e_ang = aref.sigma - euler
+        e_ang[2] = wrap_pi(e_ang[2])
+        theta_ddot_d = aref.sigma_ddot + self.k_d * (aref.sigma_dot - e_dot) + self.k_p * e_ang
+        m_des, _ = desired_moment(theta_ddot_d, euler, omega, self.J)
+
+        # 3. onboard-model effectiveness, tilt from the force direction, pitch support
+        x12 = np.concatenate((outputs.r_n_m, euler, v_b, omega))
+        nu_model, B = pseudo_control_effectiveness(x12, u_act, self.vehicle)
+        nu_des = np.array([m * s_des[0], m * s_des[2], *m_des])
+        nu_now = np.array([m * s_meas[0], m * s_meas[2], *nu_model[2:]])
+        e_f = nu_des[:2] - nu_now[:2]
+        bT = B[:2, THRUST].mean(axis=1)
+        bd = B[:2, TILT].sum(axis=1)
+        delta_act = float(np.mean(u_act[TILT]))
+        t_out = self.tilt.step(e_f[0], e_f[1], bT[0], bT[1], bd[0], bd[1], delta_act, th,
+                               float(cmd.euler_d_rad[1]))
+        self.theta_support = t_out.theta_support_rad
+
+        # 4. allocation of the remaining change (the tilt step's expected effect removed)
+        d_tilt = t_out.delta_cmd_rad - u_act[TILT]
+        dnu = nu_des - nu_now - B[:, TILT] @ d_tilt
+        u_pref = u_act[ALLOC_IDX].copy()
+        u_pref[:8] = u_act[THRUST].mean()
+        u_pref[8:] = 0.0
+        res = self.alloc.solve(B[:, ALLOC_IDX], dnu, u_act[ALLOC_IDX], self.u_prev[ALLOC_IDX], u_pref)
+        u_cmd = self.u_prev.copy()
+        u_cmd[ALLOC_IDX] = res.u
+        u_cmd[TILT] = t_out.delta_cmd_rad
+        self.u_prev = u_cmd
+
+        # 5. hedge: pseudo-control deficit as control-frame / Euler acceleration
+        deficit = dnu - res.dnu_achieved
+        a_def_c = R_cb @ np.array([deficit[0], 0.0, deficit[1]]) / m
+        hedge = np.concatenate((a_def_c, euler_accel_deficit(deficit[2:], euler, self.J_inv)))
+        self.hedge = np.clip(hedge, -self.hedge_max, self.hedge_max)
+
+        sat = [NAMES[i] for i, s in zip(ALLOC_IDX, res.at_position_limit | res.at_rate_limit) if s]
+        if t_out.delta_cmd_rad <= self.u_lo[8] + 1e-9 or t_out.delta_cmd_rad >= self.u_hi[8] - 1e-9 \
+                or abs(t_out.iota_desired_rad - t_out.delta_cmd_rad) > 1e-6:
+            sat += ["tilt_1", "tilt_2"]
+        status = ControllerStatusData(
+            t_s=float(outputs.t_s), state_seq=int(outputs.seq), nu_desired=nu_des,
+            nu_achieved=nu_now + B[:, TILT] @ d_tilt + res.dnu_achieved, residual_norm=res.residual_norm,
+            solver_status=res.status, solver_status_text=res.status_text, iterations=res.iterations,
+            solve_time_s=res.solve_time_s, hedge=self.hedge.copy(), tilt_desired_rad=t_out.iota_desired_rad,
+            pitch_support_rad=t_out.theta_support_rad, saturated=sat, v_c_ref_mps=vref.sigma,
+            euler_ref_rad=aref.sigma)
+        return u_cmd, status
