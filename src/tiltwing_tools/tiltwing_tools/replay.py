@@ -81,9 +81,7 @@ def _play(opts, summary, node, pubs, clock_pub, clock_cls) -> int:
     sent = 0
 
     def publish_clock(ns: int) -> None:
-        msg = clock_cls()
-        msg.clock.sec, msg.clock.nanosec = divmod(ns, 1_000_000_000)
-        clock_pub.publish(msg)
+        _publish_clock(clock_pub, clock_cls, ns)
 
     with open(summary.path, "rb") as fh:
         reader = make_reader(fh, validate_crcs=True)
@@ -115,6 +113,33 @@ def _play(opts, summary, node, pubs, clock_pub, clock_cls) -> int:
             raise BagError(f"{summary.path}: damaged data after {sent} messages ({detail}); "
                            + repair_hint(summary.path)) from None
     return sent
+
+
+def _publish_clock(pub, cls, ns: int) -> None:
+    msg = cls()
+    msg.clock.sec, msg.clock.nanosec = divmod(ns, 1_000_000_000)
+    pub.publish(msg)
+
+
+def _wait_before_start(opts, summary, pubs, clock_pub, clock_cls) -> None:
+    """Wait for subscribers (up to --wait-for-subscribers s), then --delay s; meanwhile /clock
+    (if on) holds the start time so sim-time nodes are at the bag's time before any data."""
+    start_ns = summary.start_ns + int(opts.start_offset * 1e9)
+    period = 1.0 / opts.clock if opts.clock else 0.05
+    waiting_until = time.monotonic() + opts.wait_for_subscribers
+    while (time.monotonic() < waiting_until
+           and any(p.get_subscription_count() == 0 for p in pubs.values())):
+        if clock_pub is not None:
+            _publish_clock(clock_pub, clock_cls, start_ns)
+        time.sleep(period)
+    delay_until = time.monotonic() + opts.delay
+    while True:
+        if clock_pub is not None:
+            _publish_clock(clock_pub, clock_cls, start_ns)
+        left = delay_until - time.monotonic()
+        if left <= 0:
+            break
+        time.sleep(min(period, left))
 
 
 def _graceful_sigterm(*_):
@@ -170,12 +195,7 @@ def main(argv: list[str] | None = None) -> int:
         clock_pub = node.create_publisher(Clock, "/clock", 10) if opts.clock else None
         for n in notes:
             print(f"replay: {n}", file=sys.stderr, flush=True)
-        if opts.wait_for_subscribers:
-            end = time.monotonic() + opts.wait_for_subscribers
-            while time.monotonic() < end and any(p.get_subscription_count() == 0
-                                                 for p in pubs.values()):
-                time.sleep(0.05)
-        time.sleep(opts.delay)
+        _wait_before_start(opts, summary, pubs, clock_pub, Clock)
         print(f"replay: {summary.path}: {len(pubs)} topics, {summary.duration_s:.3f} s "
               f"at rate {opts.rate:g}{' (loop)' if opts.loop else ''}", flush=True)
         while True:

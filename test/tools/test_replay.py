@@ -1,0 +1,117 @@
+"""Replay of a bag into fresh subscribers: message sequence, recorded timing scaled by the rate
+factor, start offset, loop, and /clock from the log time driving a use_sim_time node."""
+from __future__ import annotations
+
+import statistics
+
+import pytest
+from msg_samples import message_class
+from rclpy.parameter import Parameter
+from rclpy.qos import QoSProfile
+from rclpy.serialization import deserialize_message, serialize_message
+
+from tiltwing_tools.mcap_writer import BagWriter
+
+pytestmark = pytest.mark.ros
+
+T0_NS = 1_000 * 10**9          # bag time starts at 1000 s: far from wall time, so sim time is visible
+QOS = QoSProfile(depth=1000)
+QOS_META = [{"history": "keep_last", "depth": 1000, "reliability": "reliable",
+             "durability": "volatile"}]
+
+
+def gaps_ms(i: int) -> float:
+    """Irregular recorded spacing: 5, 20, 45 ms repeating."""
+    return (5.0, 20.0, 45.0)[i % 3]
+
+
+def write_bag(path, n=60):
+    """Topic /replay_test/a (Inceptor, dx = index) with irregular gaps and /replay_test/b
+    (AircraftState, seq = index) every 3rd message; returns the log times of /replay_test/a."""
+    inc, state = message_class("tiltwing_msgs/Inceptor"), message_class("tiltwing_msgs/AircraftState")
+    times = []
+    with BagWriter(path) as w:
+        a = w.add_topic("/replay_test/a", "tiltwing_msgs/msg/Inceptor", QOS_META)
+        b = w.add_topic("/replay_test/b", "tiltwing_msgs/msg/AircraftState", QOS_META)
+        t = T0_NS
+        for i in range(n):
+            w.write(a, serialize_message(inc(dx=float(i))), t)
+            times.append(t)
+            if i % 3 == 0:
+                w.write(b, serialize_message(state(seq=i)), t + 1000)
+            t += int(gaps_ms(i) * 1e6)
+    return times
+
+
+def collect(ros_node, topic, cls, store):
+    def on_msg(data, info):
+        store.append((deserialize_message(data, cls), info["received_timestamp"]))
+    return ros_node.node.create_subscription(cls, topic, on_msg, QOS, raw=True)
+
+
+def test_replay_reproduces_sequence_and_timing_scaled_by_rate(ros_proc, ros_node, tmp_path):
+    bag = tmp_path / "timed.mcap"
+    log_a = write_bag(bag)
+    inc, state = message_class("tiltwing_msgs/Inceptor"), message_class("tiltwing_msgs/AircraftState")
+    got_a, got_b = [], []
+    collect(ros_node, "/replay_test/a", inc, got_a)
+    collect(ros_node, "/replay_test/b", state, got_b)
+    rate = 2.0
+    proc = ros_proc("tiltwing_tools", "replay",
+                    args=[str(bag), "--rate", str(rate), "--wait-for-subscribers", "20"])
+    ok = ros_node.spin_until(lambda: len(got_a) == 60 and len(got_b) == 20, timeout_s=30)
+    assert ok, (len(got_a), len(got_b), proc.output())
+    assert [m.dx for m, _ in got_a] == [float(i) for i in range(60)]
+    assert [m.seq for m, _ in got_b] == list(range(0, 60, 3))
+    # Timing: the arrival of message i after message 0 against the recorded log-time offset / rate.
+    # Stated tolerance: median error <= 10 ms and 90 % of messages within 100 ms (the replayer's
+    # p99 on this 2-core machine is 40-70 ms and the VM stalls for up to ~140 ms now and then).
+    err_ms = [((r - got_a[0][1]) - (log_a[i] - log_a[0]) / rate) * 1e-6
+              for i, (_, r) in enumerate(got_a)]
+    assert statistics.median(abs(e) for e in err_ms) <= 10.0, err_ms
+    assert sorted(abs(e) for e in err_ms)[int(0.9 * len(err_ms))] <= 100.0, err_ms
+    assert proc.wait_exit(20) == 0, proc.output()
+
+
+def test_start_offset_and_loop(ros_proc, ros_node, tmp_path):
+    bag = tmp_path / "loop.mcap"
+    log_a = write_bag(bag, n=30)
+    inc = message_class("tiltwing_msgs/Inceptor")
+    got = []
+    collect(ros_node, "/replay_test/a", inc, got)
+    offset_s = (log_a[21] - log_a[0]) * 1e-9      # exactly the log time of message 21
+    ros_proc("tiltwing_tools", "replay",
+             args=[str(bag), "--topics", "/replay_test/a", "--start-offset", f"{offset_s:.9f}",
+                   "--loop", "--rate", "4", "--wait-for-subscribers", "20"])
+    assert ros_node.spin_until(lambda: len(got) >= 18, timeout_s=30)
+    assert [m.dx for m, _ in got[:18]] == [float(i) for i in range(21, 30)] * 2
+
+
+def test_clock_from_replay_drives_a_sim_time_node(ros_proc, ros_node, tmp_path, _rclpy_session):
+    bag = tmp_path / "clock.mcap"
+    log_a = write_bag(bag, n=30)
+    follower = _rclpy_session.create_node(
+        "replay_test_sim_time_follower", parameter_overrides=[Parameter("use_sim_time", value=True)])
+    ros_node.executor.add_node(follower)
+    inc = message_class("tiltwing_msgs/Inceptor")
+    seen = []   # (index, follower's clock at arrival, ns)
+    follower.create_subscription(
+        inc, "/replay_test/a",
+        lambda m: seen.append((int(m.dx), follower.get_clock().now().nanoseconds)), QOS)
+    try:
+        proc = ros_proc("tiltwing_tools", "replay",
+                        args=[str(bag), "--topics", "/replay_test/a", "--clock", "50",
+                              "--wait-for-subscribers", "20", "--delay", "1.0"])
+        assert ros_node.spin_until(lambda: len(seen) == 30, timeout_s=30), proc.output()
+        ros_node.spin_until(lambda: follower.get_clock().now().nanoseconds == log_a[-1], 5)
+        clock = [c for _, c in seen]
+        assert clock == sorted(clock)                      # sim time never runs backwards
+        assert T0_NS - 10**9 <= clock[0] and clock[-1] <= log_a[-1]   # the bag's time, not wall
+        # /clock carries each message's log time just before the message itself; at arrival the
+        # follower's clock is at most one clock period (20 ms) plus delivery behind that time.
+        behind_ms = [(log_a[i] - c) * 1e-6 for i, c in seen]
+        assert abs(statistics.median(behind_ms)) <= 25.0, behind_ms
+        assert follower.get_clock().now().nanoseconds == log_a[-1]  # ends at the last log time
+    finally:
+        ros_node.executor.remove_node(follower)
+        follower.destroy_node()
