@@ -180,7 +180,7 @@ class EvdevStick:
         for code, info in device.capabilities(absinfo=True).get(ecodes.EV_ABS, []):
             self.ranges[code] = (info.min, info.max)
             self.values[code] = info.value
-        self.limiter = UploadLimiter(p["evdev.min_upload_interval_s"], p["evdev.upload_tolerance"])
+        self.limiter = UploadLimiter(p.get("evdev.min_upload_interval_s", 0.05), p.get("evdev.upload_tolerance", 0.005))
         self.spring_id = self.damper_id = None
         if render_ff:
             self.damper_id = device.upload_effect(make_effect(ecodes.FF_DAMPER, damper_conditions(p)))

@@ -117,12 +117,16 @@ class VirtualStick:
         r = min(1.0, max(0.0, resistance)) if math.isfinite(resistance) else 1.0
         return self.k_max * (self.base_resistance + (1.0 - self.base_resistance) * r)
 
-    def step(self, hand, zero_point: Sequence[float], resistance: Sequence[float]) -> StickOutput:
-        """Advance dt_s with the hand (HandInput-like) and the cue held constant; return the stick.
-
-        Raises ValueError for an unusable hand input (NaN, bad mode); a NaN zero point counts as 0.
+    def step(self, hand, zero_point: Sequence[float], resistance: Sequence[float],
+             dt_s: float | None = None) -> StickOutput:
+        """Advance dt_s (default: the constructor's) with the hand (HandInput-like) and the cue held
+        constant; return the stick. Raises ValueError for an unusable hand input (NaN, bad mode);
+        a NaN zero point counts as 0.
         """
         validate_hand(hand)
+        dt = self.dt_s if dt_s is None else float(dt_s)
+        if not (dt >= 0.0 and math.isfinite(dt)):
+            raise ValueError(f"virtual stick: dt_s = {dt_s!r} must be a non-negative number of seconds")
         out = StickOutput(hand_on=bool(hand.hand_on))
         for i in range(3):
             d0 = float(zero_point[i]) if math.isfinite(zero_point[i]) else 0.0
@@ -135,7 +139,7 @@ class VirtualStick:
                 kk, cc, u = k + self.k_g, c + self.c_g, u + self.k_g * p
             elif hand.hand_on:
                 u += float(hand.force_n[i])
-            x, v = propagate(self.x[i], self.v[i], self.m, cc, kk, u, self.dt_s)
+            x, v = propagate(self.x[i], self.v[i], self.m, cc, kk, u, dt)
             if abs(x) >= 1.0:
                 x = math.copysign(1.0, x)
                 if v * x > 0.0:

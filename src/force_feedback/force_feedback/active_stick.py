@@ -1,0 +1,57 @@
+"""ActiveStick: cue laws and virtual stick chained, one step per call (Force-Feedback subsection).
+
+Each step computes the cue (zero point delta_0 and resistance R per axis, cue_laws) from the
+aircraft's control-frame forward speed v^C_x (m/s), roll angle phi (rad) and the commanded forward
+acceleration (m/s^2, FcsCommand.v_c_dot_d_mps2.x), then advances the virtual stick (virtual_stick)
+under the pilot's hand. Used by the active_stick node and by in-process runs alike. No rclpy here.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Any, Mapping
+
+from tiltwing_common.params import Param, Schema
+
+from .cue_laws import CUE_SCHEMA, cue, cue_params
+from .evdev_bridge import EVDEV_PARAMS
+from .virtual_stick import STICK_SCHEMA, StickOutput, VirtualStick
+
+__all__ = ["ACTIVE_STICK_SCHEMA", "ActiveStick", "ActiveStickOutput"]
+
+NODE_PARAMS = [
+    Param("backend", "virtual", choices=("virtual", "evdev"),
+          doc="virtual: stick model driven by /pilot/hand; evdev: a Linux force-feedback joystick"),
+    Param("rate_hz", 100.0, 1.0, 2000.0, "Hz", "stick step rate (simulation time) in trigger 'timer'"),
+    Param("trigger", "timer", choices=("timer", "state"),
+          doc="step on a sim-time timer at rate_hz, or once per /fdm/state with dt from the stamps"),
+    Param("hand_timeout_s", 0.5, 0.0, 60.0, "s",
+          "no /pilot/hand for this long (simulation time) counts as hand off; 0 = never"),
+]
+ACTIVE_STICK_SCHEMA = Schema("active_stick", NODE_PARAMS + list(CUE_SCHEMA) + list(STICK_SCHEMA) + EVDEV_PARAMS)
+
+
+@dataclass
+class ActiveStickOutput:
+    stick: StickOutput
+    zero_point: list = field(default_factory=lambda: [0.0] * 3)
+    resistance: list = field(default_factory=lambda: [0.0] * 3)
+    base_resistance: float = 0.25
+
+
+class ActiveStick:
+    """Cue + virtual stick, parameters from ACTIVE_STICK_SCHEMA (or its cue./stick. subsets)."""
+
+    def __init__(self, params: Mapping[str, Any] | None = None, dt_s: float = 0.01):
+        params = dict(params or {})
+        self.cue_params = cue_params(params)
+        self.stick = VirtualStick(params, dt_s)
+
+    def cue(self, v_c_x_mps: float, phi_rad: float, v_c_dot_x_cmd_mps2: float) -> tuple[list, list]:
+        return cue(v_c_x_mps, phi_rad, v_c_dot_x_cmd_mps2, self.cue_params)
+
+    def step(self, hand, v_c_x_mps: float, phi_rad: float, v_c_dot_x_cmd_mps2: float,
+             dt_s: float | None = None) -> ActiveStickOutput:
+        """One step: cue from the state and command, stick moved by the hand under that cue."""
+        d0, r = self.cue(v_c_x_mps, phi_rad, v_c_dot_x_cmd_mps2)
+        out = self.stick.step(hand, d0, r, dt_s)
+        return ActiveStickOutput(out, d0, r, self.cue_params.base_resistance)

@@ -1,0 +1,99 @@
+"""active_stick node: the pilot's hand (/pilot/hand) on the active side stick -> /pilot/stick.
+
+Subscribes /pilot/hand (PilotHand), /fdm/state (AircraftState: v^C_x and phi for the cue) and
+/fcs/command (FcsCommand: v_c_dot_d_mps2.x, the commanded forward acceleration signing the
+longitudinal cue); publishes /pilot/stick (Inceptor) and /force_feedback/cue (ForceFeedbackCue).
+backend 'virtual' (default) steps ActiveStick; 'evdev' reads a force-feedback joystick and renders
+the cue on it. Math lives in force_feedback.active_stick; this node only moves messages.
+"""
+from __future__ import annotations
+
+import math
+import sys
+
+from rclpy.node import Node
+from tiltwing_common.ros import declare_and_validate, run_node
+from tiltwing_msgs.msg import AircraftState, FcsCommand, ForceFeedbackCue, Inceptor, PilotHand
+
+from .active_stick import ACTIVE_STICK_SCHEMA, ActiveStick
+from .evdev_bridge import EvdevStick, NoDeviceError, find_joystick
+from .hand import HandInput, validate_hand
+from .messages import cue_msg, hand_from_msg, inceptor_msg
+
+
+class ActiveStickNode(Node):
+    def __init__(self):
+        super().__init__("active_stick")
+        self.p = p = declare_and_validate(self, ACTIVE_STICK_SCHEMA)
+        self.core = ActiveStick(p, 1.0 / p["rate_hz"])
+        self.device = None
+        if p["backend"] == "evdev":
+            try:
+                self.device = EvdevStick(find_joystick(p["evdev.device_path"], require_ff=True), p)
+            except (NoDeviceError, OSError) as exc:
+                print(f"error: active_stick backend 'evdev': {exc}", file=sys.stderr, flush=True)
+                raise SystemExit(1) from None
+        self.hand, self.hand_t = HandInput.off(), None
+        self.v_c_x, self.phi, self.a_cmd, self.state_t = 0.0, 0.0, 0.0, None
+        self.pub_stick = self.create_publisher(Inceptor, "/pilot/stick", 10)
+        self.pub_cue = self.create_publisher(ForceFeedbackCue, "/force_feedback/cue", 10)
+        self.create_subscription(PilotHand, "/pilot/hand", self.on_hand, 10)
+        self.create_subscription(AircraftState, "/fdm/state", self.on_state, 10)
+        self.create_subscription(FcsCommand, "/fcs/command", self.on_command, 10)
+        if p["trigger"] == "timer":
+            self.create_timer(1.0 / p["rate_hz"], lambda: self.tick(None))
+        self.get_logger().info(f"active stick: backend {p['backend']}, trigger {p['trigger']}")
+
+    def on_hand(self, msg: PilotHand) -> None:
+        hand = hand_from_msg(msg)
+        try:
+            validate_hand(hand)
+        except ValueError as exc:
+            self.get_logger().warn(f"/pilot/hand ignored: {exc}", throttle_duration_sec=2.0)
+            return
+        self.hand, self.hand_t = hand, self.get_clock().now()
+
+    def on_state(self, msg: AircraftState) -> None:
+        self.v_c_x, self.phi = msg.v_c_mps.x, msg.euler_rad.x
+        t = msg.header.stamp.sec + 1e-9 * msg.header.stamp.nanosec
+        dt, self.state_t = (None if self.state_t is None else t - self.state_t), t
+        if self.p["trigger"] == "state" and dt is not None and dt > 0.0:
+            self.tick(dt)
+
+    def on_command(self, msg: FcsCommand) -> None:
+        a = msg.v_c_dot_d_mps2.x
+        self.a_cmd = a if math.isfinite(a) else 0.0
+
+    def current_hand(self, now) -> HandInput:
+        limit = self.p["hand_timeout_s"]
+        if self.hand_t is not None and limit > 0 and (now - self.hand_t).nanoseconds * 1e-9 > limit:
+            self.get_logger().warn(f"no /pilot/hand for {limit:g} s: hand off", throttle_duration_sec=5.0)
+            return HandInput.off(dh=self.hand.dh)
+        return self.hand
+
+    def tick(self, dt_s) -> None:
+        now = self.get_clock().now()
+        stamp = now.to_msg()
+        if self.device is None:
+            out = self.core.step(self.current_hand(now), self.v_c_x, self.phi, self.a_cmd, dt_s)
+            deflection, dh, hand_on = out.stick.deflection, out.stick.dh, out.stick.hand_on
+            d0, r, base = out.zero_point, out.resistance, out.base_resistance
+        else:
+            d0, r = self.core.cue(self.v_c_x, self.phi, self.a_cmd)
+            base = self.core.cue_params.base_resistance
+            self.device.render(now.nanoseconds * 1e-9, d0, r, base)
+            (deflection, dh), hand_on = self.device.read(), True
+        self.pub_stick.publish(inceptor_msg(deflection, dh, hand_on, stamp))
+        self.pub_cue.publish(cue_msg(d0, r, base, stamp))
+
+    def close(self) -> None:
+        if self.device is not None:
+            self.device.close()
+
+
+def main(argv=None) -> int:
+    return run_node(ActiveStickNode, argv)
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,61 @@
+"""scripted_pilot node: flies a mission script (default: the sec:res:sim mission) on sim time.
+
+Subscribes /fdm/state (AircraftState), publishes /pilot/hand (PilotHand) at rate_hz once the first
+state has arrived, logs each segment started / reached / timed out. With exit_when_done the
+process exits 0 when the script completes and 1 (segment named) when a segment timed out.
+"""
+from __future__ import annotations
+
+import os
+import sys
+
+from rclpy.node import Node
+from tiltwing_common.params import ParamError, find_params_dir
+from tiltwing_common.ros import declare_and_validate, run_node
+from tiltwing_msgs.msg import AircraftState, PilotHand
+
+from .messages import hand_to_msg, outputs_from_state
+from .mission_script import MissionError, ScriptedPilot, load_mission
+from .pilot_schema import SCRIPTED_SCHEMA
+
+
+class ScriptedPilotNode(Node):
+    def __init__(self):
+        super().__init__("scripted_pilot")
+        self.p = p = declare_and_validate(self, SCRIPTED_SCHEMA)
+        path = p["script_path"] or os.path.join(find_params_dir(), "missions", "paper_mission.yaml")
+        try:
+            self.pilot = ScriptedPilot(load_mission(path))
+        except MissionError as exc:
+            raise ParamError(str(exc)) from None
+        self.state = None
+        self.pub = self.create_publisher(PilotHand, "/pilot/hand", 10)
+        self.create_subscription(AircraftState, "/fdm/state", self.on_state, 10)
+        self.create_timer(1.0 / p["rate_hz"], self.tick)
+        self.get_logger().info(f"mission {self.pilot.script.name!r} from {path}: "
+                               f"{len(self.pilot.script.segments)} segments; waiting for /fdm/state")
+
+    def on_state(self, msg: AircraftState) -> None:
+        self.state = outputs_from_state(msg)
+
+    def tick(self) -> None:
+        if self.state is None:
+            return
+        now = self.get_clock().now()
+        hand = self.pilot.step(now.nanoseconds * 1e-9, self.state)
+        self.pub.publish(hand_to_msg(hand, now.to_msg()))
+        for event in self.pilot.events():
+            (self.get_logger().error if "timed out" in event else self.get_logger().info)(event)
+        prog = self.pilot.progress
+        if prog.done and self.p["exit_when_done"]:
+            if prog.failed:
+                print(f"error: {prog.timeouts[0] if prog.timeouts else prog.message}", file=sys.stderr, flush=True)
+            raise SystemExit(1 if prog.failed else 0)
+
+
+def main(argv=None) -> int:
+    return run_node(ScriptedPilotNode, argv)
+
+
+if __name__ == "__main__":
+    sys.exit(main())
