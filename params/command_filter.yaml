@@ -25,8 +25,8 @@ command_filter:
       phi_turn_max_rad: 0.523598775598   # rad (30 deg)
       v_y_max_mps: 5.0   # m/s
       k_omega: 3.0   # 1/s
-      trc_k_p: 1.0   # 1/s
-      trc_k_i: 0.1   # 1/s^2
+      trc_k_p: 0.3   # 1/s
+      trc_k_i: 0.02   # 1/s^2
       trc_k_ff: 1.0   # 1
       trc_tau_s: 0.5   # s
       vdot_y_max_mps2: 5.0   # m/s^2
