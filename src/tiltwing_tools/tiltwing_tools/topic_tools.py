@@ -85,10 +85,17 @@ def format_value(value: Any) -> str:
     """YAML text of a message or field value, lists of scalars in flow style."""
     import yaml
 
+    class Dumper(yaml.SafeDumper):
+        pass
+
+    def list_repr(dumper, data):
+        flow = all(not isinstance(v, (dict, list)) for v in data)
+        return dumper.represent_sequence("tag:yaml.org,2002:seq", data, flow_style=flow)
+
+    Dumper.add_representer(list, list_repr)
     plain = to_plain(value)
-    if not isinstance(plain, (dict, list)):
-        return yaml.safe_dump(plain, default_flow_style=True).replace("\n...\n", "").strip()
-    return yaml.safe_dump(plain, sort_keys=False, default_flow_style=None, width=120).rstrip()
+    text = yaml.dump(plain, Dumper=Dumper, sort_keys=False, default_flow_style=False, width=120)
+    return text.replace("\n...\n", "").rstrip()
 
 
 # ------------------------------------------------------------------ ROS graph helpers

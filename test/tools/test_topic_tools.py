@@ -1,0 +1,111 @@
+"""``tiltwing topic list|info|echo|hz`` against a live publisher, plus their pure helpers."""
+from __future__ import annotations
+
+import math
+import re
+import subprocess
+import sys
+import threading
+import time
+
+import pytest
+from msg_samples import message_class
+from rclpy.qos import QoSProfile
+
+from tiltwing_tools.topic_tools import format_value, period_stats, resolve_field
+
+RATE_HZ = 50.0
+
+
+def test_period_stats_hand_derived():
+    st = period_stats([0.0, 0.1, 0.3, 0.6])        # periods 0.1, 0.2, 0.3
+    assert st["rate_hz"] == pytest.approx(5.0)
+    assert (st["min_s"], st["max_s"]) == pytest.approx((0.1, 0.3))
+    assert st["std_s"] == pytest.approx(math.sqrt(0.02 / 3))
+    assert st["window"] == 4
+    assert period_stats([1.0]) is None
+
+
+def test_resolve_field_paths_and_errors():
+    m = message_class("tiltwing_msgs/AircraftState")()
+    m.v_c_mps.x = 12.5
+    m.actuators.thrust_n[2] = 900.0
+    assert resolve_field(m, "v_c_mps.x") == 12.5
+    assert resolve_field(m, "actuators.thrust_n[2]") == 900.0
+    assert format_value(resolve_field(m, "v_c_mps")) == "x: 12.5\ny: 0.0\nz: 0.0"
+    with pytest.raises(KeyError, match="no field 'w' in v_c_mps .*fields: x, y, z"):
+        resolve_field(m, "v_c_mps.w")
+
+
+@pytest.fixture
+def live_state(ros_node):
+    """AircraftState on /topic_test/state at 50 Hz from a thread, v_c_mps.x = message index."""
+    cls = message_class("tiltwing_msgs/AircraftState")
+    pub = ros_node.node.create_publisher(cls, "/topic_test/state", QoSProfile(depth=100))
+    stop = threading.Event()
+
+    def run():
+        t0 = time.monotonic()
+        i = 0
+        while not stop.is_set():
+            m = cls(seq=i)
+            m.v_c_mps.x = float(i)
+            pub.publish(m)
+            i += 1
+            time.sleep(max(0.0, t0 + i / RATE_HZ - time.monotonic()))
+    th = threading.Thread(target=run, daemon=True)
+    th.start()
+    yield pub
+    stop.set()
+    th.join(2)
+
+
+pytestmark = pytest.mark.ros
+
+
+def tiltwing(*args, timeout=60):
+    return subprocess.run([sys.executable, "-m", "tiltwing_tools.cli", *args],
+                          capture_output=True, text=True, timeout=timeout)
+
+
+def test_echo_prints_n_consecutive_values_of_one_field(live_state):
+    res = tiltwing("topic", "echo", "/topic_test/state", "v_c_mps.x", "--n", "3", "--timeout", "30")
+    assert res.returncode == 0, res.stderr
+    values = [float(v) for v in res.stdout.split("---") if v.strip()]
+    assert len(values) == 3
+    assert values[1] - values[0] == 1.0 and values[2] - values[1] == 1.0   # no gap, in order
+
+
+def test_echo_whole_message_and_bad_field(live_state):
+    res = tiltwing("topic", "echo", "/topic_test/state", "--once", "--timeout", "30")
+    assert res.returncode == 0, res.stderr
+    assert re.search(r"^v_c_mps:\n  x: \d+\.0\n  y: 0\.0", res.stdout, re.M), res.stdout
+    bad = tiltwing("topic", "echo", "/topic_test/state", "v_c_mps.q", "--timeout", "30")
+    assert bad.returncode == 1 and "no field 'q'" in bad.stderr and "Traceback" not in bad.stderr
+
+
+def test_hz_reports_the_publish_rate(live_state):
+    res = tiltwing("topic", "hz", "/topic_test/state", "--count", "2", "--period", "1.5",
+                   "--timeout", "30")
+    assert res.returncode == 0, res.stderr
+    rates = [float(r) for r in re.findall(r"average rate: ([\d.]+)", res.stdout)]
+    stats = re.findall(r"min: ([\d.]+)s max: ([\d.]+)s std dev: ([\d.]+)s", res.stdout)
+    assert len(rates) == 2 and stats, res.stdout
+    # 50 Hz published from a paced thread; a factor-of-2 band catches a wrong formula, not jitter
+    assert 25.0 < rates[-1] < 100.0, res.stdout
+    lo, hi, _ = map(float, stats[-1])
+    assert lo <= 1.0 / rates[-1] <= hi
+
+
+def test_list_and_info_show_type_and_endpoint_counts(live_state):
+    res = tiltwing("topic", "list")
+    assert res.returncode == 0, res.stderr
+    line = next(ln for ln in res.stdout.splitlines() if ln.startswith("/topic_test/state "))
+    assert line.split()[1:] == ["tiltwing_msgs/msg/AircraftState", "1", "0"]
+    info = tiltwing("topic", "info", "/topic_test/state", "-v")
+    assert info.returncode == 0, info.stderr
+    assert "Type: tiltwing_msgs/msg/AircraftState" in info.stdout
+    assert "Publisher count: 1" in info.stdout and "Subscription count: 0" in info.stdout
+    assert "reliable" in info.stdout and "RIHS01_" in info.stdout
+    missing = tiltwing("topic", "info", "/topic_test/none", "--spin-time", "0.5")
+    assert missing.returncode == 1 and "unknown topic" in missing.stderr
