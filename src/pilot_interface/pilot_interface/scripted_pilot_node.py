@@ -45,7 +45,10 @@ class ScriptedPilotNode(Node):
         hand = self.pilot.step(now.nanoseconds * 1e-9, self.state)
         self.pub.publish(hand_to_msg(hand, now.to_msg()))
         for event in self.pilot.events():
-            (self.get_logger().error if "timed out" in event else self.get_logger().info)(event)
+            if "timed out" in event:  # rclpy wants one severity per call site
+                self.get_logger().error(event)
+            else:
+                self.get_logger().info(event)
         prog = self.pilot.progress
         if prog.done and self.p["exit_when_done"]:
             if prog.failed:

@@ -1,0 +1,57 @@
+"""ActiveStick (cue laws + virtual stick), its parameter file, and the active_stick executable's
+clear failure without a force-feedback device."""
+import math
+
+import pytest
+
+from force_feedback.active_stick import ACTIVE_STICK_SCHEMA, ActiveStick
+from force_feedback.hand import HandInput
+from tiltwing_common.params import ParamError, load_params_file
+
+
+def test_released_stick_runs_to_the_cue_zero_point_through_the_transition():
+    """Case 2c of sec:res:ocp: hand off, the stick follows delta_0 by itself. At v^C_x = 12 m/s with
+    a commanded acceleration, delta_0,x = (12 - 10)/5 = 0.4; decelerating commands pull it to -0.4."""
+    stick = ActiveStick(ACTIVE_STICK_SCHEMA.defaults(), dt_s=0.01)
+    for _ in range(300):
+        out = stick.step(HandInput.off(), 12.0, 0.0, 1.0)
+    assert out.zero_point[0] == pytest.approx(0.4) and out.resistance[0] == 1.0
+    assert out.stick.deflection[0] == pytest.approx(0.4, abs=1e-6) and not out.stick.hand_on
+    for _ in range(300):
+        out = stick.step(HandInput.off(), 12.0, 0.0, -1.0)
+    assert out.stick.deflection[0] == pytest.approx(-0.4, abs=1e-6)
+    # banked beyond phi_lim in forward flight: lateral zero point (30 - 15)/(45 - 15) = 0.5
+    for _ in range(300):
+        out = stick.step(HandInput.off(), 50.0, math.radians(30.0), 0.0)
+    assert out.stick.deflection[:2] == pytest.approx([0.0, 0.5], abs=1e-6)
+
+
+def test_felt_force_grows_with_resistance_when_holding_centre():
+    """Holding the stick centred against delta_0 = 0.4: the hand feels k(R) (0 - delta_0) at rest,
+    k(R) = k_max (r_0 + (1 - r_0) R), larger with the transition-band resistance R_x = 1."""
+    p = ACTIVE_STICK_SCHEMA.defaults()
+    stick = ActiveStick(p, dt_s=0.01)
+    for _ in range(500):
+        out = stick.step(HandInput.holding(0.0, 0.0, 0.0), 12.0, 0.0, 1.0)
+    k, k_g = p["stick.stiffness_max_n"], p["stick.grip_stiffness_n"]
+    x = k * 0.4 / (k + k_g)
+    assert out.stick.deflection[0] == pytest.approx(x, abs=1e-6)
+    assert out.stick.felt_force_n[0] == pytest.approx(k_g * (0.0 - x), abs=1e-4)
+    assert out.stick.felt_force_n[0] == pytest.approx(k * (x - 0.4), abs=1e-4)
+
+
+def test_parameter_file_matches_schema(params_dir, tmp_path):
+    values = load_params_file(params_dir / "force_feedback.yaml", ACTIVE_STICK_SCHEMA)
+    assert values["cue.base_resistance"] == 0.25 and values["backend"] == "virtual"
+    bad = tmp_path / "ff.yaml"
+    bad.write_text("active_stick:\n  ros__parameters:\n    cue:\n      dv_ffb: 3.0\n")
+    with pytest.raises(ParamError, match="dv_ffb.*did you mean 'cue.dv_ffb_mps'"):
+        load_params_file(bad, ACTIVE_STICK_SCHEMA)
+
+
+@pytest.mark.ros
+def test_evdev_backend_without_device_exits_with_clear_message(ros_proc):
+    proc = ros_proc("force_feedback", "active_stick", "-p", "backend:=evdev",
+                    "-p", "evdev.device_path:=/nonexistent/event42")
+    assert proc.wait_exit(30) == 1
+    assert "no force-feedback joystick" in proc.output() and "/nonexistent/event42" in proc.output()
