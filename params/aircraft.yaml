@@ -40,8 +40,8 @@ fdm:
       cl_alpha_2d_per_rad: 6.2832   # thin-airfoil theory 2 pi; 3D slope a0/(1+a0/(pi e AR)) = 5.1 /rad
       oswald: 0.9               # typical straight rectangular wing
       alpha0_rad: -0.035        # -2 deg: moderately cambered section (NACA 2412-like)
-      alpha_stall_rad: 0.26     # 15 deg: gives C_Lmax ~1.5 and a clean-wing stall speed near 33 m/s (DESIGN.md)
-      stall_blend_rad: 0.05     # ~3 deg blend to flat plate: smooth, no force jump over -180..180 deg
+      alpha_stall_rad: 0.28     # 16 deg blend centre: C_Lmax 1.33 at 14 deg, clean-wing stall speed 33.5 m/s (DESIGN.md: ~33)
+      stall_blend_rad: 0.03     # ~2 deg blend to flat plate: smooth, no force jump over -180..180 deg
       cd0: 0.009                # section profile drag of a smooth laminar-ish section
       cd90: 1.98                # flat plate normal force at 90 deg (Hoerner)
       cm0: -0.02                # small nose-down moment of a mildly cambered section

@@ -28,9 +28,10 @@ class Actuators:
 
     def step(self, u_cmd: np.ndarray) -> np.ndarray:
         """Advance one step towards u_cmd (15) and return the new actual positions."""
-        target = np.clip(u_cmd, self.lo, self.hi)
+        mn, mx = np.minimum, np.maximum      # faster than np.clip on 15 values
+        target = mn(mx(u_cmd, self.lo), self.hi)
         if self.aligned:
-            target[TILT] = target[TILT].mean()
-        du = np.clip((target - self.u) * self.gain, -self.dmax, self.dmax)
-        self.u = np.clip(self.u + du, self.lo, self.hi)
+            target[TILT] = 0.5 * (target[8] + target[9])
+        du = mn(mx((target - self.u) * self.gain, -self.dmax), self.dmax)
+        self.u = mn(mx(self.u + du, self.lo), self.hi)
         return self.u

@@ -10,11 +10,10 @@ force is continuous over alpha in -180..180 deg.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from typing import NamedTuple
 
 
-@dataclass(frozen=True)
-class AeroCoeffs:
+class AeroCoeffs(NamedTuple):
     """Section data of the blended attached/flat-plate model (all per rad where angular)."""
 
     cl_alpha: float      # 3D lift slope, 1/rad
@@ -45,16 +44,16 @@ def coefficients(alpha: float, delta_e: float, c: AeroCoeffs) -> tuple[float, fl
     Weight of the flat plate s = (1 + tanh((alpha^2 - alpha_s^2) / (2 alpha_s blend))) / 2: smooth in
     alpha, even, and the same at -pi and pi, so coefficients are continuous around the circle.
     """
-    x = (alpha * alpha - c.alpha_stall * c.alpha_stall) / (2.0 * c.alpha_stall * c.blend)
+    cla, a0, als, blend, cd0, k, cd90, cm0, tau, cme = c
+    x = (alpha * alpha - als * als) / (2.0 * als * blend)
     s = 0.5 * (1.0 + math.tanh(x)) if x < 40.0 else 1.0
     sa = math.sin(alpha)
-    ca = math.cos(alpha)
-    cl_a = c.cl_alpha * (alpha - c.alpha0 + c.tau_e * delta_e)
-    cd_a = c.cd0 + c.k_induced * cl_a * cl_a
-    cm_a = c.cm0 + c.cm_e * delta_e
-    cl_f = c.cd90 * sa * ca
-    cd_f = c.cd0 + c.cd90 * sa * sa
-    cm_f = c.cm0 - 0.25 * c.cd90 * sa
+    cl_a = cla * (alpha - a0 + tau * delta_e)
+    cd_a = cd0 + k * cl_a * cl_a
+    cm_a = cm0 + cme * delta_e
+    cl_f = cd90 * sa * math.cos(alpha)
+    cd_f = cd0 + cd90 * sa * sa
+    cm_f = cm0 - 0.25 * cd90 * sa
     t = 1.0 - s
     return t * cl_a + s * cl_f, t * cd_a + s * cd_f, t * cm_a + s * cm_f
 
@@ -77,7 +76,15 @@ def strip_force_w(u_f: float, w_f: float, u_slip: float, eta: float, delta_e: fl
     w2 = w_f * w_f
     qs = 0.5 * rho * area * (eta * (us * us + w2) + (1.0 - eta) * (u_f * u_f + w2))
     alpha = math.atan2(w_f, u_e)
-    cl, cd, cm = coefficients(alpha, delta_e, c)
-    ve = math.sqrt(ve2)
-    k = qs / ve
+    # coefficients(alpha, delta_e, c), inlined (this is the model's innermost loop)
+    cla, a0, als, blend, cd0, ki, cd90, cm0, tau, cme = c
+    x = (alpha * alpha - als * als) / (2.0 * als * blend)
+    s = 0.5 * (1.0 + math.tanh(x)) if x < 40.0 else 1.0
+    t = 1.0 - s
+    sa = math.sin(alpha)
+    cl_a = cla * (alpha - a0 + tau * delta_e)
+    cl = t * cl_a + s * cd90 * sa * (u_e / math.sqrt(ve2))
+    cd = cd0 + t * ki * cl_a * cl_a + s * cd90 * sa * sa
+    cm = cm0 + t * cme * delta_e - s * 0.25 * cd90 * sa
+    k = qs / math.sqrt(ve2)
     return k * (cl * w_f - cd * u_e), -k * (cl * u_e + cd * w_f), qs * chord * cm, alpha

@@ -6,8 +6,9 @@ from __future__ import annotations
 
 import math
 
-T0_K, P0_PA, RHO0_KGPM3 = 288.15, 101325.0, 1.225
+T0_K, P0_PA = 288.15, 101325.0
 LAPSE_KPM, R_JPKGK, GAMMA, G0 = 0.0065, 287.05287, 1.4, 9.80665
+RHO0_KGPM3 = P0_PA / (R_JPKGK * T0_K)   # 1.2250 kg/m^3
 A0_MPS = math.sqrt(GAMMA * R_JPKGK * T0_K)
 _EXP = G0 / (LAPSE_KPM * R_JPKGK)
 

@@ -12,8 +12,6 @@ evaluations instead of 15 evaluations of the whole model).
 """
 from __future__ import annotations
 
-import math
-
 import numpy as np
 
 from .atmosphere import density
@@ -30,14 +28,11 @@ def pseudo_control_effectiveness(x12, u_actual, vehicle) -> tuple[np.ndarray, np
     ub, vb, wb, p, q, r = x[6:12]
     rho = density(-x[2])
     tilt = (u[8], u[9])
-    cs = [(math.cos(t), math.sin(t)) for t in tilt]
     st = fm.stations
 
     def station(i, thrust=None, d=None, de=None):
-        w = st[i][4]
-        c, s = cs[w] if d is None else (math.cos(d), math.sin(d))
-        return fm.station(i, ub, vb, wb, p, q, r, rho, u[i] if thrust is None else thrust, c, s,
-                          u[10 + st[i][5]] if de is None else de)
+        return fm.station(i, ub, vb, wb, p, q, r, rho, u[i] if thrust is None else thrust,
+                          tilt[st[i][4]] if d is None else d, u[10 + st[i][5]] if de is None else de)
 
     base = [station(i) for i in range(8)]
     af = fm.airframe(ub, vb, wb, p, q, r, rho, u[14])

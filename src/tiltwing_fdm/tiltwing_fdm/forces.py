@@ -11,7 +11,7 @@ import math
 from .aero import AeroCoeffs, strip_force_w
 from .atmosphere import density
 from .ground import Gear
-from .propulsion import induced_velocity
+from .rigid_body import rotation_nb
 
 
 class ForceModel:
@@ -34,30 +34,59 @@ class ForceModel:
         self.ab = (p["airbrake.area_m2"] * p["airbrake.cw"], p["airbrake.x_m"], p["airbrake.z_m"])
         self.gear = Gear(vehicle)
 
-    def station(self, i: int, u: float, v: float, w: float, p: float, q: float, r: float, rho: float,
-                thrust: float, cd: float, sd: float, de: float) -> tuple:
-        """Loads (f_x, f_z, m_x, m_y, m_z) in B of station i: thrust on the tilted axis, reaction torque,
-        and the strip with the slipstream w_i (momentum theory) of its propeller.
-
-        Body velocity (u, v, w) m/s and rate (p, q, r) rad/s; tilt as cos/sin; elevon de rad.
-        """
+    def station_setup(self, i: int, thrust: float, tilt: float, de: float) -> tuple:
+        """What station i needs that is fixed while the actuators are (one RK4 step): geometry of
+        its tilted wing, thrust T/(2A) for momentum theory, elevon, and the loads of its thrust line
+        and reaction torque (f_x, f_z, m_x, m_y, m_z) in B. Thrust acts along x_W = (cd, 0, -sd)."""
         x, y, z, spin, _, _ = self.stations[i]
-        # propeller hub ahead of the pivot along x_W = (cd, 0, -sd)
-        hx, hz = x + self.l_hub * cd, z - self.l_hub * sd
-        v0 = (u + q * hz - r * y) * cd - (w + p * y - q * hx) * sd
-        wi = induced_velocity(thrust, v0, rho, self.disc)
+        cd, sd = math.cos(tilt), math.sin(tilt)     # same algebra as setup(), for one station
+        hx, hz = x + self.l_hub * cd, z - self.l_hub * sd      # hub ahead of the pivot along x_W
         fx, fz = thrust * cd, -thrust * sd
-        tq = -spin * self.k_q * thrust                     # reaction torque along x_W
-        mx = y * fz + tq * cd
-        my = hz * fx - hx * fz
-        mz = -y * fx - tq * sd
-        # strip at the pivot, velocity in W
+        tq = -spin * self.k_q * thrust                           # reaction torque along x_W
+        thrust_loads = (fx, fz, y * fz + tq * cd, hz * fx - hx * fz, -y * fx - tq * sd)
+        return (x, y, z, cd, sd, hx, hz, max(thrust, 0.0) / (2.0 * self.disc), de), thrust_loads
+
+    def strip_loads(self, sp: tuple, u: float, v: float, w: float, p: float, q: float, r: float,
+                    rho: float) -> tuple:
+        """Loads (f_x, f_z, m_x, m_y, m_z) in B of the strip of station setup sp: local velocity from
+        body motion (u, v, w m/s; p, q, r rad/s) in the wing frame W plus the slipstream k w_i of its
+        propeller, w_i by momentum theory (propulsion.induced_velocity) at the hub's axial inflow."""
+        x, y, z, cd, sd, hx, hz, tk, de = sp
+        v0 = 0.5 * ((u + q * hz - r * y) * cd - (w + p * y - q * hx) * sd)
+        wi = math.sqrt(v0 * v0 + tk / rho) - v0                 # = induced_velocity(T, 2 v0, rho, A)
         sx, sz = u + q * z - r * y, w + p * y - q * x
-        u_f, w_f = sx * cd - sz * sd, sx * sd + sz * cd
-        X, Z, M, _ = strip_force_w(u_f, w_f, self.k_ss * wi, self.eta, de, rho, self.s_strip,
-                                   self.chord, self.coeffs)
+        X, Z, M, _ = strip_force_w(sx * cd - sz * sd, sx * sd + sz * cd, self.k_ss * wi, self.eta, de,
+                                   rho, self.s_strip, self.chord, self.coeffs)
         bx, bz = X * cd + Z * sd, Z * cd - X * sd
-        return (fx + bx, fz + bz, mx + y * bz, my + z * bx - x * bz + M, mz - y * bx)
+        return bx, bz, y * bz, z * bx - x * bz + M, -y * bx
+
+    def station(self, i: int, u: float, v: float, w: float, p: float, q: float, r: float, rho: float,
+                thrust: float, tilt: float, de: float) -> tuple:
+        """Loads (f_x, f_z, m_x, m_y, m_z) in B of station i: thrust line, reaction torque and strip."""
+        sp, tl = self.station_setup(i, thrust, tilt, de)
+        sl = self.strip_loads(sp, u, v, w, p, q, r, rho)
+        return tuple(a + b for a, b in zip(tl, sl))
+
+    def setup(self, u: tuple) -> tuple:
+        """Per-step constants for actual actuators u (15): station setups (see station_setup) and
+        their summed thrust-line and reaction-torque loads (f_x, f_z, m_x, m_y, m_z), and delta_ab."""
+        sps = []
+        fx = fz = mx = my = mz = 0.0
+        trig = ((math.cos(u[8]), math.sin(u[8])), (math.cos(u[9]), math.sin(u[9])))
+        l_hub, k_q, two_a = self.l_hub, self.k_q, 2.0 * self.disc
+        for i, (x, y, z, spin, wing, elevon) in enumerate(self.stations):
+            cd, sd = trig[wing]
+            t = u[i]
+            hx, hz = x + l_hub * cd, z - l_hub * sd
+            tx, tz = t * cd, -t * sd
+            tq = -spin * k_q * t
+            fx += tx
+            fz += tz
+            mx += y * tz + tq * cd
+            my += hz * tx - hx * tz
+            mz += -y * tx - tq * sd
+            sps.append((x, y, z, cd, sd, hx, hz, max(t, 0.0) / two_a, u[10 + elevon]))
+        return sps, (fx, fz, mx, my, mz), u[14]
 
     def airframe(self, u: float, v: float, w: float, p: float, q: float, r: float, rho: float,
                  delta_ab: float) -> tuple:
@@ -79,23 +108,23 @@ class ForceModel:
         mz += fxm * yf
         return fx, fy, fz, mx, my, mz
 
-    def loads(self, x: list, u: tuple, R: tuple | None = None) -> tuple:
-        """(f_b (3), m_b (3), on_ground) for state x (12) and actual actuators u (15)."""
+    def loads(self, x: list, u: tuple, R: tuple | None = None, setup: tuple | None = None) -> tuple:
+        """(f_b (3), m_b (3), on_ground) for state x (12) and actual actuators u (15); setup is
+        self.setup(u) if the caller holds it (the model builds it once per step)."""
+        sps, (fx, fz, mx, my, mz), dab = self.setup(u) if setup is None else setup
         ub, vb, wb, p, q, r = x[6], x[7], x[8], x[9], x[10], x[11]
         rho = density(-x[2])
-        c1, s1 = math.cos(u[8]), math.sin(u[8])
-        fx, fy, fz, mx, my, mz = self.airframe(ub, vb, wb, p, q, r, rho, u[14])
-        cs = ((c1, s1), (math.cos(u[9]), math.sin(u[9])))
-        for i, st in enumerate(self.stations):
-            a, b = cs[st[4]]
-            sfx, sfz, smx, smy, smz = self.station(i, ub, vb, wb, p, q, r, rho, u[i], a, b, u[10 + st[5]])
+        ax, ay, az, amx, amy, amz = self.airframe(ub, vb, wb, p, q, r, rho, dab)
+        fx, fz, mx, my, mz = fx + ax, fz + az, mx + amx, my + amy, mz + amz
+        strip = self.strip_loads
+        for sp in sps:
+            sfx, sfz, smx, smy, smz = strip(sp, ub, vb, wb, p, q, r, rho)
             fx += sfx
             fz += sfz
             mx += smx
             my += smy
             mz += smz
         if R is None:
-            from .rigid_body import rotation_nb
             R = rotation_nb(x[3], x[4], x[5])
         gfx, gfy, gfz, gmx, gmy, gmz, on_ground = self.gear.loads(x[2], R, ub, vb, wb, p, q, r)
-        return (fx + gfx, fy + gfy, fz + gfz), (mx + gmx, my + gmy, mz + gmz), on_ground
+        return (fx + gfx, ay + gfy, fz + gfz), (mx + gmx, my + gmy, mz + gmz), on_ground

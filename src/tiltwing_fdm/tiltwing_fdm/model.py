@@ -85,10 +85,14 @@ class TiltwingModel:
             raise ValueError(f"u must be {N_U} finite values (tiltwing_fdm.layout)")
         self.act.reset(ua)
         self._x = x
-        self._u = tuple(float(v) for v in self.act.u)
+        self._set_u(tuple(float(v) for v in self.act.u))
         self.t_s = float(t_s)
         self.seq = 0
         self._out = None
+
+    def _set_u(self, u: tuple) -> None:
+        self._u = u
+        self._setup = self.fm.setup(u)     # actuator-dependent constants, fixed over the RK4 step
 
     @property
     def x(self) -> np.ndarray:
@@ -104,7 +108,10 @@ class TiltwingModel:
     def derivative(self, x: list, u: tuple | None = None) -> list:
         """dx/dt of eq:sys6dof at state x (12-list) with actuators u (default: the actual ones)."""
         R = rotation_nb(x[3], x[4], x[5])
-        f, m, _ = self.fm.loads(x, self._u if u is None else u, R)
+        if u is None:
+            f, m, _ = self.fm.loads(x, self._u, R, self._setup)
+        else:
+            f, m, _ = self.fm.loads(x, u, R)
         return self.rb.derivative(x, f, m, R)
 
     def step(self, u_cmd) -> None:
@@ -116,11 +123,11 @@ class TiltwingModel:
         if u_cmd.shape != (N_U,) or not np.all(np.isfinite(u_cmd)):
             raise ValueError(f"u_cmd must be {N_U} finite values (tiltwing_fdm.layout)")
         old_u = self.act.u.copy()
-        self._u = tuple(self.act.step(u_cmd).tolist())
+        self._set_u(tuple(self.act.step(u_cmd).tolist()))
         x_new = rk4_step(self.derivative, self._x, self.dt)
         if not all(math.isfinite(v) for v in x_new):
             self.act.u = old_u
-            self._u = tuple(old_u.tolist())
+            self._set_u(tuple(old_u.tolist()))
             raise NonFiniteStateError(f"state became non-finite at t = {self.t_s + self.dt:.3f} s")
         x_new[5] = wrap_pi(x_new[5])
         self._x = x_new
@@ -135,7 +142,7 @@ class TiltwingModel:
             return self._out
         x = self._x
         R = rotation_nb(x[3], x[4], x[5])
-        f, m, on_ground = self.fm.loads(x, self._u, R)
+        f, m, on_ground = self.fm.loads(x, self._u, R, self._setup)
         xd = self.rb.derivative(x, f, m, R)
         Rm = np.array(R).reshape(3, 3)
         euler = np.array(x[3:6])
