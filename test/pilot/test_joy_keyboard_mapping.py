@@ -42,8 +42,7 @@ def test_missing_axis_or_button_names_the_parameter():
 
 def test_keyboard_steps_heave_and_hand_toggle():
     k = KeyboardPilot(step=0.25)
-    for key in split_keys("ww\x1b[A" + "d" + "q"):
-        assert k.press(key)
+    assert k.press_all("ww\x1b[A" + "d" + "q")        # every key of a chunk counts
     assert k.position == [0.75, 0.25, -0.25]
     for key in "wwww":
         k.press(key)

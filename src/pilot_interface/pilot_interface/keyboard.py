@@ -56,6 +56,10 @@ class KeyboardPilot:
             return False
         return True
 
+    def press_all(self, text: str) -> bool:
+        """Apply every key in a chunk read from the terminal; True if any of them meant something."""
+        return any([self.press(k) for k in split_keys(text)])
+
     def hand(self) -> HandInput:
         return HandInput(hand_on=self.hand_on, mode=[MODE_POSITION] * 3, position=list(self.position), dh=self.dh)
 

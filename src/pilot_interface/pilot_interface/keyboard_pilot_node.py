@@ -16,7 +16,7 @@ from rclpy.node import Node
 from tiltwing_common.ros import declare_and_validate, run_node
 from tiltwing_msgs.msg import PilotHand
 
-from .keyboard import HELP, KeyboardPilot, split_keys
+from .keyboard import HELP, KeyboardPilot
 from .messages import hand_to_msg
 from .pilot_schema import KEYBOARD_SCHEMA
 
@@ -36,7 +36,7 @@ class KeyboardPilotNode(Node):
     def tick(self) -> None:
         if select.select([self.fd], [], [], 0.0)[0]:
             text = os.read(self.fd, 64).decode(errors="ignore")
-            if any(self.keys.press(k) for k in split_keys(text)):
+            if self.keys.press_all(text):
                 print("\r" + self.keys.status() + "   ", end="", flush=True)
         self.pub.publish(hand_to_msg(self.keys.hand(), self.get_clock().now().to_msg()))
 
