@@ -20,6 +20,7 @@ command_filter:
       vdot_min_mps2: -2.5   # m/s^2
       delta_th: 0.7   # 1
       k_omega: 3.0   # 1/s
+      k_envelope: 1.0   # 1/s
     lateral:
       a_y_hover_max_mps2: 2.5   # m/s^2
       phi_turn_max_rad: 0.523598775598   # rad (30 deg)

@@ -64,12 +64,15 @@ def test_envelope_limits_hold_under_random_sticks_and_states():
             o = outputs(v=(rng.uniform(-6, 75), rng.uniform(-6, 6), rng.uniform(-6, 6)),
                         h=rng.uniform(0, 200), psi=rng.uniform(-3, 3), chi=rng.uniform(-3, 3),
                         tilt=rng.uniform(0, math.pi / 2))
+            if k % 400 == 0:
+                f.reset(o)                      # start filters from hover and cruise states alike
         stick = rng.choice([-1.0, 1.0], 4) if k % 400 < 200 else rng.uniform(-1, 1, 4)
         c = f.step(stick, o)
         assert P["phase.v_min_mps"] <= c.v_c_d_mps[0] <= P["phase.v_max_mps"]
         assert abs(c.v_c_d_mps[1]) <= P["lateral.v_y_max_mps"] + P["position_hold.v_max_mps"]
         assert abs(c.v_c_d_mps[2]) <= P["altitude.v_z_max_mps"]
         assert P["forward.vdot_min_mps2"] - 1e-9 <= c.v_c_dot_d_mps2[0] <= P["forward.vdot_max_mps2"] + 1e-9
+        assert abs(c.v_c_dot_d_mps2[1]) <= P["lateral.vdot_y_max_mps2"] + 1e-9
         assert abs(c.v_c_dot_d_mps2[2]) <= P["altitude.vdot_z_max_mps2"]
         assert abs(c.euler_d_rad[0]) <= P["limits.phi_max_rad"] and c.euler_d_rad[1] == 0.0
         assert abs(c.euler_dot_d_radps[0]) <= P["limits.phi_dot_max_radps"]
@@ -86,8 +89,8 @@ def test_step_length_follows_the_state_stamps():
     assert c.stick_conditioned[0] == pytest.approx(1.0 - math.exp(-0.2))
     c = f.step([1, 0, 0, 0], outputs(t=1.02))              # no time passed: nominal step
     assert c.stick_conditioned[0] == pytest.approx(1.0 - math.exp(-0.2) * math.exp(-0.1))
-    c = f.step([0, 0, 0, 0], outputs(v=(3.0, 0, 0), t=0.0))   # time went back: re-initialised
-    assert c.v_c_d_mps[0] == pytest.approx(3.0 * math.exp(-1.05 * 0.01))
+    c = f.step([0, 0, 0, 0], outputs(v=(1.0, 0, 0), t=0.0))   # time went back: re-initialised
+    assert c.v_c_d_mps[0] == pytest.approx(1.0 * math.exp(-1.05 * 0.01))
 
 
 @pytest.mark.parametrize("field, value", [("v_c_mps", np.array([math.nan, 0, 0])),

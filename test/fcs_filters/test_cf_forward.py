@@ -39,6 +39,15 @@ def test_undamped_step_just_above_v_ht():
     assert vdot == pytest.approx(2.0) and v == pytest.approx(10.03)
 
 
+def test_damped_rate_is_limited_to_the_acceleration_envelope():
+    f = make(0.0)
+    _, vdot = f.step(1.0, 1.0, 0.01)          # K_omega vdot_max = 15 m/s^2 unlimited
+    assert vdot == pytest.approx(5.0)
+    f = make(5.0)
+    _, vdot = f.step(-1.0, 1.0, 0.01)         # 3 (-2.5 - 1.75) = -12.75 unlimited
+    assert vdot == pytest.approx(-2.5)
+
+
 def test_delta_th_holds_exactly_v_ht_and_more_leaves_hover():
     f = make(0.0)
     for _ in range(4000):
@@ -59,21 +68,34 @@ def test_backward_flight_is_a_velocity_command():
     assert f.v_x_d == pytest.approx(-5.0)     # equilibrium -7.1 m/s beyond V_min: held at V_min
 
 
-def test_envelope_and_released_stick_in_cruise():
-    f = make(69.0)
-    for _ in range(100):
-        f.step(1.0, 1.0, 0.1)
-    assert f.v_x_d == 70.0
+def test_speed_limit_is_approached_without_an_acceleration_jump():
+    f = make(60.0)
+    v, vdot = f.step(1.0, 1.0, 0.1)
+    assert vdot == pytest.approx(5.0)              # k_env (70 - 60) = 10 > vdot_max
+    f = make(67.0)
+    v, vdot = f.step(1.0, 1.0, 0.1)
+    assert vdot == pytest.approx(1.0 * (70.0 - 67.0)) and v == pytest.approx(67.3)
+    for _ in range(200):
+        v, vdot = f.step(1.0, 1.0, 0.1)
+    assert 69.99 < v <= 70.0
+
+
+def test_released_stick_in_cruise_keeps_the_speed():
     f = make(50.0)
     for _ in range(100):
         f.step(0.0, 1.0, 0.01)
     assert f.v_x_d == 50.0
 
 
-def test_funnel_lowers_the_speed_limit_at_the_deceleration_rate():
-    f = make(20.0)                           # eta 0.25 -> limit 17.5 m/s
+def test_funnel_lowers_the_speed_limit_by_decelerating():
+    f = make(25.0)                           # eta 0.25 -> limit 17.5 m/s
+    v, vdot = f.step(0.0, 0.25, 0.1)         # k_env (17.5 - 25) = -7.5 beyond vdot_min
+    assert vdot == pytest.approx(-2.5) and v == pytest.approx(24.75)
+    f = make(19.0)
     v, vdot = f.step(0.0, 0.25, 0.1)
-    assert vdot == pytest.approx(-2.5) and v == pytest.approx(19.75)
-    for _ in range(20):
+    assert vdot == pytest.approx(-1.5) and v == pytest.approx(18.85)
+    for _ in range(200):
+        v_prev = v
         v, _ = f.step(0.0, 0.25, 0.1)
-    assert v == pytest.approx(17.5)
+        assert 17.5 <= v <= v_prev
+    assert v == pytest.approx(17.5, abs=1e-3)

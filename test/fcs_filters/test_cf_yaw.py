@@ -57,6 +57,8 @@ def test_turn_rate_enters_psi_d_only_when_configured():
     assert y.step(0.0, 50.0, 0.0, 0.1, 1.0) == pytest.approx((0.1, 0.1))
 
 
-def test_wind_correction_angle_wraps():
-    assert wind_correction_angle(3.1, -3.1) == pytest.approx(6.2 - 2 * math.pi)
+def test_wind_correction_angle_is_air_minus_ground_course_and_wraps():
+    assert wind_correction_angle(0.3, -0.1, 0.2) == 0.0          # still air: any sideslip gives 0
+    assert wind_correction_angle(0.3, 0.0, 0.2) == pytest.approx(0.1)   # crab into the wind
+    assert wind_correction_angle(3.1, 0.0, -3.1) == pytest.approx(6.2 - 2 * math.pi)
     assert wrap_pi(math.pi) == pytest.approx(math.pi) and wrap_pi(-math.pi) == pytest.approx(math.pi)

@@ -35,7 +35,7 @@ def _check_finite(out: AircraftOutputs) -> None:
     for name in ("v_c_mps", "euler_rad", "r_n_m"):
         if not np.all(np.isfinite(np.asarray(getattr(out, name), dtype=float))):
             raise ValueError(f"aircraft state {name} = {getattr(out, name)} is not finite")
-    for name in ("altitude_m", "h_hat_m", "chi_rad"):
+    for name in ("altitude_m", "h_hat_m", "chi_rad", "beta_rad"):
         if not math.isfinite(float(getattr(out, name))):
             raise ValueError(f"aircraft state {name} = {getattr(out, name)} is not finite")
     if not np.all(np.isfinite(np.asarray(out.actuators, dtype=float)[TILT])):
@@ -54,7 +54,7 @@ class CommandFilter:
         self.cond = StickConditioner(p["stick.dead_zone"], p["stick.tau_s"])
         self.forward = ForwardFilter(p["forward.vdot_max_mps2"], p["forward.vdot_min_mps2"],
                                      p["forward.delta_th"], p["forward.k_omega"], p["phase.v_ht_mps"],
-                                     p["phase.v_min_mps"], p["phase.v_max_mps"])
+                                     p["phase.v_min_mps"], p["phase.v_max_mps"], p["forward.k_envelope"])
         self.altitude = AltitudeFilter(p)
         self.lateral = LateralFilter(p)
         self.yaw = YawFilter(p)
@@ -73,7 +73,7 @@ class CommandFilter:
         self.forward.reset(v[0])
         self.lateral.reset(v[1])
         self.altitude.reset(outputs.altitude_m)
-        self.yaw.reset(psi, wind_correction_angle(psi, outputs.chi_rad), v[0])
+        self.yaw.reset(psi, wind_correction_angle(psi, outputs.beta_rad, outputs.chi_rad), v[0])
         self.hold.reset()
         self._phi_prev = None
         self._t_prev = float(outputs.t_s)
@@ -119,7 +119,7 @@ class CommandFilter:
                        and self.forward.damped() and v[0] <= p["phase.v_ht_mps"])
         dv = self.hold.step(hold_active, outputs.r_n_m, psi, v[:2])
         phi_d = self.lateral.step(dy, eta, v[0], v[1], vdot_z_d, dt, v_y_offset=float(dv[1]))
-        beta_k = wind_correction_angle(psi, outputs.chi_rad)
+        beta_k = wind_correction_angle(psi, outputs.beta_rad, outputs.chi_rad)
         psi_d, psi_dot_d = self.yaw.step(dz, v[0], beta_k, self.lateral.psi_dot_c, dt)
 
         phi_dot_max = p["limits.phi_dot_max_radps"]

@@ -9,8 +9,11 @@ V_h/t; larger deflections cross into the undamped acceleration command (transiti
 Backward flight (v^C_x,d < 0 <= V_h/t) is always in the damped branch: a velocity command.
 vdot_x,min is stored signed (negative); the paper writes it as a magnitude multiplied by delta_x.
 
-Envelope (funnel-limited): v^C_x,d stays in [eta V_min, eta V_max]; a limit that the funnel
-lowers below v^C_x,d is approached at vdot_x,min (resp. vdot_x,max), never by a jump.
+Envelope: d v^C_x,d/dt stays in [vdot_x,min, vdot_x,max] (the damped branch alone would reach
+K_omega vdot_x,max = 15 m/s^2 at full stick from rest) and within
+[k_env (eta V_min - v^C_x,d), k_env (eta V_max - v^C_x,d)]: the speed limits, lowered near the
+ground by the funnel, are approached smoothly (the acceleration command has no jump at V_max), and
+a funnel limit that falls below v^C_x,d is reached by decelerating, never by a jump.
 Units: m/s, m/s^2, frame C (eq:vc).
 """
 from __future__ import annotations
@@ -32,9 +35,10 @@ class ForwardFilter:
     """v^C_x,d and its derivative from the longitudinal stick."""
 
     def __init__(self, vdot_max: float, vdot_min: float, delta_th: float, k_omega: float,
-                 v_ht: float, v_min: float, v_max: float):
+                 v_ht: float, v_min: float, v_max: float, k_env: float = 1.0):
         self.vdot_max, self.vdot_min = float(vdot_max), float(vdot_min)
         self.v_min, self.v_max = float(v_min), float(v_max)
+        self.k_env = float(k_env)
         self.hd = HoverDamping(v_ht, k_omega, forward_k_zeta(vdot_max, delta_th, v_ht))
         self.vdot_com = 0.0
 
@@ -55,11 +59,9 @@ class ForwardFilter:
         """Advance by dt_s; returns (v^C_x,d in m/s, its rate of change over the step in m/s^2)."""
         v_old = self.hd.r
         self.vdot_com = forward_acceleration_command(dx, eta, self.vdot_max, self.vdot_min)
-        v_new = self.hd.step(self.vdot_com, dt_s)
-        upper, lower = eta * self.v_max, eta * self.v_min
-        if v_new > upper:
-            v_new = min(v_new, max(upper, v_old + self.vdot_min * dt_s))
-        elif v_new < lower:
-            v_new = max(v_new, min(lower, v_old + self.vdot_max * dt_s))
-        self.hd.r = v_new
-        return v_new, (v_new - v_old) / dt_s
+        rate = (self.hd.step(self.vdot_com, dt_s) - v_old) / dt_s
+        hi = min(self.vdot_max, self.k_env * (eta * self.v_max - v_old))
+        lo = max(self.vdot_min, self.k_env * (eta * self.v_min - v_old))
+        rate = max(min(rate, hi), lo)           # lo > hi above a funnel limit: decelerate at lo
+        self.hd.r = v_old + rate * dt_s
+        return self.hd.r, rate

@@ -11,7 +11,7 @@ It is split into a coordinated turn and a sideward part:
 
 The sideward part drives a hover-damped sideward velocity v^C_y,d (always damped:
 d v_y,d/dt = K_omega,vy (sideward - K_zeta,vy v_y,d), K_zeta,vy = a_y,hover / v_y,max), which the
-TRC (eq:trc_filter) tracks; the TRC feedback fades out over the transition (weight 1 - w_c,
+TRC (eq:trc_filter) tracks (|d v_y,d/dt| <= vdot_y_max, |v_y,d| <= v_y,max); the TRC feedback fades out over the transition (weight 1 - w_c,
 w_c = [(v_x - V_h/t)/(V_t/c - V_h/t)]_0^1), as v^C_y is not controllable in cruise. Then
 
     phi_c = arctan( vdot^C_y,c,TRC / (g - vdot^C_z,d) ),    phi_d = phi_c + arctan(psi_dot_c v^C_x / g)
@@ -90,7 +90,9 @@ class LateralFilter:
         a_turn = self.psi_dot_c * v_c_x
         sideward = eta * (self.a_y_c - a_turn)
         v_old = self.hd.r
-        v_y_d = min(max(self.hd.step(sideward, dt_s), -self.v_y_max), self.v_y_max)
+        dv_max = self.a_sd_max * dt_s
+        v_y_d = min(max(self.hd.step(sideward, dt_s), v_old - dv_max), v_old + dv_max)
+        v_y_d = min(max(v_y_d, -self.v_y_max), self.v_y_max)
         self.hd.r = v_y_d
         self.v_y_d_dot = (v_y_d - v_old) / dt_s
         w_fb = 1.0 - course_blend(v_c_x, self.v_ht, self.v_tc)

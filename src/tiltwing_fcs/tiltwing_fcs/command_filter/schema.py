@@ -31,6 +31,8 @@ COMMAND_FILTER_SCHEMA = Schema("command_filter", [
     Param("forward.delta_th", 0.7, 0.05, 1.0, "1", "delta_th: stick deflection whose hover-damping equilibrium is V_h/t; "
           "K_zeta,vx = vdot_max delta_th / V_h/t"),
     Param("forward.k_omega", 3.0, 0.01, 50.0, "1/s", "K_omega,vx: hover-damping rate gain"),
+    Param("forward.k_envelope", 1.0, 0.01, 50.0, "1/s", "speed limits eta V_min, eta V_max approached with "
+          "d v_x,d/dt bounded by k_envelope times the distance to the limit (no jump of the acceleration)"),
     # lateral velocity command filter (sideward acceleration / coordinated turn)
     Param("lateral.a_y_hover_max_mps2", 2.5, 0.1, 10.0, "m/s^2", "sideward acceleration command at full lateral stick in hover"),
     Param("lateral.phi_turn_max_rad", 30.0 * D2R, 1.0 * D2R, 60.0 * D2R, "rad",

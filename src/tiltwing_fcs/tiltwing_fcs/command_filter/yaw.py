@@ -6,8 +6,11 @@
 
 The paper's (v_x/V_h/t - 1)^2 is clipped so that the yaw stick fades out when entering the
 transition and stays out (it would grow again above V_h/t) and is not amplified in backward flight.
-beta^K is the wind-correction angle psi - chi (heading minus flight-path course, wrapped to
-(-pi, pi]): with it psi_d holds the course chi = psi'_d in cruise and the heading in hover.
+beta^K is the wind-correction angle: the direction of the air-relative velocity (heading plus
+sideslip, psi + beta) minus the flight-path course chi over ground, wrapped to (-pi, pi]. In still
+air it is zero whatever the sideslip, so psi_d does not feed a transient sideslip back into the
+heading; with wind it is the crab angle that keeps the course chi = psi'_d in cruise. In hover
+(weight 0) the heading is held.
 psi_d is continuous (not wrapped). Units rad, rad/s.
 """
 from __future__ import annotations
@@ -28,9 +31,9 @@ def yaw_fade(v_c_x: float, v_ht: float) -> float:
     return clip01(1.0 - v_c_x / v_ht) ** 2
 
 
-def wind_correction_angle(psi_rad: float, chi_rad: float) -> float:
-    """beta^K = psi - chi wrapped to (-pi, pi] (rad)."""
-    return wrap_pi(psi_rad - chi_rad)
+def wind_correction_angle(psi_rad: float, beta_rad: float, chi_rad: float) -> float:
+    """beta^K = psi + beta - chi wrapped to (-pi, pi] (rad): air-relative minus ground course."""
+    return wrap_pi(psi_rad + beta_rad - chi_rad)
 
 
 class YawFilter:
