@@ -66,6 +66,13 @@ CONTROLLER_SCHEMA = Schema("controller", [
     # tilt and pitch support (fig:pitch)
     P("tilt.pitch_support_gain", 1.0, 0.0, 2.0, "", "pitch per radian of tilt deficit (0 disables pitch support)"),
     P("tilt.pitch_support_max_rad", 10 * D2R, 0.0, 0.5, "rad", "bound of the pitch support"),
+    P("tilt.schedule_v_mps", [0.0, 10.0, 15.0, 20.0, 25.0, 30.0, 35.0, 40.0, 50.0, 60.0, 70.0], -10.0, 100.0, "m/s",
+      "speeds of the preferred-tilt schedule (level trim at pitch 0, tiltwing_fdm trim_table)"),
+    P("tilt.schedule_rad", [1.5708, 1.243, 1.066, 0.894, 0.737, 0.222, 0.209, 0.145, 0.080, 0.045, 0.024], 0.0, 1.6, "rad",
+      "preferred tilt at those speeds (90, 71, 61, 51, 42, 13, 12, 8.3, 4.6, 2.6, 1.4 deg)"),
+    P("tilt.schedule_weight", 0.02, 0.0, 10.0, "", "weight of the pull towards the scheduled tilt (relative to the force error in units of m g)"),
+    P("tilt.v_direction_full_mps", 30.0, -10.0, 100.0, "m/s", "below this v^C_x the tilt follows the thrust-direction law alone"),
+    P("tilt.v_direction_off_mps", 45.0, -10.0, 100.0, "m/s", "above this v^C_x the tilt follows the Newton force step alone"),
     P("tilt.newton_step_max_rad", 30 * D2R, 0.0, 1.6, "rad", "bound of the tilt demand relative to the actual tilt"),
     # allocation (allocation.py)
     P("alloc.priority_weights", [1.0, 10.0, 100.0, 100.0, 10.0], 1e-3, 1e4, "", "axis weights [f_x, f_z, m_x, m_y, m_z]; larger = kept longer (f_x gives first)", length=5),
@@ -124,6 +131,7 @@ class Controller:
         self.J_inv = np.linalg.inv(self.J)
         lo, hi, rate = actuator_limits(vehicle)
         self.u_lo, self.u_hi = lo, hi
+        self.t_sum_max = float(hi[THRUST].sum())
         att_max, rate_att, acc_att = p["ref.att.max_rad"], _vec(p, "ref.att.rate_max_radps"), _vec(p, "ref.att.acc_max_radps2")
         big = 1e9
         att_lim = np.array([att_max[0], att_max[1], big])
@@ -140,7 +148,9 @@ class Controller:
         self.hedge_max = np.asarray(p["hedge.max"], float)
         w = self.m * self.g
         self.tilt = TiltControl(lo[8], hi[8], rate[8], self.dt, p["tilt.pitch_support_gain"],
-                                p["tilt.pitch_support_max_rad"], p["tilt.newton_step_max_rad"], w)
+                                p["tilt.pitch_support_max_rad"], p["tilt.newton_step_max_rad"], w,
+                                p["tilt.schedule_v_mps"], p["tilt.schedule_rad"], p["tilt.schedule_weight"],
+                                p["tilt.v_direction_full_mps"], p["tilt.v_direction_off_mps"])
         pref = np.r_[np.full(8, p["alloc.pref_weight_thrust"]), np.full(4, p["alloc.pref_weight_elevon"]),
                      p["alloc.pref_weight_airbrake"]]
         self.alloc = Allocator(AllocatorConfig(
@@ -209,8 +219,8 @@ class Controller:
         bT = B[:2, THRUST].mean(axis=1)
         bd = B[:2, TILT].sum(axis=1)
         delta_act = float(np.mean(u_act[TILT]))
-        t_out = self.tilt.step(e_f[0], e_f[1], bT[0], bT[1], bd[0], bd[1], delta_act, th,
-                               float(cmd.euler_d_rad[1]))
+        t_out = self.tilt.step(e_f[0], e_f[1], bT[0], bT[1], bd[0], bd[1], float(u_act[THRUST].sum()),
+                               self.t_sum_max, delta_act, th, float(cmd.euler_d_rad[1]), float(v_c[0]))
         self.theta_support = t_out.theta_support_rad
 
         # 4. allocation of the remaining change (the tilt step's expected effect removed)

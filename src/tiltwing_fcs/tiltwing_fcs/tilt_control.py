@@ -6,10 +6,20 @@ the x-z body force error e = f_des - f_meas (N) is split over the two slow-but-s
 total thrust T_sum (column b_T = d f/d T_sum with the thrust spread evenly) and the common wing
 tilt delta (column b_delta = d f/d delta of both wings: thrust-line rotation plus the wing's
 aerodynamic share, from the onboard model's effectiveness), by damped least squares:
-    [dT, d_delta] = argmin |b_T dT + b_delta d_delta - e|^2 + lambda (dT^2 + (f_ref d_delta)^2).
+    [dT, d_delta] = argmin |b_T dT + b_delta d_delta - e|^2 + lambda (dT^2 + (f_ref d_delta)^2),
+with T_sum + dT kept in [0, T_sum,max] (at idle thrust, deceleration is the tilt's job alone),
+plus a weak pull w_s (delta + d_delta - delta_sched(v^C_x))^2 towards the level-flight trim tilt
+of the current speed (a preferred setting, like the allocation's): where thrust and tilt act along
+nearly the same line (wing near stall in transition), the force error no longer fixes the tilt and
+this term keeps it on the transition corridor instead of letting it stall on flaps.
 The thrust part is left to the allocation; the tilt part gives the thrust-line inclination the
 aircraft needs relative to the desired pitch theta_d (the wing incidence in C is theta + delta):
     iota_d = delta_actual + d_delta + (theta - theta_d).
+At low speed, where thrust carries the weight and the wing may be stalled (the local Newton step
+then sees thrust and tilt acting along one line and cannot find the corridor), the tilt step is
+blended smoothly (by v^C_x, from v_direction_full to v_direction_off) into the global direction
+law: point the thrust line along the propulsive share f_p = f_des - f_aero = e + T_sum x_W(delta),
+d_delta = atan2(-f_p,z, f_p,x) - delta. Both are feedback from the desired force direction.
 The tilt command is iota_d clipped to the 0..90 deg range and rate limited per step. Whatever the
 tilt cannot deliver (range end, rate limit) is handed to pitch (pitch-supported tilting, PCH-like):
     theta_support = k_ps clip(iota_d - delta_cmd, -theta_support_max, theta_support_max),
@@ -39,37 +49,83 @@ class TiltControl:
 
     def __init__(self, lo_rad: float, hi_rad: float, rate_radps: float, dt_s: float,
                  pitch_support_gain: float, pitch_support_max_rad: float, step_max_rad: float,
-                 f_ref_n: float):
+                 f_ref_n: float, schedule_v_mps, schedule_rad, schedule_weight: float,
+                 v_direction_full_mps: float, v_direction_off_mps: float):
         self.lo, self.hi = float(lo_rad), float(hi_rad)
         self.rate_step = float(rate_radps) * float(dt_s)
         self.k_ps = float(pitch_support_gain)
         self.sup_max = float(pitch_support_max_rad)
         self.step_max = float(step_max_rad)
         self.f_ref = float(f_ref_n)
+        self.sched_v = [float(v) for v in schedule_v_mps]
+        self.sched_d = [float(d) for d in schedule_rad]
+        if len(self.sched_v) != len(self.sched_d) or any(
+                b <= a for a, b in zip(self.sched_v, self.sched_v[1:])):
+            raise ValueError("tilt schedule: speeds must increase and match the tilts in number")
+        self.w_sched = float(schedule_weight)
+        self.v_dir_full, self.v_dir_off = float(v_direction_full_mps), float(v_direction_off_mps)
+        if not self.v_dir_off > self.v_dir_full:
+            raise ValueError("tilt: v_direction_off must be above v_direction_full")
         self.delta_cmd = self.hi
 
     def reset(self, delta_rad: float) -> None:
         self.delta_cmd = min(max(float(delta_rad), self.lo), self.hi)
 
+    def scheduled(self, v_x_mps: float) -> float:
+        """Preferred tilt (rad) at forward speed v_x (m/s): linear in the schedule, held at its ends."""
+        v, d = self.sched_v, self.sched_d
+        if v_x_mps <= v[0]:
+            return d[0]
+        for i in range(1, len(v)):
+            if v_x_mps <= v[i]:
+                f = (v_x_mps - v[i - 1]) / (v[i] - v[i - 1])
+                return d[i - 1] + f * (d[i] - d[i - 1])
+        return d[-1]
+
     def newton_tilt_step(self, e_x: float, e_z: float, bT_x: float, bT_z: float,
-                         bd_x: float, bd_z: float) -> float:
-        """d_delta (rad) of the damped least-squares split of the force error (module docstring)."""
-        fr = self.f_ref
-        lam = 1e-4
-        # normal equations of the 2x2 problem in (dT, f_ref d_delta), regularised
+                         bd_x: float, bd_z: float, t_sum: float, t_sum_max: float,
+                         d_pref: float) -> float:
+        """d_delta (rad) of the damped least-squares split of the force error (module docstring);
+        the total thrust stays in [0, t_sum_max]: if the split asks for more or less, the thrust
+        change is fixed at that bound and the tilt takes the remaining error alone. d_pref (rad) is
+        the step to the preferred (scheduled) tilt, weighted by schedule_weight."""
+        fr, lam, w = self.f_ref, 1e-4, self.w_sched
+        # normal equations in (dT, f_ref d_delta), regularised
         a11 = bT_x * bT_x + bT_z * bT_z + lam
         a12 = (bT_x * bd_x + bT_z * bd_z) / fr
-        a22 = (bd_x * bd_x + bd_z * bd_z) / (fr * fr) + lam
+        a22 = (bd_x * bd_x + bd_z * bd_z) / (fr * fr) + w
         r1 = bT_x * e_x + bT_z * e_z
-        r2 = (bd_x * e_x + bd_z * e_z) / fr
+        r2 = (bd_x * e_x + bd_z * e_z) / fr + w * fr * d_pref
         det = a11 * a22 - a12 * a12
+        d_t = (a22 * r1 - a12 * r2) / det
         d_scaled = (a11 * r2 - a12 * r1) / det
+        if not 0.0 <= t_sum + d_t <= t_sum_max:
+            d_t = min(max(t_sum + d_t, 0.0), t_sum_max) - t_sum
+            d_scaled = (r2 - a12 * d_t) / a22
         return max(-self.step_max, min(self.step_max, d_scaled / fr))
 
+    def direction_tilt_step(self, e_x: float, e_z: float, t_sum: float, delta: float) -> float:
+        """d_delta (rad) that points the thrust line along the propulsive share of the desired
+        force f_p = f_des - f_aero = e + T_sum x_W(delta); angles in [-pi/2, 3 pi/2)."""
+        fx = e_x + t_sum * math.cos(delta)
+        fz = e_z - t_sum * math.sin(delta)
+        ang = math.atan2(-fz, fx)
+        if ang < -0.5 * math.pi:
+            ang += 2.0 * math.pi
+        return ang - delta
+
     def step(self, e_x: float, e_z: float, bT_x: float, bT_z: float, bd_x: float, bd_z: float,
-             delta_actual_rad: float, theta_rad: float, theta_d_rad: float) -> TiltOutput:
-        """Tilt command and pitch support for the x-z force error (e_x, e_z) in B (N)."""
-        d_delta = self.newton_tilt_step(e_x, e_z, bT_x, bT_z, bd_x, bd_z)
+             t_sum: float, t_sum_max: float, delta_actual_rad: float, theta_rad: float,
+             theta_d_rad: float, v_x_mps: float) -> TiltOutput:
+        """Tilt command and pitch support for the x-z force error (e_x, e_z) in B (N), with the
+        current total thrust t_sum and its maximum (N) and the forward speed v^C_x (m/s)."""
+        d_pref = self.scheduled(v_x_mps) - delta_actual_rad
+        d_newton = self.newton_tilt_step(e_x, e_z, bT_x, bT_z, bd_x, bd_z, t_sum, t_sum_max, d_pref)
+        beta = min(max((self.v_dir_off - v_x_mps) / (self.v_dir_off - self.v_dir_full), 0.0), 1.0)
+        d_delta = d_newton
+        if beta > 0.0:
+            d_dir = self.direction_tilt_step(e_x, e_z, t_sum, delta_actual_rad)
+            d_delta = (1.0 - beta) * d_newton + beta * max(-self.step_max, min(self.step_max, d_dir))
         iota = delta_actual_rad + d_delta + (theta_rad - theta_d_rad)
         target = min(max(iota, self.lo), self.hi)
         prev = self.delta_cmd
