@@ -47,6 +47,7 @@ fdm:
       cm0: -0.02                # small nose-down moment of a mildly cambered section
       elevon_tau: 0.45          # 25 %-chord plain flap (thin-airfoil flap theory ~0.55, reduced for gaps)
       elevon_cm_per_rad: -0.35  # same flap theory, quarter-chord moment, reduced like tau
+      elevon_tau_stalled: 0.2   # a flap still turns separated flow a little (assumed ~40 % of tau)
 
     # ---- propellers: 4 per wing, numbered left tip to right tip, front wing 1-4, rear 5-8 ---------
     prop:
@@ -90,11 +91,11 @@ fdm:
       thrust_tau_s: 0.08        # motor + rotor spin-up time constant
       tilt_min_rad: 0.0         # 0 deg (cruise), sec:config
       tilt_max_rad: 1.5707963   # 90 deg (hover), sec:config
-      tilt_rate_radps: 0.5236   # 30 deg/s, tab:Vars
+      tilt_rate_radps: 0.5235988 # 30 deg/s, tab:Vars
       tilt_tau_s: 0.1
-      elevon_max_rad: 0.4363    # +-25 deg
-      elevon_rate_radps: 1.0472 # 60 deg/s, typical electromechanical servo
+      elevon_max_rad: 0.4363323 # +-25 deg
+      elevon_rate_radps: 1.0471976 # 60 deg/s, typical electromechanical servo
       elevon_tau_s: 0.05
       airbrake_max_rad: 1.5707963  # 0..90 deg, tab:Vars
-      airbrake_rate_radps: 0.5236  # 30 deg/s, tab:Vars
+      airbrake_rate_radps: 0.5235988 # 30 deg/s, tab:Vars
       airbrake_tau_s: 0.1

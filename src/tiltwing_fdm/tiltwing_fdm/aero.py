@@ -24,8 +24,9 @@ class AeroCoeffs(NamedTuple):
     k_induced: float     # 1 / (pi e AR)
     cd90: float
     cm0: float
-    tau_e: float         # elevon: d alpha_eff / d delta_e
+    tau_e: float         # elevon: d alpha_eff / d delta_e, attached flow
     cm_e: float          # d C_m / d delta_e, 1/rad
+    tau_e_stalled: float  # elevon: d alpha_eff / d delta_e on the flat-plate part
 
     @staticmethod
     def from_vehicle(v) -> "AeroCoeffs":
@@ -33,25 +34,28 @@ class AeroCoeffs(NamedTuple):
         return AeroCoeffs(v.cl_alpha_per_rad, p["aero.alpha0_rad"], p["aero.alpha_stall_rad"],
                           p["aero.stall_blend_rad"], p["aero.cd0"],
                           1.0 / (math.pi * p["aero.oswald"] * v.aspect_ratio), p["aero.cd90"],
-                          p["aero.cm0"], p["aero.elevon_tau"], p["aero.elevon_cm_per_rad"])
+                          p["aero.cm0"], p["aero.elevon_tau"], p["aero.elevon_cm_per_rad"],
+                          p["aero.elevon_tau_stalled"])
 
 
 def coefficients(alpha: float, delta_e: float, c: AeroCoeffs) -> tuple[float, float, float]:
     """(C_L, C_D, C_m) at angle of attack alpha (rad, any value in -pi..pi) and elevon delta_e (rad).
 
     Attached: C_L = a (alpha - alpha0 + tau delta_e), C_D = cd0 + k C_L^2, C_m = cm0 + cm_e delta_e.
-    Flat plate: C_L = cd90/2 sin(2 alpha), C_D = cd0 + cd90 sin^2 alpha, C_m = cm0 - cd90/4 sin alpha.
+    Flat plate at a_f = alpha + tau_s delta_e: C_L = cd90/2 sin(2 a_f), C_D = cd0 + cd90 sin^2 a_f,
+    C_m = cm0 - cd90/4 sin a_f (the elevon still turns the flow of a stalled strip, less).
     Weight of the flat plate s = (1 + tanh((alpha^2 - alpha_s^2) / (2 alpha_s blend))) / 2: smooth in
     alpha, even, and the same at -pi and pi, so coefficients are continuous around the circle.
     """
-    cla, a0, als, blend, cd0, k, cd90, cm0, tau, cme = c
+    cla, a0, als, blend, cd0, k, cd90, cm0, tau, cme, tau_s = c
     x = (alpha * alpha - als * als) / (2.0 * als * blend)
     s = 0.5 * (1.0 + math.tanh(x)) if x < 40.0 else 1.0
-    sa = math.sin(alpha)
+    af = alpha + tau_s * delta_e
+    sa = math.sin(af)
     cl_a = cla * (alpha - a0 + tau * delta_e)
     cd_a = cd0 + k * cl_a * cl_a
     cm_a = cm0 + cme * delta_e
-    cl_f = cd90 * sa * math.cos(alpha)
+    cl_f = cd90 * sa * math.cos(af)
     cd_f = cd0 + cd90 * sa * sa
     cm_f = cm0 - 0.25 * cd90 * sa
     t = 1.0 - s
@@ -77,13 +81,14 @@ def strip_force_w(u_f: float, w_f: float, u_slip: float, eta: float, delta_e: fl
     qs = 0.5 * rho * area * (eta * (us * us + w2) + (1.0 - eta) * (u_f * u_f + w2))
     alpha = math.atan2(w_f, u_e)
     # coefficients(alpha, delta_e, c), inlined (this is the model's innermost loop)
-    cla, a0, als, blend, cd0, ki, cd90, cm0, tau, cme = c
+    cla, a0, als, blend, cd0, ki, cd90, cm0, tau, cme, tau_s = c
     x = (alpha * alpha - als * als) / (2.0 * als * blend)
     s = 0.5 * (1.0 + math.tanh(x)) if x < 40.0 else 1.0
     t = 1.0 - s
-    sa = math.sin(alpha)
+    af = alpha + tau_s * delta_e
+    sa = math.sin(af)
     cl_a = cla * (alpha - a0 + tau * delta_e)
-    cl = t * cl_a + s * cd90 * sa * (u_e / math.sqrt(ve2))
+    cl = t * cl_a + s * cd90 * sa * math.cos(af)
     cd = cd0 + t * ki * cl_a * cl_a + s * cd90 * sa * sa
     cm = cm0 + t * cme * delta_e - s * 0.25 * cd90 * sa
     k = qs / math.sqrt(ve2)

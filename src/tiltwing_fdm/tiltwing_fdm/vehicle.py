@@ -47,6 +47,7 @@ _VEHICLE_PARAMS = [
     P("aero.cm0", -0.02, -0.2, 0.2, "", "section pitching moment about the quarter chord"),
     P("aero.elevon_tau", 0.45, 0.0, 1.0, "", "elevon effectiveness: d alpha_eff / d delta_e"),
     P("aero.elevon_cm_per_rad", -0.35, -2.0, 0.0, "1/rad", "d C_m / d delta_e of the section"),
+    P("aero.elevon_tau_stalled", 0.2, 0.0, 1.0, "", "elevon effectiveness d alpha_eff / d delta_e on the stalled (flat-plate) part"),
     # propellers
     P("prop.y_m", [-2.325, -0.775, 0.775, 2.325], -10.0, 10.0, "m", "spanwise hub positions on each wing, left tip to right tip", length=4),
     P("prop.radius_m", 0.7, 0.1, 3.0, "m", "propeller radius"),
