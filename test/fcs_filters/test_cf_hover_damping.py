@@ -73,3 +73,22 @@ def test_above_threshold_only_delta_zero_is_an_equilibrium():
     assert hd.r == 25.0                              # released stick in cruise: speed kept
     hd.step(K_EFF * -0.1, 1.0)
     assert hd.r == pytest.approx(24.5)
+
+
+@pytest.mark.parametrize("delta", [-0.5, 0.3, 0.6])
+def test_phase_portrait_through_the_reference_model_ends_at_the_equilibrium(delta):
+    """fig:hover_damping_portrait: (sigma_ref, sigma_dot_ref) of the forward filter through the
+    limited second-order reference model (eq:pt2_filter) ends at (K_eff delta / K_zeta, 0)."""
+    ref_mod = pytest.importorskip("tiltwing_fcs.reference_model")
+    from tiltwing_fcs.command_filter.forward import ForwardFilter
+
+    f = ForwardFilter(5.0, -2.5, 0.7, 3.0, 10.0, -5.0, 70.0)
+    f.reset(0.0)
+    ref = ref_mod.LimitedSecondOrder(1.2, 0.9, 0.01, -5.0, 70.0, -2.5, 5.0, -5.0, 5.0)
+    ref.reset([0.0])
+    for _ in range(4000):
+        v_d, vdot_d = f.step(delta, 1.0, 0.01)
+        out = ref.step([v_d], [vdot_d])
+    k_eff = 5.0 if delta >= 0 else 2.5
+    assert out.sigma[0] == pytest.approx(k_eff * delta / K_ZETA, abs=1e-3)
+    assert out.sigma_dot[0] == pytest.approx(0.0, abs=1e-4)
