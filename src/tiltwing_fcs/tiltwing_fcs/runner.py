@@ -32,13 +32,15 @@ def _numeric_fields(cls) -> list[str]:
 def run_closed_loop(commander: Callable[[float, object], FilterOutput], t_end_s: float,
                     controller: Controller | None = None, model: TiltwingModel | None = None,
                     vehicle=None, dt_s: float = 0.01, reset: dict | None = None,
-                    controller_params: dict | None = None, log: bool = True) -> dict:
+                    controller_params: dict | None = None, log: bool = True,
+                    stop: Callable[[float, object], bool] | None = None) -> dict:
     """Run the loop for t_end_s seconds and return the logged trajectory (module docstring).
 
     controller/model may be passed already built (their dt must equal dt_s); otherwise they are
     built from ``vehicle`` (default: load_vehicle()). ``reset`` (keyword arguments of
     TiltwingModel.reset) re-initialises the model first; the controller is always reset to the
-    model's outputs at the start.
+    model's outputs at the start. ``stop(t_s, outputs) -> bool``, checked after every step, ends
+    the run early (the step that made it true is logged).
     """
     if vehicle is None:
         vehicle = controller.vehicle if controller is not None else (
@@ -76,6 +78,8 @@ def run_closed_loop(commander: Callable[[float, object], FilterOutput], t_end_s:
                     rows[prefix + k].append(v.copy() if isinstance(v, np.ndarray) else v)
         model.step(u)
         y = model.outputs()
+        if stop is not None and stop(model.t_s, y):
+            break
     keep_lists = {"status.saturated", "status.solver_status_text"}
     return {k: (v if k in keep_lists else np.array(v)) for k, v in rows.items()}
 

@@ -110,8 +110,8 @@ def summarize(s: dict[str, np.ndarray], segments=()) -> MissionSummary:
     on = s["state.on_ground"] > 0.5
     airborne = ~on & (s["state.h_hat"] > 0.5)
     if airborne.any():
-        out.max_abs_beta_rad = float(np.max(np.abs(s["state.beta"][airborne & (s["state.v_c_x"] > 20.0)],
-                                                   initial=0.0)))
+        fast = airborne & (s["state.v_c_x"] > 20.0)
+        out.max_abs_beta_rad = float(np.max(np.abs(s["state.beta"][fast]), initial=0.0))
         first_air = int(np.argmax(~on))
         out.liftoff_t_s = float(t[first_air])
         later = np.nonzero(on[first_air:])[0]
@@ -121,3 +121,27 @@ def summarize(s: dict[str, np.ndarray], segments=()) -> MissionSummary:
             out.touchdown_v_down_mps = float(s["state.v_n_z"][max(k - 1, 0)])
             out.touchdown_v_gnd_mps = float(s["state.v_gnd"][max(k - 1, 0)])
     return out
+
+
+def series_from_trajectory(traj: dict) -> dict[str, np.ndarray]:
+    """The same series as :func:`series_from_bag`, from an in-process runner trajectory
+    (tiltwing_fcs.runner / tiltwing_tools.sim_chain), so plots and summaries treat both alike."""
+    t = np.asarray(traj["t"], dtype=float)
+    v, e, n = traj["y.v_c_mps"], traj["y.euler_rad"], traj["y.n_b"]
+    s = {"state.t_s": t, "state.v_c_x": v[:, 0], "state.v_c_y": v[:, 1], "state.v_c_z": v[:, 2],
+         "state.h": traj["y.altitude_m"], "state.phi": e[:, 0], "state.theta": e[:, 1], "state.psi": e[:, 2],
+         "state.n_x": n[:, 0], "state.n_y": n[:, 1], "state.n_z": n[:, 2], "state.v_n_z": traj["y.v_n_mps"][:, 2],
+         "state.v_gnd": traj["y.v_gnd_mps"], "state.on_ground": traj["y.on_ground"].astype(float),
+         "state.phase": traj["y.phase"].astype(float), "state.beta": traj["y.beta_rad"],
+         "state.h_hat": traj["y.h_hat_m"], "state.seq": traj["y.seq"].astype(float),
+         "cmd.t_s": t, "cmd.v_c_x": traj["cmd.v_c_d_mps"][:, 0], "cmd.h": traj["cmd.h_com_m"],
+         "cmd.phi": traj["cmd.euler_d_rad"][:, 0], "cmd.psi": traj["cmd.euler_d_rad"][:, 2],
+         "cmd.v_c_z": traj["cmd.v_c_d_mps"][:, 2], "cmd.phase": traj["cmd.phase"].astype(float)}
+    stick = traj.get("stick.stick")
+    if stick is not None and len(stick):
+        ts = np.asarray(traj["stick.t"], dtype=float)
+        s.update({"stick.t_s": ts, "stick.dx": stick[:, 0], "stick.dy": stick[:, 1], "stick.dz": stick[:, 2],
+                  "stick.dh": stick[:, 3]})
+    else:
+        s.update({k: np.zeros(0) for k in ("stick.t_s", "stick.dx", "stick.dy", "stick.dz", "stick.dh")})
+    return {k: np.asarray(val, dtype=float) for k, val in s.items()}

@@ -1,0 +1,135 @@
+"""The whole piloted chain in one process, no DDS: pilot -> active stick -> command filter ->
+controller -> flight dynamics, with the same cores and parameter files as the ROS graph.
+
+Per step k, in the order of the lockstep graph: the pilot's hand input for the outputs y_k, the
+active stick's cue (from y_k and the previous command's forward acceleration) and deflection,
+the command filter's FilterOutput, then the controller and the model (tiltwing_fcs.runner).
+Used for batch runs, the closed-loop mission tests and the graph-versus-runner comparison.
+"""
+from __future__ import annotations
+
+import argparse
+import sys
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+from force_feedback.active_stick import ACTIVE_STICK_SCHEMA, ActiveStick
+from pilot_interface.mission_script import ScriptedPilot, load_mission
+from tiltwing_common.params import find_params_dir, load_params_file
+from tiltwing_fcs.command_filter import COMMAND_FILTER_SCHEMA, CommandFilter
+from tiltwing_fcs.controller import CONTROLLER_SCHEMA, Controller
+from tiltwing_fcs.runner import run_closed_loop
+from tiltwing_fdm.model import TiltwingModel
+from tiltwing_fdm.vehicle import load_vehicle
+
+
+@dataclass
+class ChainParams:
+    """Validated parameters of every stage, from the files in ``params/``."""
+
+    vehicle: object
+    controller: dict
+    command_filter: dict
+    active_stick: dict
+
+    @classmethod
+    def from_dir(cls, params_dir: str | Path | None = None) -> "ChainParams":
+        d = Path(params_dir or find_params_dir())
+        return cls(vehicle=load_vehicle(d / "aircraft.yaml"),
+                   controller=load_params_file(d / "controller.yaml", CONTROLLER_SCHEMA),
+                   command_filter=load_params_file(d / "command_filter.yaml", COMMAND_FILTER_SCHEMA),
+                   active_stick=load_params_file(d / "force_feedback.yaml", ACTIVE_STICK_SCHEMA))
+
+
+@dataclass
+class PilotedCommander:
+    """pilot(t, y) -> hand; active stick -> deflections; command filter -> FilterOutput.
+
+    ``pilot`` is any object with step(t_s, outputs) -> HandInput (ScriptedPilot, or a test's own).
+    The stick and heave values that reach the command filter are logged in ``log``.
+    """
+
+    pilot: object
+    stick: ActiveStick
+    command_filter: CommandFilter
+    log: dict = field(default_factory=lambda: {"t": [], "stick": [], "zero_point": [], "resistance": []})
+    _vdot_x_cmd: float = 0.0
+
+    def __call__(self, t_s: float, y):
+        hand = self.pilot.step(t_s, y)
+        st = self.stick.step(hand, float(y.v_c_mps[0]), float(y.euler_rad[0]), self._vdot_x_cmd)
+        stick4 = (*st.stick.deflection, st.stick.dh)
+        cmd = self.command_filter.step(stick4, y, released=False)
+        self._vdot_x_cmd = float(cmd.v_c_dot_d_mps2[0])
+        self.log["t"].append(t_s)
+        self.log["stick"].append(stick4)
+        self.log["zero_point"].append(list(st.zero_point))
+        self.log["resistance"].append(list(st.resistance))
+        return cmd
+
+
+def build_chain(pilot, params: ChainParams | None = None, dt_s: float = 0.01):
+    """(commander, controller, model) for one piloted run at step dt_s."""
+    params = params or ChainParams.from_dir()
+    stick = ActiveStick(params.active_stick, dt_s)
+    cf = CommandFilter(params.command_filter, dt_s)
+    commander = PilotedCommander(pilot, stick, cf)
+    return commander, Controller(params.vehicle, params.controller, dt_s), TiltwingModel(params.vehicle, dt_s)
+
+
+def fly(pilot, t_end_s: float, params: ChainParams | None = None, dt_s: float = 0.01,
+        reset: dict | None = None, stop=None) -> dict:
+    """Fly ``pilot`` for up to t_end_s seconds; returns the runner's trajectory plus 'stick.*'.
+
+    ``stop(t_s, outputs) -> bool`` ends the run early (for example when a mission is complete).
+    """
+    commander, controller, model = build_chain(pilot, params, dt_s)
+    traj = run_closed_loop(commander, t_end_s, controller=controller, model=model, dt_s=dt_s,
+                           reset=reset, stop=stop)
+    for key, rows in commander.log.items():
+        traj[f"stick.{key}"] = np.array(rows)
+    return traj
+
+
+def fly_mission(path: str | Path | None = None, t_end_s: float = 900.0, params: ChainParams | None = None,
+                dt_s: float = 0.01) -> tuple[dict, ScriptedPilot]:
+    """Fly a mission script (default: the paper mission) until it ends; (trajectory, pilot)."""
+    path = path or Path(find_params_dir()) / "missions" / "paper_mission.yaml"
+    pilot = ScriptedPilot(load_mission(path))
+    traj = fly(pilot, t_end_s, params, dt_s, stop=lambda t, y: pilot.progress.done)
+    return traj, pilot
+
+
+def main(argv=None) -> int:
+    p = argparse.ArgumentParser(prog="tiltwing sim", description="Fly a mission in one process, without DDS "
+                                "(the same cores and parameter files as the ROS graph), and print its summary.")
+    p.add_argument("--mission", type=Path, default=None, help="mission script (default: the paper mission)")
+    p.add_argument("--rate-hz", type=float, default=100.0, help="integration and control rate, Hz")
+    p.add_argument("--max-sim-time", type=float, default=900.0, metavar="S", help="simulated seconds at most")
+    p.add_argument("--plot", type=Path, default=None, help="write the fig:results_sim panels to this PNG")
+    opts = p.parse_args(argv)
+    import time
+
+    from .mission_series import series_from_trajectory, summarize
+
+    t0 = time.perf_counter()
+    traj, pilot = fly_mission(opts.mission, opts.max_sim_time, dt_s=1.0 / opts.rate_hz)
+    wall = time.perf_counter() - t0
+    series = series_from_trajectory(traj)
+    summary = summarize(series, [(n, True, t) for n, t in pilot.progress.reached])
+    print(f"{pilot.progress.message or 'mission not complete'}; {traj['t'][-1]:.1f} s simulated in "
+          f"{wall:.1f} s wall ({traj['t'][-1] / wall:.0f}x real time)")
+    print("\n".join(summary.lines()))
+    for msg in pilot.progress.timeouts:
+        print(msg)
+    if opts.plot:
+        from .plot import plot_series
+
+        print(f"wrote {plot_series(series, opts.plot, title='tiltwing: in-process mission')}")
+    return 0 if pilot.progress.done and not pilot.progress.failed else 1
+
+
+if __name__ == "__main__":
+    sys.exit(main())
