@@ -19,7 +19,7 @@ active_stick:
       mass_kg: 0.2            # equivalent grip mass per full deflection
       stiffness_max_n: 40.0   # spring stiffness at resistance 1, N per full deflection
       damping_ratio: 0.7      # released stick returns to delta_0 with this damping
-      grip_stiffness_n: 400.0 # hand grip when holding a position
+      grip_stiffness_n: 2000.0  # hand grip holding a position: 2 % give against the full spring
       grip_damping_ratio: 0.7
       heave_threshold: 0.5
     evdev:

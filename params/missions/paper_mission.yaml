@@ -42,10 +42,10 @@ segments:
     heave: 0
     duration_s: 10.0
 
-  - name: coordinated_turn           # 90 deg right turn; the roll-out adds a few degrees
+  - name: coordinated_turn           # 90 deg right turn; the roll-out adds about 3 deg
     hand: {x: 0.0, y: 0.5, z: 0.0}
     heave: 0
-    until: "psi turned 80 deg"
+    until: "psi turned 87 deg"
     timeout_s: 90
 
   - name: roll_out

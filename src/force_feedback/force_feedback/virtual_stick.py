@@ -38,7 +38,7 @@ STICK_SCHEMA = Schema("active_stick", [
           "equivalent grip mass referred to a full deflection (N s^2 per unit deflection)"),
     Param("stick.stiffness_max_n", 40.0, 0.01, 1e5, "N", "spring stiffness at resistance 1, N per full deflection"),
     Param("stick.damping_ratio", 0.7, 0.0, 10.0, "", "damping ratio zeta of the released stick"),
-    Param("stick.grip_stiffness_n", 400.0, 0.01, 1e7, "N", "hand grip stiffness in MODE_POSITION, N per full deflection"),
+    Param("stick.grip_stiffness_n", 2000.0, 0.01, 1e7, "N", "hand grip stiffness in MODE_POSITION, N per full deflection"),
     Param("stick.grip_damping_ratio", 0.7, 0.0, 10.0, "", "grip damping ratio zeta_g (c_g = 2 zeta_g sqrt(k_g m))"),
     Param("stick.heave_threshold", 0.5, 0.01, 1.0, "", "|dh| from which the heave switch leaves its centre"),
 ])
