@@ -1,0 +1,78 @@
+"""``tiltwing params check [FILE...]``: validate parameter files against every node's schema.
+
+Each shipped file in ``params/`` belongs to known nodes; each node's schema lives in its own
+package's pure core. A file given on the command line is checked for every node section it has.
+Errors name the file, the key and the allowed range (tiltwing_common.params).
+"""
+from __future__ import annotations
+
+import argparse
+import importlib
+import sys
+from pathlib import Path
+
+from tiltwing_common.params import ParamError, find_params_dir, load_params_file, read_params_section
+
+# node name -> "module:SCHEMA"
+NODE_SCHEMAS = {
+    "fdm": "tiltwing_fdm.vehicle:FDM_SCHEMA",
+    "controller": "tiltwing_fcs.controller:CONTROLLER_SCHEMA",
+    "command_filter": "tiltwing_fcs.command_filter:COMMAND_FILTER_SCHEMA",
+    "active_stick": "force_feedback.active_stick:ACTIVE_STICK_SCHEMA",
+    "scripted_pilot": "pilot_interface.pilot_schema:SCRIPTED_SCHEMA",
+    "joy_pilot": "pilot_interface.pilot_schema:JOY_SCHEMA",
+    "joystick_pilot": "pilot_interface.pilot_schema:JOYSTICK_SCHEMA",
+    "keyboard_pilot": "pilot_interface.pilot_schema:KEYBOARD_SCHEMA",
+    "recorder": "tiltwing_tools.recorder_node:SCHEMA",
+}
+# shipped file -> the nodes it configures
+SHIPPED = {
+    "aircraft.yaml": ["fdm"],
+    "controller.yaml": ["controller"],
+    "command_filter.yaml": ["command_filter"],
+    "force_feedback.yaml": ["active_stick"],
+    "pilot.yaml": ["scripted_pilot", "joy_pilot", "joystick_pilot", "keyboard_pilot"],
+}
+
+
+def schema_of(node: str):
+    module, attr = NODE_SCHEMAS[node].split(":")
+    return getattr(importlib.import_module(module), attr)
+
+
+def check_file(path: Path, nodes=None) -> list[str]:
+    """Nodes validated in ``path``; raises ParamError on the first bad key or value."""
+    if nodes is None:
+        nodes = [n for n in NODE_SCHEMAS if read_params_section(path, n)]
+        if not nodes:
+            raise ParamError(f"{path}: configures none of the nodes {', '.join(NODE_SCHEMAS)}")
+    for node in nodes:
+        if not read_params_section(path, node):
+            raise ParamError(f"{path}: has no section '{node}: ros__parameters:'")
+        load_params_file(path, schema_of(node))
+    return list(nodes)
+
+
+def main(argv=None) -> int:
+    p = argparse.ArgumentParser(prog="tiltwing params check", description=__doc__,
+                                formatter_class=argparse.RawDescriptionHelpFormatter)
+    p.add_argument("files", nargs="*", type=Path, help="parameter files (default: every shipped file in params/)")
+    opts = p.parse_args(argv)
+    if opts.files:
+        jobs = [(f, None) for f in opts.files]
+    else:
+        d = Path(find_params_dir())
+        jobs = [(d / name, nodes) for name, nodes in SHIPPED.items()]
+    bad = 0
+    for path, nodes in jobs:
+        try:
+            done = check_file(path, nodes)
+            print(f"ok     {path}: {', '.join(done)}")
+        except ParamError as exc:
+            bad += 1
+            print(f"error  {exc}", file=sys.stderr)
+    return 1 if bad else 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
