@@ -69,7 +69,7 @@ def test_envelope_limits_hold_under_random_sticks_and_states():
         stick = rng.choice([-1.0, 1.0], 4) if k % 400 < 200 else rng.uniform(-1, 1, 4)
         c = f.step(stick, o)
         assert P["phase.v_min_mps"] <= c.v_c_d_mps[0] <= P["phase.v_max_mps"]
-        assert abs(c.v_c_d_mps[1]) <= P["lateral.v_y_max_mps"] + P["position_hold.v_max_mps"]
+        assert abs(c.v_c_d_mps[1]) <= P["lateral.v_y_max_mps"]
         assert abs(c.v_c_d_mps[2]) <= P["altitude.v_z_max_mps"]
         assert P["forward.vdot_min_mps2"] - 1e-9 <= c.v_c_dot_d_mps2[0] <= P["forward.vdot_max_mps2"] + 1e-9
         assert abs(c.v_c_dot_d_mps2[1]) <= P["lateral.vdot_y_max_mps2"] + 1e-9
@@ -115,6 +115,9 @@ def test_position_hold_off_by_default_and_pulls_back_when_enabled():
         assert c.v_c_d_mps[1] - f.lateral.v_y_d == pytest.approx(expected[1])
     c = f.step([0.5, 0, 0, 0], outputs(r=(-2.0, 1.0), psi=psi))    # stick moved: hold dropped
     assert f.hold.r_hold is None
+    for _ in range(10):                        # back inside the dead zone, low-pass still decaying
+        c = f.step([0.05, -0.08, 0, 0], outputs(r=(-2.0, 1.0), psi=psi))
+    assert 0.0 < c.stick_conditioned[0] and f.hold.r_hold is not None
 
 
 def test_channel_modes_of_the_inceptor_assignment():

@@ -108,27 +108,28 @@ class CommandFilter:
             cond = self.cond.step(raw, dt)
             dx, dy, dz, dh = (float(c) for c in cond)
         v = np.asarray(outputs.v_c_mps, dtype=float)
-        phi, _, psi = (float(a) for a in outputs.euler_rad)
+        psi = float(outputs.euler_rad[2])
         tilt = float(np.mean(np.asarray(outputs.actuators, dtype=float)[TILT]))
         eta = funnel_eta(max(0.0, float(outputs.h_hat_m)), p["funnel.h_f_m"])
 
         v_x_d, vdot_x_d = self.forward.step(dx, eta, dt)
         v_z_d, vdot_z_d = self.altitude.step(dh, eta, vdot_x_d, outputs.altitude_m, outputs.h_hat_m,
                                              v[2], dt)
-        hold_active = (p["position_hold.enabled"] and dx == 0.0 and dy == 0.0
-                       and self.forward.damped() and v[0] <= p["phase.v_ht_mps"])
+        centred = released or bool(np.all(np.abs(raw[:2]) <= p["stick.dead_zone"]))
+        hold_active = (p["position_hold.enabled"] and centred and self.forward.damped()
+                       and v[0] <= p["phase.v_ht_mps"])
         dv = self.hold.step(hold_active, outputs.r_n_m, psi, v[:2])
         phi_d = self.lateral.step(dy, eta, v[0], v[1], vdot_z_d, dt, v_y_offset=float(dv[1]))
         beta_k = wind_correction_angle(psi, outputs.beta_rad, outputs.chi_rad)
         psi_d, psi_dot_d = self.yaw.step(dz, v[0], beta_k, self.lateral.psi_dot_c, dt)
 
-        phi_dot_max = p["limits.phi_dot_max_radps"]
+        phi_dot_max, v_y_max = p["limits.phi_dot_max_radps"], p["lateral.v_y_max_mps"]
         phi_dot_d = 0.0 if self._phi_prev is None else (phi_d - self._phi_prev) / dt
         self._phi_prev = phi_d
         return FilterOutput(
             t_s=float(outputs.t_s),
             v_c_d_mps=np.array([min(max(v_x_d + dv[0], p["phase.v_min_mps"]), p["phase.v_max_mps"]),
-                                self.lateral.v_y_d + dv[1], v_z_d]),
+                                min(max(self.lateral.v_y_d + dv[1], -v_y_max), v_y_max), v_z_d]),
             v_c_dot_d_mps2=np.array([vdot_x_d, self.lateral.v_y_d_dot, vdot_z_d]),
             euler_d_rad=np.array([phi_d, 0.0, psi_d]),
             euler_dot_d_radps=np.array([min(max(phi_dot_d, -phi_dot_max), phi_dot_max), 0.0, psi_dot_d]),
