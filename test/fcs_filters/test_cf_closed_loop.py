@@ -111,3 +111,16 @@ def test_full_forward_stick_from_hover_reaches_cruise_without_command_jumps():
     assert v_d[kink - 1] <= P["phase.v_ht_mps"] < v_d[kink]
     # elsewhere its jerk stays below max(K_omega K_zeta, k_envelope) vdot_max ~ 5.25 m/s^3
     assert np.max(np.delete(dvdot, kink)) < 6.0 * DT
+
+
+def test_full_aft_stick_from_cruise_decelerates_into_backward_hover_then_release_stops():
+    r = fly(50.0, [-1.0, 0.0, 0.0, 0.0], 25.0, 40.0)
+    k = r["k_release"]
+    v_x = r["y.v_c_mps"][:, 0]
+    assert np.min(v_x[:k]) < -3.0                                          # backward flight reached
+    assert np.all(r["cmd.v_c_d_mps"][:k, 0] >= P["phase.v_min_mps"])
+    assert np.all(np.diff(r["cmd.phase"][:k]) <= 0) and r["cmd.phase"][k] == HOVER
+    s = slice(int(0.5 / DT), k)               # entering hover damping from above: no jump at all
+    assert np.max(np.abs(np.diff(r["cmd.v_c_dot_d_mps2"][s, 0]))) < 6.0 * DT
+    assert np.all(np.abs(r["y.v_c_mps"][-1]) < 0.1)
+    assert spread(last(r, "y.altitude_m", 40.0)) < 1.0
