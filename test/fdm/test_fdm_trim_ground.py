@@ -129,3 +129,21 @@ def test_actuator_dynamics_rate_limit_and_bandwidth(veh):
         m.step(cmd)
     frac = (m.u_actual[10] - e0) / (cmd[10] - e0)
     assert frac == pytest.approx(1 - math.exp(-0.05 / veh.p["act.elevon_tau_s"]), rel=1e-9)
+
+
+def test_aligned_tilt_option_moves_both_wings_to_the_mean(veh):
+    aligned = veh.replace(**{"wing.tilt_aligned": True})
+    tr = trim_hover(aligned)
+    for v, expect_equal in ((aligned, True), (veh, False)):
+        m = TiltwingModel(v, 0.01)
+        m.reset(r_n_m=(0, 0, -100.0), u=tr.u)
+        cmd = tr.u.copy()
+        cmd[8], cmd[9] = math.radians(80.0), math.radians(60.0)
+        for _ in range(200):
+            m.step(cmd)
+        if expect_equal:
+            assert m.u_actual[8] == pytest.approx(math.radians(70.0), abs=1e-6)
+            assert m.u_actual[9] == pytest.approx(m.u_actual[8], abs=1e-12)
+        else:
+            assert m.u_actual[8] == pytest.approx(math.radians(80.0), abs=1e-3)
+            assert m.u_actual[9] == pytest.approx(math.radians(60.0), abs=1e-3)

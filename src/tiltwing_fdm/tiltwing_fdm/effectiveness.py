@@ -7,8 +7,9 @@ actual actuators u, and B = d nu / d u (5 x 15, layout of tiltwing_fdm.layout).
 The model's structure keeps this cheap: thrust T_i acts only through station i (its thrust line,
 reaction torque and the slipstream over its own strip), a tilt only through the 4 stations of its
 wing, an elevon only through the 2 stations of its half wing, the air brake only through the
-airframe term. Each column is a one-sided difference of just those terms (32 station
-evaluations instead of 15 evaluations of the whole model).
+airframe term. Thrust-line loads are linear in T (exact column); the rest of each column is a
+one-sided difference of just the affected strips (24 strip evaluations in all, instead of 15
+evaluations of the whole model).
 """
 from __future__ import annotations
 
@@ -27,28 +28,42 @@ def pseudo_control_effectiveness(x12, u_actual, vehicle) -> tuple[np.ndarray, np
     u = [float(v) for v in u_actual]
     ub, vb, wb, p, q, r = x[6:12]
     rho = density(-x[2])
-    tilt = (u[8], u[9])
     st = fm.stations
+    strip = fm.strip_loads
+    sub = lambda a, b: [ai - bi for ai, bi in zip(a, b)]  # noqa: E731
 
-    def station(i, thrust=None, d=None, de=None):
-        return fm.station(i, ub, vb, wb, p, q, r, rho, u[i] if thrust is None else thrust,
-                          tilt[st[i][4]] if d is None else d, u[10 + st[i][5]] if de is None else de)
-
-    base = [station(i) for i in range(8)]
+    setups, thrust_loads, strips = [], [], []
+    for i, s in enumerate(st):
+        sp, tl = fm.station_setup(i, u[i], u[8 + s[4]], u[10 + s[5]])
+        setups.append(sp)
+        thrust_loads.append(tl)
+        strips.append(strip(sp, ub, vb, wb, p, q, r, rho))
     af = fm.airframe(ub, vb, wb, p, q, r, rho, u[14])
-    nu = np.array([af[0], af[2], af[3], af[4], af[5]]) + np.sum(base, axis=0)
-    B = np.zeros((5, 15))
-    for i in range(8):
-        B[:, i] = (np.array(station(i, thrust=u[i] + _H_THRUST_N)) - base[i]) / _H_THRUST_N
+    nu = np.array([af[0], af[2], af[3], af[4], af[5]]) + np.sum(thrust_loads, axis=0) + np.sum(strips, axis=0)
+
+    cols = []
+    two_a = 2.0 * fm.disc
+    for i, s in enumerate(st):
+        # thrust line and reaction torque are linear in T; the slipstream over strip i is not
+        unit = fm.station_setup(i, 1.0, u[8 + s[4]], u[10 + s[5]])[1]
+        sp = setups[i][:7] + ((u[i] + _H_THRUST_N) / two_a, setups[i][8])
+        d = sub(strip(sp, ub, vb, wb, p, q, r, rho), strips[i])
+        cols.append([a + b / _H_THRUST_N for a, b in zip(unit, d)])
     for w in range(2):
-        members = [i for i in range(8) if st[i][4] == w]
-        d = tilt[w] + _H_ANGLE_RAD
-        B[:, 8 + w] = sum(np.array(station(i, d=d)) - base[i] for i in members) / _H_ANGLE_RAD
+        tot = [0.0] * 5
+        for i, s in enumerate(st):
+            if s[4] == w:
+                sp, tl = fm.station_setup(i, u[i], u[8 + w] + _H_ANGLE_RAD, u[10 + s[5]])
+                sl = strip(sp, ub, vb, wb, p, q, r, rho)
+                tot = [t + (a + b - c - e) for t, a, b, c, e in zip(tot, tl, sl, thrust_loads[i], strips[i])]
+        cols.append([t / _H_ANGLE_RAD for t in tot])
     for k in range(4):
-        members = [i for i in range(8) if st[i][5] == k]
-        de = u[10 + k] + _H_ANGLE_RAD
-        B[:, 10 + k] = sum(np.array(station(i, de=de)) - base[i] for i in members) / _H_ANGLE_RAD
+        tot = [0.0] * 5
+        for i, s in enumerate(st):
+            if s[5] == k:
+                sp = setups[i][:8] + (u[10 + k] + _H_ANGLE_RAD,)
+                tot = [t + d for t, d in zip(tot, sub(strip(sp, ub, vb, wb, p, q, r, rho), strips[i]))]
+        cols.append([t / _H_ANGLE_RAD for t in tot])
     af2 = fm.airframe(ub, vb, wb, p, q, r, rho, u[14] + _H_ANGLE_RAD)
-    B[:, 14] = (np.array([af2[0], af2[2], af2[3], af2[4], af2[5]])
-                - np.array([af[0], af[2], af[3], af[4], af[5]])) / _H_ANGLE_RAD
-    return nu, B
+    cols.append([(af2[j] - af[j]) / _H_ANGLE_RAD for j in (0, 2, 3, 4, 5)])
+    return nu, np.array(cols).T

@@ -144,26 +144,26 @@ class TiltwingModel:
         R = rotation_nb(x[3], x[4], x[5])
         f, m, on_ground = self.fm.loads(x, self._u, R, self._setup)
         xd = self.rb.derivative(x, f, m, R)
-        Rm = np.array(R).reshape(3, 3)
-        euler = np.array(x[3:6])
-        v_b = np.array(x[6:9])
-        v_n = Rm @ v_b
-        g_b = Rm.T @ np.array([0.0, 0.0, self.vehicle.g_mps2])
-        v_b_dot = np.array(xd[6:9])
-        vt = float(np.linalg.norm(v_b))
+        g = self.vehicle.g_mps2
+        u, v, w = x[6], x[7], x[8]
+        v_n = [R[0] * u + R[1] * v + R[2] * w, R[3] * u + R[4] * v + R[5] * w,
+               R[6] * u + R[7] * v + R[8] * w]
+        vt = math.sqrt(u * u + v * v + w * w)
         v_gnd = math.hypot(v_n[0], v_n[1])
-        depths = self.fm.gear.point_depths(x[2], R)
-        u = self.u_actual
-        v_c = v_control_frame(euler, v_b)
+        v_b_dot = xd[6:9]
+        n_b = [(v_b_dot[i] - g * R[6 + i]) / g for i in range(3)]     # eq:loadfactor, g_B = R_BN g
+        ua = np.array(self._u)
+        v_c = v_control_frame(x[3:6], x[6:9])
         self._out = AircraftOutputs(
-            t_s=self.t_s, seq=self.seq, r_n_m=np.array(x[0:3]), euler_rad=euler, v_b_mps=v_b,
-            omega_b_radps=np.array(x[9:12]), v_c_mps=v_c, v_n_mps=v_n, v_b_dot_mps2=v_b_dot,
-            n_b=(v_b_dot - g_b) / self.vehicle.g_mps2,
+            t_s=self.t_s, seq=self.seq, r_n_m=np.array(x[0:3]), euler_rad=np.array(x[3:6]),
+            v_b_mps=np.array(x[6:9]), omega_b_radps=np.array(x[9:12]), v_c_mps=v_c,
+            v_n_mps=np.array(v_n), v_b_dot_mps2=np.array(v_b_dot), n_b=np.array(n_b),
             v_cas_mps=calibrated_airspeed(vt, -x[2]), v_tas_mps=vt, v_gnd_mps=v_gnd,
             gamma_rad=math.atan2(-v_n[2], v_gnd) if vt > 1e-6 else 0.0,
             chi_rad=math.atan2(v_n[1], v_n[0]) if v_gnd > 1e-6 else x[5],
-            alpha_rad=math.atan2(x[8], x[6]) if vt > 1e-6 else 0.0,
-            beta_rad=math.asin(max(-1.0, min(1.0, x[7] / vt))) if vt > 1e-6 else 0.0,
-            altitude_m=-x[2], h_hat_m=max(0.0, -max(depths)), on_ground=on_ground,
-            phase=flight_phase(float(v_c[0]), float(np.mean(u[TILT]))), actuators=u)
+            alpha_rad=math.atan2(w, u) if vt > 1e-6 else 0.0,
+            beta_rad=math.asin(max(-1.0, min(1.0, v / vt))) if vt > 1e-6 else 0.0,
+            altitude_m=-x[2], h_hat_m=max(0.0, -max(self.fm.gear.point_depths(x[2], R))),
+            on_ground=on_ground, phase=flight_phase(float(v_c[0]), 0.5 * (self._u[8] + self._u[9])),
+            actuators=ua)
         return self._out

@@ -1,0 +1,107 @@
+"""Two processes over DDS: the fdm node in lockstep, a test node answering every state with the
+hover-trim command. The aircraft must hold hover; a NaN command in between is rejected."""
+import math
+
+import numpy as np
+import pytest
+
+pytestmark = pytest.mark.ros
+
+N_STEPS = 300
+
+
+def test_fdm_node_holds_hover_in_lockstep_with_constant_trim_commands(ros_proc, ros_node, params_dir):
+    from rosgraph_msgs.msg import Clock
+    from tiltwing_msgs.msg import ActuatorCommand, AircraftState
+
+    from tiltwing_fdm.convert import state_msg_to_outputs, u_to_actuator_msg
+    from tiltwing_fdm.trim import trim_hover
+    from tiltwing_fdm.vehicle import load_vehicle
+
+    u_trim = trim_hover(load_vehicle(params_dir / "aircraft.yaml")).u
+    fdm = ros_proc("tiltwing_fdm", "fdm", "-p", "mode:=lockstep", "-p", "init.on_ground:=false",
+                   "-p", "init.r_n_m:=[0.0, 0.0, -50.0]", "-p", "init.u:=hover_trim",
+                   params=[params_dir / "aircraft.yaml"])
+    node = ros_node.node
+    pub = node.create_publisher(ActuatorCommand, "/fcs/actuator_command", 10)
+    states, clocks = {}, []
+
+    def on_state(msg):
+        k = msg.seq
+        if k in states and k != 0:
+            return
+        states[k] = state_msg_to_outputs(msg)
+        if k == 100 and "nan_sent" not in states:
+            states["nan_sent"] = True
+            bad = u_trim.copy()
+            bad[2] = math.nan
+            pub.publish(u_to_actuator_msg(bad, msg.header.stamp, k))
+        pub.publish(u_to_actuator_msg(u_trim, msg.header.stamp, k))
+
+    node.create_subscription(AircraftState, "/fdm/state", on_state, 10)
+    node.create_subscription(Clock, "/clock", lambda m: clocks.append(m.clock.sec + 1e-9 * m.clock.nanosec), 10)
+    ok = ros_node.spin_until(lambda: max((k for k in states if isinstance(k, int)), default=-1) >= N_STEPS
+                             and max(clocks, default=0.0) >= N_STEPS * 0.01 - 1e-9, timeout_s=90.0)
+    log = fdm.output()
+    assert ok, f"lockstep stalled at {len(states)} states\n{log[-3000:]}"
+    seqs = sorted(k for k in states if isinstance(k, int))
+    assert seqs[:N_STEPS + 1] == list(range(N_STEPS + 1))       # every step, in order, none skipped
+    last = states[N_STEPS]
+    assert last.t_s == pytest.approx(N_STEPS * 0.01, abs=1e-9)
+    assert max(clocks) >= last.t_s - 1e-9
+    assert last.altitude_m == pytest.approx(50.0, abs=0.05)
+    assert np.all(np.abs(last.euler_rad[:2]) < 1e-3) and np.linalg.norm(last.v_n_mps) < 0.05
+    assert not last.on_ground
+    assert np.allclose(last.actuators, u_trim, atol=1e-6)       # the NaN command was not applied
+    assert fdm.wait_output("rejected actuator command", timeout_s=5.0), log[-3000:]
+
+
+def test_fdm_node_lockstep_timeout_steps_with_last_command(ros_proc, ros_node, params_dir):
+    """One command for state 0, then silence: the node warns and keeps stepping with it."""
+    from tiltwing_msgs.msg import ActuatorCommand, AircraftState
+
+    from tiltwing_fdm.convert import u_to_actuator_msg
+    from tiltwing_fdm.limits import idle_actuators
+    from tiltwing_fdm.vehicle import load_vehicle
+
+    idle = idle_actuators(load_vehicle(params_dir / "aircraft.yaml"))
+    fdm = ros_proc("tiltwing_fdm", "fdm", "-p", "mode:=lockstep", "-p", "lockstep_timeout_s:=0.1",
+                   params=[params_dir / "aircraft.yaml"])
+    node = ros_node.node
+    pub = node.create_publisher(ActuatorCommand, "/fcs/actuator_command", 10)
+    seqs = []
+
+    def on_state(msg):
+        seqs.append(msg.seq)
+        if msg.seq == 0:
+            pub.publish(u_to_actuator_msg(idle, msg.header.stamp, 0))
+
+    node.create_subscription(AircraftState, "/fdm/state", on_state, 10)
+    assert ros_node.spin_until(lambda: max(seqs, default=0) >= 5, timeout_s=60.0), fdm.output()[-3000:]
+    assert fdm.wait_output("stepping with the last valid command", timeout_s=5.0)
+
+
+def test_fdm_node_realtime_publishes_without_commands(ros_proc, ros_node, params_dir):
+    from rosgraph_msgs.msg import Clock
+    from nav_msgs.msg import Odometry
+    from tiltwing_msgs.msg import AircraftState
+
+    fdm = ros_proc("tiltwing_fdm", "fdm", "-p", "mode:=realtime", params=[params_dir / "aircraft.yaml"])
+    node = ros_node.node
+    got = {"state": [], "clock": [], "odom": []}
+    node.create_subscription(AircraftState, "/fdm/state", lambda m: got["state"].append(m), 10)
+    node.create_subscription(Clock, "/clock", lambda m: got["clock"].append(m), 10)
+    node.create_subscription(Odometry, "/fdm/odom", lambda m: got["odom"].append(m), 10)
+    assert ros_node.spin_until(lambda: all(len(v) >= 20 for v in got.values()), timeout_s=60.0), \
+        fdm.output()[-3000:]
+    s = got["state"]
+    assert all(b.seq > a.seq for a, b in zip(s, s[1:]))
+    assert s[-1].on_ground and s[-1].altitude_m > 0.5               # resting on the gear
+    assert got["odom"][-1].header.frame_id == "map" and got["odom"][-1].child_frame_id == "base_link"
+
+
+def test_fdm_node_bad_parameter_exits_with_message(ros_proc, params_dir):
+    fdm = ros_proc("tiltwing_fdm", "fdm", "-p", "mass_kg:=-5.0", params=[params_dir / "aircraft.yaml"])
+    assert fdm.wait_exit(60.0) == 2
+    out = fdm.output()
+    assert "mass_kg" in out and "allowed" in out
