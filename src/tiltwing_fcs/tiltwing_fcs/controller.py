@@ -216,10 +216,13 @@ class Controller:
         nu_des = np.array([m * s_des[0], m * s_des[2], *m_des])
         nu_now = np.array([m * s_meas[0], m * s_meas[2], *nu_model[2:]])
         e_f = nu_des[:2] - nu_now[:2]
+        # the tilt also takes over the x-z force the elevons now produce (slow actuator relieves
+        # the fast ones, which the allocation then returns towards their preferred 0)
+        e_tilt = e_f + B[:2, ELEVON] @ u_act[ELEVON]
         bT = B[:2, THRUST].mean(axis=1)
         bd = B[:2, TILT].sum(axis=1)
         delta_act = float(np.mean(u_act[TILT]))
-        t_out = self.tilt.step(e_f[0], e_f[1], bT[0], bT[1], bd[0], bd[1], float(u_act[THRUST].sum()),
+        t_out = self.tilt.step(e_tilt[0], e_tilt[1], bT[0], bT[1], bd[0], bd[1], float(u_act[THRUST].sum()),
                                self.t_sum_max, delta_act, th, float(cmd.euler_d_rad[1]), float(v_c[0]))
         self.theta_support = t_out.theta_support_rad
 

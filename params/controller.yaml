@@ -1,0 +1,58 @@
+# Inner flight controller of the tandem tilt-wing (sec:fdm, sec:refmodel, fig:cascade): reference
+# models, hybrid NDI, tilt feedback with pitch support, OSQP allocation. Node 'controller'
+# (tiltwing_fcs.controller_node); every key is validated against tiltwing_fcs.controller.CONTROLLER_SCHEMA
+# (unit, range and meaning are declared there). SI units and radians (degrees in comments only).
+#
+# Allocation axis priority (alloc.priority_weights = [f_x, f_z, m_x, m_y, m_z]): roll and pitch
+# moments are kept longest (100), then vertical force f_z (10) and yaw moment m_z (10); forward force
+# f_x (1) gives first when the demand cannot be met. Preferred setting: thrusts at their mean, elevons
+# and air brake at 0, with the small weights alloc.pref_weight_*.
+controller:
+  ros__parameters:
+    ref:
+      vel:
+        omega_radps: [1.2, 1.5, 1.5]  # omega_0 of v^C_x, v^C_y, v^C_z [rad/s]
+        zeta: [0.9, 0.9, 0.9]  # zeta of v^C_x, v^C_y, v^C_z
+        lo_mps: [-5.0, -5.0, -5.0]  # lower bound of v^C_d (tab:Vars) [m/s]
+        hi_mps: [70.0, 5.0, 5.0]  # upper bound of v^C_d (V_max 70, tab:Vars) [m/s]
+        rate_lo_mps2: [-2.5, -2.5, -5.0]  # lower bound of d v^C_ref/dt (tab:Vars) [m/s^2]
+        rate_hi_mps2: [5.0, 2.5, 5.0]  # upper bound of d v^C_ref/dt (tab:Vars) [m/s^2]
+        acc_max_mps3: [5.0, 5.0, 5.0]  # bound of d^2 v^C_ref/dt^2 (tab:Vars RC of v_dot_d) [m/s^3]
+      att:
+        omega_radps: [2.5, 2.0, 1.5]  # omega_0 of phi, theta, psi [rad/s]
+        zeta: [0.9, 0.9, 0.9]  # zeta of phi, theta, psi
+        max_rad: [0.785398, 0.261799]  # bound of |phi_d|, |theta_d| (tab:Vars 45, 15 deg) [rad]
+        rate_max_radps: [0.523599, 0.087266, 0.261799]  # bound of the Euler reference rates (tab:Vars 30, 5, 15 deg/s) [rad/s]
+        acc_max_radps2: [0.174533, 0.174533, 0.174533]  # bound of the Euler reference accelerations (tab:Vars 10 deg/s^2) [rad/s^2]
+      coord_v_min_mps: 10.0  # turn coordination off at and below this v^C_x,ref (V_h/t) [m/s]
+      coord_v_full_mps: 20.0  # turn coordination fully on from this v^C_x,ref [m/s]
+    ndi:
+      k_v_per_s: [1.2, 1.0, 1.5]  # velocity error gain K_v (x, y, z in C) [1/s]
+      k_i_v_per_s2: [0.2, 0.0, 0.3]  # velocity error integral gain K_i (x, y, z) [1/s^2]
+      int_max_mps: 3.0  # bound of each velocity error integral [m/s]
+      k_p_att_per_s2: [16.0, 16.0, 6.0]  # Euler angle error gain K_p [1/s^2]
+      k_d_att_per_s: [7.0, 7.0, 4.5]  # Euler rate error gain K_d [1/s]
+      k_vy_roll_per_s: 0.5  # hover roll correction per v^C_y error: atan(k e_vy / g) [1/s]
+      roll_corr_max_rad: 0.174533  # bound of the hover roll correction [rad]
+    tilt:
+      pitch_support_gain: 1.0  # pitch per radian of tilt deficit (0 disables pitch support)
+      pitch_support_max_rad: 0.174533  # bound of the pitch support [rad]
+      schedule_v_mps: [0.0, 10.0, 15.0, 20.0, 25.0, 30.0, 35.0, 40.0, 50.0, 60.0, 70.0]  # speeds of the preferred-tilt schedule (level trim at pitch 0, tiltwing_fdm trim_table) [m/s]
+      schedule_rad: [1.5708, 1.243, 1.066, 0.894, 0.737, 0.222, 0.209, 0.145, 0.08, 0.045, 0.024]  # preferred tilt at those speeds (90, 71, 61, 51, 42, 13, 12, 8.3, 4.6, 2.6, 1.4 deg) [rad]
+      schedule_weight: 0.02  # weight of the pull towards the scheduled tilt (relative to the force error in units of m g)
+      v_direction_full_mps: 30.0  # below this v^C_x the tilt follows the thrust-direction law alone [m/s]
+      v_direction_off_mps: 45.0  # above this v^C_x the tilt follows the Newton force step alone [m/s]
+      newton_step_max_rad: 0.523599  # bound of the tilt demand relative to the actual tilt [rad]
+    alloc:
+      priority_weights: [1.0, 10.0, 100.0, 100.0, 10.0]  # axis weights [f_x, f_z, m_x, m_y, m_z]; larger = kept longer (f_x gives first)
+      nu_scale: [7355.0, 7355.0, 4000.0, 4000.0, 4000.0]  # row scales of [f_x, f_z, m_x, m_y, m_z] [N, N m]
+      pref_weight_thrust: 0.001  # weight of thrusts at their common mean
+      pref_weight_elevon: 0.001  # weight of elevons at 0
+      pref_weight_airbrake: 0.01  # weight of the air brake at 0
+      eps_abs: 1.0e-05  # OSQP absolute tolerance (scaled variables)
+      eps_rel: 1.0e-05  # OSQP relative tolerance
+      max_iter: 4000  # OSQP iteration limit; beyond it the fallback is used
+      rho: 0.1  # OSQP ADMM step rho
+    hedge:
+      max: [3.0, 3.0, 3.0, 1.0, 1.0, 1.0]  # bound of the hedge per channel [v_x, v_y, v_z, phi, theta, psi] [m/s^2, rad/s^2]
+    command_wait_s: 0.2  # wall time to wait for the FcsCommand of a state before using the latest one [s]
