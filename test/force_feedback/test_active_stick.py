@@ -55,3 +55,41 @@ def test_evdev_backend_without_device_exits_with_clear_message(ros_proc):
                     "-p", "evdev.device_path:=/nonexistent/event42")
     assert proc.wait_exit(30) == 1
     assert "no force-feedback joystick" in proc.output() and "/nonexistent/event42" in proc.output()
+
+
+@pytest.mark.ros
+def test_state_trigger_steps_once_per_state_with_its_stamp(ros_proc, ros_node, params_dir):
+    """trigger 'state': at most one Inceptor per /fdm/state after the first, stamped like that state
+    (a keep-last queue may drop states when the machine stalls), and the released stick follows
+    the cue: delta_0,x = (12 - 10)/5 = 0.4 with a commanded acceleration."""
+    from builtin_interfaces.msg import Time
+    from tiltwing_msgs.msg import AircraftState, FcsCommand, Inceptor
+
+    proc = ros_proc("force_feedback", "active_stick", "-p", "trigger:=state",
+                    params=[params_dir / "force_feedback.yaml"])
+    node = ros_node.node
+    state_pub = node.create_publisher(AircraftState, "/fdm/state", 100)
+    cmd_pub = node.create_publisher(FcsCommand, "/fcs/command", 10)
+    got = []
+    node.create_subscription(Inceptor, "/pilot/stick", got.append, 1000)
+    assert ros_node.wait_for_subscribers(state_pub, 1, timeout_s=30), proc.output()
+    assert ros_node.wait_for_publishers("/pilot/stick", 1, timeout_s=30), proc.output()
+    cmd = FcsCommand()
+    cmd.v_c_dot_d_mps2.x = 1.0
+    cmd_pub.publish(cmd)
+    ros_node.spin_for(0.5)
+    n = 300
+    for k in range(n):
+        s = AircraftState()
+        s.header.stamp = Time(sec=100 + k // 100, nanosec=(k % 100) * 10_000_000)
+        s.v_c_mps.x = 12.0
+        state_pub.publish(s)
+        ros_node.spin_for(0.005)
+    last = (100 + (n - 1) // 100) * 10**9 + ((n - 1) % 100) * 10_000_000
+    stamp = lambda m: m.header.stamp.sec * 10**9 + m.header.stamp.nanosec
+    assert ros_node.spin_until(lambda: got and stamp(got[-1]) == last, timeout_s=30), (len(got), proc.output())
+    ros_node.spin_for(0.3)
+    sent = {100 * 10**9 + k * 10_000_000 for k in range(1, n)}
+    stamps = [stamp(m) for m in got]
+    assert set(stamps) <= sent and stamps == sorted(set(stamps))   # each from one state, none twice
+    assert got[-1].dx == pytest.approx(0.4, abs=1e-4) and got[-1].hand_on is False

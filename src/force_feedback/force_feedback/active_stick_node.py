@@ -58,7 +58,7 @@ class ActiveStickNode(Node):
         t = msg.header.stamp.sec + 1e-9 * msg.header.stamp.nanosec
         dt, self.state_t = (None if self.state_t is None else t - self.state_t), t
         if self.p["trigger"] == "state" and dt is not None and dt > 0.0:
-            self.tick(dt)
+            self.tick(dt, msg.header.stamp)
 
     def on_command(self, msg: FcsCommand) -> None:
         a = msg.v_c_dot_d_mps2.x
@@ -71,9 +71,11 @@ class ActiveStickNode(Node):
             return HandInput.off(dh=self.hand.dh)
         return self.hand
 
-    def tick(self, dt_s) -> None:
+    def tick(self, dt_s, stamp=None) -> None:
+        """One stick step of dt_s (None: 1/rate_hz); outputs stamped with the state's stamp
+        (trigger 'state') or the node's clock (trigger 'timer')."""
         now = self.get_clock().now()
-        stamp = now.to_msg()
+        stamp = now.to_msg() if stamp is None else stamp
         if self.device is None:
             out = self.core.step(self.current_hand(now), self.v_c_x, self.phi, self.a_cmd, dt_s)
             deflection, dh, hand_on = out.stick.deflection, out.stick.dh, out.stick.hand_on
