@@ -31,13 +31,20 @@ def test_static_induced_velocity_is_sqrt_t_over_2_rho_a(thrust):
     assert induced_velocity(thrust, 0.0, rho, area) == pytest.approx(math.sqrt(thrust / (2 * rho * area)), rel=1e-12)
 
 
-@pytest.mark.parametrize("v0", [-3.0, 0.0, 5.0, 20.0, 60.0])
+@pytest.mark.parametrize("v0", [0.0, 5.0, 20.0, 60.0])
 def test_induced_velocity_satisfies_momentum_balance(v0):
     """T = 2 rho A w (V0 + w): the mass flow through the disc times the far-wake velocity gain."""
     rho, area, thrust = 1.1, 1.5, 800.0
     w = induced_velocity(thrust, v0, rho, area)
     assert 2 * rho * area * w * (v0 + w) == pytest.approx(thrust, rel=1e-10)
     assert w > 0
+
+
+def test_induced_velocity_in_descent_holds_hover_value_and_vanishes_without_thrust():
+    rho, area = 1.2, 1.5
+    assert induced_velocity(800.0, -4.0, rho, area) == pytest.approx(induced_velocity(800.0, 0.0, rho, area))
+    assert induced_velocity(0.0, -6.0, rho, area) == 0.0
+    assert induced_velocity(0.0, 30.0, rho, area) == 0.0
 
 
 def test_station_uses_momentum_slipstream_over_its_strip(veh):

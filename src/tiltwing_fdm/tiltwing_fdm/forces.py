@@ -52,8 +52,10 @@ class ForceModel:
         body motion (u, v, w m/s; p, q, r rad/s) in the wing frame W plus the slipstream k w_i of its
         propeller, w_i by momentum theory (propulsion.induced_velocity) at the hub's axial inflow."""
         x, y, z, cd, sd, hx, hz, tk, de = sp
-        v0 = 0.5 * ((u + q * hz - r * y) * cd - (w + p * y - q * hx) * sd)
-        wi = math.sqrt(v0 * v0 + tk / rho) - v0                 # = induced_velocity(T, 2 v0, rho, A)
+        h = 0.5 * ((u + q * hz - r * y) * cd - (w + p * y - q * hx) * sd)   # half the axial inflow
+        if h < 0.0:
+            h = 0.0                                             # descent: hover value (propulsion.py)
+        wi = math.sqrt(h * h + tk / rho) - h                    # = induced_velocity(T, 2 h, rho, A)
         sx, sz = u + q * z - r * y, w + p * y - q * x
         X, Z, M, _ = strip_force_w(sx * cd - sz * sd, sx * sd + sz * cd, self.k_ss * wi, self.eta, de,
                                    rho, self.s_strip, self.chord, self.coeffs)

@@ -2,7 +2,9 @@
 
 Thrust T acts along the tilted chord line x_W of its wing. Induced velocity at the disc from
 momentum theory with axial inflow V0 (m/s, + into the disc): w = -V0/2 + sqrt(V0^2/4 + T/(2 rho A)),
-so at V0 = 0 w = sqrt(T / (2 rho A)). The reaction torque on the airframe is -spin * k_Q * T * x_W.
+so at V0 = 0 w = sqrt(T / (2 rho A)). For axial descent (V0 < 0, towards the vortex-ring state)
+momentum theory has no valid solution; the hover value (V0 taken as 0) is used there, so zero
+thrust always gives zero induced velocity. The reaction torque on the airframe is -spin * k_Q * T * x_W.
 """
 from __future__ import annotations
 
@@ -11,12 +13,12 @@ import math
 
 def induced_velocity(thrust_n: float, v0_mps: float, rho: float, disc_area_m2: float) -> float:
     """Momentum-theory induced velocity at the disc, m/s (>= 0), for thrust >= 0 and inflow v0."""
-    h = 0.5 * v0_mps
+    h = 0.5 * max(v0_mps, 0.0)
     return -h + math.sqrt(h * h + max(thrust_n, 0.0) / (2.0 * rho * disc_area_m2))
 
 
 def induced_velocity_dthrust(thrust_n: float, v0_mps: float, rho: float, disc_area_m2: float) -> float:
-    """d w / d T, m/s/N, of induced_velocity (for the effectiveness matrix)."""
-    h = 0.5 * v0_mps
+    """d w / d T, m/s/N, of induced_velocity."""
+    h = 0.5 * max(v0_mps, 0.0)
     root = math.sqrt(h * h + max(thrust_n, 0.0) / (2.0 * rho * disc_area_m2))
     return 1.0 / (4.0 * rho * disc_area_m2 * max(root, 1e-6))
