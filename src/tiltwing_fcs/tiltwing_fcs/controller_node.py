@@ -1,0 +1,91 @@
+"""controller node: the inner flight controller (tiltwing_fcs.controller) in the ROS graph.
+
+Sub /fdm/state (tiltwing_msgs/AircraftState), /fcs/command (tiltwing_msgs/FcsCommand). Pub
+/fcs/actuator_command (ActuatorCommand, state_seq = the state's seq) and /fcs/status
+(ControllerStatus), exactly one per state. Which command goes with which state: lockstep.py.
+Parameters: CONTROLLER_SCHEMA (params/controller.yaml); the vehicle from params/aircraft.yaml.
+"""
+from __future__ import annotations
+
+import time
+
+from rclpy.clock import Clock, ClockType
+from rclpy.node import Node
+from rclpy.qos import QoSProfile, ReliabilityPolicy
+
+from tiltwing_common.params import find_params_dir
+from tiltwing_common.ros import declare_and_validate, run_node
+
+from .controller import CONTROLLER_SCHEMA, Controller
+from .controller_convert import stamp_ns, status_to_msg
+from .lockstep import HOLD, LATEST, LockstepPairing
+
+
+class ControllerNode(Node):
+    def __init__(self) -> None:
+        super().__init__("controller")
+        import os
+
+        from tiltwing_msgs.msg import ActuatorCommand, AircraftState, ControllerStatus, FcsCommand
+
+        from tiltwing_fdm.vehicle import load_vehicle
+
+        p = declare_and_validate(self, CONTROLLER_SCHEMA)
+        vehicle = load_vehicle(os.path.join(find_params_dir(), "aircraft.yaml"))
+        self.controller = Controller(vehicle, p)
+        self.pairing = LockstepPairing(p["command_wait_s"])
+        self.started = False
+        self.cached = None
+        qos = QoSProfile(depth=10, reliability=ReliabilityPolicy.RELIABLE)
+        self.pub_cmd = self.create_publisher(ActuatorCommand, "/fcs/actuator_command", qos)
+        self.pub_status = self.create_publisher(ControllerStatus, "/fcs/status", qos)
+        self.create_subscription(AircraftState, "/fdm/state", self.on_state, qos)
+        self.create_subscription(FcsCommand, "/fcs/command", self.on_command, qos)
+        self.create_timer(0.01, self.poll, clock=Clock(clock_type=ClockType.STEADY_TIME))
+        self.get_logger().info(f"controller ready (command wait {p['command_wait_s']:g} s)")
+
+    def on_command(self, msg) -> None:
+        from .command_filter.convert import msg_to_filter_output
+
+        self.pairing.on_command(stamp_ns(msg.header.stamp), msg_to_filter_output(msg))
+        self.poll()
+
+    def on_state(self, msg) -> None:
+        from tiltwing_fdm.convert import state_msg_to_outputs
+
+        out = state_msg_to_outputs(msg)
+        if not self.pairing.on_state(stamp_ns(msg.header.stamp), out, time.monotonic()):
+            if self.cached is not None:          # the fdm repeated a state we answered
+                self.pub_cmd.publish(self.cached[0])
+                self.pub_status.publish(self.cached[1])
+            return
+        if not self.started or out.seq == 0:
+            self.controller.reset(out)
+            self.started = True
+        self._stamp = msg.header.stamp
+        self.poll()
+
+    def poll(self) -> None:
+        from tiltwing_fdm.convert import u_to_actuator_msg
+
+        ready = self.pairing.ready(time.monotonic())
+        if ready is None:
+            return
+        out, cmd, how = ready
+        if how in (LATEST, HOLD):
+            self.get_logger().warn(f"no command for state {out.seq}: using the {how} command",
+                                   throttle_duration_sec=5.0)
+        u, st = self.controller.step(cmd, out)
+        cmd_msg = u_to_actuator_msg(u, self._stamp, int(out.seq))
+        st_msg = status_to_msg(st, self._stamp)
+        self.pub_cmd.publish(cmd_msg)
+        self.pub_status.publish(st_msg)
+        self.cached = (cmd_msg, st_msg)
+
+
+def main(argv=None) -> int:
+    return run_node(ControllerNode, argv)
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

@@ -1,0 +1,52 @@
+"""Two processes over DDS: the controller node and the fdm node in lockstep; the test process is
+the command filter (one FcsCommand per state, stamped like the state). The aircraft holds hover."""
+import numpy as np
+import pytest
+
+pytestmark = pytest.mark.ros
+
+N_STEPS = 300
+
+
+def test_controller_and_fdm_nodes_hold_commanded_hover(ros_proc, ros_node, params_dir):
+    from tiltwing_msgs.msg import ActuatorCommand, AircraftState, ControllerStatus, FcsCommand
+
+    from tiltwing_fcs.command_filter.convert import filter_output_to_msg
+    from tiltwing_fcs.interfaces import FilterOutput
+    from tiltwing_fdm.convert import state_msg_to_outputs
+
+    fdm = ros_proc("tiltwing_fdm", "fdm", "-p", "mode:=lockstep", "-p", "init.on_ground:=false",
+                   "-p", "init.r_n_m:=[0.0, 0.0, -50.0]", "-p", "init.u:=hover_trim",
+                   params=[params_dir / "aircraft.yaml"])
+    ctl = ros_proc("tiltwing_fcs", "controller", params=[params_dir / "controller.yaml"])
+    node = ros_node.node
+    pub = node.create_publisher(FcsCommand, "/fcs/command", 10)
+    states, commands, statuses = {}, [], []
+
+    def on_state(msg):
+        if msg.seq in states:
+            return
+        states[msg.seq] = state_msg_to_outputs(msg)
+        cmd = filter_output_to_msg(FilterOutput(t_s=states[msg.seq].t_s))   # hover: v^C = 0, level
+        cmd.header.stamp = msg.header.stamp
+        pub.publish(cmd)
+
+    node.create_subscription(AircraftState, "/fdm/state", on_state, 10)
+    node.create_subscription(ActuatorCommand, "/fcs/actuator_command", lambda m: commands.append(m.state_seq), 10)
+    node.create_subscription(ControllerStatus, "/fcs/status", statuses.append, 10)
+    # until discovery completes the test may miss the first states; the controller then answers
+    # with its hold-the-state command, which is also what must happen without a command filter
+    ok = ros_node.spin_until(lambda: len(states) > N_STEPS, timeout_s=120.0)
+    logs = fdm.output()[-2000:] + ctl.output()[-2000:]
+    assert ok, f"lockstep stalled at {len(states)} states\n{logs}"
+    k0 = min(states)
+    assert sorted(states)[:N_STEPS + 1] == list(range(k0, k0 + N_STEPS + 1))
+    # exactly one actuator command per state
+    seen = [s for s in commands if k0 < s < k0 + N_STEPS]
+    assert sorted(seen) == list(range(k0 + 1, k0 + N_STEPS)), logs
+    last = states[k0 + N_STEPS]
+    assert last.altitude_m == pytest.approx(50.0, abs=0.2)
+    assert np.linalg.norm(last.v_n_mps) < 0.1
+    assert np.all(np.abs(last.euler_rad[:2]) < np.radians(1.0))
+    assert not last.on_ground
+    assert statuses and all(s.solver_status == 0 for s in statuses)
