@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from tiltwing_fcs.command_filter import InceptorGuard
-from tiltwing_fcs.command_filter.guard import CLIPPED, HAND_OFF, NONFINITE, STALE
+from tiltwing_fcs.command_filter.guard import CLIPPED, NONFINITE, STALE
 
 
 def test_valid_sample_passes():
@@ -55,8 +55,9 @@ def test_stale_boundary_and_count():
     assert not g.evaluate(3.2).released
 
 
-def test_hand_off_is_released_without_warning():
+def test_hand_off_uses_the_stick_at_its_zero_point():
+    """An active stick with the hand off rests at delta_0; that deflection is the input (case 2c)."""
     g = InceptorGuard(0.5)
-    g.accept([0.4, 0.0, 0.0, 0.0], False, 0.0)
+    g.accept([0.4, 0.0, 0.0, -1.0], False, 0.0)
     r = g.evaluate(0.1)
-    assert r.released and r.kind == HAND_OFF and r.reason == "" and np.all(r.stick == 0.0)
+    assert not r.released and r.kind == "" and r.stick == pytest.approx([0.4, 0.0, 0.0, -1.0])

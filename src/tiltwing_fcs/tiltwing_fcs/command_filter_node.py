@@ -44,7 +44,7 @@ class CommandFilterNode(Node):
 
     def on_state(self, msg: AircraftState) -> None:
         g = self.guard.evaluate(self._now_s())
-        if g.kind == STALE:     # NONFINITE was reported on receipt, HAND_OFF is normal
+        if g.kind == STALE:     # NONFINITE was reported on receipt
             self.get_logger().warn(f"{g.reason}: stick released", throttle_duration_sec=WARN_PERIOD_S)
         elif g.kind == NO_SAMPLE:
             self.get_logger().warn(f"{g.reason}: stick released", throttle_duration_sec=WARN_PERIOD_S)

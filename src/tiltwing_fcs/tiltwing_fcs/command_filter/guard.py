@@ -3,9 +3,12 @@ sec:req: absence of valid input continues the current flight state).
 
 * a sample with NaN or infinite deflections counts as released, and is counted;
 * deflections outside [-1, 1] are clipped to it, with a reason, and counted;
-* a sample older than the timeout (s, on the caller's clock), no sample yet, or hand_on false
-  count as released.
+* a sample older than the timeout (s, on the caller's clock), or no sample yet, count as released.
 Released means the command filter sees a centred stick.
+
+A valid sample with hand_on false is used as it is: an active stick with the hand off rests at its
+zero point delta_0, and that deflection is an input the force feedback gives on purpose (case 2c
+of sec:res:ocp). The flag is kept for information only.
 """
 from __future__ import annotations
 
@@ -15,15 +18,15 @@ from dataclasses import dataclass
 import numpy as np
 
 AXES = ("dx", "dy", "dz", "dh")
-NONFINITE, CLIPPED, STALE, NO_SAMPLE, HAND_OFF = "nonfinite", "clipped", "stale", "no_sample", "hand_off"
+NONFINITE, CLIPPED, STALE, NO_SAMPLE = "nonfinite", "clipped", "stale", "no_sample"
 
 
 @dataclass
 class GuardResult:
     stick: np.ndarray   # dx, dy, dz, dh in [-1, 1] (zeros when released)
     released: bool
-    reason: str         # why released, for a warning ("" when valid or the hand is off)
-    kind: str = ""      # NO_SAMPLE, STALE, NONFINITE, HAND_OFF or "" (valid)
+    reason: str         # why released, for a warning ("" when valid)
+    kind: str = ""      # NO_SAMPLE, STALE, NONFINITE or "" (valid)
 
 
 class InceptorGuard:
@@ -34,7 +37,6 @@ class InceptorGuard:
         self.n_stale = 0
         self._stick = np.zeros(4)
         self._valid = False
-        self._hand_on = False
         self._t_s: float | None = None
         self._stale = False
 
@@ -42,7 +44,7 @@ class InceptorGuard:
         """Take one inceptor sample received at t_s (s); returns (kind, warning text): kind is
         NONFINITE, CLIPPED or "" (valid sample, empty text)."""
         v = np.asarray(values, dtype=float).reshape(4)
-        self._t_s, self._hand_on = float(t_s), bool(hand_on)
+        self._t_s = float(t_s)   # hand_on is information only (module docstring)
         if not np.all(np.isfinite(v)):
             self.n_nonfinite += 1
             self._valid = False
@@ -72,6 +74,4 @@ class InceptorGuard:
         self._stale = False
         if not self._valid:
             return GuardResult(np.zeros(4), True, "last inceptor sample not finite", NONFINITE)
-        if not self._hand_on:
-            return GuardResult(np.zeros(4), True, "", HAND_OFF)
         return GuardResult(self._stick.copy(), False, "")
