@@ -147,3 +147,27 @@ def test_aligned_tilt_option_moves_both_wings_to_the_mean(veh):
         else:
             assert m.u_actual[8] == pytest.approx(math.radians(80.0), abs=1e-3)
             assert m.u_actual[9] == pytest.approx(math.radians(60.0), abs=1e-3)
+
+
+def test_trim_table_prints_corridor_from_hover_to_70(capsys):
+    from tiltwing_fdm.trim_table import main
+
+    assert main(["--step", "35", "--theta-max-deg", "5"]) == 0
+    rows = [line.split() for line in capsys.readouterr().out.splitlines()[2:]]
+    speeds = [float(r[0]) for r in rows]
+    assert speeds == [0.0, 35.0, 70.0]
+    tilts = [float(r[1]) for r in rows]
+    assert tilts[0] == pytest.approx(90.0) and tilts[2] <= 12.0 and tilts[0] > tilts[1] > tilts[2]
+    assert all(r[7] == "yes" for r in rows)
+    lo, hi = float(rows[2][8]), float(rows[2][10])          # corridor at 70 m/s: "lo .. hi"
+    assert lo <= tilts[2] <= hi
+
+
+def test_trim_table_reports_bad_parameter_file(tmp_path, capsys):
+    from tiltwing_fdm.trim_table import main
+
+    bad = tmp_path / "a.yaml"
+    bad.write_text("fdm:\n  ros__parameters:\n    mass_kg: -3.0\n")
+    assert main(["--params", str(bad), "--no-corridor"]) == 2
+    err = capsys.readouterr().err
+    assert "mass_kg" in err and str(bad) in err

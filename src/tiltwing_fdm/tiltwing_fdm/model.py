@@ -16,7 +16,7 @@ from tiltwing_common.phases import flight_phase
 from .actuators import Actuators
 from .atmosphere import calibrated_airspeed
 from .forces import ForceModel
-from .layout import N_U, TILT
+from .layout import N_U
 from .limits import idle_actuators
 from .outputs import AircraftOutputs
 from .rigid_body import RigidBody, rk4_step, rotation_nb, wrap_pi
