@@ -34,17 +34,19 @@ class ForceModel:
         self.ab = (p["airbrake.area_m2"] * p["airbrake.cw"], p["airbrake.x_m"], p["airbrake.z_m"])
         self.gear = Gear(vehicle)
 
-    def station_setup(self, i: int, thrust: float, tilt: float, de: float) -> tuple:
-        """What station i needs that is fixed while the actuators are (one RK4 step): geometry of
-        its tilted wing, thrust T/(2A) for momentum theory, elevon, and the loads of its thrust line
-        and reaction torque (f_x, f_z, m_x, m_y, m_z) in B. Thrust acts along x_W = (cd, 0, -sd)."""
+    def _setup_one(self, i: int, thrust: float, cd: float, sd: float, de: float) -> tuple:
         x, y, z, spin, _, _ = self.stations[i]
-        cd, sd = math.cos(tilt), math.sin(tilt)     # same algebra as setup(), for one station
         hx, hz = x + self.l_hub * cd, z - self.l_hub * sd      # hub ahead of the pivot along x_W
         fx, fz = thrust * cd, -thrust * sd
         tq = -spin * self.k_q * thrust                           # reaction torque along x_W
         thrust_loads = (fx, fz, y * fz + tq * cd, hz * fx - hx * fz, -y * fx - tq * sd)
         return (x, y, z, cd, sd, hx, hz, max(thrust, 0.0) / (2.0 * self.disc), de), thrust_loads
+
+    def station_setup(self, i: int, thrust: float, tilt: float, de: float) -> tuple:
+        """What station i needs that is fixed while the actuators are (one RK4 step): geometry of
+        its tilted wing, thrust T/(2A) for momentum theory, elevon, and the loads of its thrust line
+        and reaction torque (f_x, f_z, m_x, m_y, m_z) in B. Thrust acts along x_W = (cd, 0, -sd)."""
+        return self._setup_one(i, thrust, math.cos(tilt), math.sin(tilt), de)
 
     def strip_loads(self, sp: tuple, u: float, v: float, w: float, p: float, q: float, r: float,
                     rho: float) -> tuple:
@@ -75,19 +77,11 @@ class ForceModel:
         sps = []
         fx = fz = mx = my = mz = 0.0
         trig = ((math.cos(u[8]), math.sin(u[8])), (math.cos(u[9]), math.sin(u[9])))
-        l_hub, k_q, two_a = self.l_hub, self.k_q, 2.0 * self.disc
-        for i, (x, y, z, spin, wing, elevon) in enumerate(self.stations):
-            cd, sd = trig[wing]
-            t = u[i]
-            hx, hz = x + l_hub * cd, z - l_hub * sd
-            tx, tz = t * cd, -t * sd
-            tq = -spin * k_q * t
-            fx += tx
-            fz += tz
-            mx += y * tz + tq * cd
-            my += hz * tx - hx * tz
-            mz += -y * tx - tq * sd
-            sps.append((x, y, z, cd, sd, hx, hz, max(t, 0.0) / two_a, u[10 + elevon]))
+        for i, st in enumerate(self.stations):
+            cd, sd = trig[st[4]]
+            sp, (a, b, c, d, e) = self._setup_one(i, u[i], cd, sd, u[10 + st[5]])
+            sps.append(sp)
+            fx, fz, mx, my, mz = fx + a, fz + b, mx + c, my + d, mz + e
         return sps, (fx, fz, mx, my, mz), u[14]
 
     def airframe(self, u: float, v: float, w: float, p: float, q: float, r: float, rho: float,
