@@ -101,6 +101,14 @@ def test_core_rejects_bad_commands_and_holds_last_valid(veh, bad, why):
     assert np.all(np.isfinite(core.model.u_actual))
 
 
+def test_core_clips_round_off_beyond_limits(veh):
+    core = _core(veh)
+    u = trim_hover(veh).u.copy()
+    u[0], u[8] = -1e-3, math.pi / 2 + 1e-5
+    assert core.on_command(u, 0) is None
+    assert core.last_cmd[0] == 0.0 and core.last_cmd[8] == pytest.approx(math.pi / 2, abs=1e-7)
+
+
 def test_core_rejects_wrong_length(veh):
     core = _core(veh)
     assert "expected 15" in core.on_command(np.zeros(14), 0)

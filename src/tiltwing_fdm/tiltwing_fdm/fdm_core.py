@@ -2,8 +2,8 @@
 
 FdmCore owns a TiltwingModel and the last valid actuator command. The node feeds it commands
 (on_command) and asks it to step; the core decides what is accepted:
-* a command with NaN/inf, the wrong size or a value outside the actuator limits is rejected and the
-  last valid command is held (the reason is returned for a throttled warning);
+* a command with NaN/inf, the wrong size or a value outside the actuator limits (by more than
+  1e-4 of the range; smaller excursions are clipped) is rejected and the last valid command is held (the reason is returned for a throttled warning);
 * in lockstep the node steps once a valid command answering the current state seq has arrived
   (command_for_current_state), or after a timeout with the last valid command;
 * a state that becomes non-finite stops the core (stopped holds the error); nothing is stepped
@@ -32,7 +32,9 @@ class FdmCore:
         self.dt_s = 1.0 / float(params["rate_hz"])
         self.model = TiltwingModel(vehicle, self.dt_s)
         self.lo, self.hi, _ = actuator_limits(vehicle)
-        self.tol = 1e-6 * np.maximum(1.0, np.abs(self.hi))
+        # solver round-off (OSQP eps ~1e-5 of a scaled range) must not reject a command: accept
+        # 1e-4 of each range beyond a limit and clip it
+        self.tol = 1e-4 * (self.hi - self.lo)
         u0 = trim_hover(vehicle).u if params["init.u"] == "hover_trim" else idle_actuators(vehicle)
         r = list(params["init.r_n_m"])
         if params["init.on_ground"]:
