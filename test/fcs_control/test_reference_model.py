@@ -117,3 +117,28 @@ def test_inner_reference_turns_heading_with_roll_in_cruise():
     assert e.sigma_dot[2] == pytest.approx(rate, rel=1e-3)
     # heading passed +pi without a jump back (psi_d is unwrapped, psi_ref grows continuously)
     assert e.sigma[2] > 3.0 + 0.8 * rate * 10.0
+
+
+def test_euler_kinematics_inverse_and_derivative():
+    from tiltwing_fcs.ndi import euler_rate_matrix, euler_rate_matrix_dot, euler_rate_matrix_inv
+
+    phi, th, pd, td = 0.3, -0.4, 0.2, -0.1
+    np.testing.assert_allclose(euler_rate_matrix_inv(phi, th) @ euler_rate_matrix(phi, th), np.eye(3), atol=1e-12)
+    h = 1e-6
+    fd = (euler_rate_matrix(phi + pd * h, th + td * h) - euler_rate_matrix(phi - pd * h, th - td * h)) / (2 * h)
+    np.testing.assert_allclose(euler_rate_matrix_dot(phi, th, pd, td), fd, atol=1e-7)
+
+
+def test_required_specific_force_in_hover_and_turn():
+    from tiltwing_fcs.ndi import required_specific_force_b
+
+    g = 9.80665
+    # level hover, no acceleration: the body must push up with 1 g
+    np.testing.assert_allclose(required_specific_force_b(np.zeros(3), np.zeros(3), 0.0, 0.0, 0.0, g),
+                               [0.0, 0.0, -g], atol=1e-12)
+    # steady coordinated turn at bank phi: centripetal psi_dot v in C-y, total along body -z only
+    phi, v = 0.3, 40.0
+    psi_dot = g * math.tan(phi) / v
+    s_b = required_specific_force_b(np.zeros(3), np.array([v, 0.0, 0.0]), psi_dot, phi, 0.0, g)
+    np.testing.assert_allclose(s_b[:2], [0.0, 0.0], atol=1e-12)
+    assert s_b[2] == pytest.approx(-g / math.cos(phi))

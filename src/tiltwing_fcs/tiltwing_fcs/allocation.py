@@ -90,6 +90,7 @@ class Allocator:
         self.n = self.lo.size
         self.rate_step = np.asarray(cfg.rate_max, float) * self.dt
         self.nu_scale = np.asarray(cfg.nu_scale, float)
+        self._m_scale = self.range[None, :] / self.nu_scale[:, None]
         w = np.asarray(cfg.priority_weights, float)
         self.w_nu = w / self.nu_scale                      # residual weight in physical units
         self.w_r2 = (w / w.min()) ** 2                     # residual weight of the scaled residual
@@ -134,7 +135,7 @@ class Allocator:
               u_pref: np.ndarray) -> AllocationResult:
         """Allocate dnu (5, N / N m) with effectiveness B (5 x n) around u_lin (n); see module."""
         D, n = self.range, self.n
-        M = B * (D[None, :] / self.nu_scale[:, None])
+        M = B * self._m_scale
         c = (dnu - B @ (self.lo - u_lin)) / self.nu_scale
         s_pref = (u_pref - self.lo) / D
         blo, bhi = self.bounds(u_prev)

@@ -37,6 +37,12 @@ def euler_rate_matrix(phi: float, theta: float) -> np.ndarray:
     return np.array([[1.0, sf * tt, cf * tt], [0.0, cf, -sf], [0.0, sf / ct, cf / ct]])
 
 
+def euler_rate_matrix_inv(phi: float, theta: float) -> np.ndarray:
+    """R_PhiB^-1 (omega^B = R_PhiB^-1 Theta_dot), 3x3."""
+    cf, sf, ct, st = math.cos(phi), math.sin(phi), math.cos(theta), math.sin(theta)
+    return np.array([[1.0, 0.0, -st], [0.0, cf, sf * ct], [0.0, -sf, cf * ct]])
+
+
 def euler_rate_matrix_dot(phi: float, theta: float, phi_dot: float, theta_dot: float) -> np.ndarray:
     """d/dt R_PhiB for Euler rates phi_dot, theta_dot (rad/s), 3x3."""
     cf, sf, ct, tt = math.cos(phi), math.sin(phi), math.cos(theta), math.tan(theta)
@@ -47,9 +53,14 @@ def euler_rate_matrix_dot(phi: float, theta: float, phi_dot: float, theta_dot: f
     return d_phi * phi_dot + d_th * theta_dot
 
 
+def cross(a, b) -> np.ndarray:
+    """a x b for 3-vectors (plain floats; np.cross costs ~10 us per call on 3-vectors)."""
+    return np.array([a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]])
+
+
 def specific_force_measured(v_b_dot, omega_b, v_b, g_b) -> np.ndarray:
     """Non-gravitational body acceleration f^B / m from eq:sys6dof_v, m/s^2."""
-    return np.asarray(v_b_dot) + np.cross(omega_b, v_b) - np.asarray(g_b)
+    return np.asarray(v_b_dot) + cross(omega_b, v_b) - np.asarray(g_b)
 
 
 def required_specific_force_b(a_c: np.ndarray, v_c: np.ndarray, psi_dot: float, phi: float,
@@ -67,8 +78,8 @@ def desired_moment(theta_ddot_d: np.ndarray, euler: np.ndarray, omega_b: np.ndar
     W = euler_rate_matrix(phi, th)
     e_dot = W @ omega_b
     w_dot = euler_rate_matrix_dot(phi, th, e_dot[0], e_dot[1])
-    omega_dot_d = np.linalg.solve(W, theta_ddot_d - w_dot @ omega_b)
-    return J @ omega_dot_d + np.cross(omega_b, J @ omega_b), omega_dot_d
+    omega_dot_d = euler_rate_matrix_inv(phi, th) @ (theta_ddot_d - w_dot @ omega_b)
+    return J @ omega_dot_d + cross(omega_b, J @ omega_b), omega_dot_d
 
 
 def euler_accel_deficit(dm_b: np.ndarray, euler: np.ndarray, J_inv: np.ndarray) -> np.ndarray:
