@@ -1,19 +1,30 @@
 """Two processes over DDS: the controller node and the fdm node in lockstep; the test process is
-the command filter (one FcsCommand per state, stamped like the state). The aircraft holds hover."""
+the command filter (one FcsCommand per state, stamped like the state). The aircraft holds hover
+while it turns to a commanded heading, and the DDS graph flies the same trajectory as the
+in-process runner (tiltwing_fcs.runner) given the same commands."""
 import numpy as np
 import pytest
 
 pytestmark = pytest.mark.ros
 
 N_STEPS = 300
+PSI_D = np.radians(5.0)
+
+
+def hover_command(t_s):
+    from tiltwing_fcs.interfaces import FilterOutput
+
+    return FilterOutput(t_s=t_s, euler_d_rad=np.array([0.0, 0.0, PSI_D if t_s >= 1.0 - 1e-9 else 0.0]))
 
 
 def test_controller_and_fdm_nodes_hold_commanded_hover(ros_proc, ros_node, params_dir):
     from tiltwing_msgs.msg import ActuatorCommand, AircraftState, ControllerStatus, FcsCommand
 
     from tiltwing_fcs.command_filter.convert import filter_output_to_msg
-    from tiltwing_fcs.interfaces import FilterOutput
+    from tiltwing_fcs.runner import run_closed_loop
     from tiltwing_fdm.convert import state_msg_to_outputs
+    from tiltwing_fdm.trim import trim_hover
+    from tiltwing_fdm.vehicle import load_vehicle
 
     fdm = ros_proc("tiltwing_fdm", "fdm", "-p", "mode:=lockstep", "-p", "init.on_ground:=false",
                    "-p", "init.r_n_m:=[0.0, 0.0, -50.0]", "-p", "init.u:=hover_trim",
@@ -27,7 +38,7 @@ def test_controller_and_fdm_nodes_hold_commanded_hover(ros_proc, ros_node, param
         if msg.seq in states:
             return
         states[msg.seq] = state_msg_to_outputs(msg)
-        cmd = filter_output_to_msg(FilterOutput(t_s=states[msg.seq].t_s))   # hover: v^C = 0, level
+        cmd = filter_output_to_msg(hover_command(states[msg.seq].t_s))
         cmd.header.stamp = msg.header.stamp
         pub.publish(cmd)
 
@@ -50,3 +61,16 @@ def test_controller_and_fdm_nodes_hold_commanded_hover(ros_proc, ros_node, param
     assert np.all(np.abs(last.euler_rad[:2]) < np.radians(1.0))
     assert not last.on_ground
     assert statuses and all(s.solver_status == 0 for s in statuses)
+    assert last.euler_rad[2] == pytest.approx(PSI_D, abs=np.radians(1.0))      # turned on the spot
+    # the same run in process: same trajectory (states missed by the test before discovery were
+    # answered with the hold command, which equals hover_command before t = 1 s)
+    assert k0 < 90
+    vehicle = load_vehicle(params_dir / "aircraft.yaml")
+    tr = trim_hover(vehicle)
+    log = run_closed_loop(lambda t, y: hover_command(t), (k0 + N_STEPS) * 0.01, vehicle=vehicle,
+                          reset=dict(r_n_m=(0.0, 0.0, -50.0), u=tr.u))
+    for k in (k0 + 50, k0 + N_STEPS - 1):
+        assert log["y.seq"][k] == k
+        np.testing.assert_allclose(states[k].r_n_m, log["y.r_n_m"][k], atol=1e-4)
+        np.testing.assert_allclose(states[k].euler_rad, log["y.euler_rad"][k], atol=1e-5)
+        np.testing.assert_allclose(states[k].actuators, log["u_actual"][k], rtol=1e-4, atol=1e-3)
