@@ -180,6 +180,7 @@ def main(argv: list[str] | None = None) -> int:
     apply_ros_env_defaults()
     rclpy.init(args=argv, signal_handler_options=SignalHandlerOptions.NO)
     signal.signal(signal.SIGTERM, _graceful_sigterm)
+    signal.signal(signal.SIGINT, signal.default_int_handler)  # even when started with SIGINT ignored
     node = rclpy.create_node("replay", start_parameter_services=False)
     status = 0
     try:
