@@ -104,20 +104,27 @@ def test_coefficients_stall_then_flat_plate(veh):
 
 
 def _sweep(veh, step_deg):
+    """(f_x, f_z, m_y) of one strip of the model (tilt 0, no thrust, elevon 0.1 rad, strip at the
+    CG) over alpha, and the same from the reference aero.strip_force_w."""
     fm = force_model(veh)
-    out = []
+    sp = (0.0, 1.0, 0.0, 1.0, 0.0, 0.5, 0.0, 0.0, 0.1)
+    out, ref = [], []
     for a in np.arange(-180.0, 180.0 + 1e-9, step_deg):
         ar = math.radians(a)
-        out.append(strip_force_w(30.0 * math.cos(ar), 30.0 * math.sin(ar), 0.0, 0.9, 0.1, 1.2,
+        u, w = 30.0 * math.cos(ar), 30.0 * math.sin(ar)
+        f = fm.strip_loads(sp, u, 0.0, w, 0.0, 0.0, 0.0, 1.2)
+        out.append((f[0], f[1], f[3]))
+        ref.append(strip_force_w(u, w, 0.0, veh.p["prop.immersed_fraction"], 0.1, 1.2,
                                  veh.strip_area_m2, veh.p["wing.chord_m"], fm.coeffs)[:3])
-    return np.array(out)
+    return np.array(out), np.array(ref)
 
 
 def test_strip_force_continuous_over_full_alpha_sweep(veh):
     """No jumps from -180 to 180 deg: the largest change between neighbours scales with the step
-    (a jump would not shrink) and the ends meet."""
-    f1, f2 = _sweep(veh, 0.1), _sweep(veh, 0.05)
+    (a jump would not shrink) and the ends meet. The fused model code equals the reference."""
+    (f1, r1), (f2, _) = _sweep(veh, 0.1), _sweep(veh, 0.05)
     scale = np.abs(f1).max(axis=0)
+    assert np.allclose(f1, r1, rtol=1e-12, atol=1e-9 * scale.max())
     d1 = np.abs(np.diff(f1, axis=0)).max(axis=0) / scale
     d2 = np.abs(np.diff(f2, axis=0)).max(axis=0) / scale
     assert np.all(d1 < 0.06)

@@ -6,6 +6,10 @@ leading edge, z_W normal to it, y_W = y_B): x_W = (cos d, 0, -sin d)_B, z_W = (s
 for the tilt d (0 = cruise, pi/2 = hover). Lift and drag follow an attached-flow model (3D lift
 slope, induced drag, elevon as an alpha shift) blended smoothly into flat-plate behaviour, so the
 force is continuous over alpha in -180..180 deg.
+
+coefficients() and strip_force_w() are the reference statement of the model;
+forces.ForceModel.strip_loads runs the same algebra fused into one function (the model's
+innermost loop), and test_fdm_aero_prop checks the two agree.
 """
 from __future__ import annotations
 
@@ -80,16 +84,6 @@ def strip_force_w(u_f: float, w_f: float, u_slip: float, eta: float, delta_e: fl
     w2 = w_f * w_f
     qs = 0.5 * rho * area * (eta * (us * us + w2) + (1.0 - eta) * (u_f * u_f + w2))
     alpha = math.atan2(w_f, u_e)
-    # coefficients(alpha, delta_e, c), inlined (this is the model's innermost loop)
-    cla, a0, als, blend, cd0, ki, cd90, cm0, tau, cme, tau_s = c
-    x = (alpha * alpha - als * als) / (2.0 * als * blend)
-    s = 0.5 * (1.0 + math.tanh(x)) if x < 40.0 else 1.0
-    t = 1.0 - s
-    af = alpha + tau_s * delta_e
-    sa = math.sin(af)
-    cl_a = cla * (alpha - a0 + tau * delta_e)
-    cl = t * cl_a + s * cd90 * sa * math.cos(af)
-    cd = cd0 + t * ki * cl_a * cl_a + s * cd90 * sa * sa
-    cm = cm0 + t * cme * delta_e - s * 0.25 * cd90 * sa
+    cl, cd, cm = coefficients(alpha, delta_e, c)
     k = qs / math.sqrt(ve2)
     return k * (cl * w_f - cd * u_e), -k * (cl * u_e + cd * w_f), qs * chord * cm, alpha

@@ -8,7 +8,7 @@ from __future__ import annotations
 
 import math
 
-from .aero import AeroCoeffs, strip_force_w
+from .aero import AeroCoeffs
 from .atmosphere import density
 from .ground import Gear
 from .rigid_body import rotation_nb
@@ -33,6 +33,7 @@ class ForceModel:
         self.fin = (p["fin.area_m2"] * p["fin.cl_alpha_per_rad"], p["fin.x_m"], p["fin.z_m"])
         self.ab = (p["airbrake.area_m2"] * p["airbrake.cw"], p["airbrake.x_m"], p["airbrake.z_m"])
         self.gear = Gear(vehicle)
+        self._k = (self.k_ss, self.eta, self.s_strip, self.chord) + tuple(self.coeffs)
 
     def _setup_one(self, i: int, thrust: float, cd: float, sd: float, de: float) -> tuple:
         x, y, z, spin, _, _ = self.stations[i]
@@ -52,17 +53,39 @@ class ForceModel:
                     rho: float) -> tuple:
         """Loads (f_x, f_z, m_x, m_y, m_z) in B of the strip of station setup sp: local velocity from
         body motion (u, v, w m/s; p, q, r rad/s) in the wing frame W plus the slipstream k w_i of its
-        propeller, w_i by momentum theory (propulsion.induced_velocity) at the hub's axial inflow."""
+        propeller, w_i by momentum theory (propulsion.induced_velocity) at the hub's axial inflow,
+        then aero.strip_force_w with aero.coefficients, fused here for speed."""
         x, y, z, cd, sd, hx, hz, tk, de = sp
+        k_ss, eta, area, chord, cla, a0, als, blend, cd0, ki, cd90, cm0, tau, cme, tau_s = self._k
         h = 0.5 * ((u + q * hz - r * y) * cd - (w + p * y - q * hx) * sd)   # half the axial inflow
         if h < 0.0:
             h = 0.0                                             # descent: hover value (propulsion.py)
-        wi = math.sqrt(h * h + tk / rho) - h                    # = induced_velocity(T, 2 h, rho, A)
+        u_slip = k_ss * (math.sqrt(h * h + tk / rho) - h)       # k * induced_velocity(T, 2 h, rho, A)
         sx, sz = u + q * z - r * y, w + p * y - q * x
-        X, Z, M, _ = strip_force_w(sx * cd - sz * sd, sx * sd + sz * cd, self.k_ss * wi, self.eta, de,
-                                   rho, self.s_strip, self.chord, self.coeffs)
-        bx, bz = X * cd + Z * sd, Z * cd - X * sd
-        return bx, bz, y * bz, z * bx - x * bz + M, -y * bx
+        u_f, w_f = sx * cd - sz * sd, sx * sd + sz * cd         # strip velocity in W
+        # strip_force_w: area-weighted alpha and dynamic pressure over the immersed fraction eta
+        u_e = u_f + eta * u_slip
+        ve2 = u_e * u_e + w_f * w_f
+        if ve2 < 1e-12:
+            return 0.0, 0.0, 0.0, 0.0, 0.0
+        us = u_f + u_slip
+        w2 = w_f * w_f
+        qs = 0.5 * rho * area * (eta * (us * us + w2) + (1.0 - eta) * (u_f * u_f + w2))
+        alpha = math.atan2(w_f, u_e)
+        # coefficients: attached flow blended into flat plate
+        xb = (alpha * alpha - als * als) / (2.0 * als * blend)
+        s = 0.5 * (1.0 + math.tanh(xb)) if xb < 40.0 else 1.0
+        t = 1.0 - s
+        af = alpha + tau_s * de
+        sa = math.sin(af)
+        cl_a = cla * (alpha - a0 + tau * de)
+        cl = t * cl_a + s * cd90 * sa * math.cos(af)
+        cdr = cd0 + t * ki * cl_a * cl_a + s * cd90 * sa * sa
+        cm = cm0 + t * cme * de - s * 0.25 * cd90 * sa
+        k = qs / math.sqrt(ve2)
+        X, Z = k * (cl * w_f - cdr * u_e), -k * (cl * u_e + cdr * w_f)
+        bx, bz = X * cd + Z * sd, Z * cd - X * sd               # W -> B
+        return bx, bz, y * bz, z * bx - x * bz + qs * chord * cm, -y * bx
 
     def station(self, i: int, u: float, v: float, w: float, p: float, q: float, r: float, rho: float,
                 thrust: float, tilt: float, de: float) -> tuple:
