@@ -106,13 +106,14 @@ class TiltControl:
 
     def direction_tilt_step(self, e_x: float, e_z: float, t_sum: float, delta: float) -> float:
         """d_delta (rad) that points the thrust line along the propulsive share of the desired
-        force f_p = f_des - f_aero = e + T_sum x_W(delta); angles in [-pi/2, 3 pi/2)."""
+        force f_p = f_des - f_aero = e + T_sum x_W(delta); angles in [-pi/2, 3 pi/2). The step
+        fades out as |f_p| falls below 0.1 f_ref (no direction without a force, e.g. on the gear)."""
         fx = e_x + t_sum * math.cos(delta)
         fz = e_z - t_sum * math.sin(delta)
         ang = math.atan2(-fz, fx)
         if ang < -0.5 * math.pi:
             ang += 2.0 * math.pi
-        return ang - delta
+        return (ang - delta) * min(1.0, math.hypot(fx, fz) / (0.1 * self.f_ref))
 
     def step(self, e_x: float, e_z: float, bT_x: float, bT_z: float, bd_x: float, bd_z: float,
              t_sum: float, t_sum_max: float, delta_actual_rad: float, theta_rad: float,
