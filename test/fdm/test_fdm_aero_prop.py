@@ -162,3 +162,23 @@ def test_reaction_torques_cancel_and_differential_thrust_yaws_in_hover(veh):
     assert m2[2] == pytest.approx(veh.p["prop.torque_per_thrust_m"] * 50.0 * 8, rel=1e-6)
     # roll cancels exactly; pitch changes only by the strips' nonlinearity in T (second order)
     assert abs(m2[0] - m[0]) < 1e-6 and abs(m2[1] - m[1]) < 1.0
+
+
+def test_loads_finite_and_bounded_over_random_states_and_inputs(veh):
+    """Anywhere in and beyond the envelope (any attitude, -30..100 m/s, rates, on or below the
+    ground, actuators anywhere in their limits) the loads stay finite and of physical size."""
+    from tiltwing_fdm.limits import actuator_limits
+
+    rng = np.random.default_rng(3)
+    lo, hi, _ = actuator_limits(veh)
+    for _ in range(400):
+        x = np.concatenate([rng.uniform(-50, 50, 2), [rng.uniform(-300.0, 0.5)],
+                            rng.uniform(-math.pi, math.pi, 3) * [1, 0.45, 1],
+                            rng.uniform(-30, 100, 3) * [1, 0.3, 0.3], rng.uniform(-2, 2, 3)])
+        u = rng.uniform(lo, hi)
+        if rng.random() < 0.2:
+            u[:8] = 0.0
+        f, m = forces_moments(x, u, veh)
+        assert np.all(np.isfinite(f)) and np.all(np.isfinite(m))
+        q_max = 0.5 * 1.3 * (np.linalg.norm(x[6:9]) + 3 * np.linalg.norm(x[9:12]) + 60.0) ** 2
+        assert np.linalg.norm(f) < 8 * 1250 + 5 * q_max * 20.0 + 1e6 * max(0.0, x[2] + 1.0)
