@@ -60,14 +60,12 @@ def live_state(ros_node):
     th.join(2)
 
 
-pytestmark = pytest.mark.ros
-
-
 def tiltwing(*args, timeout=60):
     return subprocess.run([sys.executable, "-m", "tiltwing_tools.cli", *args],
                           capture_output=True, text=True, timeout=timeout)
 
 
+@pytest.mark.ros
 def test_echo_prints_n_consecutive_values_of_one_field(live_state):
     res = tiltwing("topic", "echo", "/topic_test/state", "v_c_mps.x", "--n", "3", "--timeout", "30")
     assert res.returncode == 0, res.stderr
@@ -76,6 +74,7 @@ def test_echo_prints_n_consecutive_values_of_one_field(live_state):
     assert values[1] - values[0] == 1.0 and values[2] - values[1] == 1.0   # no gap, in order
 
 
+@pytest.mark.ros
 def test_echo_whole_message_and_bad_field(live_state):
     res = tiltwing("topic", "echo", "/topic_test/state", "--once", "--timeout", "30")
     assert res.returncode == 0, res.stderr
@@ -84,6 +83,7 @@ def test_echo_whole_message_and_bad_field(live_state):
     assert bad.returncode == 1 and "no field 'q'" in bad.stderr and "Traceback" not in bad.stderr
 
 
+@pytest.mark.ros
 def test_hz_reports_the_publish_rate(live_state):
     res = tiltwing("topic", "hz", "/topic_test/state", "--count", "2", "--period", "1.5",
                    "--timeout", "30")
@@ -97,6 +97,7 @@ def test_hz_reports_the_publish_rate(live_state):
     assert lo <= 1.0 / rates[-1] <= hi
 
 
+@pytest.mark.ros
 def test_list_and_info_show_type_and_endpoint_counts(live_state):
     res = tiltwing("topic", "list")
     assert res.returncode == 0, res.stderr
