@@ -155,3 +155,19 @@ def test_state_msg_roundtrip_and_ros_frames(veh):
     assert np.allclose(r_map_base.apply([1.0, 0.0, 0.0]), e_x_enu, atol=1e-9)
     assert np.allclose([odom.pose.pose.position.x, odom.pose.pose.position.y, odom.pose.pose.position.z],
                        [o.r_n_m[1], o.r_n_m[0], -o.r_n_m[2]])
+
+
+def test_effectiveness_signs_in_hover_match_the_configuration(veh):
+    """Hover: left thrust rolls right (+m_x), front thrust pitches up (+m_y), thrust on the
+    + spinning propellers yaws right (+m_z), every thrust lifts (-f_z); tilting a wing forward
+    (smaller tilt) gives forward force (d f_x / d tilt < 0)."""
+    tr = trim_hover(veh)
+    _, B = pseudo_control_effectiveness(tr.state(), tr.u, veh)
+    left = [i for i in range(8) if veh.stations[i].y_m < 0]
+    right = [i for i in range(8) if veh.stations[i].y_m > 0]
+    assert np.all(B[2, left] > 0) and np.all(B[2, right] < 0)
+    assert np.all(B[3, 0:4] > 0) and np.all(B[3, 4:8] < 0)
+    spin = np.array(veh.p["prop.spin"])
+    assert np.all(B[4, :8][spin > 0] > 0) and np.all(B[4, :8][spin < 0] < 0)
+    assert np.all(B[1, :8] < -0.9)
+    assert np.all(B[0, 8:10] < 0)
