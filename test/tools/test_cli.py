@@ -76,6 +76,9 @@ def test_bag_record_info_repair_through_the_command_line(ros_node, tmp_path):
     assert "lz4 compression" in info.stdout
     line = next(ln for ln in info.stdout.splitlines() if "/cli_test/stick" in ln)
     assert line.split()[1:3] == ["tiltwing_msgs/msg/Inceptor", "100"]
+    verbose = tiltwing("bag", "info", "-v", str(bag))
+    assert "offered QoS: reliable, volatile; type hash: RIHS01_" in verbose.stdout, verbose.stdout
+    assert "tiltwing_version:" in verbose.stdout and "rosbag2: serialized_metadata" in verbose.stdout
     fixed = tiltwing("bag", "repair", str(bag), "-o", str(tmp_path / "copy.mcap"))
     assert fixed.returncode == 0, fixed.stderr
     assert "100 messages on 1 topics; the source was complete" in fixed.stdout

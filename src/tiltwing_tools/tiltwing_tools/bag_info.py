@@ -122,8 +122,9 @@ def _size(n: int) -> str:
     return f"{n} B"  # pragma: no cover
 
 
-def format_summary(s: BagSummary) -> str:
-    """Human-readable summary, in the spirit of ``ros2 bag info``."""
+def format_summary(s: BagSummary, verbose: bool = False) -> str:
+    """Human-readable summary, in the spirit of ``ros2 bag info``; ``verbose`` adds each topic's
+    recorded QoS and type hash and the keys of every metadata record."""
     lines = [
         f"Files:             {s.path}",
         f"Bag size:          {_size(s.size_bytes)}",
@@ -142,24 +143,47 @@ def format_summary(s: BagSummary) -> str:
             rate = t.count / s.duration_s if s.duration_s > 0 else 0.0
             lines.append(f"  {t.topic:<{wt}}  {t.type_name:<{wy}}  {t.count:>8} msgs  "
                          f"{rate:8.1f} Hz  {t.message_encoding}")
+            if verbose:
+                qos = _qos_brief(t.metadata.get("offered_qos_profiles", ""))
+                lines.append(f"      offered QoS: {qos}; type hash: "
+                             f"{t.metadata.get('topic_type_hash') or '?'}")
     if s.metadata:
         lines.append(f"Metadata:          {', '.join(sorted(s.metadata))}")
         ver = s.metadata.get("tiltwing_version", {})
         if ver.get("git_describe"):
             lines.append(f"Software version:  {ver['git_describe']}")
+        if verbose:
+            for name, rec in sorted(s.metadata.items()):
+                lines.append(f"  {name}: " + ", ".join(f"{k} ({len(v)} chars)" if len(v) > 60
+                                                       else f"{k}={v}" for k, v in rec.items()))
     return "\n".join(lines)
+
+
+def _qos_brief(text: str) -> str:
+    import yaml
+
+    try:
+        profiles = yaml.safe_load(text) if text else []
+    except yaml.YAMLError:
+        return "unreadable"
+    if not isinstance(profiles, list) or not profiles:
+        return "unknown"
+    return "; ".join(f"{p.get('reliability', '?')}, {p.get('durability', '?')}"
+                     for p in profiles if isinstance(p, dict))
 
 
 def build_parser(parser: argparse.ArgumentParser | None = None) -> argparse.ArgumentParser:
     p = parser or argparse.ArgumentParser(prog="tiltwing bag info",
                                           description="Summarise an MCAP bag.")
     p.add_argument("bag", help="MCAP file (or a directory holding one)")
+    p.add_argument("-v", "--verbose", action="store_true",
+                   help="also each topic's QoS and type hash, and the metadata records")
     return p
 
 
 def run(args: argparse.Namespace) -> int:
     try:
-        print(format_summary(read_summary(args.bag)))
+        print(format_summary(read_summary(args.bag), verbose=args.verbose))
     except BagError as exc:
         print(f"error: {exc}", file=sys.stderr)
         return 1
