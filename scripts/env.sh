@@ -14,5 +14,8 @@ source "$_tw_venv/bin/activate"
 source "$_tw_root/install/setup.bash"
 export ROS_AUTOMATIC_DISCOVERY_RANGE="${ROS_AUTOMATIC_DISCOVERY_RANGE:-LOCALHOST}"
 export TILTWING_ROOT="$_tw_root"
+# the `tiltwing` command (on a full ROS install also: ros2 run tiltwing_tools tiltwing)
+case ":$PATH:" in *":$_tw_root/install/tiltwing_tools/lib/tiltwing_tools:"*) ;;
+    *) export PATH="$_tw_root/install/tiltwing_tools/lib/tiltwing_tools:$PATH" ;; esac
 export TILTWING_PARAMS_DIR="${TILTWING_PARAMS_DIR:-$_tw_root/params}"
 unset _tw_root _tw_venv

@@ -42,6 +42,8 @@ def declare_and_validate(node, schema: Schema, argv: Sequence[str] | None = None
     holds (files and ``-p`` overrides merged by rclpy) are checked once more.
     Raises ParamError.
     """
+    from rcl_interfaces.msg import ParameterDescriptor
+    from rclpy.exceptions import ParameterException
     from rclpy.parameter import Parameter
 
     argv = sys.argv if argv is None else argv
@@ -49,7 +51,14 @@ def declare_and_validate(node, schema: Schema, argv: Sequence[str] | None = None
         load_params_file(path, schema)
     for p in schema:
         default = list(p.default) if isinstance(p.default, (list, tuple)) else p.default
-        node.declare_parameter(p.name, default)
+        # dynamic typing: `-p rate_hz:=100` (an integer to ROS) is accepted for a float
+        # parameter; the schema check below converts and bounds every value.
+        desc = ParameterDescriptor(description=f"{p.doc} (allowed: {p.allowed()})".strip(),
+                                   dynamic_typing=True)
+        try:
+            node.declare_parameter(p.name, default, desc)
+        except ParameterException as exc:
+            raise ParamError(f"node {node.get_name()!r} parameter {p.name}: {exc}") from None
     values = {}
     for p in schema:
         value = node.get_parameter(p.name).value
