@@ -8,6 +8,7 @@ fdm:
     mode: realtime              # 'realtime' for a pilot in the loop; launches use 'lockstep' for batch runs
     rate_hz: 100.0              # DESIGN.md "Time": fixed step 100-400 Hz; 100 Hz keeps tilt/gear modes well resolved by RK4
     lockstep_timeout_s: 1.0     # wall-clock wait for the command of the last state
+    lockstep_wait_for: ""       # lockstep: nodes that must subscribe /fdm/state first (launch sets "recorder")
     init:
       r_n_m: [0.0, 0.0, 0.0]    # start at the origin; z replaced by the gear's static height when on_ground
       euler_rad: [0.0, 0.0, 0.0]

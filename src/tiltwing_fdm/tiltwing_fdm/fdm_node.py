@@ -4,7 +4,8 @@ Sub /fcs/actuator_command (tiltwing_msgs/ActuatorCommand). Pub /fdm/state (Aircr
 /clock, /fdm/odom (nav_msgs/Odometry), /tf (if tf2_msgs is importable) at every step.
 mode 'realtime': a steady wall-clock timer at rate_hz. mode 'lockstep': step when the command for
 the last published state seq arrives, or after lockstep_timeout_s with the last valid command;
-until the first command, state 0 is republished every 0.5 s. Timers run on the steady clock
+until the first command, state 0 is republished every 0.5 s. With lockstep_wait_for, the first
+step also waits until the named nodes (a recorder, say) subscribe /fdm/state. Timers run on the steady clock
 (the fdm is the source of simulation time).
 """
 from __future__ import annotations
@@ -34,6 +35,7 @@ class FdmNode(Node):
         self.core = FdmCore(vehicle_from_params(p), {k: p[k] for k in RUN_SCHEMA.names()})
         self.lockstep = p["mode"] == "lockstep"
         self.timeout_s = p["lockstep_timeout_s"]
+        self.waiting_for = {n.strip() for n in p["lockstep_wait_for"].split(",") if n.strip()}
         qos = QoSProfile(depth=10, reliability=ReliabilityPolicy.RELIABLE)
         self.pub_state = self.create_publisher(AircraftState, "/fdm/state", qos)
         self.pub_clock = self.create_publisher(ClockMsg, "/clock", qos)
@@ -61,15 +63,24 @@ class FdmNode(Node):
         if why is not None:
             self.get_logger().warn(f"rejected actuator command ({why}); holding the last valid one",
                                    throttle_duration_sec=2.0)
-        elif self.lockstep and self.core.matched:
+        elif self.lockstep and self.core.matched and not self.waiting_for:
             self.do_step()
 
     def on_republish(self) -> None:
-        if not self.core.have_command and not self.core.stopped:
+        if self.waiting_for:
+            subscribed = {i.node_name for i in self.get_subscriptions_info_by_topic("/fdm/state")}
+            self.waiting_for -= subscribed
+            if self.waiting_for:
+                self.get_logger().info(f"waiting for {', '.join(sorted(self.waiting_for))} to subscribe "
+                                       "/fdm/state", throttle_duration_sec=5.0)
+            else:
+                self.get_logger().info("every awaited node subscribed /fdm/state: stepping")
+        if (not self.core.have_command or self.waiting_for) and not self.core.stopped:
             self.publish(self.core.outputs())
 
     def on_watchdog(self) -> None:
-        if self.core.have_command and time.monotonic() - self._last_pub_wall > self.timeout_s:
+        if self.core.have_command and not self.waiting_for \
+                and time.monotonic() - self._last_pub_wall > self.timeout_s:
             self.get_logger().warn(f"no command for state {self.core.seq} within {self.timeout_s:g} s; "
                                    "stepping with the last valid command", throttle_duration_sec=5.0)
             self.do_step()

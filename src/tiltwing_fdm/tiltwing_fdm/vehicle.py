@@ -96,6 +96,8 @@ _RUN_PARAMS = [
       choices=("realtime", "lockstep")),
     P("rate_hz", 100.0, 10.0, 1000.0, "Hz", "integration and publication rate"),
     P("lockstep_timeout_s", 1.0, 0.01, 60.0, "s", "wall time to wait for the matching command before stepping with the last one"),
+    P("lockstep_wait_for", "", doc="lockstep: comma-separated node names (e.g. 'recorder') that must subscribe "
+      "/fdm/state before the first step, so that they miss nothing; '' = start at the first command"),
     P("init.r_n_m", [0.0, 0.0, 0.0], -1e5, 1e5, "m", "initial position in N; z is ignored when init.on_ground", length=3),
     P("init.euler_rad", [0.0, 0.0, 0.0], -math.pi, math.pi, "rad", "initial roll, pitch, yaw", length=3),
     P("init.v_b_mps", [0.0, 0.0, 0.0], -100.0, 100.0, "m/s", "initial body velocity", length=3),

@@ -76,20 +76,23 @@ def graph_specs(opts, params_dir: Path, run_dir: Path) -> list[NodeSpec]:
         specs.append(NodeSpec("recorder", "tiltwing_tools", "recorder",
                               args=["--output", str(run_dir / "bag.mcap"),
                                     "--params-files", *[str(p) for p in sorted(params_dir.glob("*.yaml"))]]))
-    specs += [
-        NodeSpec("fdm", "tiltwing_fdm", "fdm", [params_dir / "aircraft.yaml"],
-                 ["-p", f"mode:={opts.mode}", "-p", f"rate_hz:={rate}"]),
-        NodeSpec("controller", "tiltwing_fcs", "controller", [params_dir / "controller.yaml"], sim),
-        NodeSpec("command_filter", "tiltwing_fcs", "command_filter", [params_dir / "command_filter.yaml"], sim),
-        NodeSpec("active_stick", "force_feedback", "active_stick", [params_dir / "force_feedback.yaml"],
-                 sim + ["-p", f"backend:={opts.stick}"]),
-    ]
     pilot_args = list(sim)
     if opts.pilot == "scripted":
         mission = opts.mission or params_dir / "missions" / "paper_mission.yaml"
         pilot_args += ["-p", f"script_path:={Path(mission).resolve()}", "-p", "exit_when_done:=true"]
-    specs.append(NodeSpec(PILOTS[opts.pilot], "pilot_interface", PILOTS[opts.pilot],
-                          [params_dir / "pilot.yaml"], pilot_args, ends_run=opts.pilot == "scripted"))
+    fdm_args = ["-p", f"mode:={opts.mode}", "-p", f"rate_hz:={rate}"]
+    if not opts.no_record:
+        fdm_args += ["-p", "lockstep_wait_for:=recorder"]   # the bag starts with the first step
+    # sources first, the fdm (the clock) last, so every input exists when time starts
+    specs += [
+        NodeSpec(PILOTS[opts.pilot], "pilot_interface", PILOTS[opts.pilot],
+                 [params_dir / "pilot.yaml"], pilot_args, ends_run=opts.pilot == "scripted"),
+        NodeSpec("active_stick", "force_feedback", "active_stick", [params_dir / "force_feedback.yaml"],
+                 sim + ["-p", f"backend:={opts.stick}"]),
+        NodeSpec("command_filter", "tiltwing_fcs", "command_filter", [params_dir / "command_filter.yaml"], sim),
+        NodeSpec("controller", "tiltwing_fcs", "controller", [params_dir / "controller.yaml"], sim),
+        NodeSpec("fdm", "tiltwing_fdm", "fdm", [params_dir / "aircraft.yaml"], fdm_args),
+    ]
     return specs
 
 
