@@ -117,3 +117,23 @@ def test_pitch_support_reduces_velocity_error_at_tilt_limit(vehicle):
             assert log["status.pitch_support_rad"].max() > 1.0 * D2R
     assert pitch[1.0] > 1.0 * D2R and abs(pitch[0.0]) < 0.2 * D2R
     assert err[1.0] < 0.5 * err[0.0], f"mean |v_x - v_x,ref| {err}"
+
+
+def test_non_finite_command_is_rejected_without_touching_the_controller(vehicle):
+    from tiltwing_fcs.controller import Controller
+    from tiltwing_fdm.model import TiltwingModel
+
+    model = TiltwingModel(vehicle, 0.01)
+    model.reset(**trim_state(vehicle, 20.0))
+    y = model.outputs()
+    a, b = Controller(vehicle, {}, 0.01), Controller(vehicle, {}, 0.01)
+    a.reset(y)
+    b.reset(y)
+    good = FilterOutput(v_c_d_mps=np.array([21.0, 0.0, 0.0]))
+    bad = FilterOutput(v_c_d_mps=np.array([np.nan, 0.0, 0.0]))
+    with pytest.raises(ValueError, match="v_c_d_mps"):
+        a.step(bad, y)
+    for _ in range(3):
+        ua, _ = a.step(good, y)
+        ub, _ = b.step(good, y)
+        np.testing.assert_array_equal(ua, ub)

@@ -172,8 +172,25 @@ class Controller:
         self.hedge[:] = 0.0
         self.theta_support = 0.0
 
+    @staticmethod
+    def check_inputs(cmd: FilterOutput, outputs) -> None:
+        """Raise ValueError naming the first non-finite input (the controller state is untouched)."""
+        for name in ("v_c_d_mps", "v_c_dot_d_mps2", "euler_d_rad", "euler_dot_d_radps"):
+            v = np.asarray(getattr(cmd, name), float)
+            if v.shape != (3,) or not np.all(np.isfinite(v)):
+                raise ValueError(f"FilterOutput.{name} = {v} is not 3 finite numbers")
+        for name in ("euler_rad", "v_c_mps", "v_b_mps", "omega_b_radps", "v_b_dot_mps2", "r_n_m"):
+            v = np.asarray(getattr(outputs, name), float)
+            if v.shape != (3,) or not np.all(np.isfinite(v)):
+                raise ValueError(f"AircraftOutputs.{name} = {v} is not 3 finite numbers")
+        u = np.asarray(outputs.actuators, float)
+        if u.shape != (N_U,) or not np.all(np.isfinite(u)):
+            raise ValueError(f"AircraftOutputs.actuators is not {N_U} finite numbers")
+
     def step(self, cmd: FilterOutput, outputs) -> tuple[np.ndarray, ControllerStatusData]:
-        """Actuator command u (15, tiltwing_fdm.layout) and status for one step."""
+        """Actuator command u (15, tiltwing_fdm.layout) and status for one step. Raises
+        ValueError for a non-finite command or state, before any internal state changes."""
+        self.check_inputs(cmd, outputs)
         p, m, g = self.p, self.m, self.g
         euler = np.asarray(outputs.euler_rad, float)
         phi, th = float(euler[0]), float(euler[1])

@@ -18,7 +18,7 @@ from tiltwing_common.ros import declare_and_validate, run_node
 
 from .controller import CONTROLLER_SCHEMA, Controller
 from .controller_convert import stamp_ns, status_to_msg
-from .lockstep import HOLD, LATEST, LockstepPairing
+from .lockstep import HOLD, LATEST, LockstepPairing, hold_command
 
 
 class ControllerNode(Node):
@@ -75,7 +75,15 @@ class ControllerNode(Node):
         if how in (LATEST, HOLD):
             self.get_logger().warn(f"no command for state {out.seq}: using the {how} command",
                                    throttle_duration_sec=5.0)
-        u, st = self.controller.step(cmd, out)
+        try:
+            u, st = self.controller.step(cmd, out)
+        except ValueError as exc:
+            self.get_logger().error(f"state {out.seq}: {exc}; holding the flight state",
+                                    throttle_duration_sec=2.0)
+            try:
+                u, st = self.controller.step(hold_command(out), out)
+            except ValueError:
+                return                    # the state itself is bad: no answer, the fdm times out
         cmd_msg = u_to_actuator_msg(u, self._stamp, int(out.seq))
         st_msg = status_to_msg(st, self._stamp)
         self.pub_cmd.publish(cmd_msg)
