@@ -74,7 +74,10 @@ class FdmNode(Node):
                 self.get_logger().info(f"waiting for {', '.join(sorted(self.waiting_for))} to subscribe "
                                        "/fdm/state", throttle_duration_sec=5.0)
             else:
+                # state 0 once more, now that they listen: its answer makes the first step
                 self.get_logger().info("every awaited node subscribed /fdm/state: stepping")
+                self.publish(self.core.outputs())
+                return
         if (not self.core.have_command or self.waiting_for) and not self.core.stopped:
             self.publish(self.core.outputs())
 

@@ -4,8 +4,8 @@ Starts the recorder first (so it misses nothing), then fdm, controller, command_
 active_stick and the chosen pilot, each with its parameter file from ``params/``; waits until
 every graph topic has its publisher; prints where logs and the bag go; reports progress; and on
 Ctrl-C or SIGTERM (or when the scripted mission ends) stops the nodes in order, pilot first and
-recorder last so its file is finished, leaving no process behind. Exits non-zero, naming the
-node, when a node dies.
+recorder last so its file is finished, leaving no process behind. Exits 0 after such a stop and
+non-zero, naming the node, when a node dies.
 """
 from __future__ import annotations
 
@@ -76,7 +76,10 @@ def graph_specs(opts, params_dir: Path, run_dir: Path) -> list[NodeSpec]:
         specs.append(NodeSpec("recorder", "tiltwing_tools", "recorder",
                               args=["--output", str(run_dir / "bag.mcap"),
                                     "--params-files", *[str(p) for p in sorted(params_dir.glob("*.yaml"))]]))
-    pilot_args = list(sim)
+    pilot_args = sim + ["-p", f"rate_hz:={rate}"]
+    # lockstep: the stick steps once per state, as in the in-process chain (deterministic input)
+    stick_args = sim + ["-p", f"backend:={opts.stick}", "-p", f"rate_hz:={rate}",
+                        "-p", f"trigger:={'state' if opts.mode == 'lockstep' else 'timer'}"]
     if opts.pilot == "scripted":
         mission = opts.mission or params_dir / "missions" / "paper_mission.yaml"
         pilot_args += ["-p", f"script_path:={Path(mission).resolve()}", "-p", "exit_when_done:=true"]
@@ -88,7 +91,7 @@ def graph_specs(opts, params_dir: Path, run_dir: Path) -> list[NodeSpec]:
         NodeSpec(PILOTS[opts.pilot], "pilot_interface", PILOTS[opts.pilot],
                  [params_dir / "pilot.yaml"], pilot_args, ends_run=opts.pilot == "scripted"),
         NodeSpec("active_stick", "force_feedback", "active_stick", [params_dir / "force_feedback.yaml"],
-                 sim + ["-p", f"backend:={opts.stick}"]),
+                 stick_args),
         NodeSpec("command_filter", "tiltwing_fcs", "command_filter", [params_dir / "command_filter.yaml"], sim),
         NodeSpec("controller", "tiltwing_fcs", "controller", [params_dir / "controller.yaml"], sim),
         NodeSpec("fdm", "tiltwing_fdm", "fdm", [params_dir / "aircraft.yaml"], fdm_args),
@@ -170,9 +173,7 @@ def run(opts, progress=None) -> LaunchResult:
     except _Stop as stop:
         reason = str(stop)
         if reason.startswith("node "):
-            status = 1
-        elif reason in ("interrupted", "terminated"):
-            status = 130 if reason == "interrupted" else 143
+            status = 1     # Ctrl-C and SIGTERM are the normal way to end a run: status 0
     finally:
         for s, h in old.items():
             signal.signal(s, signal.SIG_IGN)
