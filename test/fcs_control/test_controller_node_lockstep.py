@@ -26,12 +26,12 @@ def test_controller_and_fdm_nodes_hold_commanded_hover(ros_proc, ros_node, param
     from tiltwing_fdm.trim import trim_hover
     from tiltwing_fdm.vehicle import load_vehicle
 
-    fdm = ros_proc("tiltwing_fdm", "fdm", "-p", "mode:=lockstep", "-p", "init.on_ground:=false",
-                   "-p", "init.r_n_m:=[0.0, 0.0, -50.0]", "-p", "init.u:=hover_trim",
-                   params=[params_dir / "aircraft.yaml"])
-    ctl = ros_proc("tiltwing_fcs", "controller", params=[params_dir / "controller.yaml"])
+    # controller first, with a long command wait, so that state 0 already gets its own command
+    ctl = ros_proc("tiltwing_fcs", "controller", "-p", "command_wait_s:=5.0",
+                   params=[params_dir / "controller.yaml"])
     node = ros_node.node
     pub = node.create_publisher(FcsCommand, "/fcs/command", 10)
+    assert ros_node.wait_for_subscribers(pub, 1, timeout_s=30.0), ctl.output()[-2000:]
     states, commands, statuses = {}, [], []
 
     def on_state(msg):
@@ -45,8 +45,12 @@ def test_controller_and_fdm_nodes_hold_commanded_hover(ros_proc, ros_node, param
     node.create_subscription(AircraftState, "/fdm/state", on_state, 10)
     node.create_subscription(ActuatorCommand, "/fcs/actuator_command", lambda m: commands.append(m.state_seq), 10)
     node.create_subscription(ControllerStatus, "/fcs/status", statuses.append, 10)
-    # until discovery completes the test may miss the first states; the controller then answers
-    # with its hold-the-state command, which is also what must happen without a command filter
+    assert ros_node.wait_for_publishers("/fcs/actuator_command", 1, timeout_s=30.0)
+    fdm = ros_proc("tiltwing_fdm", "fdm", "-p", "mode:=lockstep", "-p", "init.on_ground:=false",
+                   "-p", "init.r_n_m:=[0.0, 0.0, -50.0]", "-p", "init.u:=hover_trim",
+                   params=[params_dir / "aircraft.yaml"])
+    # should discovery still be late, the controller answers a state with its hold command
+    # (equal to hover_command before t = 1 s) and the test sees the run from a later state k0
     ok = ros_node.spin_until(lambda: len(states) > N_STEPS, timeout_s=120.0)
     logs = fdm.output()[-2000:] + ctl.output()[-2000:]
     assert ok, f"lockstep stalled at {len(states)} states\n{logs}"
