@@ -1,0 +1,128 @@
+"""Real-time factor of the whole piloted graph, measured side by side in one run.
+
+Rows: the in-process chain (tiltwing_tools.sim_chain, no DDS), the multi-process lockstep graph
+(tiltwing launch, recorder on) at 100 Hz, and the graph in real-time mode at 200 Hz with its
+sim-time lag behind wall time and step-period spread next to a plain Python sleep loop measured in
+the same run (the machine stalls now and then; judge the spread against that loop). In real-time
+mode it also measures stick-to-actuator latency: wall time from each /pilot/stick message's arrival
+in this process to the next /fcs/actuator_command's arrival (both received here).
+
+    source scripts/env.sh && python bench/bench_graph.py [--sim-seconds 30] [--realtime-seconds 60]
+"""
+from __future__ import annotations
+
+import argparse
+import os
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+import numpy as np
+
+ROOT = Path(__file__).resolve().parents[1]
+MISSION = ROOT / "params" / "missions" / "paper_mission.yaml"
+
+
+def in_process(sim_s: float) -> float:
+    from pilot_interface.mission_script import ScriptedPilot, load_mission
+    from tiltwing_tools.sim_chain import fly
+
+    t0 = time.perf_counter()
+    traj = fly(ScriptedPilot(load_mission(MISSION)), sim_s)
+    return float(traj["t"][-1]) / (time.perf_counter() - t0)
+
+
+def launch(mode: str, rate_hz: float, sim_s: float, out: Path) -> Path:
+    cmd = [sys.executable, "-m", "tiltwing_tools.cli", "launch", "--mode", mode, "--rate-hz", f"{rate_hz:g}",
+           "--duration", f"{sim_s:g}", "--out", str(out), "--quiet"]
+    subprocess.run(cmd, check=True, stdout=subprocess.DEVNULL, stderr=subprocess.STDOUT, timeout=3600)
+    return out / "bag.mcap"
+
+
+def state_times(bag: Path) -> tuple[np.ndarray, np.ndarray]:
+    """(sim stamp, wall receive time) of every /fdm/state in a bag, s."""
+    from mcap_ros2.reader import read_ros2_messages
+
+    rows = [(m.ros_msg.header.stamp.sec + 1e-9 * m.ros_msg.header.stamp.nanosec, m.log_time_ns * 1e-9)
+            for m in read_ros2_messages(str(bag), topics=["/fdm/state"])]
+    a = np.array(sorted(set(rows)))
+    return a[:, 0], a[:, 1]
+
+
+def graph_rtf(bag: Path) -> float:
+    sim, wall = state_times(bag)
+    moving = sim > 0.0
+    return float((sim[moving][-1] - sim[moving][0]) / (wall[moving][-1] - wall[moving][0]))
+
+
+def pacing(bag: Path) -> dict:
+    sim, wall = state_times(bag)
+    sim, wall = sim[sim > 0.0], wall[sim > 0.0]
+    lag = (wall - wall[0]) - (sim - sim[0])
+    period = np.diff(wall)
+    return {"lag_mean_ms": 1e3 * float(np.mean(lag - lag.min())), "lag_max_ms": 1e3 * float(np.ptp(lag)),
+            "period_std_ms": 1e3 * float(np.std(period)), "period_p99_ms": 1e3 * float(np.percentile(period, 99)),
+            "period_max_ms": 1e3 * float(period.max())}
+
+
+def sleep_loop(rate_hz: float, seconds: float) -> dict:
+    dt, t_next, stamps = 1.0 / rate_hz, time.monotonic(), []
+    end = t_next + seconds
+    while t_next < end:
+        t_next += dt
+        time.sleep(max(0.0, t_next - time.monotonic()))
+        stamps.append(time.monotonic())
+    period = np.diff(stamps)
+    return {"period_std_ms": 1e3 * float(np.std(period)), "period_p99_ms": 1e3 * float(np.percentile(period, 99)),
+            "period_max_ms": 1e3 * float(period.max())}
+
+
+def stick_to_actuator_latency(bag: Path) -> tuple[float, float]:
+    """Median and p99 (ms) of the wall time from a stick message to the next actuator command."""
+    from mcap_ros2.reader import read_ros2_messages
+
+    stick, act = [], []
+    for m in read_ros2_messages(str(bag), topics=["/pilot/stick", "/fcs/actuator_command"]):
+        (stick if m.channel.topic == "/pilot/stick" else act).append(m.log_time_ns * 1e-9)
+    stick, act = np.array(stick), np.sort(np.array(act))
+    k = np.searchsorted(act, stick)
+    ok = k < act.size
+    lat = act[k[ok]] - stick[ok]
+    return 1e3 * float(np.median(lat)), 1e3 * float(np.percentile(lat, 99))
+
+
+def main() -> int:
+    p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    p.add_argument("--sim-seconds", type=float, default=30.0, help="simulated seconds per lockstep row")
+    p.add_argument("--realtime-seconds", type=float, default=60.0, help="wall seconds of the real-time row")
+    opts = p.parse_args()
+    os.environ.setdefault("ROS_AUTOMATIC_DISCOVERY_RANGE", "LOCALHOST")
+    os.environ.setdefault("ROS_DOMAIN_ID", str(150 + os.getpid() % 50))
+    tmp = Path(tempfile.mkdtemp(prefix="bench_graph_"))
+    print(f"machine: {os.cpu_count()} cores, load {os.getloadavg()[0]:.2f}; output in {tmp}")
+    rtf_in = in_process(opts.sim_seconds)
+    rtf_graph = graph_rtf(launch("lockstep", 100.0, opts.sim_seconds, tmp / "lockstep"))
+    rt_bag = launch("realtime", 200.0, opts.realtime_seconds, tmp / "realtime")
+    rt = pacing(rt_bag)
+    base = sleep_loop(200.0, min(opts.realtime_seconds, 30.0))
+    lat_med, lat_p99 = stick_to_actuator_latency(rt_bag)
+    print("\n| row | real-time factor | ratio to in-process |")
+    print("|---|---|---|")
+    print(f"| in-process chain, 100 Hz | {rtf_in:.1f}x | 1.00 |")
+    print(f"| multi-process lockstep graph, 100 Hz, recording | {rtf_graph:.1f}x | {rtf_graph / rtf_in:.2f} |")
+    print(f"\nreal-time mode at 200 Hz for {opts.realtime_seconds:g} s: sim time behind wall time by "
+          f"{rt['lag_mean_ms']:.1f} ms on average, at most {rt['lag_max_ms']:.1f} ms")
+    print("\n| 200 Hz loop | period std (ms) | p99 (ms) | max (ms) |")
+    print("|---|---|---|---|")
+    print(f"| fdm real-time steps (graph) | {rt['period_std_ms']:.2f} | {rt['period_p99_ms']:.2f} | {rt['period_max_ms']:.1f} |")
+    print(f"| plain Python sleep loop | {base['period_std_ms']:.2f} | {base['period_p99_ms']:.2f} | {base['period_max_ms']:.1f} |")
+    print(f"| ratio graph / sleep loop | {rt['period_std_ms'] / base['period_std_ms']:.2f} | "
+          f"{rt['period_p99_ms'] / base['period_p99_ms']:.2f} | {rt['period_max_ms'] / base['period_max_ms']:.2f} |")
+    print(f"\nstick-to-actuator latency (real time, 200 Hz): median {lat_med:.2f} ms, p99 {lat_p99:.2f} ms")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
