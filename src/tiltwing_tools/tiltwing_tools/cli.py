@@ -4,6 +4,9 @@
     tiltwing launch [options]                 start the whole graph (tiltwing_tools.launch)
     tiltwing mission [options]                the paper mission: launch, record, plot, summary
     tiltwing plot <bag> [options]             fig:results_sim panels from a bag
+    tiltwing sim [options]                    fly a mission in one process, no DDS (batch runs)
+    tiltwing params check [FILE...]           validate parameter files against the node schemas
+    tiltwing trim                             trim table hover..70 m/s (the transition corridor)
     tiltwing topic list|echo|hz|info          inspect live topics (like ros2 topic)
     tiltwing bag record|play|info|repair      MCAP bags (like ros2 bag)
 
@@ -22,6 +25,9 @@ DELEGATED = {
     "launch": ("tiltwing_tools.launch", "start the whole node graph (see tiltwing launch --help)"),
     "mission": ("tiltwing_tools.mission", "fly the paper mission: launch, record, plot, summary"),
     "plot": ("tiltwing_tools.plot", "plot a bag as the paper's fig:results_sim panels"),
+    "sim": ("tiltwing_tools.sim_chain", "fly a mission in one process without DDS, print its summary"),
+    "params": ("tiltwing_tools.param_check", "params check [FILE...]: validate parameter files"),
+    "trim": ("tiltwing_fdm.trim_table", "print the trim table from hover to 70 m/s"),
 }
 BAG_DELEGATED = {
     "record": ("tiltwing_tools.recorder_node", "record topics to an MCAP bag"),

@@ -57,6 +57,9 @@ def main(argv=None) -> int:
     p = argparse.ArgumentParser(prog="tiltwing params check", description=__doc__,
                                 formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("files", nargs="*", type=Path, help="parameter files (default: every shipped file in params/)")
+    argv = list(sys.argv[1:] if argv is None else argv)
+    if argv[:1] == ["check"]:          # `tiltwing params check ...`
+        argv = argv[1:]
     opts = p.parse_args(argv)
     if opts.files:
         jobs = [(f, None) for f in opts.files]
