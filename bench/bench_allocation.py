@@ -104,15 +104,23 @@ def main(argv=None) -> int:
             obj.append(objective(fresh, s_opt, M, c, sp))
         res[name] = (np.array(times) * 1e6, np.array(viol), np.array(obj))
 
-    raw = {}
-    orig_solve = fresh.solver.solve
+    raw = {"t": [], "iter": [], "status": []}
+    orig_solve, orig_update = fresh.solver.solve, fresh.solver.update
+
+    def timed_update(**kw):
+        raw["t0"] = time.perf_counter()
+        return orig_update(**kw)
 
     def keep_x(*args, **kw):          # OSQP's own solution, before the controller's final clip
         out = orig_solve(*args, **kw)
+        raw["t"].append(time.perf_counter() - raw["t0"])
         raw["x"] = out.x[:fresh.n].copy()
+        raw["iter"].append(out.info.iter)
+        raw["status"].append(out.info.status)
         return out
 
     fresh.solver.solve = keep_x
+    fresh.solver.update = timed_update
 
     def osqp_fn(p):
         fresh.solve(*p)
@@ -136,6 +144,9 @@ def main(argv=None) -> int:
         return fresh.pseudo_inverse(M, c, (u_pref - fresh.lo) / fresh.range)
 
     run("OSQP (as configured, warm start)", osqp_fn)
+    t_raw = np.array(raw["t"]) * 1e6
+    iters = np.array(raw["iter"])
+    n_bad = sum(st != "solved" for st in raw["status"])
     run("DAQP", daqp_fn)
     run("quadprog", quadprog_fn)
     run("weighted pseudo-inverse (no bounds)", pinv_fn)
@@ -148,6 +159,10 @@ def main(argv=None) -> int:
         rel = o / np.maximum(ref_obj, 1e-30)
         print(f"{name:38s} {np.median(t):10.1f} {np.percentile(t, 99):9.1f} {np.median(t) / ref_t:7.2f} "
               f"{v.max():17.4f} {np.median(rel):12.4f} {rel.max():12.4f}")
+    print(f"{'  OSQP update + solve calls only':38s} {np.median(t_raw):10.1f} {np.percentile(t_raw, 99):9.1f} "
+          f"{np.median(t_raw) / ref_t:7.2f}")
+    print(f"\nOSQP iterations: median {np.median(iters):.0f}, p99 {np.percentile(iters, 99):.0f}, max {iters.max()}; "
+          f"not 'solved' (fallback used) in {n_bad} of {len(iters)} problems")
     return 0
 
 
