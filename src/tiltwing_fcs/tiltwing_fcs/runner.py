@@ -21,7 +21,7 @@ from tiltwing_fdm.model import TiltwingModel
 from tiltwing_fdm.vehicle import load_vehicle
 
 from .controller import Controller
-from .interfaces import FilterOutput
+from .interfaces import FilterOutput  # noqa: F401  (the commander's return type)
 
 
 def _numeric_fields(cls) -> list[str]:
@@ -83,13 +83,3 @@ def run_closed_loop(commander: Callable[[float, object], FilterOutput], t_end_s:
     keep_lists = {"status.saturated", "status.solver_status_text"}
     return {k: (v if k in keep_lists else np.array(v)) for k, v in rows.items()}
 
-
-def constant_command(**fields) -> Callable[[float, object], FilterOutput]:
-    """A commander that always returns FilterOutput(**fields) (desired values fixed)."""
-    cmd = FilterOutput(**fields)
-
-    def commander(t_s, outputs):
-        cmd.t_s = t_s
-        return cmd
-
-    return commander
