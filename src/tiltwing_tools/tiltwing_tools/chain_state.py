@@ -1,0 +1,115 @@
+"""Saved states of the in-process piloted chain, and flights continued from them.
+
+A ChainState is a deep copy of every stage of sim_chain (active stick, command filter, controller
+with its reference models, integrators and hedge, flight-dynamics model with its actuators) at one
+instant, so another pilot can take over from exactly there: the stick-release checks of
+requirement 2 (sec:req) fly each release from a state saved along the one mission run, which costs
+only the settling time. The OSQP workspace of the allocation cannot be copied; a copied controller
+gets a fresh, identically configured solver (cold start, same tolerances), the rest is bit-exact.
+
+fly_from() logs the trajectory format of tiltwing_fcs.runner ('t', 'y.*', 'u_cmd', 'u_actual',
+'status.*', 'cmd.*') plus 'stick.*' like sim_chain.fly. Pure Python, SI units.
+"""
+from __future__ import annotations
+
+import copy
+import dataclasses
+from dataclasses import dataclass
+
+import numpy as np
+
+from tiltwing_fcs.allocation import Allocator
+from tiltwing_fcs.runner import run_closed_loop
+
+from .sim_chain import ChainParams, PilotedCommander, build_chain
+
+_SKIP = {"saturated", "solver_status_text"}
+
+
+@dataclass
+class ChainState:
+    """Every stage of the chain at time t_s (s), plus the last commanded forward acceleration
+    (m/s^2) the active stick's cue uses."""
+
+    t_s: float
+    stick: object
+    command_filter: object
+    controller: object
+    model: object
+    vdot_x_cmd_mps2: float
+
+
+def copy_controller(ctl):
+    """Deep copy of a tiltwing_fcs Controller with a fresh OSQP workspace (module docstring)."""
+    solver = ctl.alloc.solver
+    new = copy.deepcopy(ctl, memo={id(solver): None})
+    fresh = Allocator(new.alloc.cfg, new.alloc.dt)
+    new.alloc = fresh
+    return new
+
+
+def snapshot(commander: PilotedCommander, controller, model) -> ChainState:
+    """Deep copy of the running chain (its originals keep running unchanged)."""
+    return ChainState(float(model.t_s), copy.deepcopy(commander.stick), copy.deepcopy(commander.command_filter),
+                      copy_controller(controller), copy.deepcopy(model), float(commander._vdot_x_cmd))
+
+
+def fly_recording(pilot, t_end_s: float, save_at_s=(), params: ChainParams | None = None, dt_s: float = 0.01,
+                  stop=None) -> tuple[dict, list]:
+    """sim_chain.fly, saving a ChainState at the first step at or after each time in save_at_s.
+
+    Returns (trajectory, states) with states in the order of the sorted save times (a time after
+    the end of the run gives no state)."""
+    commander, controller, model = build_chain(pilot, params, dt_s)
+    pending = sorted(float(t) for t in save_at_s)
+    states: list = []
+
+    def on_step(t_s, y):
+        while pending and t_s >= pending[0] - 1e-9:
+            pending.pop(0)
+            states.append(snapshot(commander, controller, model))
+        return bool(stop(t_s, y)) if stop is not None else False
+
+    traj = run_closed_loop(commander, t_end_s, controller=controller, model=model, dt_s=dt_s, stop=on_step)
+    for key, rows in commander.log.items():
+        traj[f"stick.{key}"] = np.array(rows)
+    return traj, states
+
+
+def _fields(obj) -> list:
+    return [f.name for f in dataclasses.fields(type(obj)) if f.name not in _SKIP]
+
+
+def fly_from(state: ChainState, pilot, duration_s: float, stop=None) -> dict:
+    """Continue the chain saved in ``state`` (left untouched) for duration_s with ``pilot``.
+
+    Same step order as tiltwing_fcs.runner (outputs, command, controller, model) but without the
+    controller reset: references, integrators and hedge continue. ``stop(t_s, outputs)`` ends early."""
+    stick, cf = copy.deepcopy(state.stick), copy.deepcopy(state.command_filter)
+    controller, model = copy_controller(state.controller), copy.deepcopy(state.model)
+    commander = PilotedCommander(pilot, stick, cf, _vdot_x_cmd=state.vdot_x_cmd_mps2)
+    y = model.outputs()
+    rows: dict = {}
+    names = None
+    for _ in range(int(round(duration_s / model.dt))):
+        c = commander(model.t_s, y)
+        u, st = controller.step(c, y)
+        if names is None:
+            names = (("y.", _fields(y)), ("status.", _fields(st)), ("cmd.", _fields(c)))
+            for key in ["t", "u_cmd", "u_actual"] + [p + k for p, ks in names for k in ks]:
+                rows[key] = []
+        rows["t"].append(model.t_s)
+        rows["u_cmd"].append(u.copy())
+        rows["u_actual"].append(model.u_actual)
+        for (prefix, ks), obj in zip(names, (y, st, c)):
+            for k in ks:
+                v = getattr(obj, k)
+                rows[prefix + k].append(v.copy() if isinstance(v, np.ndarray) else v)
+        model.step(u)
+        y = model.outputs()
+        if stop is not None and stop(model.t_s, y):
+            break
+    traj = {k: np.array(v) for k, v in rows.items()}
+    for key, vals in commander.log.items():
+        traj[f"stick.{key}"] = np.array(vals)
+    return traj

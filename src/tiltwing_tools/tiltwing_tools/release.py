@@ -1,0 +1,69 @@
+"""Stick release anywhere (requirement 2 of sec:req): what the aircraft must settle to, measured.
+
+Requirement 2: absence of input continues the current flight state; the side stick can be
+released at any time. The command filter (sec:pilotcontrol) defines the state it continues:
+
+* hover damping active (forward channel a velocity command, v^C_x,d <= V_h/t, i.e. FilterOutput
+  channel_mode[0] == CMD_VELOCITY): stationary hover, v^C -> 0;
+* above V_h/t (forward channel an acceleration command, transition and cruise): steady speed at the
+  desired speed frozen at release, wings level, constant heading (straight flight), altitude held.
+
+A release is "hand off the stick, heave switch centred" (no input at all): HandInput.off(0).
+``settled_figures`` measures the final window of a release flight; the bands that judge them are
+the caller's (test/mission states them). SI units, radians.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from force_feedback.hand import HandInput
+from tiltwing_fcs.interfaces import CMD_VELOCITY
+
+from .envelope import euler_rates
+
+HOVER_EXPECTED, STEADY_EXPECTED = "stationary hover", "steady straight flight"
+
+
+class HandOff:
+    """A pilot that never touches the stick or the heave switch."""
+
+    def step(self, t_s, outputs) -> HandInput:
+        return HandInput.off(0.0)
+
+
+def expected_state(channel_mode_vx: int) -> str:
+    """What the paper describes after a release, from the forward channel's mode at release."""
+    return HOVER_EXPECTED if int(channel_mode_vx) == CMD_VELOCITY else STEADY_EXPECTED
+
+
+@dataclass
+class SettledFigures:
+    """Final-window figures of a release flight (window = last ``window_s`` seconds)."""
+
+    v_c_end_mps: np.ndarray          # v^C at the end, m/s
+    v_x_change_mps: float            # v^C_x change over the window, m/s
+    max_abs_v_yz_mps: float          # max |v^C_y|, |v^C_z| in the window, m/s
+    max_abs_phi_rad: float           # in the window
+    max_abs_theta_rad: float         # in the window
+    max_abs_psi_dot_radps: float     # in the window
+    max_abs_omega_radps: float       # in the window, any axis
+    altitude_change_m: float         # over the window, m
+    on_ground_end: bool
+
+
+def settled_figures(traj: dict, window_s: float = 5.0) -> SettledFigures:
+    t = np.asarray(traj["t"], float)
+    w = t >= t[-1] - window_s
+    v = traj["y.v_c_mps"][w]
+    e = traj["y.euler_rad"][w]
+    om = traj["y.omega_b_radps"][w]
+    h = traj["y.altitude_m"][w]
+    return SettledFigures(
+        v_c_end_mps=v[-1].copy(), v_x_change_mps=float(v[-1, 0] - v[0, 0]),
+        max_abs_v_yz_mps=float(np.max(np.abs(v[:, 1:]))),
+        max_abs_phi_rad=float(np.max(np.abs(e[:, 0]))), max_abs_theta_rad=float(np.max(np.abs(e[:, 1]))),
+        max_abs_psi_dot_radps=float(np.max(np.abs(euler_rates(e, om)[:, 2]))),
+        max_abs_omega_radps=float(np.max(np.abs(om))), altitude_change_m=float(h[-1] - h[0]),
+        on_ground_end=bool(traj["y.on_ground"][-1]))
