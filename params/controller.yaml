@@ -39,7 +39,7 @@ controller:
       pitch_support_max_rad: 0.174533  # bound of the pitch support [rad]
       schedule_v_mps: [0.0, 10.0, 15.0, 20.0, 25.0, 30.0, 35.0, 40.0, 50.0, 60.0, 70.0]  # speeds of the preferred-tilt schedule (level trim at pitch 0, tiltwing_fdm trim_table) [m/s]
       schedule_rad: [1.5708, 1.243, 1.066, 0.894, 0.737, 0.222, 0.209, 0.145, 0.08, 0.045, 0.024]  # preferred tilt at those speeds (90, 71, 61, 51, 42, 13, 12, 8.3, 4.6, 2.6, 1.4 deg) [rad]
-      schedule_weight: 0.02  # weight of the pull towards the scheduled tilt (relative to the force error in units of m g)
+      schedule_weight: 2.0  # weight of the pull towards the scheduled tilt (relative to the force error in units of m g), times min(1, (v^C_x / v_direction_full)^2)
       v_direction_full_mps: 30.0  # below this v^C_x the tilt follows the thrust-direction law alone [m/s]
       v_direction_off_mps: 45.0  # above this v^C_x the tilt follows the Newton force step alone [m/s]
       newton_step_max_rad: 0.523599  # bound of the tilt demand relative to the actual tilt [rad]

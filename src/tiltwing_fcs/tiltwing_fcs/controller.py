@@ -70,7 +70,7 @@ CONTROLLER_SCHEMA = Schema("controller", [
       "speeds of the preferred-tilt schedule (level trim at pitch 0, tiltwing_fdm trim_table)"),
     P("tilt.schedule_rad", [1.5708, 1.243, 1.066, 0.894, 0.737, 0.222, 0.209, 0.145, 0.080, 0.045, 0.024], 0.0, 1.6, "rad",
       "preferred tilt at those speeds (90, 71, 61, 51, 42, 13, 12, 8.3, 4.6, 2.6, 1.4 deg)"),
-    P("tilt.schedule_weight", 0.02, 0.0, 10.0, "", "weight of the pull towards the scheduled tilt (relative to the force error in units of m g)"),
+    P("tilt.schedule_weight", 2.0, 0.0, 10.0, "", "weight of the pull towards the scheduled tilt (relative to the force error in units of m g), times min(1, (v^C_x / v_direction_full)^2)"),
     P("tilt.v_direction_full_mps", 30.0, -10.0, 100.0, "m/s", "below this v^C_x the tilt follows the thrust-direction law alone"),
     P("tilt.v_direction_off_mps", 45.0, -10.0, 100.0, "m/s", "above this v^C_x the tilt follows the Newton force step alone"),
     P("tilt.newton_step_max_rad", 30 * D2R, 0.0, 1.6, "rad", "bound of the tilt demand relative to the actual tilt"),

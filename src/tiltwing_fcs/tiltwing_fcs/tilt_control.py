@@ -8,16 +8,19 @@ tilt delta (column b_delta = d f/d delta of both wings: thrust-line rotation plu
 aerodynamic share, from the onboard model's effectiveness), by damped least squares:
     [dT, d_delta] = argmin |b_T dT + b_delta d_delta - e|^2 + lambda (dT^2 + (f_ref d_delta)^2),
 with T_sum + dT kept in [0, T_sum,max] (at idle thrust, deceleration is the tilt's job alone),
-plus a weak pull w_s (delta + d_delta - delta_sched(v^C_x))^2 towards the level-flight trim tilt
-of the current speed (a preferred setting, like the allocation's): where thrust and tilt act along
-nearly the same line (wing near stall in transition), the force error no longer fixes the tilt and
-this term keeps it on the transition corridor instead of letting it stall on flaps.
+plus a pull w_s min(1, (v^C_x / v_direction_full)^2) (delta + d_delta - delta_sched(v^C_x))^2
+towards the level-flight trim tilt of the current speed (a preferred setting, like the
+allocation's; absent in hover): where thrust and tilt act along nearly the same line (wing near or
+past stall), the force error no longer fixes the tilt and this term keeps it on the transition
+corridor instead of letting it settle on a stalled branch. With the wing attached the force term
+(|d f / d delta| of tens of kN/rad) dominates it.
 The thrust part is left to the allocation; the tilt part gives the thrust-line inclination the
 aircraft needs relative to the desired pitch theta_d (the wing incidence in C is theta + delta):
     iota_d = delta_actual + d_delta + (theta - theta_d).
 At low speed, where thrust carries the weight and the wing may be stalled (the local Newton step
 then sees thrust and tilt acting along one line and cannot find the corridor), the tilt step is
-blended smoothly (by v^C_x, from v_direction_full to v_direction_off) into the global direction
+blended smoothly (weight beta = ((v_direction_off - v^C_x) / (v_direction_off - v_direction_full))^2
+clipped to [0, 1], so that it is small where the wing carries the aircraft) into the global direction
 law: point the thrust line along the propulsive share f_p = f_des - f_aero = e + T_sum x_W(delta),
 d_delta = atan2(-f_p,z, f_p,x) - delta. Both are feedback from the desired force direction.
 The tilt command is iota_d clipped to the 0..90 deg range and rate limited per step. Whatever the
@@ -63,6 +66,7 @@ class TiltControl:
                 b <= a for a, b in zip(self.sched_v, self.sched_v[1:])):
             raise ValueError("tilt schedule: speeds must increase and match the tilts in number")
         self.w_sched = float(schedule_weight)
+        self._w_speed = 1.0
         self.v_dir_full, self.v_dir_off = float(v_direction_full_mps), float(v_direction_off_mps)
         if not self.v_dir_off > self.v_dir_full:
             raise ValueError("tilt: v_direction_off must be above v_direction_full")
@@ -89,7 +93,7 @@ class TiltControl:
         the total thrust stays in [0, t_sum_max]: if the split asks for more or less, the thrust
         change is fixed at that bound and the tilt takes the remaining error alone. d_pref (rad) is
         the step to the preferred (scheduled) tilt, weighted by schedule_weight."""
-        fr, lam, w = self.f_ref, 1e-4, self.w_sched
+        fr, lam, w = self.f_ref, 1e-4, self.w_sched * self._w_speed
         # normal equations in (dT, f_ref d_delta), regularised
         a11 = bT_x * bT_x + bT_z * bT_z + lam
         a12 = (bT_x * bd_x + bT_z * bd_z) / fr
@@ -121,8 +125,9 @@ class TiltControl:
         """Tilt command and pitch support for the x-z force error (e_x, e_z) in B (N), with the
         current total thrust t_sum and its maximum (N) and the forward speed v^C_x (m/s)."""
         d_pref = self.scheduled(v_x_mps) - delta_actual_rad
+        self._w_speed = min(1.0, (v_x_mps / self.v_dir_full) ** 2)
         d_newton = self.newton_tilt_step(e_x, e_z, bT_x, bT_z, bd_x, bd_z, t_sum, t_sum_max, d_pref)
-        beta = min(max((self.v_dir_off - v_x_mps) / (self.v_dir_off - self.v_dir_full), 0.0), 1.0)
+        beta = min(max((self.v_dir_off - v_x_mps) / (self.v_dir_off - self.v_dir_full), 0.0), 1.0) ** 2
         d_delta = d_newton
         if beta > 0.0:
             d_dir = self.direction_tilt_step(e_x, e_z, t_sum, delta_actual_rad)
