@@ -98,9 +98,11 @@ def test_bag_holds_the_flight_from_its_first_step(sigint_run):
 
 def test_graph_and_in_process_runner_fly_the_same_trajectory(tmp_path):
     """Same script, same cores and parameters: the multi-process lockstep graph and the in-process
-    chain agree within 0.5 m in altitude, 0.3 m/s in v^C and 0.5 deg in attitude over 20 s.
-    (Not to the bit: the pilot and stick nodes sample on their own sim-time timers, so an input can
-    reach the command filter one 10 ms step later than in the runner.)"""
+    chain agree within 1 m in altitude, 0.75 m/s in v^C and 1 deg in attitude over 20 s, while
+    the flight climbs 33 m and accelerates to 5.5 m/s. Not to the bit: the pilot's hand and the
+    stick sample reach the command filter through their own processes, so on a loaded machine an
+    input can take effect one 10 ms step earlier or later than in the runner (seen: 0.1 m/s on a
+    quiet machine, 0.37 m/s under a load average of 8)."""
     from pilot_interface.mission_script import ScriptedPilot, load_mission
     from tiltwing_tools.mission_series import series_from_bag, series_from_trajectory
     from tiltwing_tools.sim_chain import fly
@@ -112,8 +114,8 @@ def test_graph_and_in_process_runner_fly_the_same_trajectory(tmp_path):
     r = series_from_trajectory(fly(ScriptedPilot(load_mission(MISSION)), 20.0))
     t = np.linspace(1.0, 19.5, 200)
     _, first = np.unique(g["state.t_s"], return_index=True)
-    for key, tol in (("h", 0.5), ("v_c_x", 0.3), ("v_c_y", 0.3), ("v_c_z", 0.3),
-                     ("phi", np.radians(0.5)), ("theta", np.radians(0.5)), ("psi", np.radians(0.5))):
+    for key, tol in (("h", 1.0), ("v_c_x", 0.75), ("v_c_y", 0.75), ("v_c_z", 0.75),
+                     ("phi", np.radians(1.0)), ("theta", np.radians(1.0)), ("psi", np.radians(1.0))):
         a = np.interp(t, g["state.t_s"][first], g[f"state.{key}"][first])
         b = np.interp(t, r["state.t_s"], r[f"state.{key}"])
         assert np.max(np.abs(a - b)) < tol, f"{key}: graph and runner differ by {np.max(np.abs(a - b)):.3g}"

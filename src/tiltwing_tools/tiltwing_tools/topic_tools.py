@@ -203,12 +203,25 @@ def _others(node, infos) -> list:
                                      and i.node_namespace == node.get_namespace())]
 
 
-def _spin_for(node, seconds: float) -> None:
+def _spin_for(node, seconds: float, settle_s: float = 1.0) -> None:
+    """Spin at least ``seconds`` for discovery, and on (up to 3x as long) until the graph's
+    endpoints have not changed for ``settle_s``: discovery on a loaded machine takes seconds."""
     import rclpy
 
-    end = time.monotonic() + seconds
-    while time.monotonic() < end:
-        rclpy.spin_once(node, timeout_sec=min(0.1, max(0.0, end - time.monotonic())))
+    def snapshot():
+        return tuple((t, node.count_publishers(t), node.count_subscribers(t))
+                     for t, _ in sorted(node.get_topic_names_and_types()))
+
+    start = time.monotonic()
+    last, changed = snapshot(), start
+    while True:
+        now = time.monotonic()
+        if now - start >= 3.0 * seconds or (now - start >= seconds and now - changed >= settle_s):
+            return
+        rclpy.spin_once(node, timeout_sec=0.1)
+        snap = snapshot()
+        if snap != last:
+            last, changed = snap, time.monotonic()
 
 
 def _wait_for_type(node, topic: str, timeout: float | None) -> str | None:
