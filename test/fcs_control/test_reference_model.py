@@ -142,3 +142,23 @@ def test_required_specific_force_in_hover_and_turn():
     s_b = required_specific_force_b(np.zeros(3), np.array([v, 0.0, 0.0]), psi_dot, phi, 0.0, g)
     np.testing.assert_allclose(s_b[:2], [0.0, 0.0], atol=1e-12)
     assert s_b[2] == pytest.approx(-g / math.cos(phi))
+
+
+def test_rate_hedge_slows_the_reference_but_never_breaks_its_rate_bounds():
+    dt = 0.01
+    rm = LimitedSecondOrder([1.0], [0.9], dt, -5.0, 55.0, -2.5, 5.0, -5.0, 5.0)
+    rm.reset([40.0])
+    prev = 40.0
+    for k in range(600):
+        o = rm.step([0.0], 0.0, 0.0, [1.5 if k % 100 < 50 else -1.5])
+        assert -2.5 - 1e-12 <= o.sigma_dot[0] <= 5.0 + 1e-12
+        assert -2.5 * dt - 1e-12 <= rm.sigma[0] - prev <= 5.0 * dt + 1e-12
+        prev = rm.sigma[0]
+    free = LimitedSecondOrder([1.0], [0.9], dt, -5.0, 55.0, -2.5, 5.0, -5.0, 5.0)
+    free.reset([40.0])
+    hedged = LimitedSecondOrder([1.0], [0.9], dt, -5.0, 55.0, -2.5, 5.0, -5.0, 5.0)
+    hedged.reset([40.0])
+    for _ in range(200):
+        free.step([0.0])
+        hedged.step([0.0], 0.0, 0.0, [-1.0])      # the aircraft decelerates 1 m/s^2 less
+    assert hedged.sigma[0] > free.sigma[0] + 1.0

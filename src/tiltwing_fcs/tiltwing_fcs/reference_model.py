@@ -85,17 +85,18 @@ class LimitedSecondOrder:
 
         ``hedge`` acts on sigma_ddot (a channel whose pseudo-control is the second derivative, the
         Euler angles); ``hedge_rate`` on sigma_dot (a channel whose pseudo-control is the first
-        derivative, the velocities: sigma moves at sigma_dot - hedge_rate, and that is the rate
-        reported)."""
+        derivative, the velocities: sigma moves at sigma_dot - hedge_rate, clipped to the rate
+        bounds, and that is the rate reported)."""
         s, sd = self.sigma, self.sigma_dot
         e = np.clip(sigma_d, self.lo, self.hi) - s
         rate_c = np.clip(self._k_rate * e + sigma_dot_d, self.rate_lo, self.rate_hi)
         acc = np.clip(self._k_acc * (rate_c - sd), self.acc_lo, self.acc_hi) - hedge
         # keep sigma_dot within its bounds after the step: exact rate limit
         acc = np.clip(acc, (self.rate_lo - sd) / self.dt, (self.rate_hi - sd) / self.dt)
-        out = RefOutput(s.copy(), sd - hedge_rate, acc)
         sd_next = sd + acc * self.dt
-        self.sigma = s + (0.5 * (sd + sd_next) - hedge_rate) * self.dt
+        # the hedged rate obeys the same rate bounds (the reference never outruns tab:Vars)
+        out = RefOutput(s.copy(), np.clip(sd - hedge_rate, self.rate_lo, self.rate_hi), acc)
+        self.sigma = s + np.clip(0.5 * (sd + sd_next) - hedge_rate, self.rate_lo, self.rate_hi) * self.dt
         self.sigma_dot = sd_next
         return out
 
