@@ -6,7 +6,7 @@ the x-z body force error e = f_des - f_meas (N) is split over the two slow-but-s
 total thrust T_sum (column b_T = d f/d T_sum with the thrust spread evenly) and the common wing
 tilt delta (column b_delta = d f/d delta of both wings: thrust-line rotation plus the wing's
 aerodynamic share, from the onboard model's effectiveness), by damped least squares:
-    [dT, d_delta] = argmin |b_T dT + b_delta d_delta - e|^2 + lambda (dT^2 + (f_ref d_delta)^2),
+    [dT, d_delta] = argmin |b_T dT + b_delta d_delta - e|^2 + lambda dT^2   (lambda = 1e-4),
 with T_sum + dT kept in [0, T_sum,max] (at idle thrust, deceleration is the tilt's job alone),
 plus a pull w_s min(1, (v^C_x / v_direction_full)^2) (delta + d_delta - delta_sched(v^C_x))^2
 towards the level-flight trim tilt of the current speed (a preferred setting, like the
@@ -66,7 +66,6 @@ class TiltControl:
                 b <= a for a, b in zip(self.sched_v, self.sched_v[1:])):
             raise ValueError("tilt schedule: speeds must increase and match the tilts in number")
         self.w_sched = float(schedule_weight)
-        self._w_speed = 1.0
         self.v_dir_full, self.v_dir_off = float(v_direction_full_mps), float(v_direction_off_mps)
         if not self.v_dir_off > self.v_dir_full:
             raise ValueError("tilt: v_direction_off must be above v_direction_full")
@@ -88,12 +87,13 @@ class TiltControl:
 
     def newton_tilt_step(self, e_x: float, e_z: float, bT_x: float, bT_z: float,
                          bd_x: float, bd_z: float, t_sum: float, t_sum_max: float,
-                         d_pref: float) -> float:
+                         d_pref: float, w_pref: float) -> float:
         """d_delta (rad) of the damped least-squares split of the force error (module docstring);
         the total thrust stays in [0, t_sum_max]: if the split asks for more or less, the thrust
         change is fixed at that bound and the tilt takes the remaining error alone. d_pref (rad) is
-        the step to the preferred (scheduled) tilt, weighted by schedule_weight."""
-        fr, lam, w = self.f_ref, 1e-4, self.w_sched * self._w_speed
+        the step to the preferred (scheduled) tilt, with weight w_pref (dimensionless: the force
+        error counts in units of f_ref, the tilt in rad)."""
+        fr, lam, w = self.f_ref, 1e-4, w_pref
         # normal equations in (dT, f_ref d_delta), regularised
         a11 = bT_x * bT_x + bT_z * bT_z + lam
         a12 = (bT_x * bd_x + bT_z * bd_z) / fr
@@ -125,8 +125,8 @@ class TiltControl:
         """Tilt command and pitch support for the x-z force error (e_x, e_z) in B (N), with the
         current total thrust t_sum and its maximum (N) and the forward speed v^C_x (m/s)."""
         d_pref = self.scheduled(v_x_mps) - delta_actual_rad
-        self._w_speed = min(1.0, (v_x_mps / self.v_dir_full) ** 2)
-        d_newton = self.newton_tilt_step(e_x, e_z, bT_x, bT_z, bd_x, bd_z, t_sum, t_sum_max, d_pref)
+        w_pref = self.w_sched * min(1.0, (v_x_mps / self.v_dir_full) ** 2)
+        d_newton = self.newton_tilt_step(e_x, e_z, bT_x, bT_z, bd_x, bd_z, t_sum, t_sum_max, d_pref, w_pref)
         beta = min(max((self.v_dir_off - v_x_mps) / (self.v_dir_off - self.v_dir_full), 0.0), 1.0) ** 2
         d_delta = d_newton
         if beta > 0.0:
