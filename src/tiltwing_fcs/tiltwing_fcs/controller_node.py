@@ -3,7 +3,8 @@
 Sub /fdm/state (tiltwing_msgs/AircraftState), /fcs/command (tiltwing_msgs/FcsCommand). Pub
 /fcs/actuator_command (ActuatorCommand, state_seq = the state's seq) and /fcs/status
 (ControllerStatus), exactly one per state. Which command goes with which state: lockstep.py.
-Parameters: CONTROLLER_SCHEMA (params/controller.yaml); the vehicle from params/aircraft.yaml.
+Parameters: CONTROLLER_SCHEMA (params/controller.yaml); the vehicle and the step (1 / rate_hz of
+the fdm) from params/aircraft.yaml, the file the fdm node reads.
 """
 from __future__ import annotations
 
@@ -13,7 +14,6 @@ from rclpy.clock import Clock, ClockType
 from rclpy.node import Node
 from rclpy.qos import QoSProfile, ReliabilityPolicy
 
-from tiltwing_common.params import find_params_dir
 from tiltwing_common.ros import declare_and_validate, run_node
 
 from .controller import CONTROLLER_SCHEMA, Controller
@@ -22,20 +22,21 @@ from .lockstep import HOLD, LATEST, LockstepPairing, hold_command
 
 
 class ControllerNode(Node):
-    def __init__(self) -> None:
-        super().__init__("controller")
-        import os
-
+    def __init__(self, **node_options) -> None:
+        super().__init__("controller", **node_options)
         from tiltwing_msgs.msg import ActuatorCommand, AircraftState, ControllerStatus, FcsCommand
 
-        from tiltwing_fdm.vehicle import load_vehicle
+        from tiltwing_common.params import load_params_file
+        from tiltwing_fdm.vehicle import FDM_SCHEMA, default_params_path, vehicle_from_params
 
         p = declare_and_validate(self, CONTROLLER_SCHEMA)
-        vehicle = load_vehicle(os.path.join(find_params_dir(), "aircraft.yaml"))
-        self.controller = Controller(vehicle, p)
+        fdm_params = load_params_file(default_params_path(), FDM_SCHEMA)   # vehicle and fdm rate
+        self.dt_s = 1.0 / fdm_params["rate_hz"]
+        self.controller = Controller(vehicle_from_params(fdm_params), p, self.dt_s)
         self.pairing = LockstepPairing(p["command_wait_s"])
         self.started = False
         self.cached = None
+        self._t_prev, self._seq_prev = None, None
         qos = QoSProfile(depth=10, reliability=ReliabilityPolicy.RELIABLE)
         self.pub_cmd = self.create_publisher(ActuatorCommand, "/fcs/actuator_command", qos)
         self.pub_status = self.create_publisher(ControllerStatus, "/fcs/status", qos)
@@ -62,6 +63,12 @@ class ControllerNode(Node):
         if not self.started or out.seq == 0:
             self.controller.reset(out)
             self.started = True
+        elif self._t_prev is not None and out.seq == self._seq_prev + 1 \
+                and abs(out.t_s - self._t_prev - self.dt_s) > 0.01 * self.dt_s:
+            self.get_logger().warn(f"state step {out.t_s - self._t_prev:g} s differs from the controller "
+                                   f"step {self.dt_s:g} s (fdm rate_hz in aircraft.yaml)",
+                                   throttle_duration_sec=10.0)
+        self._t_prev, self._seq_prev = out.t_s, out.seq
         self._stamp = msg.header.stamp
         self.poll()
 
@@ -92,7 +99,7 @@ class ControllerNode(Node):
 
 
 def main(argv=None) -> int:
-    return run_node(ControllerNode, argv)
+    return run_node(ControllerNode, argv, executor="events")
 
 
 if __name__ == "__main__":
