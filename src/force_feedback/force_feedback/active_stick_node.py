@@ -22,8 +22,8 @@ from .messages import cue_msg, hand_from_msg, inceptor_msg
 
 
 class ActiveStickNode(Node):
-    def __init__(self):
-        super().__init__("active_stick")
+    def __init__(self, **node_options):
+        super().__init__("active_stick", **node_options)
         self.p = p = declare_and_validate(self, ACTIVE_STICK_SCHEMA)
         self.core = ActiveStick(p, 1.0 / p["rate_hz"])
         self.device = None
@@ -94,7 +94,7 @@ class ActiveStickNode(Node):
 
 
 def main(argv=None) -> int:
-    return run_node(ActiveStickNode, argv)
+    return run_node(ActiveStickNode, argv, executor="events")
 
 
 if __name__ == "__main__":

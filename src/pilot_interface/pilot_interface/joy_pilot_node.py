@@ -19,8 +19,8 @@ from .pilot_schema import JOY_SCHEMA
 
 
 class JoyPilotNode(Node):
-    def __init__(self):
-        super().__init__("joy_pilot")
+    def __init__(self, **node_options):
+        super().__init__("joy_pilot", **node_options)
         self.p = declare_and_validate(self, JOY_SCHEMA)
         self.hand = None
         self.pub = self.create_publisher(PilotHand, "/pilot/hand", 10)
@@ -43,7 +43,7 @@ class JoyPilotNode(Node):
 
 
 def main(argv=None) -> int:
-    return run_node(JoyPilotNode, argv)
+    return run_node(JoyPilotNode, argv, executor="events")
 
 
 if __name__ == "__main__":

@@ -19,8 +19,8 @@ from .pilot_schema import JOYSTICK_SCHEMA
 
 
 class JoystickPilotNode(Node):
-    def __init__(self):
-        super().__init__("joystick_pilot")
+    def __init__(self, **node_options):
+        super().__init__("joystick_pilot", **node_options)
         self.p = p = declare_and_validate(self, JOYSTICK_SCHEMA)
         try:
             self.stick = EvdevStick(find_joystick(p["evdev.device_path"], require_ff=False), p, render_ff=False)
@@ -41,7 +41,7 @@ class JoystickPilotNode(Node):
 
 
 def main(argv=None) -> int:
-    return run_node(JoystickPilotNode, argv)
+    return run_node(JoystickPilotNode, argv, executor="events")
 
 
 if __name__ == "__main__":

@@ -22,8 +22,8 @@ from .pilot_schema import KEYBOARD_SCHEMA
 
 
 class KeyboardPilotNode(Node):
-    def __init__(self):
-        super().__init__("keyboard_pilot")
+    def __init__(self, **node_options):
+        super().__init__("keyboard_pilot", **node_options)
         p = declare_and_validate(self, KEYBOARD_SCHEMA)
         self.keys = KeyboardPilot(step=p["keyboard.step"])
         self.fd = sys.stdin.fileno()
@@ -50,7 +50,7 @@ def main(argv=None) -> int:
         print("error: keyboard_pilot reads keys from a terminal, but stdin is not a TTY; run it in a "
               "terminal of its own (or use joy_pilot / scripted_pilot)", file=sys.stderr, flush=True)
         return 2
-    return run_node(KeyboardPilotNode, argv)
+    return run_node(KeyboardPilotNode, argv, executor="events")
 
 
 if __name__ == "__main__":

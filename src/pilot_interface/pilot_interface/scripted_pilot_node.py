@@ -20,8 +20,8 @@ from .pilot_schema import SCRIPTED_SCHEMA
 
 
 class ScriptedPilotNode(Node):
-    def __init__(self):
-        super().__init__("scripted_pilot")
+    def __init__(self, **node_options):
+        super().__init__("scripted_pilot", **node_options)
         self.p = p = declare_and_validate(self, SCRIPTED_SCHEMA)
         path = p["script_path"] or os.path.join(find_params_dir(), "missions", "paper_mission.yaml")
         try:
@@ -57,7 +57,7 @@ class ScriptedPilotNode(Node):
 
 
 def main(argv=None) -> int:
-    return run_node(ScriptedPilotNode, argv)
+    return run_node(ScriptedPilotNode, argv, executor="events")
 
 
 if __name__ == "__main__":

@@ -7,6 +7,15 @@
   key and allowed range) and returns the checked values, ``-p`` overrides included.
 * :func:`run_node` is the body of every executable's ``main``: init, spin, clean shutdown on
   Ctrl-C/SIGTERM, and exit status 2 with a one-line message for a bad parameter.
+  :func:`run_nodes` does the same for several nodes in one process and one executor.
+
+Executors: ``"events"`` is ``rclpy.experimental.EventsExecutor`` (about 10 us of CPU per delivered
+message instead of about 86 us), ``"single"`` the SingleThreadedExecutor. A node opts into
+``"events"`` only if none of its callbacks takes two parameters (raw subscriptions with message
+info fail there). The environment variable ``TILTWING_EXECUTOR=single|events`` overrides the
+choice for every opted-in node (for comparisons). rclpy 7.1.6's ``EventsExecutor.spin()`` runs one
+callback and then blocks, deaf to SIGINT/SIGTERM, so the events executor is driven by a loop of
+``spin_once(timeout_sec=0.1)``, which handles every callback and stops on Ctrl-C/SIGTERM.
 """
 from __future__ import annotations
 
@@ -70,25 +79,77 @@ def declare_and_validate(node, schema: Schema, argv: Sequence[str] | None = None
     return values
 
 
+EXECUTOR_ENV = "TILTWING_EXECUTOR"
+EXECUTORS = ("events", "single")
+
+
+def executor_kind(preferred: str = "single") -> str:
+    """The executor to use: ``preferred``, or for an events-capable node $TILTWING_EXECUTOR."""
+    if preferred not in EXECUTORS:
+        raise ValueError(f"executor must be one of {EXECUTORS}, not {preferred!r}")
+    env = os.environ.get(EXECUTOR_ENV, "").strip()
+    if preferred == "events" and env:
+        if env not in EXECUTORS:
+            raise ValueError(f"{EXECUTOR_ENV}={env!r}: expected one of {', '.join(EXECUTORS)}")
+        return env
+    return preferred
+
+
+def make_executor(kind: str):
+    """A new executor of ``kind`` ('events' or 'single') on the default context."""
+    if kind == "events":
+        from rclpy.experimental import EventsExecutor
+
+        return EventsExecutor()
+    from rclpy.executors import SingleThreadedExecutor
+
+    return SingleThreadedExecutor()
+
+
+def spin(executor, kind: str) -> None:
+    """Spin until shutdown (Ctrl-C/SIGTERM through rclpy's signal handler, or an exception)."""
+    import rclpy
+
+    if kind != "events":
+        executor.spin()
+        return
+    while rclpy.ok():
+        executor.spin_once(timeout_sec=0.1)
+
+
 def run_node(make_node: Callable[[], Any], argv: Sequence[str] | None = None,
-             executor_factory: Callable[[], Any] | None = None) -> int:
+             executor_factory: Callable[[], Any] | None = None, executor: str = "single") -> int:
     """Init rclpy, build the node with ``make_node()``, spin until Ctrl-C/SIGTERM, shut down.
 
+    ``executor``: 'single' (default) or 'events' for a node whose callbacks all take one
+    parameter (module docstring); ``executor_factory`` overrides both.
     Returns the process exit status: 0 on a normal stop, 2 for a parameter error (printed as one
     line to stderr), 1 for a node that raised.
     """
+    return run_nodes([make_node], argv, executor_factory, executor)
+
+
+def run_nodes(makers: Sequence[Callable[[], Any]], argv: Sequence[str] | None = None,
+              executor_factory: Callable[[], Any] | None = None, executor: str = "single") -> int:
+    """:func:`run_node` for several nodes in one process, spun by one executor.
+
+    Nodes are built in the order given and closed and destroyed in the reverse order.
+    """
     import rclpy
-    from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
+    from rclpy.executors import ExternalShutdownException
 
     apply_ros_env_defaults()
     rclpy.init(args=list(sys.argv if argv is None else argv))
-    node = None
+    kind = "custom" if executor_factory is not None else executor_kind(executor)
+    nodes: list[Any] = []
     status = 0
     try:
-        node = make_node()
-        executor = (executor_factory or SingleThreadedExecutor)()
-        executor.add_node(node)
-        executor.spin()
+        for make_node in makers:
+            nodes.append(make_node())
+        ex = executor_factory() if executor_factory is not None else make_executor(kind)
+        for node in nodes:
+            ex.add_node(node)
+        spin(ex, kind)
     except (KeyboardInterrupt, ExternalShutdownException):
         pass
     except ParamError as exc:
@@ -97,10 +158,10 @@ def run_node(make_node: Callable[[], Any], argv: Sequence[str] | None = None,
     except SystemExit as exc:
         status = exc.code if isinstance(exc.code, int) else 1
     finally:
-        close = getattr(node, "close", None)
-        if callable(close):
-            close()
-        if node is not None:
+        for node in reversed(nodes):
+            close = getattr(node, "close", None)
+            if callable(close):
+                close()
             node.destroy_node()
         rclpy.try_shutdown()
     return status

@@ -22,8 +22,8 @@ WARN_PERIOD_S = 2.0
 
 
 class CommandFilterNode(Node):
-    def __init__(self):
-        super().__init__("command_filter")
+    def __init__(self, **node_options):
+        super().__init__("command_filter", **node_options)
         p = declare_and_validate(self, COMMAND_FILTER_SCHEMA)
         self.core = CommandFilter(p)
         self.guard = InceptorGuard(p["stick.timeout_s"])
@@ -59,7 +59,7 @@ class CommandFilterNode(Node):
 
 
 def main(args=None) -> int:
-    return run_node(CommandFilterNode, args)
+    return run_node(CommandFilterNode, args, executor="events")
 
 
 if __name__ == "__main__":

@@ -25,8 +25,8 @@ from .vehicle import FDM_SCHEMA, RUN_SCHEMA, vehicle_from_params
 
 
 class FdmNode(Node):
-    def __init__(self) -> None:
-        super().__init__("fdm")
+    def __init__(self, **node_options) -> None:
+        super().__init__("fdm", **node_options)
         from rosgraph_msgs.msg import Clock as ClockMsg
         from nav_msgs.msg import Odometry
         from tiltwing_msgs.msg import ActuatorCommand, AircraftState
@@ -110,7 +110,7 @@ class FdmNode(Node):
 
 
 def main(argv=None) -> int:
-    return run_node(FdmNode, argv)
+    return run_node(FdmNode, argv, executor="events")
 
 
 if __name__ == "__main__":

@@ -5,14 +5,17 @@ active_stick and the chosen pilot, each with its parameter file from ``params/``
 every graph topic has its publisher; prints where logs and the bag go; reports progress; and on
 Ctrl-C or SIGTERM (or when the scripted mission ends) stops the nodes in order, pilot first and
 recorder last so its file is finished, leaving no process behind. Exits 0 after such a stop and
-non-zero, naming the node, when a node dies.
+non-zero, naming the node, when a node dies. With ``--single-process`` every node but the recorder
+runs in one process and one executor (tiltwing_tools.graph_process), with the same parameters.
 """
 from __future__ import annotations
 
 import argparse
 import datetime as _dt
+import json
 import os
 import signal
+import struct
 import sys
 import time
 from dataclasses import dataclass
@@ -28,7 +31,7 @@ PILOTS = {"scripted": "scripted_pilot", "joy": "joy_pilot", "joystick": "joystic
 GRAPH_TOPICS = ["/fdm/state", "/fcs/command", "/fcs/actuator_command", "/pilot/stick",
                 "/pilot/hand", "/force_feedback/cue", "/fcs/status", "/clock"]
 # stop order: the source of inputs first, the recorder last
-STOP_ORDER = ["pilot", "active_stick", "command_filter", "controller", "fdm", "recorder"]
+STOP_ORDER = ["pilot", "active_stick", "command_filter", "controller", "fdm", "graph", "recorder"]
 
 
 def add_arguments(p: argparse.ArgumentParser) -> None:
@@ -49,6 +52,9 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("--params-dir", type=Path, default=None, help="folder of the parameter files (default: params/)")
     p.add_argument("--startup-timeout", type=float, default=60.0, metavar="S",
                    help="wall seconds to wait for every node's topics (default 60)")
+    p.add_argument("--single-process", action="store_true",
+                   help="run pilot, active_stick, command_filter, controller and fdm in one process "
+                        "with one executor (faster); the recorder keeps its own process")
     p.add_argument("--quiet", action="store_true", help="no progress lines")
 
 
@@ -99,6 +105,51 @@ def graph_specs(opts, params_dir: Path, run_dir: Path) -> list[NodeSpec]:
     return specs
 
 
+def cdr_header_stamp_s(data: bytes) -> float:
+    """header.stamp (s) of a serialized message whose first field is a std_msgs/Header: after
+    the 4-byte CDR encapsulation header come stamp.sec (int32) and stamp.nanosec (uint32), in the
+    byte order the encapsulation names (second byte 1: little endian)."""
+    sec, nanosec = struct.unpack_from("<iI" if data[1] & 1 else ">iI", data, 4)
+    return sec + 1e-9 * nanosec
+
+
+@dataclass
+class GraphProcessSpec(NodeSpec):
+    """The nodes of ``nodes`` (NodeSpecs) in one process (tiltwing_tools.graph_process)."""
+
+    nodes: list = None
+
+    def argv(self) -> list[str]:
+        listing = [{"name": n.name, "params": _overrides(n.ros_args)} for n in self.nodes]
+        argv = [sys.executable, "-m", "tiltwing_tools.graph_process", json.dumps(listing), "--ros-args"]
+        for n in self.nodes:
+            for p in n.params:
+                argv += ["--params-file", str(p)]
+        return argv
+
+
+def _overrides(ros_args: list[str]) -> dict:
+    """{name: value} of the ``-p name:=value`` pairs of a node's ROS arguments (YAML values, as
+    rcl reads them)."""
+    import yaml
+
+    out = {}
+    for flag, arg in zip(ros_args[::2], ros_args[1::2]):
+        if flag not in ("-p", "--param"):
+            raise ValueError(f"graph process: unsupported ROS argument {flag} {arg}")
+        name, value = arg.split(":=", 1)
+        out[name] = yaml.safe_load(value)
+    return out
+
+
+def single_process_specs(specs: list[NodeSpec]) -> list[NodeSpec]:
+    """The recorder (if any) as it is, every other node in one graph process."""
+    rec = [s for s in specs if s.name == "recorder"]
+    nodes = [s for s in specs if s.name != "recorder"]
+    return rec + [GraphProcessSpec("graph", "tiltwing_tools", "graph_process", nodes=nodes,
+                                   ends_run=any(n.ends_run for n in nodes))]
+
+
 class _Stop(Exception):
     pass
 
@@ -118,12 +169,15 @@ def run(opts, progress=None) -> LaunchResult:
         for p in spec.params:
             if not Path(p).is_file():
                 raise SystemExit(f"error: parameter file {p} not found")
+    if getattr(opts, "single_process", False):
+        specs = single_process_specs(specs)
     bag = None if opts.no_record else run_dir / "bag.mcap"
     print(f"[launch] run folder {run_dir}\n[launch] logs in {run_dir / 'logs'}"
           + (f"\n[launch] bag {bag}" if bag else ""), flush=True)
 
     import rclpy
     from rclpy.qos import QoSProfile, ReliabilityPolicy
+    from rclpy.serialization import deserialize_message
     from tiltwing_msgs.msg import AircraftState
 
     def on_signal(signum, frame):
@@ -133,19 +187,19 @@ def run(opts, progress=None) -> LaunchResult:
     procs: dict[str, ManagedProcess] = {}
     rclpy.init(args=[], signal_handler_options=rclpy.signals.SignalHandlerOptions.NO)
     node = rclpy.create_node("tiltwing_launch")
-    last = {"t": 0.0, "msg": None}
+    last = {"t": 0.0, "raw": None}
 
-    def on_state(msg):
-        last["t"] = msg.header.stamp.sec + 1e-9 * msg.header.stamp.nanosec
-        last["msg"] = msg
+    def on_state(data: bytes):
+        # raw CDR: only the stamp is read here; the message is decoded for a progress line
+        last["t"], last["raw"] = cdr_header_stamp_s(data), data
 
     node.create_subscription(AircraftState, "/fdm/state", on_state,
-                             QoSProfile(depth=5, reliability=ReliabilityPolicy.BEST_EFFORT))
+                             QoSProfile(depth=5, reliability=ReliabilityPolicy.BEST_EFFORT), raw=True)
     t_wall0 = time.monotonic()
     status, reason = 0, "stopped"
     try:
         for spec in specs:
-            keyboard = spec.pkg == "pilot_interface" and opts.pilot == "keyboard"
+            keyboard = (spec.pkg == "pilot_interface" or spec.name == "graph") and opts.pilot == "keyboard"
             procs[_role(spec)] = ManagedProcess(spec, run_dir / "logs" / f"{spec.name}.log",
                                                 stdin_tty=keyboard)
             if spec.name == "recorder":
@@ -166,9 +220,9 @@ def run(opts, progress=None) -> LaunchResult:
                             + procs[_role(spec)].tail())
             if opts.duration is not None and last["t"] >= opts.duration:
                 raise _Stop(f"reached {opts.duration:g} s of simulation time")
-            if last["msg"] is not None and last["t"] >= next_report:
+            if last["raw"] is not None and last["t"] >= next_report:
                 if progress:
-                    progress(last["msg"])
+                    progress(deserialize_message(last["raw"], AircraftState))
                 next_report = last["t"] + 10.0
     except _Stop as stop:
         reason = str(stop)
