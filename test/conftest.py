@@ -21,6 +21,7 @@ import time
 from pathlib import Path
 
 import pytest
+from tiltwing_tools.processes import signal_group, stop_process_group
 
 ROOT = Path(__file__).resolve().parents[1]
 PARAMS_DIR = ROOT / "params"
@@ -106,25 +107,13 @@ class NodeProcess:
         return False
 
     def signal(self, sig: int) -> None:
-        try:
-            os.killpg(self.proc.pid, sig)
-        except ProcessLookupError:
-            pass
+        signal_group(self.proc, sig)
 
     def stop(self, grace_s: float = 5.0) -> int | None:
         """SIGINT, then SIGTERM, then SIGKILL the process group; returns the exit status."""
-        for sig, wait in ((signal.SIGINT, grace_s), (signal.SIGTERM, 2.0), (signal.SIGKILL, 2.0)):
-            if self.proc.poll() is not None:
-                break
-            self.signal(sig)
-            try:
-                self.proc.wait(timeout=wait)
-            except subprocess.TimeoutExpired:
-                continue
-        # a stopped leader may leave children in its group: always sweep it
-        self.signal(signal.SIGKILL)
+        status = stop_process_group(self.proc, grace_s)
         self._log.close()
-        return self.proc.returncode
+        return status
 
 
 @pytest.fixture

@@ -64,8 +64,10 @@ def to_plain(msg):
 def first_difference(a, b, path: str = "") -> str | None:
     """Dotted path and values of the first difference between two plain forms, or None."""
     if isinstance(a, dict) and isinstance(b, dict):
+        if set(a) != set(b):
+            return f"{path}: fields {sorted(a)} != {sorted(b)}"
         for key in a:
-            d = first_difference(a[key], b.get(key), f"{path}.{key}" if path else key)
+            d = first_difference(a[key], b[key], f"{path}.{key}" if path else key)
             if d:
                 return d
         return None

@@ -99,9 +99,11 @@ def test_hz_reports_the_publish_rate(live_state):
 
 @pytest.mark.ros
 def test_list_and_info_show_type_and_endpoint_counts(live_state):
-    res = tiltwing("topic", "list")
+    res = tiltwing("topic", "list", "--spin-time", "5")   # a loaded machine discovers slowly
     assert res.returncode == 0, res.stderr
-    line = next(ln for ln in res.stdout.splitlines() if ln.startswith("/topic_test/state "))
+    lines = [ln for ln in res.stdout.splitlines() if ln.startswith("/topic_test/state ")]
+    assert lines, res.stdout + res.stderr
+    line = lines[0]
     assert line.split()[1:] == ["tiltwing_msgs/msg/AircraftState", "1", "0"]
     info = tiltwing("topic", "info", "/topic_test/state", "-v")
     assert info.returncode == 0, info.stderr

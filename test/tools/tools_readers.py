@@ -8,6 +8,7 @@ import os
 from pathlib import Path
 
 import numpy as np
+from msg_samples import first_difference  # noqa: F401 - re-exported: one comparison for all tests
 
 
 def plain(v):
@@ -64,24 +65,3 @@ def read_mcap_ros2(path) -> dict[str, list]:
         out.setdefault(m.channel.topic, []).append(
             (m.log_time_ns, m.publish_time_ns, plain(m.ros_msg)))
     return out
-
-
-def first_difference(a, b, path: str = "") -> str | None:
-    """Dotted path and values of the first difference between two plain forms, or None."""
-    if isinstance(a, dict) and isinstance(b, dict):
-        if set(a) != set(b):
-            return f"{path}: fields {sorted(a)} != {sorted(b)}"
-        for key in a:
-            d = first_difference(a[key], b[key], f"{path}.{key}" if path else key)
-            if d:
-                return d
-        return None
-    if isinstance(a, list) and isinstance(b, list):
-        if len(a) != len(b):
-            return f"{path}: length {len(a)} != {len(b)}"
-        for i, (x, y) in enumerate(zip(a, b)):
-            d = first_difference(x, y, f"{path}[{i}]")
-            if d:
-                return d
-        return None
-    return None if a == b else f"{path}: {a!r} != {b!r}"

@@ -33,7 +33,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-G_MPS2 = 9.80665
+G_MPS2 = 9.81   # g of the paper (tab:nomenclature), the same 1 g as the fdm and AircraftState.n_b
 
 
 @dataclass

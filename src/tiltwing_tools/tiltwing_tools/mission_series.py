@@ -35,13 +35,13 @@ def series_from_bag(path: str | Path) -> dict[str, np.ndarray]:
                                   float(msg.phase), msg.beta_rad, msg.h_hat_m, float(msg.seq)))
         elif m.channel.topic == "/fcs/command":
             rows["cmd"].append((_stamp(msg), msg.v_c_d_mps.x, msg.h_com_m, msg.euler_d_rad.x,
-                                msg.euler_d_rad.z, msg.v_c_d_mps.z, float(msg.phase)))
+                                msg.euler_d_rad.z, msg.v_c_d_mps.z, float(msg.phase), msg.psi_dot_c_radps))
         else:
             rows["stick"].append((_stamp(msg), msg.dx, msg.dy, msg.dz, msg.dh))
     names = {
         "state": ["t_s", "v_c_x", "v_c_y", "v_c_z", "h", "phi", "theta", "psi", "n_x", "n_y", "n_z", "v_n_z",
                   "v_gnd", "on_ground", "phase", "beta", "h_hat", "seq"],
-        "cmd": ["t_s", "v_c_x", "h", "phi", "psi", "v_c_z", "phase"],
+        "cmd": ["t_s", "v_c_x", "h", "phi", "psi_d", "v_c_z", "phase", "psi_dot_c"],
         "stick": ["t_s", "dx", "dy", "dz", "dh"],
     }
     out: dict[str, np.ndarray] = {}
@@ -49,7 +49,18 @@ def series_from_bag(path: str | Path) -> dict[str, np.ndarray]:
         data = np.array(sorted(rows[group]), dtype=float).reshape(-1, len(cols))
         for i, col in enumerate(cols):
             out[f"{group}.{col}"] = data[:, i]
+    out["cmd.psi"] = commanded_heading(out["cmd.t_s"], out["cmd.psi_d"], out["cmd.psi_dot_c"])
     return out
+
+
+def commanded_heading(t_s: np.ndarray, psi_d_rad: np.ndarray, psi_dot_c_radps: np.ndarray) -> np.ndarray:
+    """The heading the pilot commands, rad: the filter's psi_d plus the integral of the turn rate
+    command of eq:phi_dot_turn, which the controller's turn coordination adds (sec:refmodel); the
+    filter leaves it out of psi_d so that it is not counted twice."""
+    if t_s.size == 0:
+        return psi_d_rad
+    turned = np.concatenate([[0.0], np.cumsum(np.diff(t_s) * psi_dot_c_radps[1:])])
+    return np.unwrap(psi_d_rad) + turned
 
 
 @dataclass
@@ -135,7 +146,9 @@ def series_from_trajectory(traj: dict) -> dict[str, np.ndarray]:
          "state.phase": traj["y.phase"].astype(float), "state.beta": traj["y.beta_rad"],
          "state.h_hat": traj["y.h_hat_m"], "state.seq": traj["y.seq"].astype(float),
          "cmd.t_s": t, "cmd.v_c_x": traj["cmd.v_c_d_mps"][:, 0], "cmd.h": traj["cmd.h_com_m"],
-         "cmd.phi": traj["cmd.euler_d_rad"][:, 0], "cmd.psi": traj["cmd.euler_d_rad"][:, 2],
+         "cmd.phi": traj["cmd.euler_d_rad"][:, 0], "cmd.psi_d": traj["cmd.euler_d_rad"][:, 2],
+         "cmd.psi_dot_c": traj["cmd.psi_dot_c_radps"],
+         "cmd.psi": commanded_heading(t, traj["cmd.euler_d_rad"][:, 2], traj["cmd.psi_dot_c_radps"]),
          "cmd.v_c_z": traj["cmd.v_c_d_mps"][:, 2], "cmd.phase": traj["cmd.phase"].astype(float)}
     stick = traj.get("stick.stick")
     if stick is not None and len(stick):

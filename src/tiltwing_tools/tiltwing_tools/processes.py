@@ -55,6 +55,35 @@ class NodeSpec:
         return argv + list(self.ros_args)
 
 
+def signal_group(proc: subprocess.Popen, sig: int) -> None:
+    """Send ``sig`` to the process group led by ``proc`` (to ``proc`` alone if it has none)."""
+    try:
+        os.killpg(proc.pid, sig)
+    except (ProcessLookupError, PermissionError):
+        try:
+            proc.send_signal(sig)
+        except ProcessLookupError:
+            pass
+
+
+def stop_process_group(proc: subprocess.Popen, grace_s: float = 5.0) -> int | None:
+    """SIGINT, then (after ``grace_s``) SIGTERM, then SIGKILL to the group; finally SIGKILL the group
+    once more so no child survives its leader. Returns the leader's exit status."""
+    for sig, wait in ((signal.SIGINT, grace_s), (signal.SIGTERM, 3.0), (signal.SIGKILL, 3.0)):
+        if proc.poll() is not None:
+            break
+        signal_group(proc, sig)
+        try:
+            proc.wait(timeout=wait)
+        except subprocess.TimeoutExpired:
+            continue
+    try:
+        os.killpg(proc.pid, signal.SIGKILL)
+    except (ProcessLookupError, PermissionError):
+        pass
+    return proc.returncode
+
+
 class ManagedProcess:
     """A running node: own process group, output to ``log_path``."""
 
@@ -79,25 +108,9 @@ class ManagedProcess:
         except OSError:
             return ""
 
-    def _signal(self, sig: int) -> None:
-        try:
-            os.killpg(self.proc.pid, sig)
-        except (ProcessLookupError, PermissionError):
-            try:
-                self.proc.send_signal(sig)
-            except ProcessLookupError:
-                pass
-
     def stop(self, grace_s: float = 5.0) -> int | None:
         """SIGINT, then SIGTERM, then SIGKILL; returns the exit status."""
-        for sig, wait in ((signal.SIGINT, grace_s), (signal.SIGTERM, 3.0), (signal.SIGKILL, 3.0)):
-            if self.proc.poll() is not None:
-                break
-            self._signal(sig)
-            try:
-                self.proc.wait(timeout=wait)
-            except subprocess.TimeoutExpired:
-                continue
+        status = stop_process_group(self.proc, grace_s)
         if not self._log.closed:
             self._log.close()
-        return self.proc.returncode
+        return status
