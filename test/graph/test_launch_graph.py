@@ -120,3 +120,13 @@ def test_graph_and_in_process_runner_fly_the_same_trajectory(tmp_path):
         b = np.interp(t, r["state.t_s"], r[f"state.{key}"])
         assert np.max(np.abs(a - b)) < tol, f"{key}: graph and runner differ by {np.max(np.abs(a - b)):.3g}"
     assert r["state.h"].max() > 10.0 and r["state.v_c_x"].max() > 2.0   # the comparison saw motion
+
+
+def test_plot_and_summary_of_the_recorded_run(sigint_run, tmp_path):
+    _, _, bag, _ = sigint_run
+    png = tmp_path / "run.png"
+    res = subprocess.run([sys.executable, "-m", "tiltwing_tools.cli", "plot", str(bag), "-o", str(png),
+                          "--summary"], capture_output=True, text=True, timeout=300)
+    assert res.returncode == 0, res.stderr
+    assert png.stat().st_size > 20_000 and png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    assert re.search(r"lift-off at\s+\d", res.stdout) and "max altitude" in res.stdout, res.stdout
