@@ -1,7 +1,8 @@
 """Real-time factor of the whole piloted graph, measured side by side in one run.
 
 Rows: the in-process chain (tiltwing_tools.sim_chain, no DDS), the multi-process lockstep graph
-(tiltwing launch, recorder on) at 100 Hz, and the graph in real-time mode at 200 Hz with its
+(tiltwing launch, recorder on) at 100 Hz, the same graph in one process (--single-process) and
+with every node on rclpy's SingleThreadedExecutor (TILTWING_EXECUTOR=single, the old default), and the graph in real-time mode at 200 Hz with its
 sim-time lag behind wall time and step-period spread next to a plain Python sleep loop measured in
 the same run (the machine stalls now and then; judge the spread against that loop). In real-time
 mode it also measures stick-to-actuator latency: wall time from each /pilot/stick message's arrival
@@ -34,10 +35,14 @@ def in_process(sim_s: float) -> float:
     return float(traj["t"][-1]) / (time.perf_counter() - t0)
 
 
-def launch(mode: str, rate_hz: float, sim_s: float, out: Path) -> Path:
+def launch(mode: str, rate_hz: float, sim_s: float, out: Path, *extra: str, executor: str | None = None) -> Path:
+    """Run ``tiltwing launch`` (recorder on); ``executor`` sets TILTWING_EXECUTOR for its nodes."""
     cmd = [sys.executable, "-m", "tiltwing_tools.cli", "launch", "--mode", mode, "--rate-hz", f"{rate_hz:g}",
-           "--duration", f"{sim_s:g}", "--out", str(out), "--quiet"]
-    subprocess.run(cmd, check=True, stdout=subprocess.DEVNULL, stderr=subprocess.STDOUT, timeout=3600)
+           "--duration", f"{sim_s:g}", "--out", str(out), "--quiet", *extra]
+    env = dict(os.environ)
+    if executor:
+        env["TILTWING_EXECUTOR"] = executor
+    subprocess.run(cmd, check=True, stdout=subprocess.DEVNULL, stderr=subprocess.STDOUT, timeout=3600, env=env)
     return out / "bag.mcap"
 
 
@@ -97,6 +102,8 @@ def main() -> int:
     p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("--sim-seconds", type=float, default=30.0, help="simulated seconds per lockstep row")
     p.add_argument("--realtime-seconds", type=float, default=60.0, help="wall seconds of the real-time row")
+    p.add_argument("--skip-single-threaded", action="store_true",
+                   help="leave out the lockstep row with every node on the SingleThreadedExecutor")
     opts = p.parse_args()
     os.environ.setdefault("ROS_AUTOMATIC_DISCOVERY_RANGE", "LOCALHOST")
     os.environ.setdefault("ROS_DOMAIN_ID", str(150 + os.getpid() % 50))
@@ -104,6 +111,9 @@ def main() -> int:
     print(f"machine: {os.cpu_count()} cores, load {os.getloadavg()[0]:.2f}; output in {tmp}")
     rtf_in = in_process(opts.sim_seconds)
     rtf_graph = graph_rtf(launch("lockstep", 100.0, opts.sim_seconds, tmp / "lockstep"))
+    rtf_single = graph_rtf(launch("lockstep", 100.0, opts.sim_seconds, tmp / "single", "--single-process"))
+    rtf_ste = None if opts.skip_single_threaded else graph_rtf(
+        launch("lockstep", 100.0, opts.sim_seconds, tmp / "lockstep_ste", executor="single"))
     rt_bag = launch("realtime", 200.0, opts.realtime_seconds, tmp / "realtime")
     rt = pacing(rt_bag)
     base = sleep_loop(200.0, min(opts.realtime_seconds, 30.0))
@@ -112,6 +122,11 @@ def main() -> int:
     print("|---|---|---|")
     print(f"| in-process chain, 100 Hz | {rtf_in:.1f}x | 1.00 |")
     print(f"| multi-process lockstep graph, 100 Hz, recording | {rtf_graph:.1f}x | {rtf_graph / rtf_in:.2f} |")
+    print(f"| single-process lockstep graph (one EventsExecutor), 100 Hz, recording | {rtf_single:.1f}x | "
+          f"{rtf_single / rtf_in:.2f} |")
+    if rtf_ste is not None:
+        print(f"| multi-process lockstep graph, SingleThreadedExecutor everywhere | {rtf_ste:.1f}x | "
+              f"{rtf_ste / rtf_in:.2f} |")
     print(f"\nreal-time mode at 200 Hz for {opts.realtime_seconds:g} s: sim time behind wall time by "
           f"{rt['lag_mean_ms']:.1f} ms on average, at most {rt['lag_max_ms']:.1f} ms")
     print("\n| 200 Hz loop | period std (ms) | p99 (ms) | max (ms) |")

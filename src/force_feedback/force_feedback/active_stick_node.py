@@ -5,6 +5,8 @@ Subscribes /pilot/hand (PilotHand), /fdm/state (AircraftState: v^C_x and phi for
 longitudinal cue); publishes /pilot/stick (Inceptor) and /force_feedback/cue (ForceFeedbackCue).
 backend 'virtual' (default) steps ActiveStick; 'evdev' reads a force-feedback joystick and renders
 the cue on it. Math lives in force_feedback.active_stick; this node only moves messages.
+With use_sim_time and trigger 'state' the node's clock follows the state stamps
+(tiltwing_common.ros.clock_from_stamps); with trigger 'timer' it follows /clock.
 """
 from __future__ import annotations
 
@@ -12,7 +14,7 @@ import math
 import sys
 
 from rclpy.node import Node
-from tiltwing_common.ros import declare_and_validate, run_node
+from tiltwing_common.ros import clock_from_stamps, declare_and_validate, run_node
 from tiltwing_msgs.msg import AircraftState, FcsCommand, ForceFeedbackCue, Inceptor, PilotHand
 
 from .active_stick import ACTIVE_STICK_SCHEMA, ActiveStick
@@ -35,6 +37,9 @@ class ActiveStickNode(Node):
                 raise SystemExit(1) from None
         self.hand, self.hand_t = HandInput.off(), None
         self.v_c_x, self.phi, self.a_cmd, self.state_t = 0.0, 0.0, 0.0, None
+        # trigger 'state' (lockstep): sim time from the state stamps, not /clock; 'timer' keeps
+        # /clock, so the stick also runs where no /fdm/state is published
+        self.set_time = clock_from_stamps(self) if p["trigger"] == "state" else (lambda stamp: None)
         self.pub_stick = self.create_publisher(Inceptor, "/pilot/stick", 10)
         self.pub_cue = self.create_publisher(ForceFeedbackCue, "/force_feedback/cue", 10)
         self.create_subscription(PilotHand, "/pilot/hand", self.on_hand, 10)
@@ -55,6 +60,7 @@ class ActiveStickNode(Node):
 
     def on_state(self, msg: AircraftState) -> None:
         self.v_c_x, self.phi = msg.v_c_mps.x, msg.euler_rad.x
+        self.set_time(msg.header.stamp)
         t = msg.header.stamp.sec + 1e-9 * msg.header.stamp.nanosec
         dt, self.state_t = (None if self.state_t is None else t - self.state_t), t
         if self.p["trigger"] == "state" and dt is not None and dt > 0.0:

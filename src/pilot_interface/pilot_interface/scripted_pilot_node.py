@@ -1,7 +1,8 @@
 """scripted_pilot node: flies a mission script (default: the sec:res:sim mission) on sim time.
 
 Subscribes /fdm/state (AircraftState), publishes /pilot/hand (PilotHand) at rate_hz once the first
-state has arrived, logs each segment started / reached / timed out. With exit_when_done the
+state has arrived (with use_sim_time its clock follows the state stamps, see
+tiltwing_common.ros.clock_from_stamps), logs each segment started / reached / timed out. With exit_when_done the
 process exits 0 when the script completes and 1 (segment named) when a segment timed out.
 """
 from __future__ import annotations
@@ -11,7 +12,7 @@ import sys
 
 from rclpy.node import Node
 from tiltwing_common.params import ParamError, find_params_dir
-from tiltwing_common.ros import declare_and_validate, run_node
+from tiltwing_common.ros import clock_from_stamps, declare_and_validate, run_node
 from tiltwing_msgs.msg import AircraftState, PilotHand
 
 from .messages import hand_to_msg, outputs_from_state
@@ -29,6 +30,7 @@ class ScriptedPilotNode(Node):
         except MissionError as exc:
             raise ParamError(str(exc)) from None
         self.state = None
+        self.set_time = clock_from_stamps(self)   # sim time from the state stamps, not /clock
         self.pub = self.create_publisher(PilotHand, "/pilot/hand", 10)
         self.create_subscription(AircraftState, "/fdm/state", self.on_state, 10)
         self.create_timer(1.0 / p["rate_hz"], self.tick)
@@ -37,6 +39,7 @@ class ScriptedPilotNode(Node):
 
     def on_state(self, msg: AircraftState) -> None:
         self.state = outputs_from_state(msg)
+        self.set_time(msg.header.stamp)           # after the state: a tick at t_k flies y_k
 
     def tick(self) -> None:
         if self.state is None:

@@ -114,7 +114,11 @@ def spin(executor, kind: str) -> None:
         executor.spin()
         return
     while rclpy.ok():
-        executor.spin_once(timeout_sec=0.1)
+        try:
+            executor.spin_once(timeout_sec=0.1)
+        except Exception:       # noqa: BLE001 - a callback cut short by Ctrl-C/SIGTERM is a stop
+            if rclpy.ok():
+                raise
 
 
 def run_node(make_node: Callable[[], Any], argv: Sequence[str] | None = None,
@@ -165,3 +169,30 @@ def run_nodes(makers: Sequence[Callable[[], Any]], argv: Sequence[str] | None = 
             node.destroy_node()
         rclpy.try_shutdown()
     return status
+
+
+def clock_from_stamps(node) -> Callable[[Any], None]:
+    """Let ``node``'s ROS clock follow the stamps of the states it receives instead of /clock.
+
+    With ``use_sim_time`` true, rclpy's time source subscribes /clock, one more delivery per
+    step for every sim-time node. The fdm stamps /fdm/state with the simulation time it publishes
+    on /clock at the same step, so a node that subscribes /fdm/state anyway can set its clock
+    from each state's stamp: its /clock subscription is dropped and the returned function
+    ``set_time(builtin_interfaces/Time)`` does what a /clock message would (sim-time timers fire,
+    ``get_clock().now()`` moves). Without use_sim_time it returns a function that does nothing.
+    (rclpy offers no public handle on a node's time source; this uses ``node._time_source``.)
+    """
+    from rclpy.time import Time
+
+    source = getattr(node, "_time_source", None)
+    if source is None or not source.ros_time_is_active:
+        return lambda stamp: None
+    sub = getattr(source, "_clock_sub", None)
+    if sub is not None:
+        node.destroy_subscription(sub)
+        source._clock_sub = None
+    clock = node.get_clock()
+
+    def set_time(stamp) -> None:
+        clock.set_ros_time_override(Time.from_msg(stamp))
+    return set_time

@@ -4,13 +4,22 @@ Thin wrapper around tiltwing_fcs.command_filter: the InceptorGuard applies the b
 (NaN/inf -> released and counted, out of [-1, 1] -> clipped, older than stick.timeout_s on this
 node's clock -> released), the CommandFilter computes the command. One FcsCommand is published per
 received AircraftState, stamped with that state's stamp (the controller pairs them in lockstep).
-Parameters: params/command_filter.yaml (COMMAND_FILTER_SCHEMA).
+With use_sim_time the node's clock follows the state stamps (tiltwing_common.ros.clock_from_stamps),
+so stick age is simulation time. With stick_wait_s > 0 (lockstep, where the active stick steps once
+per state and stamps its sample with the state's stamp) the answer to a state waits until the stick
+sample with the same stamp has arrived, at most stick_wait_s of wall time, then takes the latest:
+the command for state k then uses the stick of state k, as in the in-process chain.
+Parameters: params/command_filter.yaml (COMMAND_FILTER_SCHEMA) and stick_wait_s.
 """
 from __future__ import annotations
 
+import time
+
+from rclpy.clock import Clock, ClockType
 from rclpy.node import Node
 
-from tiltwing_common.ros import declare_and_validate, run_node
+from tiltwing_common.params import Param, Schema
+from tiltwing_common.ros import clock_from_stamps, declare_and_validate, run_node
 from tiltwing_fdm.convert import state_msg_to_outputs
 from tiltwing_msgs.msg import AircraftState, FcsCommand, Inceptor
 
@@ -19,17 +28,31 @@ from .command_filter.convert import filter_output_to_msg
 from .command_filter.guard import NO_SAMPLE, NONFINITE, STALE
 
 WARN_PERIOD_S = 2.0
+NODE_SCHEMA = Schema("command_filter", COMMAND_FILTER_SCHEMA.params + [
+    Param("stick_wait_s", 0.0, 0.0, 10.0, "s", "lockstep: wall time a state waits for the stick "
+          "sample with its stamp before the latest sample is used; 0 = answer at once"),
+])
+
+
+def _ns(stamp) -> int:
+    return stamp.sec * 1_000_000_000 + stamp.nanosec
 
 
 class CommandFilterNode(Node):
     def __init__(self, **node_options):
         super().__init__("command_filter", **node_options)
-        p = declare_and_validate(self, COMMAND_FILTER_SCHEMA)
-        self.core = CommandFilter(p)
+        p = declare_and_validate(self, NODE_SCHEMA)
+        self.core = CommandFilter({k: p[k] for k in COMMAND_FILTER_SCHEMA.names()})
         self.guard = InceptorGuard(p["stick.timeout_s"])
+        self.wait_s = p["stick_wait_s"]
+        self.set_time = clock_from_stamps(self)
+        self.stick_ns, self.pending = None, None     # last stick stamp; (state, wall arrival)
+        self._cmd = FcsCommand()
         self.pub = self.create_publisher(FcsCommand, "/fcs/command", 10)
         self.create_subscription(Inceptor, "/pilot/stick", self.on_stick, 10)
         self.create_subscription(AircraftState, "/fdm/state", self.on_state, 10)
+        if self.wait_s > 0:
+            self.create_timer(0.01, self.on_wait_timer, clock=Clock(clock_type=ClockType.STEADY_TIME))
         self.get_logger().info("command_filter ready: /pilot/stick + /fdm/state -> /fcs/command")
 
     def _now_s(self) -> float:
@@ -41,8 +64,25 @@ class CommandFilterNode(Node):
             self.get_logger().warn(warning, throttle_duration_sec=WARN_PERIOD_S)
         elif kind:
             self.get_logger().warn(warning, throttle_duration_sec=WARN_PERIOD_S)
+        self.stick_ns = _ns(msg.header.stamp)
+        if self.pending is not None and _ns(self.pending[0].header.stamp) == self.stick_ns:
+            self.answer(self.pending[0])
 
     def on_state(self, msg: AircraftState) -> None:
+        if self.pending is not None:          # a newer state: answer the waiting one now
+            self.answer(self.pending[0])
+        self.set_time(msg.header.stamp)
+        if self.wait_s <= 0 or self.stick_ns == _ns(msg.header.stamp):
+            self.answer(msg)
+        else:
+            self.pending = (msg, time.monotonic())
+
+    def on_wait_timer(self) -> None:
+        if self.pending is not None and time.monotonic() - self.pending[1] > self.wait_s:
+            self.answer(self.pending[0])
+
+    def answer(self, msg: AircraftState) -> None:
+        self.pending = None
         g = self.guard.evaluate(self._now_s())
         if g.kind == STALE:     # NONFINITE was reported on receipt
             self.get_logger().warn(f"{g.reason}: stick released", throttle_duration_sec=WARN_PERIOD_S)
@@ -53,7 +93,7 @@ class CommandFilterNode(Node):
         except ValueError as exc:
             self.get_logger().warn(f"state skipped: {exc}", throttle_duration_sec=WARN_PERIOD_S)
             return
-        cmd = filter_output_to_msg(out)
+        cmd = filter_output_to_msg(out, self._cmd)
         cmd.header.stamp = msg.header.stamp
         self.pub.publish(cmd)
 

@@ -14,7 +14,7 @@ from rclpy.clock import Clock, ClockType
 from rclpy.node import Node
 from rclpy.qos import QoSProfile, ReliabilityPolicy
 
-from tiltwing_common.ros import declare_and_validate, run_node
+from tiltwing_common.ros import clock_from_stamps, declare_and_validate, run_node
 
 from .controller import CONTROLLER_SCHEMA, Controller
 from .controller_convert import stamp_ns, status_to_msg
@@ -36,6 +36,7 @@ class ControllerNode(Node):
         self.pairing = LockstepPairing(p["command_wait_s"])
         self.started = False
         self.cached = None
+        self.set_time = clock_from_stamps(self)   # with use_sim_time: state stamps, not /clock
         self._t_prev, self._seq_prev = None, None
         qos = QoSProfile(depth=10, reliability=ReliabilityPolicy.RELIABLE)
         self.pub_cmd = self.create_publisher(ActuatorCommand, "/fcs/actuator_command", qos)
@@ -54,6 +55,7 @@ class ControllerNode(Node):
     def on_state(self, msg) -> None:
         from tiltwing_fdm.convert import state_msg_to_outputs
 
+        self.set_time(msg.header.stamp)
         out = state_msg_to_outputs(msg)
         if not self.pairing.on_state(stamp_ns(msg.header.stamp), out, time.monotonic()):
             if self.cached is not None:          # the fdm repeated a state we answered

@@ -45,27 +45,36 @@ def _arr(msg) -> np.ndarray:
     return np.array([msg.x, msg.y, msg.z])
 
 
-def outputs_to_state_msg(outputs: AircraftOutputs, stamp_t):
-    """tiltwing_msgs/AircraftState of the outputs; stamp_t: builtin_interfaces/Time or seconds."""
-    from tiltwing_msgs.msg import AircraftState
+_STATE_VECTORS = ("r_n_m", "euler_rad", "v_b_mps", "omega_b_radps", "v_c_mps", "v_n_mps", "n_b")
+_STATE_SCALARS = ("v_cas_mps", "v_tas_mps", "v_gnd_mps", "gamma_rad", "chi_rad", "alpha_rad",
+                  "beta_rad", "altitude_m", "h_hat_m")
 
-    o = outputs
-    m = AircraftState()
+
+def outputs_to_state_msg(outputs: AircraftOutputs, stamp_t, msg=None):
+    """tiltwing_msgs/AircraftState of the outputs; stamp_t: builtin_interfaces/Time or seconds.
+
+    ``msg``: an AircraftState to fill in place (a node publishing every step keeps one, which
+    spares building a dozen nested messages per step); a new one if None.
+    """
+    if msg is None:
+        from tiltwing_msgs.msg import AircraftState
+
+        msg = AircraftState()
+        msg.header.frame_id = NED_FRAME
+    o, m = outputs, msg
     m.header.stamp = _stamp(stamp_t)
-    m.header.frame_id = NED_FRAME
     m.seq = int(o.seq)
-    _vec(m.r_n_m, o.r_n_m)
-    for name in ("euler_rad", "v_b_mps", "omega_b_radps", "v_c_mps", "v_n_mps", "n_b"):
-        _vec(getattr(m, name), getattr(o, name))
-    for name in ("v_cas_mps", "v_tas_mps", "v_gnd_mps", "gamma_rad", "chi_rad", "alpha_rad",
-                 "beta_rad", "altitude_m", "h_hat_m"):
+    for name in _STATE_VECTORS:
+        v = getattr(m, name)
+        v.x, v.y, v.z = np.asarray(getattr(o, name), dtype=float).tolist()
+    for name in _STATE_SCALARS:
         setattr(m, name, float(getattr(o, name)))
     m.on_ground = bool(o.on_ground)
     m.phase = int(o.phase)
     a = m.actuators
     a.header.stamp = m.header.stamp
     u = np.asarray(o.actuators, dtype=float)
-    a.thrust_n, a.tilt_rad, a.elevon_rad = u[THRUST].copy(), u[TILT].copy(), u[ELEVON].copy()
+    a.thrust_n, a.tilt_rad, a.elevon_rad = u[THRUST], u[TILT], u[ELEVON]   # copied by the setters
     a.airbrake_rad = float(u[AIRBRAKE])
     return m
 

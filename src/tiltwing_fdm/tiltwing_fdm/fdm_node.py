@@ -1,8 +1,11 @@
 """fdm node: steps the flight dynamics (FdmCore) and publishes state, /clock, odometry and TF.
 
-Sub /fcs/actuator_command (tiltwing_msgs/ActuatorCommand). Pub /fdm/state (AircraftState),
-/clock, /fdm/odom (nav_msgs/Odometry), /tf (if tf2_msgs is importable) at every step.
-mode 'realtime': a steady wall-clock timer at rate_hz. mode 'lockstep': step when the command for
+Sub /fcs/actuator_command (tiltwing_msgs/ActuatorCommand). Pub /fdm/state (AircraftState) and
+/clock at every step, /fdm/odom (nav_msgs/Odometry) and /tf (if tf2_msgs is importable) every
+rate_hz/odom_rate_hz steps (odom_rate_hz 0: every step).
+mode 'realtime': a steady wall-clock timer at rate_hz; each tick steps until simulation time has
+caught up with the wall time since the first step (at most MAX_CATCH_UP_S per tick; behind by more
+than REANCHOR_S, the node warns and restarts the pacing from now). mode 'lockstep': step when the command for
 the last published state seq arrives, or after lockstep_timeout_s with the last valid command;
 until the first command, state 0 is republished every 0.5 s. With lockstep_wait_for, the first
 step also waits until the named nodes (a recorder, say) subscribe /fdm/state. Timers run on the steady clock
@@ -16,12 +19,21 @@ from rclpy.clock import Clock, ClockType
 from rclpy.node import Node
 from rclpy.qos import QoSProfile, ReliabilityPolicy
 
+from tiltwing_common.params import Param, Schema
 from tiltwing_common.ros import declare_and_validate, run_node
 
 from .convert import (actuator_msg_to_u, outputs_to_odometry, outputs_to_state_msg,
                       outputs_to_transform, stamp)
 from .fdm_core import FdmCore
 from .vehicle import FDM_SCHEMA, RUN_SCHEMA, vehicle_from_params
+
+
+NODE_SCHEMA = Schema("fdm", FDM_SCHEMA.params + [
+    Param("odom_rate_hz", 20.0, 0.0, 1000.0, "Hz",
+          "rate of /fdm/odom and /tf in simulation time (for visualisation); 0 = every step"),
+])
+MAX_CATCH_UP_S = 0.25    # realtime: most simulation time stepped in one tick after a stall
+REANCHOR_S = 1.0         # realtime: further behind than this, pacing restarts from now
 
 
 class FdmNode(Node):
@@ -31,8 +43,10 @@ class FdmNode(Node):
         from nav_msgs.msg import Odometry
         from tiltwing_msgs.msg import ActuatorCommand, AircraftState
 
-        p = declare_and_validate(self, FDM_SCHEMA)
+        p = declare_and_validate(self, NODE_SCHEMA)
         self.core = FdmCore(vehicle_from_params(p), {k: p[k] for k in RUN_SCHEMA.names()})
+        self.odom_every = 1 if p["odom_rate_hz"] <= 0 else max(1, round(p["rate_hz"] / p["odom_rate_hz"]))
+        self._state_msg, self._clock = None, ClockMsg()   # filled in place at every step
         self.lockstep = p["mode"] == "lockstep"
         self.timeout_s = p["lockstep_timeout_s"]
         self.waiting_for = {n.strip() for n in p["lockstep_wait_for"].split(",") if n.strip()}
@@ -40,7 +54,6 @@ class FdmNode(Node):
         self.pub_state = self.create_publisher(AircraftState, "/fdm/state", qos)
         self.pub_clock = self.create_publisher(ClockMsg, "/clock", qos)
         self.pub_odom = self.create_publisher(Odometry, "/fdm/odom", qos)
-        self._clock_msg = ClockMsg
         try:
             from tf2_msgs.msg import TFMessage
             self.pub_tf, self._tf_msg = self.create_publisher(TFMessage, "/tf", qos), TFMessage
@@ -54,7 +67,8 @@ class FdmNode(Node):
             self.create_timer(0.5, self.on_republish, clock=steady)
             self.create_timer(min(0.05, self.timeout_s / 4.0), self.on_watchdog, clock=steady)
         else:
-            self.create_timer(self.core.dt_s, self.do_step, clock=steady)
+            self._t0_wall = None      # wall time of simulation time 0 (realtime pacing)
+            self.create_timer(self.core.dt_s, self.on_tick, clock=steady)
         self.publish(self.core.outputs())
         self.get_logger().info(f"fdm running in {p['mode']} mode at {p['rate_hz']:g} Hz")
 
@@ -88,6 +102,19 @@ class FdmNode(Node):
                                    "stepping with the last valid command", throttle_duration_sec=5.0)
             self.do_step()
 
+    def on_tick(self) -> None:
+        """realtime: step until simulation time has caught up with wall time (module docstring)."""
+        now, dt = time.monotonic(), self.core.dt_s
+        if self._t0_wall is None:
+            self._t0_wall = now - self.core.seq * dt
+        behind = int((now - self._t0_wall) / dt) - self.core.seq
+        if behind * dt > REANCHOR_S:
+            self.get_logger().warn(f"simulation time {behind * dt:.2f} s behind wall time: "
+                                   "pacing restarts from now", throttle_duration_sec=5.0)
+            self._t0_wall, behind = now - self.core.seq * dt, 1
+        for _ in range(min(behind, max(1, int(MAX_CATCH_UP_S / dt)))):
+            self.do_step()
+
     def do_step(self) -> None:
         if self.core.stopped:
             return
@@ -101,11 +128,14 @@ class FdmNode(Node):
         if out is None:
             return
         t = stamp(out.t_s)
-        self.pub_state.publish(outputs_to_state_msg(out, t))
-        self.pub_clock.publish(self._clock_msg(clock=t))
-        self.pub_odom.publish(outputs_to_odometry(out, t))
-        if self.pub_tf is not None:
-            self.pub_tf.publish(self._tf_msg(transforms=[outputs_to_transform(out, t)]))
+        self._state_msg = outputs_to_state_msg(out, t, self._state_msg)
+        self.pub_state.publish(self._state_msg)
+        self._clock.clock = t
+        self.pub_clock.publish(self._clock)
+        if out.seq % self.odom_every == 0:
+            self.pub_odom.publish(outputs_to_odometry(out, t))
+            if self.pub_tf is not None:
+                self.pub_tf.publish(self._tf_msg(transforms=[outputs_to_transform(out, t)]))
         self._last_pub_wall = time.monotonic()
 
 

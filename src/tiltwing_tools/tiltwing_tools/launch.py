@@ -83,7 +83,8 @@ def graph_specs(opts, params_dir: Path, run_dir: Path) -> list[NodeSpec]:
                               args=["--output", str(run_dir / "bag.mcap"),
                                     "--params-files", *[str(p) for p in sorted(params_dir.glob("*.yaml"))]]))
     pilot_args = sim + ["-p", f"rate_hz:={rate}"]
-    # lockstep: the stick steps once per state, as in the in-process chain (deterministic input)
+    # lockstep: the stick steps once per state, as in the in-process chain, and the command filter
+    # waits for the stick sample of each state (deterministic input)
     stick_args = sim + ["-p", f"backend:={opts.stick}", "-p", f"rate_hz:={rate}",
                         "-p", f"trigger:={'state' if opts.mode == 'lockstep' else 'timer'}"]
     if opts.pilot == "scripted":
@@ -98,7 +99,8 @@ def graph_specs(opts, params_dir: Path, run_dir: Path) -> list[NodeSpec]:
                  [params_dir / "pilot.yaml"], pilot_args, ends_run=opts.pilot == "scripted"),
         NodeSpec("active_stick", "force_feedback", "active_stick", [params_dir / "force_feedback.yaml"],
                  stick_args),
-        NodeSpec("command_filter", "tiltwing_fcs", "command_filter", [params_dir / "command_filter.yaml"], sim),
+        NodeSpec("command_filter", "tiltwing_fcs", "command_filter", [params_dir / "command_filter.yaml"],
+                 sim + (["-p", "stick_wait_s:=0.1"] if opts.mode == "lockstep" else [])),
         NodeSpec("controller", "tiltwing_fcs", "controller", [params_dir / "controller.yaml"], sim),
         NodeSpec("fdm", "tiltwing_fdm", "fdm", [params_dir / "aircraft.yaml"], fdm_args),
     ]
