@@ -46,6 +46,11 @@ class Envelope:
 
 PAPER_ENVELOPE = Envelope()
 
+# names of the checks of check_envelope (each violation text starts with one of them)
+CHECK_NAMES = ("non-finite", "|phi|", "|theta|", "|omega_x|", "|omega_y|", "|omega_z|", "|phi_dot|",
+               "|theta_dot|", "|psi_dot|", "|v_down|", "|tilt_rate|", "v_c_x above V_max", "v_c_x below V_min",
+               "tilt above 90 deg", "tilt below 0 deg", "ground contact")
+
 
 def euler_rates(euler_rad: np.ndarray, omega_b_radps: np.ndarray) -> np.ndarray:
     """Euler angle rates (N x 3, rad/s) from omega^B by the kinematics of eq:sys6dof."""

@@ -6,7 +6,11 @@ released at any time. The command filter (sec:pilotcontrol) defines the state it
 * hover damping active (forward channel a velocity command, v^C_x,d <= V_h/t, i.e. FilterOutput
   channel_mode[0] == CMD_VELOCITY): stationary hover, v^C -> 0;
 * above V_h/t (forward channel an acceleration command, transition and cruise): steady speed at the
-  desired speed frozen at release, wings level, constant heading (straight flight), altitude held.
+  desired speed frozen at release, wings level, constant heading (straight flight), altitude held;
+* except where the active stick's zero point is off centre (force_feedback.cue_laws: inside the
+  transition band while an acceleration is commanded, "push through the transition"): the released
+  stick rests at that zero point, so the transition continues in its direction, into hover
+  (zero point aft, decelerating) or into cruise (zero point forward, accelerating) and ends there.
 
 A release is "hand off the stick, heave switch centred" (no input at all): HandInput.off(0).
 ``settled_figures`` measures the final window of a release flight; the bands that judge them are
@@ -33,9 +37,13 @@ class HandOff:
         return HandInput.off(0.0)
 
 
-def expected_state(channel_mode_vx: int) -> str:
-    """What the paper describes after a release, from the forward channel's mode at release."""
-    return HOVER_EXPECTED if int(channel_mode_vx) == CMD_VELOCITY else STEADY_EXPECTED
+def expected_state(channel_mode_vx: int, zero_point_x: float = 0.0, dead_zone: float = 0.1) -> str:
+    """What the aircraft settles to after a release (module docstring), from the forward channel's
+    mode and the longitudinal zero point of the active stick at release (beyond the stick's dead
+    zone it acts as a held deflection)."""
+    if int(channel_mode_vx) == CMD_VELOCITY or zero_point_x < -dead_zone:
+        return HOVER_EXPECTED
+    return STEADY_EXPECTED
 
 
 @dataclass

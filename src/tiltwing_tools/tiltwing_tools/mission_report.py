@@ -1,0 +1,73 @@
+"""The figures of docs/results.md: fly the paper mission in process and print them.
+
+    python -m tiltwing_tools.mission_report [--mission FILE] [--plot docs/mission.png]
+
+Prints the MissionSummary (mission_series.summarize: duration, time per phase, max |phi|, |theta|,
+|n^B_z|, touchdown speeds, segment times), then the extremes against the envelope of tab:Vars
+(tiltwing_tools.envelope), the turn figures (sideslip, lateral specific force) and the altitude
+holds (overshoot over the held altitude). Degrees only in the printed text.
+"""
+from __future__ import annotations
+
+import argparse
+import math
+import sys
+from pathlib import Path
+
+import numpy as np
+
+from .envelope import check_envelope, specific_force_g
+from .mission_series import series_from_trajectory, summarize
+from .sim_chain import fly_mission
+
+_DEG = {"|phi|": "deg", "|theta|": "deg", "tilt above 90 deg": "deg", "tilt below 0 deg": "deg",
+        "|omega_x|": "deg/s", "|omega_y|": "deg/s", "|omega_z|": "deg/s", "|phi_dot|": "deg/s",
+        "|theta_dot|": "deg/s", "|psi_dot|": "deg/s", "|tilt_rate|": "deg/s"}
+
+
+def report_lines(traj: dict, reached: list) -> list[str]:
+    out = summarize(series_from_trajectory(traj), [(n, True, t) for n, t in reached]).lines()
+    rep = check_envelope(traj)
+    out.append("envelope extremes (tab:Vars):")
+    for name, v in rep.max_abs.items():
+        unit = _DEG.get(name, "m/s")
+        out.append(f"  {name:22s}{math.degrees(v) if name in _DEG else v:9.3f} {unit}")
+    out.append("  violations: " + ("; ".join(rep.violations) if rep.violations else "none"))
+    t = traj["t"]
+    seg = dict(reached)
+    if "cruise" in seg and "roll_out" in seg:
+        turn = (t >= seg["cruise"]) & (t <= seg["roll_out"])
+        out.append(f"turn: max |beta| {math.degrees(np.abs(traj['y.beta_rad'][turn]).max()):.2f} deg, max |lateral "
+                   f"specific force| {np.abs(specific_force_g(traj)[turn, 1]).max():.4f} g, max |n^B_y| "
+                   f"(eq:loadfactor) {np.abs(traj['y.n_b'][turn, 1]).max():.3f} g")
+    air = ~np.asarray(traj["y.on_ground"], bool)
+    out.append(f"max |n^B_z| airborne {np.abs(traj['y.n_b'][air, 2]).max():.3f} g, incl. touchdown "
+               f"{np.abs(traj['y.n_b'][:, 2]).max():.3f} g")
+    dh, h, h_com = traj["stick.stick"][:, 3], traj["y.altitude_m"], traj["cmd.h_com_m"]
+    change = list(np.nonzero(np.diff(dh) != 0)[0] + 1) + [len(dh)]
+    for a, b in zip(change[:-1], change[1:]):
+        if dh[a] == 0 and dh[a - 1] != 0:
+            over = np.sign(dh[a - 1]) * (h[a:b] - h_com[b - 1])
+            out.append(f"altitude hold from {t[a]:.1f} s: overshoot {max(over.max(), 0.0):.3f} m over the held "
+                       f"{h_com[b - 1]:.2f} m, error at end {h[b - 1] - h_com[b - 1]:+.3f} m")
+    out.append(f"allocation fallbacks: {int(np.sum(np.asarray(traj['status.solver_status']) != 0))} of {t.size} steps")
+    return out
+
+
+def main(argv=None) -> int:
+    p = argparse.ArgumentParser(prog="python -m tiltwing_tools.mission_report", description=__doc__.splitlines()[0])
+    p.add_argument("--mission", type=Path, default=None, help="mission script (default: the paper mission)")
+    p.add_argument("--plot", type=Path, default=None, help="also write the fig:results_sim panels to this PNG")
+    opts = p.parse_args(argv)
+    traj, pilot = fly_mission(opts.mission)
+    print(pilot.progress.message or "mission not complete")
+    print("\n".join(report_lines(traj, pilot.progress.reached)))
+    if opts.plot:
+        from .plot import plot_series
+
+        print(f"wrote {plot_series(series_from_trajectory(traj), opts.plot, title='tiltwing: in-process mission')}")
+    return 0 if pilot.progress.done and not pilot.progress.failed else 1
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,138 @@
+"""No stick input breaks the envelope: property-based tests (hypothesis) in the in-process runner.
+
+Random stick and heave sequences (steps, ramps, full deflections, rapid reversals;
+tiltwing_tools.random_pilot) are flown for FLIGHT_S = 60 s from trimmed hover, transition and
+cruise states (tiltwing_fdm.trim). For every sequence: no non-finite value, attitude and rates
+within tab:Vars, v^C_x within V_min..V_max (sec:config), no ground contact faster than 2 m/s
+vertical (issue 8) — all in tiltwing_tools.envelope — and the allocation never commands outside
+the actuator limits (tiltwing_fdm.limits).
+
+Settings: TILTWING_HYPOTHESIS_PROFILE=ci (default: 2 sequences per initial state, derandomized,
+a few minutes in all) or =long (25 per initial state, random). The run prints how many sequences
+were flown and how many violated the envelope. Shrinking is off (each example is a 60 s flight);
+a failure reports the generated sequence as drawn.
+"""
+from __future__ import annotations
+
+import os
+
+import pytest
+from hypothesis import HealthCheck, Phase, given, settings
+from hypothesis import strategies as st
+
+from tiltwing_fdm.limits import actuator_limits
+from tiltwing_fdm.model import NonFiniteStateError
+from tiltwing_fdm.trim import trim_cruise, trim_hover
+from tiltwing_tools.envelope import actuator_command_violations, check_envelope
+from tiltwing_tools.random_pilot import KINDS, Piece, SequencePilot
+from tiltwing_tools.sim_chain import fly
+
+pytestmark = pytest.mark.slow
+FLIGHT_S = 60.0
+_common = dict(deadline=None, suppress_health_check=[HealthCheck.too_slow, HealthCheck.data_too_large],
+               print_blob=True, phases=[Phase.explicit, Phase.reuse, Phase.generate])   # no shrinking: 60 s flights
+settings.register_profile("tiltwing-mission-ci", max_examples=2, derandomize=True, **_common)
+settings.register_profile("tiltwing-mission-long", max_examples=25, **_common)
+_profile = os.environ.get("TILTWING_HYPOTHESIS_PROFILE", "ci")
+if _profile not in ("ci", "long"):
+    raise pytest.UsageError(f"TILTWING_HYPOTHESIS_PROFILE = {_profile!r}: use 'ci' or 'long'")
+PROFILE = settings.get_profile(f"tiltwing-mission-{_profile}")
+
+deflection = st.one_of(st.sampled_from([-1.0, -0.5, 0.0, 0.5, 1.0]),
+                       st.floats(-1.0, 1.0, allow_nan=False))
+pieces = st.lists(st.builds(Piece, kind=st.sampled_from(KINDS), duration_s=st.floats(0.5, 20.0),
+                            target=st.tuples(deflection, deflection, deflection),
+                            heave=st.sampled_from([-1, 0, 1]), period_s=st.floats(0.2, 3.0)),
+                  min_size=1, max_size=10)
+
+STARTS = {"hover": (0.0, 100.0), "transition": (25.0, 120.0), "cruise": (50.0, 150.0)}   # m/s, m
+
+
+@pytest.fixture(scope="session")
+def trims(chain_params) -> dict:
+    out = {}
+    for name, (v, h) in STARTS.items():
+        tr = trim_hover(chain_params.vehicle, h) if v == 0.0 else trim_cruise(chain_params.vehicle, v, altitude_m=h)
+        assert tr.ok, f"no trim for {name}"
+        x = tr.state()
+        out[name] = dict(r_n_m=x[0:3], euler_rad=x[3:6], v_b_mps=x[6:9], omega_b_radps=x[9:12], u=tr.u)
+    return out
+
+
+SURVEY = os.environ.get("TILTWING_PROPERTY_SURVEY", "") not in ("", "0")
+# In CI (derandomized) every initial state draws a full-deflection sequence that meets the
+# defects below; a survey run (TILTWING_PROPERTY_SURVEY=1) counts every sequence and never stops.
+START_DEFECT = {
+    "hover": "defects: combined full aft/lateral/yaw deflection in hover diverges (see "
+             "test_defect_combined_full_deflection_in_hover); full aft stick and full yaw twist overshoot "
+             "V_min and the 15 deg/s yaw-rate bound (test_defect_envelope_limit_overshoot)",
+    "transition": "defect: after a full aft deceleration into hover the full yaw twist overshoots the "
+                  "15 deg/s yaw-rate bound of tab:Vars (test_defect_envelope_limit_overshoot)",
+    "cruise": "defect: as from transition, the full yaw twist in the hover reached overshoots the "
+              "15 deg/s yaw-rate bound of tab:Vars (test_defect_envelope_limit_overshoot)",
+}
+
+
+def _start_param(name):
+    if SURVEY or _profile != "ci":
+        return name
+    return pytest.param(name, marks=pytest.mark.xfail(strict=True, reason=START_DEFECT[name]))
+
+
+def _fly_and_check(start, seq, trims, chain_params) -> list:
+    problems: list = []
+    try:
+        tr = fly(SequencePilot(seq), FLIGHT_S, chain_params, reset=trims[start])
+    except (NonFiniteStateError, ValueError) as exc:
+        problems.append(f"run aborted: {exc}")
+    else:
+        problems += check_envelope(tr).violations
+        lo, hi, rate = actuator_limits(chain_params.vehicle)
+        problems += actuator_command_violations(tr, lo, hi, rate)
+    return problems
+
+
+@pytest.mark.parametrize("start", [_start_param(s) for s in STARTS])
+@PROFILE
+@given(seq=pieces)
+def test_no_stick_sequence_leaves_the_envelope(start, seq, trims, chain_params, property_tally):
+    problems = _fly_and_check(start, seq, trims, chain_params)
+    text = f"from {start}: " + "; ".join(p.describe() for p in seq) + " -> " + "; ".join(problems)
+    ran, failed = property_tally["by_start"].get(start, (0, 0))
+    property_tally["by_start"][start] = (ran + 1, failed + bool(problems))
+    property_tally["ran"] += 1
+    property_tally["failed"] += bool(problems)
+    if problems:
+        property_tally.setdefault("failures", []).append(text)
+    if not SURVEY:
+        assert not problems, text
+
+
+def _hover_flight(trims, chain_params, target, duration_s, heave=0):
+    return fly(SequencePilot([Piece("step", duration_s, target, heave)]), duration_s, chain_params,
+               reset=trims["hover"])
+
+
+@pytest.mark.xfail(strict=True, reason=(
+    "defect: in hover, full aft + full left + full left yaw twist held (heave centred) diverges in a "
+    "growing lateral oscillation while yawing at 15 deg/s: |phi| 57 deg at 27.6 s (> 45 deg, tab:Vars), "
+    "|v_down| 10.6 m/s (> 10 m/s); with full sink added it reaches the ground at 11.6 m/s"))
+def test_defect_combined_full_deflection_in_hover(trims, chain_params):
+    tr = _hover_flight(trims, chain_params, (-1.0, -1.0, -1.0), 30.0)
+    rep = check_envelope(tr)
+    assert rep.ok, rep.violations
+
+
+@pytest.mark.parametrize("case", [
+    pytest.param("full_aft", marks=pytest.mark.xfail(strict=True, reason=(
+        "defect: the forward filter commands exactly V_min = -5 m/s and the closed loop overshoots it: "
+        "full aft stick in hover reaches v^C_x = -5.16 m/s (sec:config V_min -5 m/s)"))),
+    pytest.param("full_yaw", marks=pytest.mark.xfail(strict=True, reason=(
+        "defect: the yaw-rate command sits exactly at the tab:Vars bound 15 deg/s and the closed loop "
+        "overshoots it: full yaw twist in hover gives |psi_dot| and |omega_z| slightly above 15 deg/s"))),
+])
+def test_defect_envelope_limit_overshoot(trims, chain_params, case):
+    target = (-1.0, 0.0, 0.0) if case == "full_aft" else (0.0, 0.0, -1.0)
+    tr = _hover_flight(trims, chain_params, target, 15.0)
+    rep = check_envelope(tr)
+    assert rep.ok, rep.violations
