@@ -13,7 +13,9 @@ from __future__ import annotations
 import math
 import sys
 
+from builtin_interfaces.msg import Time
 from rclpy.node import Node
+from tiltwing_fdm.convert import state_cdr_to_outputs
 from tiltwing_common.ros import clock_from_stamps, declare_and_validate, run_node
 from tiltwing_msgs.msg import AircraftState, FcsCommand, ForceFeedbackCue, Inceptor, PilotHand
 
@@ -43,7 +45,7 @@ class ActiveStickNode(Node):
         self.pub_stick = self.create_publisher(Inceptor, "/pilot/stick", 10)
         self.pub_cue = self.create_publisher(ForceFeedbackCue, "/force_feedback/cue", 10)
         self.create_subscription(PilotHand, "/pilot/hand", self.on_hand, 10)
-        self.create_subscription(AircraftState, "/fdm/state", self.on_state, 10)
+        self.create_subscription(AircraftState, "/fdm/state", self.on_state, 10, raw=True)
         self.create_subscription(FcsCommand, "/fcs/command", self.on_command, 10)
         if p["trigger"] == "timer":
             self.create_timer(1.0 / p["rate_hz"], lambda: self.tick(None))
@@ -58,13 +60,16 @@ class ActiveStickNode(Node):
             return
         self.hand, self.hand_t = hand, self.get_clock().now()
 
-    def on_state(self, msg: AircraftState) -> None:
-        self.v_c_x, self.phi = msg.v_c_mps.x, msg.euler_rad.x
-        self.set_time(msg.header.stamp)
-        t = msg.header.stamp.sec + 1e-9 * msg.header.stamp.nanosec
+    def on_state(self, data: bytes) -> None:
+        """A serialized AircraftState (raw subscription, tiltwing_fdm.convert.state_cdr_to_outputs)."""
+        sec, nanosec, out = state_cdr_to_outputs(data)
+        stamp = Time(sec=sec, nanosec=nanosec)
+        self.v_c_x, self.phi = float(out.v_c_mps[0]), float(out.euler_rad[0])
+        self.set_time(stamp)
+        t = out.t_s
         dt, self.state_t = (None if self.state_t is None else t - self.state_t), t
         if self.p["trigger"] == "state" and dt is not None and dt > 0.0:
-            self.tick(dt, msg.header.stamp)
+            self.tick(dt, stamp)
 
     def on_command(self, msg: FcsCommand) -> None:
         a = msg.v_c_dot_d_mps2.x

@@ -10,12 +10,14 @@ from __future__ import annotations
 import os
 import sys
 
+from builtin_interfaces.msg import Time
 from rclpy.node import Node
+from tiltwing_fdm.convert import state_cdr_to_outputs
 from tiltwing_common.params import ParamError, find_params_dir
 from tiltwing_common.ros import clock_from_stamps, declare_and_validate, run_node
 from tiltwing_msgs.msg import AircraftState, PilotHand
 
-from .messages import hand_to_msg, outputs_from_state
+from .messages import hand_to_msg
 from .mission_script import MissionError, ScriptedPilot, load_mission
 from .pilot_schema import SCRIPTED_SCHEMA
 
@@ -32,14 +34,15 @@ class ScriptedPilotNode(Node):
         self.state = None
         self.set_time = clock_from_stamps(self)   # sim time from the state stamps, not /clock
         self.pub = self.create_publisher(PilotHand, "/pilot/hand", 10)
-        self.create_subscription(AircraftState, "/fdm/state", self.on_state, 10)
+        self.create_subscription(AircraftState, "/fdm/state", self.on_state, 10, raw=True)
         self.create_timer(1.0 / p["rate_hz"], self.tick)
         self.get_logger().info(f"mission {self.pilot.script.name!r} from {path}: "
                                f"{len(self.pilot.script.segments)} segments; waiting for /fdm/state")
 
-    def on_state(self, msg: AircraftState) -> None:
-        self.state = outputs_from_state(msg)
-        self.set_time(msg.header.stamp)           # after the state: a tick at t_k flies y_k
+    def on_state(self, data: bytes) -> None:
+        """A serialized AircraftState (raw subscription, tiltwing_fdm.convert.state_cdr_to_outputs)."""
+        sec, nanosec, self.state = state_cdr_to_outputs(data)
+        self.set_time(Time(sec=sec, nanosec=nanosec))   # after the state: a tick at t_k flies y_k
 
     def tick(self) -> None:
         if self.state is None:

@@ -20,7 +20,8 @@ from rclpy.node import Node
 
 from tiltwing_common.params import Param, Schema
 from tiltwing_common.ros import clock_from_stamps, declare_and_validate, run_node
-from tiltwing_fdm.convert import state_msg_to_outputs
+from builtin_interfaces.msg import Time
+from tiltwing_fdm.convert import state_cdr_to_outputs
 from tiltwing_msgs.msg import AircraftState, FcsCommand, Inceptor
 
 from .command_filter import COMMAND_FILTER_SCHEMA, CommandFilter, InceptorGuard
@@ -46,11 +47,11 @@ class CommandFilterNode(Node):
         self.guard = InceptorGuard(p["stick.timeout_s"])
         self.wait_s = p["stick_wait_s"]
         self.set_time = clock_from_stamps(self)
-        self.stick_ns, self.pending = None, None     # last stick stamp; (state, wall arrival)
+        self.stick_ns, self.pending = None, None     # last stick stamp; (stamp, outputs, wall)
         self._cmd = FcsCommand()
         self.pub = self.create_publisher(FcsCommand, "/fcs/command", 10)
         self.create_subscription(Inceptor, "/pilot/stick", self.on_stick, 10)
-        self.create_subscription(AircraftState, "/fdm/state", self.on_state, 10)
+        self.create_subscription(AircraftState, "/fdm/state", self.on_state, 10, raw=True)
         if self.wait_s > 0:
             self.create_timer(0.01, self.on_wait_timer, clock=Clock(clock_type=ClockType.STEADY_TIME))
         self.get_logger().info("command_filter ready: /pilot/stick + /fdm/state -> /fcs/command")
@@ -65,23 +66,26 @@ class CommandFilterNode(Node):
         elif kind:
             self.get_logger().warn(warning, throttle_duration_sec=WARN_PERIOD_S)
         self.stick_ns = _ns(msg.header.stamp)
-        if self.pending is not None and _ns(self.pending[0].header.stamp) == self.stick_ns:
-            self.answer(self.pending[0])
+        if self.pending is not None and _ns(self.pending[0]) == self.stick_ns:
+            self.answer(*self.pending[:2])
 
-    def on_state(self, msg: AircraftState) -> None:
+    def on_state(self, data: bytes) -> None:
+        """A serialized AircraftState (raw subscription: decoded straight to AircraftOutputs)."""
         if self.pending is not None:          # a newer state: answer the waiting one now
-            self.answer(self.pending[0])
-        self.set_time(msg.header.stamp)
-        if self.wait_s <= 0 or self.stick_ns == _ns(msg.header.stamp):
-            self.answer(msg)
+            self.answer(*self.pending[:2])
+        sec, nanosec, outputs = state_cdr_to_outputs(data)
+        stamp = Time(sec=sec, nanosec=nanosec)
+        self.set_time(stamp)
+        if self.wait_s <= 0 or self.stick_ns == _ns(stamp):
+            self.answer(stamp, outputs)
         else:
-            self.pending = (msg, time.monotonic())
+            self.pending = (stamp, outputs, time.monotonic())
 
     def on_wait_timer(self) -> None:
-        if self.pending is not None and time.monotonic() - self.pending[1] > self.wait_s:
-            self.answer(self.pending[0])
+        if self.pending is not None and time.monotonic() - self.pending[2] > self.wait_s:
+            self.answer(*self.pending[:2])
 
-    def answer(self, msg: AircraftState) -> None:
+    def answer(self, stamp, outputs) -> None:
         self.pending = None
         g = self.guard.evaluate(self._now_s())
         if g.kind == STALE:     # NONFINITE was reported on receipt
@@ -89,12 +93,12 @@ class CommandFilterNode(Node):
         elif g.kind == NO_SAMPLE:
             self.get_logger().warn(f"{g.reason}: stick released", throttle_duration_sec=WARN_PERIOD_S)
         try:
-            out = self.core.step(g.stick, state_msg_to_outputs(msg), released=g.released)
+            out = self.core.step(g.stick, outputs, released=g.released)
         except ValueError as exc:
             self.get_logger().warn(f"state skipped: {exc}", throttle_duration_sec=WARN_PERIOD_S)
             return
         cmd = filter_output_to_msg(out, self._cmd)
-        cmd.header.stamp = msg.header.stamp
+        cmd.header.stamp = stamp
         self.pub.publish(cmd)
 
 

@@ -41,7 +41,7 @@ class ControllerNode(Node):
         qos = QoSProfile(depth=10, reliability=ReliabilityPolicy.RELIABLE)
         self.pub_cmd = self.create_publisher(ActuatorCommand, "/fcs/actuator_command", qos)
         self.pub_status = self.create_publisher(ControllerStatus, "/fcs/status", qos)
-        self.create_subscription(AircraftState, "/fdm/state", self.on_state, qos)
+        self.create_subscription(AircraftState, "/fdm/state", self.on_state, qos, raw=True)
         self.create_subscription(FcsCommand, "/fcs/command", self.on_command, qos)
         self.create_timer(0.01, self.poll, clock=Clock(clock_type=ClockType.STEADY_TIME))
         self.get_logger().info(f"controller ready (command wait {p['command_wait_s']:g} s)")
@@ -52,12 +52,15 @@ class ControllerNode(Node):
         self.pairing.on_command(stamp_ns(msg.header.stamp), msg_to_filter_output(msg))
         self.poll()
 
-    def on_state(self, msg) -> None:
-        from tiltwing_fdm.convert import state_msg_to_outputs
+    def on_state(self, data: bytes) -> None:
+        """A serialized AircraftState (raw subscription: decoded straight to AircraftOutputs)."""
+        from builtin_interfaces.msg import Time
+        from tiltwing_fdm.convert import state_cdr_to_outputs
 
-        self.set_time(msg.header.stamp)
-        out = state_msg_to_outputs(msg)
-        if not self.pairing.on_state(stamp_ns(msg.header.stamp), out, time.monotonic()):
+        sec, nanosec, out = state_cdr_to_outputs(data)
+        stamp = Time(sec=sec, nanosec=nanosec)
+        self.set_time(stamp)
+        if not self.pairing.on_state(stamp_ns(stamp), out, time.monotonic()):
             if self.cached is not None:          # the fdm repeated a state we answered
                 self.pub_cmd.publish(self.cached[0])
                 self.pub_status.publish(self.cached[1])
@@ -71,7 +74,7 @@ class ControllerNode(Node):
                                    f"step {self.dt_s:g} s (fdm rate_hz in aircraft.yaml)",
                                    throttle_duration_sec=10.0)
         self._t_prev, self._seq_prev = out.t_s, out.seq
-        self._stamp = msg.header.stamp
+        self._stamp = stamp
         self.poll()
 
     def poll(self) -> None:

@@ -2,6 +2,8 @@
 
 * AircraftOutputs <-> tiltwing_msgs/AircraftState (outputs_to_state_msg, state_msg_to_outputs),
 * u (15, tiltwing_fdm.layout) <-> tiltwing_msgs/ActuatorCommand,
+* serialized tiltwing_msgs/AircraftState (CDR bytes of a raw subscription) -> AircraftOutputs
+  (state_cdr_to_outputs: 10x cheaper than rclpy's deserialisation plus state_msg_to_outputs),
 * AircraftOutputs -> nav_msgs/Odometry and a TF transform in the ROS convention (REP 103/105):
   world frame 'map' East-North-Up, child 'base_link' Forward-Left-Up, converted from N (NED) and
   B (FRD) used everywhere else.
@@ -9,6 +11,7 @@
 from __future__ import annotations
 
 import math
+import struct
 
 import numpy as np
 
@@ -97,6 +100,45 @@ def state_msg_to_outputs(msg) -> AircraftOutputs:
         gamma_rad=msg.gamma_rad, chi_rad=msg.chi_rad, alpha_rad=msg.alpha_rad, beta_rad=msg.beta_rad,
         altitude_m=msg.altitude_m, h_hat_m=msg.h_hat_m, on_ground=bool(msg.on_ground),
         phase=int(msg.phase), actuators=u)
+
+
+# CDR (XCDR1, as rmw writes it) of AircraftState: Header (int32 sec, uint32 nanosec, string frame_id),
+# uint64 seq, 7 x 3 float64 vectors and 9 float64 scalars in .msg order, bool on_ground, uint8 phase,
+# then ActuatorState: Header, float64[8] thrust, [2] tilt, [4] elevon, airbrake. Offsets count from
+# the end of the 4-byte encapsulation header; the second byte of that header names the byte order.
+_HDR = {"<": struct.Struct("<iII"), ">": struct.Struct(">iII")}
+_BODY = {"<": struct.Struct("<Q30d?B"), ">": struct.Struct(">Q30d?B")}
+_U = {"<": struct.Struct("<15d"), ">": struct.Struct(">15d")}
+
+
+def _align(p, n):
+    return (p + n - 1) & -n
+
+
+def state_cdr_to_outputs(data: bytes) -> tuple[int, int, AircraftOutputs]:
+    """(stamp sec, stamp nanosec, AircraftOutputs) of a serialized tiltwing_msgs/AircraftState,
+    the same values as state_msg_to_outputs(deserialize_message(data)) (v_b_dot from eq:loadfactor
+    likewise). The vector fields are views into one array: read them, do not resize them."""
+    e = "<" if data[1] & 1 else ">"
+    sec, nanosec, n = _HDR[e].unpack_from(data, 4)
+    p = _align(12 + n, 8)
+    body = _BODY[e].unpack_from(data, 4 + p)
+    p = _align(p + _BODY[e].size, 4)
+    _, _, n = _HDR[e].unpack_from(data, 4 + p)
+    p = _align(p + 12 + n, 8)
+    u = np.array(_U[e].unpack_from(data, 4 + p))
+    v = np.array(body[1:31])
+    euler = v[3:6]
+    phi, th = euler[0], euler[1]
+    n_b = v[18:21]
+    g_b = _G * np.array([-math.sin(th), math.sin(phi) * math.cos(th), math.cos(phi) * math.cos(th)])
+    out = AircraftOutputs(
+        t_s=sec + 1e-9 * nanosec, seq=body[0], r_n_m=v[0:3], euler_rad=euler, v_b_mps=v[6:9],
+        omega_b_radps=v[9:12], v_c_mps=v[12:15], v_n_mps=v[15:18], v_b_dot_mps2=_G * n_b + g_b, n_b=n_b,
+        v_cas_mps=body[22], v_tas_mps=body[23], v_gnd_mps=body[24], gamma_rad=body[25], chi_rad=body[26],
+        alpha_rad=body[27], beta_rad=body[28], altitude_m=body[29], h_hat_m=body[30],
+        on_ground=bool(body[31]), phase=int(body[32]), actuators=u)
+    return sec, nanosec, out
 
 
 def actuator_msg_to_u(msg) -> np.ndarray:

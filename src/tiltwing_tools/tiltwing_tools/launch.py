@@ -196,7 +196,7 @@ def run(opts, progress=None) -> LaunchResult:
         last["t"], last["raw"] = cdr_header_stamp_s(data), data
 
     node.create_subscription(AircraftState, "/fdm/state", on_state,
-                             QoSProfile(depth=5, reliability=ReliabilityPolicy.BEST_EFFORT), raw=True)
+                             QoSProfile(depth=1, reliability=ReliabilityPolicy.BEST_EFFORT), raw=True)
     t_wall0 = time.monotonic()
     status, reason = 0, "stopped"
     try:
@@ -211,7 +211,10 @@ def run(opts, progress=None) -> LaunchResult:
               + ", ".join(f"{s.name} (pid {procs[_role(s)].proc.pid})" for s in specs), flush=True)
         next_report = 0.0
         while True:
-            rclpy.spin_once(node, timeout_sec=0.05)
+            # sample the newest state 20 times a second (depth 1 keeps only the newest), rather
+            # than waking for each of the fdm's states
+            time.sleep(0.05)
+            rclpy.spin_once(node, timeout_sec=0.0)
             for spec in specs:
                 rc = procs[_role(spec)].returncode
                 if rc is None:
