@@ -4,8 +4,8 @@ Rows: the in-process chain (tiltwing_tools.sim_chain, no DDS), the multi-process
 (tiltwing launch, recorder on) at 100 Hz, the same graph in one process (--single-process) and
 with every node on rclpy's SingleThreadedExecutor (TILTWING_EXECUTOR=single, the old default), and the graph in real-time mode at 200 Hz with its
 sim-time lag behind wall time and step-period spread next to a plain Python sleep loop measured in
-the same run (the machine stalls now and then; judge the spread against that loop). In real-time
-mode it also measures stick-to-actuator latency: wall time from each /pilot/stick message's arrival
+the same run (the machine stalls now and then; judge the spread against that loop), for the
+multi-process and the single-process graph. In real-time mode it also measures stick-to-actuator latency: wall time from each /pilot/stick message's arrival
 in this process to the next /fcs/actuator_command's arrival (both received here).
 
     source scripts/env.sh && python bench/bench_graph.py [--sim-seconds 30] [--realtime-seconds 60]
@@ -116,6 +116,9 @@ def main() -> int:
         launch("lockstep", 100.0, opts.sim_seconds, tmp / "lockstep_ste", executor="single"))
     rt_bag = launch("realtime", 200.0, opts.realtime_seconds, tmp / "realtime")
     rt = pacing(rt_bag)
+    rt1_bag = launch("realtime", 200.0, opts.realtime_seconds, tmp / "realtime_single", "--single-process")
+    rt1 = pacing(rt1_bag)
+    lat1_med, lat1_p99 = stick_to_actuator_latency(rt1_bag)
     base = sleep_loop(200.0, min(opts.realtime_seconds, 30.0))
     lat_med, lat_p99 = stick_to_actuator_latency(rt_bag)
     print("\n| row | real-time factor | ratio to in-process |")
@@ -136,6 +139,15 @@ def main() -> int:
     print(f"| ratio graph / sleep loop | {rt['period_std_ms'] / base['period_std_ms']:.2f} | "
           f"{rt['period_p99_ms'] / base['period_p99_ms']:.2f} | {rt['period_max_ms'] / base['period_max_ms']:.2f} |")
     print(f"\nstick-to-actuator latency (real time, 200 Hz): median {lat_med:.2f} ms, p99 {lat_p99:.2f} ms")
+    print(f"\n| real time, 200 Hz, {opts.realtime_seconds:g} s | lag mean (ms) | lag max (ms) | period std (ms) | "
+          "p99 (ms) | max (ms) | stick-to-actuator median (ms) | p99 (ms) |")
+    print("|---|---|---|---|---|---|---|---|")
+    for name, r, med, p99 in (("multi-process graph", rt, lat_med, lat_p99),
+                              ("single-process graph", rt1, lat1_med, lat1_p99)):
+        print(f"| {name} | {r['lag_mean_ms']:.1f} | {r['lag_max_ms']:.1f} | {r['period_std_ms']:.2f} | "
+              f"{r['period_p99_ms']:.2f} | {r['period_max_ms']:.1f} | {med:.2f} | {p99:.2f} |")
+    print(f"| plain Python sleep loop | | | {base['period_std_ms']:.2f} | {base['period_p99_ms']:.2f} | "
+          f"{base['period_max_ms']:.1f} | | |")
     return 0
 
 

@@ -83,10 +83,11 @@ def graph_specs(opts, params_dir: Path, run_dir: Path) -> list[NodeSpec]:
                               args=["--output", str(run_dir / "bag.mcap"),
                                     "--params-files", *[str(p) for p in sorted(params_dir.glob("*.yaml"))]]))
     pilot_args = sim + ["-p", f"rate_hz:={rate}"]
-    # lockstep: the stick steps once per state, as in the in-process chain, and the command filter
-    # waits for the stick sample of each state (deterministic input)
-    stick_args = sim + ["-p", f"backend:={opts.stick}", "-p", f"rate_hz:={rate}",
-                        "-p", f"trigger:={'state' if opts.mode == 'lockstep' else 'timer'}"]
+    # the stick steps once per state, as in the in-process chain, and the command filter waits for
+    # the stick sample of each state: in lockstep up to 0.1 s (deterministic input), in real time
+    # up to half a step (the sample reaches the controller at once: low stick-to-actuator latency)
+    stick_args = sim + ["-p", f"backend:={opts.stick}", "-p", f"rate_hz:={rate}", "-p", "trigger:=state"]
+    stick_wait_s = 0.1 if opts.mode == "lockstep" else 0.5 / opts.rate_hz
     if opts.pilot == "scripted":
         mission = opts.mission or params_dir / "missions" / "paper_mission.yaml"
         pilot_args += ["-p", f"script_path:={Path(mission).resolve()}", "-p", "exit_when_done:=true"]
@@ -100,7 +101,7 @@ def graph_specs(opts, params_dir: Path, run_dir: Path) -> list[NodeSpec]:
         NodeSpec("active_stick", "force_feedback", "active_stick", [params_dir / "force_feedback.yaml"],
                  stick_args),
         NodeSpec("command_filter", "tiltwing_fcs", "command_filter", [params_dir / "command_filter.yaml"],
-                 sim + (["-p", "stick_wait_s:=0.1"] if opts.mode == "lockstep" else [])),
+                 sim + ["-p", f"stick_wait_s:={stick_wait_s:g}"]),
         NodeSpec("controller", "tiltwing_fcs", "controller", [params_dir / "controller.yaml"], sim),
         NodeSpec("fdm", "tiltwing_fdm", "fdm", [params_dir / "aircraft.yaml"], fdm_args),
     ]
