@@ -150,26 +150,17 @@ def test_desired_velocities_respect_the_filter_acceleration_limits(mission):
     assert np.abs(rate[:, 2]).max() <= 5.0 + 1e-9
 
 
-@pytest.mark.xfail(strict=True, reason=(
-    "defect in tiltwing_fcs.reference_model LimitedSecondOrder.step: with a velocity hedge the "
-    "reference moves at sigma_dot - hedge_rate, outside its rate bounds [rate_lo, rate_hi]; in "
-    "the decelerating transition (t ~ 151.9 s) v^C_x,ref falls at 3.5 m/s^2 against the "
-    "tab:Vars bound -2.5 m/s^2 (v_dot^C_x,d)"))
 def test_velocity_reference_rate_within_tab_vars(mission, chain_params):
+    """The velocity references' own rate (hedge included) stays inside the rate bounds of
+    params/controller.yaml, the tab:Vars v_dot^C_d rows (the decelerating transition is where the
+    hedge is largest)."""
     tr, p = mission.traj, chain_params.controller
     rate = np.diff(tr["status.v_c_ref_mps"], axis=0) / np.diff(tr["t"])[:, None]
     assert np.all(rate >= np.asarray(p["ref.vel.rate_lo_mps2"]) - 1e-6)
     assert np.all(rate <= np.asarray(p["ref.vel.rate_hi_mps2"]) + 1e-6)
 
 
-THETA_DOT_DEFECT = pytest.mark.xfail(strict=True, reason=(
-    "defect in the decelerating transition (controller tilt/pitch support, t ~ 151.9 s, v^C_x ~ 36 m/s, "
-    "air brake at its 90 deg limit, allocation fallbacks): pitch rate 5.07 deg/s against the tab:Vars "
-    "rate constraint of theta, 5 deg/s"))
-
-
-@pytest.mark.parametrize("check", [pytest.param(c, marks=THETA_DOT_DEFECT) if c == "|theta_dot|" else c
-                                   for c in CHECK_NAMES])
+@pytest.mark.parametrize("check", CHECK_NAMES)
 def test_envelope_of_tab_vars_holds_at_all_times(mission, check):
     rep = check_envelope(mission.traj)
     assert check == "non-finite" or check in rep.max_abs or check == "ground contact"

@@ -66,10 +66,10 @@ START_DEFECT = {
     "hover": "defects: combined full aft/lateral/yaw deflection in hover diverges (see "
              "test_defect_combined_full_deflection_in_hover); full aft stick and full yaw twist overshoot "
              "V_min and the 15 deg/s yaw-rate bound (test_defect_envelope_limit_overshoot)",
-    "transition": "defect: after a full aft deceleration into hover the full yaw twist overshoots the "
-                  "15 deg/s yaw-rate bound of tab:Vars (test_defect_envelope_limit_overshoot)",
-    "cruise": "defect: as from transition, the full yaw twist in the hover reached overshoots the "
-              "15 deg/s yaw-rate bound of tab:Vars (test_defect_envelope_limit_overshoot)",
+    "transition": "defect: after a full aft deceleration into hover, full lateral stick with full yaw twist "
+                  "overshoots the 15 deg/s yaw-rate bound of tab:Vars (test_defect_envelope_limit_overshoot)",
+    "cruise": "defect: as from transition, full lateral stick with full yaw twist in the hover reached "
+              "overshoots the 15 deg/s yaw-rate bound of tab:Vars (test_defect_envelope_limit_overshoot)",
 }
 
 
@@ -98,12 +98,16 @@ def _fly_and_check(start, seq, trims, chain_params) -> list:
 def test_no_stick_sequence_leaves_the_envelope(start, seq, trims, chain_params, property_tally):
     problems = _fly_and_check(start, seq, trims, chain_params)
     text = f"from {start}: " + "; ".join(p.describe() for p in seq) + " -> " + "; ".join(problems)
-    ran, failed = property_tally["by_start"].get(start, (0, 0))
-    property_tally["by_start"][start] = (ran + 1, failed + bool(problems))
-    property_tally["ran"] += 1
-    property_tally["failed"] += bool(problems)
-    if problems:
-        property_tally.setdefault("failures", []).append(text)
+    key = (start, repr(seq))
+    seen = property_tally.setdefault("seen", set())
+    if key not in seen:                       # hypothesis replays a failing example once to report it
+        seen.add(key)
+        ran, failed = property_tally["by_start"].get(start, (0, 0))
+        property_tally["by_start"][start] = (ran + 1, failed + bool(problems))
+        property_tally["ran"] += 1
+        property_tally["failed"] += bool(problems)
+        if problems:
+            property_tally.setdefault("failures", []).append(text)
     if not SURVEY:
         assert not problems, text
 
@@ -116,7 +120,8 @@ def _hover_flight(trims, chain_params, target, duration_s, heave=0):
 @pytest.mark.xfail(strict=True, reason=(
     "defect: in hover, full aft + full left + full left yaw twist held (heave centred) diverges in a "
     "growing lateral oscillation while yawing at 15 deg/s: |phi| 57 deg at 27.6 s (> 45 deg, tab:Vars), "
-    "|v_down| 10.6 m/s (> 10 m/s); with full sink added it reaches the ground at 11.6 m/s"))
+    "|v_down| 10.6 m/s (> 10 m/s), v^C_x -5.4 m/s (< V_min); with full sink added it reaches the ground "
+    "at 11.6 m/s"))
 def test_defect_combined_full_deflection_in_hover(trims, chain_params):
     tr = _hover_flight(trims, chain_params, (-1.0, -1.0, -1.0), 30.0)
     rep = check_envelope(tr)
@@ -126,13 +131,14 @@ def test_defect_combined_full_deflection_in_hover(trims, chain_params):
 @pytest.mark.parametrize("case", [
     pytest.param("full_aft", marks=pytest.mark.xfail(strict=True, reason=(
         "defect: the forward filter commands exactly V_min = -5 m/s and the closed loop overshoots it: "
-        "full aft stick in hover reaches v^C_x = -5.16 m/s (sec:config V_min -5 m/s)"))),
-    pytest.param("full_yaw", marks=pytest.mark.xfail(strict=True, reason=(
+        "full aft stick in hover reaches v^C_x = -5.19 m/s at 4.3 s (sec:config V_min -5 m/s)"))),
+    pytest.param("full_left_yaw", marks=pytest.mark.xfail(strict=True, reason=(
         "defect: the yaw-rate command sits exactly at the tab:Vars bound 15 deg/s and the closed loop "
-        "overshoots it: full yaw twist in hover gives |psi_dot| and |omega_z| slightly above 15 deg/s"))),
+        "overshoots it: full left stick with full left yaw twist in hover gives |psi_dot| 15.04 deg/s "
+        "and |omega_z| 15.01 deg/s at about 4 s"))),
 ])
 def test_defect_envelope_limit_overshoot(trims, chain_params, case):
-    target = (-1.0, 0.0, 0.0) if case == "full_aft" else (0.0, 0.0, -1.0)
+    target = (-1.0, 0.0, 0.0) if case == "full_aft" else (0.0, -1.0, -1.0)
     tr = _hover_flight(trims, chain_params, target, 15.0)
     rep = check_envelope(tr)
     assert rep.ok, rep.violations

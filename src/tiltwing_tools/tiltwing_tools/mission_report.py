@@ -50,6 +50,15 @@ def report_lines(traj: dict, reached: list) -> list[str]:
             over = np.sign(dh[a - 1]) * (h[a:b] - h_com[b - 1])
             out.append(f"altitude hold from {t[a]:.1f} s: overshoot {max(over.max(), 0.0):.3f} m over the held "
                        f"{h_com[b - 1]:.2f} m, error at end {h[b - 1] - h_com[b - 1]:+.3f} m")
+    above = np.nonzero(h > 30.0)[0]
+    if above.size:
+        a, b = above[0], above[-1]
+        out.append(f"span comparable to the 3-phase OCP scenario of sec:res:ocp (first above 30 m climbing to last "
+                   f"above 30 m descending): {t[b] - t[a]:.1f} s ({t[a]:.1f} s to {t[b]:.1f} s)")
+    prev = 0.0
+    for name, t_end in reached:
+        out.append(f"  segment {name:26s}{t_end - prev:7.1f} s")
+        prev = t_end
     out.append(f"allocation fallbacks: {int(np.sum(np.asarray(traj['status.solver_status']) != 0))} of {t.size} steps")
     return out
 
