@@ -14,7 +14,7 @@ from builtin_interfaces.msg import Time
 from rclpy.node import Node
 from tiltwing_fdm.convert import state_cdr_to_outputs
 from tiltwing_common.params import ParamError, find_params_dir
-from tiltwing_common.ros import clock_from_stamps, declare_and_validate, run_node
+from tiltwing_common.ros import clock_from_stamps, declare_and_validate, request_exit, run_node
 from tiltwing_msgs.msg import AircraftState, PilotHand
 
 from .messages import hand_to_msg
@@ -59,7 +59,7 @@ class ScriptedPilotNode(Node):
         if prog.done and self.p["exit_when_done"]:
             if prog.failed:
                 print(f"error: {prog.timeouts[0] if prog.timeouts else prog.message}", file=sys.stderr, flush=True)
-            raise SystemExit(1 if prog.failed else 0)
+            request_exit(self, 1 if prog.failed else 0)
 
 
 def main(argv=None) -> int:

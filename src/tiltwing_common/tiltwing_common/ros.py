@@ -15,7 +15,9 @@ message instead of about 86 us), ``"single"`` the SingleThreadedExecutor. A node
 info fail there). The environment variable ``TILTWING_EXECUTOR=single|events`` overrides the
 choice for every opted-in node (for comparisons). rclpy 7.1.6's ``EventsExecutor.spin()`` runs one
 callback and then blocks, deaf to SIGINT/SIGTERM, so the events executor is driven by a loop of
-``spin_once(timeout_sec=0.1)``, which handles every callback and stops on Ctrl-C/SIGTERM.
+``spin_once(timeout_sec=0.1)``. Under that executor a SIGINT/SIGTERM only sets a flag that the
+loop checks between callbacks (a KeyboardInterrupt inside a callback would be logged as a FATAL
+callback exception); a second signal interrupts at once.
 """
 from __future__ import annotations
 
@@ -106,14 +108,15 @@ def make_executor(kind: str):
     return SingleThreadedExecutor()
 
 
-def spin(executor, kind: str) -> None:
-    """Spin until shutdown (Ctrl-C/SIGTERM through rclpy's signal handler, or an exception)."""
+def spin(executor, kind: str, stop: Sequence = ()) -> None:
+    """Spin until shutdown (Ctrl-C/SIGTERM, an exception) or, for 'events', until ``stop`` is
+    non-empty (the signal flag of run_nodes)."""
     import rclpy
 
     if kind != "events":
         executor.spin()
         return
-    while rclpy.ok():
+    while rclpy.ok() and not stop:
         try:
             executor.spin_once(timeout_sec=0.1)
         except Exception:       # noqa: BLE001 - a callback cut short by Ctrl-C/SIGTERM is a stop
@@ -137,14 +140,30 @@ def run_nodes(makers: Sequence[Callable[[], Any]], argv: Sequence[str] | None = 
               executor_factory: Callable[[], Any] | None = None, executor: str = "single") -> int:
     """:func:`run_node` for several nodes in one process, spun by one executor.
 
-    Nodes are built in the order given and closed and destroyed in the reverse order.
+    Nodes are built in the order given and closed and destroyed in the reverse order. A node
+    that ends the process from a callback calls :func:`request_exit` (a SystemExit raised in a
+    callback works too, but the EventsExecutor logs it as a FATAL callback exception).
     """
+    import signal
+
     import rclpy
     from rclpy.executors import ExternalShutdownException
+    from rclpy.signals import SignalHandlerOptions
 
     apply_ros_env_defaults()
-    rclpy.init(args=list(sys.argv if argv is None else argv))
     kind = "custom" if executor_factory is not None else executor_kind(executor)
+    stop: list[int] = []
+    if kind == "events":
+        def on_signal(signum, frame):
+            if stop:
+                raise KeyboardInterrupt
+            stop.append(signum)
+        for sig in (signal.SIGINT, signal.SIGTERM):
+            signal.signal(sig, on_signal)
+        rclpy.init(args=list(sys.argv if argv is None else argv),
+                   signal_handler_options=SignalHandlerOptions.NO)
+    else:
+        rclpy.init(args=list(sys.argv if argv is None else argv))
     nodes: list[Any] = []
     status = 0
     try:
@@ -153,7 +172,7 @@ def run_nodes(makers: Sequence[Callable[[], Any]], argv: Sequence[str] | None = 
         ex = executor_factory() if executor_factory is not None else make_executor(kind)
         for node in nodes:
             ex.add_node(node)
-        spin(ex, kind)
+        spin(ex, kind, stop)
     except (KeyboardInterrupt, ExternalShutdownException):
         pass
     except ParamError as exc:
@@ -162,6 +181,9 @@ def run_nodes(makers: Sequence[Callable[[], Any]], argv: Sequence[str] | None = 
     except SystemExit as exc:
         status = exc.code if isinstance(exc.code, int) else 1
     finally:
+        requested = [n._tiltwing_exit_status for n in nodes if hasattr(n, "_tiltwing_exit_status")]
+        if requested and status == 0:
+            status = requested[0]
         for node in reversed(nodes):
             close = getattr(node, "close", None)
             if callable(close):
@@ -169,6 +191,16 @@ def run_nodes(makers: Sequence[Callable[[], Any]], argv: Sequence[str] | None = 
             node.destroy_node()
         rclpy.try_shutdown()
     return status
+
+
+def request_exit(node, status: int = 0) -> None:
+    """End the process that spins ``node`` with exit ``status`` (from within a callback): the
+    executor stops after this callback, every node of the process is closed, run_node returns
+    ``status``."""
+    import rclpy
+
+    node._tiltwing_exit_status = int(status)
+    rclpy.try_shutdown(context=node.context)
 
 
 def clock_from_stamps(node) -> Callable[[Any], None]:
