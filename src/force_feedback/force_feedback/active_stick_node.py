@@ -16,7 +16,7 @@ import sys
 from builtin_interfaces.msg import Time
 from rclpy.node import Node
 from tiltwing_fdm.convert import state_cdr_to_outputs
-from tiltwing_common.ros import clock_from_stamps, declare_and_validate, run_node
+from tiltwing_common.ros import clock_from_stamps, declare_and_validate, publisher_qos, run_node
 from tiltwing_msgs.msg import AircraftState, FcsCommand, ForceFeedbackCue, Inceptor, PilotHand
 
 from .active_stick import ACTIVE_STICK_SCHEMA, ActiveStick
@@ -42,8 +42,8 @@ class ActiveStickNode(Node):
         # trigger 'state' (lockstep): sim time from the state stamps, not /clock; 'timer' keeps
         # /clock, so the stick also runs where no /fdm/state is published
         self.set_time = clock_from_stamps(self) if p["trigger"] == "state" else (lambda stamp: None)
-        self.pub_stick = self.create_publisher(Inceptor, "/pilot/stick", 10)
-        self.pub_cue = self.create_publisher(ForceFeedbackCue, "/force_feedback/cue", 10)
+        self.pub_stick = self.create_publisher(Inceptor, "/pilot/stick", publisher_qos())
+        self.pub_cue = self.create_publisher(ForceFeedbackCue, "/force_feedback/cue", publisher_qos())
         self.create_subscription(PilotHand, "/pilot/hand", self.on_hand, 10)
         self.create_subscription(AircraftState, "/fdm/state", self.on_state, 10, raw=True)
         self.create_subscription(FcsCommand, "/fcs/command", self.on_command, 10)

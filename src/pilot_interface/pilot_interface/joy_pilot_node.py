@@ -10,7 +10,7 @@ import sys
 
 from rclpy.node import Node
 from sensor_msgs.msg import Joy
-from tiltwing_common.ros import declare_and_validate, run_node
+from tiltwing_common.ros import declare_and_validate, publisher_qos, run_node
 from tiltwing_msgs.msg import PilotHand
 
 from .joy_mapping import JoyMappingError, joy_to_hand
@@ -23,7 +23,7 @@ class JoyPilotNode(Node):
         super().__init__("joy_pilot", **node_options)
         self.p = declare_and_validate(self, JOY_SCHEMA)
         self.hand = None
-        self.pub = self.create_publisher(PilotHand, "/pilot/hand", 10)
+        self.pub = self.create_publisher(PilotHand, "/pilot/hand", publisher_qos())
         self.create_subscription(Joy, "/joy", self.on_joy, 10)
         self.create_timer(1.0 / self.p["rate_hz"], self.publish)
         self.get_logger().info("waiting for sensor_msgs/Joy on /joy")

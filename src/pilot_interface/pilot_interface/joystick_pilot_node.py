@@ -11,7 +11,7 @@ import sys
 from force_feedback.evdev_bridge import EvdevStick, NoDeviceError, find_joystick
 from force_feedback.hand import HandInput
 from rclpy.node import Node
-from tiltwing_common.ros import declare_and_validate, run_node
+from tiltwing_common.ros import declare_and_validate, publisher_qos, run_node
 from tiltwing_msgs.msg import PilotHand
 
 from .messages import hand_to_msg
@@ -27,7 +27,7 @@ class JoystickPilotNode(Node):
         except (NoDeviceError, OSError) as exc:
             print(f"error: joystick_pilot: {exc}", file=sys.stderr, flush=True)
             raise SystemExit(1) from None
-        self.pub = self.create_publisher(PilotHand, "/pilot/hand", 10)
+        self.pub = self.create_publisher(PilotHand, "/pilot/hand", publisher_qos())
         self.create_timer(1.0 / p["rate_hz"], self.tick)
         self.get_logger().info(f"reading joystick {self.stick.dev.path} '{self.stick.dev.name}'")
 

@@ -13,7 +13,7 @@ import termios
 import tty
 
 from rclpy.node import Node
-from tiltwing_common.ros import declare_and_validate, run_node
+from tiltwing_common.ros import declare_and_validate, publisher_qos, run_node
 from tiltwing_msgs.msg import PilotHand
 
 from .keyboard import HELP, KeyboardPilot
@@ -29,7 +29,7 @@ class KeyboardPilotNode(Node):
         self.fd = sys.stdin.fileno()
         self.saved = termios.tcgetattr(self.fd)
         tty.setcbreak(self.fd)
-        self.pub = self.create_publisher(PilotHand, "/pilot/hand", 10)
+        self.pub = self.create_publisher(PilotHand, "/pilot/hand", publisher_qos())
         self.create_timer(1.0 / p["rate_hz"], self.tick)
         print(HELP, flush=True)
 

@@ -14,7 +14,7 @@ from builtin_interfaces.msg import Time
 from rclpy.node import Node
 from tiltwing_fdm.convert import state_cdr_to_outputs
 from tiltwing_common.params import ParamError, find_params_dir
-from tiltwing_common.ros import clock_from_stamps, declare_and_validate, request_exit, run_node
+from tiltwing_common.ros import clock_from_stamps, declare_and_validate, publisher_qos, request_exit, run_node
 from tiltwing_msgs.msg import AircraftState, PilotHand
 
 from .messages import hand_to_msg
@@ -33,7 +33,7 @@ class ScriptedPilotNode(Node):
             raise ParamError(str(exc)) from None
         self.state = None
         self.set_time = clock_from_stamps(self)   # sim time from the state stamps, not /clock
-        self.pub = self.create_publisher(PilotHand, "/pilot/hand", 10)
+        self.pub = self.create_publisher(PilotHand, "/pilot/hand", publisher_qos())
         self.create_subscription(AircraftState, "/fdm/state", self.on_state, 10, raw=True)
         self.create_timer(1.0 / p["rate_hz"], self.tick)
         self.get_logger().info(f"mission {self.pilot.script.name!r} from {path}: "

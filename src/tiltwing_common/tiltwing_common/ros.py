@@ -228,3 +228,19 @@ def clock_from_stamps(node) -> Callable[[Any], None]:
     def set_time(stamp) -> None:
         clock.set_ros_time_override(Time.from_msg(stamp))
     return set_time
+
+
+PUBLISH_DEPTH = 1000
+
+
+def publisher_qos():
+    """QoS of every graph publisher: reliable, volatile, keep-last PUBLISH_DEPTH (1000).
+
+    A reliable keep-last writer drops samples that its slowest reader (the recorder) has not yet
+    acknowledged once its history is full: with depth 10 a recorder 0.1 s behind a 100 Hz topic
+    lost states while the lockstep graph ran several times faster than real time. A deep writer
+    history costs memory only (1000 small messages)."""
+    from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
+
+    return QoSProfile(depth=PUBLISH_DEPTH, reliability=ReliabilityPolicy.RELIABLE,
+                      durability=DurabilityPolicy.VOLATILE)

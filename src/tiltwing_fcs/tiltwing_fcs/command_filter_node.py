@@ -19,7 +19,7 @@ from rclpy.clock import Clock, ClockType
 from rclpy.node import Node
 
 from tiltwing_common.params import Param, Schema
-from tiltwing_common.ros import clock_from_stamps, declare_and_validate, run_node
+from tiltwing_common.ros import clock_from_stamps, declare_and_validate, publisher_qos, run_node
 from builtin_interfaces.msg import Time
 from tiltwing_fdm.convert import state_cdr_to_outputs
 from tiltwing_msgs.msg import AircraftState, FcsCommand, Inceptor
@@ -49,7 +49,7 @@ class CommandFilterNode(Node):
         self.set_time = clock_from_stamps(self)
         self.stick_ns, self.pending = None, None     # last stick stamp; (stamp, outputs, wall)
         self._cmd = FcsCommand()
-        self.pub = self.create_publisher(FcsCommand, "/fcs/command", 10)
+        self.pub = self.create_publisher(FcsCommand, "/fcs/command", publisher_qos())
         self.create_subscription(Inceptor, "/pilot/stick", self.on_stick, 10)
         self.create_subscription(AircraftState, "/fdm/state", self.on_state, 10, raw=True)
         if self.wait_s > 0:

@@ -3,8 +3,9 @@
 Sub /fdm/state (tiltwing_msgs/AircraftState), /fcs/command (tiltwing_msgs/FcsCommand). Pub
 /fcs/actuator_command (ActuatorCommand, state_seq = the state's seq) and /fcs/status
 (ControllerStatus), exactly one per state. Which command goes with which state: lockstep.py.
-Parameters: CONTROLLER_SCHEMA (params/controller.yaml); the vehicle and the step (1 / rate_hz of
-the fdm) from params/aircraft.yaml, the file the fdm node reads.
+Parameters: CONTROLLER_SCHEMA (params/controller.yaml) and rate_hz; the vehicle and, unless
+rate_hz is given (tiltwing launch passes the fdm's), the step (1 / rate_hz of the fdm) from
+params/aircraft.yaml, the file the fdm node reads.
 """
 from __future__ import annotations
 
@@ -14,11 +15,18 @@ from rclpy.clock import Clock, ClockType
 from rclpy.node import Node
 from rclpy.qos import QoSProfile, ReliabilityPolicy
 
-from tiltwing_common.ros import clock_from_stamps, declare_and_validate, run_node
+from tiltwing_common.params import Param, Schema
+from tiltwing_common.ros import clock_from_stamps, declare_and_validate, publisher_qos, run_node
 
 from .controller import CONTROLLER_SCHEMA, Controller
 from .controller_convert import stamp_ns, status_to_msg
 from .lockstep import HOLD, LATEST, LockstepPairing, hold_command
+
+
+NODE_SCHEMA = Schema("controller", CONTROLLER_SCHEMA.params + [
+    Param("rate_hz", 0.0, 0.0, 1000.0, "Hz", "control step rate, the fdm's (tiltwing launch passes "
+          "--rate-hz); 0 = the fdm rate_hz of aircraft.yaml"),
+])
 
 
 class ControllerNode(Node):
@@ -29,18 +37,19 @@ class ControllerNode(Node):
         from tiltwing_common.params import load_params_file
         from tiltwing_fdm.vehicle import FDM_SCHEMA, default_params_path, vehicle_from_params
 
-        p = declare_and_validate(self, CONTROLLER_SCHEMA)
+        p = declare_and_validate(self, NODE_SCHEMA)
         fdm_params = load_params_file(default_params_path(), FDM_SCHEMA)   # vehicle and fdm rate
-        self.dt_s = 1.0 / fdm_params["rate_hz"]
-        self.controller = Controller(vehicle_from_params(fdm_params), p, self.dt_s)
+        self.dt_s = 1.0 / (p["rate_hz"] or fdm_params["rate_hz"])
+        self.controller = Controller(vehicle_from_params(fdm_params),
+                                     {k: p[k] for k in CONTROLLER_SCHEMA.names()}, self.dt_s)
         self.pairing = LockstepPairing(p["command_wait_s"])
         self.started = False
         self.cached = None
         self.set_time = clock_from_stamps(self)   # with use_sim_time: state stamps, not /clock
         self._t_prev, self._seq_prev = None, None
         qos = QoSProfile(depth=10, reliability=ReliabilityPolicy.RELIABLE)
-        self.pub_cmd = self.create_publisher(ActuatorCommand, "/fcs/actuator_command", qos)
-        self.pub_status = self.create_publisher(ControllerStatus, "/fcs/status", qos)
+        self.pub_cmd = self.create_publisher(ActuatorCommand, "/fcs/actuator_command", publisher_qos())
+        self.pub_status = self.create_publisher(ControllerStatus, "/fcs/status", publisher_qos())
         self.create_subscription(AircraftState, "/fdm/state", self.on_state, qos, raw=True)
         self.create_subscription(FcsCommand, "/fcs/command", self.on_command, qos)
         self.create_timer(0.01, self.poll, clock=Clock(clock_type=ClockType.STEADY_TIME))

@@ -20,7 +20,7 @@ from rclpy.node import Node
 from rclpy.qos import QoSProfile, ReliabilityPolicy
 
 from tiltwing_common.params import Param, Schema
-from tiltwing_common.ros import declare_and_validate, run_node
+from tiltwing_common.ros import declare_and_validate, publisher_qos, run_node
 
 from .convert import (actuator_msg_to_u, outputs_to_odometry, outputs_to_state_msg,
                       outputs_to_transform, stamp)
@@ -51,12 +51,13 @@ class FdmNode(Node):
         self.timeout_s = p["lockstep_timeout_s"]
         self.waiting_for = {n.strip() for n in p["lockstep_wait_for"].split(",") if n.strip()}
         qos = QoSProfile(depth=10, reliability=ReliabilityPolicy.RELIABLE)
-        self.pub_state = self.create_publisher(AircraftState, "/fdm/state", qos)
-        self.pub_clock = self.create_publisher(ClockMsg, "/clock", qos)
-        self.pub_odom = self.create_publisher(Odometry, "/fdm/odom", qos)
+        pub_qos = publisher_qos()   # deep: the recorder may lag behind
+        self.pub_state = self.create_publisher(AircraftState, "/fdm/state", pub_qos)
+        self.pub_clock = self.create_publisher(ClockMsg, "/clock", pub_qos)
+        self.pub_odom = self.create_publisher(Odometry, "/fdm/odom", pub_qos)
         try:
             from tf2_msgs.msg import TFMessage
-            self.pub_tf, self._tf_msg = self.create_publisher(TFMessage, "/tf", qos), TFMessage
+            self.pub_tf, self._tf_msg = self.create_publisher(TFMessage, "/tf", pub_qos), TFMessage
         except ImportError:
             self.pub_tf = None
             self.get_logger().warn("tf2_msgs is not installed: /tf is not published")
