@@ -13,11 +13,11 @@ from pathlib import Path
 
 from tiltwing_common.params import ParamError, find_params_dir, load_params_file, read_params_section
 
-# node name -> "module:SCHEMA"
+# node name -> "module:SCHEMA", the schema the node itself validates against (core + node options)
 NODE_SCHEMAS = {
-    "fdm": "tiltwing_fdm.vehicle:FDM_SCHEMA",
-    "controller": "tiltwing_fcs.controller:CONTROLLER_SCHEMA",
-    "command_filter": "tiltwing_fcs.command_filter:COMMAND_FILTER_SCHEMA",
+    "fdm": "tiltwing_fdm.fdm_node:NODE_SCHEMA",
+    "controller": "tiltwing_fcs.controller_node:NODE_SCHEMA",
+    "command_filter": "tiltwing_fcs.command_filter_node:NODE_SCHEMA",
     "active_stick": "force_feedback.active_stick:ACTIVE_STICK_SCHEMA",
     "scripted_pilot": "pilot_interface.pilot_schema:SCRIPTED_SCHEMA",
     "joy_pilot": "pilot_interface.pilot_schema:JOY_SCHEMA",
