@@ -105,22 +105,18 @@ def main(argv=None) -> int:
         res[name] = (np.array(times) * 1e6, np.array(viol), np.array(obj))
 
     raw = {"t": [], "iter": [], "status": []}
-    orig_solve, orig_update = fresh.solver.solve, fresh.solver.update
+    orig_osqp = fresh._osqp
 
-    def timed_update(**kw):
-        raw["t0"] = time.perf_counter()
-        return orig_update(**kw)
-
-    def keep_x(*args, **kw):          # OSQP's own solution, before the controller's final clip
-        out = orig_solve(*args, **kw)
-        raw["t"].append(time.perf_counter() - raw["t0"])
-        raw["x"] = out.x[:fresh.n].copy()
-        raw["iter"].append(out.info.iter)
-        raw["status"].append(out.info.status)
+    def keep_x():                     # OSQP's own solution, before the controller's final clip
+        t0 = time.perf_counter()
+        x, ok, status, iters = out = orig_osqp()
+        raw["t"].append(time.perf_counter() - t0)
+        raw["x"] = x.copy()
+        raw["iter"].append(iters)
+        raw["status"].append(status)
         return out
 
-    fresh.solver.solve = keep_x
-    fresh.solver.update = timed_update
+    fresh._osqp = keep_x
 
     def osqp_fn(p):
         fresh.solve(*p)

@@ -34,6 +34,7 @@ pattern), q, l and u, and warm-starts from the last solution. If OSQP does not r
 """
 from __future__ import annotations
 
+import math
 import time
 from dataclasses import dataclass
 
@@ -108,9 +109,21 @@ class Allocator:
         # positions of M's entries in A's CSC data (column-major, rows 0..m-1 first in each column)
         self._m_idx = np.concatenate([A.indptr[j] + np.arange(m) for j in range(n)])
         self._a_data = A.data.copy()
+        # column j of A holds M[:, j] then its box row: M^T is a strided view of the CSC data
+        self._a_mt = self._a_data[:n * (m + 1)].reshape(n, m + 1)[:, :m]
+        if not np.array_equal(self._m_idx, (np.arange(n)[:, None] * (m + 1) + np.arange(m)).ravel()):
+            raise RuntimeError("allocation: unexpected CSC layout of the constraint matrix")
         self._l = np.zeros(m + n)
         self._u = np.zeros(m + n)
         self._q = np.zeros(n + m)
+        # per-step work arrays and constants (no allocation in solve beyond the returned result)
+        self._m_scale_t = np.ascontiguousarray(self._m_scale.T)
+        self._inv_range = 1.0 / self.range
+        self._neg_wp2 = -self.wp2
+        tol = 1e-6 * self.range
+        self._lo_tol, self._hi_tol, self._tol = self.lo + tol, self.hi - tol, tol
+        self._w_n = np.empty(n)
+        self._w_m = np.empty(m)
         self.solver = osqp.OSQP()
         self.solver.setup(P=sp.diags(self._p_diag, format="csc"), q=self._q, A=A, l=self._l,
                           u=self._u + 1.0, eps_abs=cfg.eps_abs, eps_rel=cfg.eps_rel,
@@ -133,37 +146,58 @@ class Allocator:
 
     def solve(self, B: np.ndarray, dnu: np.ndarray, u_lin: np.ndarray, u_prev: np.ndarray,
               u_pref: np.ndarray) -> AllocationResult:
-        """Allocate dnu (5, N / N m) with effectiveness B (5 x n) around u_lin (n); see module."""
-        D, n = self.range, self.n
-        M = B * self._m_scale
-        c = (dnu - B @ (self.lo - u_lin)) / self.nu_scale
-        s_pref = (u_pref - self.lo) / D
+        """Allocate dnu (5, N / N m) with effectiveness B (5 x n) around u_lin (n); see module.
+        The QP data are written in place into the arrays OSQP was set up with."""
+        D, n, lo = self.range, self.n, self.lo
+        l_, u_, q_, w_n = self._l, self._u, self._q, self._w_n
+        np.multiply(B.T, self._m_scale_t, out=self._a_mt)          # M = B diag(range) / nu_scale
+        c = l_[:N_NU]
+        np.subtract(lo, u_lin, out=w_n)
+        np.dot(B, w_n, out=self._w_m)
+        np.subtract(dnu, self._w_m, out=c)
+        c /= self.nu_scale                                         # c = (dnu - B (lo - u_lin)) / nu_scale
+        u_[:N_NU] = c
+        s_pref = np.subtract(u_pref, lo)
+        s_pref *= self._inv_range
+        np.multiply(self._neg_wp2, s_pref, out=q_[:n])
         blo, bhi = self.bounds(u_prev)
-        sl, su = (blo - self.lo) / D, (bhi - self.lo) / D
-        self._a_data[self._m_idx] = M.T.ravel()
-        self._q[:n] = -self.wp2 * s_pref
-        self._l[:N_NU], self._u[:N_NU] = c, c
-        self._l[N_NU:], self._u[N_NU:] = sl, su
-        self.last_M, self.last_c, self.last_s_pref = M, c, s_pref
-        self.solver.update(Ax=self._a_data, q=self._q, l=self._l, u=self._u)
+        sl, su = l_[N_NU:], u_[N_NU:]
+        np.subtract(blo, lo, out=sl)
+        sl *= self._inv_range
+        np.subtract(bhi, lo, out=su)
+        su *= self._inv_range
         t0 = time.perf_counter()
-        res = self.solver.solve(raise_error=False)
+        s, ok, text, iters = self._osqp()
         t_solve = time.perf_counter() - t0
-        s = res.x[:n]
-        status, text, iters = SOLVER_SOLVED, res.info.status, int(res.info.iter)
-        if res.info.status_val != osqp.SolverStatus.OSQP_SOLVED or not np.all(np.isfinite(s)):
+        status = SOLVER_SOLVED
+        if not ok or not math.isfinite(float(s.sum())):
             t0 = time.perf_counter()
-            s = np.clip(self.pseudo_inverse(M, c, s_pref), sl, su)
+            s = np.clip(self.pseudo_inverse(self._a_mt.T, c, s_pref), sl, su)
             t_solve += time.perf_counter() - t0
-            status, text = SOLVER_FALLBACK, f"fallback (osqp: {res.info.status})"
+            status, text = SOLVER_FALLBACK, f"fallback (osqp: {text})"
             if not np.all(np.isfinite(s)):
-                s = np.clip((u_prev - self.lo) / D, sl, su)
+                s = np.clip((u_prev - lo) / D, sl, su)
                 status, text = SOLVER_ERROR, "no finite solution; last command held"
-        u = np.clip(self.lo + D * s, blo, bhi)
-        dnu_ach = B @ (u - u_lin)
-        r = self.w_nu * (dnu_ach - dnu)
-        tol = 1e-6 * D
-        at_pos = (u <= self.lo + tol) | (u >= self.hi - tol)
-        at_rate = ~at_pos & ((u <= blo + tol) | (u >= bhi - tol))
-        return AllocationResult(u, dnu_ach, float(np.linalg.norm(r)), status, text, iters,
+        u = D * s
+        u += lo
+        np.minimum(np.maximum(u, blo, out=u), bhi, out=u)        # = clip, without its wrapper
+        np.subtract(u, u_lin, out=w_n)
+        dnu_ach = B @ w_n
+        r = np.subtract(dnu_ach, dnu, out=self._w_m)
+        r *= self.w_nu
+        at_pos = (u <= self._lo_tol) | (u >= self._hi_tol)
+        at_rate = ((u <= blo + self._tol) | (u >= bhi - self._tol)) & ~at_pos
+        return AllocationResult(u, dnu_ach, math.sqrt(float(r @ r)), status, text, iters,
                                 t_solve, at_pos, at_rate)
+
+    def _osqp(self) -> tuple[np.ndarray, bool, str, int]:
+        """Hand the in-place QP data to OSQP, solve (warm start): (x[:n], solved, status, iterations).
+        Calls the extension's update/solve directly: the Python wrapper's copies, clipping to its
+        infinity and result namespace cost more than the solve here (all data are finite)."""
+        ext = self.solver._solver
+        ext.update_data_vec(q=self._q, l=self._l, u=self._u)
+        ext.update_data_mat(P_x=None, P_i=None, A_x=self._a_data, A_i=None)
+        ext.solve()
+        info = ext.info
+        return (ext.solution.x[:self.n].copy(), info.status_val == osqp.SolverStatus.OSQP_SOLVED,
+                info.status, int(info.iter))
