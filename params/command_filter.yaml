@@ -44,7 +44,7 @@ command_filter:
       v_z_max_mps: 5.0   # m/s
       vdot_z_max_mps2: 5.0   # m/s^2
     yaw:
-      psi_dot_max_radps: 0.261799387799   # rad/s (15 deg/s)
+      psi_dot_max_radps: 0.253072741539   # rad/s (14.5 deg/s: tab:Vars 15 deg/s less a 0.5 deg/s margin for the closed-loop overshoot; equals the controller's yaw-rate reference bound)
       integrate_turn_rate: false
     limits:
       phi_max_rad: 0.785398163397   # rad (45 deg)

@@ -13,8 +13,8 @@ controller:
       vel:
         omega_radps: [1.2, 1.5, 1.5]  # omega_0 of v^C_x, v^C_y, v^C_z [rad/s]
         zeta: [0.9, 0.9, 0.9]  # zeta of v^C_x, v^C_y, v^C_z
-        lo_mps: [-5.0, -5.0, -5.0]  # lower bound of v^C_d (tab:Vars) [m/s]
-        hi_mps: [70.0, 5.0, 5.0]  # upper bound of v^C_d (V_max 70, tab:Vars) [m/s]
+        lo_mps: [-4.5, -5.0, -5.0]  # lower bound of v^C_d (V_min -5 m/s of tab:Vars with a 0.5 m/s margin for the closed-loop overshoot) [m/s]
+        hi_mps: [69.0, 5.0, 5.0]  # upper bound of v^C_d (V_max 70 m/s of tab:Vars with a 1 m/s margin) [m/s]
         rate_lo_mps2: [-2.5, -2.5, -5.0]  # lower bound of d v^C_ref/dt (tab:Vars) [m/s^2]
         rate_hi_mps2: [5.0, 2.5, 5.0]  # upper bound of d v^C_ref/dt (tab:Vars) [m/s^2]
         acc_max_mps3: [5.0, 5.0, 5.0]  # bound of d^2 v^C_ref/dt^2 (tab:Vars RC of v_dot_d) [m/s^3]
@@ -22,7 +22,7 @@ controller:
         omega_radps: [2.5, 2.0, 1.5]  # omega_0 of phi, theta, psi [rad/s]
         zeta: [0.9, 0.9, 0.9]  # zeta of phi, theta, psi
         max_rad: [0.785398, 0.261799]  # bound of |phi_d|, |theta_d| (tab:Vars 45, 15 deg) [rad]
-        rate_max_radps: [0.523599, 0.087266, 0.261799]  # bound of the Euler reference rates (tab:Vars 30, 5, 15 deg/s) [rad/s]
+        rate_max_radps: [0.523599, 0.078540, 0.253073]  # bound of the Euler reference rates (30, 4.5, 14.5 deg/s: tab:Vars 30, 5, 15 deg/s with margins of 0.5 deg/s on pitch and yaw rate for the closed-loop overshoot) [rad/s]
         acc_max_radps2: [0.174533, 0.174533, 0.174533]  # bound of the Euler reference accelerations (tab:Vars 10 deg/s^2) [rad/s^2]
       coord_v_min_mps: 10.0  # turn coordination off at and below this v^C_x,ref (V_h/t) [m/s]
       coord_v_full_mps: 20.0  # turn coordination fully on from this v^C_x,ref [m/s]
@@ -32,8 +32,8 @@ controller:
       int_max_mps: 3.0  # bound of each velocity error integral [m/s]
       k_p_att_per_s2: [16.0, 16.0, 6.0]  # Euler angle error gain K_p [1/s^2]
       k_d_att_per_s: [7.0, 7.0, 4.5]  # Euler rate error gain K_d [1/s]
-      k_vy_roll_per_s: 0.5  # hover roll correction per v^C_y error: atan(k e_vy / g) [1/s]
-      roll_corr_max_rad: 0.174533  # bound of the hover roll correction [rad]
+      k_vy_roll_per_s: 0.0  # hover roll feedback per v^C_y error in atan((psi_dot v^C_x + k e_vy) / g); 0 behind the command filter, whose TRC (eq:trc_filter) is the v^C_y loop (0.3 or 0.5 on top of it diverged after lateral reversals in hover) [1/s]
+      roll_corr_max_rad: 0.174533  # bound of the hover roll correction (frame-rotation term plus any v^C_y feedback) [rad]
     tilt:
       pitch_support_gain: 1.0  # pitch per radian of tilt deficit (0 disables pitch support)
       pitch_support_max_rad: 0.174533  # bound of the pitch support [rad]

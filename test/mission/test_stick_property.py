@@ -60,23 +60,7 @@ def trims(chain_params) -> dict:
 
 
 SURVEY = os.environ.get("TILTWING_PROPERTY_SURVEY", "") not in ("", "0")
-# In CI (derandomized) every initial state draws a full-deflection sequence that meets the
-# defects below; a survey run (TILTWING_PROPERTY_SURVEY=1) counts every sequence and never stops.
-START_DEFECT = {
-    "hover": "defects: combined full aft/lateral/yaw deflection in hover diverges (see "
-             "test_defect_combined_full_deflection_in_hover); full aft stick and full yaw twist overshoot "
-             "V_min and the 15 deg/s yaw-rate bound (test_defect_envelope_limit_overshoot)",
-    "transition": "defect: after a full aft deceleration into hover, full lateral stick with full yaw twist "
-                  "overshoots the 15 deg/s yaw-rate bound of tab:Vars (test_defect_envelope_limit_overshoot)",
-    "cruise": "defect: as from transition, full lateral stick with full yaw twist in the hover reached "
-              "overshoots the 15 deg/s yaw-rate bound of tab:Vars (test_defect_envelope_limit_overshoot)",
-}
-
-
-def _start_param(name):
-    if SURVEY or _profile != "ci":
-        return name
-    return pytest.param(name, marks=pytest.mark.xfail(strict=True, reason=START_DEFECT[name]))
+# A survey run (TILTWING_PROPERTY_SURVEY=1) counts every sequence and never stops.
 
 
 def _fly_and_check(start, seq, trims, chain_params) -> list:
@@ -92,7 +76,7 @@ def _fly_and_check(start, seq, trims, chain_params) -> list:
     return problems
 
 
-@pytest.mark.parametrize("start", [_start_param(s) for s in STARTS])
+@pytest.mark.parametrize("start", list(STARTS))
 @PROFILE
 @given(seq=pieces)
 def test_no_stick_sequence_leaves_the_envelope(start, seq, trims, chain_params, property_tally):
@@ -117,27 +101,20 @@ def _hover_flight(trims, chain_params, target, duration_s, heave=0):
                reset=trims["hover"])
 
 
-@pytest.mark.xfail(strict=True, reason=(
-    "defect: in hover, full aft + full left + full left yaw twist held (heave centred) diverges in a "
-    "growing lateral oscillation while yawing at 15 deg/s: |phi| 57 deg at 27.6 s (> 45 deg, tab:Vars), "
-    "|v_down| 10.6 m/s (> 10 m/s), v^C_x -5.4 m/s (< V_min); with full sink added it reaches the ground "
-    "at 11.6 m/s"))
-def test_defect_combined_full_deflection_in_hover(trims, chain_params):
-    tr = _hover_flight(trims, chain_params, (-1.0, -1.0, -1.0), 30.0)
-    rep = check_envelope(tr)
-    assert rep.ok, rep.violations
+def test_combined_full_deflection_in_hover_stays_in_envelope(trims, chain_params):
+    """Full aft + full left + full left yaw twist held in hover, heave centred and full sink: the
+    aircraft yaws at the yaw-rate limit in backward-sideward flight and stays in the envelope
+    (this diverged while the hover roll lacked the frame-rotation term psi_dot v^C_x)."""
+    for heave in (0, -1):                 # heave switch: -1 sink
+        tr = _hover_flight(trims, chain_params, (-1.0, -1.0, -1.0), 30.0, heave)
+        rep = check_envelope(tr)
+        assert rep.ok, (heave, rep.violations)
 
 
-@pytest.mark.parametrize("case", [
-    pytest.param("full_aft", marks=pytest.mark.xfail(strict=True, reason=(
-        "defect: the forward filter commands exactly V_min = -5 m/s and the closed loop overshoots it: "
-        "full aft stick in hover reaches v^C_x = -5.19 m/s at 4.3 s (sec:config V_min -5 m/s)"))),
-    pytest.param("full_left_yaw", marks=pytest.mark.xfail(strict=True, reason=(
-        "defect: the yaw-rate command sits exactly at the tab:Vars bound 15 deg/s and the closed loop "
-        "overshoots it: full left stick with full left yaw twist in hover gives |psi_dot| 15.04 deg/s "
-        "and |omega_z| 15.01 deg/s at about 4 s"))),
-])
-def test_defect_envelope_limit_overshoot(trims, chain_params, case):
+@pytest.mark.parametrize("case", ["full_aft", "full_left_yaw"])
+def test_limit_commanded_at_the_bound_is_not_overshot(trims, chain_params, case):
+    """Full aft stick (V_min) and full left stick with full left yaw twist (15 deg/s) in hover:
+    the closed loop stays inside tab:Vars (the reference bounds sit a margin inside it)."""
     target = (-1.0, 0.0, 0.0) if case == "full_aft" else (0.0, -1.0, -1.0)
     tr = _hover_flight(trims, chain_params, target, 15.0)
     rep = check_envelope(tr)

@@ -12,9 +12,16 @@ One law from hover to cruise, no mode switch: per step
      (tiltwing_fdm.effectiveness.pseudo_control_effectiveness);
   5. hedge for the next step: the deficit nu_desired - nu_achieved, as control-frame
      acceleration (v channels) and Euler acceleration (angle channels).
-Lateral: body y force is not allocated; in hover the v^C_y error adds a roll correction
-atan(k_vy e_vy / g) at the roll reference input, faded out with the turn coordination (in cruise a
-roll angle turns the aircraft instead, sec:command_filtering).
+Lateral: body y force is not allocated; v^C_y is flown by the command filter's TRC (eq:trc_filter)
+through phi_d. C turns with the heading, so holding v^C_y while yawing needs the lateral
+acceleration psi_dot v^C_x (the y row of omega_C x v^C, eq:vc) that the TRC does not know of; in
+hover the roll input gets atan((psi_dot v^C_x + k_vy e_vy) / g), bounded, faded out with the turn
+coordination (in cruise a roll angle turns the aircraft instead, sec:command_filtering). Without
+the frame-rotation term a 15 deg/s yaw in backward flight left a v^C_y error that the two v^C_y
+feedbacks in series (TRC K_P 0.3 plus k_vy, then 0.5) turned into a growing roll oscillation
+(the roll reference is acceleration limited). Behind the command filter k_vy is 0
+(params/controller.yaml): a second v^C_y loop on the TRC (0.3 or 0.5) also diverged after rapid
+lateral reversals in hover. The schema default 0.3 serves the controller flown without the filter.
 Parameters: CONTROLLER_SCHEMA (node 'controller', params/controller.yaml). SI units, radians.
 """
 from __future__ import annotations
@@ -61,8 +68,8 @@ CONTROLLER_SCHEMA = Schema("controller", [
     P("ndi.int_max_mps", 3.0, 0.0, 50.0, "m/s", "bound of each velocity error integral"),
     P("ndi.k_p_att_per_s2", [16.0, 16.0, 6.0], 0.0, 400.0, "1/s^2", "Euler angle error gain K_p"),
     P("ndi.k_d_att_per_s", [7.0, 7.0, 4.5], 0.0, 50.0, "1/s", "Euler rate error gain K_d"),
-    P("ndi.k_vy_roll_per_s", 0.5, 0.0, 10.0, "1/s", "hover roll correction per v^C_y error: atan(k e_vy / g)"),
-    P("ndi.roll_corr_max_rad", 10 * D2R, 0.0, 0.8, "rad", "bound of the hover roll correction"),
+    P("ndi.k_vy_roll_per_s", 0.3, 0.0, 10.0, "1/s", "hover roll feedback per v^C_y error in atan((psi_dot v^C_x + k e_vy) / g), for the controller flown alone; 0 behind the command filter, whose TRC (eq:trc_filter) closes the v^C_y loop (params/controller.yaml)"),
+    P("ndi.roll_corr_max_rad", 10 * D2R, 0.0, 0.8, "rad", "bound of the hover roll correction (frame-rotation term plus any v^C_y feedback)"),
     # tilt and pitch support (fig:pitch)
     P("tilt.pitch_support_gain", 1.0, 0.0, 2.0, "", "pitch per radian of tilt deficit (0 disables pitch support)"),
     P("tilt.pitch_support_max_rad", 10 * D2R, 0.0, 0.5, "rad", "bound of the pitch support"),
@@ -199,23 +206,30 @@ class Controller:
         v_b = np.asarray(outputs.v_b_mps, float)
         u_act = np.asarray(outputs.actuators, float)
 
-        # 1. reference models (hedged), roll correction from the v_y error, pitch support
+        # 1. reference models (hedged), hover roll correction (frame rotation), pitch support
+        W = euler_rate_matrix(phi, th)
+        e_dot = W @ omega
         fade = min(max((self.ref.vel.sigma[0] - p["ref.coord_v_min_mps"])
                        / (p["ref.coord_v_full_mps"] - p["ref.coord_v_min_mps"]), 0.0), 1.0)
         e_vy = self.ref.vel.sigma[1] - v_c[1]
         lim = p["ndi.roll_corr_max_rad"]
-        roll_corr = (1.0 - fade) * min(max(math.atan(p["ndi.k_vy_roll_per_s"] * e_vy / g), -lim), lim)
+        a_y_corr = float(e_dot[2]) * float(v_c[0]) + p["ndi.k_vy_roll_per_s"] * e_vy
+        roll_corr = (1.0 - fade) * min(max(math.atan(a_y_corr / g), -lim), lim)
         euler_d = np.array([cmd.euler_d_rad[0] + roll_corr, cmd.euler_d_rad[1] + self.theta_support,
                             cmd.euler_d_rad[2]])
-        vref, aref = self.ref.step(np.asarray(cmd.v_c_d_mps, float), np.asarray(cmd.v_c_dot_d_mps2, float),
-                                   euler_d, np.asarray(cmd.euler_dot_d_radps, float), self.hedge)
+        # a desired velocity at or beyond the reference's bound (which sits a margin inside
+        # tab:Vars) carries no outward feed-forward: the reference settles on its bound instead of
+        # being pushed through it by the filter's rate
+        v_d = np.asarray(cmd.v_c_d_mps, float)
+        v_dot_d = np.asarray(cmd.v_c_dot_d_mps2, float)
+        lo_v, hi_v = self.ref.vel.lo, self.ref.vel.hi
+        v_dot_d = np.where(((v_d <= lo_v) & (v_dot_d < 0.0)) | ((v_d >= hi_v) & (v_dot_d > 0.0)), 0.0, v_dot_d)
+        vref, aref = self.ref.step(v_d, v_dot_d, euler_d, np.asarray(cmd.euler_dot_d_radps, float), self.hedge)
 
         # 2a. velocity loop (incremental): required and measured specific force in B
         e_v = vref.sigma - v_c
         self.int_v = np.clip(self.int_v + e_v * self.dt, -p["ndi.int_max_mps"], p["ndi.int_max_mps"])
         a_c = vref.sigma_dot + self.k_v * e_v + self.k_i * self.int_v
-        W = euler_rate_matrix(phi, th)
-        e_dot = W @ omega
         s_des = required_specific_force_b(a_c, v_c, float(e_dot[2]), phi, th, g)
         R_cb = r_cb(phi, th)
         g_b = R_cb.T @ np.array([0.0, 0.0, g])
