@@ -33,14 +33,16 @@ def run_closed_loop(commander: Callable[[float, object], FilterOutput], t_end_s:
                     controller: Controller | None = None, model: TiltwingModel | None = None,
                     vehicle=None, dt_s: float = 0.01, reset: dict | None = None,
                     controller_params: dict | None = None, log: bool = True,
-                    stop: Callable[[float, object], bool] | None = None) -> dict:
+                    stop: Callable[[float, object], bool] | None = None,
+                    reset_controller: bool = True) -> dict:
     """Run the loop for t_end_s seconds and return the logged trajectory (module docstring).
 
     controller/model may be passed already built (their dt must equal dt_s); otherwise they are
     built from ``vehicle`` (default: load_vehicle()). ``reset`` (keyword arguments of
-    TiltwingModel.reset) re-initialises the model first; the controller is always reset to the
-    model's outputs at the start. ``stop(t_s, outputs) -> bool``, checked after every step, ends
-    the run early (the step that made it true is logged).
+    TiltwingModel.reset) re-initialises the model first; the controller is reset to the model's
+    outputs at the start unless ``reset_controller`` is False (a run continued from a saved chain:
+    references, integrators and hedge go on). ``stop(t_s, outputs) -> bool``, checked after every
+    step, ends the run early (the step that made it true is logged).
     """
     if vehicle is None:
         vehicle = controller.vehicle if controller is not None else (
@@ -52,7 +54,8 @@ def run_closed_loop(commander: Callable[[float, object], FilterOutput], t_end_s:
     if reset is not None:
         model.reset(**reset)
     y = model.outputs()
-    controller.reset(y)
+    if reset_controller:
+        controller.reset(y)
     n = int(round(t_end_s / dt_s))
     rows: dict[str, list] = {}
     out_names = None

@@ -13,7 +13,6 @@ fly_from() logs the trajectory format of tiltwing_fcs.runner ('t', 'y.*', 'u_cmd
 from __future__ import annotations
 
 import copy
-import dataclasses
 from dataclasses import dataclass
 
 import numpy as np
@@ -23,7 +22,6 @@ from tiltwing_fcs.runner import run_closed_loop
 
 from .sim_chain import ChainParams, PilotedCommander, build_chain
 
-_SKIP = {"saturated", "solver_status_text"}
 
 
 @dataclass
@@ -76,40 +74,15 @@ def fly_recording(pilot, t_end_s: float, save_at_s=(), params: ChainParams | Non
     return traj, states
 
 
-def _fields(obj) -> list:
-    return [f.name for f in dataclasses.fields(type(obj)) if f.name not in _SKIP]
-
-
 def fly_from(state: ChainState, pilot, duration_s: float, stop=None) -> dict:
     """Continue the chain saved in ``state`` (left untouched) for duration_s with ``pilot``.
 
-    Same step order as tiltwing_fcs.runner (outputs, command, controller, model) but without the
-    controller reset: references, integrators and hedge continue. ``stop(t_s, outputs)`` ends early."""
+    tiltwing_fcs.runner without the controller reset: references, integrators and hedge continue. ``stop(t_s, outputs)`` ends early."""
     stick, cf = copy.deepcopy(state.stick), copy.deepcopy(state.command_filter)
     controller, model = copy_controller(state.controller), copy.deepcopy(state.model)
     commander = PilotedCommander(pilot, stick, cf, _vdot_x_cmd=state.vdot_x_cmd_mps2)
-    y = model.outputs()
-    rows: dict = {}
-    names = None
-    for _ in range(int(round(duration_s / model.dt))):
-        c = commander(model.t_s, y)
-        u, st = controller.step(c, y)
-        if names is None:
-            names = (("y.", _fields(y)), ("status.", _fields(st)), ("cmd.", _fields(c)))
-            for key in ["t", "u_cmd", "u_actual"] + [p + k for p, ks in names for k in ks]:
-                rows[key] = []
-        rows["t"].append(model.t_s)
-        rows["u_cmd"].append(u.copy())
-        rows["u_actual"].append(model.u_actual)
-        for (prefix, ks), obj in zip(names, (y, st, c)):
-            for k in ks:
-                v = getattr(obj, k)
-                rows[prefix + k].append(v.copy() if isinstance(v, np.ndarray) else v)
-        model.step(u)
-        y = model.outputs()
-        if stop is not None and stop(model.t_s, y):
-            break
-    traj = {k: np.array(v) for k, v in rows.items()}
+    traj = run_closed_loop(commander, duration_s, controller=controller, model=model, dt_s=model.dt,
+                           stop=stop, reset_controller=False)
     for key, vals in commander.log.items():
         traj[f"stick.{key}"] = np.array(vals)
     return traj
