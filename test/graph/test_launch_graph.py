@@ -96,30 +96,82 @@ def test_bag_holds_the_flight_from_its_first_step(sigint_run):
     assert s["stick.t_s"].size > 0 and s["stick.t_s"][0] < 0.2
 
 
-def test_graph_and_in_process_runner_fly_the_same_trajectory(tmp_path):
-    """Same script, same cores and parameters: the multi-process lockstep graph and the in-process
-    chain agree within 1 m in altitude, 0.75 m/s in v^C and 1 deg in attitude over 20 s, while
-    the flight climbs 33 m and accelerates to 5.5 m/s. Not to the bit: the pilot's hand and the
-    stick sample reach the command filter through their own processes, so on a loaded machine an
-    input can take effect one 10 ms step earlier or later than in the runner (seen: 0.1 m/s on a
-    quiet machine, 0.37 m/s under a load average of 8)."""
+@pytest.fixture(scope="module")
+def graph_run_20s(tmp_path_factory):
+    """The short mission through the whole lockstep graph for 20 s of simulated time."""
+    tmp = tmp_path_factory.mktemp("graph20")
+    proc, out = _launch(tmp, "--duration", "20")
+    status = proc.wait(timeout=400)
+    assert status == 0, out.read_text()[-3000:]
+    return tmp / "run" / "bag.mcap"
+
+
+def _stick_samples(bag):
+    from mcap_ros2.reader import read_ros2_messages
+
+    rows = sorted((m.ros_msg.header.stamp.sec + 1e-9 * m.ros_msg.header.stamp.nanosec,
+                   m.ros_msg.dx, m.ros_msg.dy, m.ros_msg.dz, m.ros_msg.dh)
+                  for m in read_ros2_messages(str(bag), topics=["/pilot/stick"]))
+    a = np.array(rows)
+    return a[:, 0], a[:, 1:]
+
+
+def _compare(g, r, bands):
+    t = np.linspace(1.0, 19.5, 200)
+    _, first = np.unique(g["state.t_s"], return_index=True)
+    worst = {}
+    for key, tol in bands.items():
+        a = np.interp(t, g["state.t_s"][first], g[f"state.{key}"][first])
+        b = np.interp(t, r["state.t_s"], r[f"state.{key}"])
+        worst[key] = float(np.max(np.abs(a - b)))
+    bad = {k: v for k, v in worst.items() if v >= bands[k]}
+    assert not bad, f"graph and runner differ: {bad} (all: {worst})"
+
+
+def test_graph_and_runner_fly_the_same_stick_input_to_the_same_trajectory(graph_run_20s):
+    """The stick deflections the graph's command filter received (recorded, stamped per state) fed
+    to the in-process command filter -> controller -> fdm give the graph's trajectory: both run the
+    same cores on the same parameter files in the same step order (lockstep pairs state, stick,
+    command and actuator command by stamp and seq), and CDR carries float64 exactly, so the
+    agreement is to round-off unless a stick sample missed its wait (then by one 10 ms step).
+    Measured: 7e-13 m in altitude, 8e-13 m/s in v^C_x."""
+    from tiltwing_fcs.command_filter import CommandFilter
+    from tiltwing_fcs.controller import Controller
+    from tiltwing_fcs.runner import run_closed_loop
+    from tiltwing_fdm.model import TiltwingModel
+    from tiltwing_tools.mission_series import series_from_bag, series_from_trajectory
+    from tiltwing_tools.sim_chain import ChainParams
+
+    g = series_from_bag(graph_run_20s)
+    t_stick, sticks = _stick_samples(graph_run_20s)
+    P, dt = ChainParams.from_dir(), 0.01
+    cf = CommandFilter(P.command_filter, dt)
+
+    def commander(t_s, y):
+        k = max(int(np.searchsorted(t_stick, t_s + 1e-6)) - 1, 0)    # the sample stamped t_s
+        return cf.step(sticks[k], y)
+
+    traj = run_closed_loop(commander, 20.0, controller=Controller(P.vehicle, P.controller, dt),
+                           model=TiltwingModel(P.vehicle, dt), dt_s=dt)
+    r = series_from_trajectory(traj)
+    _compare(g, r, {"h": 0.2, "v_c_x": 0.1, "v_c_y": 0.1, "v_c_z": 0.1, "phi": np.radians(0.2),
+                    "theta": np.radians(0.2), "psi": np.radians(0.2)})
+    assert r["state.h"].max() > 10.0 and r["state.v_c_x"].max() > 2.0   # the comparison saw motion
+
+
+def test_graph_and_runner_fly_the_same_script_alike(graph_run_20s):
+    """End to end from the same script: the pilot's hand reaches the stick through its own process,
+    so a hand change can land some steps later than in the runner on a loaded machine; the flights
+    still agree within 3 m in altitude, 2 m/s in v^C and 2 deg in attitude (measured: 0.06 m and
+    0.09 m/s at a load average of 2; 1.26 m/s in v^C_x at about 4)."""
     from pilot_interface.mission_script import ScriptedPilot, load_mission
     from tiltwing_tools.mission_series import series_from_bag, series_from_trajectory
     from tiltwing_tools.sim_chain import fly
 
-    proc, out = _launch(tmp_path, "--duration", "20")
-    status = proc.wait(timeout=400)
-    assert status == 0, out.read_text()[-3000:]
-    g = series_from_bag(tmp_path / "run" / "bag.mcap")
+    g = series_from_bag(graph_run_20s)
     r = series_from_trajectory(fly(ScriptedPilot(load_mission(MISSION)), 20.0))
-    t = np.linspace(1.0, 19.5, 200)
-    _, first = np.unique(g["state.t_s"], return_index=True)
-    for key, tol in (("h", 1.0), ("v_c_x", 0.75), ("v_c_y", 0.75), ("v_c_z", 0.75),
-                     ("phi", np.radians(1.0)), ("theta", np.radians(1.0)), ("psi", np.radians(1.0))):
-        a = np.interp(t, g["state.t_s"][first], g[f"state.{key}"][first])
-        b = np.interp(t, r["state.t_s"], r[f"state.{key}"])
-        assert np.max(np.abs(a - b)) < tol, f"{key}: graph and runner differ by {np.max(np.abs(a - b)):.3g}"
-    assert r["state.h"].max() > 10.0 and r["state.v_c_x"].max() > 2.0   # the comparison saw motion
+    _compare(g, r, {"h": 3.0, "v_c_x": 2.0, "v_c_y": 2.0, "v_c_z": 2.0, "phi": np.radians(2.0),
+                    "theta": np.radians(2.0), "psi": np.radians(2.0)})
 
 
 def test_plot_and_summary_of_the_recorded_run(sigint_run, tmp_path):
