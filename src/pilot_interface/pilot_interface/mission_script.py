@@ -27,9 +27,8 @@ import os
 from dataclasses import dataclass, field
 from typing import Any, Mapping
 
-import yaml
-
 from force_feedback.hand import MODE_FORCE, MODE_POSITION, HandInput
+from tiltwing_common.params import read_yaml_file
 
 from .conditions import Condition, ConditionError
 
@@ -159,14 +158,7 @@ def parse_mission(doc: Any, src: str = "mission") -> MissionScript:
 def load_mission(path: str | os.PathLike) -> MissionScript:
     """MissionScript from a YAML file (MissionError naming the file when unreadable or malformed)."""
     path = os.fspath(path)
-    try:
-        with open(path, encoding="utf-8") as fh:
-            doc = yaml.safe_load(fh)
-    except OSError as exc:
-        raise MissionError(f"{path}: cannot read mission script: {exc.strerror}") from None
-    except yaml.YAMLError as exc:
-        raise MissionError(f"{path}: not valid YAML: {exc}") from None
-    return parse_mission(doc, path)
+    return parse_mission(read_yaml_file(path, "mission script", MissionError), path)
 
 
 @dataclass

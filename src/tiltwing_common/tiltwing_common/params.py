@@ -182,6 +182,19 @@ def flatten(tree: Mapping[str, Any], prefix: str = "") -> dict[str, Any]:
     return out
 
 
+def read_yaml_file(path: str | os.PathLike, what: str, error: type[Exception] = ParamError):
+    """The YAML document in ``path``; ``error`` (naming the file and ``what`` it should be) when
+    the file cannot be read or is not valid YAML."""
+    path = os.fspath(path)
+    try:
+        with open(path, encoding="utf-8") as fh:
+            return yaml.safe_load(fh)
+    except OSError as exc:
+        raise error(f"{path}: cannot read {what}: {exc.strerror}") from None
+    except yaml.YAMLError as exc:
+        raise error(f"{path}: not valid YAML: {exc}") from None
+
+
 def read_params_section(path: str | os.PathLike, node: str) -> dict[str, Any]:
     """The flat ``ros__parameters`` of ``node`` in a ROS parameter file ({} if the node is absent).
 
@@ -189,13 +202,7 @@ def read_params_section(path: str | os.PathLike, node: str) -> dict[str, Any]:
     Raises ParamError naming the file when it cannot be read or is not a ROS parameter file.
     """
     path = os.fspath(path)
-    try:
-        with open(path, encoding="utf-8") as fh:
-            doc = yaml.safe_load(fh)
-    except OSError as exc:
-        raise ParamError(f"{path}: cannot read parameter file: {exc.strerror}") from exc
-    except yaml.YAMLError as exc:
-        raise ParamError(f"{path}: not valid YAML: {exc}") from exc
+    doc = read_yaml_file(path, "parameter file", ParamError)
     if doc is None:
         return {}
     if not isinstance(doc, Mapping):
