@@ -39,7 +39,7 @@ from tiltwing_fdm.limits import actuator_limits
 
 from .allocation import SOLVER_SOLVED, Allocator, AllocatorConfig
 from .interfaces import FilterOutput
-from .ndi import (desired_moment, euler_accel_deficit, euler_rate_matrix, r_cb,
+from .ndi import (b_to_c, desired_moment, euler_accel_deficit, euler_rates, gravity_b,
                   required_specific_force_b, specific_force_measured)
 from .reference_model import InnerReference, wrap_pi
 from .tilt_control import TiltControl
@@ -98,6 +98,7 @@ CONTROLLER_SCHEMA = Schema("controller", [
 ])
 
 ALLOC_IDX = np.r_[np.arange(8), np.arange(10, 14), 14]       # thrusts, elevons, air brake in u
+ALLOC_IDX_L, THRUST_L, ELEVON_L = ALLOC_IDX.tolist(), list(range(N_U))[THRUST], list(range(N_U))[ELEVON]
 
 
 @dataclass
@@ -165,9 +166,16 @@ class Controller:
             priority_weights=p["alloc.priority_weights"], pref_weights=pref, eps_abs=p["alloc.eps_abs"],
             eps_rel=p["alloc.eps_rel"], max_iter=p["alloc.max_iter"], rho=p["alloc.rho"]), self.dt)
         self.u_prev = np.zeros(N_U)
-        self.int_v = np.zeros(3)
+        self.int_v = [0.0, 0.0, 0.0]
         self.hedge = np.zeros(6)
         self.theta_support = 0.0
+        # per-step constants as plain floats (controller step works on float tuples)
+        self.k_v, self.k_i, self.k_p, self.k_d = (v.tolist() for v in (self.k_v, self.k_i, self.k_p, self.k_d))
+        self._J_rows, self._J_inv_rows = self.J.tolist(), self.J_inv.tolist()
+        self._hedge_max = np.broadcast_to(self.hedge_max, (6,)).tolist()
+        self._coord_v_min = p["ref.coord_v_min_mps"]
+        self._coord_v_span = p["ref.coord_v_full_mps"] - p["ref.coord_v_min_mps"]
+        self._tilt_lo_tol, self._tilt_hi_tol = float(lo[8]) + 1e-9, float(hi[8]) - 1e-9
 
     def reset(self, outputs) -> None:
         """Start from the aircraft's current state: references at rest on v^C and the attitude,
@@ -175,94 +183,79 @@ class Controller:
         self.ref.reset(outputs.v_c_mps, outputs.euler_rad)
         self.u_prev = np.array(outputs.actuators, float)
         self.tilt.reset(float(np.mean(self.u_prev[TILT])))
-        self.int_v[:] = 0.0
-        self.hedge[:] = 0.0
+        self.int_v = [0.0, 0.0, 0.0]
+        self.hedge = np.zeros(6)
         self.theta_support = 0.0
 
     @staticmethod
     def check_inputs(cmd: FilterOutput, outputs) -> None:
         """Raise ValueError naming the first non-finite input (the controller state is untouched)."""
-        for name in ("v_c_d_mps", "v_c_dot_d_mps2", "euler_d_rad", "euler_dot_d_radps"):
-            v = np.asarray(getattr(cmd, name), float)
-            if v.shape != (3,) or not np.all(np.isfinite(v)):
-                raise ValueError(f"FilterOutput.{name} = {v} is not 3 finite numbers")
-        for name in ("euler_rad", "v_c_mps", "v_b_mps", "omega_b_radps", "v_b_dot_mps2", "r_n_m"):
-            v = np.asarray(getattr(outputs, name), float)
-            if v.shape != (3,) or not np.all(np.isfinite(v)):
-                raise ValueError(f"AircraftOutputs.{name} = {v} is not 3 finite numbers")
-        u = np.asarray(outputs.actuators, float)
-        if u.shape != (N_U,) or not np.all(np.isfinite(u)):
-            raise ValueError(f"AircraftOutputs.actuators is not {N_U} finite numbers")
+        _inputs(cmd, outputs)
 
     def step(self, cmd: FilterOutput, outputs) -> tuple[np.ndarray, ControllerStatusData]:
         """Actuator command u (15, tiltwing_fdm.layout) and status for one step. Raises
-        ValueError for a non-finite command or state, before any internal state changes."""
-        self.check_inputs(cmd, outputs)
-        p, m, g = self.p, self.m, self.g
-        euler = np.asarray(outputs.euler_rad, float)
-        phi, th = float(euler[0]), float(euler[1])
-        v_c = np.asarray(outputs.v_c_mps, float)
-        omega = np.asarray(outputs.omega_b_radps, float)
-        v_b = np.asarray(outputs.v_b_mps, float)
-        u_act = np.asarray(outputs.actuators, float)
+        ValueError for a non-finite command or state, before any internal state changes.
+        3-vectors are plain float tuples here (numpy costs ~1 us per operation on them); numpy
+        only where the effectiveness matrix and the allocation need it."""
+        (v_d, v_dot_d, eul_d, eul_dot_d), (euler, v_c, v_b, omega, v_b_dot, r_n), u_act = _inputs(cmd, outputs)
+        p, m, g, dt = self.p, self.m, self.g, self.dt
+        phi, th = euler[0], euler[1]
+        u_l = u_act.tolist()
 
         # 1. reference models (hedged), hover roll correction (frame rotation), pitch support
-        W = euler_rate_matrix(phi, th)
-        e_dot = W @ omega
-        fade = min(max((self.ref.vel.sigma[0] - p["ref.coord_v_min_mps"])
-                       / (p["ref.coord_v_full_mps"] - p["ref.coord_v_min_mps"]), 0.0), 1.0)
-        e_vy = self.ref.vel.sigma[1] - v_c[1]
+        e_dot = euler_rates(phi, th, omega)
+        sig_v = self.ref.vel.sigma
+        fade = min(max((float(sig_v[0]) - self._coord_v_min) / self._coord_v_span, 0.0), 1.0)
+        e_vy = float(sig_v[1]) - v_c[1]
         lim = p["ndi.roll_corr_max_rad"]
-        a_y_corr = float(e_dot[2]) * float(v_c[0]) + p["ndi.k_vy_roll_per_s"] * e_vy
+        a_y_corr = e_dot[2] * v_c[0] + p["ndi.k_vy_roll_per_s"] * e_vy
         roll_corr = (1.0 - fade) * min(max(math.atan(a_y_corr / g), -lim), lim)
-        euler_d = np.array([cmd.euler_d_rad[0] + roll_corr, cmd.euler_d_rad[1] + self.theta_support,
-                            cmd.euler_d_rad[2]])
+        euler_d = np.array([eul_d[0] + roll_corr, eul_d[1] + self.theta_support, eul_d[2]])
         # a desired velocity at or beyond the reference's bound (which sits a margin inside
         # tab:Vars) carries no outward feed-forward: the reference settles on its bound instead of
         # being pushed through it by the filter's rate
-        v_d = np.asarray(cmd.v_c_d_mps, float)
-        v_dot_d = np.asarray(cmd.v_c_dot_d_mps2, float)
         lo_v, hi_v = self.ref.vel.lo, self.ref.vel.hi
-        v_dot_d = np.where(((v_d <= lo_v) & (v_dot_d < 0.0)) | ((v_d >= hi_v) & (v_dot_d > 0.0)), 0.0, v_dot_d)
-        vref, aref = self.ref.step(v_d, v_dot_d, euler_d, np.asarray(cmd.euler_dot_d_radps, float), self.hedge)
+        v_dot_d = np.array([0.0 if (v_d[i] <= lo_v[i] and v_dot_d[i] < 0.0) or (v_d[i] >= hi_v[i] and v_dot_d[i] > 0.0)
+                            else v_dot_d[i] for i in range(3)])
+        vref, aref = self.ref.step(np.array(v_d), v_dot_d, euler_d, np.array(eul_dot_d), self.hedge)
 
         # 2a. velocity loop (incremental): required and measured specific force in B
-        e_v = vref.sigma - v_c
-        self.int_v = np.clip(self.int_v + e_v * self.dt, -p["ndi.int_max_mps"], p["ndi.int_max_mps"])
-        a_c = vref.sigma_dot + self.k_v * e_v + self.k_i * self.int_v
-        s_des = required_specific_force_b(a_c, v_c, float(e_dot[2]), phi, th, g)
-        R_cb = r_cb(phi, th)
-        g_b = R_cb.T @ np.array([0.0, 0.0, g])
-        s_meas = specific_force_measured(outputs.v_b_dot_mps2, omega, v_b, g_b)
+        sv, svd = _floats(vref.sigma), _floats(vref.sigma_dot)
+        e_v = [sv[i] - v_c[i] for i in range(3)]
+        imax = p["ndi.int_max_mps"]
+        self.int_v = [min(max(self.int_v[i] + e_v[i] * dt, -imax), imax) for i in range(3)]
+        a_c = [svd[i] + self.k_v[i] * e_v[i] + self.k_i[i] * self.int_v[i] for i in range(3)]
+        s_des = required_specific_force_b(a_c, v_c, e_dot[2], phi, th, g)
+        s_meas = specific_force_measured(v_b_dot, omega, v_b, gravity_b(phi, th, g))
 
         # 2b. angular-rate loop (model-based)
-        e_ang = aref.sigma - euler
-        e_ang[2] = wrap_pi(e_ang[2])
-        theta_ddot_d = aref.sigma_ddot + self.k_d * (aref.sigma_dot - e_dot) + self.k_p * e_ang
-        m_des, _ = desired_moment(theta_ddot_d, euler, omega, self.J)
+        sa, sad, sadd = _floats(aref.sigma), _floats(aref.sigma_dot), _floats(aref.sigma_ddot)
+        e_ang = [sa[0] - euler[0], sa[1] - euler[1], wrap_pi(sa[2] - euler[2])]
+        theta_ddot_d = [sadd[i] + self.k_d[i] * (sad[i] - e_dot[i]) + self.k_p[i] * e_ang[i] for i in range(3)]
+        m_des, _ = desired_moment(theta_ddot_d, euler, omega, self._J_rows)
 
         # 3. onboard-model effectiveness, tilt from the force direction, pitch support
-        x12 = np.concatenate((outputs.r_n_m, euler, v_b, omega))
-        nu_model, B = pseudo_control_effectiveness(x12, u_act, self.vehicle)
-        nu_des = np.array([m * s_des[0], m * s_des[2], *m_des])
-        nu_now = np.array([m * s_meas[0], m * s_meas[2], *nu_model[2:]])
-        e_f = nu_des[:2] - nu_now[:2]
+        nu_model, B = pseudo_control_effectiveness(list(r_n + euler + v_b + omega), u_act, self.vehicle)
+        nu_des = [m * s_des[0], m * s_des[2], m_des[0], m_des[1], m_des[2]]
+        nu_now = [m * s_meas[0], m * s_meas[2], *nu_model.tolist()[2:]]
+        b_fx, b_fz = B[0].tolist(), B[1].tolist()
         # the tilt also takes over the x-z force the elevons now produce (slow actuator relieves
         # the fast ones, which the allocation then returns towards their preferred 0)
-        e_tilt = e_f + B[:2, ELEVON] @ u_act[ELEVON]
-        bT = B[:2, THRUST].mean(axis=1)
-        bd = B[:2, TILT].sum(axis=1)
-        delta_act = float(np.mean(u_act[TILT]))
-        t_out = self.tilt.step(e_tilt[0], e_tilt[1], bT[0], bT[1], bd[0], bd[1], float(u_act[THRUST].sum()),
-                               self.t_sum_max, delta_act, th, float(cmd.euler_d_rad[1]), float(v_c[0]))
+        e_tilt_x = nu_des[0] - nu_now[0] + sum(b_fx[j] * u_l[j] for j in ELEVON_L)
+        e_tilt_z = nu_des[1] - nu_now[1] + sum(b_fz[j] * u_l[j] for j in ELEVON_L)
+        t_sum = sum(u_l[j] for j in THRUST_L)
+        t_out = self.tilt.step(e_tilt_x, e_tilt_z, sum(b_fx[j] for j in THRUST_L) / 8.0,
+                               sum(b_fz[j] for j in THRUST_L) / 8.0, b_fx[8] + b_fx[9], b_fz[8] + b_fz[9],
+                               t_sum, self.t_sum_max, 0.5 * (u_l[8] + u_l[9]), th, eul_d[1], v_c[0])
         self.theta_support = t_out.theta_support_rad
 
         # 4. allocation of the remaining change (the tilt step's expected effect removed)
-        d_tilt = t_out.delta_cmd_rad - u_act[TILT]
-        dnu = nu_des - nu_now - B[:, TILT] @ d_tilt
-        u_pref = u_act[ALLOC_IDX].copy()
-        u_pref[:8] = u_act[THRUST].mean()
-        u_pref[8:] = 0.0
+        d_t1, d_t2 = t_out.delta_cmd_rad - u_l[8], t_out.delta_cmd_rad - u_l[9]
+        b_t1, b_t2 = B[:, 8].tolist(), B[:, 9].tolist()
+        nu_tilt = [b_t1[i] * d_t1 + b_t2[i] * d_t2 for i in range(5)]
+        dnu = np.array([nu_des[i] - nu_now[i] - nu_tilt[i] for i in range(5)])
+        u_pref = np.zeros(13)
+        u_pref[:8] = t_sum / 8.0
         res = self.alloc.solve(B[:, ALLOC_IDX], dnu, u_act[ALLOC_IDX], self.u_prev[ALLOC_IDX], u_pref)
         u_cmd = self.u_prev.copy()
         u_cmd[ALLOC_IDX] = res.u
@@ -270,20 +263,53 @@ class Controller:
         self.u_prev = u_cmd
 
         # 5. hedge: pseudo-control deficit as control-frame / Euler acceleration
-        deficit = dnu - res.dnu_achieved
-        a_def_c = R_cb @ np.array([deficit[0], 0.0, deficit[1]]) / m
-        hedge = np.concatenate((a_def_c, euler_accel_deficit(deficit[2:], euler, self.J_inv)))
-        self.hedge = np.clip(hedge, -self.hedge_max, self.hedge_max)
+        deficit = (dnu - res.dnu_achieved).tolist()
+        a_def_c = b_to_c(phi, th, (deficit[0] / m, 0.0, deficit[1] / m))
+        hmax = self._hedge_max
+        hedge = a_def_c + euler_accel_deficit(deficit[2:], euler, self._J_inv_rows)
+        self.hedge = np.array([min(max(hedge[i], -hmax[i]), hmax[i]) for i in range(6)])
 
-        sat = [NAMES[i] for i, s in zip(ALLOC_IDX, res.at_position_limit | res.at_rate_limit) if s]
-        if t_out.delta_cmd_rad <= self.u_lo[8] + 1e-9 or t_out.delta_cmd_rad >= self.u_hi[8] - 1e-9 \
+        flags = (res.at_position_limit | res.at_rate_limit).tolist()
+        sat = [NAMES[i] for i, s in zip(ALLOC_IDX_L, flags) if s]
+        if t_out.delta_cmd_rad <= self._tilt_lo_tol or t_out.delta_cmd_rad >= self._tilt_hi_tol \
                 or abs(t_out.iota_desired_rad - t_out.delta_cmd_rad) > 1e-6:
             sat += ["tilt_1", "tilt_2"]
+        ach = res.dnu_achieved.tolist()
         status = ControllerStatusData(
-            t_s=float(outputs.t_s), state_seq=int(outputs.seq), nu_desired=nu_des,
-            nu_achieved=nu_now + B[:, TILT] @ d_tilt + res.dnu_achieved, residual_norm=res.residual_norm,
-            solver_status=res.status, solver_status_text=res.status_text, iterations=res.iterations,
-            solve_time_s=res.solve_time_s, hedge=self.hedge.copy(), tilt_desired_rad=t_out.iota_desired_rad,
-            pitch_support_rad=t_out.theta_support_rad, saturated=sat, v_c_ref_mps=vref.sigma,
-            euler_ref_rad=aref.sigma)
+            t_s=float(outputs.t_s), state_seq=int(outputs.seq), nu_desired=np.array(nu_des),
+            nu_achieved=np.array([nu_now[i] + nu_tilt[i] + ach[i] for i in range(5)]),
+            residual_norm=res.residual_norm, solver_status=res.status, solver_status_text=res.status_text,
+            iterations=res.iterations, solve_time_s=res.solve_time_s, hedge=self.hedge.copy(),
+            tilt_desired_rad=t_out.iota_desired_rad, pitch_support_rad=t_out.theta_support_rad,
+            saturated=sat, v_c_ref_mps=np.array(sv), euler_ref_rad=np.array(sa))
         return u_cmd, status
+
+
+def _floats(v) -> list:
+    """A vector as a list of Python floats (numpy array or sequence)."""
+    return v.tolist() if isinstance(v, np.ndarray) else [float(x) for x in v]
+
+
+def _three(obj, name: str, where: str) -> tuple:
+    """obj.name as 3 finite floats, or ValueError naming where.name."""
+    v = getattr(obj, name)
+    try:
+        a, b, c = v.tolist() if isinstance(v, np.ndarray) else v
+        t = (float(a), float(b), float(c))
+    except (TypeError, ValueError):
+        raise ValueError(f"{where}.{name} = {v} is not 3 finite numbers") from None
+    if not (math.isfinite(t[0]) and math.isfinite(t[1]) and math.isfinite(t[2])):
+        raise ValueError(f"{where}.{name} = {v} is not 3 finite numbers")
+    return t
+
+
+def _inputs(cmd: FilterOutput, outputs) -> tuple:
+    """The controller's inputs, checked: command 3-vectors, state 3-vectors (float tuples) and the
+    actual actuators (numpy, 15); ValueError naming the first one that is not finite."""
+    c = tuple(_three(cmd, n, "FilterOutput") for n in ("v_c_d_mps", "v_c_dot_d_mps2", "euler_d_rad", "euler_dot_d_radps"))
+    y = tuple(_three(outputs, n, "AircraftOutputs")
+              for n in ("euler_rad", "v_c_mps", "v_b_mps", "omega_b_radps", "v_b_dot_mps2", "r_n_m"))
+    u = np.asarray(outputs.actuators, float)
+    if u.shape != (N_U,) or not np.isfinite(u).all():
+        raise ValueError(f"AircraftOutputs.actuators is not {N_U} finite numbers")
+    return c, y, u

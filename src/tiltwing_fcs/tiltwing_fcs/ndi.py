@@ -53,35 +53,81 @@ def euler_rate_matrix_dot(phi: float, theta: float, phi_dot: float, theta_dot: f
     return d_phi * phi_dot + d_th * theta_dot
 
 
-def cross(a, b) -> np.ndarray:
+def euler_rates(phi: float, theta: float, omega_b) -> tuple:
+    """Theta_dot = R_PhiB omega^B (rad/s), 3-2-1 Euler angles; plain floats."""
+    cf, sf, ct = math.cos(phi), math.sin(phi), math.cos(theta)
+    p, q, r = omega_b
+    sq_cr = sf * q + cf * r
+    return (p + sq_cr * math.tan(theta), cf * q - sf * r, sq_cr / ct)
+
+
+def b_to_c(phi: float, theta: float, v_b) -> tuple:
+    """R_CB v^B of eq:vc (body to control frame, roll then pitch), plain floats."""
+    cf, sf, ct, st = math.cos(phi), math.sin(phi), math.cos(theta), math.sin(theta)
+    x, y, z = v_b
+    return (ct * x + sf * st * y + cf * st * z, cf * y - sf * z, -st * x + sf * ct * y + cf * ct * z)
+
+
+def c_to_b(phi: float, theta: float, v_c) -> tuple:
+    """R_BC v^C = R_CB^T v^C (control frame to body), plain floats."""
+    cf, sf, ct, st = math.cos(phi), math.sin(phi), math.cos(theta), math.sin(theta)
+    x, y, z = v_c
+    return (ct * x - st * z, sf * st * x + cf * y + sf * ct * z, cf * st * x - sf * y + cf * ct * z)
+
+
+def cross(a, b) -> tuple:
     """a x b for 3-vectors (plain floats; np.cross costs ~10 us per call on 3-vectors)."""
-    return np.array([a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]])
+    return (a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0])
 
 
-def specific_force_measured(v_b_dot, omega_b, v_b, g_b) -> np.ndarray:
+def _mat_vec(M, v) -> tuple:
+    """M v for a 3x3 nested sequence M and a 3-vector v, plain floats."""
+    return tuple(row[0] * v[0] + row[1] * v[1] + row[2] * v[2] for row in M)
+
+
+def _rows(M):
+    return M.tolist() if isinstance(M, np.ndarray) else M
+
+
+def specific_force_measured(v_b_dot, omega_b, v_b, g_b) -> tuple:
     """Non-gravitational body acceleration f^B / m from eq:sys6dof_v, m/s^2."""
-    return np.asarray(v_b_dot) + cross(omega_b, v_b) - np.asarray(g_b)
+    c = cross(omega_b, v_b)
+    return (v_b_dot[0] + c[0] - g_b[0], v_b_dot[1] + c[1] - g_b[1], v_b_dot[2] + c[2] - g_b[2])
 
 
-def required_specific_force_b(a_c: np.ndarray, v_c: np.ndarray, psi_dot: float, phi: float,
-                              theta: float, g: float) -> np.ndarray:
+def gravity_b(phi: float, theta: float, g: float) -> tuple:
+    """g^B = R_BN (0, 0, g) for 3-2-1 Euler angles (heading drops out), m/s^2."""
+    ct = math.cos(theta)
+    return (-g * math.sin(theta), g * math.sin(phi) * ct, g * math.cos(phi) * ct)
+
+
+def required_specific_force_b(a_c, v_c, psi_dot: float, phi: float, theta: float, g: float) -> tuple:
     """s_B = R_BC (a_C + omega_C x v^C - g e_z): body specific force (m/s^2) that gives the
     control-frame acceleration a_C (m/s^2) with the frame turning at psi_dot (rad/s)."""
-    s_c = np.array([a_c[0] - psi_dot * v_c[1], a_c[1] + psi_dot * v_c[0], a_c[2] - g])
-    return r_cb(phi, theta).T @ s_c
+    s_c = (a_c[0] - psi_dot * v_c[1], a_c[1] + psi_dot * v_c[0], a_c[2] - g)
+    return c_to_b(phi, theta, s_c)
 
 
-def desired_moment(theta_ddot_d: np.ndarray, euler: np.ndarray, omega_b: np.ndarray,
-                   J: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """(m_d (N m), omega_dot_d (rad/s^2)) in B for the desired Euler accelerations (rad/s^2)."""
+def desired_moment(theta_ddot_d, euler, omega_b, J) -> tuple:
+    """(m_d (N m), omega_dot_d (rad/s^2)) in B for the desired Euler accelerations (rad/s^2);
+    J the 3x3 inertia (kg m^2). Plain floats: omega_dot_d = R_PhiB^-1 (Theta_ddot_d - R_PhiB_dot omega^B)."""
     phi, th = float(euler[0]), float(euler[1])
-    W = euler_rate_matrix(phi, th)
-    e_dot = W @ omega_b
-    w_dot = euler_rate_matrix_dot(phi, th, e_dot[0], e_dot[1])
-    omega_dot_d = euler_rate_matrix_inv(phi, th) @ (theta_ddot_d - w_dot @ omega_b)
-    return J @ omega_dot_d + cross(omega_b, J @ omega_b), omega_dot_d
+    cf, sf, ct, st = math.cos(phi), math.sin(phi), math.cos(th), math.sin(th)
+    tt, sec2 = st / ct, 1.0 / (ct * ct)
+    p, q, r = omega_b
+    e_dot0, e_dot1 = p + (sf * q + cf * r) * tt, cf * q - sf * r        # phi_dot, theta_dot
+    # R_PhiB_dot omega^B, R_PhiB_dot = d/dphi R_PhiB phi_dot + d/dtheta R_PhiB theta_dot
+    w0 = (cf * q - sf * r) * tt * e_dot0 + (sf * q + cf * r) * sec2 * e_dot1
+    w1 = (-sf * q - cf * r) * e_dot0
+    w2 = (cf * q - sf * r) / ct * e_dot0 + (sf * q + cf * r) * tt / ct * e_dot1
+    a0, a1, a2 = theta_ddot_d[0] - w0, theta_ddot_d[1] - w1, theta_ddot_d[2] - w2
+    omega_dot_d = (a0 - st * a2, cf * a1 + sf * ct * a2, -sf * a1 + cf * ct * a2)   # R_PhiB^-1 (...)
+    J = _rows(J)
+    jw, jwd = _mat_vec(J, omega_b), _mat_vec(J, omega_dot_d)
+    c = cross(omega_b, jw)
+    return (jwd[0] + c[0], jwd[1] + c[1], jwd[2] + c[2]), omega_dot_d
 
 
-def euler_accel_deficit(dm_b: np.ndarray, euler: np.ndarray, J_inv: np.ndarray) -> np.ndarray:
+def euler_accel_deficit(dm_b, euler, J_inv) -> tuple:
     """Euler-angle acceleration (rad/s^2) a moment shortfall dm_b (N m) costs: R_PhiB J^-1 dm."""
-    return euler_rate_matrix(float(euler[0]), float(euler[1])) @ (J_inv @ dm_b)
+    return euler_rates(float(euler[0]), float(euler[1]), _mat_vec(_rows(J_inv), dm_b))
