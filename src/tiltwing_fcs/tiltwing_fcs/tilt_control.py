@@ -101,6 +101,8 @@ class TiltControl:
         r1 = bT_x * e_x + bT_z * e_z
         r2 = (bd_x * e_x + bd_z * e_z) / fr + w * fr * d_pref
         det = a11 * a22 - a12 * a12
+        if not det > 0.0:               # no thrust and no schedule pull (on the gear): no step
+            return 0.0
         d_t = (a22 * r1 - a12 * r2) / det
         d_scaled = (a11 * r2 - a12 * r1) / det
         if not 0.0 <= t_sum + d_t <= t_sum_max:
