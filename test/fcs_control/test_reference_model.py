@@ -162,3 +162,20 @@ def test_rate_hedge_slows_the_reference_but_never_breaks_its_rate_bounds():
         free.step([0.0])
         hedged.step([0.0], 0.0, 0.0, [-1.0])      # the aircraft decelerates 1 m/s^2 less
     assert hedged.sigma[0] > free.sigma[0] + 1.0
+
+
+def test_first_steps_equal_the_hand_derived_recurrence():
+    """The discrete law of the module docstring, unlimited, from rest, unit step: outputs of the
+    first three steps derived by hand (acceleration held over the step, trapezoidal position)."""
+    omega, zeta, dt = 2.0, 0.7, 0.01
+    rm = unlimited(omega, zeta, dt)
+    k_r, k_a = omega / (2 * zeta), 2 * zeta * omega
+    s, sd, expected = 0.0, 0.0, []
+    for _ in range(3):
+        acc = k_a * (k_r * (1.0 - s) - sd)
+        expected.append((s, sd, acc))
+        s, sd = s + (sd + 0.5 * acc * dt) * dt, sd + acc * dt
+    assert expected[0][2] == pytest.approx(omega ** 2, rel=1e-12)       # first step: omega_0^2
+    for want in expected:
+        o = rm.step(1.0)
+        np.testing.assert_allclose([o.sigma[0], o.sigma_dot[0], o.sigma_ddot[0]], want, rtol=1e-12, atol=1e-15)

@@ -24,7 +24,8 @@ Turn coordination (sec:refmodel): d/dt psi_coord = g tan(phi_ref) / v^C_x,ref, f
 coord_v_min and coord_v_full (no coordinated turn in hover, where roll means sideward motion) and
 divided by max(v^C_x,ref, coord_v_min), so it stays bounded at low speed.
 
-All channels are vectors (numpy arrays of equal length); SI units and radians.
+All channels are vectors of equal length (outputs numpy arrays, state lists of floats); SI units
+and radians.
 """
 from __future__ import annotations
 
@@ -45,39 +46,56 @@ class RefOutput:
     sigma_ddot: np.ndarray
 
 
+def _floats(x, n: int) -> list:
+    """x as a list of n Python floats (a scalar is repeated; numpy arrays and sequences taken as they are)."""
+    if isinstance(x, np.ndarray):
+        v = x.tolist()
+        return [float(v)] * n if x.ndim == 0 else ([float(v[0])] * n if len(v) == 1 and n > 1 else v)
+    if isinstance(x, (int, float)):
+        return [float(x)] * n
+    v = [float(a) for a in x]
+    return v * n if len(v) == 1 and n > 1 else v
+
+
 class LimitedSecondOrder:
     """Vector of limited second-order reference models eq:pt2_filter (see module docstring).
 
     omega_rad_s, zeta: natural frequency (rad/s) and damping per channel; lo/hi: value bounds;
     rate_lo/rate_hi: bounds on sigma_dot; acc_lo/acc_hi: bounds on sigma_ddot (before hedging).
+    The state (sigma, sigma_dot) and the bounds are lists of Python floats: per step the law runs
+    on plain floats (numpy costs about 1 us per operation on 3-vectors), the outputs are numpy.
     """
 
     def __init__(self, omega_rad_s, zeta, dt_s: float, lo, hi, rate_lo, rate_hi, acc_lo, acc_hi):
         if not dt_s > 0.0:
             raise ValueError(f"reference model step dt_s must be > 0, got {dt_s}")
-        self.omega = np.asarray(omega_rad_s, float)
-        self.zeta = np.asarray(zeta, float)
-        if np.any(self.omega <= 0.0) or np.any(self.zeta <= 0.0):
+        omega = np.atleast_1d(np.asarray(omega_rad_s, float))
+        zeta_ = np.atleast_1d(np.asarray(zeta, float))
+        if np.any(omega <= 0.0) or np.any(zeta_ <= 0.0):
             raise ValueError("reference model omega_0 and zeta must be > 0")
+        n = omega.size
+        self.n = n
+        self.omega, self.zeta = omega.tolist(), np.broadcast_to(zeta_, (n,)).tolist()
         self.dt = float(dt_s)
-        n = self.omega.size
         self.lo, self.hi, self.rate_lo, self.rate_hi, self.acc_lo, self.acc_hi = (
-            np.broadcast_to(np.asarray(b, float), (n,)).copy()
+            np.broadcast_to(np.asarray(b, float), (n,)).tolist()
             for b in (lo, hi, rate_lo, rate_hi, acc_lo, acc_hi))
         for a, b, what in ((self.lo, self.hi, "value"), (self.rate_lo, self.rate_hi, "rate"),
                            (self.acc_lo, self.acc_hi, "acceleration")):
-            if np.any(a > b):
+            if any(x > y for x, y in zip(a, b)):
                 raise ValueError(f"reference model {what} bounds: lower above upper")
-        self._k_rate = self.omega / (2.0 * self.zeta)
-        self._k_acc = 2.0 * self.zeta * self.omega
-        self.sigma = np.zeros(n)
-        self.sigma_dot = np.zeros(n)
+        self._k_rate = [w / (2.0 * z) for w, z in zip(self.omega, self.zeta)]
+        self._k_acc = [2.0 * z * w for w, z in zip(self.omega, self.zeta)]
+        self.sigma = [0.0] * n
+        self.sigma_dot = [0.0] * n
 
     def reset(self, sigma, sigma_dot=None) -> None:
         """Start at sigma (clipped to the value bounds) with rate sigma_dot (default 0, clipped)."""
-        self.sigma = np.clip(np.asarray(sigma, float), self.lo, self.hi).copy()
-        sd = np.zeros_like(self.sigma) if sigma_dot is None else np.asarray(sigma_dot, float)
-        self.sigma_dot = np.clip(sd, self.rate_lo, self.rate_hi).copy()
+        n = self.n
+        s = _floats(sigma, n)
+        sd = [0.0] * n if sigma_dot is None else _floats(sigma_dot, n)
+        self.sigma = [min(max(s[i], self.lo[i]), self.hi[i]) for i in range(n)]
+        self.sigma_dot = [min(max(sd[i], self.rate_lo[i]), self.rate_hi[i]) for i in range(n)]
 
     def step(self, sigma_d, sigma_dot_d=0.0, hedge=0.0, hedge_rate=0.0) -> RefOutput:
         """Outputs at the current step for desired sigma_d (with feed-forward sigma_dot_d) and the
@@ -87,18 +105,32 @@ class LimitedSecondOrder:
         Euler angles); ``hedge_rate`` on sigma_dot (a channel whose pseudo-control is the first
         derivative, the velocities: sigma moves at sigma_dot - hedge_rate, clipped to the rate
         bounds, and that is the rate reported)."""
-        s, sd = self.sigma, self.sigma_dot
-        e = np.clip(sigma_d, self.lo, self.hi) - s
-        rate_c = np.clip(self._k_rate * e + sigma_dot_d, self.rate_lo, self.rate_hi)
-        acc = np.clip(self._k_acc * (rate_c - sd), self.acc_lo, self.acc_hi) - hedge
-        # keep sigma_dot within its bounds after the step: exact rate limit
-        acc = np.clip(acc, (self.rate_lo - sd) / self.dt, (self.rate_hi - sd) / self.dt)
-        sd_next = sd + acc * self.dt
-        # the hedged rate obeys the same rate bounds (the reference never outruns tab:Vars)
-        out = RefOutput(s.copy(), np.clip(sd - hedge_rate, self.rate_lo, self.rate_hi), acc)
-        self.sigma = s + np.clip(0.5 * (sd + sd_next) - hedge_rate, self.rate_lo, self.rate_hi) * self.dt
-        self.sigma_dot = sd_next
-        return out
+        return RefOutput(*(np.array(v) for v in self.step_lists(sigma_d, sigma_dot_d, hedge, hedge_rate)))
+
+    def step_lists(self, sigma_d, sigma_dot_d=0.0, hedge=0.0, hedge_rate=0.0) -> tuple:
+        """step() with the outputs (sigma, sigma_dot, sigma_ddot) as lists of floats."""
+        n, dt = self.n, self.dt
+        s_d, sd_d = _floats(sigma_d, n), _floats(sigma_dot_d, n)
+        h, hr = _floats(hedge, n), _floats(hedge_rate, n)
+        lo, hi, r_lo, r_hi, a_lo, a_hi = self.lo, self.hi, self.rate_lo, self.rate_hi, self.acc_lo, self.acc_hi
+        k_rate, k_acc = self._k_rate, self._k_acc
+        s_out, sd_out, acc_out, s_new, sd_new = [], [], [], [], []
+        for i in range(n):
+            s, sd = self.sigma[i], self.sigma_dot[i]
+            e = min(max(s_d[i], lo[i]), hi[i]) - s
+            rate_c = min(max(k_rate[i] * e + sd_d[i], r_lo[i]), r_hi[i])
+            acc = min(max(k_acc[i] * (rate_c - sd), a_lo[i]), a_hi[i]) - h[i]
+            # keep sigma_dot within its bounds after the step: exact rate limit
+            acc = min(max(acc, (r_lo[i] - sd) / dt), (r_hi[i] - sd) / dt)
+            sd_next = sd + acc * dt
+            # the hedged rate obeys the same rate bounds (the reference never outruns tab:Vars)
+            s_out.append(s)
+            sd_out.append(min(max(sd - hr[i], r_lo[i]), r_hi[i]))
+            acc_out.append(acc)
+            s_new.append(s + min(max(0.5 * (sd + sd_next) - hr[i], r_lo[i]), r_hi[i]) * dt)
+            sd_new.append(sd_next)
+        self.sigma, self.sigma_dot = s_new, sd_new
+        return s_out, sd_out, acc_out
 
 
 def coordination_rate(phi_ref_rad: float, v_x_ref_mps: float, v_min_mps: float,
@@ -149,13 +181,15 @@ class InnerReference:
     def step(self, v_c_d, v_c_dot_d, euler_d, euler_dot_d, hedge6) -> tuple[RefOutput, RefOutput]:
         """(velocity reference, Euler reference) at this step; hedge6 = [v_x, v_y, v_z (m/s^2),
         phi, theta, psi (rad/s^2)] from the last step's pseudo-control deficit."""
-        vref = self.vel.step(v_c_d, v_c_dot_d, 0.0, hedge6[:3])
+        h = _floats(hedge6, 6)
+        v_s, v_sd, v_sdd = self.vel.step_lists(v_c_d, v_c_dot_d, 0.0, h[:3])
         psi_model = self.ang.sigma[2]
-        e_d = np.array([euler_d[0], euler_d[1],
-                        psi_model + wrap_pi(euler_d[2] - psi_model)])
-        aref = self.ang.step(e_d, euler_dot_d, hedge6[3:])
-        rate = coordination_rate(aref.sigma[0], vref.sigma[0], self.coord_v_min, self.coord_v_full)
-        aref.sigma[2] += self.psi_coord
-        aref.sigma_dot[2] += rate
+        e_d = _floats(euler_d, 3)
+        e_d[2] = psi_model + wrap_pi(e_d[2] - psi_model)
+        a_s, a_sd, a_sdd = self.ang.step_lists(e_d, euler_dot_d, h[3:])
+        rate = coordination_rate(a_s[0], v_s[0], self.coord_v_min, self.coord_v_full)
+        a_s[2] += self.psi_coord
+        a_sd[2] += rate
         self.psi_coord += rate * self.dt
-        return vref, aref
+        return (RefOutput(np.array(v_s), np.array(v_sd), np.array(v_sdd)),
+                RefOutput(np.array(a_s), np.array(a_sd), np.array(a_sdd)))
