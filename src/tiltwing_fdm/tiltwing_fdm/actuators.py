@@ -3,13 +3,15 @@
 Per step of dt: target = clip(u_cmd, lo, hi); du = (target - u)(1 - exp(-dt / tau)) limited to
 +-rate_max dt; u <- clip(u + du, lo, hi). Thrust: motor dynamics; tilt, elevons, air brake: servos
 (sec:config; tilt about 30 deg/s as tab:Vars). With tilt_aligned both tilt commands are replaced by
-their mean (the paper's aligned-tilt assumption).
+their mean (the paper's aligned-tilt assumption). The step is compiled in
+tiltwing_fdm.kernels.actuator_step.
 """
 from __future__ import annotations
 
 import numpy as np
 
-from .layout import N_U, TILT
+from . import kernels as K
+from .layout import N_U
 from .limits import actuator_limits, actuator_time_constants
 
 
@@ -22,16 +24,12 @@ class Actuators:
         self.dmax = rate * dt_s
         self.aligned = bool(vehicle.p["wing.tilt_aligned"])
         self.u = np.zeros(N_U)
+        self.k = np.vstack([self.lo, self.hi, self.gain, self.dmax])   # packed for the kernels
 
     def reset(self, u: np.ndarray) -> None:
         self.u = np.clip(np.asarray(u, dtype=float), self.lo, self.hi)
 
     def step(self, u_cmd: np.ndarray) -> np.ndarray:
         """Advance one step towards u_cmd (15) and return the new actual positions."""
-        mn, mx = np.minimum, np.maximum      # faster than np.clip on 15 values
-        target = mn(mx(u_cmd, self.lo), self.hi)
-        if self.aligned:
-            target[TILT] = 0.5 * (target[8] + target[9])
-        du = mn(mx((target - self.u) * self.gain, -self.dmax), self.dmax)
-        self.u = mn(mx(self.u + du, self.lo), self.hi)
+        self.u = K.actuator_step(self.u, np.ascontiguousarray(u_cmd, dtype=float), self.k, self.aligned)
         return self.u

@@ -3,9 +3,13 @@
 For each contact point r_i (body): depth d = z^N of the point (+ below ground), normal force
 N = max(0, k d + c d_dot) in -z^N, friction F = -mu N v_h / sqrt(|v_h|^2 + v_eps^2) against the
 point's horizontal velocity v_h in N (smooth: no stick-slip chatter at rest). Loads are returned
-in body axes about the CG. Plain floats.
+in body axes about the CG. The loads are compiled in tiltwing_fdm.kernels.gear_loads.
 """
 from __future__ import annotations
+
+import numpy as np
+
+from . import kernels as K
 
 
 class Gear:
@@ -18,6 +22,11 @@ class Gear:
         self.k, self.c = p["gear.stiffness_npm"], p["gear.damping_nspm"]
         self.mu, self.eps2 = p["gear.friction_mu"], p["gear.friction_v_eps_mps"] ** 2
         self.reach = max((x * x + y * y + z * z) ** 0.5 for x, y, z in self.points)
+        # packed for the kernels: contact points (4 x 3) and the GEAR_* entries of a prm vector
+        self.gp = np.array(self.points, dtype=float)
+        self.prm = np.zeros(K.N_PRM)
+        self.prm[[K.GEAR_K, K.GEAR_C, K.GEAR_MU, K.GEAR_EPS2, K.GEAR_REACH]] = (
+            self.k, self.c, self.mu, self.eps2, self.reach)
 
     def static_height(self, mass_kg: float, g: float) -> float:
         """Height of the CG above ground at rest, level: gear length minus static deflection, m."""
@@ -29,34 +38,7 @@ class Gear:
 
     def loads(self, r_z: float, R: tuple, u: float, v: float, w: float, p: float, q: float,
               r: float) -> tuple[float, float, float, float, float, float, bool]:
-        """(f_x, f_y, f_z, m_x, m_y, m_z) in body axes (N, N m) and the on-ground flag."""
-        if r_z < -self.reach:
-            return 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, False
-        fx = fy = fz = mx = my = mz = 0.0
-        contact = False
-        for x, y, z in self.points:
-            d = r_z + R[6] * x + R[7] * y + R[8] * z
-            if d <= 0.0:
-                continue
-            # point velocity in B, then in N
-            bu, bv, bw = u + q * z - r * y, v + r * x - p * z, w + p * y - q * x
-            nx = R[0] * bu + R[1] * bv + R[2] * bw
-            ny = R[3] * bu + R[4] * bv + R[5] * bw
-            nz = R[6] * bu + R[7] * bv + R[8] * bw
-            n = self.k * d + self.c * nz
-            if n <= 0.0:
-                continue
-            contact = True
-            s = -self.mu * n / (nx * nx + ny * ny + self.eps2) ** 0.5
-            gx, gy, gz = s * nx, s * ny, -n
-            # to body: R_BN = R_NB^T
-            bx = R[0] * gx + R[3] * gy + R[6] * gz
-            by = R[1] * gx + R[4] * gy + R[7] * gz
-            bz = R[2] * gx + R[5] * gy + R[8] * gz
-            fx += bx
-            fy += by
-            fz += bz
-            mx += y * bz - z * by
-            my += z * bx - x * bz
-            mz += x * by - y * bx
-        return fx, fy, fz, mx, my, mz, contact
+        """(f_x, f_y, f_z, m_x, m_y, m_z) in body axes (N, N m) and the on-ground flag, for CG
+        depth r_z (m), R = R_NB (9-tuple), body velocity u, v, w (m/s) and rate p, q, r (rad/s)."""
+        return K.gear_loads(self.gp, self.prm, float(r_z), tuple(float(a) for a in R), float(u),
+                            float(v), float(w), float(p), float(q), float(r))

@@ -4,6 +4,7 @@ TiltwingModel.step(u_cmd) first advances the actuators (first-order, rate and po
 then integrates eq:sys6dof over dt with fixed-step RK4 holding the actual actuators constant.
 outputs() gives tiltwing_fdm.outputs.AircraftOutputs with n^B (eq:loadfactor) and v^C (eq:vc).
 State x = [r^N, (phi, theta, psi), v^B, omega^B]; N = North-East-Down, B = body; SI units, rad.
+The step and the outputs are compiled kernels (tiltwing_fdm.kernels.model_step, outputs_vector).
 """
 from __future__ import annotations
 
@@ -13,13 +14,13 @@ import numpy as np
 
 from tiltwing_common.phases import flight_phase
 
+from . import kernels as K
 from .actuators import Actuators
-from .atmosphere import calibrated_airspeed
 from .forces import ForceModel
 from .layout import N_U
 from .limits import idle_actuators
 from .outputs import AircraftOutputs
-from .rigid_body import RigidBody, rk4_step, rotation_nb, wrap_pi
+from .rigid_body import RigidBody
 
 
 class NonFiniteStateError(FloatingPointError):
@@ -38,7 +39,7 @@ def force_model(vehicle) -> ForceModel:
 def forces_moments(x12, u_actual, vehicle) -> tuple[np.ndarray, np.ndarray]:
     """(f_b, m_b): non-gravitational body-axis force (N) and moment about the CG (N m) of the
     aero-propulsive model, air brake and landing gear at state x12 and actual actuators u (15)."""
-    f, m, _ = force_model(vehicle).loads([float(v) for v in x12], tuple(float(v) for v in u_actual))
+    f, m, _ = force_model(vehicle).loads(x12, u_actual)
     return np.array(f), np.array(m)
 
 
@@ -68,6 +69,7 @@ class TiltwingModel:
         self.fm = force_model(vehicle)
         self.rb = RigidBody(vehicle.mass_kg, vehicle.inertia_kgm2, vehicle.g_mps2)
         self.act = Actuators(vehicle, self.dt)
+        self._k = (self.fm.st, self.fm.prm, self.fm.gp, self.rb.rbp)    # kernel constants
         self.reset()
 
     # ---- state -------------------------------------------------------------------------------
@@ -84,52 +86,43 @@ class TiltwingModel:
         if ua.shape != (N_U,) or not np.all(np.isfinite(ua)):
             raise ValueError(f"u must be {N_U} finite values (tiltwing_fdm.layout)")
         self.act.reset(ua)
-        self._x = x
-        self._set_u(tuple(float(v) for v in self.act.u))
+        self._x = np.array(x)          # float64 (12), replaced (never changed in place) by step()
+        self._u = self.act.u           # actual actuators (15), likewise
         self.t_s = float(t_s)
         self.seq = 0
         self._out = None
 
-    def _set_u(self, u: tuple) -> None:
-        self._u = u
-        self._setup = self.fm.setup(u)     # actuator-dependent constants, fixed over the RK4 step
-
     @property
     def x(self) -> np.ndarray:
         """12-state [r^N, euler, v^B, omega^B] (copy)."""
-        return np.array(self._x)
+        return self._x.copy()
 
     @property
     def u_actual(self) -> np.ndarray:
-        """Actual actuator positions (15, layout of tiltwing_fdm.layout)."""
-        return np.array(self._u)
+        """Actual actuator positions (15, layout of tiltwing_fdm.layout), copy."""
+        return self._u.copy()
 
     # ---- dynamics ----------------------------------------------------------------------------
     def derivative(self, x: list, u: tuple | None = None) -> list:
         """dx/dt of eq:sys6dof at state x (12-list) with actuators u (default: the actual ones)."""
-        R = rotation_nb(x[3], x[4], x[5])
-        if u is None:
-            f, m, _ = self.fm.loads(x, self._u, R, self._setup)
-        else:
-            f, m, _ = self.fm.loads(x, u, R)
-        return self.rb.derivative(x, f, m, R)
+        u = self._u if u is None else np.ascontiguousarray(u, dtype=float)
+        return K.derivative(np.ascontiguousarray(x, dtype=float), u, *self._k).tolist()
 
     def step(self, u_cmd) -> None:
         """Advance dt: actuators towards u_cmd (15), then one RK4 step of eq:sys6dof.
 
         Raises NonFiniteStateError (state left unchanged) if the new state is not finite, and
         ValueError for a u_cmd that is not 15 finite numbers."""
-        u_cmd = np.asarray(u_cmd, dtype=float)
-        if u_cmd.shape != (N_U,) or not np.all(np.isfinite(u_cmd)):
+        u_cmd = np.ascontiguousarray(u_cmd, dtype=float)
+        if u_cmd.shape != (N_U,):
             raise ValueError(f"u_cmd must be {N_U} finite values (tiltwing_fdm.layout)")
-        old_u = self.act.u.copy()
-        self._set_u(tuple(self.act.step(u_cmd).tolist()))
-        x_new = rk4_step(self.derivative, self._x, self.dt)
-        if not all(math.isfinite(v) for v in x_new):
-            self.act.u = old_u
-            self._set_u(tuple(old_u.tolist()))
+        act = self.act
+        x_new, u_new, status = K.model_step(self._x, act.u, u_cmd, act.k, act.aligned, self.dt, *self._k)
+        if status == 1:
+            raise ValueError(f"u_cmd must be {N_U} finite values (tiltwing_fdm.layout)")
+        if status == 2:
             raise NonFiniteStateError(f"state became non-finite at t = {self.t_s + self.dt:.3f} s")
-        x_new[5] = wrap_pi(x_new[5])
+        act.u = self._u = u_new
         self._x = x_new
         self.t_s += self.dt
         self.seq += 1
@@ -137,33 +130,18 @@ class TiltwingModel:
 
     # ---- outputs -----------------------------------------------------------------------------
     def outputs(self) -> AircraftOutputs:
-        """AircraftOutputs of the current state (eq:loadfactor, eq:vc, air data, phase)."""
+        """AircraftOutputs of the current state (eq:loadfactor, eq:vc, air data, phase). The vectors
+        are views into one new array (kernels.outputs_vector), so they do not change later."""
         if self._out is not None:
             return self._out
-        x = self._x
-        R = rotation_nb(x[3], x[4], x[5])
-        f, m, on_ground = self.fm.loads(x, self._u, R, self._setup)
-        xd = self.rb.derivative(x, f, m, R)
-        g = self.vehicle.g_mps2
-        u, v, w = x[6], x[7], x[8]
-        v_n = [R[0] * u + R[1] * v + R[2] * w, R[3] * u + R[4] * v + R[5] * w,
-               R[6] * u + R[7] * v + R[8] * w]
-        vt = math.sqrt(u * u + v * v + w * w)
-        v_gnd = math.hypot(v_n[0], v_n[1])
-        v_b_dot = xd[6:9]
-        n_b = [(v_b_dot[i] - g * R[6 + i]) / g for i in range(3)]     # eq:loadfactor, g_B = R_BN g
-        ua = np.array(self._u)
-        v_c = v_control_frame(x[3:6], x[6:9])
+        o = K.outputs_vector(self._x, self._u, *self._k)
+        v_cas, v_tas, v_gnd, gamma, chi, alpha, beta, alt, h_hat, on_ground = o[K.OUT_SCALARS].tolist()
         self._out = AircraftOutputs(
-            t_s=self.t_s, seq=self.seq, r_n_m=np.array(x[0:3]), euler_rad=np.array(x[3:6]),
-            v_b_mps=np.array(x[6:9]), omega_b_radps=np.array(x[9:12]), v_c_mps=v_c,
-            v_n_mps=np.array(v_n), v_b_dot_mps2=np.array(v_b_dot), n_b=np.array(n_b),
-            v_cas_mps=calibrated_airspeed(vt, -x[2]), v_tas_mps=vt, v_gnd_mps=v_gnd,
-            gamma_rad=math.atan2(-v_n[2], v_gnd) if vt > 1e-6 else 0.0,
-            chi_rad=math.atan2(v_n[1], v_n[0]) if v_gnd > 1e-6 else x[5],
-            alpha_rad=math.atan2(w, u) if vt > 1e-6 else 0.0,
-            beta_rad=math.asin(max(-1.0, min(1.0, v / vt))) if vt > 1e-6 else 0.0,
-            altitude_m=-x[2], h_hat_m=max(0.0, -max(self.fm.gear.point_depths(x[2], R))),
-            on_ground=on_ground, phase=flight_phase(float(v_c[0]), 0.5 * (self._u[8] + self._u[9])),
-            actuators=ua)
+            t_s=self.t_s, seq=self.seq, r_n_m=o[0:3], euler_rad=o[3:6], v_b_mps=o[6:9],
+            omega_b_radps=o[9:12], v_c_mps=o[K.OUT_V_C], v_n_mps=o[K.OUT_V_N],
+            v_b_dot_mps2=o[K.OUT_V_B_DOT], n_b=o[K.OUT_N_B], v_cas_mps=v_cas, v_tas_mps=v_tas,
+            v_gnd_mps=v_gnd, gamma_rad=gamma, chi_rad=chi, alpha_rad=alpha, beta_rad=beta,
+            altitude_m=alt, h_hat_m=h_hat, on_ground=on_ground != 0.0,
+            phase=flight_phase(float(o[12]), 0.5 * (float(self._u[8]) + float(self._u[9]))),
+            actuators=o[K.OUT_U])
         return self._out

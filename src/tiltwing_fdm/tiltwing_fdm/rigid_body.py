@@ -3,7 +3,8 @@
 State x = [r^N (3), theta = (phi, theta, psi) (3), v^B (3), omega^B (3)], N = North-East-Down,
 B = body (x fwd, y right, z down), Euler angles 3-2-1 from N to B. Forces f^B and moments m^B are
 the non-gravitational body-axis loads; gravity enters as R_BN g (eq:sys6dof_v).
-Plain Python floats: numpy costs ~1 us per call on 3-vectors (notes/measured-baselines.md).
+RigidBody.derivative runs tiltwing_fdm.kernels.rigid_body_derivative (numba); rotation_nb is the
+reference statement the kernels' copy is tested against. rk4_step integrates any Python callable.
 """
 from __future__ import annotations
 
@@ -11,6 +12,8 @@ import math
 from typing import Callable, Sequence
 
 import numpy as np
+
+from . import kernels as K
 
 
 def rotation_nb(phi: float, theta: float, psi: float) -> tuple:
@@ -36,41 +39,17 @@ class RigidBody:
         self.g = float(g_mps2)
         self.j = tuple(float(v) for v in np.asarray(inertia_kgm2).ravel())
         self.ji = tuple(float(v) for v in np.linalg.inv(inertia_kgm2).ravel())
+        self.rbp = np.array((self.m, self.g) + self.j + self.ji)   # packed for the kernels
+        K.warm_up()
 
     def derivative(self, x: Sequence[float], f_b: Sequence[float], m_b: Sequence[float],
                    R: tuple | None = None) -> list:
         """dx/dt of eq:sys6dof at state x (12) under body force f_b (N) and moment m_b (N m);
         R is R_NB of x if the caller has it already."""
-        _, _, _, phi, th, _, u, v, w, p, q, r = x
-        if R is None:
-            R = rotation_nb(phi, th, x[5])
-        # position: R_NB v^B
-        xd = R[0] * u + R[1] * v + R[2] * w
-        yd = R[3] * u + R[4] * v + R[5] * w
-        zd = R[6] * u + R[7] * v + R[8] * w
-        # Euler kinematics R_PhiB omega^B
-        cf, sf = math.cos(phi), math.sin(phi)
-        ct, tt = math.cos(th), math.tan(th)
-        phid = p + (q * sf + r * cf) * tt
-        thd = q * cf - r * sf
-        psid = (q * sf + r * cf) / ct
-        # translational: -omega x v + R_BN g + f/m ; R_BN g = g * (third row of R_NB)
-        g, im = self.g, 1.0 / self.m
-        ud = r * v - q * w + g * R[6] + f_b[0] * im
-        vd = p * w - r * u + g * R[7] + f_b[1] * im
-        wd = q * u - p * v + g * R[8] + f_b[2] * im
-        # rotational: J^-1 (m - omega x J omega)
-        J, Ji = self.j, self.ji
-        hx = J[0] * p + J[1] * q + J[2] * r
-        hy = J[3] * p + J[4] * q + J[5] * r
-        hz = J[6] * p + J[7] * q + J[8] * r
-        ex = m_b[0] - (q * hz - r * hy)
-        ey = m_b[1] - (r * hx - p * hz)
-        ez = m_b[2] - (p * hy - q * hx)
-        pd = Ji[0] * ex + Ji[1] * ey + Ji[2] * ez
-        qd = Ji[3] * ex + Ji[4] * ey + Ji[5] * ez
-        rd = Ji[6] * ex + Ji[7] * ey + Ji[8] * ez
-        return [xd, yd, zd, phid, thd, psid, ud, vd, wd, pd, qd, rd]
+        x = np.ascontiguousarray(x, dtype=float)
+        R = rotation_nb(x[3], x[4], x[5]) if R is None else tuple(float(a) for a in R)
+        return K.rigid_body_derivative(self.rbp, x, float(f_b[0]), float(f_b[1]), float(f_b[2]),
+                                       float(m_b[0]), float(m_b[1]), float(m_b[2]), R).tolist()
 
 
 def rk4_step(f: Callable[[list], list], x: list, dt: float) -> list:
