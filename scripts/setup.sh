@@ -6,6 +6,8 @@
 #   2. The wheels' CMake exports made buildable on this machine (their include paths point at the
 #      machine that built them; rewritten inside the venv, nothing outside it is touched).
 #   3. colcon build --symlink-install of the workspace.
+#   4. The flight dynamics' numba kernels compiled into their cache (so the first test or node
+#      does not pay the compile, tens of seconds).
 #
 # Each step is skipped when its inputs have not changed since it last succeeded, so a second run
 # takes seconds. Source scripts/env.sh afterwards (or use the README commands, which do).
@@ -108,5 +110,19 @@ if [[ "$(cat "$STAMPS/colcon" 2>/dev/null)" != "$want" || ! -f "$ROOT/install/se
             "full log: $STAMPS/colcon.log and $ROOT/log/latest_build" \
             "after fixing, run scripts/setup.sh again"; }
     echo "$want" > "$STAMPS/colcon"
+fi
+
+# ---------------------------------------------------------------- 4. compile the numba kernels
+# tiltwing_fdm.kernels caches its compiled code in src/tiltwing_fdm/tiltwing_fdm/__pycache__;
+# compiled again when the kernels or the installed packages changed, or the cache is gone.
+kdir="$ROOT/src/tiltwing_fdm/tiltwing_fdm"
+want=$(hash_of "$kdir/kernels.py")-$(cat "$STAMPS/pip")
+if [[ "$(cat "$STAMPS/numba" 2>/dev/null)" != "$want" ]] || ! compgen -G "$kdir/__pycache__/kernels.*.nbi" >/dev/null; then
+    say "compiling the flight-dynamics kernels (numba, first run: about 10-30 s)"
+    ( cd "$ROOT" && PYTHONPATH="$ROOT/src/tiltwing_fdm${PYTHONPATH:+:$PYTHONPATH}" \
+        "$VENV/bin/python" -c "import tiltwing_fdm.kernels as k; k.warm_up()" ) \
+        || die "compiling tiltwing_fdm.kernels failed (see the messages above)" \
+               "NUMBA_DISABLE_JIT=1 runs the kernels as plain Python to debug them"
+    echo "$want" > "$STAMPS/numba"
 fi
 say "ready in $(( $(date +%s) - t0 )) s (ROS from: $ROS_MODE; venv: $VENV)"

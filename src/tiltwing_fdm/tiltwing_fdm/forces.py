@@ -12,6 +12,7 @@ import math
 
 import numpy as np
 
+from . import atmosphere as A
 from . import kernels as K
 from .aero import AeroCoeffs
 from .ground import Gear
@@ -46,6 +47,8 @@ class ForceModel:
         prm[[K.L_HUB, K.DISC, K.K_Q, K.DTK_STEP]] = self.l_hub, self.disc, self.k_q, self._dtk_step
         prm[[K.CDA, K.FIN_SA, K.FIN_X, K.FIN_Z]] = (self.cda, *self.fin)
         prm[[K.AB_SCW, K.AB_X, K.AB_Z]] = self.ab
+        prm[[K.ISA_T0, K.ISA_P0, K.ISA_LAPSE, K.ISA_R, K.ISA_GAMMA, K.ISA_RHO0, K.ISA_A0, K.ISA_EXP]] = (
+            A.T0_K, A.P0_PA, A.LAPSE_KPM, A.R_JPKGK, A.GAMMA, A.RHO0_KGPM3, A.A0_MPS, A._EXP)
         self.prm = prm
         self.gp = self.gear.gp
         K.warm_up()

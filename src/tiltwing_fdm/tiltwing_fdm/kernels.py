@@ -14,7 +14,7 @@ kernel it calls changes in another file; one file means an edit here recompiles 
 
 Inputs are float64 numpy arrays and floats; the constants are packed once per vehicle:
   st  (8, 6)   stations: pivot x, y, z (m, B), spin (+-1), wing (0 front, 1 rear), elevon (0..3)
-  prm (N_PRM)  load-model constants, named by the indices K_SS ... GEAR_REACH below
+  prm (N_PRM)  load-model and ISA constants, named by the indices K_SS ... ISA_EXP below
   gp  (4, 3)   gear contact points in B, m
   rbp (20)     rigid body: mass (kg), g (m/s^2), J (9, row-major, kg m^2), J^-1 (9)
   act (4, 15)  actuators: lo, hi, gain 1 - exp(-dt/tau), rate limit * dt (tiltwing_fdm.layout)
@@ -32,8 +32,6 @@ import math
 import numba
 import numpy as np
 
-from .atmosphere import _EXP, A0_MPS, GAMMA, LAPSE_KPM, P0_PA, R_JPKGK, RHO0_KGPM3, T0_K
-
 _jit = numba.njit(cache=True)
 
 # ---- indices of prm (load-model constants, packed by forces.ForceModel) -------------------------
@@ -42,7 +40,9 @@ _jit = numba.njit(cache=True)
  L_HUB, DISC, K_Q, DTK_STEP,                      # hub offset, disc area, Q/T, 0.5 N as T/(2A)
  CDA, FIN_SA, FIN_X, FIN_Z, AB_SCW, AB_X, AB_Z,   # fuselage C_D S, fin S a and centre, brake S C_W
  GEAR_K, GEAR_C, GEAR_MU, GEAR_EPS2, GEAR_REACH,  # gear spring, damper, mu, v_eps^2, reach
- N_PRM) = range(32)
+ ISA_T0, ISA_P0, ISA_LAPSE, ISA_R, ISA_GAMMA,     # ISA constants of atmosphere.py (passed in, not
+ ISA_RHO0, ISA_A0, ISA_EXP,                       # imported, so no other file is frozen in the cache)
+ N_PRM) = range(40)
 
 # ---- layout of the outputs vector (outputs_vector) -------------------------------------------------
 OUT_X, OUT_V_C, OUT_V_N, OUT_V_B_DOT, OUT_N_B = slice(0, 12), slice(12, 15), slice(15, 18), slice(18, 21), slice(21, 24)
@@ -53,22 +53,23 @@ N_OUT = 49
 
 # ---- atmosphere and kinematics (copies of atmosphere.py and rigid_body.py) -------------------------
 @_jit
-def density(h_m):
+def density(prm, h_m):
     """ISA air density, kg/m^3, at altitude h_m (as atmosphere.density)."""
     h = min(max(h_m, -500.0), 11000.0)
-    t = T0_K - LAPSE_KPM * h
-    return RHO0_KGPM3 * (t / T0_K) ** (_EXP - 1.0)
+    t = prm[ISA_T0] - prm[ISA_LAPSE] * h
+    return prm[ISA_RHO0] * (t / prm[ISA_T0]) ** (prm[ISA_EXP] - 1.0)
 
 
 @_jit
-def calibrated_airspeed(v_tas_mps, h_m):
+def calibrated_airspeed(prm, v_tas_mps, h_m):
     """V_CAS, m/s, by the subsonic compressible pitot relation, ISA, no wind (as atmosphere.py)."""
     h = min(max(h_m, -500.0), 11000.0)
-    t = T0_K - LAPSE_KPM * h
-    p = P0_PA * (t / T0_K) ** _EXP
-    mach = v_tas_mps / math.sqrt(GAMMA * R_JPKGK * t)
+    t0, p0 = prm[ISA_T0], prm[ISA_P0]
+    t = t0 - prm[ISA_LAPSE] * h
+    p = p0 * (t / t0) ** prm[ISA_EXP]
+    mach = v_tas_mps / math.sqrt(prm[ISA_GAMMA] * prm[ISA_R] * t)
     qc = p * ((1.0 + 0.2 * mach * mach) ** 3.5 - 1.0)
-    return A0_MPS * math.sqrt(5.0 * ((qc / P0_PA + 1.0) ** (2.0 / 7.0) - 1.0))
+    return prm[ISA_A0] * math.sqrt(5.0 * ((qc / p0 + 1.0) ** (2.0 / 7.0) - 1.0))
 
 
 @_jit
@@ -251,7 +252,7 @@ def loads_set(x, R, sps, tl, dab, prm, gp):
     state x (12) with R = R_NB of x and the per-step constants of setup(): stations, airframe,
     air brake and gear."""
     ub, vb, wb, p, q, r = x[6], x[7], x[8], x[9], x[10], x[11]
-    rho = density(-x[2])
+    rho = density(prm, -x[2])
     ax, ay, az, amx, amy, amz = airframe(prm, ub, vb, wb, p, q, r, rho, dab)
     fx, fz, mx, my, mz = tl[0] + ax, tl[1] + az, tl[2] + amx, tl[3] + amy, tl[4] + amz
     for i in range(sps.shape[0]):
@@ -402,7 +403,7 @@ def outputs_vector(x, u, st, prm, gp, rbp):
     for j in range(3):
         out[18 + j] = xd[6 + j]
         out[21 + j] = (xd[6 + j] - g * R[6 + j]) / g            # eq:loadfactor, g_B = R_BN g
-    out[24] = calibrated_airspeed(vt, -x[2])
+    out[24] = calibrated_airspeed(prm, vt, -x[2])
     out[25] = vt
     out[26] = v_gnd
     out[27] = math.atan2(-v_n2, v_gnd) if vt > 1e-6 else 0.0
@@ -536,7 +537,7 @@ def effectiveness(x, u, st, prm):
     gear), B = d nu / d u. Thrust T_i acts through station i only, a tilt through its wing's 4
     stations, an elevon through its half wing's 2; the air brake through the airframe term."""
     ub, vb, wb, p, q, r = x[6], x[7], x[8], x[9], x[10], x[11]
-    rho = density(-x[2])
+    rho = density(prm, -x[2])
     af = airframe(prm, ub, vb, wb, p, q, r, rho, u[14])
     fx, fz, mx, my, mz = af[0], af[2], af[3], af[4], af[5]
     bt = np.zeros((15, 5))                  # B transposed: row j is the column of u_j
@@ -580,14 +581,15 @@ def warm_up() -> None:
     st[4:, 4] = 1.0
     st[:, 5] = [0, 0, 1, 1, 2, 2, 3, 3]
     prm = np.full(N_PRM, 0.5)
+    prm[ISA_T0] = 2.0                       # a temperature above the lapse over 1 m
     gp, rbp, act = np.ones((4, 3)), np.ones(20), np.ones((4, 15))
     x, u = np.zeros(12), np.zeros(15)
     x[6] = 1.0
     R = rotation_nb(0.0, 0.0, 0.0)
     sp = (0.0,) * 9
     f = 1.0
-    density(f)
-    calibrated_airspeed(f, f)
+    density(prm, f)
+    calibrated_airspeed(prm, f, f)
     wrap_pi(f)
     all_finite(u)
     station_setup(st, prm, 0, f, f, f, f)
