@@ -3,7 +3,9 @@
 Prints microseconds per RK4 step of the full model (actuators, 4 load evaluations with 8
 propeller/strip stations, airframe, gear) and the real-time factor it implies at 100 and 200 Hz,
 next to JSBSim (PyPI wheel, c172x) stepping the same number of steps at the same rates, and the
-ratios. Also the cost of outputs(), forces_moments and the effectiveness matrix.
+ratios. Also the cost of outputs(), forces_moments and the effectiveness matrix, and the same
+calls compiled (numba, tiltwing_fdm.kernels) next to the same kernels run as plain Python
+(kernels.pure_python(), every kernel's .py_func), with the ratio.
 
     python bench/bench_fdm.py [--steps 3000] [--repeat 5]
 
@@ -107,7 +109,45 @@ def main(argv=None) -> int:
           f"  ({eff_us / fm_us:.1f} x one load evaluation)")
     print(f"target: <= 100 us per step at 100 Hz (RTF >= 100); met: "
           f"{all(r[2] <= 100.0 for r in rows if r[0] == 100)}")
+    compiled_vs_python(n, rep)
     return 0
+
+
+def compiled_vs_python(n: int, rep: int) -> None:
+    """The same calls compiled and as plain Python (kernels.pure_python), interleaved, 100 Hz."""
+    from tiltwing_fdm import kernels
+    from tiltwing_fdm.effectiveness import pseudo_control_effectiveness
+    from tiltwing_fdm.model import forces_moments
+
+    n_py = max(50, n // 20)                      # plain Python is slow: fewer calls per run
+    calls = {}
+    for case in ("hover", "cruise"):
+        run, v, tr = tiltwing_runner(0.01, case)
+        x = tr.state()
+        calls[f"TiltwingModel.step, {case}"] = run
+        calls[f"step + outputs, {case}"] = (lambda r: (lambda k: r(k, True)))(run)
+        calls[f"forces_moments, {case}"] = (lambda x, u, v: lambda k: [forces_moments(x, u, v) for _ in range(k)])(x, tr.u, v)
+        calls[f"pseudo_control_effectiveness, {case}"] = (
+            lambda x, u, v: lambda k: [pseudo_control_effectiveness(x, u, v) for _ in range(k)])(x, tr.u, v)
+    jit = {key: [] for key in calls}
+    py = {key: [] for key in calls}
+    for _ in range(rep):
+        for key, fn in calls.items():
+            jit[key].append(_median_us(fn, n, 1))
+            with kernels.pure_python():
+                py[key].append(_median_us(fn, n_py, 1))
+    print(f"\ncompiled (numba) vs the same kernels as plain Python (.py_func), 100 Hz, median of {rep} "
+          f"runs of {n} / {n_py} calls, interleaved")
+    print(f"{'call':<40} {'compiled us':>12} {'plain Python us':>16} {'python/compiled':>16}")
+    med = {}
+    for key in calls:
+        a, b = statistics.median(jit[key]), statistics.median(py[key])
+        med[key] = a
+        print(f"{key:<40} {a:12.1f} {b:16.1f} {b / a:16.1f}")
+    so = max(med["step + outputs, hover"], med["step + outputs, cruise"])
+    ef = max(med["pseudo_control_effectiveness, hover"], med["pseudo_control_effectiveness, cruise"])
+    print(f"targets: step + outputs <= 25 us: {so:.1f} us, met {so <= 25.0}; "
+          f"effectiveness <= 10 us: {ef:.1f} us, met {ef <= 10.0}")
 
 
 if __name__ == "__main__":

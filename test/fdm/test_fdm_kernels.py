@@ -1,0 +1,178 @@
+"""Compiled flight-dynamics kernels (tiltwing_fdm.kernels) against their plain Python (.py_func).
+
+The compiled code must give the same numbers as the same code run by the interpreter (1e-12
+relative, 1e-12 absolute below magnitude 1) on random states and actuators from hover to cruise
+and in ground contact: loads, gear, station jacobian, effectiveness, whole RK4 steps and the
+outputs. Also: the kernels' copies of atmosphere.py / rigid_body.py agree with the originals, and
+warm_up covers every argument type the Python wrappers pass (no compile later, mid-flight).
+"""
+import math
+
+import numpy as np
+import pytest
+
+from tiltwing_fdm import kernels as K
+from tiltwing_fdm.atmosphere import calibrated_airspeed, density
+from tiltwing_fdm.effectiveness import pseudo_control_effectiveness
+from tiltwing_fdm.limits import actuator_limits
+from tiltwing_fdm.model import TiltwingModel, force_model, forces_moments, ground_rest_height, v_control_frame
+from tiltwing_fdm.rigid_body import rotation_nb
+from tiltwing_fdm.trim import trim_cruise, trim_hover
+from tiltwing_fdm.vehicle import load_vehicle
+
+compiled = pytest.mark.skipif(not K._KERNELS, reason="NUMBA_DISABLE_JIT=1: nothing compiled to compare")
+
+
+def _close(a, b):
+    a, b = np.asarray(a, dtype=float), np.asarray(b, dtype=float)
+    assert a.shape == b.shape
+    assert np.all(np.abs(a - b) <= 1e-12 * np.maximum(np.abs(b), 1.0)), np.max(np.abs(a - b))
+
+
+@pytest.fixture(scope="module")
+def veh():
+    return load_vehicle()
+
+
+def _states(veh, n, seed):
+    """n random (x, u): around the hover, 20 m/s and 50 m/s trims with perturbed attitude, speed,
+    rates and actuators anywhere in their limits; a third of them low over or on the ground."""
+    rng = np.random.default_rng(seed)
+    lo, hi, _ = actuator_limits(veh)
+    trims = [trim_hover(veh), trim_cruise(veh, 20.0), trim_cruise(veh, 50.0)]
+    h_rest = ground_rest_height(veh)
+    out = []
+    for k in range(n):
+        tr = trims[k % 3]
+        x = tr.state()
+        x[3:6] += rng.uniform(-1, 1, 3) * [0.5, 0.4, math.pi]
+        x[6:9] += rng.normal(0.0, 4.0, 3)
+        x[9:12] = rng.normal(0.0, 0.5, 3)
+        if k % 3 == 0:
+            x[2] = -h_rest + rng.uniform(-0.3, 0.1)         # gear in and out of contact
+            x[3:5] *= 0.2
+        u = np.clip(tr.u + rng.normal(0.0, 0.2, 15) * (hi - lo), lo, hi)
+        if rng.random() < 0.15:
+            u[:8] = 0.0
+        out.append((x, u))
+    return out
+
+
+@compiled
+def test_loads_gear_and_effectiveness_equal_plain_python(veh):
+    fm = force_model(veh)
+    cases = _states(veh, 150, 11)
+    jit = []
+    for x, u in cases:
+        R = rotation_nb(*x[3:6])
+        rho = density(-x[2])
+        jit.append((fm.loads(x, u), forces_moments(x, u, veh), pseudo_control_effectiveness(x, u, veh),
+                    fm.gear.loads(x[2], R, *x[6:12]),
+                    [fm.station_jacobian(i, *x[6:12], rho, u[i], u[8 + i // 4], u[10 + fm.stations[i][5]])
+                     for i in range(8)]))
+    with K.pure_python():
+        for (x, u), (ld, fmm, eff, gear, jac) in zip(cases, jit):
+            R = rotation_nb(*x[3:6])
+            rho = density(-x[2])
+            ld_p = fm.loads(x, u)
+            _close(ld[0] + ld[1], ld_p[0] + ld_p[1])
+            assert ld[2] == ld_p[2]
+            for a, b in zip(fmm, forces_moments(x, u, veh)):
+                _close(a, b)
+            nu, B = pseudo_control_effectiveness(x, u, veh)
+            _close(eff[0], nu)
+            _close(eff[1], B)
+            g_p = fm.gear.loads(x[2], R, *x[6:12])
+            _close(gear[:6], g_p[:6])
+            assert gear[6] == g_p[6]
+            for i in range(8):
+                _close(jac[i], fm.station_jacobian(i, *x[6:12], rho, u[i], u[8 + i // 4],
+                                                   u[10 + fm.stations[i][5]]))
+    contact = [c[3][6] for c in jit]
+    assert any(contact) and not all(contact)        # both sides of the gear's contact were tested
+
+
+@compiled
+@pytest.mark.parametrize("aligned", [False, True])
+def test_model_steps_and_outputs_equal_plain_python(veh, aligned):
+    """Trajectories of 60 steps from 12 random states under random commands, compared step by
+    step, outputs included; with the tilts independent and aligned (actuator kernel)."""
+    v = veh.replace(**{"wing.tilt_aligned": aligned}) if aligned else veh
+    lo, hi, _ = actuator_limits(v)
+    rng = np.random.default_rng(5 + aligned)
+    ma, mb = TiltwingModel(v, 0.01), TiltwingModel(v, 0.01)
+    phases = set()
+    for x, u in _states(v, 12, 21 + aligned):
+        for m in (ma, mb):
+            m.reset(r_n_m=x[:3], euler_rad=x[3:6], v_b_mps=x[6:9], omega_b_radps=x[9:12], u=u)
+        for _ in range(60):
+            cmd = np.clip(u + rng.normal(0.0, 0.1, 15) * (hi - lo), lo, hi)
+            ma.step(cmd)
+            oa = ma.outputs()
+            with K.pure_python():
+                assert not hasattr(K.model_step, "py_func")      # the interpreter runs it
+                mb.step(cmd)
+                ob = mb.outputs()
+            phases.add((oa.on_ground, oa.phase))
+            _close(ma.x, mb.x)
+            _close(ma.u_actual, mb.u_actual)
+            for name, val in vars(ob).items():
+                if isinstance(val, (bool, int)):
+                    assert getattr(oa, name) == val, name
+                else:
+                    _close(getattr(oa, name), val)
+    assert {g for g, _ in phases} == {True, False} and len({p for _, p in phases}) >= 2
+
+
+def test_kernel_copies_equal_the_reference_modules(veh):
+    """kernels.density, calibrated_airspeed, rotation_nb and the v^C of outputs_vector against
+    atmosphere.py, rigid_body.py and model.v_control_frame (the reference statements)."""
+    prm = force_model(veh).prm
+    for h in (-800.0, 0.0, 123.4, 2000.0, 10999.0, 15000.0):
+        assert K.density(prm, h) == pytest.approx(density(h), rel=1e-14)
+        for v in (0.0, 10.0, 55.0, 120.0):
+            assert K.calibrated_airspeed(prm, v, h) == pytest.approx(calibrated_airspeed(v, h), rel=1e-14, abs=1e-12)
+    rng = np.random.default_rng(2)
+    m = TiltwingModel(veh, 0.01)
+    for _ in range(20):
+        e = rng.uniform(-math.pi, math.pi, 3)
+        _close(K.rotation_nb(*e), rotation_nb(*e))
+        vb = rng.normal(0, 20, 3)
+        m.reset(r_n_m=(0.0, 0.0, -50.0), euler_rad=e * [1, 0.45, 1], v_b_mps=vb)
+        _close(m.outputs().v_c_mps, v_control_frame(e * [1, 0.45, 1], vb))
+
+
+@compiled
+def test_warm_up_covers_the_argument_types_of_every_wrapper(veh):
+    """After warm_up, calling the public API with lists, tuples, ints, float32 and strided arrays
+    compiles nothing new (a compile in a running node would stall it for seconds)."""
+    K.warm_up()
+    before = {name: len(getattr(K, name).signatures) for name in K._KERNELS}
+    fm = force_model(veh)
+    tr = trim_hover(veh)
+    x, u = tr.state(), tr.u
+    x_strided = np.repeat(x, 2)[::2]
+    u32 = u.astype(np.float32)
+    forces_moments(list(x), tuple(u), veh)
+    forces_moments(x_strided, u32, veh)
+    pseudo_control_effectiveness(list(x), list(u), veh)
+    pseudo_control_effectiveness(x_strided, u32, veh)
+    fm.loads(list(x), tuple(u), rotation_nb(0, 0, 0))
+    fm.setup(list(u))
+    fm.station(0, 1, 0, 0, 0, 0, 0, 1, 500, 1, 0)
+    fm.station_setup(0, 500, 1, 0)
+    fm.strip_loads([0, 1, 0, 1, 0, 0.5, 0, 0, 0], 1, 0, 0, 0, 0, 0, 1)
+    fm.station_jacobian(np.int64(1), 1, 0, 0, 0, 0, 0, 1, 500, 1, 0)
+    fm.airframe(1, 0, 0, 0, 0, 0, 1, 0)
+    fm.airbrake_column(1, 0, 0, 1, 0)
+    fm.gear.loads(0, list(rotation_nb(0, 0, 0)), 0, 0, 0, 0, 0, 0)
+    m = TiltwingModel(veh, 0.01)
+    m.rb.derivative(list(x), [0, 0, 0], (0, 0, 0))
+    m.derivative(list(x), list(u))
+    m.step(list(u))
+    m.step(u32)
+    m.step(np.repeat(u, 2)[::2])
+    m.outputs()
+    m.act.step(list(u))
+    after = {name: len(getattr(K, name).signatures) for name in K._KERNELS}
+    assert after == before
