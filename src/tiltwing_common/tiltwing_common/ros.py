@@ -12,8 +12,10 @@
 Executors: ``"events"`` is ``rclpy.experimental.EventsExecutor`` (about 10 us of CPU per delivered
 message instead of about 86 us), ``"single"`` the SingleThreadedExecutor. A node opts into
 ``"events"`` only if none of its callbacks takes two parameters (raw subscriptions with message
-info fail there). The environment variable ``TILTWING_EXECUTOR=single|events`` overrides the
-choice for every opted-in node (for comparisons). rclpy 7.1.6's ``EventsExecutor.spin()`` runs one
+info fail there). ``"drain"`` (tiltwing_common.drain.DrainingExecutor) serves only subscriptions
+and timers and takes every queued message per wake-up, with message info: the recorder's. The
+environment variable ``TILTWING_EXECUTOR=single|events`` overrides the choice for every opted-in
+node (for comparisons; see executor_kind). rclpy 7.1.6's ``EventsExecutor.spin()`` runs one
 callback and then blocks, deaf to SIGINT/SIGTERM, so the events executor is driven by a loop of
 ``spin_once(timeout_sec=0.1)``. Under that executor a SIGINT/SIGTERM only sets a flag that the
 loop checks between callbacks (a KeyboardInterrupt inside a callback would be logged as a FATAL
@@ -82,18 +84,20 @@ def declare_and_validate(node, schema: Schema, argv: Sequence[str] | None = None
 
 
 EXECUTOR_ENV = "TILTWING_EXECUTOR"
-EXECUTORS = ("events", "single")
+EXECUTORS = ("events", "single", "drain")
 
 
 def executor_kind(preferred: str = "single") -> str:
-    """The executor to use: ``preferred``, or for an events-capable node $TILTWING_EXECUTOR."""
+    """The executor to use: ``preferred``, or for an events- or drain-capable node
+    $TILTWING_EXECUTOR ('single' for every such node; 'events' only where 'events' is preferred:
+    a drain node's two-argument callbacks do not run under the EventsExecutor)."""
     if preferred not in EXECUTORS:
         raise ValueError(f"executor must be one of {EXECUTORS}, not {preferred!r}")
     env = os.environ.get(EXECUTOR_ENV, "").strip()
-    if preferred == "events" and env:
+    if preferred in ("events", "drain") and env:
         if env not in EXECUTORS:
             raise ValueError(f"{EXECUTOR_ENV}={env!r}: expected one of {', '.join(EXECUTORS)}")
-        return env
+        return env if env == "single" or preferred == "events" else preferred
     return preferred
 
 
@@ -103,6 +107,10 @@ def make_executor(kind: str):
         from rclpy.experimental import EventsExecutor
 
         return EventsExecutor()
+    if kind == "drain":
+        from .drain import DrainingExecutor
+
+        return DrainingExecutor()
     from rclpy.executors import SingleThreadedExecutor
 
     return SingleThreadedExecutor()
@@ -113,7 +121,7 @@ def spin(executor, kind: str, stop: Sequence = ()) -> None:
     non-empty (the signal flag of run_nodes)."""
     import rclpy
 
-    if kind != "events":
+    if kind not in ("events", "drain"):
         executor.spin()
         return
     while rclpy.ok() and not stop:
@@ -153,7 +161,7 @@ def run_nodes(makers: Sequence[Callable[[], Any]], argv: Sequence[str] | None = 
     apply_ros_env_defaults()
     kind = "custom" if executor_factory is not None else executor_kind(executor)
     stop: list[int] = []
-    if kind == "events":
+    if kind in ("events", "drain"):
         def on_signal(signum, frame):
             if stop:
                 raise KeyboardInterrupt

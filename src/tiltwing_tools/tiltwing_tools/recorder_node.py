@@ -56,7 +56,8 @@ class RecorderNode(Node):
 
     def __init__(self, argv: list[str] | None = None, overrides: dict | None = None,
                  extra_files: list[str] = ()):
-        super().__init__("recorder")
+        # spun by the DrainingExecutor, which serves no services: no parameter services
+        super().__init__("recorder", start_parameter_services=False)
         argv = sys.argv if argv is None else argv
         self.p = declare_and_validate(self, SCHEMA, argv)
         self.p.update(overrides or {})
@@ -151,7 +152,7 @@ def main(argv: list[str] | None = None) -> int:
     except ParamError as exc:
         print(f"error: {exc}", file=sys.stderr)
         return 2
-    return run_node(lambda: RecorderNode(argv, overrides, opts.params_files), argv)
+    return run_node(lambda: RecorderNode(argv, overrides, opts.params_files), argv, executor="drain")
 
 
 if __name__ == "__main__":
