@@ -107,11 +107,13 @@ def test_pitch_support_reduces_velocity_error_at_tilt_limit(vehicle):
     cmd = step_commander([0.0, 0.0, 0.0], [-5.0, 0.0, 0.0], [0.0, 0.0, 0.0])
     err, pitch = {}, {}
     for gain in (1.0, 0.0):
+        # -5 m/s inside the reference's value bounds (at a bound the reference brakes onto it)
+        params = {"tilt.pitch_support_gain": gain, "ref.vel.lo_mps": [-8.0, -5.0, -5.0]}
         log = run_closed_loop(cmd, 8.0, vehicle=vehicle, reset=trim_state(vehicle, 0.0),
-                              controller_params={"tilt.pitch_support_gain": gain})
+                              controller_params=params)
         at_limit = np.mean(log["u_actual"][:, 8] >= 89.5 * D2R)
         assert at_limit > 0.8, f"tilt at its 90 deg end only {at_limit:.0%} of the time"
-        v_ref, _ = expected_reference(log)
+        v_ref, _ = expected_reference(log, params)
         err[gain] = np.mean(np.abs(log["y.v_c_mps"][:, 0] - v_ref[:, 0]))
         pitch[gain] = log["y.euler_rad"][-1][1]
         if gain == 1.0:

@@ -179,3 +179,62 @@ def test_first_steps_equal_the_hand_derived_recurrence():
     for want in expected:
         o = rm.step(1.0)
         np.testing.assert_allclose([o.sigma[0], o.sigma_dot[0], o.sigma_ddot[0]], want, rtol=1e-12, atol=1e-15)
+
+
+def test_value_bound_is_not_overshot_when_the_feed_forward_pushes_at_the_rate_limit():
+    """sigma_d ramps past hi with its feed-forward at the rate limit (full forward stick into
+    V_max): the reference brakes within its acceleration bound and stops at hi, not beyond it
+    (before, it ran 1.1 m/s through hi=69 m/s: 5 m/s^2 take 1 s to brake at 5 m/s^3)."""
+    dt = 0.01
+    rm = LimitedSecondOrder([1.2], [0.9], dt, -4.5, 69.0, -2.5, 5.0, -5.0, 5.0)
+    rm.reset([50.0])
+    outs = [rm.step([50.0 + 5.0 * k * dt], [5.0]) for k in range(1500)]
+    s = np.array([o.sigma[0] for o in outs])
+    acc = np.array([o.sigma_ddot[0] for o in outs])
+    assert s.max() <= 69.0
+    assert s[-1] == pytest.approx(69.0, abs=0.01)
+    assert np.abs(acc).max() <= 5.0 + 1e-9
+    # the same towards lo, with the hedge pushing outwards as well (the aircraft lags behind)
+    rm.reset([0.0])
+    for k in range(1500):
+        o = rm.step([-2.5 * k * dt], [-2.5], 0.0, [1.0])
+        assert o.sigma[0] >= -4.5 and o.sigma_dot[0] >= -2.5 - 1e-12
+    assert rm.sigma[0] >= -4.5
+
+
+@pytest.mark.parametrize("target_deg", [5.0, 20.0, 40.0, 80.0])
+def test_acceleration_limited_step_does_not_overshoot(target_deg):
+    """A roll step with the 10 deg/s^2 bound active: the reference reaches the target (or the
+    45 deg value bound) without overshooting it by more than 0.05 deg (before: a 40 deg step
+    overshot by several degrees, the rate loop could not brake within the acceleration bound)."""
+    d2r = math.pi / 180.0
+    rm = LimitedSecondOrder([2.5], [0.9], 0.01, -45 * d2r, 45 * d2r, -30 * d2r, 30 * d2r, -10 * d2r, 10 * d2r)
+    outs = [rm.step([target_deg * d2r]) for _ in range(1500)]
+    s = np.array([o.sigma[0] for o in outs]) / d2r
+    acc = np.array([o.sigma_ddot[0] for o in outs]) / d2r
+    goal = min(target_deg, 45.0)
+    assert s.max() <= goal + 0.05
+    assert s[-1] == pytest.approx(goal, abs=0.05)
+    assert np.abs(acc).max() <= 10.0 + 1e-9
+
+
+def test_heading_reference_rate_with_turn_coordination_stays_in_its_bound():
+    """35 deg of roll at 20 m/s coordinate to g tan(phi)/v = 19.7 deg/s, above the 14.5 deg/s
+    psi rate bound: the heading reference (model plus psi_coord) moves at the bound, no faster."""
+    dt, d2r = 0.01, math.pi / 180.0
+    big = dict(lo=-BIG, hi=BIG, rate_lo=-BIG, rate_hi=BIG, acc_lo=-BIG, acc_hi=BIG)
+    r_max = 14.5 * d2r
+    ang = dict(omega_rad_s=[2.5, 2.0, 1.5], zeta=[0.9] * 3, lo=-BIG, hi=BIG, rate_lo=-r_max, rate_hi=r_max,
+               acc_lo=-BIG, acc_hi=BIG)
+    ref = InnerReference(dt, dict(omega_rad_s=[1.0] * 3, zeta=[1.0] * 3, **big), ang, 10.0, 20.0)
+    ref.reset([20.0, 0.0, 0.0], [0.0, 0.0, 0.0])
+    phi = 35 * d2r
+    assert G_MPS2 * math.tan(phi) / 20.0 > r_max
+    rates, psi = [], []
+    for k in range(800):
+        v, e = ref.step([20.0, 0, 0], np.zeros(3), [phi, 0.0, 0.1 * k * dt], [0.0, 0.0, 0.1], np.zeros(6))
+        rates.append(e.sigma_dot[2])
+        psi.append(e.sigma[2])
+    assert max(np.abs(rates)) <= r_max + 1e-12
+    assert rates[-1] == pytest.approx(r_max, rel=1e-9)
+    assert (psi[-1] - psi[-2]) / dt <= r_max + 1e-5      # trapezoidal step of the model part

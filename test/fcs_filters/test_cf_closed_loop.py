@@ -118,10 +118,10 @@ def full_aft_from_cruise():
     return fly(50.0, [-1.0, 0.0, 0.0, 0.0], 25.0, 40.0)
 
 
-@pytest.mark.xfail(strict=True, reason="defect: tilt-law oscillation while decelerating through "
-                   "35-38 m/s (tilt_desired swings 2-28 deg, pitch support +-10 deg at 5.5-7 s), so "
-                   "the tilt dips back under 12 deg and the phase flickers transition -> cruise")
 def test_full_aft_stick_from_cruise_passes_the_phases_once(full_aft_from_cruise):
+    """Decelerating from cruise, the phase goes cruise -> transition -> hover once. (Through
+    35-38 m/s the tilt's direction step swung +-30 deg per step while the propulsive force pointed
+    downwards, outside the tilt range; the tilt dipped under 12 deg and the phase flickered.)"""
     r = full_aft_from_cruise
     k = r["k_release"]
     assert np.all(np.diff(r["cmd.phase"][:k].astype(int)) <= 0)

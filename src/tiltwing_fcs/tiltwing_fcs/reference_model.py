@@ -57,6 +57,15 @@ def _floats(x, n: int) -> list:
     return v * n if len(v) == 1 and n > 1 else v
 
 
+def _braking_rate(d: float, k: float, a: float) -> float:
+    """Largest rate (towards a bound at distance d >= 0) from which the reference still stops at
+    the bound: min(k d, sqrt(a d)), k the channel's rate gain omega_0 / (2 zeta), a its
+    deceleration bound; linear near the bound (no acceleration spike), k d for d < 0 (back inside)."""
+    if d <= 0.0:
+        return k * d
+    return min(k * d, math.sqrt(a * d))
+
+
 class LimitedSecondOrder:
     """Vector of limited second-order reference models eq:pt2_filter (see module docstring).
 
@@ -118,16 +127,25 @@ class LimitedSecondOrder:
         for i in range(n):
             s, sd = self.sigma[i], self.sigma_dot[i]
             e = min(max(s_d[i], lo[i]), hi[i]) - s
-            rate_c = min(max(k_rate[i] * e + sd_d[i], r_lo[i]), r_hi[i])
+            # rate command: feed-forward plus the error feedback, the latter at most the braking
+            # rate towards sigma_d (no overshoot of sigma_d when the acceleration bound is active)
+            fb = _braking_rate(e, k_rate[i], -a_lo[i]) if e >= 0.0 else -_braking_rate(-e, k_rate[i], a_hi[i])
+            rate_c = min(max(fb + sd_d[i], r_lo[i]), r_hi[i])
             acc = min(max(k_acc[i] * (rate_c - sd), a_lo[i]), a_hi[i]) - h[i]
-            # keep sigma_dot within its bounds after the step: exact rate limit
-            acc = min(max(acc, (r_lo[i] - sd) / dt), (r_hi[i] - sd) / dt)
+            # exact rate limit on sigma_dot after the step, hedge included, tightened near the value
+            # bounds to the braking rate (no overshoot of lo/hi: module docstring)
+            s_pred = s + sd * dt
+            up = min(max(_braking_rate(hi[i] - s_pred, k_rate[i], -a_lo[i]), r_lo[i]), r_hi[i])
+            dn = max(min(-_braking_rate(s_pred - lo[i], k_rate[i], a_hi[i]), r_hi[i]), r_lo[i])
+            acc = min(max(acc, (dn - sd) / dt), (up - sd) / dt)
             sd_next = sd + acc * dt
-            # the hedged rate obeys the same rate bounds (the reference never outruns tab:Vars)
+            # the hedged rate obeys the same bounds (the reference never outruns tab:Vars)
+            up = min(max(_braking_rate(hi[i] - s, k_rate[i], -a_lo[i]), r_lo[i]), r_hi[i])
+            dn = max(min(-_braking_rate(s - lo[i], k_rate[i], a_hi[i]), r_hi[i]), r_lo[i])
             s_out.append(s)
-            sd_out.append(min(max(sd - hr[i], r_lo[i]), r_hi[i]))
+            sd_out.append(min(max(sd - hr[i], dn), up))
             acc_out.append(acc)
-            s_new.append(s + min(max(0.5 * (sd + sd_next) - hr[i], r_lo[i]), r_hi[i]) * dt)
+            s_new.append(s + min(max(0.5 * (sd + sd_next) - hr[i], dn), up) * dt)
             sd_new.append(sd_next)
         self.sigma, self.sigma_dot = s_new, sd_new
         return s_out, sd_out, acc_out
@@ -188,6 +206,8 @@ class InnerReference:
         e_d[2] = psi_model + wrap_pi(e_d[2] - psi_model)
         a_s, a_sd, a_sdd = self.ang.step_lists(e_d, euler_dot_d, h[3:])
         rate = coordination_rate(a_s[0], v_s[0], self.coord_v_min, self.coord_v_full)
+        # the heading reference's rate (model plus coordination) stays within the psi rate bound
+        rate = min(max(rate, self.ang.rate_lo[2] - a_sd[2]), self.ang.rate_hi[2] - a_sd[2])
         a_s[2] += self.psi_coord
         a_sd[2] += rate
         self.psi_coord += rate * self.dt

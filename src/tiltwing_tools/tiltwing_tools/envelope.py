@@ -14,7 +14,9 @@ Euler rates come from omega^B through the kinematics of eq:sys6dof. The specific
 ``specific_force_g`` is what an accelerometer at the centre of gravity measures,
 (d v^B/dt + omega^B x v^B - g^B) / g; the fdm's n_b follows eq:loadfactor literally (body-frame
 derivative of v^B only), which in a steady turn reports n_y = -sin(phi) although the turn is
-coordinated, so the turn-coordination check uses the specific force. Pure numpy, SI units, radians.
+coordinated, so the turn-coordination check uses the specific force. A bound is violated when a
+value exceeds it by more than REL_TOL = 1e-9 of the bound (round-off at the bound is not a
+violation). Pure numpy, SI units, radians.
 """
 from __future__ import annotations
 
@@ -45,6 +47,10 @@ class Envelope:
 
 
 PAPER_ENVELOPE = Envelope()
+# a value counts as violating its bound when it exceeds it by more than this fraction of the bound:
+# values computed at the bound (a tilt moving at exactly its 30 deg/s rate limit, from the
+# difference of two logged angles) differ from it by round-off only
+REL_TOL = 1e-9
 
 # names of the checks of check_envelope (each violation text starts with one of them)
 CHECK_NAMES = ("non-finite", "|phi|", "|theta|", "|omega_x|", "|omega_y|", "|omega_z|", "|phi_dot|",
@@ -132,7 +138,7 @@ def check_envelope(traj: dict, env: Envelope = PAPER_ENVELOPE, t_from_s: float |
             continue
         i = int(np.argmax(values))
         rep.max_abs[name] = float(values[i])
-        if values[i] > bound:
+        if values[i] > bound + REL_TOL * abs(bound):
             rep.violations.append(f"{name} = {values[i]:.4g} {unit} > {bound:.4g} {unit} at t = {ts[min(i, ts.size - 1)]:.2f} s")
     sub = {k: (v[sel] if isinstance(v, np.ndarray) and v.shape[:1] == t.shape else v) for k, v in traj.items()}
     rep.touchdowns = _touchdowns(sub)
