@@ -5,8 +5,9 @@ evaluations per RK4 step, 8 station passes per effectiveness matrix) cost about 
 Python on floats; compiled with numba they cost a few us (bench/bench_fdm.py). The Python classes
 and functions in forces.py, ground.py, rigid_body.py, actuators.py, model.py and effectiveness.py
 keep their signatures and call these kernels. The algebra is the same, line by line, as the plain
-Python it replaced; aero.py, propulsion.py, atmosphere.py and rigid_body.rotation_nb stay the
-reference statements, and test/fdm/test_fdm_kernels.py checks the copies here against them.
+Python it replaced. aero.py, propulsion.py, atmosphere.py and rigid_body.rotation_nb stay the
+reference statements; test_fdm_aero_prop.py and test_fdm_kernels.py (test/fdm) check the copies
+here against them, and the compiled kernels against the same code run by the interpreter.
 
 Everything compiled lives in this one file on purpose: numba's on-disk cache (cache=True, in
 __pycache__ next to this file) is invalidated when the file of a kernel changes, but not when a
@@ -360,7 +361,7 @@ def actuator_step(u, u_cmd, act, aligned):
 
 @_jit
 def model_step(x, u, u_cmd, act, aligned, dt, st, prm, gp, rbp):
-    """TiltwingModel.step: actuators from u towards u_cmd, then RK4 of eq:sys6dof holding them.
+    """TiltwingModel.step (sec:fdm): actuators from u towards u_cmd, then RK4 of eq:sys6dof holding them.
     Returns (x_new (12, psi wrapped to [-pi, pi)), u_new (15), status): status 0 done, 1 u_cmd not
     finite (nothing done), 2 the new state is not finite (x_new, u_new are not to be used)."""
     for j in range(u_cmd.shape[0]):
@@ -532,7 +533,8 @@ def station_jacobian(st, prm, i, u, v, w, p, q, r, rho, thrust, tilt, de):
 
 @_jit
 def effectiveness(x, u, st, prm):
-    """(nu (5), B (5 x 15)) of effectiveness.py at state x (12) and actual actuators u (15):
+    """(nu (5), B (5 x 15)) for the control allocation (sec:fdm, fig:cascade; effectiveness.py) at
+    state x (12) and actual actuators u (15):
     nu = [f_x, f_z, m_x, m_y, m_z] in B of stations, fuselage, fins and air brake (no gravity, no
     gear), B = d nu / d u. Thrust T_i acts through station i only, a tilt through its wing's 4
     stations, an elevon through its half wing's 2; the air brake through the airframe term."""
@@ -571,7 +573,7 @@ _warm = False
 
 
 def warm_up() -> None:
-    """Compile (first run: tens of seconds) or load from numba's cache (about a second) every kernel
+    """Compile (first run: about 10 s) or load from numba's cache (under a second) every kernel
     the Python wrappers call, on a tiny input with the argument types they pass. Once per process."""
     global _warm
     if _warm:
