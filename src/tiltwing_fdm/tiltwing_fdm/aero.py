@@ -8,8 +8,8 @@ slope, induced drag, elevon as an alpha shift) blended smoothly into flat-plate 
 force is continuous over alpha in -180..180 deg.
 
 coefficients() and strip_force_w() are the reference statement of the model;
-forces.ForceModel.strip_loads runs the same algebra fused into one function (the model's
-innermost loop), and test_fdm_aero_prop checks the two agree.
+kernels.strip_loads (compiled, behind forces.ForceModel.strip_loads) runs the same algebra fused
+into one function (the model's innermost loop), and test_fdm_aero_prop checks the two agree.
 """
 from __future__ import annotations
 
