@@ -176,3 +176,36 @@ def test_warm_up_covers_the_argument_types_of_every_wrapper(veh):
     m.act.step(list(u))
     after = {name: len(getattr(K, name).signatures) for name in K._KERNELS}
     assert after == before
+
+
+_CACHE_SNIPPET = """
+import numpy as np
+from tiltwing_fdm import kernels as K
+prm = np.full(K.N_PRM, 0.5)
+prm[K.ISA_T0] = 2.0
+R = K.rotation_nb(0.1, -0.2, 0.3)
+out = (K.density(prm, 1.0), K.airframe(prm, 30.0, 1.0, 2.0, 0.1, 0.2, 0.3, 1.2, 0.4),
+       K.gear_loads(np.ones((4, 3)), prm, 0.5, R, 1.0, 2.0, 3.0, 0.1, 0.2, 0.3))
+kernels = (K.rotation_nb, K.density, K.airframe, K.gear_loads)
+print(repr(out), sum(sum(k.stats.cache_misses.values()) for k in kernels),
+      sum(sum(k.stats.cache_hits.values()) for k in kernels), sep="|")
+"""
+
+
+@compiled
+def test_processes_compiling_into_one_cache_at_once_agree_and_fill_it(tmp_path):
+    """Nodes start together: two processes compiling into the same empty cache at once both work
+    and agree, and a third process then loads the kernels from that cache, compiling nothing."""
+    import os
+    import subprocess
+    import sys
+
+    env = dict(os.environ, NUMBA_CACHE_DIR=str(tmp_path))
+    procs = [subprocess.Popen([sys.executable, "-c", _CACHE_SNIPPET], env=env, stdout=subprocess.PIPE,
+                              text=True) for _ in range(2)]
+    first = [p.communicate(timeout=120)[0].strip().split("|") for p in procs]
+    assert all(p.returncode == 0 for p in procs)
+    assert first[0][0] == first[1][0] and all(int(f[1]) > 0 for f in first)   # both compiled
+    third = subprocess.run([sys.executable, "-c", _CACHE_SNIPPET], env=env, stdout=subprocess.PIPE,
+                           text=True, timeout=120, check=True).stdout.strip().split("|")
+    assert third[0] == first[0][0] and third[1] == "0" and int(third[2]) == 4
