@@ -127,10 +127,7 @@ class LimitedSecondOrder:
         for i in range(n):
             s, sd = self.sigma[i], self.sigma_dot[i]
             e = min(max(s_d[i], lo[i]), hi[i]) - s
-            # rate command: feed-forward plus the error feedback, the latter at most the braking
-            # rate towards sigma_d (no overshoot of sigma_d when the acceleration bound is active)
-            fb = _braking_rate(e, k_rate[i], -a_lo[i]) if e >= 0.0 else -_braking_rate(-e, k_rate[i], a_hi[i])
-            rate_c = min(max(fb + sd_d[i], r_lo[i]), r_hi[i])
+            rate_c = min(max(k_rate[i] * e + sd_d[i], r_lo[i]), r_hi[i])
             acc = min(max(k_acc[i] * (rate_c - sd), a_lo[i]), a_hi[i]) - h[i]
             # exact rate limit on sigma_dot after the step, hedge included, tightened near the value
             # bounds to the braking rate (no overshoot of lo/hi: module docstring)

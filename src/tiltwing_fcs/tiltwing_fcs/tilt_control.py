@@ -39,10 +39,11 @@ Units: N, rad, s.
 from __future__ import annotations
 
 import math
+from bisect import bisect_left
 from dataclasses import dataclass
 
 
-@dataclass
+@dataclass(slots=True)
 class TiltOutput:
     """Tilt command (rad, both wings), pitch support (rad) and the unclipped demand iota_d (rad)."""
 
@@ -83,11 +84,11 @@ class TiltControl:
         v, d = self.sched_v, self.sched_d
         if v_x_mps <= v[0]:
             return d[0]
-        for i in range(1, len(v)):
-            if v_x_mps <= v[i]:
-                f = (v_x_mps - v[i - 1]) / (v[i] - v[i - 1])
-                return d[i - 1] + f * (d[i] - d[i - 1])
-        return d[-1]
+        i = bisect_left(v, v_x_mps)          # first i with v_x <= v[i]
+        if i == len(v):
+            return d[-1]
+        f = (v_x_mps - v[i - 1]) / (v[i] - v[i - 1])
+        return d[i - 1] + f * (d[i] - d[i - 1])
 
     def newton_tilt_step(self, e_x: float, e_z: float, bT_x: float, bT_z: float,
                          bd_x: float, bd_z: float, t_sum: float, t_sum_max: float,
@@ -143,9 +144,11 @@ class TiltControl:
         """Tilt command and pitch support for the x-z force error (e_x, e_z) in B (N), with the
         current total thrust t_sum and its maximum (N) and the forward speed v^C_x (m/s)."""
         d_pref = self.scheduled(v_x_mps) - delta_actual_rad
-        w_pref = self.w_sched * min(1.0, (v_x_mps / self.v_dir_full) ** 2)
+        r = v_x_mps / self.v_dir_full
+        w_pref = self.w_sched * min(1.0, r * r)
         d_newton = self.newton_tilt_step(e_x, e_z, bT_x, bT_z, bd_x, bd_z, t_sum, t_sum_max, d_pref, w_pref)
-        beta = min(max((self.v_dir_off - v_x_mps) / (self.v_dir_off - self.v_dir_full), 0.0), 1.0) ** 2
+        beta = min(max((self.v_dir_off - v_x_mps) / (self.v_dir_off - self.v_dir_full), 0.0), 1.0)
+        beta *= beta
         d_delta = d_newton
         if beta > 0.0:
             d_dir = self.direction_tilt_step(e_x, e_z, t_sum, delta_actual_rad)
