@@ -14,7 +14,17 @@ Unlimited and without feed-forward sigma_dot_d, the two loops multiply out to ex
 The desired value is clipped to [lo, hi] first (envelope bounds of tab:Vars). The hedge sigma_hdg is
 the part of the commanded acceleration the aircraft could not deliver in the last step (Johnson2000):
 subtracting it slows the reference down to what the plant can follow. The rate limit is then
-enforced exactly on sigma_dot_ref by limiting the step acceleration.
+enforced exactly on sigma_dot_ref by limiting the step acceleration, after the hedge.
+
+Envelope protection: clipping sigma_d is not enough to keep sigma_ref inside [lo, hi], since a
+reference moving at its rate limit needs rate^2 / (2 acc) to stop (5 m/s^2 at 5 m/s^3: 2.5 m/s
+past V_max). Near a bound the exact rate limit is therefore tightened to the braking rate
+b(d) = min(k d, sqrt(acc d)), d the distance to the bound, k = omega_0 / (2 zeta): the rate
+from which the reference still stops at the bound decelerating at acc / 2 (sqrt part) or
+exponentially (linear part, no acceleration spike at the bound). It holds for sigma_dot after the
+hedge and for the hedged rate of the velocity channels, so neither the feed-forward nor the hedge
+can push sigma_ref through a bound. The turn-coordination rate is limited so that the heading
+reference's total rate stays within the psi rate bound.
 
 Discretisation (step dt, acceleration held over the step): sigma_dot_{k+1} = sigma_dot_k + a_k dt,
 sigma_{k+1} = sigma_k + (sigma_dot_k + sigma_dot_{k+1}) dt / 2, so the outputs are mutually
