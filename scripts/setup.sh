@@ -113,15 +113,19 @@ if [[ "$(cat "$STAMPS/colcon" 2>/dev/null)" != "$want" || ! -f "$ROOT/install/se
 fi
 
 # ---------------------------------------------------------------- 4. compile the numba kernels
-# tiltwing_fdm.kernels caches its compiled code in src/tiltwing_fdm/tiltwing_fdm/__pycache__;
-# compiled again when the kernels or the installed packages changed, or the cache is gone.
+# tiltwing_fdm.kernels and tiltwing_fcs.allocation_kernels cache their compiled code in the
+# __pycache__ next to them; compiled again when a kernel file or the installed packages changed,
+# or a cache is gone.
 kdir="$ROOT/src/tiltwing_fdm/tiltwing_fdm"
-want=$(hash_of "$kdir/kernels.py")-$(cat "$STAMPS/pip")
-if [[ "$(cat "$STAMPS/numba" 2>/dev/null)" != "$want" ]] || ! compgen -G "$kdir/__pycache__/kernels.*.nbi" >/dev/null; then
-    say "compiling the flight-dynamics kernels (numba, first run: about 10-30 s)"
-    ( cd "$ROOT" && PYTHONPATH="$ROOT/src/tiltwing_fdm${PYTHONPATH:+:$PYTHONPATH}" \
-        "$VENV/bin/python" -c "import tiltwing_fdm.kernels as k; k.warm_up()" ) \
-        || die "compiling tiltwing_fdm.kernels failed (see the messages above)" \
+adir="$ROOT/src/tiltwing_fcs/tiltwing_fcs"
+want=$(hash_of "$kdir/kernels.py" "$adir/allocation_kernels.py")-$(cat "$STAMPS/pip")
+if [[ "$(cat "$STAMPS/numba" 2>/dev/null)" != "$want" ]] || ! compgen -G "$kdir/__pycache__/kernels.*.nbi" >/dev/null \
+        || ! compgen -G "$adir/__pycache__/allocation_kernels.*.nbi" >/dev/null; then
+    say "compiling the flight-dynamics and allocation kernels (numba, first run: about 10-30 s)"
+    ( cd "$ROOT" && PYTHONPATH="$ROOT/src/tiltwing_fdm:$ROOT/src/tiltwing_fcs${PYTHONPATH:+:$PYTHONPATH}" \
+        "$VENV/bin/python" -c "import tiltwing_fdm.kernels as k; k.warm_up()
+import tiltwing_fcs.allocation_kernels as a; a.warm_up()" ) \
+        || die "compiling the numba kernels failed (see the messages above)" \
                "NUMBA_DISABLE_JIT=1 runs the kernels as plain Python to debug them"
     echo "$want" > "$STAMPS/numba"
 fi

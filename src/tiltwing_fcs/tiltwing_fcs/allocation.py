@@ -42,6 +42,8 @@ import numpy as np
 import osqp
 import scipy.sparse as sp
 
+from .allocation_kernels import finish, prepare, warm_up
+
 SOLVER_SOLVED, SOLVER_FALLBACK, SOLVER_ERROR = 0, 1, 2   # tiltwing_msgs/ControllerStatus
 N_NU = 5
 
@@ -122,8 +124,8 @@ class Allocator:
         self._neg_wp2 = -self.wp2
         tol = 1e-6 * self.range
         self._lo_tol, self._hi_tol, self._tol = self.lo + tol, self.hi - tol, tol
-        self._w_n = np.empty(n)
-        self._w_m = np.empty(m)
+        self._blo, self._bhi = np.empty(n), np.empty(n)
+        warm_up()                          # compiled data preparation (allocation_kernels.py)
         self.solver = osqp.OSQP()
         self.solver.setup(P=sp.diags(self._p_diag, format="csc"), q=self._q, A=A, l=self._l,
                           u=self._u + 1.0, eps_abs=cfg.eps_abs, eps_rel=cfg.eps_rel,
@@ -147,48 +149,29 @@ class Allocator:
     def solve(self, B: np.ndarray, dnu: np.ndarray, u_lin: np.ndarray, u_prev: np.ndarray,
               u_pref: np.ndarray) -> AllocationResult:
         """Allocate dnu (5, N / N m) with effectiveness B (5 x n) around u_lin (n); see module.
-        The QP data are written in place into the arrays OSQP was set up with."""
-        D, n, lo = self.range, self.n, self.lo
-        l_, u_, q_, w_n = self._l, self._u, self._q, self._w_n
-        np.multiply(B.T, self._m_scale_t, out=self._a_mt)          # M = B diag(range) / nu_scale
-        c = l_[:N_NU]
-        np.subtract(lo, u_lin, out=w_n)
-        np.dot(B, w_n, out=self._w_m)
-        np.subtract(dnu, self._w_m, out=c)
-        c /= self.nu_scale                                         # c = (dnu - B (lo - u_lin)) / nu_scale
-        u_[:N_NU] = c
-        s_pref = np.subtract(u_pref, lo)
-        s_pref *= self._inv_range
-        np.multiply(self._neg_wp2, s_pref, out=q_[:n])
-        blo, bhi = self.bounds(u_prev)
-        sl, su = l_[N_NU:], u_[N_NU:]
-        np.subtract(blo, lo, out=sl)
-        sl *= self._inv_range
-        np.subtract(bhi, lo, out=su)
-        su *= self._inv_range
+        The QP data are written in place into the arrays OSQP was set up with (compiled,
+        allocation_kernels.prepare); the solution is read out by allocation_kernels.finish."""
+        lo, l_, u_ = self.lo, self._l, self._u
+        blo, bhi = self._blo, self._bhi
+        prepare(B, dnu, u_lin, u_prev, u_pref, lo, self.hi, self._inv_range, self.rate_step, self.nu_scale,
+                self._m_scale_t, self._neg_wp2, self._a_mt, l_, u_, self._q, blo, bhi)
         t0 = time.perf_counter()
         s, ok, text, iters = self._osqp()
         t_solve = time.perf_counter() - t0
         status = SOLVER_SOLVED
         if not ok or not math.isfinite(float(s.sum())):
             t0 = time.perf_counter()
-            s = np.clip(self.pseudo_inverse(self._a_mt.T, c, s_pref), sl, su)
+            sl, su = l_[N_NU:], u_[N_NU:]
+            s_pref = (u_pref - lo) * self._inv_range
+            s = np.clip(self.pseudo_inverse(self._a_mt.T, l_[:N_NU], s_pref), sl, su)
             t_solve += time.perf_counter() - t0
             status, text = SOLVER_FALLBACK, f"fallback (osqp: {text})"
             if not np.all(np.isfinite(s)):
-                s = np.clip((u_prev - lo) / D, sl, su)
+                s = np.clip((u_prev - lo) / self.range, sl, su)
                 status, text = SOLVER_ERROR, "no finite solution; last command held"
-        u = D * s
-        u += lo
-        np.minimum(np.maximum(u, blo, out=u), bhi, out=u)        # = clip, without its wrapper
-        np.subtract(u, u_lin, out=w_n)
-        dnu_ach = B @ w_n
-        r = np.subtract(dnu_ach, dnu, out=self._w_m)
-        r *= self.w_nu
-        at_pos = (u <= self._lo_tol) | (u >= self._hi_tol)
-        at_rate = ((u <= blo + self._tol) | (u >= bhi - self._tol)) & ~at_pos
-        return AllocationResult(u, dnu_ach, math.sqrt(float(r @ r)), status, text, iters,
-                                t_solve, at_pos, at_rate)
+        u, dnu_ach, at_pos, at_rate, r_norm = finish(
+            s, self.range, lo, blo, bhi, B, u_lin, dnu, self.w_nu, self._lo_tol, self._hi_tol, self._tol)
+        return AllocationResult(u, dnu_ach, r_norm, status, text, iters, t_solve, at_pos, at_rate)
 
     def _osqp(self) -> tuple[np.ndarray, bool, str, int]:
         """Hand the in-place QP data to OSQP, solve (warm start): (x[:n], solved, status, iterations).
