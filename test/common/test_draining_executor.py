@@ -61,6 +61,11 @@ def test_one_wake_up_takes_every_queued_message_in_receive_order(ros_node):
         b_vals = [deserialize_message(m, Float64).data for t, m, _ in got if t == "b"]
         assert a_vals == list(range(20)) and b_vals == [float(i) for i in range(20)]
         assert [m.data for m in only_msg] == list(range(20))
+        for i in range(5):
+            pub_a.publish(Int32(data=100 + i))
+        time.sleep(0.3)
+        assert ex.drain_pending() == 10                 # 5 raw with info + 5 decoded, no waiting
+        assert ex.drain_pending() == 0 and [m.data for m in only_msg[-5:]] == list(range(100, 105))
         end = time.monotonic() + 1.0
         while not ticks and time.monotonic() < end:
             ex.spin_once(timeout_sec=0.05)

@@ -10,7 +10,9 @@ receive-time order (message and info for a two-argument callback, the message al
 then runs the due timers. Services, clients, guard conditions and QoS-event handlers are not
 served: a node spun by it is created with ``start_parameter_services=False`` and says so.
 
-Driven like the EventsExecutor by :func:`tiltwing_common.ros.spin` (a loop of ``spin_once``).
+Driven like the EventsExecutor by :func:`tiltwing_common.ros.spin` (a loop of ``spin_once``);
+after a stop, :func:`tiltwing_common.ros.run_nodes` calls ``drain_pending`` once, so messages that
+had arrived before the signal are still handed over (and written) before the node closes.
 """
 from __future__ import annotations
 
@@ -62,8 +64,20 @@ class DrainingExecutor:
         ws.wait(-1 if timeout_sec is None else int(timeout_sec * 1e9))
         return set(ws.get_ready_entities("subscription")), set(ws.get_ready_entities("timer"))
 
-    def spin_once(self, timeout_sec: float | None = None) -> None:
-        """One wake-up: take every queued message of the ready subscriptions, then due timers."""
+    def drain_pending(self, max_rounds: int = 1000) -> int:
+        """Take what is still queued, without waiting (at shutdown: nothing received is lost);
+        the number of messages handed over."""
+        total = 0
+        for _ in range(max_rounds):
+            n = self.spin_once(timeout_sec=0.0)
+            total += n
+            if n == 0:
+                return total
+        return total
+
+    def spin_once(self, timeout_sec: float | None = None) -> int:
+        """One wake-up: take every queued message of the ready subscriptions, then due timers;
+        the number of messages handed over."""
         from rclpy.executors import ExternalShutdownException
         from rclpy.subscription import Subscription
 
@@ -73,7 +87,7 @@ class DrainingExecutor:
             import time
 
             time.sleep(timeout_sec or 0.0)
-            return
+            return 0
         subs_ready, timers_ready = self._wait(subs, timers, timeout_sec)
         if not self._context.ok():
             raise ExternalShutdownException()
@@ -97,3 +111,4 @@ class DrainingExecutor:
             if tmr.handle.pointer in timers_ready and tmr.handle.is_timer_ready():
                 tmr.handle.call_timer()
                 tmr.callback()
+        return len(batch)

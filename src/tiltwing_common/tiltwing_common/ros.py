@@ -181,6 +181,9 @@ def run_nodes(makers: Sequence[Callable[[], Any]], argv: Sequence[str] | None = 
         for node in nodes:
             ex.add_node(node)
         spin(ex, kind, stop)
+        drain = getattr(ex, "drain_pending", None)
+        if drain is not None and rclpy.ok():
+            drain()                 # what arrived before the stop is still handed over
     except (KeyboardInterrupt, ExternalShutdownException):
         pass
     except ParamError as exc:

@@ -81,7 +81,8 @@ def graph_specs(opts, params_dir: Path, run_dir: Path) -> list[NodeSpec]:
     if not opts.no_record:
         specs.append(NodeSpec("recorder", "tiltwing_tools", "recorder",
                               args=["--output", str(run_dir / "bag.mcap"),
-                                    "--params-files", *[str(p) for p in sorted(params_dir.glob("*.yaml"))]]))
+                                    "--params-files", *[str(p) for p in sorted(params_dir.glob("*.yaml"))]],
+                              ros_args=["-p", "nice:=10"]))   # the nodes of the loop get the CPU first
     pilot_args = sim + ["-p", f"rate_hz:={rate}"]
     # the stick steps once per state, as in the in-process chain, and the command filter waits for
     # the stick sample of each state: in lockstep up to 0.1 s (deterministic input), in real time

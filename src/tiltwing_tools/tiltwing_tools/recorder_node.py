@@ -34,6 +34,9 @@ SCHEMA = Schema("recorder", [
     Param("flush_period_s", 0.2, 0.01, 60.0, "s", "flush+fsync period (data safe after SIGKILL)"),
     Param("discovery_period_s", 0.5, 0.05, 60.0, "s", "how often the graph is polled for topics"),
     Param("qos_depth", 1000, 1, 1_000_000, "", "keep-last depth of every subscription"),
+    Param("nice", 0, 0, 19, "", "niceness added to the recorder's process at start: with a higher "
+          "value the graph's nodes get the CPU first and the recorder catches up from its queues "
+          "(tiltwing launch uses 10)"),
 ])
 
 
@@ -61,6 +64,8 @@ class RecorderNode(Node):
         argv = sys.argv if argv is None else argv
         self.p = declare_and_validate(self, SCHEMA, argv)
         self.p.update(overrides or {})
+        if self.p["nice"]:
+            os.nice(int(self.p["nice"]))
         path = resolve_output(self.p["output"])
         try:
             self.writer = BagWriter(path, self.p["compression"], self.p["chunk_size"],
