@@ -1,9 +1,10 @@
 """Real-time factor of the whole piloted graph, measured side by side in one run.
 
-Rows: the in-process chain (tiltwing_tools.sim_chain, no DDS), the multi-process lockstep graph
+Rows: the in-process chain (tiltwing_tools.sim_chain, no DDS), the messaging floor of a lockstep
+step (bench/dds_ring.py: 4 processes relaying one message, no work), the multi-process lockstep graph
 (tiltwing launch, recorder on) at 100 Hz, the same graph in one process (--single-process) and
 with every node on rclpy's SingleThreadedExecutor (TILTWING_EXECUTOR=single, the old default), and the graph in real-time mode at 200 Hz with its
-sim-time lag behind wall time and step-period spread next to a plain Python sleep loop measured in
+sim-time lag behind wall time (from the fdm's send times of /fdm/state) and step-period spread next to a plain Python sleep loop measured in
 the same run (the machine stalls now and then; judge the spread against that loop), for the
 multi-process and the single-process graph. In real-time mode it also measures stick-to-actuator latency: wall time from each /pilot/stick message's arrival
 in this process to the next /fcs/actuator_command's arrival (both received here).
@@ -46,11 +47,13 @@ def launch(mode: str, rate_hz: float, sim_s: float, out: Path, *extra: str, exec
     return out / "bag.mcap"
 
 
-def state_times(bag: Path) -> tuple[np.ndarray, np.ndarray]:
-    """(sim stamp, wall receive time) of every /fdm/state in a bag, s."""
+def state_times(bag: Path, when: str = "log") -> tuple[np.ndarray, np.ndarray]:
+    """(sim stamp, wall time) of every /fdm/state in a bag, s: the recorder's receive time
+    (when='log') or the fdm's send time (when='publish', the DDS source timestamp)."""
     from mcap_ros2.reader import read_ros2_messages
 
-    rows = [(m.ros_msg.header.stamp.sec + 1e-9 * m.ros_msg.header.stamp.nanosec, m.log_time_ns * 1e-9)
+    rows = [(m.ros_msg.header.stamp.sec + 1e-9 * m.ros_msg.header.stamp.nanosec,
+             (m.log_time_ns if when == "log" else m.publish_time_ns) * 1e-9)
             for m in read_ros2_messages(str(bag), topics=["/fdm/state"])]
     a = np.array(sorted(set(rows)))
     return a[:, 0], a[:, 1]
@@ -63,7 +66,9 @@ def graph_rtf(bag: Path) -> float:
 
 
 def pacing(bag: Path) -> dict:
-    sim, wall = state_times(bag)
+    """Sim time against the wall time at which the fdm sent each state (its pacing, without the
+    recorder's own delays): mean and max lag behind wall time, step-period spread."""
+    sim, wall = state_times(bag, "publish")
     sim, wall = sim[sim > 0.0], wall[sim > 0.0]
     lag = (wall - wall[0]) - (sim - sim[0])
     period = np.diff(wall)
@@ -109,6 +114,9 @@ def main() -> int:
     os.environ.setdefault("ROS_DOMAIN_ID", str(150 + os.getpid() % 50))
     tmp = Path(tempfile.mkdtemp(prefix="bench_graph_"))
     print(f"machine: {os.cpu_count()} cores, load {os.getloadavg()[0]:.2f}; output in {tmp}")
+    from dds_ring import ring_round_us
+
+    ring_wall_us, _ = ring_round_us(4)
     rtf_in = in_process(opts.sim_seconds)
     rtf_graph = graph_rtf(launch("lockstep", 100.0, opts.sim_seconds, tmp / "lockstep"))
     rtf_single = graph_rtf(launch("lockstep", 100.0, opts.sim_seconds, tmp / "single", "--single-process"))
@@ -124,6 +132,9 @@ def main() -> int:
     print("\n| row | real-time factor | ratio to in-process |")
     print("|---|---|---|")
     print(f"| in-process chain, 100 Hz | {rtf_in:.1f}x | 1.00 |")
+    print(f"| messaging floor: 4-process relay ring, no work ({ring_wall_us:.0f} us per round; "
+          f"bench/dds_ring.py), as a 4-hop lockstep step at 100 Hz | {1e6 / (100.0 * ring_wall_us):.1f}x | "
+          f"{1e6 / (100.0 * ring_wall_us) / rtf_in:.2f} |")
     print(f"| multi-process lockstep graph, 100 Hz, recording | {rtf_graph:.1f}x | {rtf_graph / rtf_in:.2f} |")
     print(f"| single-process lockstep graph (one EventsExecutor), 100 Hz, recording | {rtf_single:.1f}x | "
           f"{rtf_single / rtf_in:.2f} |")

@@ -4,7 +4,7 @@ Sub /fcs/actuator_command (tiltwing_msgs/ActuatorCommand). Pub /fdm/state (Aircr
 /clock at every step, /fdm/odom (nav_msgs/Odometry) and /tf (if tf2_msgs is importable) every
 rate_hz/odom_rate_hz steps (odom_rate_hz 0: every step).
 mode 'realtime': a steady wall-clock timer at rate_hz; each tick steps until simulation time has
-caught up with the wall time since the first step (at most MAX_CATCH_UP_S per tick; behind by more
+caught up with the wall time since the first step, less half a step (at most MAX_CATCH_UP_S per tick; behind by more
 than REANCHOR_S, the node warns and restarts the pacing from now). mode 'lockstep': step when the command for
 the last published state seq arrives, or after lockstep_timeout_s with the last valid command;
 until the first command, state 0 is republished every 0.5 s. With lockstep_wait_for, the first
@@ -107,12 +107,15 @@ class FdmNode(Node):
         """realtime: step until simulation time has caught up with wall time (module docstring)."""
         now, dt = time.monotonic(), self.core.dt_s
         if self._t0_wall is None:
-            self._t0_wall = now - self.core.seq * dt
+            # anchored half a step before the current state: each tick of this timer (period dt)
+            # then falls mid-step, so timer jitter below dt/2 never turns one step into 0 or 2;
+            # simulation time trails wall time by dt/2 plus the tick's lateness
+            self._t0_wall = now - (self.core.seq + 0.5) * dt
         behind = int((now - self._t0_wall) / dt) - self.core.seq
         if behind * dt > REANCHOR_S:
             self.get_logger().warn(f"simulation time {behind * dt:.2f} s behind wall time: "
                                    "pacing restarts from now", throttle_duration_sec=5.0)
-            self._t0_wall, behind = now - self.core.seq * dt, 1
+            self._t0_wall, behind = now - (self.core.seq + 0.5) * dt, 1
         for _ in range(min(behind, max(1, int(MAX_CATCH_UP_S / dt)))):
             self.do_step()
 

@@ -210,6 +210,7 @@ def run(opts, progress=None) -> LaunchResult:
             if spec.name == "recorder":
                 time.sleep(0.5)
         _wait_up(node, procs, specs, opts.startup_timeout)
+        os.nice(10)      # this process only watches progress: the loop's nodes get the CPU first
         print(f"[launch] graph up after {time.monotonic() - t_wall0:.1f} s: "
               + ", ".join(f"{s.name} (pid {procs[_role(s)].proc.pid})" for s in specs), flush=True)
         next_report = 0.0
