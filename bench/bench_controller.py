@@ -37,6 +37,7 @@ def stats(t_s) -> str:
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("--seconds", type=float, default=30.0, help="simulated time per run, s")
+    ap.add_argument("--repeat", type=int, default=3, help="closed-loop runs per row (median reported)")
     a = ap.parse_args(argv)
     veh = load_vehicle()
     dt = 0.01
@@ -93,10 +94,14 @@ def main(argv=None) -> int:
     # closed-loop real-time factor, same scenario
     print(f"{'closed loop (run_closed_loop)':44s} {'wall s':>9s} {'x real time':>11s}")
     for log in (False, True):
-        t0 = time.perf_counter()
-        run_closed_loop(commander, a.seconds, vehicle=veh, reset=reset, log=log)
-        wall = time.perf_counter() - t0
-        print(f"{'log=' + str(log):44s} {wall:9.2f} {a.seconds / wall:11.1f}")
+        walls = []
+        for _ in range(a.repeat):       # the machine is shared: report the median of the repeats
+            t0 = time.perf_counter()
+            run_closed_loop(commander, a.seconds, vehicle=veh, reset=reset, log=log)
+            walls.append(time.perf_counter() - t0)
+        wall = float(np.median(walls))
+        print(f"{'log=' + str(log) + f' (median of {a.repeat}; best {a.seconds / min(walls):.1f}x)':44s} "
+              f"{wall:9.2f} {a.seconds / wall:11.1f}")
     t0 = time.perf_counter()
     model.reset(**reset)
     for _ in range(int(round(a.seconds / dt))):
