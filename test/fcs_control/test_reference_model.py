@@ -237,3 +237,24 @@ def test_heading_reference_rate_with_turn_coordination_stays_in_its_bound():
     assert max(np.abs(rates)) <= r_max + 1e-12
     assert rates[-1] == pytest.approx(r_max, rel=1e-9)
     assert (psi[-1] - psi[-2]) / dt <= r_max + 1e-5      # trapezoidal step of the model part
+
+
+def test_roll_reference_is_bounded_to_the_bank_of_the_fastest_coordinated_turn():
+    """At 20 m/s (coordination fully on) a 14.5 deg/s turn needs atan(14.5 deg/s 20 m/s / g) =
+    27.3 deg of bank: a 40 deg roll command gives a roll reference of at most that, and its
+    coordinated rate stays at the psi rate bound; in hover (5 m/s, no coordination) the 45 deg bound
+    of tab:Vars holds."""
+    dt, d2r = 0.01, math.pi / 180.0
+    big = dict(lo=-BIG, hi=BIG, rate_lo=-BIG, rate_hi=BIG, acc_lo=-BIG, acc_hi=BIG)
+    r_max = 14.5 * d2r
+    att = np.array([45 * d2r, 15 * d2r, BIG])
+    ang = dict(omega_rad_s=[2.5, 2.0, 1.5], zeta=[0.9] * 3, lo=-att, hi=att, rate_lo=[-BIG, -BIG, -r_max],
+               rate_hi=[BIG, BIG, r_max], acc_lo=-BIG, acc_hi=BIG)
+    for v, want in ((20.0, math.atan(r_max * 20.0 / G_MPS2)), (5.0, 45 * d2r)):
+        ref = InnerReference(dt, dict(omega_rad_s=[1.0] * 3, zeta=[1.0] * 3, **big), ang, 10.0, 20.0)
+        ref.reset([v, 0.0, 0.0], [0.0, 0.0, 0.0])
+        assert ref.coordinated_roll_bound(v) == pytest.approx(want, rel=1e-12)
+        phis = [ref.step([v, 0, 0], np.zeros(3), [60 * d2r, 0.0, 0.0], np.zeros(3), np.zeros(6))[1].sigma[0]
+                for _ in range(1000)]
+        assert max(phis) <= want + 1e-12
+        assert phis[-1] == pytest.approx(want, abs=1e-3)

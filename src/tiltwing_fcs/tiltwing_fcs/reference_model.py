@@ -23,8 +23,9 @@ b(d) = min(k d, sqrt(acc d)), d the distance to the bound, k = omega_0 / (2 zeta
 from which the reference still stops at the bound decelerating at acc / 2 (sqrt part) or
 exponentially (linear part, no acceleration spike at the bound). It holds for sigma_dot after the
 hedge and for the hedged rate of the velocity channels, so neither the feed-forward nor the hedge
-can push sigma_ref through a bound. The turn-coordination rate is limited so that the heading
-reference's total rate stays within the psi rate bound.
+can push sigma_ref through a bound. The roll reference's bound is narrowed to the bank whose
+coordinated turn rate is the psi rate bound (where coordination is faded in), and the
+turn-coordination rate is limited so that the heading reference's total rate stays within it.
 
 Discretisation (step dt, acceleration held over the step): sigma_dot_{k+1} = sigma_dot_k + a_k dt,
 sigma_{k+1} = sigma_k + (sigma_dot_k + sigma_dot_{k+1}) dt / 2, so the outputs are mutually
@@ -196,6 +197,17 @@ class InnerReference:
         self.coord_v_min = coord_v_min_mps
         self.coord_v_full = coord_v_full_mps
         self.psi_coord = 0.0
+        self.phi_lo, self.phi_hi = self.ang.lo[0], self.ang.hi[0]   # configured roll bounds
+
+    def coordinated_roll_bound(self, v_x_ref_mps: float) -> float:
+        """Largest |phi_ref| (rad) whose coordinated turn rate (coordination_rate) stays within the
+        psi rate bound at v^C_x,ref (m/s): atan(psi_dot_max max(v, v_min) / (g w)), w the fade
+        weight; the configured roll bound where there is no turn coordination (hover)."""
+        w = min(max((v_x_ref_mps - self.coord_v_min) / max(self.coord_v_full - self.coord_v_min, 1e-9), 0.0), 1.0)
+        full = max(-self.phi_lo, self.phi_hi)
+        if w == 0.0:
+            return full
+        return min(full, math.atan(self.ang.rate_hi[2] * max(v_x_ref_mps, self.coord_v_min) / (G_MPS2 * w)))
 
     def reset(self, v_c_mps, euler_rad) -> None:
         """Start at the aircraft's current v^C and Euler angles, at rest (no coordination offset)."""
@@ -211,6 +223,10 @@ class InnerReference:
         psi_model = self.ang.sigma[2]
         e_d = _floats(euler_d, 3)
         e_d[2] = psi_model + wrap_pi(e_d[2] - psi_model)
+        # roll within the bank whose coordinated turn the psi rate bound allows (a value bound of the
+        # roll reference, so it brakes onto it; measured: 33 deg at 21 m/s coordinated to 17 deg/s)
+        b = self.coordinated_roll_bound(v_s[0])
+        self.ang.lo[0], self.ang.hi[0] = max(self.phi_lo, -b), min(self.phi_hi, b)
         a_s, a_sd, a_sdd = self.ang.step_lists(e_d, euler_dot_d, h[3:])
         rate = coordination_rate(a_s[0], v_s[0], self.coord_v_min, self.coord_v_full)
         # the heading reference's rate (model plus coordination) stays within the psi rate bound
