@@ -74,8 +74,12 @@ def test_controller_and_fdm_nodes_hold_commanded_hover(ros_proc, ros_node, param
     assert k0 < 90
     vehicle = load_vehicle(params_dir / "aircraft.yaml")
     tr = trim_hover(vehicle)
+    from tiltwing_common.params import load_params_file
+    from tiltwing_fcs.controller import CONTROLLER_SCHEMA
+
+    ctl_params = load_params_file(params_dir / "controller.yaml", CONTROLLER_SCHEMA)   # as the node
     log = run_closed_loop(lambda t, y: hover_command(t), (k0 + N_STEPS) * 0.01, vehicle=vehicle,
-                          reset=dict(r_n_m=(0.0, 0.0, -50.0), u=tr.u))
+                          reset=dict(r_n_m=(0.0, 0.0, -50.0), u=tr.u), controller_params=ctl_params)
     for k in (k0 + 50, k0 + N_STEPS - 1):
         assert log["y.seq"][k] == k
         np.testing.assert_allclose(states[k].r_n_m, log["y.r_n_m"][k], atol=1e-4)
