@@ -20,9 +20,13 @@ callback and then blocks, deaf to SIGINT/SIGTERM, so the events executor is driv
 ``spin_once(timeout_sec=0.1)``. Under that executor a SIGINT/SIGTERM only sets a flag that the
 loop checks between callbacks (a KeyboardInterrupt inside a callback would be logged as a FATAL
 callback exception); a second signal interrupts at once.
+
+``TILTWING_PROFILE_DIR=<dir>`` profiles every node process's callbacks with cProfile and writes
+``<dir>/<node>-<pid>.prof`` when it stops (``tiltwing launch`` passes the environment on).
 """
 from __future__ import annotations
 
+import contextlib
 import os
 import sys
 from typing import Any, Callable, Sequence
@@ -180,7 +184,8 @@ def run_nodes(makers: Sequence[Callable[[], Any]], argv: Sequence[str] | None = 
         ex = executor_factory() if executor_factory is not None else make_executor(kind)
         for node in nodes:
             ex.add_node(node)
-        spin(ex, kind, stop)
+        with _profiled(nodes):
+            spin(ex, kind, stop)
         drain = getattr(ex, "drain_pending", None)
         if drain is not None and rclpy.ok():
             drain()                 # what arrived before the stop is still handed over
@@ -202,6 +207,32 @@ def run_nodes(makers: Sequence[Callable[[], Any]], argv: Sequence[str] | None = 
             node.destroy_node()
         rclpy.try_shutdown()
     return status
+
+
+PROFILE_ENV = "TILTWING_PROFILE_DIR"
+
+
+@contextlib.contextmanager
+def _profiled(nodes):
+    """With $TILTWING_PROFILE_DIR set, profile the spinning (every callback; cProfile) and write
+    <dir>/<node names>-<pid>.prof at the stop, for ``python -m pstats`` or snakeviz."""
+    out_dir = os.environ.get(PROFILE_ENV, "").strip()
+    if not out_dir:
+        yield
+        return
+    import cProfile
+
+    prof = cProfile.Profile()
+    prof.enable()
+    try:
+        yield
+    finally:
+        prof.disable()
+        os.makedirs(out_dir, exist_ok=True)
+        names = "+".join(n.get_name() for n in nodes) or "process"
+        path = os.path.join(out_dir, f"{names}-{os.getpid()}.prof")
+        prof.dump_stats(path)
+        print(f"profile of {names} written to {path}", file=sys.stderr, flush=True)
 
 
 def request_exit(node, status: int = 0) -> None:
