@@ -90,8 +90,8 @@ def test_no_stick_sequence_leaves_the_envelope(start, seq, trims, chain_params, 
         property_tally["by_start"][start] = (ran + 1, failed + bool(problems))
         property_tally["ran"] += 1
         property_tally["failed"] += bool(problems)
-        if problems:
-            property_tally.setdefault("failures", []).append(text)
+        if problems:      # with the sequence as Python (Piece(...)) so that it can be flown again
+            property_tally.setdefault("failures", []).append(f"{text}\n    sequence: {seq!r}")
     if not SURVEY:
         assert not problems, text
 
