@@ -132,28 +132,49 @@ class LimitedSecondOrder:
         n, dt = self.n, self.dt
         s_d, sd_d = _floats(sigma_d, n), _floats(sigma_dot_d, n)
         h, hr = _floats(hedge, n), _floats(hedge_rate, n)
-        lo, hi, r_lo, r_hi, a_lo, a_hi = self.lo, self.hi, self.rate_lo, self.rate_hi, self.acc_lo, self.acc_hi
-        k_rate, k_acc = self._k_rate, self._k_acc
         s_out, sd_out, acc_out, s_new, sd_new = [], [], [], [], []
-        for i in range(n):
-            s, sd = self.sigma[i], self.sigma_dot[i]
-            e = min(max(s_d[i], lo[i]), hi[i]) - s
-            rate_c = min(max(k_rate[i] * e + sd_d[i], r_lo[i]), r_hi[i])
-            acc = min(max(k_acc[i] * (rate_c - sd), a_lo[i]), a_hi[i]) - h[i]
+        sqrt = math.sqrt
+        # per channel; clip(x, a, b) written as two comparisons (min/max calls cost ~0.15 us each)
+        for s, sd, sdi, sddi, hi_, hri, lo, hi, r_lo, r_hi, a_lo, a_hi, kr, ka in zip(
+                self.sigma, self.sigma_dot, s_d, sd_d, h, hr, self.lo, self.hi, self.rate_lo,
+                self.rate_hi, self.acc_lo, self.acc_hi, self._k_rate, self._k_acc):
+            x = lo if sdi < lo else sdi
+            e = (hi if x > hi else x) - s
+            x = kr * e + sddi
+            x = r_lo if x < r_lo else x
+            rate_c = r_hi if x > r_hi else x
+            x = ka * (rate_c - sd)
+            x = a_lo if x < a_lo else x
+            acc = (a_hi if x > a_hi else x) - hi_
             # exact rate limit on sigma_dot after the step, hedge included, tightened near the value
-            # bounds to the braking rate (no overshoot of lo/hi: module docstring)
+            # bounds to the braking rate b(d) (_braking_rate; no overshoot of lo/hi: module docstring)
             s_pred = s + sd * dt
-            up = min(max(_braking_rate(hi[i] - s_pred, k_rate[i], -a_lo[i]), r_lo[i]), r_hi[i])
-            dn = max(min(-_braking_rate(s_pred - lo[i], k_rate[i], a_hi[i]), r_hi[i]), r_lo[i])
-            acc = min(max(acc, (dn - sd) / dt), (up - sd) / dt)
+            d = hi - s_pred
+            up = kr * d if d <= 0.0 else min(kr * d, sqrt(-a_lo * d))
+            up = r_lo if up < r_lo else (r_hi if up > r_hi else up)
+            d = s_pred - lo
+            dn = -(kr * d if d <= 0.0 else min(kr * d, sqrt(a_hi * d)))
+            dn = r_hi if dn > r_hi else (r_lo if dn < r_lo else dn)
+            x = (dn - sd) / dt
+            acc = x if acc < x else acc
+            x = (up - sd) / dt
+            acc = x if acc > x else acc
             sd_next = sd + acc * dt
             # the hedged rate obeys the same bounds (the reference never outruns tab:Vars)
-            up = min(max(_braking_rate(hi[i] - s, k_rate[i], -a_lo[i]), r_lo[i]), r_hi[i])
-            dn = max(min(-_braking_rate(s - lo[i], k_rate[i], a_hi[i]), r_hi[i]), r_lo[i])
+            d = hi - s
+            up = kr * d if d <= 0.0 else min(kr * d, sqrt(-a_lo * d))
+            up = r_lo if up < r_lo else (r_hi if up > r_hi else up)
+            d = s - lo
+            dn = -(kr * d if d <= 0.0 else min(kr * d, sqrt(a_hi * d)))
+            dn = r_hi if dn > r_hi else (r_lo if dn < r_lo else dn)
+            x = sd - hri
+            x = dn if x < dn else x
+            sd_out.append(up if x > up else x)
+            x = 0.5 * (sd + sd_next) - hri
+            x = dn if x < dn else x
+            s_new.append(s + (up if x > up else x) * dt)
             s_out.append(s)
-            sd_out.append(min(max(sd - hr[i], dn), up))
             acc_out.append(acc)
-            s_new.append(s + min(max(0.5 * (sd + sd_next) - hr[i], dn), up) * dt)
             sd_new.append(sd_next)
         self.sigma, self.sigma_dot = s_new, sd_new
         return s_out, sd_out, acc_out
