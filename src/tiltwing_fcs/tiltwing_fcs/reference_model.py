@@ -110,12 +110,17 @@ class LimitedSecondOrder:
         self.sigma_dot = [0.0] * n
 
     def reset(self, sigma, sigma_dot=None) -> None:
-        """Start at sigma (clipped to the value bounds) with rate sigma_dot (default 0, clipped)."""
+        """Start at sigma (clipped to the value bounds) with rate sigma_dot (default 0, clipped to
+        the rate bounds and to the braking rate towards the value bounds)."""
         n = self.n
         s = _floats(sigma, n)
         sd = [0.0] * n if sigma_dot is None else _floats(sigma_dot, n)
         self.sigma = [min(max(s[i], self.lo[i]), self.hi[i]) for i in range(n)]
-        self.sigma_dot = [min(max(sd[i], self.rate_lo[i]), self.rate_hi[i]) for i in range(n)]
+        self.sigma_dot = []
+        for i in range(n):
+            up = _braking_rate(self.hi[i] - self.sigma[i], self._k_rate[i], -self.acc_lo[i])
+            dn = -_braking_rate(self.sigma[i] - self.lo[i], self._k_rate[i], self.acc_hi[i])
+            self.sigma_dot.append(min(max(sd[i], self.rate_lo[i], dn), self.rate_hi[i], up))
 
     def step(self, sigma_d, sigma_dot_d=0.0, hedge=0.0, hedge_rate=0.0) -> RefOutput:
         """Outputs at the current step for desired sigma_d (with feed-forward sigma_dot_d) and the
