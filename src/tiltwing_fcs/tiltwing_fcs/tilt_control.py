@@ -22,11 +22,7 @@ then sees thrust and tilt acting along one line and cannot find the corridor), t
 blended smoothly (weight beta = ((v_direction_off - v^C_x) / (v_direction_off - v_direction_full))^2
 clipped to [0, 1], so that it is small where the wing carries the aircraft) into the global direction
 law: point the thrust line along the propulsive share f_p = f_des - f_aero = e + T_sum x_W(delta),
-d_delta = atan2(-f_p,z, f_p,x) - delta, weighted by what the nearest attainable thrust direction
-can deliver of f_p (zero when f_p points away from every direction in the tilt range, e.g.
-downwards while the wing lifts more than wanted: the angle sits at the far side of the range there
-and swung between its ends, +-30 deg per step, before). Both are feedback from the desired force
-direction.
+d_delta = atan2(-f_p,z, f_p,x) - delta. Both are feedback from the desired force direction.
 The tilt command is iota_d clipped to the 0..90 deg range and rate limited per step. Whatever the
 tilt cannot deliver (range end, rate limit) is handed to pitch (pitch-supported tilting, PCH-like):
     theta_support = k_ps clip(iota_d - delta_cmd, -theta_support_max, theta_support_max),
@@ -117,26 +113,17 @@ class TiltControl:
 
     def direction_tilt_step(self, e_x: float, e_z: float, t_sum: float, delta: float) -> float:
         """d_delta (rad) that points the thrust line along the propulsive share of the desired
-        force f_p = f_des - f_aero = e + T_sum x_W(delta), x_W(delta) = (cos delta, -sin delta) in B.
-
-        The thrust line can point from forward (lo) to up (hi), the pitch support extends that by
-        its bound, so the direction angle is taken in [lo + hi/2 - pi, lo + hi/2 + pi) (the cut lies
-        opposite the attainable range; for 0..90 deg: [-135, 225) deg). The step is weighted by the
-        part of f_p that the nearest attainable direction x_W(clip(angle, lo, hi)) can deliver,
-        max(0, f_p . x_W) / (0.1 f_ref), at most 1: it fades out without a force (on the gear) and
-        where f_p points away from every thrust direction (a wing lifting more than wanted while
-        decelerating: f_p downwards), instead of swinging between the two ends of the range."""
+        force f_p = f_des - f_aero = e + T_sum x_W(delta); angles in [-pi/2, 3 pi/2). The step fades
+        out as |f_p| falls below 0.1 f_ref (no direction without a force, e.g. on the gear).
+        Known defect: f_p pointing straight down (the wing lifting more than wanted at idle thrust,
+        decelerating through 35-38 m/s) sits on the cut at -pi/2, and the step swings between the
+        two clipped ends, +-step_max, from one step to the next."""
         fx = e_x + t_sum * math.cos(delta)
         fz = e_z - t_sum * math.sin(delta)
         ang = math.atan2(-fz, fx)
-        centre = 0.5 * (self.lo + self.hi)
-        if ang < centre - math.pi:
+        if ang < -0.5 * math.pi:
             ang += 2.0 * math.pi
-        elif ang >= centre + math.pi:
-            ang -= 2.0 * math.pi
-        near = min(max(ang, self.lo), self.hi)
-        useful = fx * math.cos(near) - fz * math.sin(near)
-        return (ang - delta) * min(1.0, max(useful, 0.0) / (0.1 * self.f_ref))
+        return (ang - delta) * min(1.0, math.hypot(fx, fz) / (0.1 * self.f_ref))
 
     def step(self, e_x: float, e_z: float, bT_x: float, bT_z: float, bd_x: float, bd_z: float,
              t_sum: float, t_sum_max: float, delta_actual_rad: float, theta_rad: float,
