@@ -83,6 +83,9 @@ class CommandFilterNode(Node):
 
     def on_wait_timer(self) -> None:
         if self.pending is not None and time.monotonic() - self.pending[2] > self.wait_s:
+            self.get_logger().warn(f"no stick sample for the state at {_ns(self.pending[0]) * 1e-9:.2f} s "
+                                   f"within {self.wait_s:g} s: using the latest (the run is no longer "
+                                   "repeatable)", throttle_duration_sec=WARN_PERIOD_S)
             self.answer(*self.pending[:2])
 
     def answer(self, stamp, outputs) -> None:

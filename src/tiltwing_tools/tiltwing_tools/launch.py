@@ -85,10 +85,16 @@ def graph_specs(opts, params_dir: Path, run_dir: Path) -> list[NodeSpec]:
                               ros_args=["-p", "nice:=10"]))   # the nodes of the loop get the CPU first
     pilot_args = sim + ["-p", f"rate_hz:={rate}"]
     # the stick steps once per state, as in the in-process chain, and the command filter waits for
-    # the stick sample of each state: in lockstep up to 0.1 s (deterministic input), in real time
-    # up to half a step (the sample reaches the controller at once: low stick-to-actuator latency)
+    # the stick sample of each state: in lockstep up to 0.5 s and the controller for the command up
+    # to 0.7 s, both inside the fdm's lockstep_timeout_s (1 s): the machine stalls for 50-140 ms
+    # now and then, and a run stays deterministic through such stalls (0.1 s let a stalled stick
+    # sample go by); in real time the filter waits up to half a step (the sample reaches the
+    # controller at once: low stick-to-actuator latency) and the controller its command_wait_s
     stick_args = sim + ["-p", f"backend:={opts.stick}", "-p", f"rate_hz:={rate}", "-p", "trigger:=state"]
-    stick_wait_s = 0.1 if opts.mode == "lockstep" else 0.5 / opts.rate_hz
+    stick_wait_s = 0.5 if opts.mode == "lockstep" else 0.5 / opts.rate_hz
+    controller_args = sim + ["-p", f"rate_hz:={rate}"]
+    if opts.mode == "lockstep":
+        controller_args += ["-p", "command_wait_s:=0.7"]
     if opts.pilot == "scripted":
         mission = opts.mission or params_dir / "missions" / "paper_mission.yaml"
         pilot_args += ["-p", f"script_path:={Path(mission).resolve()}", "-p", "exit_when_done:=true"]
@@ -104,7 +110,7 @@ def graph_specs(opts, params_dir: Path, run_dir: Path) -> list[NodeSpec]:
         NodeSpec("command_filter", "tiltwing_fcs", "command_filter", [params_dir / "command_filter.yaml"],
                  sim + ["-p", f"stick_wait_s:={stick_wait_s:g}"]),
         NodeSpec("controller", "tiltwing_fcs", "controller", [params_dir / "controller.yaml"],
-                 sim + ["-p", f"rate_hz:={rate}"]),
+                 controller_args),
         NodeSpec("fdm", "tiltwing_fdm", "fdm", [params_dir / "aircraft.yaml"], fdm_args),
     ]
     return specs
