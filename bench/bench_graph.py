@@ -72,7 +72,8 @@ def pacing(bag: Path) -> dict:
     sim, wall = sim[sim > 0.0], wall[sim > 0.0]
     lag = (wall - wall[0]) - (sim - sim[0])
     period = np.diff(wall)
-    return {"lag_mean_ms": 1e3 * float(np.mean(lag - lag.min())), "lag_max_ms": 1e3 * float(np.ptp(lag)),
+    return {"span_s": float(sim[-1] - sim[0]),
+            "lag_mean_ms": 1e3 * float(np.mean(lag - lag.min())), "lag_max_ms": 1e3 * float(np.ptp(lag)),
             "period_std_ms": 1e3 * float(np.std(period)), "period_p99_ms": 1e3 * float(np.percentile(period, 99)),
             "period_max_ms": 1e3 * float(period.max())}
 
@@ -122,9 +123,11 @@ def main() -> int:
     rtf_single = graph_rtf(launch("lockstep", 100.0, opts.sim_seconds, tmp / "single", "--single-process"))
     rtf_ste = None if opts.skip_single_threaded else graph_rtf(
         launch("lockstep", 100.0, opts.sim_seconds, tmp / "lockstep_ste", executor="single"))
-    rt_bag = launch("realtime", 200.0, opts.realtime_seconds, tmp / "realtime")
+    # --keep-running: the graph goes on after the mission (about 231 s) for the whole duration
+    rt_bag = launch("realtime", 200.0, opts.realtime_seconds, tmp / "realtime", "--keep-running")
     rt = pacing(rt_bag)
-    rt1_bag = launch("realtime", 200.0, opts.realtime_seconds, tmp / "realtime_single", "--single-process")
+    rt1_bag = launch("realtime", 200.0, opts.realtime_seconds, tmp / "realtime_single", "--single-process",
+                     "--keep-running")
     rt1 = pacing(rt1_bag)
     lat1_med, lat1_p99 = stick_to_actuator_latency(rt1_bag)
     base = sleep_loop(200.0, min(opts.realtime_seconds, 30.0))
@@ -141,7 +144,7 @@ def main() -> int:
     if rtf_ste is not None:
         print(f"| multi-process lockstep graph, SingleThreadedExecutor everywhere | {rtf_ste:.1f}x | "
               f"{rtf_ste / rtf_in:.2f} |")
-    print(f"\nreal-time mode at 200 Hz for {opts.realtime_seconds:g} s: sim time behind wall time by "
+    print(f"\nreal-time mode at 200 Hz for {rt['span_s']:.0f} s: sim time behind wall time by "
           f"{rt['lag_mean_ms']:.1f} ms on average, at most {rt['lag_max_ms']:.1f} ms")
     print("\n| 200 Hz loop | period std (ms) | p99 (ms) | max (ms) |")
     print("|---|---|---|---|")
@@ -150,7 +153,7 @@ def main() -> int:
     print(f"| ratio graph / sleep loop | {rt['period_std_ms'] / base['period_std_ms']:.2f} | "
           f"{rt['period_p99_ms'] / base['period_p99_ms']:.2f} | {rt['period_max_ms'] / base['period_max_ms']:.2f} |")
     print(f"\nstick-to-actuator latency (real time, 200 Hz): median {lat_med:.2f} ms, p99 {lat_p99:.2f} ms")
-    print(f"\n| real time, 200 Hz, {opts.realtime_seconds:g} s | lag mean (ms) | lag max (ms) | period std (ms) | "
+    print(f"\n| real time, 200 Hz, {rt['span_s']:.0f} s / {rt1['span_s']:.0f} s | lag mean (ms) | lag max (ms) | period std (ms) | "
           "p99 (ms) | max (ms) | stick-to-actuator median (ms) | p99 (ms) |")
     print("|---|---|---|---|---|---|---|---|")
     for name, r, med, p99 in (("multi-process graph", rt, lat_med, lat_p99),

@@ -44,6 +44,10 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("--mode", choices=["lockstep", "realtime"], default="lockstep",
                    help="lockstep: as fast as the graph allows, deterministic; realtime: wall-clock paced")
     p.add_argument("--rate-hz", type=float, default=100.0, help="integration and control rate, Hz (default 100)")
+    p.add_argument("--keep-running", action="store_true",
+                   help="scripted pilot: after the last segment keep the graph running, the pilot holding "
+                        "that segment's input (the paper mission: landed), until --duration or Ctrl-C, "
+                        "instead of ending the run")
     p.add_argument("--duration", type=float, default=None, metavar="S",
                    help="stop after S seconds of simulation time (default: until the mission ends or Ctrl-C)")
     p.add_argument("--out", type=Path, default=None,
@@ -84,6 +88,7 @@ def graph_specs(opts, params_dir: Path, run_dir: Path) -> list[NodeSpec]:
                                     "--params-files", *[str(p) for p in sorted(params_dir.glob("*.yaml"))]],
                               ros_args=["-p", "nice:=10"]))   # the nodes of the loop get the CPU first
     pilot_args = sim + ["-p", f"rate_hz:={rate}"]
+    keep_running = getattr(opts, "keep_running", False)
     # the stick steps once per state, as in the in-process chain, and the command filter waits for
     # the stick sample of each state: in lockstep up to 0.5 s and the controller for the command up
     # to 0.7 s, both inside the fdm's lockstep_timeout_s (1 s): the machine stalls for 50-140 ms
@@ -97,14 +102,16 @@ def graph_specs(opts, params_dir: Path, run_dir: Path) -> list[NodeSpec]:
         controller_args += ["-p", "command_wait_s:=0.7"]
     if opts.pilot == "scripted":
         mission = opts.mission or params_dir / "missions" / "paper_mission.yaml"
-        pilot_args += ["-p", f"script_path:={Path(mission).resolve()}", "-p", "exit_when_done:=true"]
+        pilot_args += ["-p", f"script_path:={Path(mission).resolve()}",
+                       "-p", f"exit_when_done:={'false' if keep_running else 'true'}"]
     fdm_args = ["-p", f"mode:={opts.mode}", "-p", f"rate_hz:={rate}"]
     if not opts.no_record:
         fdm_args += ["-p", "lockstep_wait_for:=recorder"]   # the bag starts with the first step
     # sources first, the fdm (the clock) last, so every input exists when time starts
     specs += [
         NodeSpec(PILOTS[opts.pilot], "pilot_interface", PILOTS[opts.pilot],
-                 [params_dir / "pilot.yaml"], pilot_args, ends_run=opts.pilot == "scripted"),
+                 [params_dir / "pilot.yaml"], pilot_args,
+                 ends_run=opts.pilot == "scripted" and not keep_running),
         NodeSpec("active_stick", "force_feedback", "active_stick", [params_dir / "force_feedback.yaml"],
                  stick_args),
         NodeSpec("command_filter", "tiltwing_fcs", "command_filter", [params_dir / "command_filter.yaml"],
