@@ -30,12 +30,6 @@ import math
 import numpy as np
 
 
-def r_cb(phi: float, theta: float) -> np.ndarray:
-    """R_CB of eq:vc (v^C = R_CB v^B): rotation by roll and pitch, 3x3."""
-    cf, sf, ct, st = math.cos(phi), math.sin(phi), math.cos(theta), math.sin(theta)
-    return np.array([[ct, sf * st, cf * st], [0.0, cf, -sf], [-st, sf * ct, cf * ct]])
-
-
 def euler_rate_matrix(phi: float, theta: float) -> np.ndarray:
     """R_PhiB (Theta_dot = R_PhiB omega^B) for 3-2-1 Euler angles, 3x3."""
     cf, sf, ct, tt = math.cos(phi), math.sin(phi), math.cos(theta), math.tan(theta)
