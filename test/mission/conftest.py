@@ -96,5 +96,9 @@ def pytest_terminal_summary(terminalreporter):
         per = ", ".join(f"{k}: {v[0]} ran / {v[1]} failed" for k, v in sorted(_TALLY["by_start"].items()))
         terminalreporter.write_line(f"stick-sequence properties: {_TALLY['ran']} sequences flown, "
                                     f"{_TALLY['failed']} violated the envelope ({per})")
+        closest = sorted(_TALLY.get("closest", {}).items(), key=lambda kv: -kv[1][0])[:6]
+        if closest:
+            terminalreporter.write_line("  closest approach to the envelope (largest fraction of each bound used): " + ", ".join(
+                f"{name} {100 * frac:.1f} % (from {start})" for name, (frac, start) in closest))
         for text in _TALLY.get("failures", []):
             terminalreporter.write_line(f"  {text}")

@@ -92,6 +92,14 @@ def test_envelope_flags_bank_speed_and_nan():
     assert check_envelope(bad).violations == ["non-finite value in y.euler_rad"]
 
 
+def test_envelope_reports_the_fraction_of_each_bound_used():
+    rep = check_envelope(_traj(phi=math.radians(-36), v_x=35.0))
+    assert rep.used["|phi|"] == pytest.approx(36.0 / 45.0)          # tab:Vars |phi| <= 45 deg
+    assert rep.used["v_c_x above V_max"] == pytest.approx(35.0 / 70.0)
+    assert rep.used["v_c_x below V_min"] == pytest.approx(-35.0 / 5.0)   # far above V_min = -5 m/s
+    assert "tilt below 0 deg" not in rep.used                       # a bound at 0 has no fraction
+
+
 def test_actuator_command_check_sees_position_and_rate():
     lo, hi, rate = np.zeros(15), np.ones(15), np.full(15, 10.0)
     u = np.zeros((3, 15))

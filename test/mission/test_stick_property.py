@@ -63,24 +63,28 @@ SURVEY = os.environ.get("TILTWING_PROPERTY_SURVEY", "") not in ("", "0")
 # A survey run (TILTWING_PROPERTY_SURVEY=1) counts every sequence and never stops.
 
 
-def _fly_and_check(start, seq, trims, chain_params) -> list:
+def _fly_and_check(start, seq, trims, chain_params) -> tuple[list, dict]:
+    """The violations of one 60 s flight and the fraction of each envelope bound it used."""
     problems: list = []
+    used: dict = {}
     try:
         tr = fly(SequencePilot(seq), FLIGHT_S, chain_params, reset=trims[start])
     except (NonFiniteStateError, ValueError) as exc:
         problems.append(f"run aborted: {exc}")
     else:
-        problems += check_envelope(tr).violations
+        rep = check_envelope(tr)
+        problems += rep.violations
+        used = rep.used
         lo, hi, rate = actuator_limits(chain_params.vehicle)
         problems += actuator_command_violations(tr, lo, hi, rate)
-    return problems
+    return problems, used
 
 
 @pytest.mark.parametrize("start", list(STARTS))
 @PROFILE
 @given(seq=pieces)
 def test_no_stick_sequence_leaves_the_envelope(start, seq, trims, chain_params, property_tally):
-    problems = _fly_and_check(start, seq, trims, chain_params)
+    problems, used = _fly_and_check(start, seq, trims, chain_params)
     text = f"from {start}: " + "; ".join(p.describe() for p in seq) + " -> " + "; ".join(problems)
     key = (start, repr(seq))
     seen = property_tally.setdefault("seen", set())
@@ -90,6 +94,10 @@ def test_no_stick_sequence_leaves_the_envelope(start, seq, trims, chain_params, 
         property_tally["by_start"][start] = (ran + 1, failed + bool(problems))
         property_tally["ran"] += 1
         property_tally["failed"] += bool(problems)
+        closest = property_tally.setdefault("closest", {})
+        for name, frac in used.items():
+            if frac > closest.get(name, (0.0, ""))[0]:
+                closest[name] = (frac, start)
         if problems:      # with the sequence as Python (Piece(...)) so that it can be flown again
             property_tally.setdefault("failures", []).append(f"{text}\n    sequence: {seq!r}")
     if not SURVEY:

@@ -81,6 +81,7 @@ class EnvelopeReport:
     """Extremes over a trajectory (SI, radians) and the list of violated bounds (texts)."""
 
     max_abs: dict = field(default_factory=dict)
+    used: dict = field(default_factory=dict)          # max_abs / bound of each positive bound (1 = at it)
     violations: list = field(default_factory=list)
     touchdowns: list = field(default_factory=list)   # (t_s, v_down_mps) at each ground contact
 
@@ -138,6 +139,8 @@ def check_envelope(traj: dict, env: Envelope = PAPER_ENVELOPE, t_from_s: float |
             continue
         i = int(np.argmax(values))
         rep.max_abs[name] = float(values[i])
+        if bound > 1e-6:
+            rep.used[name] = float(values[i]) / bound
         if values[i] > bound + REL_TOL * abs(bound):
             rep.violations.append(f"{name} = {values[i]:.4g} {unit} > {bound:.4g} {unit} at t = {ts[min(i, ts.size - 1)]:.2f} s")
     sub = {k: (v[sel] if isinstance(v, np.ndarray) and v.shape[:1] == t.shape else v) for k, v in traj.items()}
