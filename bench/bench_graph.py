@@ -4,9 +4,11 @@ Rows: the in-process chain (tiltwing_tools.sim_chain, no DDS), the messaging flo
 step (bench/dds_ring.py: 4 processes relaying one message, no work), the multi-process lockstep graph
 (tiltwing launch, recorder on) at 100 Hz, the same graph in one process (--single-process) and
 with every node on rclpy's SingleThreadedExecutor (TILTWING_EXECUTOR=single, the old default), and the graph in real-time mode at 200 Hz with its
-sim-time lag behind wall time (from the fdm's send times of /fdm/state) and step-period spread next to a plain Python sleep loop measured in
-the same run (the machine stalls now and then; judge the spread against that loop), for the
-multi-process and the single-process graph. In real-time mode it also measures stick-to-actuator latency: wall time from each /pilot/stick message's arrival
+sim-time lag behind wall time (from the fdm's send times of /fdm/state) and step-period spread next to a plain Python 200 Hz
+sleep loop measured in the same run, for the multi-process and the single-process graph. The machine
+stalls now and then, so judge the spread against that loop, measured twice: alone (an idle
+machine's jitter) and as its own process alongside the real-time multi-process graph, over the same
+span (the jitter any 200 Hz process sees on this machine while the graph's other processes run). In real-time mode it also measures stick-to-actuator latency: wall time from each /pilot/stick message's arrival
 in this process to the next /fcs/actuator_command's arrival (both received here).
 
     source scripts/env.sh && python bench/bench_graph.py [--sim-seconds 30] [--realtime-seconds 60]
@@ -90,6 +92,22 @@ def sleep_loop(rate_hz: float, seconds: float) -> dict:
             "period_max_ms": 1e3 * float(period.max())}
 
 
+def sleep_loop_alongside(rate_hz: float, seconds: float, delay_s: float) -> subprocess.Popen:
+    """Start :func:`sleep_loop` in a process of its own, after delay_s, for seconds; its result
+    (a dict) comes back with :func:`sleep_loop_result`."""
+    return subprocess.Popen([sys.executable, __file__, "--sleep-loop", f"{rate_hz:g}", f"{seconds:g}", f"{delay_s:g}"],
+                            stdout=subprocess.PIPE, text=True)
+
+
+def sleep_loop_result(proc: subprocess.Popen) -> dict:
+    import json
+
+    out, _ = proc.communicate(timeout=3600)
+    if proc.returncode != 0:
+        raise RuntimeError(f"sleep loop process failed with status {proc.returncode}")
+    return json.loads(out)
+
+
 def stick_to_actuator_latency(bag: Path) -> tuple[float, float]:
     """Median and p99 (ms) of the wall time from a stick message to the next actuator command."""
     from mcap_ros2.reader import read_ros2_messages
@@ -110,7 +128,16 @@ def main() -> int:
     p.add_argument("--realtime-seconds", type=float, default=60.0, help="wall seconds of the real-time row")
     p.add_argument("--skip-single-threaded", action="store_true",
                    help="leave out the lockstep row with every node on the SingleThreadedExecutor")
+    p.add_argument("--sleep-loop", nargs=3, type=float, metavar=("RATE_HZ", "SECONDS", "DELAY_S"),
+                   help=argparse.SUPPRESS)   # internal: the sleep loop alongside the graph
     opts = p.parse_args()
+    if opts.sleep_loop:
+        import json
+
+        rate_hz, seconds, delay_s = opts.sleep_loop
+        time.sleep(delay_s)
+        print(json.dumps(sleep_loop(rate_hz, seconds)))
+        return 0
     os.environ.setdefault("ROS_AUTOMATIC_DISCOVERY_RANGE", "LOCALHOST")
     os.environ.setdefault("ROS_DOMAIN_ID", str(150 + os.getpid() % 50))
     tmp = Path(tempfile.mkdtemp(prefix="bench_graph_"))
@@ -124,8 +151,11 @@ def main() -> int:
     rtf_ste = None if opts.skip_single_threaded else graph_rtf(
         launch("lockstep", 100.0, opts.sim_seconds, tmp / "lockstep_ste", executor="single"))
     # --keep-running: the graph goes on after the mission (about 231 s) for the whole duration
+    # the sleep loop alongside starts once the graph is up (about 4 s) and ends before it stops
+    beside = sleep_loop_alongside(200.0, max(5.0, opts.realtime_seconds - 15.0), 10.0)
     rt_bag = launch("realtime", 200.0, opts.realtime_seconds, tmp / "realtime", "--keep-running")
     rt = pacing(rt_bag)
+    base_beside = sleep_loop_result(beside)
     rt1_bag = launch("realtime", 200.0, opts.realtime_seconds, tmp / "realtime_single", "--single-process",
                      "--keep-running")
     rt1 = pacing(rt1_bag)
@@ -149,9 +179,12 @@ def main() -> int:
     print("\n| 200 Hz loop | period std (ms) | p99 (ms) | max (ms) |")
     print("|---|---|---|---|")
     print(f"| fdm real-time steps (graph) | {rt['period_std_ms']:.2f} | {rt['period_p99_ms']:.2f} | {rt['period_max_ms']:.1f} |")
-    print(f"| plain Python sleep loop | {base['period_std_ms']:.2f} | {base['period_p99_ms']:.2f} | {base['period_max_ms']:.1f} |")
-    print(f"| ratio graph / sleep loop | {rt['period_std_ms'] / base['period_std_ms']:.2f} | "
-          f"{rt['period_p99_ms'] / base['period_p99_ms']:.2f} | {rt['period_max_ms'] / base['period_max_ms']:.2f} |")
+    for name, b in (("plain Python sleep loop, alone", base),
+                    ("plain Python sleep loop, alongside the graph", base_beside)):
+        print(f"| {name} | {b['period_std_ms']:.2f} | {b['period_p99_ms']:.2f} | {b['period_max_ms']:.1f} |")
+    for name, b in (("ratio graph / sleep loop alone", base), ("ratio graph / sleep loop alongside", base_beside)):
+        print(f"| {name} | {rt['period_std_ms'] / b['period_std_ms']:.2f} | "
+              f"{rt['period_p99_ms'] / b['period_p99_ms']:.2f} | {rt['period_max_ms'] / b['period_max_ms']:.2f} |")
     print(f"\nstick-to-actuator latency (real time, 200 Hz): median {lat_med:.2f} ms, p99 {lat_p99:.2f} ms")
     print(f"\n| real time, 200 Hz, {rt['span_s']:.0f} s / {rt1['span_s']:.0f} s | lag mean (ms) | lag max (ms) | period std (ms) | "
           "p99 (ms) | max (ms) | stick-to-actuator median (ms) | p99 (ms) |")
@@ -160,8 +193,9 @@ def main() -> int:
                               ("single-process graph", rt1, lat1_med, lat1_p99)):
         print(f"| {name} | {r['lag_mean_ms']:.1f} | {r['lag_max_ms']:.1f} | {r['period_std_ms']:.2f} | "
               f"{r['period_p99_ms']:.2f} | {r['period_max_ms']:.1f} | {med:.2f} | {p99:.2f} |")
-    print(f"| plain Python sleep loop | | | {base['period_std_ms']:.2f} | {base['period_p99_ms']:.2f} | "
-          f"{base['period_max_ms']:.1f} | | |")
+    for name, b in (("plain Python sleep loop, alone", base),
+                    ("plain Python sleep loop, alongside the multi-process graph", base_beside)):
+        print(f"| {name} | | | {b['period_std_ms']:.2f} | {b['period_p99_ms']:.2f} | {b['period_max_ms']:.1f} | | |")
     return 0
 
 
