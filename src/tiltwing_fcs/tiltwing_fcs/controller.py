@@ -9,7 +9,8 @@ One law from hover to cruise, no mode switch: per step
   3. tilt from the desired force direction with pitch-supported tilting (tilt_control.py);
   4. OSQP allocation of the remaining pseudo-control change onto thrusts, elevons, air brake
      (allocation.py), effectiveness from the onboard model at the current state
-     (tiltwing_fdm.effectiveness.pseudo_control_effectiveness);
+     (tiltwing_fdm.effectiveness.pseudo_control_effectiveness), each column scaled by the share
+     of a commanded change the first-order actuator delivers within the step (alloc.lag_credit);
   5. hedge for the next step: the deficit nu_desired - nu_achieved, as control-frame
      acceleration (v channels) and Euler acceleration (angle channels).
 Lateral: body y force is not allocated; v^C_y is flown by the command filter's TRC (eq:trc_filter)
@@ -35,7 +36,7 @@ import numpy as np
 from tiltwing_common.params import Param, Schema
 from tiltwing_fdm.effectiveness import pseudo_control_effectiveness
 from tiltwing_fdm.layout import AIRBRAKE, ELEVON, N_U, NAMES, THRUST, TILT
-from tiltwing_fdm.limits import actuator_limits
+from tiltwing_fdm.limits import actuator_limits, actuator_time_constants
 
 from .allocation import SOLVER_SOLVED, Allocator, AllocatorConfig
 from .interfaces import FilterOutput
@@ -87,6 +88,9 @@ CONTROLLER_SCHEMA = Schema("controller", [
     P("alloc.pref_weight_thrust", 1e-3, 1e-6, 1.0, "", "weight of thrusts at their common mean"),
     P("alloc.pref_weight_elevon", 1e-3, 1e-6, 1.0, "", "weight of elevons at 0"),
     P("alloc.pref_weight_airbrake", 1e-2, 1e-6, 1.0, "", "weight of the air brake at 0"),
+    P("alloc.lag_credit", 1.0, 0.0, 1.0, "",
+      "share of the actuator lag the allocation counts: a commanded change c delivers (1 - k (1 - g)) c "
+      "within the step, g = 1 - exp(-dt/tau) (0: all of c, the old assumption; 1: the first-order lag's g)"),
     P("alloc.eps_abs", 1e-5, 1e-9, 1e-1, "", "OSQP absolute tolerance (scaled variables)"),
     P("alloc.eps_rel", 1e-5, 1e-9, 1e-1, "", "OSQP relative tolerance"),
     P("alloc.max_iter", 4000, 1, 100000, "", "OSQP iteration limit; beyond it the fallback is used"),
@@ -165,6 +169,10 @@ class Controller:
             lo=lo[ALLOC_IDX], hi=hi[ALLOC_IDX], rate_max=rate[ALLOC_IDX], nu_scale=p["alloc.nu_scale"],
             priority_weights=p["alloc.priority_weights"], pref_weights=pref, eps_abs=p["alloc.eps_abs"],
             eps_rel=p["alloc.eps_rel"], max_iter=p["alloc.max_iter"], rho=p["alloc.rho"]), self.dt)
+        # what of a commanded change arrives within one step (first-order actuators, tiltwing_fdm.actuators)
+        gain = 1.0 - np.exp(-self.dt / actuator_time_constants(vehicle))
+        credit = 1.0 - float(p["alloc.lag_credit"]) * (1.0 - gain)
+        self._credit_alloc, self._credit_tilt = credit[ALLOC_IDX], float(credit[TILT][0])
         self.u_prev = np.zeros(N_U)
         self.int_v = [0.0, 0.0, 0.0]
         self.hedge = np.zeros(6)
@@ -249,14 +257,16 @@ class Controller:
                                t_sum, self.t_sum_max, 0.5 * (u_l[8] + u_l[9]), th, eul_d[1], v_c[0])
         self.theta_support = t_out.theta_support_rad
 
-        # 4. allocation of the remaining change (the tilt step's expected effect removed)
-        d_t1, d_t2 = t_out.delta_cmd_rad - u_l[8], t_out.delta_cmd_rad - u_l[9]
+        # 4. allocation of the remaining change, each actuator credited with what of its commanded
+        # change arrives within the step (alloc.lag_credit; the tilt step's share removed first)
+        ct = self._credit_tilt
+        d_t1, d_t2 = (t_out.delta_cmd_rad - u_l[8]) * ct, (t_out.delta_cmd_rad - u_l[9]) * ct
         b_t1, b_t2 = B[:, 8].tolist(), B[:, 9].tolist()
         nu_tilt = [b_t1[i] * d_t1 + b_t2[i] * d_t2 for i in range(5)]
         dnu = np.array([nu_des[i] - nu_now[i] - nu_tilt[i] for i in range(5)])
         u_pref = np.zeros(13)
         u_pref[:8] = t_sum / 8.0
-        res = self.alloc.solve(B[:, ALLOC_IDX], dnu, u_act[ALLOC_IDX], self.u_prev[ALLOC_IDX], u_pref)
+        res = self.alloc.solve(B[:, ALLOC_IDX] * self._credit_alloc, dnu, u_act[ALLOC_IDX], self.u_prev[ALLOC_IDX], u_pref)
         u_cmd = self.u_prev.copy()
         u_cmd[ALLOC_IDX] = res.u
         u_cmd[TILT] = t_out.delta_cmd_rad
