@@ -153,7 +153,11 @@ def main() -> int:
     # --keep-running: the graph goes on after the mission (about 231 s) for the whole duration
     # the sleep loop alongside starts once the graph is up (about 4 s) and ends before it stops
     beside = sleep_loop_alongside(200.0, max(5.0, opts.realtime_seconds - 15.0), 10.0)
-    rt_bag = launch("realtime", 200.0, opts.realtime_seconds, tmp / "realtime", "--keep-running")
+    try:
+        rt_bag = launch("realtime", 200.0, opts.realtime_seconds, tmp / "realtime", "--keep-running")
+    except BaseException:
+        beside.kill()           # the graph failed or Ctrl-C: the loop beside it has nothing to compare with
+        raise
     rt = pacing(rt_bag)
     base_beside = sleep_loop_result(beside)
     rt1_bag = launch("realtime", 200.0, opts.realtime_seconds, tmp / "realtime_single", "--single-process",
