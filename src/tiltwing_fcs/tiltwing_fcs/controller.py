@@ -36,7 +36,7 @@ import numpy as np
 from tiltwing_common.params import Param, Schema
 from tiltwing_fdm.effectiveness import pseudo_control_effectiveness
 from tiltwing_fdm.layout import AIRBRAKE, ELEVON, N_U, NAMES, THRUST, TILT
-from tiltwing_fdm.limits import actuator_limits, actuator_time_constants
+from tiltwing_fdm.limits import actuator_limits, actuator_step_gains
 
 from .allocation import SOLVER_SOLVED, Allocator, AllocatorConfig
 from .interfaces import FilterOutput
@@ -170,8 +170,7 @@ class Controller:
             priority_weights=p["alloc.priority_weights"], pref_weights=pref, eps_abs=p["alloc.eps_abs"],
             eps_rel=p["alloc.eps_rel"], max_iter=p["alloc.max_iter"], rho=p["alloc.rho"]), self.dt)
         # what of a commanded change arrives within one step (first-order actuators, tiltwing_fdm.actuators)
-        gain = 1.0 - np.exp(-self.dt / actuator_time_constants(vehicle))
-        credit = 1.0 - float(p["alloc.lag_credit"]) * (1.0 - gain)
+        credit = 1.0 - float(p["alloc.lag_credit"]) * (1.0 - actuator_step_gains(vehicle, self.dt))
         self._credit_alloc, self._credit_tilt = credit[ALLOC_IDX], float(credit[TILT][0])
         self.u_prev = np.zeros(N_U)
         self.int_v = [0.0, 0.0, 0.0]

@@ -12,7 +12,7 @@ import numpy as np
 
 from . import kernels as K
 from .layout import N_U
-from .limits import actuator_limits, actuator_time_constants
+from .limits import actuator_limits, actuator_step_gains
 
 
 class Actuators:
@@ -20,7 +20,7 @@ class Actuators:
 
     def __init__(self, vehicle, dt_s: float) -> None:
         self.lo, self.hi, rate = actuator_limits(vehicle)
-        self.gain = 1.0 - np.exp(-dt_s / actuator_time_constants(vehicle))
+        self.gain = actuator_step_gains(vehicle, dt_s)
         self.dmax = rate * dt_s
         self.aligned = bool(vehicle.p["wing.tilt_aligned"])
         self.u = np.zeros(N_U)

@@ -32,6 +32,12 @@ def actuator_time_constants(vehicle) -> np.ndarray:
     return tau
 
 
+def actuator_step_gains(vehicle, dt_s: float) -> np.ndarray:
+    """Share g = 1 - exp(-dt/tau) of a commanded change that each of the 15 first-order actuators
+    delivers within one step of dt_s (s); the discretisation tiltwing_fdm.actuators steps with."""
+    return 1.0 - np.exp(-float(dt_s) / actuator_time_constants(vehicle))
+
+
 def idle_actuators(vehicle) -> np.ndarray:
     """On-ground idle: zero thrust, wings at the hover tilt limit, surfaces and air brake neutral."""
     lo, hi, _ = actuator_limits(vehicle)
