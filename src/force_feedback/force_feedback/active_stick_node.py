@@ -22,7 +22,9 @@ from tiltwing_msgs.msg import AircraftState, FcsCommand, ForceFeedbackCue, Incep
 from .active_stick import ACTIVE_STICK_SCHEMA, ActiveStick
 from .evdev_bridge import EvdevStick, NoDeviceError, find_joystick
 from .hand import HandInput, validate_hand
-from .messages import cue_msg, hand_from_msg, inceptor_msg
+from tiltwing_common.cdr import CdrError
+
+from .messages import cue_cdr, forward_accel_from_cdr, hand_from_cdr, inceptor_cdr
 
 
 class ActiveStickNode(Node):
@@ -44,18 +46,19 @@ class ActiveStickNode(Node):
         self.set_time = clock_from_stamps(self) if p["trigger"] == "state" else (lambda stamp: None)
         self.pub_stick = self.create_publisher(Inceptor, "/pilot/stick", publisher_qos())
         self.pub_cue = self.create_publisher(ForceFeedbackCue, "/force_feedback/cue", publisher_qos())
-        self.create_subscription(PilotHand, "/pilot/hand", self.on_hand, 10)
+        # every input serialized and every output too (tiltwing_common.cdr says why)
+        self.create_subscription(PilotHand, "/pilot/hand", self.on_hand, 10, raw=True)
         self.create_subscription(AircraftState, "/fdm/state", self.on_state, 10, raw=True)
-        self.create_subscription(FcsCommand, "/fcs/command", self.on_command, 10)
+        self.create_subscription(FcsCommand, "/fcs/command", self.on_command, 10, raw=True)
         if p["trigger"] == "timer":
             self.create_timer(1.0 / p["rate_hz"], lambda: self.tick(None))
         self.get_logger().info(f"active stick: backend {p['backend']}, trigger {p['trigger']}")
 
-    def on_hand(self, msg: PilotHand) -> None:
-        hand = hand_from_msg(msg)
+    def on_hand(self, data: bytes) -> None:
         try:
+            hand = hand_from_cdr(data)
             validate_hand(hand)
-        except ValueError as exc:
+        except (CdrError, ValueError) as exc:
             self.get_logger().warn(f"/pilot/hand ignored: {exc}", throttle_duration_sec=2.0)
             return
         self.hand, self.hand_t = hand, self.get_clock().now()
@@ -71,8 +74,12 @@ class ActiveStickNode(Node):
         if self.p["trigger"] == "state" and dt is not None and dt > 0.0:
             self.tick(dt, stamp)
 
-    def on_command(self, msg: FcsCommand) -> None:
-        a = msg.v_c_dot_d_mps2.x
+    def on_command(self, data: bytes) -> None:
+        try:
+            a = forward_accel_from_cdr(data)
+        except CdrError as exc:
+            self.get_logger().warn(f"/fcs/command ignored: {exc}", throttle_duration_sec=2.0)
+            return
         self.a_cmd = a if math.isfinite(a) else 0.0
 
     def current_hand(self, now) -> HandInput:
@@ -96,8 +103,8 @@ class ActiveStickNode(Node):
             base = self.core.cue_params.base_resistance
             self.device.render(now.nanoseconds * 1e-9, d0, r, base)
             (deflection, dh), hand_on = self.device.read(), True
-        self.pub_stick.publish(inceptor_msg(deflection, dh, hand_on, stamp))
-        self.pub_cue.publish(cue_msg(d0, r, base, stamp))
+        self.pub_stick.publish(inceptor_cdr(deflection, dh, hand_on, stamp.sec, stamp.nanosec))
+        self.pub_cue.publish(cue_cdr(d0, r, base, stamp.sec, stamp.nanosec))
 
     def close(self) -> None:
         if self.device is not None:

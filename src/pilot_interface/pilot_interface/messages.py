@@ -7,7 +7,7 @@ import numpy as np
 from tiltwing_fdm.outputs import AircraftOutputs
 from tiltwing_msgs.msg import PilotHand
 
-__all__ = ["hand_to_msg", "outputs_from_state"]
+__all__ = ["hand_to_msg", "hand_to_cdr", "outputs_from_state"]
 
 
 def hand_to_msg(hand, stamp) -> PilotHand:
@@ -19,6 +19,16 @@ def hand_to_msg(hand, stamp) -> PilotHand:
     m.position = [float(v) for v in hand.position]
     m.dh = float(hand.dh)
     return m
+
+
+def hand_to_cdr(hand, sec: int, nanosec: int) -> bytes:
+    """Serialized tiltwing_msgs/PilotHand (as hand_to_msg), stamped (sec, nanosec); the scripted
+    pilot publishes bytes on the lockstep chain (tiltwing_common.cdr says why)."""
+    from tiltwing_common.cdr import codec
+
+    return codec(PilotHand).encode((sec, nanosec, "", bool(hand.hand_on), *(int(v) for v in hand.mode),
+                                    *(float(v) for v in hand.force_n), *(float(v) for v in hand.position),
+                                    float(hand.dh)))
 
 
 def _v3(v) -> np.ndarray:

@@ -17,7 +17,7 @@ from tiltwing_common.params import ParamError, find_params_dir
 from tiltwing_common.ros import clock_from_stamps, declare_and_validate, publisher_qos, request_exit, run_node
 from tiltwing_msgs.msg import AircraftState, PilotHand
 
-from .messages import hand_to_msg
+from .messages import hand_to_cdr
 from .mission_script import MissionError, ScriptedPilot, load_mission
 from .pilot_schema import SCRIPTED_SCHEMA
 
@@ -49,7 +49,8 @@ class ScriptedPilotNode(Node):
             return
         now = self.get_clock().now()
         hand = self.pilot.step(now.nanoseconds * 1e-9, self.state)
-        self.pub.publish(hand_to_msg(hand, now.to_msg()))
+        sec, nanosec = divmod(now.nanoseconds, 1_000_000_000)
+        self.pub.publish(hand_to_cdr(hand, sec, nanosec))
         for event in self.pilot.events():
             if "timed out" in event:  # rclpy wants one severity per call site
                 self.get_logger().error(event)

@@ -25,7 +25,9 @@ from tiltwing_fdm.convert import state_cdr_to_outputs
 from tiltwing_msgs.msg import AircraftState, FcsCommand, Inceptor
 
 from .command_filter import COMMAND_FILTER_SCHEMA, CommandFilter, InceptorGuard
-from .command_filter.convert import filter_output_to_msg
+from tiltwing_common.cdr import CdrError
+
+from .command_filter.convert import filter_output_to_cdr, inceptor_from_cdr
 from .command_filter.guard import NO_SAMPLE, NONFINITE, STALE
 
 WARN_PERIOD_S = 2.0
@@ -48,9 +50,9 @@ class CommandFilterNode(Node):
         self.wait_s = p["stick_wait_s"]
         self.set_time = clock_from_stamps(self)
         self.stick_ns, self.pending = None, None     # last stick stamp; (stamp, outputs, wall)
-        self._cmd = FcsCommand()
         self.pub = self.create_publisher(FcsCommand, "/fcs/command", publisher_qos())
-        self.create_subscription(Inceptor, "/pilot/stick", self.on_stick, 10)
+        # serialized in and out on the lockstep chain (tiltwing_common.cdr says why)
+        self.create_subscription(Inceptor, "/pilot/stick", self.on_stick, 10, raw=True)
         self.create_subscription(AircraftState, "/fdm/state", self.on_state, 10, raw=True)
         if self.wait_s > 0:
             self.create_timer(0.01, self.on_wait_timer, clock=Clock(clock_type=ClockType.STEADY_TIME))
@@ -59,13 +61,19 @@ class CommandFilterNode(Node):
     def _now_s(self) -> float:
         return self.get_clock().now().nanoseconds * 1e-9
 
-    def on_stick(self, msg: Inceptor) -> None:
-        kind, warning = self.guard.accept((msg.dx, msg.dy, msg.dz, msg.dh), msg.hand_on, self._now_s())
+    def on_stick(self, data: bytes) -> None:
+        """A serialized Inceptor (raw subscription, command_filter.convert.inceptor_from_cdr)."""
+        try:
+            sec, nanosec, deflection, hand_on = inceptor_from_cdr(data)
+        except CdrError as exc:
+            self.get_logger().warn(f"/pilot/stick ignored: {exc}", throttle_duration_sec=WARN_PERIOD_S)
+            return
+        kind, warning = self.guard.accept(deflection, hand_on, self._now_s())
         if kind == NONFINITE:   # one call site per kind: each kind has its own throttle
             self.get_logger().warn(warning, throttle_duration_sec=WARN_PERIOD_S)
         elif kind:
             self.get_logger().warn(warning, throttle_duration_sec=WARN_PERIOD_S)
-        self.stick_ns = _ns(msg.header.stamp)
+        self.stick_ns = sec * 1_000_000_000 + nanosec
         if self.pending is not None and _ns(self.pending[0]) == self.stick_ns:
             self.answer(*self.pending[:2])
 
@@ -100,9 +108,7 @@ class CommandFilterNode(Node):
         except ValueError as exc:
             self.get_logger().warn(f"state skipped: {exc}", throttle_duration_sec=WARN_PERIOD_S)
             return
-        cmd = filter_output_to_msg(out, self._cmd)
-        cmd.header.stamp = stamp
-        self.pub.publish(cmd)
+        self.pub.publish(filter_output_to_cdr(out, stamp.sec, stamp.nanosec))
 
 
 def main(args=None) -> int:

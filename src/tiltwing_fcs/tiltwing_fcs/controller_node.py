@@ -19,7 +19,9 @@ from tiltwing_common.params import Param, Schema
 from tiltwing_common.ros import clock_from_stamps, declare_and_validate, publisher_qos, run_node
 
 from .controller import CONTROLLER_SCHEMA, Controller
-from .controller_convert import stamp_ns, status_to_msg
+from tiltwing_common.cdr import CdrError
+
+from .controller_convert import stamp_ns, status_to_cdr
 from .lockstep import HOLD, LATEST, LockstepPairing, hold_command
 
 
@@ -51,14 +53,20 @@ class ControllerNode(Node):
         self.pub_cmd = self.create_publisher(ActuatorCommand, "/fcs/actuator_command", publisher_qos())
         self.pub_status = self.create_publisher(ControllerStatus, "/fcs/status", publisher_qos())
         self.create_subscription(AircraftState, "/fdm/state", self.on_state, qos, raw=True)
-        self.create_subscription(FcsCommand, "/fcs/command", self.on_command, qos)
+        # serialized in and out on the lockstep chain (tiltwing_common.cdr says why)
+        self.create_subscription(FcsCommand, "/fcs/command", self.on_command, qos, raw=True)
         self.create_timer(0.01, self.poll, clock=Clock(clock_type=ClockType.STEADY_TIME))
         self.get_logger().info(f"controller ready (command wait {p['command_wait_s']:g} s)")
 
-    def on_command(self, msg) -> None:
-        from .command_filter.convert import msg_to_filter_output
+    def on_command(self, data: bytes) -> None:
+        from .command_filter.convert import filter_output_from_cdr
 
-        self.pairing.on_command(stamp_ns(msg.header.stamp), msg_to_filter_output(msg))
+        try:
+            sec, nanosec, cmd = filter_output_from_cdr(data)
+        except CdrError as exc:
+            self.get_logger().warn(f"/fcs/command ignored: {exc}", throttle_duration_sec=2.0)
+            return
+        self.pairing.on_command(sec * 1_000_000_000 + nanosec, cmd)
         self.poll()
 
     def on_state(self, data: bytes) -> None:
@@ -87,7 +95,7 @@ class ControllerNode(Node):
         self.poll()
 
     def poll(self) -> None:
-        from tiltwing_fdm.convert import u_to_actuator_msg
+        from tiltwing_fdm.convert import u_to_actuator_cdr
 
         ready = self.pairing.ready(time.monotonic())
         if ready is None:
@@ -105,8 +113,9 @@ class ControllerNode(Node):
                 u, st = self.controller.step(hold_command(out), out)
             except ValueError:
                 return                    # the state itself is bad: no answer, the fdm times out
-        cmd_msg = u_to_actuator_msg(u, self._stamp, int(out.seq))
-        st_msg = status_to_msg(st, self._stamp)
+        sec, nanosec = self._stamp.sec, self._stamp.nanosec
+        cmd_msg = u_to_actuator_cdr(u, sec, nanosec, int(out.seq))
+        st_msg = status_to_cdr(st, sec, nanosec)
         self.pub_cmd.publish(cmd_msg)
         self.pub_status.publish(st_msg)
         self.cached = (cmd_msg, st_msg)

@@ -3,7 +3,10 @@
 * AircraftOutputs <-> tiltwing_msgs/AircraftState (outputs_to_state_msg, state_msg_to_outputs),
 * u (15, tiltwing_fdm.layout) <-> tiltwing_msgs/ActuatorCommand,
 * serialized tiltwing_msgs/AircraftState (CDR bytes of a raw subscription) -> AircraftOutputs
-  (state_cdr_to_outputs: 10x cheaper than rclpy's deserialisation plus state_msg_to_outputs),
+  (state_cdr_to_outputs: 10x cheaper than rclpy's deserialisation plus state_msg_to_outputs), and
+  the serialized messages of the lockstep chain straight from and to the cores
+  (outputs_to_state_cdr, actuator_cdr_to_u, u_to_actuator_cdr, clock_cdr; tiltwing_common.cdr
+  says why the nodes publish and take bytes),
 * AircraftOutputs -> nav_msgs/Odometry and a TF transform in the ROS convention (REP 103/105):
   world frame 'map' East-North-Up, child 'base_link' Forward-Left-Up, converted from N (NED) and
   B (FRD) used everywhere else.
@@ -30,6 +33,12 @@ def stamp(t_s: float):
 
     ns = int(round(t_s * 1e9))
     return Time(sec=ns // 1_000_000_000, nanosec=ns % 1_000_000_000)
+
+
+def stamp_parts(t_s: float) -> tuple[int, int]:
+    """(sec, nanosec) of builtin_interfaces/Time for a simulation time in seconds (>= 0)."""
+    ns = int(round(t_s * 1e9))
+    return ns // 1_000_000_000, ns % 1_000_000_000
 
 
 def stamp_to_s(t) -> float:
@@ -139,6 +148,49 @@ def state_cdr_to_outputs(data: bytes) -> tuple[int, int, AircraftOutputs]:
         alpha_rad=body[27], beta_rad=body[28], altitude_m=body[29], h_hat_m=body[30],
         on_ground=bool(body[31]), phase=int(body[32]), actuators=u)
     return sec, nanosec, out
+
+
+def _codec(name: str):
+    from tiltwing_common.cdr import codec
+
+    if name == "Clock":
+        from rosgraph_msgs.msg import Clock
+
+        return codec(Clock)
+    import tiltwing_msgs.msg
+
+    return codec(getattr(tiltwing_msgs.msg, name))
+
+
+def outputs_to_state_cdr(o: AircraftOutputs, sec: int, nanosec: int) -> bytes:
+    """Serialized tiltwing_msgs/AircraftState of the outputs (frame_id 'ned'), the same message as
+    outputs_to_state_msg; the actuators' header carries the same stamp."""
+    vec = []
+    for name in _STATE_VECTORS:
+        vec += np.asarray(getattr(o, name), dtype=float).tolist()
+    return _codec("AircraftState").encode(
+        (sec, nanosec, NED_FRAME, int(o.seq), *vec, *(float(getattr(o, n)) for n in _STATE_SCALARS),
+         bool(o.on_ground), int(o.phase), sec, nanosec, "", *np.asarray(o.actuators, dtype=float).tolist()))
+
+
+def clock_cdr(sec: int, nanosec: int) -> bytes:
+    """Serialized rosgraph_msgs/Clock."""
+    return _codec("Clock").encode((sec, nanosec))
+
+
+def actuator_cdr_to_u(data) -> tuple[int, int, np.ndarray, int]:
+    """(stamp sec, stamp nanosec, u (15, tiltwing_fdm.layout), state_seq) of a serialized
+    tiltwing_msgs/ActuatorCommand (values not checked). Raises tiltwing_common.cdr.CdrError."""
+    v = _codec("ActuatorCommand").decode(data)
+    return v[0], v[1], np.array(v[3:18]), v[18]
+
+
+def u_to_actuator_cdr(u, sec: int, nanosec: int, state_seq: int) -> bytes:
+    """Serialized tiltwing_msgs/ActuatorCommand of u (15) answering AircraftState.seq == state_seq."""
+    u = np.asarray(u, dtype=float)
+    if u.shape != (N_U,):
+        raise ValueError(f"u must have {N_U} entries (tiltwing_fdm.layout)")
+    return _codec("ActuatorCommand").encode((sec, nanosec, "", *u.tolist(), int(state_seq)))
 
 
 def actuator_msg_to_u(msg) -> np.ndarray:

@@ -15,6 +15,7 @@ from __future__ import annotations
 
 import time
 
+from builtin_interfaces.msg import Time
 from rclpy.clock import Clock, ClockType
 from rclpy.node import Node
 from rclpy.qos import QoSProfile, ReliabilityPolicy
@@ -22,8 +23,10 @@ from rclpy.qos import QoSProfile, ReliabilityPolicy
 from tiltwing_common.params import Param, Schema
 from tiltwing_common.ros import declare_and_validate, publisher_qos, run_node
 
-from .convert import (actuator_msg_to_u, outputs_to_odometry, outputs_to_state_msg,
-                      outputs_to_transform, stamp)
+from tiltwing_common.cdr import CdrError
+
+from .convert import (actuator_cdr_to_u, clock_cdr, outputs_to_odometry, outputs_to_state_cdr,
+                      outputs_to_transform, stamp_parts)
 from .fdm_core import FdmCore
 from .vehicle import FDM_SCHEMA, RUN_SCHEMA, vehicle_from_params
 
@@ -46,7 +49,6 @@ class FdmNode(Node):
         p = declare_and_validate(self, NODE_SCHEMA)
         self.core = FdmCore(vehicle_from_params(p), {k: p[k] for k in RUN_SCHEMA.names()})
         self.odom_every = 1 if p["odom_rate_hz"] <= 0 else max(1, round(p["rate_hz"] / p["odom_rate_hz"]))
-        self._state_msg, self._clock = None, ClockMsg()   # filled in place at every step
         self.lockstep = p["mode"] == "lockstep"
         self.timeout_s = p["lockstep_timeout_s"]
         self.waiting_for = {n.strip() for n in p["lockstep_wait_for"].split(",") if n.strip()}
@@ -61,7 +63,8 @@ class FdmNode(Node):
         except ImportError:
             self.pub_tf = None
             self.get_logger().warn("tf2_msgs is not installed: /tf is not published")
-        self.create_subscription(ActuatorCommand, "/fcs/actuator_command", self.on_command, qos)
+        # serialized in and out on the lockstep chain (tiltwing_common.cdr says why)
+        self.create_subscription(ActuatorCommand, "/fcs/actuator_command", self.on_command, qos, raw=True)
         steady = Clock(clock_type=ClockType.STEADY_TIME)
         self._last_pub_wall = time.monotonic()
         if self.lockstep:
@@ -73,8 +76,14 @@ class FdmNode(Node):
         self.publish(self.core.outputs())
         self.get_logger().info(f"fdm running in {p['mode']} mode at {p['rate_hz']:g} Hz")
 
-    def on_command(self, msg) -> None:
-        why = self.core.on_command(actuator_msg_to_u(msg), msg.state_seq)
+    def on_command(self, data: bytes) -> None:
+        try:
+            _, _, u, state_seq = actuator_cdr_to_u(data)
+        except CdrError as exc:
+            self.get_logger().warn(f"rejected actuator command ({exc}); holding the last valid one",
+                                   throttle_duration_sec=2.0)
+            return
+        why = self.core.on_command(u, state_seq)
         if why is not None:
             self.get_logger().warn(f"rejected actuator command ({why}); holding the last valid one",
                                    throttle_duration_sec=2.0)
@@ -131,12 +140,11 @@ class FdmNode(Node):
     def publish(self, out) -> None:
         if out is None:
             return
-        t = stamp(out.t_s)
-        self._state_msg = outputs_to_state_msg(out, t, self._state_msg)
-        self.pub_state.publish(self._state_msg)
-        self._clock.clock = t
-        self.pub_clock.publish(self._clock)
+        sec, nanosec = stamp_parts(out.t_s)
+        self.pub_state.publish(outputs_to_state_cdr(out, sec, nanosec))
+        self.pub_clock.publish(clock_cdr(sec, nanosec))
         if out.seq % self.odom_every == 0:
+            t = Time(sec=sec, nanosec=nanosec)
             self.pub_odom.publish(outputs_to_odometry(out, t))
             if self.pub_tf is not None:
                 self.pub_tf.publish(self._tf_msg(transforms=[outputs_to_transform(out, t)]))

@@ -1,4 +1,6 @@
-"""FilterOutput <-> tiltwing_msgs/FcsCommand (field for field, SI units, radians).
+"""FilterOutput <-> tiltwing_msgs/FcsCommand (field for field, SI units, radians), as message
+objects or serialized (``*_cdr``: the lockstep chain publishes and takes bytes, tiltwing_common.cdr),
+and the serialized tiltwing_msgs/Inceptor the command filter takes.
 
 Imports the generated message module only, never rclpy; not imported by the package __init__, so
 the pure core works without a built workspace.
@@ -51,3 +53,39 @@ def msg_to_filter_output(msg) -> FilterOutput:
         hat_funnel_eta=msg.hat_funnel_eta,
         stick_conditioned=np.array(msg.stick_conditioned, dtype=float),
         stick_released=bool(msg.stick_released))
+
+
+def _codec(name: str):
+    import tiltwing_msgs.msg
+    from tiltwing_common.cdr import codec
+
+    return codec(getattr(tiltwing_msgs.msg, name))
+
+
+def filter_output_to_cdr(out: FilterOutput, sec: int, nanosec: int) -> bytes:
+    """Serialized tiltwing_msgs/FcsCommand holding ``out``, stamped (sec, nanosec)."""
+    return _codec("FcsCommand").encode((
+        sec, nanosec, "", *(float(a) for v in (out.v_c_d_mps, out.v_c_dot_d_mps2, out.euler_d_rad,
+                                                 out.euler_dot_d_radps) for a in v),
+        *(int(m) for m in out.channel_mode), float(out.h_com_m), float(out.h_dot_com_mps),
+        float(out.psi_dot_c_radps), int(out.phase), float(out.hat_funnel_eta),
+        *(float(s) for s in out.stick_conditioned), bool(out.stick_released)))
+
+
+def filter_output_from_cdr(data) -> tuple[int, int, FilterOutput]:
+    """(stamp sec, stamp nanosec, FilterOutput) of a serialized tiltwing_msgs/FcsCommand, the same
+    values as msg_to_filter_output of the message. Raises tiltwing_common.cdr.CdrError."""
+    v = _codec("FcsCommand").decode(data)
+    return v[0], v[1], FilterOutput(
+        t_s=v[0] + 1e-9 * v[1], v_c_d_mps=np.array(v[3:6]), v_c_dot_d_mps2=np.array(v[6:9]),
+        euler_d_rad=np.array(v[9:12]), euler_dot_d_radps=np.array(v[12:15]),
+        channel_mode=list(v[15:21]), h_com_m=v[21], h_dot_com_mps=v[22], psi_dot_c_radps=v[23],
+        phase=v[24], hat_funnel_eta=v[25], stick_conditioned=np.array(v[26:30]),
+        stick_released=v[30])
+
+
+def inceptor_from_cdr(data) -> tuple[int, int, tuple[float, float, float, float], bool]:
+    """(stamp sec, stamp nanosec, (dx, dy, dz, dh), hand_on) of a serialized tiltwing_msgs/Inceptor.
+    Raises tiltwing_common.cdr.CdrError."""
+    v = _codec("Inceptor").decode(data)
+    return v[0], v[1], v[3:7], v[7]
