@@ -2,9 +2,13 @@
 
 A node on the lockstep chain takes and publishes serialized messages (raw subscriptions and
 ``publish(bytes)``) and converts them with a :class:`MessageCodec` instead of letting rclpy build
-Python message objects. In the running graph each delivery converted by rclpy costs about 115 us of
-CPU, one decoded by a rosbags typestore about 40 us and one unpacked with ``struct`` about 6 us
-(``python bench/dds_graph_floor.py --compare-take``), and a lockstep step has about 18 deliveries.
+Python message objects. Measured in the running no-work graph (``python bench/dds_graph_floor.py
+--compare-take``: CPU per step over its 10 converted deliveries, against raw bytes), a delivery costs
+about 93 us of CPU when rclpy builds the message object, 39 us decoded by a rosbags typestore and
+30 us with this codec; alone and warm, this codec decodes a message in 1.4-3.1 us, rosbags in
+3.0-13.2 us and rclpy in 9.6-41.5 us. rosbags (already used to read bags back in the tests) would
+also need its nested message objects built before it can serialize; a flat tuple maps straight
+onto the cores' arrays. Hence this small codec rather than the library.
 
 The layout is read from the rosidl-generated class (``get_fields_and_field_types()``), so it follows
 the ``.msg`` files. The wire format is XCDR1 as rmw_fastrtps writes it: a 4-byte encapsulation
