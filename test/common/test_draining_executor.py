@@ -72,3 +72,41 @@ def test_one_wake_up_takes_every_queued_message_in_receive_order(ros_node):
         assert ticks, "the 10 ms timer never ran"
     finally:
         sink.destroy_node()
+
+
+def test_min_wake_period_batches_paced_messages_and_loses_none(ros_node):
+    """Messages paced every 2 ms, drained with a 40 ms shortest wake-up period: every message is
+    handed over, in order, in at most one wake-up per period (plus the first and the last)."""
+    from rclpy.qos import QoSProfile, ReliabilityPolicy
+    from rclpy.serialization import deserialize_message
+    from std_msgs.msg import Int32
+
+    from tiltwing_common.drain import DrainingExecutor
+
+    node, period_s, n = ros_node.node, 0.04, 150
+    qos = QoSProfile(depth=1000, reliability=ReliabilityPolicy.RELIABLE)
+    pub = node.create_publisher(Int32, "/drain_test/paced", qos)
+    sink = __import__("rclpy").create_node(f"drain_paced_{id(qos)}", context=node.context,
+                                           start_parameter_services=False)
+    got, wakes = [], []
+    try:
+        sink.create_subscription(Int32, "/drain_test/paced", lambda m, info: got.append(m), qos, raw=True)
+        ex = DrainingExecutor(context=node.context, min_wake_period_s=period_s)
+        ex.add_node(sink)
+        assert ros_node.spin_until(lambda: pub.get_subscription_count() == 1)
+        t0 = time.monotonic()
+        for i in range(n):
+            pub.publish(Int32(data=i))
+            end = time.monotonic() + 0.002
+            while time.monotonic() < end:
+                if ex.spin_once(timeout_sec=0.0):
+                    wakes.append(time.monotonic())
+        span_s = time.monotonic() - t0
+        deadline = time.monotonic() + 5.0
+        while len(got) < n and time.monotonic() < deadline:
+            if ex.spin_once(timeout_sec=0.1):
+                wakes.append(time.monotonic())
+        assert [deserialize_message(m, Int32).data for m in got] == list(range(n))
+        assert len(wakes) <= span_s / period_s + 2, f"{len(wakes)} wake-ups in {span_s:.2f} s"
+    finally:
+        sink.destroy_node()

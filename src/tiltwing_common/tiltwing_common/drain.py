@@ -20,10 +20,15 @@ from __future__ import annotations
 class DrainingExecutor:
     """Subscriptions and timers only; drains each ready subscription per wake-up (module doc)."""
 
-    def __init__(self, context=None, max_take: int = 1000):
+    def __init__(self, context=None, max_take: int = 1000, min_wake_period_s: float = 0.0):
+        """``min_wake_period_s`` > 0: a wake-up comes at least that long after the previous one, so
+        messages that arrive in between are taken together (fewer wake-ups, each about as costly
+        as one message; the subscriptions' queues must hold a period's worth)."""
         from rclpy.utilities import get_default_context
 
         self._context = context or get_default_context()
+        self._min_period_s = max(0.0, float(min_wake_period_s))
+        self._last_wake = None
         self._nodes: list = []
         self._max_take = int(max_take)
         self._wait_set = None
@@ -88,7 +93,17 @@ class DrainingExecutor:
 
             time.sleep(timeout_sec or 0.0)
             return 0
+        if self._min_period_s > 0.0 and self._last_wake is not None:
+            import time
+
+            rest = self._last_wake + self._min_period_s - time.monotonic()
+            if rest > 0.0:
+                time.sleep(min(rest, self._min_period_s))
         subs_ready, timers_ready = self._wait(subs, timers, timeout_sec)
+        if self._min_period_s > 0.0:
+            import time
+
+            self._last_wake = time.monotonic()
         if not self._context.ok():
             raise ExternalShutdownException()
         batch = []

@@ -141,7 +141,9 @@ def run_node(make_node: Callable[[], Any], argv: Sequence[str] | None = None,
     """Init rclpy, build the node with ``make_node()``, spin until Ctrl-C/SIGTERM, shut down.
 
     ``executor``: 'single' (default) or 'events' for a node whose callbacks all take one
-    parameter (module docstring); ``executor_factory`` overrides both.
+    parameter (module docstring). ``executor_factory()`` builds the executor of that kind in place
+    of :func:`make_executor` (an executor with options, say); it is spun as ``executor`` is, and
+    not used when $TILTWING_EXECUTOR chose another kind.
     Returns the process exit status: 0 on a normal stop, 2 for a parameter error (printed as one
     line to stderr), 1 for a node that raised.
     """
@@ -163,7 +165,9 @@ def run_nodes(makers: Sequence[Callable[[], Any]], argv: Sequence[str] | None = 
     from rclpy.signals import SignalHandlerOptions
 
     apply_ros_env_defaults()
-    kind = "custom" if executor_factory is not None else executor_kind(executor)
+    kind = executor_kind(executor)
+    if kind != executor:
+        executor_factory = None
     stop: list[int] = []
     if kind in ("events", "drain"):
         def on_signal(signum, frame):

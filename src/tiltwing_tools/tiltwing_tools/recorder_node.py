@@ -34,6 +34,9 @@ SCHEMA = Schema("recorder", [
     Param("flush_period_s", 0.2, 0.01, 60.0, "s", "flush+fsync period (data safe after SIGKILL)"),
     Param("discovery_period_s", 0.5, 0.05, 60.0, "s", "how often the graph is polled for topics"),
     Param("qos_depth", 1000, 1, 1_000_000, "", "keep-last depth of every subscription"),
+    Param("wake_period_s", 0.005, 0.0, 1.0, "s", "shortest wall time between two wake-ups: what "
+          "arrives in between is taken together (a wake-up costs about as much CPU as a message); "
+          "0 = wake for every message. The queues (qos_depth) must hold a period's worth"),
     Param("nice", 0, 0, 19, "", "niceness added to the recorder's process at start: with a higher "
           "value the graph's nodes get the CPU first and the recorder catches up from its queues "
           "(tiltwing launch uses 10)"),
@@ -157,7 +160,17 @@ def main(argv: list[str] | None = None) -> int:
     except ParamError as exc:
         print(f"error: {exc}", file=sys.stderr)
         return 2
-    return run_node(lambda: RecorderNode(argv, overrides, opts.params_files), argv, executor="drain")
+    made = []
+
+    def make() -> RecorderNode:
+        made.append(RecorderNode(argv, overrides, opts.params_files))
+        return made[-1]
+
+    def executor():
+        from tiltwing_common.drain import DrainingExecutor
+
+        return DrainingExecutor(min_wake_period_s=made[-1].p["wake_period_s"])
+    return run_node(make, argv, executor_factory=executor, executor="drain")
 
 
 if __name__ == "__main__":
