@@ -1,7 +1,9 @@
 """Real-time factor of the whole piloted graph, measured side by side in one run.
 
 Rows: the in-process chain (tiltwing_tools.sim_chain, no DDS), the messaging floor of a lockstep
-step (bench/dds_ring.py: 4 processes relaying one message, no work), the multi-process lockstep graph
+step (bench/dds_ring.py: 4 processes relaying one message, no work), the no-work graph
+(bench/dds_graph_floor.py: every process, topic and delivery of the graph, raw bytes, no work; the
+ceiling of the multi-process graph on this machine), the multi-process lockstep graph
 (tiltwing launch, recorder on) at 100 Hz, the same graph in one process (--single-process) and
 with every node on rclpy's SingleThreadedExecutor (TILTWING_EXECUTOR=single, the old default), and the graph in real-time mode at 200 Hz with its
 sim-time lag behind wall time (from the fdm's send times of /fdm/state) and step-period spread next to a plain Python 200 Hz
@@ -144,7 +146,10 @@ def main() -> int:
     print(f"machine: {os.cpu_count()} cores, load {os.getloadavg()[0]:.2f}; output in {tmp}")
     from dds_ring import ring_round_us
 
+    from dds_graph_floor import ROLES, floor
+
     ring_wall_us, _ = ring_round_us(4)
+    floor_wall_us, floor_cpu_us, _ = floor(set(ROLES))
     rtf_in = in_process(opts.sim_seconds)
     rtf_graph = graph_rtf(launch("lockstep", 100.0, opts.sim_seconds, tmp / "lockstep"))
     rtf_single = graph_rtf(launch("lockstep", 100.0, opts.sim_seconds, tmp / "single", "--single-process"))
@@ -172,6 +177,9 @@ def main() -> int:
     print(f"| messaging floor: 4-process relay ring, no work ({ring_wall_us:.0f} us per round; "
           f"bench/dds_ring.py), as a 4-hop lockstep step at 100 Hz | {1e6 / (100.0 * ring_wall_us):.1f}x | "
           f"{1e6 / (100.0 * ring_wall_us) / rtf_in:.2f} |")
+    print(f"| no-work graph: its 7 processes and every delivery, raw bytes ({floor_wall_us:.0f} us and "
+          f"{floor_cpu_us:.0f} us of CPU per step; bench/dds_graph_floor.py) | {1e6 / (100.0 * floor_wall_us):.1f}x | "
+          f"{1e6 / (100.0 * floor_wall_us) / rtf_in:.2f} |")
     print(f"| multi-process lockstep graph, 100 Hz, recording | {rtf_graph:.1f}x | {rtf_graph / rtf_in:.2f} |")
     print(f"| single-process lockstep graph (one EventsExecutor), 100 Hz, recording | {rtf_single:.1f}x | "
           f"{rtf_single / rtf_in:.2f} |")
