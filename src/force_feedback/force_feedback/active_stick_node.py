@@ -4,7 +4,8 @@ Subscribes /pilot/hand (PilotHand), /fdm/state (AircraftState: v^C_x and phi for
 /fcs/command (FcsCommand: v_c_dot_d_mps2.x, the commanded forward acceleration signing the
 longitudinal cue); publishes /pilot/stick (Inceptor) and /force_feedback/cue (ForceFeedbackCue).
 backend 'virtual' (default) steps ActiveStick; 'evdev' reads a force-feedback joystick and renders
-the cue on it. Math lives in force_feedback.active_stick; this node only moves messages.
+the cue on it. Math lives in force_feedback.active_stick; this node only moves messages, all of
+them serialized (force_feedback.messages *_cdr; tiltwing_common.cdr says why).
 With use_sim_time and trigger 'state' the node's clock follows the state stamps
 (tiltwing_common.ros.clock_from_stamps); with trigger 'timer' it follows /clock.
 """

@@ -3,7 +3,8 @@
 Subscribes /fdm/state (AircraftState), publishes /pilot/hand (PilotHand) at rate_hz once the first
 state has arrived (with use_sim_time its clock follows the state stamps, see
 tiltwing_common.ros.clock_from_stamps), logs each segment started / reached / timed out. With exit_when_done the
-process exits 0 when the script completes and 1 (segment named) when a segment timed out.
+process exits 0 when the script completes and 1 (segment named) when a segment timed out. State
+and hand are taken and published serialized (tiltwing_common.cdr says why).
 """
 from __future__ import annotations
 

@@ -9,7 +9,8 @@ so stick age is simulation time. With stick_wait_s > 0 (lockstep, where the acti
 per state and stamps its sample with the state's stamp) the answer to a state waits until the stick
 sample with the same stamp has arrived, at most stick_wait_s of wall time, then takes the latest:
 the command for state k then uses the stick of state k, as in the in-process chain.
-Parameters: params/command_filter.yaml (COMMAND_FILTER_SCHEMA) and stick_wait_s.
+Every message is taken and published serialized (command_filter.convert *_cdr; tiltwing_common.cdr
+says why). Parameters: params/command_filter.yaml (COMMAND_FILTER_SCHEMA) and stick_wait_s.
 """
 from __future__ import annotations
 

@@ -2,7 +2,8 @@
 
 Sub /fdm/state (tiltwing_msgs/AircraftState), /fcs/command (tiltwing_msgs/FcsCommand). Pub
 /fcs/actuator_command (ActuatorCommand, state_seq = the state's seq) and /fcs/status
-(ControllerStatus), exactly one per state. Which command goes with which state: lockstep.py.
+(ControllerStatus), exactly one per state; every message taken and published serialized
+(tiltwing_common.cdr says why). Which command goes with which state: lockstep.py.
 Parameters: CONTROLLER_SCHEMA (params/controller.yaml) and rate_hz; the vehicle and, unless
 rate_hz is given (tiltwing launch passes the fdm's), the step (1 / rate_hz of the fdm) from
 params/aircraft.yaml, the file the fdm node reads.

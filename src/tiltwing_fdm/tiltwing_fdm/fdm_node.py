@@ -2,7 +2,8 @@
 
 Sub /fcs/actuator_command (tiltwing_msgs/ActuatorCommand). Pub /fdm/state (AircraftState) and
 /clock at every step, /fdm/odom (nav_msgs/Odometry) and /tf (if tf2_msgs is importable) every
-rate_hz/odom_rate_hz steps (odom_rate_hz 0: every step).
+rate_hz/odom_rate_hz steps (odom_rate_hz 0: every step). The command is taken and the state and
+/clock published as serialized CDR (tiltwing_fdm.convert *_cdr, tiltwing_common.cdr says why).
 mode 'realtime': a steady wall-clock timer at rate_hz; each tick steps until simulation time has
 caught up with the wall time since the first step, less half a step (at most MAX_CATCH_UP_S per tick; behind by more
 than REANCHOR_S, the node warns and restarts the pacing from now). mode 'lockstep': step when the command for
