@@ -1,5 +1,6 @@
 """Two processes over DDS: the fdm node in lockstep, a test node answering every state with the
-hover-trim command. The aircraft must hold hover; a NaN command in between is rejected."""
+hover-trim command. The aircraft must hold hover; a NaN command and a truncated serialized command
+in between are rejected."""
 import math
 
 import numpy as np
@@ -11,6 +12,7 @@ N_STEPS = 300
 
 
 def test_fdm_node_holds_hover_in_lockstep_with_constant_trim_commands(ros_proc, ros_node, params_dir):
+    from rclpy.serialization import serialize_message
     from rosgraph_msgs.msg import Clock
     from tiltwing_msgs.msg import ActuatorCommand, AircraftState
 
@@ -36,6 +38,10 @@ def test_fdm_node_holds_hover_in_lockstep_with_constant_trim_commands(ros_proc, 
             bad = u_trim.copy()
             bad[2] = math.nan
             pub.publish(u_to_actuator_msg(bad, msg.header.stamp, k))
+        if k == 150 and "cut_sent" not in states:
+            states["cut_sent"] = True
+            whole = serialize_message(u_to_actuator_msg(u_trim * 0.5, msg.header.stamp, k))
+            pub.publish(whole[:60])          # raw bytes cut mid-array: not a command at all
         pub.publish(u_to_actuator_msg(u_trim, msg.header.stamp, k))
 
     node.create_subscription(AircraftState, "/fdm/state", on_state, 10)
@@ -54,6 +60,7 @@ def test_fdm_node_holds_hover_in_lockstep_with_constant_trim_commands(ros_proc, 
     assert not last.on_ground
     assert np.allclose(last.actuators, u_trim, atol=1e-6)       # the NaN command was not applied
     assert fdm.wait_output("rejected actuator command", timeout_s=5.0), log[-3000:]
+    assert fdm.wait_output("truncated", timeout_s=5.0), log[-3000:]     # the cut bytes, named
 
 
 def test_fdm_node_lockstep_timeout_steps_with_last_command(ros_proc, ros_node, params_dir):
