@@ -14,12 +14,14 @@ from rclpy.serialization import deserialize_message, serialize_message
 
 from tiltwing_common.cdr import CdrError, MessageCodec, codec
 
+from nav_msgs.msg import Odometry
 from rosgraph_msgs.msg import Clock
+from sensor_msgs.msg import Joy
 from tiltwing_msgs.msg import (ActuatorCommand, AircraftState, ControllerStatus, FcsCommand,
                                ForceFeedbackCue, Inceptor, PilotHand)
 
 TYPES = [ActuatorCommand, AircraftState, ControllerStatus, FcsCommand, ForceFeedbackCue, Inceptor,
-         PilotHand, Clock]
+         PilotHand, Clock, Joy, Odometry]   # Joy: sequences of float32 and int32; Odometry: float64[36]
 _INT_RANGE = {"octet": (0, 255), "uint8": (0, 255), "char": (0, 255), "int8": (-128, 127),
               "uint16": (0, 65535), "int16": (-32768, 32767), "uint32": (0, 2**32 - 1),
               "int32": (-2**31, 2**31 - 1), "uint64": (0, 2**64 - 1), "int64": (-2**63, 2**63 - 1)}
@@ -118,6 +120,17 @@ def test_truncated_or_foreign_buffer_is_a_clear_error(cut):
         codec(Inceptor).decode(data[:cut])
     with pytest.raises(CdrError, match="not a CDR buffer"):
         codec(Inceptor).decode(b"\x07\x07" + data[2:])
+
+
+def test_invalid_utf8_in_a_string_is_a_clear_error():
+    data = bytearray(serialize_message(Inceptor(dx=0.5)))
+    assert data[12:17] == b"\x01\x00\x00\x00\x00"        # frame_id "": length 1, the NUL
+    data[12:16] = (2).to_bytes(4, "little")               # one byte and the NUL: same layout after
+    data[16], data[17] = 0xFF, 0                          # 0xFF is not UTF-8
+    with pytest.raises(CdrError, match="Inceptor: truncated or malformed.*utf-8"):
+        codec(Inceptor).decode(bytes(data))
+    data[16] = ord("a")
+    assert codec(Inceptor).decode(bytes(data))[2:4] == ("a", 0.5)
 
 
 def test_encode_checks_the_number_of_values():

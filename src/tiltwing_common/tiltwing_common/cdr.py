@@ -53,9 +53,9 @@ class _Fixed:
     """A run of primitives (fields and fixed arrays) with no string or sequence in between:
     one struct format per start offset modulo 8 and byte order."""
 
-    def __init__(self, items: list[tuple[str, int]]):
-        self.items = items                 # (struct code, count)
-        self.count = sum(n for _, n in items)
+    def __init__(self):
+        self.items: list[tuple[str, int]] = []   # (struct code, count)
+        self.count = 0                           # number of values
         self._formats: dict = {}
 
     def fmt(self, endian: str, start: int) -> struct.Struct:
@@ -75,12 +75,10 @@ class _Fixed:
 
 
 class _String:
-    count = 1
+    pass
 
 
 class _Sequence:
-    count = 1
-
     def __init__(self, code: str | None):
         self.code = code                   # struct code of the elements; None: strings
 
@@ -128,7 +126,7 @@ class MessageCodec:
                     self._flatten(kind[1], f"{path}[{i}]." if kind[2] > 1 else path + ".")
             elif kind[0] == "prim":
                 if not self._segments or not isinstance(self._segments[-1], _Fixed):
-                    self._segments.append(_Fixed([]))
+                    self._segments.append(_Fixed())
                 self._segments[-1].items.append((kind[1], kind[2]))
                 self._segments[-1].count += kind[2]
                 self.names += [path] if kind[2] == 1 else [f"{path}[{i}]" for i in range(kind[2])]
@@ -182,7 +180,7 @@ class MessageCodec:
                         p = _align(p, s.size // n) if n else p
                         out.append(s.unpack_from(data, 4 + p))
                         p += s.size
-        except struct.error as exc:
+        except (struct.error, UnicodeDecodeError) as exc:
             raise CdrError(f"{self.msg_class.__name__}: truncated or malformed buffer ({exc})") from None
         if p + 4 > len(data):
             raise CdrError(f"{self.msg_class.__name__}: truncated buffer")

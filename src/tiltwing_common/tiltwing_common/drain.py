@@ -16,6 +16,8 @@ had arrived before the signal are still handed over (and written) before the nod
 """
 from __future__ import annotations
 
+import time
+
 
 class DrainingExecutor:
     """Subscriptions and timers only; drains each ready subscription per wake-up (module doc)."""
@@ -89,20 +91,14 @@ class DrainingExecutor:
         subs = [s for n in self._nodes for s in n.subscriptions]
         timers = [t for n in self._nodes for t in n.timers]
         if not subs and not timers:
-            import time
-
             time.sleep(timeout_sec or 0.0)
             return 0
         if self._min_period_s > 0.0 and self._last_wake is not None:
-            import time
-
             rest = self._last_wake + self._min_period_s - time.monotonic()
             if rest > 0.0:
                 time.sleep(min(rest, self._min_period_s))
         subs_ready, timers_ready = self._wait(subs, timers, timeout_sec)
         if self._min_period_s > 0.0:
-            import time
-
             self._last_wake = time.monotonic()
         if not self._context.ok():
             raise ExternalShutdownException()

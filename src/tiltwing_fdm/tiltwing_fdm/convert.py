@@ -31,8 +31,8 @@ def stamp(t_s: float):
     """builtin_interfaces/Time of a simulation time in seconds (>= 0)."""
     from builtin_interfaces.msg import Time
 
-    ns = int(round(t_s * 1e9))
-    return Time(sec=ns // 1_000_000_000, nanosec=ns % 1_000_000_000)
+    sec, nanosec = stamp_parts(t_s)
+    return Time(sec=sec, nanosec=nanosec)
 
 
 def stamp_parts(t_s: float) -> tuple[int, int]:
