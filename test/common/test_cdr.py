@@ -100,6 +100,7 @@ def test_names_and_index_follow_the_msg_file():
     assert c.index("airbrake_rad") == 17 and c.index("state_seq") == 18 and c.size == 19
     with pytest.raises(KeyError):
         c.index("thrust")
+    assert codec("tiltwing_msgs/msg/ActuatorCommand").names == c.names   # by type name
 
 
 def test_big_endian_buffer_is_decoded():

@@ -226,6 +226,10 @@ class MessageCodec:
 
 
 @lru_cache(maxsize=None)
-def codec(msg_class) -> MessageCodec:
-    """The (cached) codec of a message class."""
-    return MessageCodec(msg_class)
+def codec(msg_type) -> MessageCodec:
+    """The (cached) codec of a message class or of a type name ``'pkg/msg/Name'`` (imported on
+    first use, so a converter module need not import the message package at load time)."""
+    if isinstance(msg_type, str):
+        pkg, _, name = msg_type.split("/")
+        msg_type = getattr(importlib.import_module(f"{pkg}.msg"), name)
+    return MessageCodec(msg_type)

@@ -27,10 +27,9 @@ def status_to_msg(st, stamp, msg=None):
 
 def status_to_cdr(st, sec: int, nanosec: int) -> bytes:
     """Serialized ControllerStatus holding ``st``, stamped (sec, nanosec); as status_to_msg."""
-    import tiltwing_msgs.msg
     from tiltwing_common.cdr import codec
 
-    return codec(tiltwing_msgs.msg.ControllerStatus).encode((
+    return codec("tiltwing_msgs/msg/ControllerStatus").encode((
         sec, nanosec, "", int(st.state_seq), *(float(v) for v in st.nu_desired),
         *(float(v) for v in st.nu_achieved), float(st.residual_norm), int(st.solver_status),
         str(st.solver_status_text), int(st.iterations), float(st.solve_time_s),

@@ -17,6 +17,7 @@ import math
 import struct
 
 import numpy as np
+from tiltwing_common.cdr import codec
 
 from .layout import AIRBRAKE, ELEVON, N_U, THRUST, TILT
 from .outputs import AircraftOutputs
@@ -150,38 +151,26 @@ def state_cdr_to_outputs(data: bytes) -> tuple[int, int, AircraftOutputs]:
     return sec, nanosec, out
 
 
-def _codec(name: str):
-    from tiltwing_common.cdr import codec
-
-    if name == "Clock":
-        from rosgraph_msgs.msg import Clock
-
-        return codec(Clock)
-    import tiltwing_msgs.msg
-
-    return codec(getattr(tiltwing_msgs.msg, name))
-
-
 def outputs_to_state_cdr(o: AircraftOutputs, sec: int, nanosec: int) -> bytes:
     """Serialized tiltwing_msgs/AircraftState of the outputs (frame_id 'ned'), the same message as
     outputs_to_state_msg; the actuators' header carries the same stamp."""
     vec = []
     for name in _STATE_VECTORS:
         vec += np.asarray(getattr(o, name), dtype=float).tolist()
-    return _codec("AircraftState").encode(
+    return codec("tiltwing_msgs/msg/AircraftState").encode(
         (sec, nanosec, NED_FRAME, int(o.seq), *vec, *(float(getattr(o, n)) for n in _STATE_SCALARS),
          bool(o.on_ground), int(o.phase), sec, nanosec, "", *np.asarray(o.actuators, dtype=float).tolist()))
 
 
 def clock_cdr(sec: int, nanosec: int) -> bytes:
     """Serialized rosgraph_msgs/Clock."""
-    return _codec("Clock").encode((sec, nanosec))
+    return codec("rosgraph_msgs/msg/Clock").encode((sec, nanosec))
 
 
 def actuator_cdr_to_u(data) -> tuple[int, int, np.ndarray, int]:
     """(stamp sec, stamp nanosec, u (15, tiltwing_fdm.layout), state_seq) of a serialized
     tiltwing_msgs/ActuatorCommand (values not checked). Raises tiltwing_common.cdr.CdrError."""
-    v = _codec("ActuatorCommand").decode(data)
+    v = codec("tiltwing_msgs/msg/ActuatorCommand").decode(data)
     return v[0], v[1], np.array(v[3:18]), v[18]
 
 
@@ -190,7 +179,8 @@ def u_to_actuator_cdr(u, sec: int, nanosec: int, state_seq: int) -> bytes:
     u = np.asarray(u, dtype=float)
     if u.shape != (N_U,):
         raise ValueError(f"u must have {N_U} entries (tiltwing_fdm.layout)")
-    return _codec("ActuatorCommand").encode((sec, nanosec, "", *u.tolist(), int(state_seq)))
+    return codec("tiltwing_msgs/msg/ActuatorCommand").encode(
+        (sec, nanosec, "", *u.tolist(), int(state_seq)))
 
 
 def actuator_msg_to_u(msg) -> np.ndarray:

@@ -8,6 +8,7 @@ the pure core works without a built workspace.
 from __future__ import annotations
 
 import numpy as np
+from tiltwing_common.cdr import codec
 
 from ..interfaces import FilterOutput
 
@@ -55,16 +56,9 @@ def msg_to_filter_output(msg) -> FilterOutput:
         stick_released=bool(msg.stick_released))
 
 
-def _codec(name: str):
-    import tiltwing_msgs.msg
-    from tiltwing_common.cdr import codec
-
-    return codec(getattr(tiltwing_msgs.msg, name))
-
-
 def filter_output_to_cdr(out: FilterOutput, sec: int, nanosec: int) -> bytes:
     """Serialized tiltwing_msgs/FcsCommand holding ``out``, stamped (sec, nanosec)."""
-    return _codec("FcsCommand").encode((
+    return codec("tiltwing_msgs/msg/FcsCommand").encode((
         sec, nanosec, "", *(float(a) for v in (out.v_c_d_mps, out.v_c_dot_d_mps2, out.euler_d_rad,
                                                  out.euler_dot_d_radps) for a in v),
         *(int(m) for m in out.channel_mode), float(out.h_com_m), float(out.h_dot_com_mps),
@@ -75,7 +69,7 @@ def filter_output_to_cdr(out: FilterOutput, sec: int, nanosec: int) -> bytes:
 def filter_output_from_cdr(data) -> tuple[int, int, FilterOutput]:
     """(stamp sec, stamp nanosec, FilterOutput) of a serialized tiltwing_msgs/FcsCommand, the same
     values as msg_to_filter_output of the message. Raises tiltwing_common.cdr.CdrError."""
-    v = _codec("FcsCommand").decode(data)
+    v = codec("tiltwing_msgs/msg/FcsCommand").decode(data)
     return v[0], v[1], FilterOutput(
         t_s=v[0] + 1e-9 * v[1], v_c_d_mps=np.array(v[3:6]), v_c_dot_d_mps2=np.array(v[6:9]),
         euler_d_rad=np.array(v[9:12]), euler_dot_d_radps=np.array(v[12:15]),
@@ -87,5 +81,5 @@ def filter_output_from_cdr(data) -> tuple[int, int, FilterOutput]:
 def inceptor_from_cdr(data) -> tuple[int, int, tuple[float, float, float, float], bool]:
     """(stamp sec, stamp nanosec, (dx, dy, dz, dh), hand_on) of a serialized tiltwing_msgs/Inceptor.
     Raises tiltwing_common.cdr.CdrError."""
-    v = _codec("Inceptor").decode(data)
+    v = codec("tiltwing_msgs/msg/Inceptor").decode(data)
     return v[0], v[1], v[3:7], v[7]
