@@ -3,7 +3,7 @@
 <package format="3">
   <name>tiltwing_tools</name>
   <version>0.1.0</version>
-  <description>How people use tiltwing: launch script, MCAP recorder and replay, topic and bag inspection, plots and the main mission job, behind one tiltwing command.</description>
+  <description>How people run tiltwing: launch script, MCAP recorder and replay, topic and bag inspection, the in-process chain, plots and the main mission job, behind one tiltwing command (judging a run: tiltwing_eval).</description>
   <maintainer email="maintainers@tiltwing.dev">tiltwing maintainers</maintainer>
   <license>Apache-2.0</license>
 
@@ -15,6 +15,7 @@
   <exec_depend>tiltwing_fdm</exec_depend>
   <exec_depend>tiltwing_fcs</exec_depend>
   <exec_depend>pilot_interface</exec_depend>
+  <exec_depend>tiltwing_eval</exec_depend>
   <exec_depend>force_feedback</exec_depend>
   <exec_depend>std_msgs</exec_depend>
   <exec_depend>rosgraph_msgs</exec_depend>

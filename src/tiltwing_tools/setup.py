@@ -15,7 +15,7 @@ setup(
     zip_safe=True,
     maintainer="tiltwing maintainers",
     maintainer_email="maintainers@tiltwing.dev",
-    description="How people use tiltwing: launch script, MCAP recorder and replay, topic and bag inspection, plots and the main mission job, behind one tiltwing command.",
+    description="How people run tiltwing: launch script, MCAP recorder and replay, topic and bag inspection, the in-process chain, plots and the main mission job, behind one tiltwing command (judging a run: tiltwing_eval).",
     license="Apache-2.0",
     entry_points={
         "console_scripts": [

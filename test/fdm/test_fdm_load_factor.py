@@ -11,7 +11,7 @@ from tiltwing_fdm.convert import state_cdr_to_outputs, state_msg_to_outputs
 from tiltwing_fdm.model import TiltwingModel, force_model
 from tiltwing_fdm.trim import trim_cruise, trim_hover
 from tiltwing_fdm.vehicle import load_vehicle
-from tiltwing_tools.envelope import specific_force_g
+from tiltwing_eval.envelope import specific_force_g
 
 # closed forms evaluated in float64: agreement to round-off (a few 1e-16 relative, bound 1e-12)
 EXACT = 1e-12

@@ -3,7 +3,7 @@
 sink after the touchdown (--keep-running holds the last segment's input); from the bag, over
 60 s after the touchdown (the first state on the ground after take-off) the aircraft stays where
 it is: ground speed <= 0.2 m/s and drift <= 0.5 m (the ground-handling requirement), still on the
-ground, and the whole flight inside the envelope (tiltwing_tools.envelope.check_envelope)."""
+ground, and the whole flight inside the envelope (tiltwing_eval.envelope.check_envelope)."""
 import dataclasses
 import subprocess
 import sys
@@ -15,7 +15,7 @@ from mcap_ros2.reader import read_ros2_messages
 
 from tiltwing_fdm.convert import state_msg_to_outputs, stamp_to_s
 from tiltwing_fdm.outputs import AircraftOutputs
-from tiltwing_tools.envelope import check_envelope
+from tiltwing_eval.envelope import check_envelope
 
 HERE = Path(__file__).resolve().parent
 MISSION = HERE / "short_hop_ground.yaml"
@@ -52,7 +52,7 @@ def test_short_hop_with_sink_held_stays_put_over_dds(tmp_path):
 
 def _state_trajectory(bag: Path) -> dict:
     """The recorded /fdm/state as the in-process runner's trajectory format ('t', 'y.<field>'),
-    in seq order, for tiltwing_tools.envelope.check_envelope."""
+    in seq order, for tiltwing_eval.envelope.check_envelope."""
     outs = sorted((state_msg_to_outputs(m.ros_msg) for m in read_ros2_messages(str(bag), topics=["/fdm/state"])),
                   key=lambda o: o.seq)
     traj = {"t": np.array([o.t_s for o in outs])}

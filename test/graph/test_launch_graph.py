@@ -77,7 +77,7 @@ def test_sigint_stops_every_node_and_leaves_a_finished_bag(sigint_run):
 
 def test_bag_holds_the_flight_from_its_first_step(sigint_run):
     _, _, bag, text = sigint_run
-    from tiltwing_tools.mission_series import series_from_bag
+    from tiltwing_eval.mission_series import series_from_bag
 
     s = series_from_bag(bag)
     seq = s["state.seq"]
@@ -161,7 +161,7 @@ def test_graph_and_runner_fly_the_same_stick_input_to_the_same_trajectory(graph_
     from tiltwing_fcs.controller import Controller
     from tiltwing_fcs.runner import run_closed_loop
     from tiltwing_fdm.model import TiltwingModel, ground_rest_height
-    from tiltwing_tools.mission_series import series_from_bag, series_from_trajectory
+    from tiltwing_eval.mission_series import series_from_bag, series_from_trajectory
     from tiltwing_tools.sim_chain import ChainParams
 
     g = series_from_bag(graph_run_20s)
@@ -232,7 +232,7 @@ def test_graph_and_runner_fly_the_same_script_alike(graph_run_20s):
     from tiltwing_fcs.allocation import Allocator
     from tiltwing_fcs.runner import run_closed_loop
     from tiltwing_fdm.model import ground_rest_height
-    from tiltwing_tools.mission_series import series_from_bag, series_from_trajectory
+    from tiltwing_eval.mission_series import series_from_bag, series_from_trajectory
     from tiltwing_tools.sim_chain import ChainParams, build_chain
 
     P = ChainParams.from_dir()

@@ -10,7 +10,7 @@ Requirements and the reasons of their bounds:
   on these skids needs atan(0.9 m / 1 m) = 42 deg of roll) and heading within 0.5 deg;
 * a landing with 3 m/s of ground speed left stops within 3 m (a few metres; the skids on
   concrete, mu = 0.5, stop 3 m/s within 0.9 m once they carry the whole weight);
-* every run inside the envelope of tab:Vars (tiltwing_tools.envelope.check_envelope).
+* every run inside the envelope of tab:Vars (tiltwing_eval.envelope.check_envelope).
 Instants are picked by flight state (the touchdown is the first step on the ground after
 take-off), never by a clock time.
 """
@@ -26,8 +26,8 @@ from pilot_interface.mission_script import ScriptedPilot, parse_mission
 from tiltwing_fdm.model import ground_rest_height
 from tiltwing_fdm.trim import trim_hover
 from tiltwing_tools.chain_state import fly_from
-from tiltwing_tools.envelope import check_envelope
-from tiltwing_tools.random_pilot import Piece, SequencePilot
+from tiltwing_eval.envelope import check_envelope
+from pilot_interface.random_pilot import Piece, SequencePilot
 from tiltwing_tools.sim_chain import fly
 
 pytestmark = pytest.mark.slow

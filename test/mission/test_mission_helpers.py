@@ -1,6 +1,6 @@
 """The pure helpers behind the mission evidence, against hand-derived values: Euler-rate
-kinematics and specific force (tiltwing_tools.envelope), the stick-sequence pilot
-(tiltwing_tools.random_pilot) and the release expectation (tiltwing_tools.release)."""
+kinematics and specific force (tiltwing_eval.envelope), the stick-sequence pilot
+(pilot_interface.random_pilot) and the release expectation (tiltwing_eval.release)."""
 from __future__ import annotations
 
 import math
@@ -10,9 +10,9 @@ import pytest
 
 from tiltwing_common.load_factor import G_MPS2
 from tiltwing_fcs.interfaces import CMD_ACCELERATION, CMD_VELOCITY
-from tiltwing_tools.envelope import actuator_command_violations, check_envelope, euler_rates, specific_force_g
-from tiltwing_tools.random_pilot import Piece, SequencePilot
-from tiltwing_tools.release import (CRUISE_EXPECTED, HOVER_EXPECTED, HOVER_OR_STEADY, STEADY_EXPECTED,
+from tiltwing_eval.envelope import actuator_command_violations, check_envelope, euler_rates, specific_force_g
+from pilot_interface.random_pilot import Piece, SequencePilot
+from tiltwing_eval.release import (CRUISE_EXPECTED, HOVER_EXPECTED, HOVER_OR_STEADY, STEADY_EXPECTED,
                                     expected_state)
 
 G = G_MPS2                   # the g of the load factor (tiltwing_common.load_factor)

@@ -3,7 +3,7 @@
 checked against the paper's claims and the bounds of tab:Vars.
 
 Bounds and their sources:
-* envelope: tiltwing_tools.envelope (tab:Vars attitude, angular and Euler rates, vertical speed,
+* envelope: tiltwing_eval.envelope (tab:Vars attitude, angular and Euler rates, vertical speed,
   tilt and tilt rate; sec:config V_min..V_max);
 * reference-model rate limits: params/controller.yaml ref.* (tab:Vars reference-model rows);
 * command-filter acceleration limits: tab:Vars v_dot^C_x,d in [-2.5, 5], v_dot^C_z,d in [-5, 5] m/s^2;
@@ -30,7 +30,7 @@ from tiltwing_fdm.limits import actuator_limits
 from tiltwing_fdm.model import TiltwingModel
 from tiltwing_fdm.trim import trim_cruise, trim_hover
 from tiltwing_tools.chain_state import copy_controller
-from tiltwing_tools.envelope import (CHECK_NAMES, actuator_command_violations, check_envelope, euler_rates,
+from tiltwing_eval.envelope import (CHECK_NAMES, actuator_command_violations, check_envelope, euler_rates,
                                      specific_force_g)
 
 pytestmark = pytest.mark.slow

@@ -6,7 +6,7 @@ nominal onboard model. Along the decelerating transition (after cruise) the chai
 every 0.5 m/s from V_t/c = 37 m/s down to 10.5 m/s (just above V_h/t = 10 m/s), along the
 accelerating one (above 30 m) at every 2 m/s from 10.5 to 34.5 m/s, and from each state the hand
 leaves the stick for 30 s. Each release must end where the command filter and the active stick
-say (tiltwing_tools.release.expected_state): in a decelerating transition the released stick
+say (tiltwing_eval.release.expected_state): in a decelerating transition the released stick
 rests aft of its dead zone and the flight ends in stationary hover, in an accelerating one forward
 of it and the flight ends in steady cruise above V_t/c; where the zero point was inside the dead
 zone either end state is right. Bands: test/support/release_checks.py. The envelope of tab:Vars
@@ -19,8 +19,8 @@ import pytest
 
 from pilot_interface.mission_script import ScriptedPilot, load_mission
 from tiltwing_tools.chain_state import fly_from, fly_recording
-from tiltwing_tools.envelope import check_envelope
-from tiltwing_tools.release import CRUISE_EXPECTED, HOVER_EXPECTED, HandOff, expected_state
+from tiltwing_eval.envelope import check_envelope
+from tiltwing_eval.release import CRUISE_EXPECTED, HOVER_EXPECTED, HandOff, expected_state
 from release_checks import release_faults
 
 pytestmark = pytest.mark.slow

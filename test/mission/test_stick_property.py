@@ -1,10 +1,10 @@
 """No stick input breaks the envelope: property-based tests (hypothesis) in the in-process runner.
 
 Random stick and heave sequences (steps, ramps, full deflections, rapid reversals;
-tiltwing_tools.random_pilot) are flown for FLIGHT_S = 60 s from trimmed hover, transition and
+pilot_interface.random_pilot) are flown for FLIGHT_S = 60 s from trimmed hover, transition and
 cruise states (tiltwing_fdm.trim). For every sequence: no non-finite value, attitude and rates
 within tab:Vars, v^C_x within V_min..V_max (sec:config), no ground contact faster than 2 m/s
-vertical — all in tiltwing_tools.envelope — and the allocation never commands outside
+vertical — all in tiltwing_eval.envelope — and the allocation never commands outside
 the actuator limits (tiltwing_fdm.limits).
 
 Settings: TILTWING_HYPOTHESIS_PROFILE=ci (default: 2 sequences per initial state, a few minutes in
@@ -26,8 +26,8 @@ from hypothesis import strategies as st
 from tiltwing_fdm.limits import actuator_limits
 from tiltwing_fdm.model import NonFiniteStateError
 from tiltwing_fdm.trim import trim_cruise, trim_hover
-from tiltwing_tools.envelope import actuator_command_violations, check_envelope
-from tiltwing_tools.random_pilot import KINDS, Piece, SequencePilot
+from tiltwing_eval.envelope import actuator_command_violations, check_envelope
+from pilot_interface.random_pilot import KINDS, Piece, SequencePilot
 from tiltwing_tools.sim_chain import fly
 
 pytestmark = pytest.mark.slow

@@ -6,10 +6,10 @@ leaves the stick and the heave switch is centred. Each release is flown from the
 saved at that instant along the mission run (conftest ``mission``, nominal and perturbed start)
 for SETTLE_S seconds. Checked:
 
-* the envelope of tab:Vars and sec:config is never left (tiltwing_tools.envelope), and the
+* the envelope of tab:Vars and sec:config is never left (tiltwing_eval.envelope), and the
   allocation never commands outside the actuator limits;
 * the flight state the command filter and the active stick define is reached
-  (tiltwing_tools.release.expected_state; bands in test/support/release_checks.py).
+  (tiltwing_eval.release.expected_state; bands in test/support/release_checks.py).
 A release in a steady transition keeps its speed (from the trim at 25 m/s).
 """
 from __future__ import annotations
@@ -21,8 +21,8 @@ from tiltwing_common.phases import TRANSITION
 from tiltwing_fdm.limits import actuator_limits
 from tiltwing_fdm.trim import trim_cruise
 from tiltwing_tools.chain_state import fly_from
-from tiltwing_tools.envelope import actuator_command_violations, check_envelope
-from tiltwing_tools.release import HandOff, expected_state
+from tiltwing_eval.envelope import actuator_command_violations, check_envelope
+from tiltwing_eval.release import HandOff, expected_state
 from tiltwing_tools.sim_chain import fly
 from release_checks import release_faults
 

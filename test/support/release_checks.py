@@ -1,5 +1,5 @@
 """The end state of a stick release, judged against what the command filter and the active stick
-define (tiltwing_tools.release), with the engineering bands of the release tests.
+define (tiltwing_eval.release), with the engineering bands of the release tests.
 
 Bands over the last 5 s of a 30 s release flight:
 * stationary hover: |v^C| <= 0.1 m/s per axis and |omega^B| <= 0.2 deg/s (a hover a pilot would
@@ -15,7 +15,7 @@ import math
 
 import numpy as np
 
-from tiltwing_tools.release import (CRUISE_EXPECTED, HOVER_EXPECTED, HOVER_OR_STEADY, STEADY_EXPECTED,
+from tiltwing_eval.release import (CRUISE_EXPECTED, HOVER_EXPECTED, HOVER_OR_STEADY, STEADY_EXPECTED,
                                     settled_figures)
 
 D2R = math.pi / 180.0

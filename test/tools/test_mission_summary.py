@@ -7,7 +7,7 @@ import sys
 import numpy as np
 import pytest
 from tiltwing_tools.mission import segments_from_log
-from tiltwing_tools.mission_series import commanded_heading, summarize
+from tiltwing_eval.mission_series import commanded_heading, summarize
 
 
 def synthetic_flight():

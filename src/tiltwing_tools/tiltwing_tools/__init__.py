@@ -1,1 +1,1 @@
-"""How people use tiltwing: launch script, MCAP recorder and replay, topic and bag inspection, plots and the main mission job, behind one tiltwing command."""
+"""How people run tiltwing: launch script, MCAP recorder and replay, topic and bag inspection, the in-process chain, plots and the main mission job, behind one tiltwing command (judging a run: tiltwing_eval)."""

@@ -14,8 +14,8 @@ from pathlib import Path
 
 from . import launch
 from .bag_info import BagError, mcap_path
-from .mission_series import series_from_bag, summarize
-from .plot import plot_series
+from tiltwing_eval.mission_series import series_from_bag, summarize
+from tiltwing_eval.figures import plot_series
 
 SEGMENT_LINE = re.compile(r"segment (?P<i>\d+) '(?P<name>[^']*)' (?P<what>reached|timed out|started)"
                           r"(?: at t=(?P<t>[-\d.]+))?")

@@ -4,7 +4,7 @@
 
 Prints the MissionSummary (mission_series.summarize: duration, time per phase, max |phi|, |theta|,
 |n^B_z|, touchdown speeds, segment times), then the extremes against the envelope of tab:Vars
-(tiltwing_tools.envelope), the turn figures (sideslip, n^B of eq:loadfactor) and the altitude
+(tiltwing_eval.envelope), the turn figures (sideslip, n^B of eq:loadfactor) and the altitude
 holds (overshoot over the held altitude). With --ground-hold S, the chain saved at the touchdown
 (first step on the ground after take-off) flies S more seconds with the heave switch at sink and
 the stick centred, and the ground speed and drift over them are printed (CONTROLLER.md "Ground
@@ -23,9 +23,9 @@ from pilot_interface.mission_script import ScriptedPilot, load_mission
 from tiltwing_common.params import find_params_dir
 
 from .chain_state import FirstTouchdown, fly_from, fly_recording
-from .envelope import check_envelope
-from .mission_series import series_from_trajectory, summarize
-from .random_pilot import Piece, SequencePilot
+from tiltwing_eval.envelope import check_envelope
+from tiltwing_eval.mission_series import series_from_trajectory, summarize
+from pilot_interface.random_pilot import Piece, SequencePilot
 
 _DEG = {"|phi|": "deg", "|theta|": "deg", "tilt above 90 deg": "deg", "tilt below 0 deg": "deg",
         "|omega_x|": "deg/s", "|omega_y|": "deg/s", "|omega_z|": "deg/s", "|phi_dot|": "deg/s",
@@ -113,7 +113,7 @@ def main(argv=None) -> int:
     if opts.ground_hold > 0.0:
         print("\n".join(ground_hold_lines(touchdowns[0] if touchdowns else None, opts.ground_hold)))
     if opts.plot:
-        from .plot import plot_series
+        from tiltwing_eval.figures import plot_series
 
         print(f"wrote {plot_series(series_from_trajectory(traj), opts.plot, title='tiltwing: in-process mission')}")
     return 0 if pilot.progress.done and not pilot.progress.failed else 1

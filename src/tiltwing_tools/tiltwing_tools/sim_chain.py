@@ -117,7 +117,7 @@ def main(argv=None) -> int:
     opts = p.parse_args(argv)
     import time
 
-    from .mission_series import series_from_trajectory, summarize
+    from tiltwing_eval.mission_series import series_from_trajectory, summarize
 
     t0 = time.perf_counter()
     traj, pilot = fly_mission(opts.mission, opts.max_sim_time, dt_s=1.0 / opts.rate_hz)
@@ -130,7 +130,7 @@ def main(argv=None) -> int:
     for msg in pilot.progress.timeouts:
         print(msg)
     if opts.plot:
-        from .plot import plot_series
+        from tiltwing_eval.figures import plot_series
 
         print(f"wrote {plot_series(series, opts.plot, title='tiltwing: in-process mission')}")
     return 0 if pilot.progress.done and not pilot.progress.failed else 1
