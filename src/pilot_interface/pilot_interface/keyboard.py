@@ -9,6 +9,9 @@ by ``keyboard.step`` (deflection units), and the heave switch is set, not held:
     space   centre x, y, z          r / f / v   heave climb / sink / hold
     h       hand off / on the stick (off: the stick returns to its zero point by itself)
 
+The node shows HELP and a live status line (status_line: the held stick, the heave switch, the
+hand and the aircraft's phase, v^C_x, h, phi, psi) on the terminal the keys are typed into.
+
 No rclpy here.
 """
 from __future__ import annotations
@@ -18,7 +21,7 @@ from dataclasses import dataclass, field
 from force_feedback.hand import MODE_POSITION, HandInput
 from tiltwing_common.params import Param
 
-__all__ = ["KEYBOARD_PARAMS", "KeyboardPilot", "ARROWS", "HELP", "split_keys"]
+__all__ = ["KEYBOARD_PARAMS", "KeyboardPilot", "ARROWS", "HELP", "FlightStatus", "split_keys", "status_line"]
 
 KEYBOARD_PARAMS = [
     Param("keyboard.step", 0.1, 0.01, 1.0, "", "deflection change per key press"),
@@ -67,6 +70,36 @@ class KeyboardPilot:
         x, y, z = self.position
         return (f"x {x:+.2f}  y {y:+.2f}  z {z:+.2f}  heave {self.dh:+.0f}  "
                 f"hand {'on' if self.hand_on else 'OFF'}")
+
+
+PHASE_NAMES = {0: "hover", 1: "transition", 2: "cruise"}
+
+
+@dataclass
+class FlightStatus:
+    """What the pilot needs of the aircraft state (tiltwing_msgs/AircraftState): flight phase
+    (PHASE_*), forward speed v^C_x (m/s, eq:vc), altitude h (m), roll phi and heading psi (rad)."""
+
+    phase: int
+    v_c_x_mps: float
+    altitude_m: float
+    phi_rad: float
+    psi_rad: float
+    on_ground: bool = False
+
+
+def status_line(keys: KeyboardPilot, flight: FlightStatus | None) -> str:
+    """One terminal line: the pilot's inputs, then the flight state (angles in degrees, labelled);
+    'no state yet' until the first /fdm/state arrived."""
+    import math
+
+    if flight is None:
+        state = "no state yet"
+    else:
+        phase = PHASE_NAMES.get(flight.phase, "?") + (" (on ground)" if flight.on_ground else "")
+        state = (f"{phase}  v_x {flight.v_c_x_mps + 0.0:5.1f} m/s  h {flight.altitude_m:6.1f} m  "
+                 f"phi {math.degrees(flight.phi_rad) + 0.0:+5.1f} deg  psi {math.degrees(flight.psi_rad) % 360.0:5.1f} deg")
+    return f"{keys.status()} | {state}"
 
 
 def split_keys(text: str) -> list[str]:

@@ -82,7 +82,8 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("--single-process", action="store_true",
                    help="run pilot, active_stick, command_filter, controller and fdm in one process "
                         "with one executor (faster); the recorder keeps its own process")
-    p.add_argument("--quiet", action="store_true", help="no progress lines")
+    p.add_argument("--quiet", action="store_true",
+                   help="no progress lines (with --pilot keyboard the pilot's own status line replaces them)")
 
 
 @dataclass
@@ -353,7 +354,8 @@ def run(opts, progress=None) -> LaunchResult:
         for s, h in old.items():
             signal.signal(s, signal.SIG_IGN)
         if procs:
-            _say(f"[launch] stopping ({reason.splitlines()[0]})")
+            # a new line first: the keyboard pilot's status line may stand unfinished on the terminal
+            _say(("\n" if opts.pilot == "keyboard" else "") + f"[launch] stopping ({reason.splitlines()[0]})")
         for role in STOP_ORDER:
             if role in procs:
                 rc = procs[role].stop(grace_s=10.0 if role == "recorder" else 5.0)
@@ -410,7 +412,10 @@ def main(argv=None) -> int:
                                 formatter_class=argparse.RawDescriptionHelpFormatter)
     add_arguments(p)
     opts = p.parse_args(argv)
-    result = run(opts, progress=None if opts.quiet else print_progress)
+    # the keyboard pilot draws its own status line (with the flight state) on this terminal:
+    # progress lines of the launcher would break it
+    quiet = opts.quiet or opts.pilot == "keyboard"
+    result = run(opts, progress=None if quiet else print_progress)
     if result.status == REFUSED:
         return result.status
     _say(f"[launch] {result.sim_time_s:.1f} s simulated in {result.wall_time_s:.1f} s wall"
