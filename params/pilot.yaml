@@ -6,6 +6,12 @@ scripted_pilot:
     script_path: ""           # empty: params/missions/paper_mission.yaml (sec:res:sim)
     exit_when_done: false     # true: exit 0 when the script completes, 1 when a segment timed out
 
+recorded_pilot:
+  ros__parameters:
+    rate_hz: 50.0
+    hand_path: ""             # hand recording (CSV) written by `tiltwing refly` from a bag's /pilot/hand
+    exit_when_done: false     # true: exit 0 once the recording has been flown to its end
+
 joy_pilot:
   ros__parameters:
     rate_hz: 50.0

@@ -23,6 +23,7 @@ setup(
             "joy_pilot = pilot_interface.joy_pilot_node:main",
             "joystick_pilot = pilot_interface.joystick_pilot_node:main",
             "keyboard_pilot = pilot_interface.keyboard_pilot_node:main",
+            "recorded_pilot = pilot_interface.recorded_pilot_node:main",
         ],
     },
 )

@@ -12,6 +12,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from graph_bands import FLOORS, LatePilot, assert_within, bands, hand_lag_steps
 from waiting import wait_text
 
 HERE = Path(__file__).resolve().parent
@@ -113,38 +114,15 @@ def _stick_samples(bag):
     return a[:, 0], a[:, 1:]
 
 
-COMPARED = ("h", "v_c_x", "v_c_y", "v_c_z", "phi", "theta", "psi")
 T_CMP = np.linspace(1.0, 19.5, 200)     # s: the compared instants (the flight starts on the ground)
 
 
-def _deviation(a, b) -> dict:
-    """Largest difference per COMPARED quantity between two series over T_CMP (first sample of each
-    state time where a series holds repeats)."""
-    out = {}
-    for key in COMPARED:
-        va = []
-        for s in (a, b):
-            _, first = np.unique(s["state.t_s"], return_index=True)
-            va.append(np.interp(T_CMP, s["state.t_s"][first], s[f"state.{key}"][first]))
-        out[key] = float(np.max(np.abs(va[0] - va[1])))
-    return out
-
-
 def _bands(nominal, variants, factor: float, floors: dict) -> dict:
-    """factor x the largest deviation of the perturbation study's variants from the nominal
-    runner, and at least the floor (a difference no instrument of the test could call wrong)."""
-    devs = [_deviation(nominal, v) for v in variants]
-    return {k: max(factor * max(d[k] for d in devs), floors[k]) for k in COMPARED}
+    return bands(nominal, variants, factor, T_CMP, floors)
 
 
-def _compare(g, r, bands):
-    worst = _deviation(g, r)
-    bad = {k: v for k, v in worst.items() if v > bands[k]}
-    assert not bad, f"graph and runner differ: {bad} (all: {worst}; bands {bands})"
-
-
-FLOORS = {"h": 1e-3, "v_c_x": 1e-3, "v_c_y": 1e-3, "v_c_z": 1e-3,       # m, m/s: 1 mm, 1 mm/s
-          "phi": 1e-5, "theta": 1e-5, "psi": 1e-5}                     # rad
+def _compare(g, r, band):
+    assert_within(g, r, band, T_CMP)
 
 
 def test_graph_and_runner_fly_the_same_stick_input_to_the_same_trajectory(graph_run_20s):
@@ -188,34 +166,8 @@ def test_graph_and_runner_fly_the_same_stick_input_to_the_same_trajectory(graph_
     assert r["state.h"].max() > 10.0 and r["state.v_c_x"].max() > 2.0   # the comparison saw motion
 
 
-class _LatePilot:
-    """The pilot's hand reaching the stick ``late_steps`` steps after the pilot made it."""
-
-    def __init__(self, pilot, late_steps: int):
-        self.pilot, self.queue = pilot, []
-        self.late_steps = late_steps
-
-    def step(self, t_s, y):
-        self.queue.append(self.pilot.step(t_s, y))
-        return self.queue.pop(0) if len(self.queue) > self.late_steps else self.queue[0]
-
-
 def _hand_lag_steps(bag, dt_s: float = 0.01) -> int:
-    """The largest number of steps by which the stick's step ran ahead of the newest pilot hand
-    that had reached the recorder before it: for each /pilot/stick sample (stamped with its state's
-    time) within the compared span T_CMP the newest /pilot/hand logged before the sample, and the
-    difference of their stamps (the launcher stops the pilot first, so after the span the stick
-    steps on without hands)."""
-    from mcap_ros2.reader import read_ros2_messages
-
-    def rows(topic):
-        return sorted((m.log_time_ns, m.ros_msg.header.stamp.sec + 1e-9 * m.ros_msg.header.stamp.nanosec)
-                      for m in read_ros2_messages(str(bag), topics=[topic]))
-    hands, sticks = np.array(rows("/pilot/hand")), np.array(rows("/pilot/stick"))
-    k = np.searchsorted(hands[:, 0], sticks[:, 0]) - 1
-    ok = (k >= 0) & (sticks[:, 1] <= T_CMP[-1])
-    lag_s = sticks[ok, 1] - hands[k[ok], 1]
-    return int(np.ceil(max(float(np.max(lag_s)), 0.0) / dt_s - 1e-6))
+    return hand_lag_steps(bag, T_CMP[-1], dt_s)
 
 
 def test_graph_and_runner_fly_the_same_script_alike(graph_run_20s):
@@ -238,7 +190,7 @@ def test_graph_and_runner_fly_the_same_script_alike(graph_run_20s):
     P = ChainParams.from_dir()
 
     def runner(late_steps, eps=0.0, cold_every=0):
-        commander, ctl, model = build_chain(_LatePilot(ScriptedPilot(load_mission(MISSION)), late_steps), P)
+        commander, ctl, model = build_chain(LatePilot(ScriptedPilot(load_mission(MISSION)), late_steps), P)
         n = [0]
 
         def cmd(t_s, y):

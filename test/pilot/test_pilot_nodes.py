@@ -3,7 +3,7 @@ segment (on simulation time from /clock published here), and clear refusals of t
 joystick pilots where no terminal or joystick exists."""
 import pytest
 
-from pilot_interface.pilot_schema import JOY_SCHEMA, JOYSTICK_SCHEMA, KEYBOARD_SCHEMA, SCRIPTED_SCHEMA
+from pilot_interface.pilot_schema import JOY_SCHEMA, JOYSTICK_SCHEMA, KEYBOARD_SCHEMA, RECORDED_SCHEMA, SCRIPTED_SCHEMA
 from tiltwing_common.params import ParamError, load_params_file, read_params_section
 
 pytestmark = pytest.mark.ros
@@ -13,7 +13,7 @@ def test_pilot_parameter_file_matches_schemas(params_dir, tmp_path):
     """Every pilot node has its section in params/pilot.yaml, every key of it is one of the node's
     schema and reaches the loaded values as written; a misspelt key is refused naming file and key."""
     path = params_dir / "pilot.yaml"
-    for schema in (SCRIPTED_SCHEMA, JOY_SCHEMA, JOYSTICK_SCHEMA, KEYBOARD_SCHEMA):
+    for schema in (SCRIPTED_SCHEMA, RECORDED_SCHEMA, JOY_SCHEMA, JOYSTICK_SCHEMA, KEYBOARD_SCHEMA):
         raw = read_params_section(path, schema.node)
         assert raw, f"{path} has no section for {schema.node}"
         values = load_params_file(path, schema)

@@ -41,8 +41,8 @@ from tiltwing_common.ros import apply_ros_env_defaults
 
 from .processes import ManagedProcess, NodeSpec
 
-PILOTS = {"scripted": "scripted_pilot", "joy": "joy_pilot", "joystick": "joystick_pilot",
-          "keyboard": "keyboard_pilot"}
+PILOTS = {"scripted": "scripted_pilot", "recorded": "recorded_pilot", "joy": "joy_pilot",
+          "joystick": "joystick_pilot", "keyboard": "keyboard_pilot"}
 GRAPH_TOPICS = ["/fdm/state", "/fcs/command", "/fcs/actuator_command", "/pilot/stick",
                 "/pilot/hand", "/force_feedback/cue", "/fcs/status", "/clock"]
 # the node names of a graph (a node of another graph with one of these names is cross-talk)
@@ -59,7 +59,11 @@ STOP_ORDER = ["pilot", "active_stick", "command_filter", "controller", "fdm", "g
 
 def add_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("--pilot", choices=sorted(PILOTS), default="scripted",
-                   help="pilot source (default: scripted, the paper mission)")
+                   help="pilot source (default: scripted, the paper mission; recorded: the hand "
+                        "recording given with --hand, see tiltwing refly)")
+    p.add_argument("--hand", type=Path, default=None, metavar="CSV",
+                   help="hand recording for --pilot recorded (pilot_interface.recorded_pilot; the run "
+                        "ends when it has been flown to its end)")
     p.add_argument("--mission", type=Path, default=None,
                    help="mission script for the scripted pilot (default: params/missions/paper_mission.yaml)")
     p.add_argument("--stick", choices=["virtual", "evdev"], default="virtual",
@@ -136,6 +140,12 @@ def graph_specs(opts, params_dir: Path, run_dir: Path) -> list[NodeSpec]:
         mission = opts.mission or params_dir / "missions" / "paper_mission.yaml"
         pilot_args += ["-p", f"script_path:={Path(mission).resolve()}",
                        "-p", f"exit_when_done:={'false' if keep_running else 'true'}"]
+    if opts.pilot == "recorded":
+        hand = getattr(opts, "hand", None)
+        if hand is None:
+            raise SystemExit("error: --pilot recorded needs --hand CSV (a hand recording; tiltwing refly writes one)")
+        pilot_args += ["-p", f"hand_path:={Path(hand).resolve()}",
+                       "-p", f"exit_when_done:={'false' if keep_running else 'true'}"]
     fdm_args = ["-p", f"mode:={opts.mode}", "-p", f"rate_hz:={rate}"]
     if not opts.no_record:
         fdm_args += ["-p", "lockstep_wait_for:=recorder"]   # the bag starts with the first step
@@ -143,7 +153,7 @@ def graph_specs(opts, params_dir: Path, run_dir: Path) -> list[NodeSpec]:
     specs += [
         NodeSpec(PILOTS[opts.pilot], "pilot_interface", PILOTS[opts.pilot],
                  [params_dir / "pilot.yaml"], pilot_args,
-                 ends_run=opts.pilot == "scripted" and not keep_running),
+                 ends_run=opts.pilot in ("scripted", "recorded") and not keep_running),
         NodeSpec("active_stick", "force_feedback", "active_stick", [params_dir / "force_feedback.yaml"],
                  stick_args),
         NodeSpec("command_filter", "tiltwing_fcs", "command_filter", [params_dir / "command_filter.yaml"],

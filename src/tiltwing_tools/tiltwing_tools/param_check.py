@@ -20,6 +20,7 @@ NODE_SCHEMAS = {
     "command_filter": "tiltwing_fcs.command_filter_node:NODE_SCHEMA",
     "active_stick": "force_feedback.active_stick:ACTIVE_STICK_SCHEMA",
     "scripted_pilot": "pilot_interface.pilot_schema:SCRIPTED_SCHEMA",
+    "recorded_pilot": "pilot_interface.pilot_schema:RECORDED_SCHEMA",
     "joy_pilot": "pilot_interface.pilot_schema:JOY_SCHEMA",
     "joystick_pilot": "pilot_interface.pilot_schema:JOYSTICK_SCHEMA",
     "keyboard_pilot": "pilot_interface.pilot_schema:KEYBOARD_SCHEMA",
