@@ -9,6 +9,7 @@
 
   <exec_depend>rclpy</exec_depend>
   <exec_depend>python3-yaml</exec_depend>
+  <exec_depend>python3-numpy</exec_depend>
   <exec_depend>tiltwing_msgs</exec_depend>
   <exec_depend>tiltwing_common</exec_depend>
   <exec_depend>tiltwing_fdm</exec_depend>
