@@ -25,6 +25,7 @@ DELEGATED = {
     "launch": ("tiltwing_tools.launch", "start the whole node graph (see tiltwing launch --help)"),
     "mission": ("tiltwing_tools.mission", "fly the paper mission: launch, record, plot, summary"),
     "plot": ("tiltwing_tools.plot", "plot a bag as the paper's fig:results_sim panels"),
+    "campaign": ("tiltwing_tools.campaign", "clearance campaign: many in-process runs over a spec, one table"),
     "refly": ("tiltwing_tools.refly", "fly the recorded pilot of a bag again (graph or in process), compare"),
     "sim": ("tiltwing_tools.sim_chain", "fly a mission in one process without DDS, print its summary"),
     "params": ("tiltwing_tools.param_check", "params check [FILE...]: validate parameter files"),

@@ -1,0 +1,154 @@
+"""Clearance campaigns (tiltwing campaign): spec checks, cases fixed by their seeds, a failing run
+kept with its inputs and its error, mismatch factors reaching the plant only, the same rows from
+one worker, two local workers and a Dask LocalCluster, and an interrupted campaign resumed
+without flying a finished run again."""
+import csv
+import os
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import pytest
+
+from tiltwing_tools.campaign import read_rows, run_campaign
+from tiltwing_tools.campaign_run import chain_params, run_case
+from tiltwing_tools.campaign_spec import SpecError, cases, load_spec
+
+ROOT = Path(__file__).resolve().parents[2]
+SHORT = ROOT / "test" / "graph" / "short_mission.yaml"
+# short runs: 8 s of the short mission (lift-off and climb); each flies in about a second
+SPEC = f"""name: t
+seed: 11
+pilot: mission
+mission: {SHORT}
+t_max_s: 8
+random:
+  n: {{n}}
+  factors:
+    plant.mass_kg: {{{{uniform: [0.9, 1.1]}}}}
+    param.command_filter.altitude.k_h: {{{{uniform: [0.3, 0.7]}}}}
+"""
+# the same code on the same machine flies a case identically wherever it runs: each run builds
+# its own chain (no solver history crosses runs); 1e-6 is the rounding of the written margins
+SAME = 1e-6
+
+
+def _spec(tmp_path, n=3, text=None):
+    p = tmp_path / f"spec{n}.yaml"
+    p.write_text(text or SPEC.format(n=n))
+    return load_spec(p)
+
+
+@pytest.mark.parametrize("text, message", [
+    ("seed: 1\n", "'name' is missing"),
+    ("name: a\nseed: -1\n", "seed = -1"),
+    ("name: a\nseed: 1\nwind: 3\n", "unknown key 'wind'"),
+    ("name: a\nseed: 1\ngrid:\n  plant: [1]\n", "unknown factor 'plant'"),
+    ("name: a\nseed: 1\ngrid:\n  param.nofile.k: [1]\n", "param.<file>.<key>"),
+    ("name: a\nseed: 1\nrandom:\n  n: 2\n  factors:\n    plant.mass_kg: {gauss: [1, 2]}\n", "plant.mass_kg must be one of"),
+    ("name: a\nseed: 1\npilot: autopilot\n", "pilot = 'autopilot'"),
+])
+def test_a_spec_that_cannot_run_is_refused_naming_file_and_key(tmp_path, text, message):
+    p = tmp_path / "bad.yaml"
+    p.write_text(text)
+    with pytest.raises(SpecError, match=message) as err:
+        load_spec(p)
+    assert "bad.yaml" in str(err.value)
+
+
+def test_cases_are_fixed_by_their_seeds(tmp_path):
+    """Two loads draw the same cases; more random draws leave the first ones as they were; grid
+    points combine in order, n draws each."""
+    a, b, more = cases(_spec(tmp_path)), cases(_spec(tmp_path)), cases(_spec(tmp_path, n=5))
+    assert a == b and more[:3] == a and len({c["seed"] for c in more}) == 5
+    for c in a:
+        assert 0.9 <= c["inputs"]["plant.mass_kg"] <= 1.1
+    g = cases(_spec(tmp_path, text="name: g\nseed: 1\ngrid:\n  release.at_v_c_x_mps: [10, 20]\n"
+                                   "  release.direction: [accelerating, decelerating]\n"))
+    assert [(c["inputs"]["release.at_v_c_x_mps"], c["inputs"]["release.direction"]) for c in g] == \
+        [(10, "accelerating"), (10, "decelerating"), (20, "accelerating"), (20, "decelerating")]
+
+
+def test_mismatch_factor_reaches_the_plant_and_not_the_controller():
+    """plant.mass_kg x1.1: the flown aircraft is 10 % heavier, the controller's model is not;
+    param.aircraft.* changes both (a changed design)."""
+    P, plant = chain_params({"plant.mass_kg": 1.1, "plant.inertia.jyy_kgm2": 0.8}, None)
+    assert plant.p["mass_kg"] == pytest.approx(1.1 * P.vehicle.p["mass_kg"], rel=1e-12)
+    assert plant.p["inertia.jyy_kgm2"] == pytest.approx(0.8 * P.vehicle.p["inertia.jyy_kgm2"], rel=1e-12)
+    base, _ = chain_params({}, None)
+    assert P.vehicle.p["mass_kg"] == base.vehicle.p["mass_kg"]
+    P2, plant2 = chain_params({"param.aircraft.mass_kg": 800.0}, None)
+    assert P2.vehicle.p["mass_kg"] == plant2.p["mass_kg"] == 800.0
+
+
+def test_a_failing_run_keeps_its_inputs_and_its_error(tmp_path):
+    spec = _spec(tmp_path)
+    case = {"run_id": "r9", "seed": 5, "inputs": {"plant.mass_kg": 50.0}}          # 37 t: outside the schema
+    row = run_case(spec, case)
+    assert row["status"] == "error" and row["in.plant.mass_kg"] == 50.0
+    assert "mass_kg" in row["error"] and "out of range" in row["error"]
+    row = run_case(spec, {"run_id": "r8", "seed": 5, "inputs": {"param.controller.no_such_gain": 1.0}})
+    assert row["status"] == "error" and "no_such_gain" in row["error"]
+
+
+def _comparable(rows):
+    return {r["run_id"]: {k: v for k, v in r.items() if k != "wall_s"} for r in rows}
+
+
+def _assert_same(a, b):
+    assert a.keys() == b.keys()
+    for rid in a:
+        for k, v in a[rid].items():
+            if k.startswith("margin_") or k in ("t_end_s",):
+                assert abs(float(v) - float(b[rid][k])) <= SAME, (rid, k, v, b[rid][k])
+            else:
+                assert v == b[rid][k], (rid, k, v, b[rid][k])
+
+
+def test_one_worker_two_workers_and_a_dask_cluster_give_the_same_rows(tmp_path):
+    from distributed import LocalCluster
+
+    spec = _spec(tmp_path)
+    one = run_campaign(spec, tmp_path / "one", workers=1, progress=lambda s: None)
+    two = run_campaign(spec, tmp_path / "two", workers=2, progress=lambda s: None)
+    assert len(one) == 3 and all(r["status"] in ("ok", "incomplete") for r in one), one
+    _assert_same(_comparable(one), _comparable(two))
+    # loopback only, no dashboard: the cluster's traffic stays on this machine
+    with LocalCluster(n_workers=2, threads_per_worker=1, processes=True, host="127.0.0.1",
+                      dashboard_address=None) as cluster:
+        assert cluster.scheduler_address.startswith("tcp://127.0.0.1:")
+        dask_rows = run_campaign(spec, tmp_path / "dask", scheduler=cluster.scheduler_address,
+                                 progress=lambda s: None)
+    _assert_same(_comparable(one), _comparable(dask_rows))
+
+
+def test_an_interrupted_campaign_resumes_without_flying_a_finished_run_again(tmp_path):
+    """Ctrl-C after two of four runs: the table holds two complete rows (exit status 130); the
+    same command again flies only the two others, and refuses a changed spec."""
+    spec_path = tmp_path / "spec.yaml"
+    spec_path.write_text(SPEC.format(n=4))
+    out = tmp_path / "out"
+    cmd = [sys.executable, "-m", "tiltwing_tools.cli", "campaign", str(spec_path), "--out", str(out), "--workers", "1"]
+    proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, start_new_session=True)
+    end = time.monotonic() + 300
+    while time.monotonic() < end and len(read_rows(out / "results.csv")) < 2:
+        assert proc.poll() is None, proc.stdout.read().decode()
+        time.sleep(0.1)
+    os.killpg(proc.pid, signal.SIGINT)
+    assert proc.wait(timeout=120) == 130, proc.stdout.read().decode()
+    first = read_rows(out / "results.csv")
+    assert 2 <= len(first) < 4
+    done = subprocess.run(cmd, capture_output=True, text=True, timeout=600)
+    assert done.returncode in (0, 1), done.stdout + done.stderr
+    assert f"{len(first)} already in" in done.stdout
+    rows = read_rows(out / "results.csv")
+    assert sorted(r["run_id"] for r in rows) == ["r00000", "r00001", "r00002", "r00003"]
+    assert rows[:len(first)] == first                       # the finished rows are left as they were
+    with open(out / "results.csv", newline="") as f:
+        assert len(list(csv.reader(f))) == 5                 # header + 4 rows, none twice
+    assert (out / "summary.png").stat().st_size > 5000
+    spec_path.write_text(SPEC.format(n=4).replace("seed: 11", "seed: 12"))
+    refused = subprocess.run(cmd, capture_output=True, text=True, timeout=120)
+    assert refused.returncode == 2 and "another spec" in refused.stderr
