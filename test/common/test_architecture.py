@@ -79,7 +79,7 @@ ROS_ADAPTERS = {
 ROSDEP_KEYS = {"numpy": "python3-numpy", "yaml": "python3-yaml", "evdev": "python3-evdev",
                "osqp": "python3-osqp", "matplotlib": "python3-matplotlib", "scipy": "python3-scipy"}
 # third-party modules without a rosdep key: installed from requirements.txt only
-PIP_ONLY = {"numba", "mcap", "mcap_ros2"}
+PIP_ONLY = {"numba", "mcap", "mcap_ros2", "distributed"}
 # ROS packages known to the project, for a machine whose ament index is not set up
 ROS_PACKAGES_FALLBACK = {"rclpy", "rcl_interfaces", "std_msgs", "nav_msgs", "geometry_msgs",
                          "sensor_msgs", "rosgraph_msgs", "builtin_interfaces", "tf2_msgs",
