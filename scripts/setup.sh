@@ -97,13 +97,25 @@ if [[ "$ROS_MODE" == pip ]]; then
     export AMENT_PREFIX_PATH="$prefix${AMENT_PREFIX_PATH:+:$AMENT_PREFIX_PATH}"
     export CMAKE_PREFIX_PATH="$prefix${CMAKE_PREFIX_PATH:+:$CMAKE_PREFIX_PATH}"
 fi
+# tf2_msgs (TFMessage of /tf) has no PyPI wheel: vendor/tf2_msgs stands in for it, built only when
+# the ROS environment has no tf2_msgs of its own (/opt/ros/jazzy has it: skipped there).
+skip=()
+tf2_from=vendor
+IFS=: read -r -a _prefixes <<< "${AMENT_PREFIX_PATH:-}"
+for pfx in "${_prefixes[@]}"; do
+    [[ -n "$pfx" && "$pfx" != "$ROOT/install"* ]] || continue
+    if [[ -f "$pfx/share/ament_index/resource_index/packages/tf2_msgs" ]]; then
+        tf2_from="$pfx"; skip=(--packages-skip tf2_msgs); break
+    fi
+done
 # Rebuild when any build input changed: package manifests, setup files, interfaces, colcon.meta.
-build_inputs=$(cd "$ROOT" && find msg src -type f \( -name package.xml -o -name setup.py -o -name setup.cfg \
+build_inputs=$(cd "$ROOT" && find msg src vendor -type f \( -name package.xml -o -name setup.py -o -name setup.cfg \
     -o -name CMakeLists.txt -o -name '*.msg' -o -path '*/resource/*' \) | sort)
-want=$( (cd "$ROOT" && echo "$build_inputs" && cat colcon.meta $build_inputs) | sha256sum | cut -c1-16)-$(cat "$STAMPS/pip")
+want=$( (cd "$ROOT" && echo "$build_inputs" "tf2_msgs:$tf2_from" && cat colcon.meta $build_inputs) | sha256sum | cut -c1-16)-$(cat "$STAMPS/pip")
 if [[ "$(cat "$STAMPS/colcon" 2>/dev/null)" != "$want" || ! -f "$ROOT/install/setup.bash" ]]; then
-    say "colcon build (workspace $ROOT)"
-    ( cd "$ROOT" && colcon --log-base log build --symlink-install --metas colcon.meta \
+    say "colcon build (workspace $ROOT; tf2_msgs from $tf2_from)"
+    if [[ ${#skip[@]} -gt 0 ]]; then rm -rf "$ROOT/install/tf2_msgs" "$ROOT/build/tf2_msgs"; fi
+    ( cd "$ROOT" && colcon --log-base log build --symlink-install --metas colcon.meta "${skip[@]}" \
         --event-handlers console_cohesion- summary+ \
         --cmake-args -DPython3_EXECUTABLE="$VENV/bin/python" -DBUILD_TESTING=OFF ) \
         > "$STAMPS/colcon.log" 2>&1 || { tail -40 "$STAMPS/colcon.log" >&2; die "colcon build failed" \
