@@ -27,7 +27,7 @@ import pytest
 ROOT = Path(__file__).resolve().parents[2]
 SRC = ROOT / "src"
 PACKAGES = ("tiltwing_common", "tiltwing_fdm", "tiltwing_fcs", "force_feedback", "pilot_interface",
-            "tiltwing_tools")
+            "tiltwing_description", "tiltwing_tools")
 MSGS = "tiltwing_msgs"
 
 # package -> workspace packages it may import (docs/architecture.md, "Allowed edges")
@@ -37,8 +37,10 @@ ALLOWED = {
     "tiltwing_fcs": {MSGS, "tiltwing_common"},
     "force_feedback": {MSGS, "tiltwing_common"},
     "pilot_interface": {MSGS, "tiltwing_common", "force_feedback"},
+    # the robot model reads AircraftState field by field: no edge to the plant
+    "tiltwing_description": {MSGS, "tiltwing_common"},
     "tiltwing_tools": {MSGS, "tiltwing_common", "tiltwing_fdm", "tiltwing_fcs", "force_feedback",
-                       "pilot_interface"},
+                       "pilot_interface", "tiltwing_description"},
 }
 
 # (importing module pattern, imported module) allowed for now (docs/architecture.md,

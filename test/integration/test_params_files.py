@@ -10,6 +10,7 @@ NODE_EXECUTABLES = {  # node -> (package, executable, shipped file)
     "command_filter": ("tiltwing_fcs", "command_filter", "command_filter.yaml"),
     "active_stick": ("force_feedback", "active_stick", "force_feedback.yaml"),
     "scripted_pilot": ("pilot_interface", "scripted_pilot", "pilot.yaml"),
+    "state_publisher": ("tiltwing_description", "state_publisher", "description.yaml"),
 }
 
 

@@ -24,6 +24,7 @@ NODE_SCHEMAS = {
     "joystick_pilot": "pilot_interface.pilot_schema:JOYSTICK_SCHEMA",
     "keyboard_pilot": "pilot_interface.pilot_schema:KEYBOARD_SCHEMA",
     "recorder": "tiltwing_tools.recorder_node:SCHEMA",
+    "state_publisher": "tiltwing_description.state_publisher_node:SCHEMA",
 }
 # shipped file -> the nodes it configures
 SHIPPED = {
@@ -32,6 +33,7 @@ SHIPPED = {
     "command_filter.yaml": ["command_filter"],
     "force_feedback.yaml": ["active_stick"],
     "pilot.yaml": ["scripted_pilot", "joy_pilot", "joystick_pilot", "keyboard_pilot"],
+    "description.yaml": ["state_publisher"],
 }
 
 
