@@ -2,7 +2,7 @@
 # eq:loadfactor, eq:vc). Published by the fdm on /fdm/state at every integration step.
 # Frames: N = North-East-Down, B = body (x forward, y right, z down), C = control frame (eq:vc).
 
-std_msgs/Header header                 # stamp: simulation time; frame_id "ned"
+std_msgs/Header header                 # stamp: simulation time; frame_id "map_ned" (the TF frame of N)
 
 uint8 PHASE_HOVER=0                    # V_min <= v^C_x <= V_h/t
 uint8 PHASE_TRANSITION=1               # between hover and cruise

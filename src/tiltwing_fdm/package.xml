@@ -15,7 +15,6 @@
   <exec_depend>geometry_msgs</exec_depend>
   <exec_depend>nav_msgs</exec_depend>
   <exec_depend>rosgraph_msgs</exec_depend>
-  <exec_depend>tf2_msgs</exec_depend>
   <exec_depend>python3-scipy</exec_depend>
   <exec_depend>builtin_interfaces</exec_depend>
 

@@ -7,9 +7,10 @@
   the serialized messages of the lockstep chain straight from and to the cores
   (outputs_to_state_cdr, actuator_cdr_to_u, u_to_actuator_cdr, clock_cdr; tiltwing_common.cdr
   says why the nodes publish and take bytes),
-* AircraftOutputs -> nav_msgs/Odometry and a TF transform in the ROS convention (REP 103/105):
-  world frame 'map' East-North-Up, child 'base_link' Forward-Left-Up, converted from N (NED) and
-  B (FRD) used everywhere else.
+* AircraftOutputs -> nav_msgs/Odometry in the ROS convention (REP 103/105): frame 'odom'
+  East-North-Up, child 'base_link' Forward-Left-Up, converted from N (NED) and B (FRD) used
+  everywhere else. AircraftState's frame_id is 'map_ned', the NED frame of the TF tree that
+  tiltwing_description's state_publisher publishes (map -> map_ned, map -> odom -> base_link).
 """
 from __future__ import annotations
 
@@ -23,7 +24,7 @@ from tiltwing_common.load_factor import v_b_dot_from_load_factor
 from .layout import AIRBRAKE, ELEVON, N_U, THRUST, TILT
 from .outputs import AircraftOutputs
 
-WORLD_FRAME, BODY_FRAME, NED_FRAME = "map", "base_link", "ned"
+WORLD_FRAME, BODY_FRAME, NED_FRAME = "odom", "base_link", "map_ned"
 _ENU_FROM_NED = np.array([[0.0, 1.0, 0.0], [1.0, 0.0, 0.0], [0.0, 0.0, -1.0]])
 _FRD_FROM_FLU = np.diag([1.0, -1.0, -1.0])
 
@@ -148,7 +149,7 @@ def state_cdr_to_outputs(data: bytes) -> tuple[int, int, AircraftOutputs]:
 
 
 def outputs_to_state_cdr(o: AircraftOutputs, sec: int, nanosec: int) -> bytes:
-    """Serialized tiltwing_msgs/AircraftState of the outputs (frame_id 'ned'), the same message as
+    """Serialized tiltwing_msgs/AircraftState of the outputs (frame_id 'map_ned'), the same message as
     outputs_to_state_msg; the actuators' header carries the same stamp."""
     vec = []
     for name in _STATE_VECTORS:
@@ -217,7 +218,7 @@ def _quat(R: np.ndarray) -> tuple[float, float, float, float]:
 
 
 def ros_pose(outputs: AircraftOutputs) -> tuple[np.ndarray, tuple]:
-    """(position ENU (3), orientation quaternion (x, y, z, w) of base_link FLU in map ENU)."""
+    """(position ENU (3), orientation quaternion (x, y, z, w) of base_link FLU in odom ENU)."""
     from .rigid_body import rotation_nb_matrix
 
     R = _ENU_FROM_NED @ rotation_nb_matrix(outputs.euler_rad) @ _FRD_FROM_FLU
@@ -225,7 +226,7 @@ def ros_pose(outputs: AircraftOutputs) -> tuple[np.ndarray, tuple]:
 
 
 def outputs_to_odometry(outputs: AircraftOutputs, stamp_t):
-    """nav_msgs/Odometry: pose of base_link (FLU) in map (ENU), twist in base_link."""
+    """nav_msgs/Odometry: pose of base_link (FLU) in odom (ENU), twist in base_link."""
     from nav_msgs.msg import Odometry
 
     m = Odometry()
@@ -239,16 +240,3 @@ def outputs_to_odometry(outputs: AircraftOutputs, stamp_t):
     _vec(m.twist.twist.angular, _FRD_FROM_FLU @ np.asarray(outputs.omega_b_radps))
     return m
 
-
-def outputs_to_transform(outputs: AircraftOutputs, stamp_t):
-    """geometry_msgs/TransformStamped map -> base_link (for /tf)."""
-    from geometry_msgs.msg import TransformStamped
-
-    m = TransformStamped()
-    m.header.stamp = _stamp(stamp_t)
-    m.header.frame_id, m.child_frame_id = WORLD_FRAME, BODY_FRAME
-    pos, q = ros_pose(outputs)
-    _vec(m.transform.translation, pos)
-    r = m.transform.rotation
-    r.x, r.y, r.z, r.w = q
-    return m

@@ -1,8 +1,9 @@
-"""fdm node: steps the flight dynamics (FdmCore) and publishes state, /clock, odometry and TF.
+"""fdm node: steps the flight dynamics (FdmCore) and publishes state, /clock and odometry.
 
 Sub /fcs/actuator_command (tiltwing_msgs/ActuatorCommand). Pub /fdm/state (AircraftState) and
-/clock at every step, /fdm/odom (nav_msgs/Odometry) and /tf (if tf2_msgs is importable) every
-rate_hz/odom_rate_hz steps (odom_rate_hz 0: every step). The command is taken and the state and
+/clock at every step, /fdm/odom (nav_msgs/Odometry, odom -> base_link) every rate_hz/odom_rate_hz
+steps (odom_rate_hz 0: every step); /tf and the robot model come from tiltwing_description's
+state_publisher, which follows /fdm/state. The command is taken and the state and
 /clock published as serialized CDR (tiltwing_fdm.convert *_cdr, tiltwing_common.cdr says why).
 mode 'realtime': a steady wall-clock timer at rate_hz; each tick steps until simulation time has
 caught up with the wall time since the first step, less half a step (at most MAX_CATCH_UP_S per tick; behind by more
@@ -26,15 +27,14 @@ from tiltwing_common.ros import declare_and_validate, publisher_qos, run_node
 
 from tiltwing_common.cdr import CdrError
 
-from .convert import (actuator_cdr_to_u, clock_cdr, outputs_to_odometry, outputs_to_state_cdr,
-                      outputs_to_transform, stamp_parts)
+from .convert import actuator_cdr_to_u, clock_cdr, outputs_to_odometry, outputs_to_state_cdr, stamp_parts
 from .fdm_core import FdmCore
 from .vehicle import FDM_SCHEMA, RUN_SCHEMA, vehicle_from_params
 
 
 NODE_SCHEMA = Schema("fdm", FDM_SCHEMA.params + [
     Param("odom_rate_hz", 20.0, 0.0, 1000.0, "Hz",
-          "rate of /fdm/odom and /tf in simulation time (for visualisation); 0 = every step"),
+          "rate of /fdm/odom in simulation time (for visualisation); 0 = every step"),
 ])
 MAX_CATCH_UP_S = 0.25    # realtime: most simulation time stepped in one tick after a stall
 REANCHOR_S = 1.0         # realtime: further behind than this, pacing restarts from now
@@ -58,12 +58,6 @@ class FdmNode(Node):
         self.pub_state = self.create_publisher(AircraftState, "/fdm/state", pub_qos)
         self.pub_clock = self.create_publisher(ClockMsg, "/clock", pub_qos)
         self.pub_odom = self.create_publisher(Odometry, "/fdm/odom", pub_qos)
-        try:
-            from tf2_msgs.msg import TFMessage
-            self.pub_tf, self._tf_msg = self.create_publisher(TFMessage, "/tf", pub_qos), TFMessage
-        except ImportError:
-            self.pub_tf = None
-            self.get_logger().warn("tf2_msgs is not installed: /tf is not published")
         # serialized in and out on the lockstep chain (tiltwing_common.cdr says why)
         self.create_subscription(ActuatorCommand, "/fcs/actuator_command", self.on_command, qos, raw=True)
         steady = Clock(clock_type=ClockType.STEADY_TIME)
@@ -147,8 +141,6 @@ class FdmNode(Node):
         if out.seq % self.odom_every == 0:
             t = Time(sec=sec, nanosec=nanosec)
             self.pub_odom.publish(outputs_to_odometry(out, t))
-            if self.pub_tf is not None:
-                self.pub_tf.publish(self._tf_msg(transforms=[outputs_to_transform(out, t)]))
         self._last_pub_wall = time.monotonic()
 
 
