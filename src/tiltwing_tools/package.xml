@@ -16,6 +16,7 @@
   <exec_depend>tiltwing_fcs</exec_depend>
   <exec_depend>pilot_interface</exec_depend>
   <exec_depend>force_feedback</exec_depend>
+  <exec_depend>tiltwing_description</exec_depend>
   <exec_depend>std_msgs</exec_depend>
   <exec_depend>rosgraph_msgs</exec_depend>
   <exec_depend>python3-numpy</exec_depend>

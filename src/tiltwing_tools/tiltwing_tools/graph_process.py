@@ -29,6 +29,7 @@ NODE_CLASSES = {
     "command_filter": "tiltwing_fcs.command_filter_node:CommandFilterNode",
     "controller": "tiltwing_fcs.controller_node:ControllerNode",
     "fdm": "tiltwing_fdm.fdm_node:FdmNode",
+    "state_publisher": "tiltwing_description.state_publisher_node:StatePublisherNode",
 }
 
 

@@ -47,14 +47,15 @@ GRAPH_TOPICS = ["/fdm/state", "/fcs/command", "/fcs/actuator_command", "/pilot/s
                 "/pilot/hand", "/force_feedback/cue", "/fcs/status", "/clock"]
 # the node names of a graph (a node of another graph with one of these names is cross-talk)
 GRAPH_NODE_NAMES = {*PILOTS.values(), "active_stick", "command_filter", "controller", "fdm",
-                    "recorder", "tiltwing_launch"}
+                    "state_publisher", "recorder", "tiltwing_launch"}
 # s: how long the launcher listens to its domain before it starts anything; DDS participants on
 # one machine announce themselves at once, so an existing graph is seen within a fraction of this
 DISCOVERY_WAIT_S = 1.5
 DISCOVERY_SETTLE_S = 0.5
 REFUSED = 3      # exit status: another graph on the domain
 # stop order: the source of inputs first, the recorder last
-STOP_ORDER = ["pilot", "active_stick", "command_filter", "controller", "fdm", "graph", "recorder"]
+STOP_ORDER = ["pilot", "active_stick", "command_filter", "controller", "fdm", "state_publisher", "graph",
+              "recorder"]
 
 
 def add_arguments(p: argparse.ArgumentParser) -> None:
@@ -149,6 +150,9 @@ def graph_specs(opts, params_dir: Path, run_dir: Path) -> list[NodeSpec]:
                  sim + ["-p", f"stick_wait_s:={stick_wait_s:g}"]),
         NodeSpec("controller", "tiltwing_fcs", "controller", [params_dir / "controller.yaml"],
                  controller_args),
+        # the aircraft for rviz/Foxglove: /tf, /tf_static, robot_description, joint_states, fdm/imu
+        NodeSpec("state_publisher", "tiltwing_description", "state_publisher",
+                 [params_dir / "description.yaml"], sim),
         NodeSpec("fdm", "tiltwing_fdm", "fdm", [params_dir / "aircraft.yaml"], fdm_args),
     ]
     return specs
