@@ -104,7 +104,7 @@ def test_fdm_node_realtime_publishes_without_commands(ros_proc, ros_node, params
     s = got["state"]
     assert all(b.seq > a.seq for a, b in zip(s, s[1:]))
     assert s[-1].on_ground and s[-1].altitude_m > 0.5               # resting on the gear
-    assert got["odom"][-1].header.frame_id == "map" and got["odom"][-1].child_frame_id == "base_link"
+    assert got["odom"][-1].header.frame_id == "odom" and got["odom"][-1].child_frame_id == "base_link"
 
 
 def test_fdm_node_bad_parameter_exits_with_message(ros_proc, params_dir):
