@@ -15,7 +15,7 @@ from tiltwing_description.robot_model import (AIRBRAKE_JOINTS, ELEVON_JOINTS, JO
 
 ROOT = Path(__file__).resolve().parents[2]
 URDF = ROOT / "src" / "tiltwing_description" / "urdf" / "tiltwing.urdf"
-TOL = 1e-5   # the URDF prints 6 significant digits
+TOL = 1e-9   # the URDF prints 12 significant digits; sums of a few of them
 
 
 @pytest.fixture(scope="module")

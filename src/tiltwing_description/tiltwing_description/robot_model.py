@@ -147,7 +147,7 @@ def load_geometry(path) -> Geometry:
 # ---------------------------------------------------------------- URDF generation
 
 def _f(v: float) -> str:
-    return f"{v:.6g}" if v != 0 else "0"
+    return f"{v:.12g}" if v != 0 else "0"      # 12 digits: pi of an rpy to 1e-12
 
 
 def _xyz(*v) -> str:

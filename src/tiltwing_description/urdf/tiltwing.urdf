@@ -32,14 +32,14 @@
     <visual>
       <origin xyz="-2.1 3.1 0.7" rpy="0 0 0" />
       <geometry>
-        <box size="0.65 0.04 0.923077" />
+        <box size="0.65 0.04 0.923076923077" />
       </geometry>
       <material name="body" />
     </visual>
     <visual>
       <origin xyz="-2.1 -3.1 0.7" rpy="0 0 0" />
       <geometry>
-        <box size="0.65 0.04 0.923077" />
+        <box size="0.65 0.04 0.923076923077" />
       </geometry>
       <material name="body" />
     </visual>
@@ -48,7 +48,7 @@
   <joint name="base_link_to_frd" type="fixed">
     <parent link="base_link" />
     <child link="base_link_frd" />
-    <origin xyz="0 0 0" rpy="3.14159 0 0" />
+    <origin xyz="0 0 0" rpy="3.14159265359 0 0" />
   </joint>
   <link name="skid_left">
     <visual>
@@ -92,7 +92,7 @@
     <child link="airbrake_panel_left" />
     <origin xyz="0.25 0.4 0.55" rpy="0 0 0" />
     <axis xyz="0 1 0" />
-    <limit lower="0" upper="1.5708" effort="0" velocity="0.523599" />
+    <limit lower="0" upper="1.5707963" effort="0" velocity="0.5235988" />
   </joint>
   <link name="airbrake_panel_right">
     <visual>
@@ -108,7 +108,7 @@
     <child link="airbrake_panel_right" />
     <origin xyz="0.25 -0.4 0.55" rpy="0 0 0" />
     <axis xyz="0 1 0" />
-    <limit lower="0" upper="1.5708" effort="0" velocity="0.523599" />
+    <limit lower="0" upper="1.5707963" effort="0" velocity="0.5235988" />
   </joint>
   <link name="front_wing">
     <visual>
@@ -124,18 +124,18 @@
     <child link="front_wing" />
     <origin xyz="1.9 0 -0.2" rpy="0 0 0" />
     <axis xyz="0 -1 0" />
-    <limit lower="0" upper="1.5708" effort="0" velocity="0.523599" />
+    <limit lower="0" upper="1.5707963" effort="0" velocity="0.523598775598" />
   </joint>
   <link name="prop_1">
     <visual>
-      <origin xyz="0 0 0" rpy="0 1.5708 0" />
+      <origin xyz="0 0 0" rpy="0 1.57079632679 0" />
       <geometry>
         <cylinder radius="0.7" length="0.03" />
       </geometry>
       <material name="rotor" />
     </visual>
     <visual>
-      <origin xyz="-0.25 0 0" rpy="0 1.5708 0" />
+      <origin xyz="-0.25 0 0" rpy="0 1.57079632679 0" />
       <geometry>
         <cylinder radius="0.09" length="0.5" />
       </geometry>
@@ -149,14 +149,14 @@
   </joint>
   <link name="prop_2">
     <visual>
-      <origin xyz="0 0 0" rpy="0 1.5708 0" />
+      <origin xyz="0 0 0" rpy="0 1.57079632679 0" />
       <geometry>
         <cylinder radius="0.7" length="0.03" />
       </geometry>
       <material name="rotor" />
     </visual>
     <visual>
-      <origin xyz="-0.25 0 0" rpy="0 1.5708 0" />
+      <origin xyz="-0.25 0 0" rpy="0 1.57079632679 0" />
       <geometry>
         <cylinder radius="0.09" length="0.5" />
       </geometry>
@@ -170,14 +170,14 @@
   </joint>
   <link name="prop_3">
     <visual>
-      <origin xyz="0 0 0" rpy="0 1.5708 0" />
+      <origin xyz="0 0 0" rpy="0 1.57079632679 0" />
       <geometry>
         <cylinder radius="0.7" length="0.03" />
       </geometry>
       <material name="rotor" />
     </visual>
     <visual>
-      <origin xyz="-0.25 0 0" rpy="0 1.5708 0" />
+      <origin xyz="-0.25 0 0" rpy="0 1.57079632679 0" />
       <geometry>
         <cylinder radius="0.09" length="0.5" />
       </geometry>
@@ -191,14 +191,14 @@
   </joint>
   <link name="prop_4">
     <visual>
-      <origin xyz="0 0 0" rpy="0 1.5708 0" />
+      <origin xyz="0 0 0" rpy="0 1.57079632679 0" />
       <geometry>
         <cylinder radius="0.7" length="0.03" />
       </geometry>
       <material name="rotor" />
     </visual>
     <visual>
-      <origin xyz="-0.25 0 0" rpy="0 1.5708 0" />
+      <origin xyz="-0.25 0 0" rpy="0 1.57079632679 0" />
       <geometry>
         <cylinder radius="0.09" length="0.5" />
       </geometry>
@@ -224,7 +224,7 @@
     <child link="elevon_1_surface" />
     <origin xyz="-0.325 1.55 0" rpy="0 0 0" />
     <axis xyz="0 -1 0" />
-    <limit lower="-0.436332" upper="0.436332" effort="0" velocity="1.0472" />
+    <limit lower="-0.4363323" upper="0.4363323" effort="0" velocity="1.0471976" />
   </joint>
   <link name="elevon_2_surface">
     <visual>
@@ -240,7 +240,7 @@
     <child link="elevon_2_surface" />
     <origin xyz="-0.325 -1.55 0" rpy="0 0 0" />
     <axis xyz="0 -1 0" />
-    <limit lower="-0.436332" upper="0.436332" effort="0" velocity="1.0472" />
+    <limit lower="-0.4363323" upper="0.4363323" effort="0" velocity="1.0471976" />
   </joint>
   <link name="rear_wing">
     <visual>
@@ -256,18 +256,18 @@
     <child link="rear_wing" />
     <origin xyz="-1.9 0 0.2" rpy="0 0 0" />
     <axis xyz="0 -1 0" />
-    <limit lower="0" upper="1.5708" effort="0" velocity="0.523599" />
+    <limit lower="0" upper="1.5707963" effort="0" velocity="0.523598775598" />
   </joint>
   <link name="prop_5">
     <visual>
-      <origin xyz="0 0 0" rpy="0 1.5708 0" />
+      <origin xyz="0 0 0" rpy="0 1.57079632679 0" />
       <geometry>
         <cylinder radius="0.7" length="0.03" />
       </geometry>
       <material name="rotor" />
     </visual>
     <visual>
-      <origin xyz="-0.25 0 0" rpy="0 1.5708 0" />
+      <origin xyz="-0.25 0 0" rpy="0 1.57079632679 0" />
       <geometry>
         <cylinder radius="0.09" length="0.5" />
       </geometry>
@@ -281,14 +281,14 @@
   </joint>
   <link name="prop_6">
     <visual>
-      <origin xyz="0 0 0" rpy="0 1.5708 0" />
+      <origin xyz="0 0 0" rpy="0 1.57079632679 0" />
       <geometry>
         <cylinder radius="0.7" length="0.03" />
       </geometry>
       <material name="rotor" />
     </visual>
     <visual>
-      <origin xyz="-0.25 0 0" rpy="0 1.5708 0" />
+      <origin xyz="-0.25 0 0" rpy="0 1.57079632679 0" />
       <geometry>
         <cylinder radius="0.09" length="0.5" />
       </geometry>
@@ -302,14 +302,14 @@
   </joint>
   <link name="prop_7">
     <visual>
-      <origin xyz="0 0 0" rpy="0 1.5708 0" />
+      <origin xyz="0 0 0" rpy="0 1.57079632679 0" />
       <geometry>
         <cylinder radius="0.7" length="0.03" />
       </geometry>
       <material name="rotor" />
     </visual>
     <visual>
-      <origin xyz="-0.25 0 0" rpy="0 1.5708 0" />
+      <origin xyz="-0.25 0 0" rpy="0 1.57079632679 0" />
       <geometry>
         <cylinder radius="0.09" length="0.5" />
       </geometry>
@@ -323,14 +323,14 @@
   </joint>
   <link name="prop_8">
     <visual>
-      <origin xyz="0 0 0" rpy="0 1.5708 0" />
+      <origin xyz="0 0 0" rpy="0 1.57079632679 0" />
       <geometry>
         <cylinder radius="0.7" length="0.03" />
       </geometry>
       <material name="rotor" />
     </visual>
     <visual>
-      <origin xyz="-0.25 0 0" rpy="0 1.5708 0" />
+      <origin xyz="-0.25 0 0" rpy="0 1.57079632679 0" />
       <geometry>
         <cylinder radius="0.09" length="0.5" />
       </geometry>
@@ -356,7 +356,7 @@
     <child link="elevon_3_surface" />
     <origin xyz="-0.325 1.55 0" rpy="0 0 0" />
     <axis xyz="0 -1 0" />
-    <limit lower="-0.436332" upper="0.436332" effort="0" velocity="1.0472" />
+    <limit lower="-0.4363323" upper="0.4363323" effort="0" velocity="1.0471976" />
   </joint>
   <link name="elevon_4_surface">
     <visual>
@@ -372,6 +372,6 @@
     <child link="elevon_4_surface" />
     <origin xyz="-0.325 -1.55 0" rpy="0 0 0" />
     <axis xyz="0 -1 0" />
-    <limit lower="-0.436332" upper="0.436332" effort="0" velocity="1.0472" />
+    <limit lower="-0.4363323" upper="0.4363323" effort="0" velocity="1.0471976" />
   </joint>
 </robot>
