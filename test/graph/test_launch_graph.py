@@ -61,7 +61,7 @@ def sigint_run(tmp_path_factory):
 def test_sigint_stops_every_node_and_leaves_a_finished_bag(sigint_run):
     status, pids, bag, text = sigint_run
     assert status == 0, text
-    assert len(pids) == 6, text                                    # recorder + 5 nodes
+    assert len(pids) == 7, text                                    # recorder + 6 nodes
     time.sleep(0.5)
     assert not [p for p in pids if _alive(p)], text
     assert "[launch] stopping (interrupted)" in text, text
