@@ -142,7 +142,7 @@ def test_launcher_ended_by_a_signal_leaves_no_node_and_a_readable_bag(tmp_path, 
             listed = second.stderr.split("another graph:", 1)[1].split(". Stop", 1)[0].split("; ")
             named = {e.split(" (", 1)[0].strip() for e in listed}
             ours = {"/fdm", "/controller", "/command_filter", "/active_stick", "/scripted_pilot",
-                    "/recorder", "/tiltwing_launch", "a node DDS has not named yet"}
+                    "/state_publisher", "/recorder", "/tiltwing_launch", "a node DDS has not named yet"}
             # DDS reports the nodes one by one (an endpoint may come before its node's name): the
             # refusal lists those seen by then, all of them this graph's
             assert listed and named <= ours, second.stderr
