@@ -15,7 +15,8 @@ tiltwing_description.robot_model):
 
 Sub ``/fdm/state`` raw; a state is decoded and published only when its stamp has reached the next
 slot of ``publish_rate_hz`` in simulation time (0: every state), so the node costs little however
-fast a lockstep run goes. The frames and conversions are in tiltwing_description.frames/convert.
+fast a lockstep run goes. With ``use_sim_time`` its clock follows those states' stamps
+(tiltwing_common.ros.clock_from_stamps), not /clock. The frames and conversions are in tiltwing_description.frames/convert.
 """
 from __future__ import annotations
 
@@ -26,7 +27,7 @@ from rclpy.node import Node
 from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
 
 from tiltwing_common.params import Param, Schema
-from tiltwing_common.ros import declare_and_validate, publisher_qos, run_node
+from tiltwing_common.ros import clock_from_stamps, declare_and_validate, publisher_qos, run_node
 
 from .convert import dynamic_tf_message, imu_message, joint_state_message, static_tf_message
 from .robot_model import JOINT_NAMES, moving_joints, parse_urdf
@@ -83,6 +84,9 @@ class StatePublisherNode(Node):
         self.pub_static.publish(static_tf_message(joints, self.get_clock().now().to_msg()))
         self.create_subscription(AircraftState, "/fdm/state", self.on_state,
                                  QoSProfile(depth=10, reliability=ReliabilityPolicy.RELIABLE), raw=True)
+        # with use_sim_time the clock follows the published states' stamps, not /clock (one
+        # delivery per fdm step fewer)
+        self._set_time = clock_from_stamps(self)
         self.get_logger().info(f"publishing {len(joints)} URDF joints ({path}) at "
                                f"{p['publish_rate_hz']:g} Hz of simulation time")
 
@@ -99,6 +103,7 @@ class StatePublisherNode(Node):
         nxt = t if self.next_s is None else self.next_s + self.period_s
         self.next_s = nxt if nxt > t + 1e-9 else t + self.period_s
         state = deserialize_message(data, self._state_cls)
+        self._set_time(state.header.stamp)
         self.pub_tf.publish(dynamic_tf_message(state, self.moving))
         self.pub_joints.publish(joint_state_message(state))
         self.pub_imu.publish(imu_message(state))
