@@ -144,6 +144,10 @@ def test_every_topic_is_in_the_bag_with_the_upstream_tf_type_hash(bag, by_rosbag
     topics = {t["topic_metadata"]["name"]: t["topic_metadata"] for t in meta["topics_with_message_count"]}
     assert topics["/tf"]["type"] == "tf2_msgs/msg/TFMessage"
     assert topics["/tf"]["type_description_hash"] == TF_HASH == topics["/tf_static"]["type_description_hash"]
+    # latched as robot_state_publisher latches them: a viewer started later still gets them
+    for name in ("/tf_static", "/robot_description"):
+        assert [q["durability"] for q in topics[name]["offered_qos_profiles"]] == ["transient_local"], name
+    assert [q["durability"] for q in topics["/tf"]["offered_qos_profiles"]] == ["volatile"]
     from rosbags.typesys import Stores, get_typestore
     assert get_typestore(Stores.ROS2_JAZZY).hash_rihs01("tf2_msgs/msg/TFMessage") == TF_HASH
 
