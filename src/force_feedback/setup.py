@@ -1,7 +1,16 @@
 """ament_python package force_feedback: executables land in install/force_feedback/lib/force_feedback/ where `ros2 run` looks."""
+import glob
+import os
+
 from setuptools import find_packages, setup
 
 PACKAGE = "force_feedback"
+HERE = os.path.dirname(os.path.realpath(__file__))
+
+
+def config(pattern: str) -> list[str]:
+    """Files of config/ (links to the workspace's params/, the files' source) relative to here."""
+    return sorted(os.path.relpath(p, HERE) for p in glob.glob(os.path.join(HERE, pattern)))
 
 setup(
     name=PACKAGE,
@@ -10,6 +19,7 @@ setup(
     data_files=[
         ("share/ament_index/resource_index/packages", ["resource/" + PACKAGE]),
         ("share/" + PACKAGE, ["package.xml"]),
+        ("share/" + PACKAGE + "/config", config("config/force_feedback.yaml")),
     ],
     install_requires=["setuptools"],
     zip_safe=True,

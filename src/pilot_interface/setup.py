@@ -1,7 +1,16 @@
 """ament_python package pilot_interface: executables land in install/pilot_interface/lib/pilot_interface/ where `ros2 run` looks."""
+import glob
+import os
+
 from setuptools import find_packages, setup
 
 PACKAGE = "pilot_interface"
+HERE = os.path.dirname(os.path.realpath(__file__))
+
+
+def config(pattern: str) -> list[str]:
+    """Files of config/ (links to the workspace's params/, the files' source) relative to here."""
+    return sorted(os.path.relpath(p, HERE) for p in glob.glob(os.path.join(HERE, pattern)))
 
 setup(
     name=PACKAGE,
@@ -10,6 +19,8 @@ setup(
     data_files=[
         ("share/ament_index/resource_index/packages", ["resource/" + PACKAGE]),
         ("share/" + PACKAGE, ["package.xml"]),
+        ("share/" + PACKAGE + "/config", config("config/pilot.yaml")),
+        ("share/" + PACKAGE + "/config/missions", config("config/missions/*.yaml")),
     ],
     install_requires=["setuptools"],
     zip_safe=True,

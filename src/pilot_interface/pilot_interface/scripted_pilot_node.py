@@ -14,7 +14,7 @@ import sys
 from builtin_interfaces.msg import Time
 from rclpy.node import Node
 from tiltwing_fdm.convert import state_cdr_to_outputs
-from tiltwing_common.params import ParamError, find_params_dir
+from tiltwing_common.params import ParamError, find_params_file
 from tiltwing_common.ros import clock_from_stamps, declare_and_validate, publisher_qos, request_exit, run_node
 from tiltwing_msgs.msg import AircraftState, PilotHand
 
@@ -27,7 +27,7 @@ class ScriptedPilotNode(Node):
     def __init__(self, **node_options):
         super().__init__("scripted_pilot", **node_options)
         self.p = p = declare_and_validate(self, SCRIPTED_SCHEMA)
-        path = p["script_path"] or os.path.join(find_params_dir(), "missions", "paper_mission.yaml")
+        path = p["script_path"] or find_params_file("missions/paper_mission.yaml")
         try:
             self.pilot = ScriptedPilot(load_mission(path))
         except MissionError as exc:

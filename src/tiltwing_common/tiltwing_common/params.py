@@ -9,6 +9,15 @@ default, allowed range, unit, meaning). The same schema serves three uses:
 * nodes declare the schema's parameters on a ROS node (see ``tiltwing_common.ros``);
 * tests and batch runs build a parameter set in memory with :meth:`Schema.resolve`.
 
+A file written by ``ros2 param dump`` (or ``tiltwing param dump``) loads back: its section is the
+node's fully qualified name (``/controller``, ``/ns/controller``), found by the node's own name, and
+the parameters every rclpy node has (``use_sim_time``, ``start_type_description_service``,
+``qos_overrides.*``; :data:`ROS_BUILTIN_PARAMS`) pass without a schema entry.
+
+Where the files are (:func:`find_params_dir`, :func:`find_params_file`): ``$TILTWING_PARAMS_DIR``,
+else the workspace's top-level ``params/`` (the source of every file), else the copy each owning
+package installs to ``share/<pkg>/config`` (:data:`CONFIG_OWNERS`), found through the ament index.
+
 No rclpy import here: this module is part of the pure cores.
 """
 from __future__ import annotations
@@ -20,7 +29,17 @@ from typing import Any, Iterable, Mapping, Sequence
 
 import yaml
 
-__all__ = ["Param", "Schema", "ParamError", "load_params_file", "flatten", "find_params_dir"]
+__all__ = ["Param", "Schema", "ParamError", "load_params_file", "flatten", "find_params_dir",
+           "find_params_file", "CONFIG_OWNERS", "ROS_BUILTIN_PARAMS", "is_ros_builtin"]
+
+# parameters rclpy declares on every node (and ros2 param dump writes), no schema of ours
+ROS_BUILTIN_PARAMS = ("use_sim_time", "start_type_description_service")
+ROS_BUILTIN_PREFIXES = ("qos_overrides.",)
+
+
+def is_ros_builtin(name: str) -> bool:
+    """True for a parameter that rclpy itself declares on a node (use_sim_time, ...)."""
+    return name in ROS_BUILTIN_PARAMS or name.startswith(ROS_BUILTIN_PREFIXES)
 
 
 class ParamError(ValueError):
@@ -44,6 +63,11 @@ class Param:
     doc: str = ""
     choices: Sequence[str] | None = None
     length: int | None = None
+
+    @property
+    def kind(self) -> str:
+        """'bool', 'int', 'float', 'str', 'list_int', 'list_float' or 'list_str' (from the default)."""
+        return _kind(self.default)
 
     def allowed(self) -> str:
         """Human-readable allowed range, for error messages and ``--help``."""
@@ -195,10 +219,28 @@ def read_yaml_file(path: str | os.PathLike, what: str, error: type[Exception] = 
         raise error(f"{path}: not valid YAML: {exc}") from None
 
 
+def section_matches(key: str, node: str) -> bool:
+    """True when the section ``key`` of a ROS parameter file applies to the node named ``node``.
+
+    ``/**`` (every node), ``node``, ``/node``, a fully qualified name ending in the node's name
+    (``/ns/node``, as ``ros2 param dump`` writes it) and ``/**/node``. A node given with a
+    namespace (``/ns/node``) matches only that fully qualified name and the wildcards.
+    """
+    k = "/" + str(key).lstrip("/")
+    want = "/" + node.lstrip("/")
+    if k == "/**" or k == want:
+        return True
+    base = want.rsplit("/", 1)[-1]
+    if k == "/**/" + base:
+        return True
+    return want.count("/") == 1 and k.rsplit("/", 1)[-1] == base
+
+
 def read_params_section(path: str | os.PathLike, node: str) -> dict[str, Any]:
     """The flat ``ros__parameters`` of ``node`` in a ROS parameter file ({} if the node is absent).
 
-    Accepts the node under its plain name, with a leading slash, or under the wildcard ``/**``.
+    Every section that applies to the node (:func:`section_matches`: its plain name, with a
+    leading slash or a namespace, or a wildcard) is merged, wildcards first.
     Raises ParamError naming the file when it cannot be read or is not a ROS parameter file.
     """
     path = os.fspath(path)
@@ -208,10 +250,9 @@ def read_params_section(path: str | os.PathLike, node: str) -> dict[str, Any]:
     if not isinstance(doc, Mapping):
         raise ParamError(f"{path}: a ROS parameter file maps node names to 'ros__parameters'")
     out: dict[str, Any] = {}
-    for key in ("/**", node, "/" + node.lstrip("/")):
-        section = doc.get(key)
-        if section is None:
-            continue
+    keys = sorted((k for k in doc if section_matches(k, node)), key=lambda k: "*" not in str(k))
+    for key in keys:
+        section = doc[key]
         if not isinstance(section, Mapping) or "ros__parameters" not in section:
             raise ParamError(f"{path}: {key}: expected a mapping with the key 'ros__parameters'")
         params = section["ros__parameters"]
@@ -221,16 +262,24 @@ def read_params_section(path: str | os.PathLike, node: str) -> dict[str, Any]:
     return out
 
 
+def section_nodes(path: str | os.PathLike) -> list[str]:
+    """The node names (last component, no wildcard) that the sections of a parameter file name."""
+    doc = read_yaml_file(path, "parameter file", ParamError)
+    if not isinstance(doc, Mapping):
+        return []
+    return [str(k).rsplit("/", 1)[-1] for k in doc if "*" not in str(k)]
+
+
 def load_params_file(path: str | os.PathLike, schema: Schema, base: Mapping[str, Any] | None = None,
-                     allow_unknown: Sequence[str] = ("use_sim_time",)) -> dict[str, Any]:
-    """Validated parameters of ``schema.node`` from one ROS parameter file.
+                     node: str | None = None) -> dict[str, Any]:
+    """Validated parameters of ``node`` (default ``schema.node``) from one ROS parameter file.
 
     Starts from ``base`` (default: the schema defaults), applies the file's values and checks each
-    (type, range, unknown keys). Keys in ``allow_unknown`` (ROS's own, such as use_sim_time) pass.
+    (type, range, unknown keys). rclpy's own parameters (:func:`is_ros_builtin`) pass.
     """
-    raw = read_params_section(path, schema.node)
+    raw = read_params_section(path, node or schema.node)
     values = dict(base) if base is not None else schema.defaults()
-    values.update(schema.resolve({k: v for k, v in raw.items() if k not in allow_unknown},
+    values.update(schema.resolve({k: v for k, v in raw.items() if not is_ros_builtin(k)},
                                  where=os.fspath(path), defaults=False))
     return values
 
@@ -243,25 +292,71 @@ def load_params_files(paths: Sequence[str | os.PathLike], schema: Schema) -> dic
     return values
 
 
-def find_params_dir() -> str:
-    """The workspace's ``params/`` folder: $TILTWING_PARAMS_DIR, else the installed share copy,
-    else the source tree's top-level ``params/`` found upward from this file."""
+# shipped parameter file -> the package that installs it to share/<pkg>/config (its setup.py)
+CONFIG_OWNERS = {
+    "aircraft.yaml": "tiltwing_fdm",
+    "controller.yaml": "tiltwing_fcs",
+    "command_filter.yaml": "tiltwing_fcs",
+    "force_feedback.yaml": "force_feedback",
+    "pilot.yaml": "pilot_interface",
+    "missions": "pilot_interface",
+}
+
+
+def _source_params_dir() -> str | None:
+    """$TILTWING_PARAMS_DIR, else the source tree's top-level ``params/`` found upward from this
+    file (through a symlinked install too), else None."""
     env = os.environ.get("TILTWING_PARAMS_DIR")
     if env:
         return env
-    here = os.path.dirname(os.path.realpath(__file__))
-    d = here
+    d = os.path.dirname(os.path.realpath(__file__))
     for _ in range(8):
         cand = os.path.join(d, "params")
         if os.path.isfile(os.path.join(cand, "aircraft.yaml")):
             return cand
         d = os.path.dirname(d)
-    try:
-        from ament_index_python.packages import get_package_share_directory
+    return None
 
-        cand = os.path.join(get_package_share_directory("tiltwing_common"), "params")
-        if os.path.isdir(cand):
-            return cand
-    except Exception:  # noqa: BLE001 - ament index absent outside a sourced workspace
-        pass
+
+def _installed_config(name: str) -> str | None:
+    """share/<owner>/config/<name> of the package that installs ``name`` (ament index), or None."""
+    owner = CONFIG_OWNERS.get(name.split("/", 1)[0])
+    if owner is None:
+        return None
+    try:
+        from ament_index_python.packages import PackageNotFoundError, get_package_share_directory
+    except ImportError:          # ament_index_python absent: no installed workspace to look in
+        return None
+    try:
+        cand = os.path.join(get_package_share_directory(owner), "config", name)
+    except (PackageNotFoundError, LookupError, ValueError):
+        return None
+    return cand if os.path.exists(cand) else None
+
+
+def find_params_file(name: str) -> str:
+    """The path of a shipped parameter file (``controller.yaml``, ``missions/paper_mission.yaml``):
+    in the workspace's params/ folder (:func:`_source_params_dir`) when there is one, else the
+    installed copy in ``share/<owner>/config`` (:data:`CONFIG_OWNERS`, ament index)."""
+    src = _source_params_dir()
+    if src is not None:
+        return os.path.join(src, name)
+    inst = _installed_config(name)
+    if inst is not None:
+        return inst
+    raise FileNotFoundError(f"cannot find the parameter file {name!r}: no params/ folder in the "
+                            "workspace and no installed share/<pkg>/config copy; set TILTWING_PARAMS_DIR")
+
+
+def find_params_dir() -> str:
+    """The folder of the parameter files: $TILTWING_PARAMS_DIR, else the source tree's top-level
+    ``params/``, else (an installed workspace without its sources) the installed config folder of
+    aircraft.yaml's owner. In that last case the other files are in their owners' config folders:
+    :func:`find_params_file` finds each one."""
+    src = _source_params_dir()
+    if src is not None:
+        return src
+    inst = _installed_config("aircraft.yaml")
+    if inst is not None:
+        return os.path.dirname(inst)
     raise FileNotFoundError("cannot find the params/ folder; set TILTWING_PARAMS_DIR")

@@ -1,0 +1,1 @@
+../../../params/force_feedback.yaml

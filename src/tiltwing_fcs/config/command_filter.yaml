@@ -1,0 +1,1 @@
+../../../params/command_filter.yaml
