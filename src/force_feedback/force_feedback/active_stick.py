@@ -16,7 +16,7 @@ from .cue_laws import CUE_SCHEMA, cue, cue_params
 from .evdev_bridge import EVDEV_PARAMS
 from .virtual_stick import STICK_SCHEMA, StickOutput, VirtualStick
 
-__all__ = ["ACTIVE_STICK_SCHEMA", "ActiveStick", "ActiveStickOutput"]
+__all__ = ["ACTIVE_STICK_SCHEMA", "LIVE_CUE", "ActiveStick", "ActiveStickOutput"]
 
 NODE_PARAMS = [
     Param("backend", "virtual", choices=("virtual", "evdev"),
@@ -27,6 +27,9 @@ NODE_PARAMS = [
     Param("hand_timeout_s", 0.5, 0.0, 60.0, "s",
           "no /pilot/hand for this long (simulation time) counts as hand off; 0 = never"),
 ]
+# the cue-law parameters may change while the stick runs (ActiveStick.set_cue); the stick model,
+# the backend and the rates are set at start-up
+LIVE_CUE = tuple(CUE_SCHEMA.names())
 ACTIVE_STICK_SCHEMA = Schema("active_stick", NODE_PARAMS + list(CUE_SCHEMA) + list(STICK_SCHEMA) + EVDEV_PARAMS)
 
 
@@ -44,7 +47,18 @@ class ActiveStick:
     def __init__(self, params: Mapping[str, Any] | None = None, dt_s: float = 0.01):
         params = dict(params or {})
         self.cue_params = cue_params(params)
+        self._cue_values = {k: params[k] for k in LIVE_CUE if k in params}
         self.stick = VirtualStick(params, dt_s)
+
+    def set_cue(self, changes: Mapping[str, Any]) -> None:
+        """Take new cue-law values (CUE_SCHEMA names) from the next step on; ParamError (naming
+        the parameter and its range, or the violated relation such as phi_lim < phi_max) leaves
+        the cue as it was."""
+        bad = sorted(set(changes) - set(LIVE_CUE))
+        if bad:
+            raise ValueError(f"not tunable while running: {', '.join(bad)}")
+        self.cue_params = cue_params({**self._cue_values, **changes})
+        self._cue_values.update(changes)
 
     def cue(self, v_c_x_mps: float, phi_rad: float, v_c_dot_x_cmd_mps2: float) -> tuple[list, list]:
         return cue(v_c_x_mps, phi_rad, v_c_dot_x_cmd_mps2, self.cue_params)

@@ -6,6 +6,7 @@ longitudinal cue); publishes /pilot/stick (Inceptor) and /force_feedback/cue (Fo
 backend 'virtual' (default) steps ActiveStick; 'evdev' reads a force-feedback joystick and renders
 the cue on it. Math lives in force_feedback.active_stick; this node only moves messages, all of
 them serialized (force_feedback.messages *_cdr; tiltwing_common.cdr says why).
+The cue-law parameters (cue.*) may be set while the node runs; the rest is read-only.
 With use_sim_time and trigger 'state' the node's clock follows the state stamps
 (tiltwing_common.ros.clock_from_stamps); with trigger 'timer' it follows /clock.
 """
@@ -20,7 +21,7 @@ from tiltwing_fdm.convert import state_cdr_to_outputs
 from tiltwing_common.ros import clock_from_stamps, declare_and_validate, publisher_qos, run_node
 from tiltwing_msgs.msg import AircraftState, FcsCommand, ForceFeedbackCue, Inceptor, PilotHand
 
-from .active_stick import ACTIVE_STICK_SCHEMA, ActiveStick
+from .active_stick import ACTIVE_STICK_SCHEMA, LIVE_CUE, ActiveStick
 from .evdev_bridge import EvdevStick, NoDeviceError, find_joystick
 from .hand import HandInput, validate_hand
 from tiltwing_common.cdr import CdrError
@@ -31,7 +32,8 @@ from .messages import cue_cdr, forward_accel_from_cdr, hand_from_cdr, inceptor_c
 class ActiveStickNode(Node):
     def __init__(self, **node_options):
         super().__init__("active_stick", **node_options)
-        self.p = p = declare_and_validate(self, ACTIVE_STICK_SCHEMA)
+        self.p = p = declare_and_validate(self, ACTIVE_STICK_SCHEMA, live=LIVE_CUE,
+                                          apply=lambda changes: self.core.set_cue(changes))
         self.core = ActiveStick(p, 1.0 / p["rate_hz"])
         self.device = None
         if p["backend"] == "evdev":

@@ -5,6 +5,9 @@
 * :func:`declare_and_validate` declares a :class:`~tiltwing_common.params.Schema` on a node,
   validates every ``--params-file`` given on the command line against it (the error names file,
   key and allowed range) and returns the checked values, ``-p`` overrides included.
+  Each parameter is declared with its type and range (FloatingPointRange/IntegerRange), unit
+  and meaning; the ones a node names as live may be set while it runs (validated, then applied
+  to its core by the node's callback), every other one is read-only (:class:`LiveParameters`).
 * :func:`run_node` is the body of every executable's ``main``: init, spin, clean shutdown on
   Ctrl-C/SIGTERM, and exit status 2 with a one-line message for a bad parameter.
   :func:`run_nodes` does the same for several nodes in one process and one executor.
@@ -85,29 +88,183 @@ def params_files_from_argv(argv: Sequence[str]) -> list[str]:
     return files
 
 
-def declare_and_validate(node, schema: Schema, argv: Sequence[str] | None = None) -> dict[str, Any]:
+LIVE_HINT = "set while the node runs"
+
+
+def _readonly_reason(name: str) -> str:
+    return (f"{name} is read-only: set at start-up; restart the node with -p {name}:=VALUE "
+            "(or a --params-file)")
+
+
+def parameter_descriptor(p, live: bool):
+    """The ROS ParameterDescriptor of schema entry ``p``: its static type, its range as
+    FloatingPointRange/IntegerRange (scalars; ROS has no range for arrays, so an array's range
+    is in the description and the on-set check), unit and meaning in the description, and
+    ``read_only`` unless the parameter is tuned live (``live``)."""
+    from rcl_interfaces.msg import FloatingPointRange, IntegerRange, ParameterDescriptor, ParameterType
+
+    types = {"bool": ParameterType.PARAMETER_BOOL, "int": ParameterType.PARAMETER_INTEGER,
+             "float": ParameterType.PARAMETER_DOUBLE, "str": ParameterType.PARAMETER_STRING,
+             "list_int": ParameterType.PARAMETER_INTEGER_ARRAY,
+             "list_float": ParameterType.PARAMETER_DOUBLE_ARRAY,
+             "list_str": ParameterType.PARAMETER_STRING_ARRAY}
+    kind = p.kind
+    text = p.doc or p.name
+    if p.unit:
+        text += f" [{p.unit}]"
+    text += f"; allowed: {p.allowed()}; " + (LIVE_HINT if live else "read-only (set at start-up)")
+    d = ParameterDescriptor(name=p.name, type=types[kind], description=text, read_only=not live)
+    if p.choices is not None:
+        d.additional_constraints = "one of: " + ", ".join(p.choices)
+    if kind == "float" and (p.lo is not None or p.hi is not None):
+        big = sys.float_info.max
+        d.floating_point_range = [FloatingPointRange(
+            from_value=float(-big if p.lo is None else p.lo), to_value=float(big if p.hi is None else p.hi), step=0.0)]
+    elif kind == "int" and (p.lo is not None or p.hi is not None):
+        d.integer_range = [IntegerRange(from_value=int(-2**63 if p.lo is None else p.lo),
+                                        to_value=int(2**63 - 1 if p.hi is None else p.hi), step=0)]
+    elif kind.startswith("list") and (p.lo is not None or p.hi is not None):
+        d.additional_constraints = f"each element in [{p.lo:g}, {p.hi:g}]" + (f" {p.unit}" if p.unit else "")
+    return d
+
+
+def _plain(value):
+    """A parameter value as the schema checks it (tuples and arrays as lists)."""
+    if hasattr(value, "tolist"):
+        value = value.tolist()
+    return list(value) if isinstance(value, tuple) else value
+
+
+def _as_schema_type(p, value):
+    """``value`` with whole numbers made floats where ``p`` holds floats (ROS types ``1`` as an
+    integer: ``-p rate_hz:=100`` and ``ros2 param set ... 16`` mean 100.0 and 16.0)."""
+    value = _plain(value)
+    kind = p.kind
+    if kind == "float" and isinstance(value, int) and not isinstance(value, bool):
+        return float(value)
+    if kind == "list_float" and isinstance(value, list) and all(
+            isinstance(v, (int, float)) and not isinstance(v, bool) for v in value):
+        return [float(v) for v in value]
+    return value
+
+
+class LiveParameters:
+    """The parameter side of a node: the schema declared with descriptors, and set requests
+    checked and applied.
+
+    * Every schema parameter is declared with :func:`parameter_descriptor`; ``live`` names the
+      ones that may change while the node runs, every other one is read-only.
+    * A set request (``ros2 param set``, ``tiltwing param set``, the set_parameters services) is
+      checked against the schema first: a read-only parameter is refused with the reason
+      "<name> is read-only: set at start-up; restart the node with -p <name>:=VALUE", a value of
+      the wrong type or outside its range with the schema's message (the name, the value and the
+      allowed range). A whole number for a float parameter is taken as that float. rclpy's own
+      parameters (use_sim_time, ...) pass to rclpy untouched.
+    * An accepted set of live parameters calls ``apply(changes)`` (the new values by name,
+      converted by the schema) before the node stores them; if ``apply`` raises ParamError or
+      ValueError (a cross-check between parameters, say) the set is refused with its message.
+
+    The refusal reasons come from a wrapper of the node's public ``set_parameters_atomically``,
+    the method rclpy's parameter services call: rclpy itself would refuse a read-only parameter
+    with "Trying to set a read-only parameter" and no hint, and a whole number for a float with a
+    type error. The same check runs again in the on-set callback for sets made inside the process.
+    """
+
+    def __init__(self, node, schema: Schema, live: Sequence[str] = (), apply: Callable | None = None):
+        from rclpy.parameter import Parameter
+
+        unknown = sorted(set(live) - set(schema.names()))
+        if unknown:
+            raise ValueError(f"live parameters not in the schema of {schema.node}: {', '.join(unknown)}")
+        self.node, self.schema, self.live, self.apply = node, schema, frozenset(live), apply
+        self._Parameter = Parameter
+        node.add_on_set_parameters_callback(self._on_set)
+        inner = node.set_parameters_atomically
+
+        def set_parameters_atomically(parameter_list):
+            from rcl_interfaces.msg import SetParametersResult
+
+            fixed = []
+            for param in parameter_list:
+                why, param = self._check(param)
+                if why:
+                    return SetParametersResult(successful=False, reason=why)
+                fixed.append(param)
+            return inner(fixed)
+        node.set_parameters_atomically = set_parameters_atomically
+
+    def _check(self, param):
+        """(refusal reason or '', the parameter with its value in the schema's type)."""
+        name = param.name
+        if name not in self.schema.names():
+            return "", param                 # rclpy's own, or undeclared: rclpy answers
+        if name not in self.live:
+            return _readonly_reason(name), param
+        p = self.schema.get(name)
+        try:
+            value = p.check(_as_schema_type(p, param.value), f"node {self.node.get_name()!r}")
+        except ParamError as exc:
+            return str(exc), param
+        if isinstance(value, list) and not value:
+            return "", param
+        return "", self._Parameter(name, value=value)
+
+    def _on_set(self, parameter_list):
+        from rcl_interfaces.msg import SetParametersResult
+
+        changes = {}
+        for param in parameter_list:
+            if param.name not in self.schema.names():
+                continue
+            why, checked = self._check(param)
+            if why:
+                return SetParametersResult(successful=False, reason=why)
+            changes[param.name] = _plain(checked.value)
+        if changes and self.apply is not None:
+            try:
+                self.apply(changes)
+            except (ParamError, ValueError) as exc:
+                return SetParametersResult(successful=False, reason=f"refused: {exc}")
+            self.node.get_logger().info("set " + ", ".join(f"{k} = {v}" for k, v in changes.items()))
+        return SetParametersResult(successful=True)
+
+
+def declare_and_validate(node, schema: Schema, argv: Sequence[str] | None = None,
+                         live: Sequence[str] = (), apply: Callable | None = None) -> dict[str, Any]:
     """Declare ``schema`` on ``node`` and return the validated values.
 
     Each ``--params-file`` in ``argv`` (default: sys.argv) is checked against the schema first, so
     that a wrong key or value is reported with the file's name; then the values the node actually
     holds (files and ``-p`` overrides merged by rclpy) are checked once more.
+    Every parameter is declared statically typed with its schema range (parameter_descriptor);
+    the ``live`` ones may be set while the node runs, each accepted set calling
+    ``apply(changes)`` (:class:`LiveParameters`); all the others are read-only.
     Raises ParamError.
     """
-    from rcl_interfaces.msg import ParameterDescriptor
-    from rclpy.exceptions import ParameterException
+    from rclpy.exceptions import InvalidParameterTypeException, ParameterException
     from rclpy.parameter import Parameter
 
     argv = sys.argv if argv is None else argv
     for path in params_files_from_argv(argv):
-        load_params_file(path, schema)
+        load_params_file(path, schema, node=node.get_name())
+    live = tuple(live)
+    where = f"node {node.get_name()!r} parameter"
     for p in schema:
-        default = list(p.default) if isinstance(p.default, (list, tuple)) else p.default
-        # dynamic typing: `-p rate_hz:=100` (an integer to ROS) is accepted for a float
-        # parameter; the schema check below converts and bounds every value.
-        desc = ParameterDescriptor(description=f"{p.doc} (allowed: {p.allowed()})".strip(),
-                                   dynamic_typing=True)
+        default = _as_schema_type(p, p.default)
+        desc = parameter_descriptor(p, p.name in live)
         try:
-            node.declare_parameter(p.name, default, desc)
+            try:
+                node.declare_parameter(p.name, default, desc)
+            except InvalidParameterTypeException:
+                # an override of another ROS type (an integer for a float, say): read it untyped,
+                # check and convert it by the schema, declare it typed with the converted value
+                from rcl_interfaces.msg import ParameterDescriptor
+
+                raw = node.declare_parameter(p.name, default, ParameterDescriptor(dynamic_typing=True)).value
+                node.undeclare_parameter(p.name)
+                value = p.check(_as_schema_type(p, raw), where)
+                node.declare_parameter(p.name, value, parameter_descriptor(p, p.name in live),
+                                       ignore_override=True)
         except ParameterException as exc:
             raise ParamError(f"node {node.get_name()!r} parameter {p.name}: {exc}") from None
     values = {}
@@ -115,9 +272,8 @@ def declare_and_validate(node, schema: Schema, argv: Sequence[str] | None = None
         value = node.get_parameter(p.name).value
         if isinstance(value, Parameter):  # pragma: no cover - defensive
             value = value.value
-        if isinstance(value, tuple):
-            value = list(value)
-        values[p.name] = p.check(value, f"node {node.get_name()!r} parameter")
+        values[p.name] = p.check(_as_schema_type(p, value), where)
+    node._tiltwing_live_parameters = LiveParameters(node, schema, live, apply)
     return values
 
 

@@ -10,7 +10,9 @@ per state and stamps its sample with the state's stamp) the answer to a state wa
 sample with the same stamp has arrived, at most stick_wait_s of wall time, then takes the latest:
 the command for state k then uses the stick of state k, as in the in-process chain.
 Every message is taken and published serialized (command_filter.convert *_cdr; tiltwing_common.cdr
-says why). Parameters: params/command_filter.yaml (COMMAND_FILTER_SCHEMA) and stick_wait_s.
+says why). Parameters: params/command_filter.yaml (COMMAND_FILTER_SCHEMA) and stick_wait_s; the
+feedback gains of command_filter.filter.LIVE_GAINS may be set while the node runs, the rest is
+read-only.
 """
 from __future__ import annotations
 
@@ -29,6 +31,7 @@ from .command_filter import COMMAND_FILTER_SCHEMA, CommandFilter, InceptorGuard
 from tiltwing_common.cdr import CdrError
 
 from .command_filter.convert import filter_output_to_cdr, inceptor_from_cdr
+from .command_filter.filter import LIVE_GAINS
 from .command_filter.guard import NO_SAMPLE, NONFINITE, STALE
 
 WARN_PERIOD_S = 2.0
@@ -45,7 +48,8 @@ def _ns(stamp) -> int:
 class CommandFilterNode(Node):
     def __init__(self, **node_options):
         super().__init__("command_filter", **node_options)
-        p = declare_and_validate(self, NODE_SCHEMA)
+        p = declare_and_validate(self, NODE_SCHEMA, live=tuple(LIVE_GAINS),
+                                 apply=lambda changes: self.core.set_gains(changes))
         self.core = CommandFilter({k: p[k] for k in COMMAND_FILTER_SCHEMA.names()})
         self.guard = InceptorGuard(p["stick.timeout_s"])
         self.wait_s = p["stick_wait_s"]

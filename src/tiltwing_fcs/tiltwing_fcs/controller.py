@@ -113,6 +113,12 @@ CONTROLLER_SCHEMA = Schema("controller", [
     P("command_wait_s", 0.2, 0.0, 10.0, "s", "wall time to wait for the FcsCommand of a state before using the latest one"),
 ])
 
+# gains that may change while the controller runs (read every step; set_gains): the NDI feedback
+# gains and bounds and the hedge bounds. Everything else (reference models, tilt schedule,
+# allocation set-up, ground hold) is built into the step's objects once and set at start-up.
+LIVE_GAINS = ("ndi.k_v_per_s", "ndi.k_i_v_per_s2", "ndi.int_max_mps", "ndi.k_p_att_per_s2",
+              "ndi.k_d_att_per_s", "ndi.k_vy_roll_per_s", "ndi.roll_corr_max_rad", "hedge.max")
+
 ALLOC_IDX = np.r_[np.arange(8), np.arange(10, 14), 14]       # thrusts, elevons, air brake in u
 ALLOC_IDX_L, THRUST_L, ELEVON_L = ALLOC_IDX.tolist(), list(range(N_U))[THRUST], list(range(N_U))[ELEVON]
 
@@ -200,6 +206,21 @@ class Controller:
         self._idle_thrust = float(p["ground.idle_thrust_n"])
         self._thrust_down_step = float(p["ground.thrust_down_rate_nps"]) * self.dt
         self.ground_hold = False
+
+    def set_gains(self, changes: dict) -> None:
+        """Take new values of LIVE_GAINS (flat names) from the next step on; each is checked
+        against CONTROLLER_SCHEMA (ParamError naming it and its range), a name outside LIVE_GAINS
+        is a ValueError. The loop states (integrators, references, hedge) carry on."""
+        bad = sorted(set(changes) - set(LIVE_GAINS))
+        if bad:
+            raise ValueError(f"not tunable while running: {', '.join(bad)}")
+        p = dict(self.p)
+        p.update(CONTROLLER_SCHEMA.resolve(changes, where="Controller.set_gains", defaults=False))
+        self.p = p
+        self.k_v, self.k_i = _vec(p, "ndi.k_v_per_s").tolist(), _vec(p, "ndi.k_i_v_per_s2").tolist()
+        self.k_p, self.k_d = _vec(p, "ndi.k_p_att_per_s2").tolist(), _vec(p, "ndi.k_d_att_per_s").tolist()
+        self.hedge_max = np.asarray(p["hedge.max"], float)
+        self._hedge_max = np.broadcast_to(self.hedge_max, (6,)).tolist()
 
     def reset(self, outputs) -> None:
         """Start from the aircraft's current state: references at rest on v^C and the attitude,

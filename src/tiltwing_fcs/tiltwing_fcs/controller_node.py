@@ -4,7 +4,9 @@ Sub /fdm/state (tiltwing_msgs/AircraftState), /fcs/command (tiltwing_msgs/FcsCom
 /fcs/actuator_command (ActuatorCommand, state_seq = the state's seq) and /fcs/status
 (ControllerStatus), exactly one per state; every message taken and published serialized
 (tiltwing_common.cdr says why). Which command goes with which state: lockstep.py.
-Parameters: CONTROLLER_SCHEMA (params/controller.yaml) and rate_hz; the vehicle and, unless
+Parameters: CONTROLLER_SCHEMA (params/controller.yaml) and rate_hz; the NDI gains (LIVE_GAINS)
+may be set while the node runs (`ros2 param set controller ndi.k_v_per_s "[1.5, 1.0, 1.5]"`), the
+rest is read-only; the vehicle and, unless
 rate_hz is given (tiltwing launch passes the fdm's), the step (1 / rate_hz of the fdm) from
 params/aircraft.yaml, the file the fdm node reads.
 """
@@ -19,7 +21,7 @@ from rclpy.qos import QoSProfile, ReliabilityPolicy
 from tiltwing_common.params import Param, Schema
 from tiltwing_common.ros import clock_from_stamps, declare_and_validate, publisher_qos, run_node
 
-from .controller import CONTROLLER_SCHEMA, Controller
+from .controller import CONTROLLER_SCHEMA, LIVE_GAINS, Controller
 from tiltwing_common.cdr import CdrError
 
 from .controller_convert import stamp_ns, status_to_cdr
@@ -40,7 +42,8 @@ class ControllerNode(Node):
         from tiltwing_common.params import load_params_file
         from tiltwing_fdm.vehicle import FDM_SCHEMA, default_params_path, vehicle_from_params
 
-        p = declare_and_validate(self, NODE_SCHEMA)
+        p = declare_and_validate(self, NODE_SCHEMA, live=LIVE_GAINS,
+                                 apply=lambda changes: self.controller.set_gains(changes))
         fdm_params = load_params_file(default_params_path(), FDM_SCHEMA)   # vehicle and fdm rate
         self.dt_s = 1.0 / (p["rate_hz"] or fdm_params["rate_hz"])
         self.controller = Controller(vehicle_from_params(fdm_params),

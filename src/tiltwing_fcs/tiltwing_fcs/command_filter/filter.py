@@ -42,6 +42,20 @@ def _check_finite(out: AircraftOutputs) -> None:
         raise ValueError(f"aircraft state tilt = {out.actuators[TILT]} is not finite")
 
 
+# gains that may change while the filter runs (CommandFilter.set_gains): the feedback gains the
+# filters read every step, each mapped to (sub-filter attribute path, attribute). The boundaries,
+# envelopes and stick conditioning shape the commands' meaning and are set at start-up.
+LIVE_GAINS = {
+    "altitude.k_h": ("altitude", "k_h"),
+    "altitude.k_hdot": ("altitude", "k_hdot"),
+    "lateral.trc_k_p": ("lateral.trc", "k_p"),
+    "lateral.trc_k_i": ("lateral.trc", "k_i"),
+    "lateral.trc_k_ff": ("lateral.trc", "k_ff"),
+    "position_hold.k_p": ("hold", "k_p"),
+    "position_hold.v_max_mps": ("hold", "v_max"),
+}
+
+
 class CommandFilter:
     """Stick + aircraft outputs -> FilterOutput, one call per controller step."""
 
@@ -63,6 +77,22 @@ class CommandFilter:
         self._phi_prev: float | None = None
         self._t_prev: float | None = None
         self.initialised = False
+
+    def set_gains(self, changes: dict) -> None:
+        """Take new values of LIVE_GAINS (flat names) from the next step on, each checked against
+        COMMAND_FILTER_SCHEMA (ParamError naming it and its range); a name outside LIVE_GAINS is a
+        ValueError. The filter states carry on."""
+        bad = sorted(set(changes) - set(LIVE_GAINS))
+        if bad:
+            raise ValueError(f"not tunable while running: {', '.join(bad)}")
+        checked = COMMAND_FILTER_SCHEMA.resolve(changes, where="CommandFilter.set_gains", defaults=False)
+        for name, value in checked.items():
+            path, attr = LIVE_GAINS[name]
+            obj = self
+            for part in path.split("."):
+                obj = getattr(obj, part)
+            setattr(obj, attr, value)
+        self.p = {**self.p, **checked}
 
     def reset(self, outputs: AircraftOutputs) -> None:
         """Initialise every filter state with the current aircraft state (sec:pilotcontrol)."""
