@@ -72,6 +72,7 @@ ROS_ADAPTERS = {
     "tiltwing_tools.replay",        # bag replay onto the graph
     "tiltwing_tools.topic_tools",   # echo/hz/record helpers on a live graph
     "tiltwing_tools.cli",           # the `tiltwing` command (finds params, starts the graph)
+    "tiltwing_tools.param_tool",    # `tiltwing param`: a running node's parameter services
 }
 
 # third-party Python modules -> rosdep key declared in package.xml

@@ -6,6 +6,7 @@
     tiltwing plot <bag> [options]             fig:results_sim panels from a bag
     tiltwing sim [options]                    fly a mission in one process, no DDS (batch runs)
     tiltwing params check [FILE...]           validate parameter files against the node schemas
+    tiltwing param list|get|set|describe|dump a running node's parameters (like ros2 param)
     tiltwing trim                             trim table hover..70 m/s (the transition corridor)
     tiltwing topic list|echo|hz|info          inspect live topics (like ros2 topic)
     tiltwing bag record|play|info|repair      MCAP bags (like ros2 bag)
@@ -27,6 +28,8 @@ DELEGATED = {
     "plot": ("tiltwing_tools.plot", "plot a bag as the paper's fig:results_sim panels"),
     "sim": ("tiltwing_tools.sim_chain", "fly a mission in one process without DDS, print its summary"),
     "params": ("tiltwing_tools.param_check", "params check [FILE...]: validate parameter files"),
+    "param": ("tiltwing_tools.param_tool", "param list|get|set|describe|dump NODE: a running node's "
+              "parameters (like ros2 param)"),
     "trim": ("tiltwing_fdm.trim_table", "print the trim table from hover to 70 m/s"),
 }
 BAG_DELEGATED = {
