@@ -89,3 +89,60 @@ def test_resolve_checks_overrides():
     assert math.isclose(SCHEMA.resolve({"mass_kg": 1000})["mass_kg"], 1000.0)
     with pytest.raises(ParamError, match="out of range"):
         SCHEMA.resolve({"rate_hz": 5})
+
+
+def test_a_dump_loads_back_by_the_node_name_with_rclpy_built_ins(tmp_path):
+    """ros2 param dump writes the fully qualified node name and rclpy's own parameters."""
+    path = write(tmp_path, "/fdm:\n  ros__parameters:\n    mass_kg: 800.0\n    start_type_description_service: true\n"
+                           "    use_sim_time: false\n    qos_overrides:\n      /clock:\n        subscription:\n"
+                           "          depth: 1\n/other:\n  ros__parameters:\n    mass_kg: 1.0\n")
+    assert load_params_file(path, SCHEMA)["mass_kg"] == 800.0
+    ns = write(tmp_path, "/sim/fdm:\n  ros__parameters:\n    mass_kg: 900.0\n", "ns.yaml")
+    assert load_params_file(ns, SCHEMA)["mass_kg"] == 900.0          # the plain name finds /sim/fdm
+    renamed = write(tmp_path, "/fdm_b:\n  ros__parameters:\n    mass_kg: 700.0\n", "renamed.yaml")
+    assert load_params_file(renamed, SCHEMA)["mass_kg"] == 750.0      # not this node's section
+    assert load_params_file(renamed, SCHEMA, node="fdm_b")["mass_kg"] == 700.0
+
+
+def test_section_matching_follows_ros_names():
+    from tiltwing_common.params import section_matches
+
+    assert section_matches("/**", "fdm") and section_matches("fdm", "fdm") and section_matches("/fdm", "fdm")
+    assert section_matches("/a/b/fdm", "fdm") and section_matches("/**/fdm", "/a/fdm")
+    assert not section_matches("/a/fdm", "/b/fdm") and not section_matches("/fdm2", "fdm")
+
+
+def test_installed_config_is_found_through_the_ament_index(monkeypatch):
+    """Without the workspace's params/ (an installed workspace), each file comes from the
+    share/<pkg>/config of the package that installs it."""
+    import os
+
+    from tiltwing_common import params
+
+    if not os.environ.get("AMENT_PREFIX_PATH"):
+        pytest.skip("no sourced workspace (source scripts/env.sh)")
+    monkeypatch.setattr(params, "_source_params_dir", lambda: None)
+    for name, owner in [("controller.yaml", "tiltwing_fcs"), ("missions/paper_mission.yaml", "pilot_interface")]:
+        path = params.find_params_file(name)
+        assert path.endswith(os.path.join("share", owner, "config", name)) and os.path.isfile(path)
+    assert os.path.isfile(os.path.join(params.find_params_dir(), "aircraft.yaml"))
+    with pytest.raises(FileNotFoundError, match="nope.yaml"):
+        params.find_params_file("nope.yaml")
+
+
+def test_descriptors_carry_type_range_unit_and_read_only():
+    from rcl_interfaces.msg import ParameterType
+
+    from tiltwing_common.ros import parameter_descriptor
+
+    d = parameter_descriptor(SCHEMA.get("mass_kg"), live=True)
+    assert d.type == ParameterType.PARAMETER_DOUBLE and not d.read_only and not d.dynamic_typing
+    assert (d.floating_point_range[0].from_value, d.floating_point_range[0].to_value) == (100.0, 5000.0)
+    assert "vehicle mass" in d.description and "[100, 5000] kg" in d.description
+    d = parameter_descriptor(SCHEMA.get("rate_hz"), live=False)
+    assert d.type == ParameterType.PARAMETER_INTEGER and d.read_only
+    assert (d.integer_range[0].from_value, d.integer_range[0].to_value) == (10, 1000)
+    d = parameter_descriptor(SCHEMA.get("gear.k_npm"), live=False)
+    assert d.type == ParameterType.PARAMETER_DOUBLE_ARRAY and not d.floating_point_range
+    assert "[0, 1e+07]" in d.additional_constraints
+    assert parameter_descriptor(SCHEMA.get("mode"), live=False).type == ParameterType.PARAMETER_STRING
