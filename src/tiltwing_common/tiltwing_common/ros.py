@@ -241,7 +241,8 @@ def declare_and_validate(node, schema: Schema, argv: Sequence[str] | None = None
     ``apply(changes)`` (:class:`LiveParameters`); all the others are read-only.
     Raises ParamError.
     """
-    from rclpy.exceptions import InvalidParameterTypeException, ParameterException
+    from rclpy.exceptions import (InvalidParameterTypeException, InvalidParameterValueException,
+                                  ParameterException)
     from rclpy.parameter import Parameter
 
     argv = sys.argv if argv is None else argv
@@ -255,9 +256,10 @@ def declare_and_validate(node, schema: Schema, argv: Sequence[str] | None = None
         try:
             try:
                 node.declare_parameter(p.name, default, desc)
-            except InvalidParameterTypeException:
-                # an override of another ROS type (an integer for a float, say): read it untyped,
-                # check and convert it by the schema, declare it typed with the converted value
+            except (InvalidParameterTypeException, InvalidParameterValueException):
+                # an override of another ROS type (an integer for a float, say) or out of range:
+                # read it untyped, check and convert it by the schema (whose message names the
+                # allowed range), declare it typed with the converted value
                 from rcl_interfaces.msg import ParameterDescriptor
 
                 raw = node.declare_parameter(p.name, default, ParameterDescriptor(dynamic_typing=True)).value
