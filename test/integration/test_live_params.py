@@ -76,6 +76,56 @@ def test_controller_refuses_out_of_range_and_read_only_and_takes_a_live_gain(ros
     assert proc.running(), proc.output()
 
 
+def test_controller_hedge_bound_set_live_bounds_its_next_hedges(ros_proc, ros_node, params_dir):
+    """The hedge (the pseudo-control deficit as acceleration) is clipped per channel to hedge.max
+    (tiltwing_fcs.controller step 5). On a state the trimmed hover thrust cannot follow (the
+    aircraft 0.05 rad in roll at once, wings level commanded) the v_z channel sits on its bound;
+    with the bound set lower while the node runs, the next hedges sit on the new bound."""
+    from rclpy.parameter import parameter_value_to_python
+    from tiltwing_msgs.msg import AircraftState, ControllerStatus, FcsCommand
+
+    from tiltwing_fcs.command_filter.convert import filter_output_to_msg
+    from tiltwing_fcs.interfaces import FilterOutput
+    from tiltwing_fdm.convert import outputs_to_state_msg
+    from tiltwing_fdm.outputs import AircraftOutputs
+    from tiltwing_fdm.trim import trim_hover
+    from tiltwing_fdm.vehicle import load_vehicle
+
+    proc = ros_proc("tiltwing_fcs", "controller", "-p", "command_wait_s:=5.0", params=[params_dir / "controller.yaml"])
+    n = ros_node.node
+    pub_cmd = n.create_publisher(FcsCommand, "/fcs/command", 10)
+    pub_state = n.create_publisher(AircraftState, "/fdm/state", 10)
+    got = {}
+    n.create_subscription(ControllerStatus, "/fcs/status", lambda m: got.setdefault(m.state_seq, m), 10)
+    for pub in (pub_cmd, pub_state):
+        assert ros_node.wait_for_subscribers(pub, 1, timeout_s=30), proc.output()
+    assert ros_node.wait_for_publishers("/fcs/status", 1, 30), proc.output()
+    u = trim_hover(load_vehicle()).u
+
+    def exchange(k):
+        o = AircraftOutputs(t_s=0.01 * k, seq=k, r_n_m=[0.0, 0.0, -50.0], euler_rad=[0.05 if k else 0.0, 0.0, 0.0],
+                            altitude_m=50.0, h_hat_m=50.0, on_ground=False, actuators=list(u))
+        state = outputs_to_state_msg(o, 0.01 * k)
+        cmd = filter_output_to_msg(FilterOutput(t_s=0.01 * k))      # wings level commanded
+        cmd.header.stamp = state.header.stamp
+        pub_cmd.publish(cmd)
+        ros_node.spin_for(0.05)
+        pub_state.publish(state)
+        assert ros_node.spin_until(lambda: k in got, 20), proc.output()[-1500:]
+        return list(got[k].hedge)
+
+    client = _client(ros_node, "controller")
+    bound = parameter_value_to_python(_call(ros_node, client.get_parameters(["hedge.max"])).values[0])
+    before = [exchange(k) for k in range(4)]
+    assert max(abs(h[2]) for h in before) == bound[2]            # on its bound (a clip: exact)
+    new = list(bound)
+    new[2] = bound[2] / 3.0
+    assert _set(ros_node, client, "hedge.max", new).successful
+    after = [exchange(k) for k in range(4, 8)]
+    assert max(abs(h[2]) for h in after) == new[2], after        # on the new bound
+    assert all(abs(h[i]) <= new[i] for h in after for i in range(6))
+
+
 def _state(k):
     from tiltwing_fdm.convert import outputs_to_state_msg
     from tiltwing_fdm.outputs import AircraftOutputs

@@ -206,7 +206,7 @@ class LiveParameters:
         except ParamError as exc:
             return str(exc), param
         if isinstance(value, list) and not value:
-            return "", param
+            return "", param                 # an empty list has no ROS type of its own: as sent
         return "", self._Parameter(name, value=value)
 
     def _on_set(self, parameter_list):
