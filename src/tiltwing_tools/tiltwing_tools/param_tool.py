@@ -16,6 +16,11 @@ is read as YAML, as ros2 param does (``1.5``, ``true``, ``[1.2, 1.0, 1.5]``, ``t
 numbers with a whole number among them is a list of floats. A dump loads back with
 ``--params-file`` and passes ``tiltwing params check``. Exit 2 when the node's parameter
 services do not answer within ``--timeout`` seconds.
+
+Not as ros2 param: ``get`` prints an array as a list (ros2: ``array('d', [...])``); a number
+written without a dot (``1e9``), which YAML 1.1 and so ros2 read as a string, is a float here;
+``load`` and ``delete`` are not there (restart the node with ``--params-file``; the project's
+nodes declare every parameter at start-up). The recorder offers no parameter services.
 """
 from __future__ import annotations
 
