@@ -78,9 +78,11 @@ def test_controller_refuses_out_of_range_and_read_only_and_takes_a_live_gain(ros
 
 def test_controller_hedge_bound_set_live_bounds_its_next_hedges(ros_proc, ros_node, params_dir):
     """The hedge (the pseudo-control deficit as acceleration) is clipped per channel to hedge.max
-    (tiltwing_fcs.controller step 5). On a state the trimmed hover thrust cannot follow (the
-    aircraft 0.05 rad in roll at once, wings level commanded) the v_z channel sits on its bound;
-    with the bound set lower while the node runs, the next hedges sit on the new bound."""
+    (tiltwing_fcs.controller step 5). The states here carry a load factor n^B = 0 (free fall, as
+    the message's v_b_dot comes from eq:loadfactor) at hover-trim thrust: the incremental velocity
+    loop measures no specific force, demands far more f_z than one step of thrust rate can add, and
+    the v_z hedge sits on its bound; with the bound set lower while the node runs, the next hedges
+    sit on the new bound."""
     from rclpy.parameter import parameter_value_to_python
     from tiltwing_msgs.msg import AircraftState, ControllerStatus, FcsCommand
 
