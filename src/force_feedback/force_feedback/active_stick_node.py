@@ -104,8 +104,10 @@ class ActiveStickNode(Node):
             base = self.core.cue_params.base_resistance
             self.device.render(now.nanoseconds * 1e-9, d0, r, base)
             (deflection, dh), hand_on = self.device.read(), True
-        self.pub_stick.publish(inceptor_cdr(deflection, dh, hand_on, stamp.sec, stamp.nanosec))
+        # the cue before the sample, which releases the command filter (tiltwing_common.lockstep,
+        # rule 3: STICK_STEP_ORDER)
         self.pub_cue.publish(cue_cdr(d0, r, base, stamp.sec, stamp.nanosec))
+        self.pub_stick.publish(inceptor_cdr(deflection, dh, hand_on, stamp.sec, stamp.nanosec))
 
     def close(self) -> None:
         if self.device is not None:

@@ -7,8 +7,9 @@ received AircraftState, stamped with that state's stamp (the controller pairs th
 With use_sim_time the node's clock follows the state stamps (tiltwing_common.ros.clock_from_stamps),
 so stick age is simulation time. With stick_wait_s > 0 (lockstep, where the active stick steps once
 per state and stamps its sample with the state's stamp) the answer to a state waits until the stick
-sample with the same stamp has arrived, at most stick_wait_s of wall time, then takes the latest:
-the command for state k then uses the stick of state k, as in the in-process chain.
+sample with the same stamp has arrived, at most stick_wait_s of wall time, then takes the latest
+(tiltwing_common.lockstep, rules 2 and 5, StampPairing): the command for state k then uses the
+stick of state k, as in the in-process chain.
 Every message is taken and published serialized (command_filter.convert *_cdr; tiltwing_common.cdr
 says why). Parameters: params/command_filter.yaml (COMMAND_FILTER_SCHEMA) and stick_wait_s.
 """
@@ -27,6 +28,7 @@ from tiltwing_msgs.msg import AircraftState, FcsCommand, Inceptor
 
 from .command_filter import COMMAND_FILTER_SCHEMA, CommandFilter, InceptorGuard
 from tiltwing_common.cdr import CdrError
+from tiltwing_common.lockstep import MATCHED, StampPairing, stamp_ns
 
 from .command_filter.convert import filter_output_to_cdr, inceptor_from_cdr
 from .command_filter.guard import NO_SAMPLE, NONFINITE, STALE
@@ -50,7 +52,8 @@ class CommandFilterNode(Node):
         self.guard = InceptorGuard(p["stick.timeout_s"])
         self.wait_s = p["stick_wait_s"]
         self.set_time = clock_from_stamps(self)
-        self.stick_ns, self.pending = None, None     # last stick stamp; (stamp, outputs, wall)
+        # states wait for the stick sample of their stamp; every state is answered (no dedupe)
+        self.pairing = StampPairing(self.wait_s, keep=8, answer_once=False)
         self.pub = self.create_publisher(FcsCommand, "/fcs/command", publisher_qos())
         # serialized in and out on the lockstep chain (tiltwing_common.cdr says why)
         self.create_subscription(Inceptor, "/pilot/stick", self.on_stick, 10, raw=True)
@@ -74,31 +77,39 @@ class CommandFilterNode(Node):
             self.get_logger().warn(warning, throttle_duration_sec=WARN_PERIOD_S)
         elif kind:
             self.get_logger().warn(warning, throttle_duration_sec=WARN_PERIOD_S)
-        self.stick_ns = sec * 1_000_000_000 + nanosec
-        if self.pending is not None and _ns(self.pending[0]) == self.stick_ns:
-            self.answer(*self.pending[:2])
+        self.pairing.on_partner(stamp_ns(sec, nanosec), True)
+        ready = self.pairing.ready(time.monotonic())
+        if ready is not None:
+            self.answer(*ready[0])
 
     def on_state(self, data: bytes) -> None:
         """A serialized AircraftState (raw subscription: decoded straight to AircraftOutputs)."""
-        if self.pending is not None:          # a newer state: answer the waiting one now
-            self.answer(*self.pending[:2])
+        ready = self.pairing.ready(time.monotonic(), force=True)
+        if ready is not None:                 # a newer state: answer the waiting one now
+            self.answer(*ready[0])
         sec, nanosec, outputs = state_cdr_to_outputs(data)
         stamp = Time(sec=sec, nanosec=nanosec)
         self.set_time(stamp)
-        if self.wait_s <= 0 or self.stick_ns == _ns(stamp):
+        if self.wait_s <= 0:
             self.answer(stamp, outputs)
-        else:
-            self.pending = (stamp, outputs, time.monotonic())
+            return
+        self.pairing.on_state(stamp_ns(sec, nanosec), (stamp, outputs), outputs.seq, time.monotonic())
+        ready = self.pairing.ready(time.monotonic())
+        if ready is not None:
+            self.answer(*ready[0])
 
     def on_wait_timer(self) -> None:
-        if self.pending is not None and time.monotonic() - self.pending[2] > self.wait_s:
-            self.get_logger().warn(f"no stick sample for the state at {_ns(self.pending[0]) * 1e-9:.2f} s "
+        ready = self.pairing.ready(time.monotonic())
+        if ready is None:
+            return
+        (stamp, outputs), _, how = ready
+        if how != MATCHED:
+            self.get_logger().warn(f"no stick sample for the state at {_ns(stamp) * 1e-9:.2f} s "
                                    f"within {self.wait_s:g} s: using the latest (the run is no longer "
                                    "repeatable)", throttle_duration_sec=WARN_PERIOD_S)
-            self.answer(*self.pending[:2])
+        self.answer(stamp, outputs)
 
     def answer(self, stamp, outputs) -> None:
-        self.pending = None
         g = self.guard.evaluate(self._now_s())
         if g.kind == STALE:     # NONFINITE was reported on receipt
             self.get_logger().warn(f"{g.reason}: stick released", throttle_duration_sec=WARN_PERIOD_S)

@@ -3,7 +3,9 @@
 Sub /fdm/state (tiltwing_msgs/AircraftState), /fcs/command (tiltwing_msgs/FcsCommand). Pub
 /fcs/actuator_command (ActuatorCommand, state_seq = the state's seq) and /fcs/status
 (ControllerStatus), exactly one per state; every message taken and published serialized
-(tiltwing_common.cdr says why). Which command goes with which state: lockstep.py.
+(tiltwing_common.cdr says why). Which command goes with which state: lockstep.py; the status
+goes out before the actuator command, which releases the fdm's next step
+(tiltwing_common.lockstep, rule 3).
 Parameters: CONTROLLER_SCHEMA (params/controller.yaml) and rate_hz; the vehicle and, unless
 rate_hz is given (tiltwing launch passes the fdm's), the step (1 / rate_hz of the fdm) from
 params/aircraft.yaml, the file the fdm node reads.
@@ -80,8 +82,8 @@ class ControllerNode(Node):
         self.set_time(stamp)
         if not self.pairing.on_state(stamp_ns(stamp), out, time.monotonic()):
             if self.cached is not None:          # the fdm repeated a state we answered
-                self.pub_cmd.publish(self.cached[0])
                 self.pub_status.publish(self.cached[1])
+                self.pub_cmd.publish(self.cached[0])
             return
         if not self.started or out.seq == 0:
             self.controller.reset(out)
@@ -117,8 +119,8 @@ class ControllerNode(Node):
         sec, nanosec = self._stamp.sec, self._stamp.nanosec
         cmd_msg = u_to_actuator_cdr(u, sec, nanosec, int(out.seq))
         st_msg = status_to_cdr(st, sec, nanosec)
+        self.pub_status.publish(st_msg)      # the releasing message last (CONTROLLER_STEP_ORDER)
         self.pub_cmd.publish(cmd_msg)
-        self.pub_status.publish(st_msg)
         self.cached = (cmd_msg, st_msg)
 
 

@@ -4,8 +4,9 @@ FdmCore owns a TiltwingModel and the last valid actuator command. The node feeds
 (on_command) and asks it to step; the core decides what is accepted:
 * a command with NaN/inf, the wrong size or a value outside the actuator limits (by more than
   1e-4 of the range; smaller excursions are clipped) is rejected and the last valid command is held (the reason is returned for a throttled warning);
-* in lockstep the node steps once a valid command answering the current state seq has arrived
-  (command_for_current_state), or after a timeout with the last valid command;
+* in lockstep the step follows tiltwing_common.lockstep (rules 4-6): ``gate`` (a StepGate with
+  ``lockstep_timeout_s`` and ``lockstep_wait_for``) tells the node when a valid command answering
+  the current state seq has arrived, or when to step after the timeout with the last valid one;
 * a state that becomes non-finite stops the core (stopped holds the error); nothing is stepped
   or reported afterwards.
 """
@@ -15,6 +16,8 @@ import math
 from typing import Any, Mapping
 
 import numpy as np
+
+from tiltwing_common.lockstep import StepGate
 
 from .layout import N_U
 from .limits import actuator_limits, idle_actuators
@@ -42,14 +45,23 @@ class FdmCore:
         self.model.reset(r_n_m=r, euler_rad=params["init.euler_rad"], v_b_mps=params["init.v_b_mps"],
                          omega_b_radps=params["init.omega_b_radps"], u=u0)
         self.last_cmd = u0.copy()
-        self.have_command = False       # any valid command received yet
-        self.matched = False            # a valid command for the current state seq arrived
+        self.gate = StepGate(params["lockstep_timeout_s"], params["lockstep_wait_for"].split(","))
         self.stopped: str | None = None
         self.rejected = 0
 
     @property
     def seq(self) -> int:
         return self.model.seq
+
+    @property
+    def have_command(self) -> bool:
+        """Any valid command received yet."""
+        return self.gate.have_command
+
+    @property
+    def matched(self) -> bool:
+        """A valid command for the current state seq arrived."""
+        return self.gate.matched
 
     def check_command(self, u) -> str | None:
         """None if u is 15 finite values inside the actuator limits, else the reason."""
@@ -72,9 +84,7 @@ class FdmCore:
             self.rejected += 1
             return why
         self.last_cmd = np.clip(np.asarray(u, dtype=float), self.lo, self.hi)
-        self.have_command = True
-        if int(state_seq) == self.model.seq:
-            self.matched = True
+        self.gate.on_command(state_seq, self.model.seq)
         return None
 
     def step(self) -> AircraftOutputs | None:
@@ -86,7 +96,7 @@ class FdmCore:
         except NonFiniteStateError as exc:
             self.stopped = str(exc)
             return None
-        self.matched = False
+        self.gate.on_step()
         return self.outputs()
 
     def outputs(self) -> AircraftOutputs | None:

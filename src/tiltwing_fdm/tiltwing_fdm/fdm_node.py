@@ -1,16 +1,19 @@
-"""fdm node: steps the flight dynamics (FdmCore) and publishes state, /clock, odometry and TF.
+"""fdm node: steps the flight dynamics (FdmCore) and publishes /clock, state, odometry and TF.
 
-Sub /fcs/actuator_command (tiltwing_msgs/ActuatorCommand). Pub /fdm/state (AircraftState) and
-/clock at every step, /fdm/odom (nav_msgs/Odometry) and /tf (if tf2_msgs is importable) every
-rate_hz/odom_rate_hz steps (odom_rate_hz 0: every step). The command is taken and the state and
-/clock published as serialized CDR (tiltwing_fdm.convert *_cdr, tiltwing_common.cdr says why).
+Sub /fcs/actuator_command (tiltwing_msgs/ActuatorCommand). Pub /clock and /fdm/state (AircraftState)
+at every step, in the order of tiltwing_common.lockstep.FDM_STEP_ORDER (clock first: a node that
+takes its time from /clock is at the state's time when the state arrives), /fdm/odom
+(nav_msgs/Odometry) and /tf (if tf2_msgs is importable) every rate_hz/odom_rate_hz steps
+(odom_rate_hz 0: every step). The command is taken and the state and /clock published as
+serialized CDR (tiltwing_fdm.convert *_cdr, tiltwing_common.cdr says why).
 mode 'realtime': a steady wall-clock timer at rate_hz; each tick steps until simulation time has
-caught up with the wall time since the first step, less half a step (at most MAX_CATCH_UP_S per tick; behind by more
-than REANCHOR_S, the node warns and restarts the pacing from now). mode 'lockstep': step when the command for
-the last published state seq arrives, or after lockstep_timeout_s with the last valid command;
-until the first command, state 0 is republished every 0.5 s. With lockstep_wait_for, the first
-step also waits until the named nodes (a recorder, say) subscribe /fdm/state. Timers run on the steady clock
-(the fdm is the source of simulation time).
+caught up with the wall time since the first step, less half a step (at most MAX_CATCH_UP_S per
+tick; behind by more than REANCHOR_S, the node warns and restarts the pacing from now).
+mode 'lockstep': the protocol of tiltwing_common.lockstep (rules 4-6, the core's StepGate): step
+when the command for the last published state seq arrives, or after lockstep_timeout_s with the
+last valid command; until the first command, state 0 is republished every REPUBLISH_PERIOD_S.
+With lockstep_wait_for, the first step also waits until the named nodes (a recorder, say)
+subscribe /fdm/state. Timers run on the steady clock (the fdm is the source of simulation time).
 """
 from __future__ import annotations
 
@@ -25,6 +28,7 @@ from tiltwing_common.params import Param, Schema
 from tiltwing_common.ros import declare_and_validate, publisher_qos, run_node
 
 from tiltwing_common.cdr import CdrError
+from tiltwing_common.lockstep import FDM_STEP_ORDER, REPUBLISH_PERIOD_S, watchdog_period_s
 
 from .convert import (actuator_cdr_to_u, clock_cdr, outputs_to_odometry, outputs_to_state_cdr,
                       outputs_to_transform, stamp_parts)
@@ -51,8 +55,7 @@ class FdmNode(Node):
         self.core = FdmCore(vehicle_from_params(p), {k: p[k] for k in RUN_SCHEMA.names()})
         self.odom_every = 1 if p["odom_rate_hz"] <= 0 else max(1, round(p["rate_hz"] / p["odom_rate_hz"]))
         self.lockstep = p["mode"] == "lockstep"
-        self.timeout_s = p["lockstep_timeout_s"]
-        self.waiting_for = {n.strip() for n in p["lockstep_wait_for"].split(",") if n.strip()}
+        self.gate = self.core.gate
         qos = QoSProfile(depth=10, reliability=ReliabilityPolicy.RELIABLE)
         pub_qos = publisher_qos()   # deep: the recorder may lag behind
         self.pub_state = self.create_publisher(AircraftState, "/fdm/state", pub_qos)
@@ -66,11 +69,13 @@ class FdmNode(Node):
             self.get_logger().warn("tf2_msgs is not installed: /tf is not published")
         # serialized in and out on the lockstep chain (tiltwing_common.cdr says why)
         self.create_subscription(ActuatorCommand, "/fcs/actuator_command", self.on_command, qos, raw=True)
+        self._pubs = {"/clock": self.pub_clock, "/fdm/state": self.pub_state, "/fdm/odom": self.pub_odom,
+                      "/tf": self.pub_tf}
         steady = Clock(clock_type=ClockType.STEADY_TIME)
         self._last_pub_wall = time.monotonic()
         if self.lockstep:
-            self.create_timer(0.5, self.on_republish, clock=steady)
-            self.create_timer(min(0.05, self.timeout_s / 4.0), self.on_watchdog, clock=steady)
+            self.create_timer(REPUBLISH_PERIOD_S, self.on_republish, clock=steady)
+            self.create_timer(watchdog_period_s(self.gate.timeout_s), self.on_watchdog, clock=steady)
         else:
             self._t0_wall = None      # wall time of simulation time 0 (realtime pacing)
             self.create_timer(self.core.dt_s, self.on_tick, clock=steady)
@@ -88,28 +93,25 @@ class FdmNode(Node):
         if why is not None:
             self.get_logger().warn(f"rejected actuator command ({why}); holding the last valid one",
                                    throttle_duration_sec=2.0)
-        elif self.lockstep and self.core.matched and not self.waiting_for:
+        elif self.lockstep and self.gate.step_now():
             self.do_step()
 
     def on_republish(self) -> None:
-        if self.waiting_for:
+        if self.gate.waiting_for:
             subscribed = {i.node_name for i in self.get_subscriptions_info_by_topic("/fdm/state")}
-            self.waiting_for -= subscribed
-            if self.waiting_for:
-                self.get_logger().info(f"waiting for {', '.join(sorted(self.waiting_for))} to subscribe "
-                                       "/fdm/state", throttle_duration_sec=5.0)
-            else:
+            if self.gate.subscribed(subscribed):
                 # state 0 once more, now that they listen: its answer makes the first step
                 self.get_logger().info("every awaited node subscribed /fdm/state: stepping")
                 self.publish(self.core.outputs())
                 return
-        if (not self.core.have_command or self.waiting_for) and not self.core.stopped:
+            self.get_logger().info(f"waiting for {', '.join(sorted(self.gate.waiting_for))} to subscribe "
+                                   "/fdm/state", throttle_duration_sec=5.0)
+        if self.gate.republish() and not self.core.stopped:
             self.publish(self.core.outputs())
 
     def on_watchdog(self) -> None:
-        if self.core.have_command and not self.waiting_for \
-                and time.monotonic() - self._last_pub_wall > self.timeout_s:
-            self.get_logger().warn(f"no command for state {self.core.seq} within {self.timeout_s:g} s; "
+        if self.gate.timed_out(time.monotonic() - self._last_pub_wall):
+            self.get_logger().warn(f"no command for state {self.core.seq} within {self.gate.timeout_s:g} s; "
                                    "stepping with the last valid command", throttle_duration_sec=5.0)
             self.do_step()
 
@@ -142,13 +144,15 @@ class FdmNode(Node):
         if out is None:
             return
         sec, nanosec = stamp_parts(out.t_s)
-        self.pub_state.publish(outputs_to_state_cdr(out, sec, nanosec))
-        self.pub_clock.publish(clock_cdr(sec, nanosec))
+        messages = {"/clock": clock_cdr(sec, nanosec), "/fdm/state": outputs_to_state_cdr(out, sec, nanosec)}
         if out.seq % self.odom_every == 0:
             t = Time(sec=sec, nanosec=nanosec)
-            self.pub_odom.publish(outputs_to_odometry(out, t))
+            messages["/fdm/odom"] = outputs_to_odometry(out, t)
             if self.pub_tf is not None:
-                self.pub_tf.publish(self._tf_msg(transforms=[outputs_to_transform(out, t)]))
+                messages["/tf"] = self._tf_msg(transforms=[outputs_to_transform(out, t)])
+        for topic in FDM_STEP_ORDER:           # /clock first (tiltwing_common.lockstep, rule 1)
+            if topic in messages:
+                self._pubs[topic].publish(messages[topic])
         self._last_pub_wall = time.monotonic()
 
 

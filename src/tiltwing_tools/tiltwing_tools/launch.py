@@ -36,6 +36,7 @@ import time
 from dataclasses import dataclass
 from pathlib import Path
 
+from tiltwing_common.lockstep import lockstep_parameters
 from tiltwing_common.params import find_params_dir
 from tiltwing_common.ros import apply_ros_env_defaults
 
@@ -100,44 +101,40 @@ def default_run_dir() -> Path:
     return root / "runs" / _dt.datetime.now().strftime("%Y%m%d-%H%M%S")
 
 
-# the loop's topics besides /fdm/state: in lockstep the recorder subscribes /fdm/state (for which
-# the fdm holds its first step) only once it records each of these, so they start at step 0 too
-LOOP_TOPICS = ("/pilot/hand", "/pilot/stick", "/force_feedback/cue", "/fcs/command", "/fcs/actuator_command",
-               "/fcs/status")
+def _ros_value(value) -> str:
+    """A parameter value as rcl reads it after ``-p name:=``."""
+    if isinstance(value, (list, tuple)):
+        return "[" + ", ".join(str(v) for v in value) + "]"
+    return repr(value) if isinstance(value, float) else str(value)   # repr keeps a float a float
 
 
 def graph_specs(opts, params_dir: Path, run_dir: Path) -> list[NodeSpec]:
-    """The node processes of one run, in start order."""
+    """The node processes of one run, in start order. The waits and holds of the lockstep
+    protocol (and their reasons) come from tiltwing_common.lockstep."""
     sim = ["-p", "use_sim_time:=true"]
     rate = f"{opts.rate_hz:g}"
+    protocol = lockstep_parameters(opts.mode, not opts.no_record, opts.rate_hz)
+
+    def proto(node: str) -> list[str]:
+        return [a for k, v in protocol.get(node, {}).items() for a in ("-p", f"{k}:={_ros_value(v)}")]
+
     specs = []
     if not opts.no_record:
-        specs.append(NodeSpec("recorder", "tiltwing_tools", "recorder",
-                              args=["--output", str(run_dir / "bag"),
-                                    "--params-files", *[str(p) for p in sorted(params_dir.glob("*.yaml"))]],
+        rec_args = ["--output", str(run_dir / "bag"),
+                    "--params-files", *[str(p) for p in sorted(params_dir.glob("*.yaml"))]]
+        specs.append(NodeSpec("recorder", "tiltwing_tools", "recorder", args=rec_args,
                               ros_args=["-p", "nice:=10"]   # the nodes of the loop get the CPU first
-                              + (["-p", "hold_topic:=/fdm/state", "-p", f"hold_until:=[{', '.join(LOOP_TOPICS)}]"]
-                                 if opts.mode == "lockstep" else [])))
+                              + proto("recorder")))
     pilot_args = sim + ["-p", f"rate_hz:={rate}"]
     keep_running = getattr(opts, "keep_running", False)
-    # the stick steps once per state, as in the in-process chain, and the command filter waits for
-    # the stick sample of each state: in lockstep up to 0.5 s and the controller for the command up
-    # to 0.7 s, both inside the fdm's lockstep_timeout_s (1 s): the machine stalls for 50-140 ms
-    # now and then, and a run stays deterministic through such stalls (0.1 s let a stalled stick
-    # sample go by); in real time the filter waits up to half a step (the sample reaches the
-    # controller at once: low stick-to-actuator latency) and the controller its command_wait_s
+    # the stick steps once per state, as in the in-process chain
     stick_args = sim + ["-p", f"backend:={opts.stick}", "-p", f"rate_hz:={rate}", "-p", "trigger:=state"]
-    stick_wait_s = 0.5 if opts.mode == "lockstep" else 0.5 / opts.rate_hz
-    controller_args = sim + ["-p", f"rate_hz:={rate}"]
-    if opts.mode == "lockstep":
-        controller_args += ["-p", "command_wait_s:=0.7"]
+    controller_args = sim + ["-p", f"rate_hz:={rate}"] + proto("controller")
     if opts.pilot == "scripted":
         mission = opts.mission or params_dir / "missions" / "paper_mission.yaml"
         pilot_args += ["-p", f"script_path:={Path(mission).resolve()}",
                        "-p", f"exit_when_done:={'false' if keep_running else 'true'}"]
-    fdm_args = ["-p", f"mode:={opts.mode}", "-p", f"rate_hz:={rate}"]
-    if not opts.no_record:
-        fdm_args += ["-p", "lockstep_wait_for:=recorder"]   # the bag starts with the first step
+    fdm_args = ["-p", f"mode:={opts.mode}", "-p", f"rate_hz:={rate}"] + proto("fdm")
     # sources first, the fdm (the clock) last, so every input exists when time starts
     specs += [
         NodeSpec(PILOTS[opts.pilot], "pilot_interface", PILOTS[opts.pilot],
@@ -146,7 +143,7 @@ def graph_specs(opts, params_dir: Path, run_dir: Path) -> list[NodeSpec]:
         NodeSpec("active_stick", "force_feedback", "active_stick", [params_dir / "force_feedback.yaml"],
                  stick_args),
         NodeSpec("command_filter", "tiltwing_fcs", "command_filter", [params_dir / "command_filter.yaml"],
-                 sim + ["-p", f"stick_wait_s:={stick_wait_s:g}"]),
+                 sim + proto("command_filter")),
         NodeSpec("controller", "tiltwing_fcs", "controller", [params_dir / "controller.yaml"],
                  controller_args),
         NodeSpec("fdm", "tiltwing_fdm", "fdm", [params_dir / "aircraft.yaml"], fdm_args),

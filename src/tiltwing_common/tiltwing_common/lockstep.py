@@ -1,0 +1,198 @@
+"""The lockstep protocol of the node graph: who waits for what, the step order, the timeouts.
+
+In lockstep mode the fdm advances simulation time only when the loop has answered the last
+state, so a run is repeatable and as fast as the graph allows. Every participant follows the
+rules below; the nodes call this module for the pairing and take their waits from it
+(tiltwing launch passes them, :func:`lockstep_parameters`). Pure Python, no rclpy.
+
+Rules
+-----
+1. **The fdm owns time.** Step k publishes, in this order (:data:`FDM_STEP_ORDER`): ``/clock``
+   = t_k, then ``/fdm/state`` (seq k, header.stamp t_k), then odometry and /tf. Clock first: a
+   node or recorder that takes its time from /clock is at t_k before state k reaches it, so a
+   log time taken from /clock equals the state's stamp (``recorder --use-sim-time``).
+2. **Every answer carries the state's stamp.** The active stick steps once per state and
+   publishes ``/force_feedback/cue`` then ``/pilot/stick``, stamped t_k; the command filter
+   publishes ``/fcs/command`` stamped t_k once the stick sample stamped t_k is there
+   (:class:`StampPairing`); the controller publishes ``/fcs/status`` then
+   ``/fcs/actuator_command`` (``state_seq`` = k) once the command stamped t_k is there.
+3. **Releasing message last.** Each node publishes the message that releases the next stage
+   last (:data:`STICK_STEP_ORDER`, :data:`CONTROLLER_STEP_ORDER`): every side output of step k
+   is sent before the fdm can publish t_{k+1}, so it is logged at t_k.
+4. **The fdm steps** k -> k+1 when a valid actuator command with ``state_seq == k`` arrives
+   (:class:`StepGate`), and then only.
+5. **Waits are bounded in wall time and nested** (:data:`STICK_WAIT_S` <
+   :data:`COMMAND_WAIT_S` < :data:`FDM_TIMEOUT_S`): a late stick sample lets the filter answer
+   with the latest sample, a late command lets the controller answer with the latest command
+   (or, none ever, a hold command), and only if the whole loop is silent does the fdm step with
+   its last valid command. Each fallback is a warning: the run is then no longer repeatable.
+   Inner waits shorter than the outer ones mean the inner fallback answers before the outer
+   one gives up, so one slow node never makes the fdm step on a stale command.
+6. **Start.** Until its first valid command the fdm republishes state 0 every
+   :data:`REPUBLISH_PERIOD_S` (discovery is slow, a state sent before a node listens is lost);
+   a repeated state is answered again with the cached answer (seq already answered). With
+   ``lockstep_wait_for`` (tiltwing launch: the recorder) the fdm also holds step 0 until those
+   nodes subscribe /fdm/state, and the recorder subscribes /fdm/state (:data:`HOLD_TOPIC`) only
+   once it records every other loop topic (:data:`LOOP_TOPICS`) with a publisher matched, at
+   most :data:`RECORDER_HOLD_TIMEOUT_S`: every loop topic is in the bag from step 0.
+7. **Real time** uses none of the waits above but the stick wait: the fdm steps on the wall
+   clock, the filter waits at most half a step for the stick sample of its state.
+"""
+from __future__ import annotations
+
+from collections import OrderedDict
+from typing import Any, Callable, Iterable
+
+MATCHED, LATEST, HOLD = "matched", "latest", "hold"
+
+# --- step order (rules 1 and 3)
+FDM_STEP_ORDER = ("/clock", "/fdm/state", "/fdm/odom", "/tf")
+STICK_STEP_ORDER = ("/force_feedback/cue", "/pilot/stick")
+CONTROLLER_STEP_ORDER = ("/fcs/status", "/fcs/actuator_command")
+
+# --- timeouts (rule 5), wall seconds. The machine stalls for 50-140 ms now and then; waits of a
+# few stalls keep a run repeatable through them (0.1 s let a stalled stick sample go by).
+STICK_WAIT_S = 0.5       # command filter: a state waits this long for the stick sample of its stamp
+COMMAND_WAIT_S = 0.7     # controller: a state waits this long for the FcsCommand of its stamp
+FDM_TIMEOUT_S = 1.0      # fdm: waits this long for the actuator command of its state
+REPUBLISH_PERIOD_S = 0.5  # fdm: state 0 again until the first command (rule 6)
+RECORDER_HOLD_TIMEOUT_S = 10.0  # recorder: longest hold of HOLD_TOPIC (rule 6)
+
+# --- the recorder's hold (rule 6)
+HOLD_TOPIC = "/fdm/state"
+LOOP_TOPICS = ("/pilot/hand", "/pilot/stick", "/force_feedback/cue", "/fcs/command",
+               "/fcs/actuator_command", "/fcs/status")
+
+
+def watchdog_period_s(timeout_s: float) -> float:
+    """Period of the fdm's timeout check: a quarter of the timeout (a step late by at most 25 %
+    of it), at most 50 ms."""
+    return min(0.05, timeout_s / 4.0)
+
+
+def realtime_stick_wait_s(rate_hz: float) -> float:
+    """Real time (rule 7): half a step, so the sample reaches the controller at once (low
+    stick-to-actuator latency) and a sample late by less than that is still taken."""
+    return 0.5 / rate_hz
+
+
+def lockstep_parameters(mode: str, record: bool, rate_hz: float) -> dict[str, dict[str, Any]]:
+    """{node name: {parameter: value}} that a launch passes so the nodes follow these rules."""
+    if mode != "lockstep":
+        return {"command_filter": {"stick_wait_s": realtime_stick_wait_s(rate_hz)}}
+    params = {
+        "command_filter": {"stick_wait_s": STICK_WAIT_S},
+        "controller": {"command_wait_s": COMMAND_WAIT_S},
+        "fdm": {"lockstep_timeout_s": FDM_TIMEOUT_S},
+    }
+    if record:
+        params["fdm"]["lockstep_wait_for"] = "recorder"
+        params["recorder"] = {"hold_topic": HOLD_TOPIC, "hold_until": list(LOOP_TOPICS),
+                              "hold_timeout_s": RECORDER_HOLD_TIMEOUT_S}
+    return params
+
+
+def stamp_ns(sec: int, nanosec: int) -> int:
+    """A builtin_interfaces/Time as integer nanoseconds (stamps are compared exactly)."""
+    return int(sec) * 1_000_000_000 + int(nanosec)
+
+
+class StepGate:
+    """The fdm's side (rules 4 and 6): whether the step after state ``seq`` may be taken.
+
+    ``on_command(state_seq, seq)`` for every valid command; ``matched`` is then True once a
+    command answering the current state arrived. ``waiting_for`` holds the nodes that must
+    subscribe the state before the first step (``subscribed`` removes them)."""
+
+    def __init__(self, timeout_s: float = FDM_TIMEOUT_S, wait_for: Iterable[str] = ()) -> None:
+        self.timeout_s = float(timeout_s)
+        self.waiting_for = {n.strip() for n in wait_for if n and n.strip()}
+        self.matched = False
+        self.have_command = False
+
+    def on_command(self, state_seq: int, seq: int) -> None:
+        self.have_command = True
+        if int(state_seq) == int(seq):
+            self.matched = True
+
+    def on_step(self) -> None:
+        self.matched = False
+
+    def subscribed(self, node_names: Iterable[str]) -> bool:
+        """Drop the awaited nodes that now subscribe; True if this released the last of them."""
+        if not self.waiting_for:
+            return False
+        self.waiting_for -= set(node_names)
+        return not self.waiting_for
+
+    def step_now(self) -> bool:
+        """A matching command is there and nothing else is awaited: step at once."""
+        return self.matched and not self.waiting_for
+
+    def timed_out(self, silent_s: float) -> bool:
+        """Step with the last valid command: ``silent_s`` wall seconds since the last state."""
+        return self.have_command and not self.waiting_for and silent_s > self.timeout_s
+
+    def republish(self) -> bool:
+        """State 0 again (rule 6): no command yet, or awaited nodes not yet subscribed."""
+        return not self.have_command or bool(self.waiting_for)
+
+
+class StampPairing:
+    """A state waiting for its partner message with the same stamp (rule 2), bounded by
+    ``wait_s`` wall seconds (rule 5).
+
+    ``on_partner(stamp_ns, value)`` stores a partner (the last ``keep``); ``on_state(stamp_ns,
+    state, seq, wall_s)`` makes a state pending; ``ready(wall_s)`` gives ``(state, partner,
+    how)`` to compute now: the partner of its stamp (MATCHED), after ``wait_s`` the latest
+    partner (LATEST), or with no partner ever ``fallback(state)`` (HOLD, made once and kept).
+    With ``answer_once`` a state whose seq was already answered is not pending again
+    (``on_state`` returns False: the caller resends its cached answer)."""
+
+    def __init__(self, wait_s: float, fallback: Callable[[Any], Any] | None = None,
+                 keep: int = 64, answer_once: bool = True) -> None:
+        self.wait_s = float(wait_s)
+        self.fallback = fallback
+        self.keep = int(keep)
+        self.answer_once = answer_once
+        self.partners: OrderedDict[int, Any] = OrderedDict()
+        self.latest = None
+        self.hold = None
+        self.pending = None          # (stamp_ns, state, seq, wall arrival time)
+        self.answered_seq = None
+
+    def on_partner(self, stamp_ns: int, value: Any) -> None:
+        self.partners[int(stamp_ns)] = value
+        self.partners.move_to_end(int(stamp_ns))
+        while len(self.partners) > self.keep:
+            self.partners.popitem(last=False)
+        self.latest = value
+
+    def on_state(self, stamp_ns: int, state: Any, seq: int, wall_s: float) -> bool:
+        if self.answer_once and self.answered_seq is not None and int(seq) == self.answered_seq:
+            return False
+        self.pending = (int(stamp_ns), state, int(seq), wall_s)
+        return True
+
+    def has_partner(self, stamp_ns: int) -> bool:
+        return int(stamp_ns) in self.partners
+
+    def ready(self, wall_s: float, force: bool = False):
+        """``(state, partner, how)`` to compute now, or None to keep waiting. ``force``: answer
+        the pending state now (a newer state has come) with the best partner there is."""
+        if self.pending is None:
+            return None
+        stamp, state, seq, t_arr = self.pending
+        if stamp in self.partners:
+            partner, how = self.partners[stamp], MATCHED
+        elif not force and wall_s - t_arr < self.wait_s:
+            return None
+        elif self.latest is not None:
+            partner, how = self.latest, LATEST
+        else:
+            if self.hold is None and self.fallback is not None:
+                self.hold = self.fallback(state)
+            partner, how = self.hold, HOLD
+        self.pending = None
+        self.answered_seq = seq
+        return state, partner, how
