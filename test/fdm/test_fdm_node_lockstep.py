@@ -2,6 +2,7 @@
 hover-trim command. The aircraft must hold hover; a NaN command and a truncated serialized command
 in between are rejected."""
 import math
+import struct
 
 import numpy as np
 import pytest
@@ -46,6 +47,16 @@ def test_fdm_node_holds_hover_in_lockstep_with_constant_trim_commands(ros_proc, 
 
     node.create_subscription(AircraftState, "/fdm/state", on_state, 10)
     node.create_subscription(Clock, "/clock", lambda m: clocks.append(m.clock.sec + 1e-9 * m.clock.nanosec), 10)
+    # send times of each /clock value and each state stamp (raw: the message info)
+    sent = {"clock": {}, "state": {}}
+
+    def sent_at(kind):
+        def on_raw(data, info):
+            sec, nanosec = struct.unpack_from("<iI", data, 4)
+            sent[kind].setdefault(sec * 10**9 + nanosec, info["source_timestamp"])
+        return on_raw
+    node.create_subscription(Clock, "/clock", sent_at("clock"), 1000, raw=True)
+    node.create_subscription(AircraftState, "/fdm/state", sent_at("state"), 1000, raw=True)
     ok = ros_node.spin_until(lambda: max((k for k in states if isinstance(k, int)), default=-1) >= N_STEPS
                              and max(clocks, default=0.0) >= N_STEPS * 0.01 - 1e-9, timeout_s=90.0)
     log = fdm.output()
@@ -61,6 +72,11 @@ def test_fdm_node_holds_hover_in_lockstep_with_constant_trim_commands(ros_proc, 
     assert np.allclose(last.actuators, u_trim, atol=1e-6)       # the NaN command was not applied
     assert fdm.wait_output("rejected actuator command", timeout_s=5.0), log[-3000:]
     assert fdm.wait_output("truncated", timeout_s=5.0), log[-3000:]     # the cut bytes, named
+    # the time first, then the state of that time (tiltwing_common.lockstep, rule 1)
+    both = sorted(set(sent["clock"]) & set(sent["state"]))
+    assert len(both) >= N_STEPS
+    late = [t for t in both if sent["clock"][t] > sent["state"][t]]
+    assert not late, f"{len(late)} states sent before their /clock, first at {late[0] * 1e-9} s"
 
 
 def test_fdm_node_lockstep_timeout_steps_with_last_command(ros_proc, ros_node, params_dir):

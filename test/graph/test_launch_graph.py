@@ -93,6 +93,49 @@ def test_bag_holds_the_flight_from_its_first_step(sigint_run):
     assert s["stick.t_s"].size > 0 and s["stick.t_s"][0] < 0.05
 
 
+# the stamped topics of the release chain (tiltwing_common.lockstep, rules 1-3), and the pilot's,
+# which no node waits for
+STAMPED_LOOP_TOPICS = ("/fdm/state", "/fdm/odom", "/pilot/stick", "/force_feedback/cue",
+                       "/fcs/command", "/fcs/actuator_command", "/fcs/status")
+OFF_CHAIN = ("/pilot/hand",)
+
+
+def test_lockstep_bag_is_in_simulation_time(sigint_run):
+    """The recorder of a lockstep launch logs in simulation time (--use-sim-time): every message
+    of the release chain at its header stamp, /clock at its own value, the bag's start at step 0.
+    Two exceptions the protocol allows (tiltwing_common.lockstep, rules 6 and 7): answers to a
+    repeat of state 0 may go out after step 1 (logged one step late), and the pilot's hand, which
+    no node waits for, may be sent any number of steps later, but never before its time (the
+    pilot answers a state, which comes after its /clock)."""
+    _, _, bag, text = sigint_run
+    from mcap_ros2.reader import read_ros2_messages
+
+    wrong, counts = {}, {}
+    for m in read_ros2_messages(str(bag)):
+        topic = m.channel.topic
+        if topic == "/clock":
+            t = m.ros_msg.clock
+        elif topic in STAMPED_LOOP_TOPICS + OFF_CHAIN:
+            t = m.ros_msg.header.stamp
+        else:
+            continue
+        counts[topic] = counts.get(topic, 0) + 1
+        stamp = t.sec * 10**9 + t.nanosec
+        if topic in OFF_CHAIN:
+            ok = m.log_time_ns >= stamp
+        else:   # a repeat of state 0 answered after one step of 10 ms (launch --rate-hz 100)
+            ok = m.log_time_ns == stamp or (stamp == 0 and m.log_time_ns == 10_000_000)
+        if not ok:
+            wrong.setdefault(topic, []).append((m.log_time_ns, stamp))
+    assert set(counts) == {"/clock", *STAMPED_LOOP_TOPICS, *OFF_CHAIN}, (counts, text[-2000:])
+    assert not wrong, {k: (len(v), v[:3]) for k, v in wrong.items()}
+    import yaml
+
+    meta = yaml.safe_load((bag.parent / "metadata.yaml").read_text())["rosbag2_bagfile_information"]
+    assert meta["starting_time"]["nanoseconds_since_epoch"] == 0        # simulation time 0
+    assert 20e9 <= meta["duration"]["nanoseconds"] < 40e9               # >= 20 s flown, not wall
+
+
 @pytest.fixture(scope="module")
 def graph_run_20s(tmp_path_factory):
     """The short mission through the whole lockstep graph for 20 s of simulated time."""

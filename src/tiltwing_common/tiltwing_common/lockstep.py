@@ -30,12 +30,15 @@ Rules
    one gives up, so one slow node never makes the fdm step on a stale command.
 6. **Start.** Until its first valid command the fdm republishes state 0 every
    :data:`REPUBLISH_PERIOD_S` (discovery is slow, a state sent before a node listens is lost);
-   a repeated state is answered again with the cached answer (seq already answered). With
+   a repeated state is answered again with the cached answer (seq already answered); the fdm
+   steps on the first answer, so answers to a repeat of state 0 can go out after step 1. With
    ``lockstep_wait_for`` (tiltwing launch: the recorder) the fdm also holds step 0 until those
    nodes subscribe /fdm/state, and the recorder subscribes /fdm/state (:data:`HOLD_TOPIC`) only
    once it records every other loop topic (:data:`LOOP_TOPICS`) with a publisher matched, at
    most :data:`RECORDER_HOLD_TIMEOUT_S`: every loop topic is in the bag from step 0.
-7. **Real time** uses none of the waits above but the stick wait: the fdm steps on the wall
+7. **The pilot is not waited for.** It answers each state with its hand input stamped t_k, but
+   the stick steps with the latest hand it holds, so the hand can be sent after t_{k+1}.
+8. **Real time** uses none of the waits above but the stick wait: the fdm steps on the wall
    clock, the filter waits at most half a step for the stick sample of its state.
 """
 from __future__ import annotations
