@@ -210,3 +210,48 @@ def test_sigterm_finishes_file_with_late_topics_and_run_metadata(ros_proc, ros_n
     assert "tiltwing_tools" in summary.metadata["tiltwing_version"]
     assert [m["dx"] for _, _, m in read_mcap_ros2(bag / "run_0.mcap")["/rec_test/late"]] == \
         [i / 100.0 for i in range(50)]
+
+
+def test_use_sim_time_logs_each_message_at_the_clock_sent_before_it(ros_proc, ros_node, tmp_path):
+    """--use-sim-time: a graph that sends /clock t_k and then a message stamped t_k (the fdm's
+    order) gives a bag whose log times are the stamps, whatever the recorder's receive order;
+    what was sent before the first /clock is not recorded (as rosbag2)."""
+    from rosgraph_msgs.msg import Clock
+
+    bag = tmp_path / "sim"
+    rec = ros_proc("tiltwing_tools", "recorder",
+                   args=["-o", str(bag), "--use-sim-time", "--topics", "/clock", "/rec_sim/state"])
+    state_cls = message_class("tiltwing_msgs/AircraftState")
+    pub_clock = ros_node.node.create_publisher(Clock, "/clock", QOS)
+    pub_state = ros_node.node.create_publisher(state_cls, "/rec_sim/state", QOS)
+    # /clock has two recorder subscriptions: its time source and its recording
+    assert ros_node.wait_for_subscribers(pub_clock, 2, timeout_s=20), rec.output()
+    assert ros_node.wait_for_subscribers(pub_state, 1, timeout_s=20), rec.output()
+    t0_ns, n = 500 * 10**9, 200
+    pub_state.publish(state_cls(seq=999_999))          # before any /clock: not recorded
+    time.sleep(0.05)
+    for k in range(n):
+        t = t0_ns + k * 10_000_000
+        clock = Clock()
+        clock.clock.sec, clock.clock.nanosec = divmod(t, 10**9)
+        pub_clock.publish(clock)
+        m = state_cls(seq=k)
+        m.header.stamp.sec, m.header.stamp.nanosec = divmod(t, 10**9)
+        pub_state.publish(m)
+        time.sleep(0.002)
+    deadline = time.monotonic() + 20
+    while flushed_counts(bag / "sim_0.mcap").get("/rec_sim/state", 0) < n - 1 and time.monotonic() < deadline:
+        time.sleep(0.2)
+    rec.signal(signal.SIGINT)
+    assert rec.wait_exit(20) == 0, rec.output()
+    got = read_mcap_ros2(bag / "sim_0.mcap")
+    states = got["/rec_sim/state"]
+    assert [m["seq"] for _, _, m in states] == list(range(n)), rec.output()
+    stamp = lambda m: m["header"]["stamp"]["sec"] * 10**9 + m["header"]["stamp"]["nanosec"]  # noqa: E731
+    assert [log for log, _, _ in states] == [stamp(m) for _, _, m in states]
+    clocks = got["/clock"]
+    assert [log for log, _, _ in clocks] == [m["clock"]["sec"] * 10**9 + m["clock"]["nanosec"]
+                                             for _, _, m in clocks]
+    assert "1 message sent before the first /clock not recorded" in rec.output()
+    summary = read_summary(bag)
+    assert summary.start_ns == t0_ns and summary.end_ns == t0_ns + (n - 1) * 10_000_000

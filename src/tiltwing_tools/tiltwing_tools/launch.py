@@ -122,6 +122,8 @@ def graph_specs(opts, params_dir: Path, run_dir: Path) -> list[NodeSpec]:
     if not opts.no_record:
         rec_args = ["--output", str(run_dir / "bag"),
                     "--params-files", *[str(p) for p in sorted(params_dir.glob("*.yaml"))]]
+        if opts.mode == "lockstep":
+            rec_args.append("--use-sim-time")   # log times are simulation time (the bag's timeline)
         specs.append(NodeSpec("recorder", "tiltwing_tools", "recorder", args=rec_args,
                               ros_args=["-p", "nice:=10"]   # the nodes of the loop get the CPU first
                               + proto("recorder")))
