@@ -2,6 +2,9 @@
 factor, start offset, loop, and /clock from the log time driving a use_sim_time node."""
 from __future__ import annotations
 
+import signal
+import time
+
 import numpy as np
 import pytest
 from msg_samples import message_class
@@ -119,3 +122,93 @@ def test_clock_from_replay_drives_a_sim_time_node(ros_proc, ros_node, tmp_path, 
     finally:
         ros_node.executor.remove_node(follower)
         follower.destroy_node()
+
+
+def test_start_paused_then_resume_with_remap_and_exclude(ros_proc, ros_node, tmp_path):
+    """-p: nothing is published until /replay/resume is called; --remap moves a topic;
+    --exclude-topics leaves one out."""
+    from std_srvs.srv import Trigger
+
+    bag = tmp_path / "paused.mcap"
+    write_bag(bag, n=30)
+    inc, state = message_class("tiltwing_msgs/Inceptor"), message_class("tiltwing_msgs/AircraftState")
+    moved, original, excluded = [], [], []
+    collect(ros_node, "/replay_test/moved", inc, moved)
+    collect(ros_node, "/replay_test/a", inc, original)
+    collect(ros_node, "/replay_test/b", state, excluded)
+    proc = ros_proc("tiltwing_tools", "replay",
+                    args=[str(bag), "-p", "--remap", "/replay_test/a:=/replay_test/moved",
+                          "--exclude-topics", "/replay_test/b", "--wait-for-subscribers", "20"])
+    assert proc.wait_output("paused: call /replay/resume", 30), proc.output()
+    ros_node.spin_for(1.0)                       # the whole bag lasts 0.6 s: it would be over
+    assert moved == [] and original == [] and excluded == []
+    client = ros_node.node.create_client(Trigger, "/replay/resume")
+    assert client.wait_for_service(timeout_sec=20), proc.output()
+    future = client.call_async(Trigger.Request())
+    assert ros_node.spin_until(future.done, timeout_s=20) and future.result().success
+    assert ros_node.spin_until(lambda: len(moved) == 30, timeout_s=30), proc.output()
+    assert [m.dx for m, _ in moved] == [float(i) for i in range(30)]
+    assert proc.wait_exit(20) == 0, proc.output()
+    ros_node.spin_for(0.3)
+    assert original == [] and excluded == []
+
+
+def test_a_sim_time_bag_replayed_with_clock_drives_a_sim_time_node(ros_proc, ros_node, tmp_path, _rclpy_session):
+    """Recorded with --use-sim-time from a graph that sends /clock then its state, replayed with
+    --clock (40 Hz when no value is given): a use_sim_time node is at each state's stamp when
+    the state arrives, in simulation time (seconds from 0, not the wall clock's epoch)."""
+    from rosgraph_msgs.msg import Clock
+
+    bag = tmp_path / "simbag"
+    rec = ros_proc("tiltwing_tools", "recorder",
+                   args=["-o", str(bag), "--use-sim-time", "--topics", "/clock", "/replay_sim/state"])
+    state = message_class("tiltwing_msgs/AircraftState")
+    pub_clock = ros_node.node.create_publisher(Clock, "/clock", QOS)
+    pub_state = ros_node.node.create_publisher(state, "/replay_sim/state", QOS)
+    assert ros_node.wait_for_subscribers(pub_clock, 2, timeout_s=20), rec.output()
+    assert ros_node.wait_for_subscribers(pub_state, 1, timeout_s=20), rec.output()
+    n, dt_ns = 100, 20_000_000                # 2 s of simulation time, sent 5x faster
+    for k in range(n):
+        c = Clock()
+        c.clock.sec, c.clock.nanosec = divmod(k * dt_ns, 10**9)
+        pub_clock.publish(c)
+        m = state(seq=k)
+        m.header.stamp = c.clock
+        pub_state.publish(m)
+        time.sleep(dt_ns * 1e-9 / 5)
+    time.sleep(1.0)
+    rec.signal(signal.SIGINT)
+    assert rec.wait_exit(20) == 0, rec.output()
+
+    follower = _rclpy_session.create_node(
+        "replay_test_sim_bag_follower", parameter_overrides=[Parameter("use_sim_time", value=True)])
+    ros_node.executor.add_node(follower)
+    seen = []   # (stamp ns, follower's clock at arrival ns)
+    follower.create_subscription(
+        state, "/replay_sim/state",
+        lambda m: seen.append((m.header.stamp.sec * 10**9 + m.header.stamp.nanosec,
+                               follower.get_clock().now().nanoseconds)), QOS)
+    try:
+        proc = ros_proc("tiltwing_tools", "replay",
+                        args=[str(bag), "--clock", "--topics", "/replay_sim/state",
+                              "--wait-for-subscribers", "20", "--delay", "1.0"])
+        assert ros_node.spin_until(lambda: len(seen) == n, timeout_s=30), (len(seen), proc.output())
+        assert [s for s, _ in seen] == [k * dt_ns for k in range(n)]
+        # the replay sends /clock = the log time (here the stamp) just before each message; the
+        # two topics may be taken in either order, so the follower is at the stamp or within one
+        # 40 Hz period (25 ms) and the delivery behind it
+        behind_ms = [(s - c) * 1e-6 for s, c in seen]
+        assert abs(float(np.median(behind_ms))) <= 25.0, behind_ms
+        assert all(0 <= c <= (n - 1) * dt_ns for _, c in seen)     # simulation time, not wall
+        assert "40 Hz" in subprocess_help()
+    finally:
+        ros_node.executor.remove_node(follower)
+        follower.destroy_node()
+
+
+def subprocess_help() -> str:
+    import subprocess
+    import sys
+
+    return subprocess.run([sys.executable, "-m", "tiltwing_tools.cli", "bag", "play", "--help"],
+                          capture_output=True, text=True, timeout=60).stdout
