@@ -112,3 +112,64 @@ def test_list_and_info_show_type_and_endpoint_counts(live_state):
     assert "reliable" in info.stdout and "RIHS01_" in info.stdout
     missing = tiltwing("topic", "info", "/topic_test/none", "--spin-time", "0.5")
     assert missing.returncode == 1 and "unknown topic" in missing.stderr
+
+
+@pytest.mark.ros
+def test_echo_takes_a_type_and_field_as_ros2cli_does(live_state):
+    res = tiltwing("topic", "echo", "/topic_test/state", "tiltwing_msgs/msg/AircraftState",
+                   "--field", "v_c_mps.x", "-n", "3", "--timeout", "30")
+    assert res.returncode == 0, res.stderr
+    values = [float(v) for v in res.stdout.split("---") if v.strip()]
+    assert len(values) == 3 and values[2] - values[0] == 2.0          # -n 3: three in a row
+    wrong = tiltwing("topic", "echo", "/topic_test/state", "std_msgs/msg/Nope", "--timeout", "5")
+    assert wrong.returncode == 1 and "not installed" in wrong.stderr
+
+
+@pytest.fixture
+def live_sim_state(ros_node):
+    """/clock then /topic_sim/state (stamped like the clock) at 50 Hz wall, simulation time
+    advancing 40 ms per message: 25 Hz in simulation time."""
+    from rosgraph_msgs.msg import Clock
+
+    cls = message_class("tiltwing_msgs/AircraftState")
+    pub = ros_node.node.create_publisher(cls, "/topic_sim/state", QoSProfile(depth=100))
+    pub_clock = ros_node.node.create_publisher(Clock, "/clock", QoSProfile(depth=100))
+    stop = threading.Event()
+
+    def run():
+        t0 = time.monotonic()
+        i = 0
+        while not stop.is_set():
+            c = Clock()
+            c.clock.sec, c.clock.nanosec = divmod(i * 40_000_000, 10**9)
+            pub_clock.publish(c)
+            m = cls(seq=i)
+            m.header.stamp = c.clock
+            pub.publish(m)
+            i += 1
+            time.sleep(max(0.0, t0 + i / RATE_HZ - time.monotonic()))
+    th = threading.Thread(target=run, daemon=True)
+    th.start()
+    yield pub
+    stop.set()
+    th.join(2)
+
+
+@pytest.mark.ros
+def test_hz_use_sim_time_measures_periods_in_simulation_time(live_sim_state):
+    res = tiltwing("topic", "hz", "/topic_sim/state", "--use-sim-time", "--count", "2", "--period", "2",
+                   "--timeout", "30")
+    assert res.returncode == 0, res.stderr
+    rates = [float(r) for r in re.findall(r"average rate: ([\d.]+)", res.stdout)]
+    stds = [float(s) for s in re.findall(r"std dev: ([\d.]+)s", res.stdout)]
+    # each message at the /clock value sent before it: exactly 40 ms apart whatever the wall
+    # jitter (the printed 3 decimals of the rate, 6 of the std)
+    assert rates and rates[-1] == pytest.approx(25.0, abs=1e-3), res.stdout
+    assert stds[-1] == 0.0, res.stdout
+
+
+@pytest.mark.ros
+def test_list_show_types_prints_ros2cli_lines(live_state):
+    res = tiltwing("topic", "list", "-t", "--spin-time", "5")
+    assert res.returncode == 0, res.stderr
+    assert "/topic_test/state [tiltwing_msgs/msg/AircraftState]" in res.stdout.splitlines(), res.stdout

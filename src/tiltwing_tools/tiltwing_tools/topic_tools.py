@@ -21,6 +21,15 @@ __all__ = ["import_message_class", "qos_to_dict", "qos_from_dict", "adapted_qos"
 
 
 # ------------------------------------------------------------------ pure helpers
+def clock_cdr_ns(data: bytes) -> int:
+    """Time (ns) of a serialized rosgraph_msgs/Clock: after the 4-byte encapsulation header,
+    sec (int32) and nanosec (uint32) in the byte order the header names."""
+    import struct
+
+    sec, nanosec = struct.unpack_from("<iI" if data[1] & 1 else ">iI", data, 4)
+    return sec * 1_000_000_000 + nanosec
+
+
 def period_stats(times_s: Sequence[float]) -> dict | None:
     """Rate and period statistics of arrival times (s): rate (Hz) = 1 / mean period;
     min, max and population standard deviation of the periods (s); None for fewer than 2 times."""
@@ -96,6 +105,24 @@ def format_value(value: Any) -> str:
     plain = to_plain(value)
     text = yaml.dump(plain, Dumper=Dumper, sort_keys=False, default_flow_style=False, width=120)
     return text.replace("\n...\n", "").rstrip()
+
+
+def echo_type_and_field(positional: str | None, type_opt: str | None, field_opt: str | None):
+    """``(type, field)`` of ``topic echo TOPIC [TYPE] [--field F]``. The second positional is a
+    type as in ros2cli; a type always holds a ``/`` (``pkg/msg/Name``) and a field path never
+    does, so the older form ``echo TOPIC FIELD`` is still read as a field. Raises ValueError
+    when the two ways of giving one thing disagree."""
+    type_name, field = type_opt, field_opt
+    if positional:
+        if "/" in positional:
+            if type_opt and type_opt != positional:
+                raise ValueError(f"two message types given: {positional} and --type {type_opt}")
+            type_name = positional
+        else:
+            if field_opt and field_opt != positional:
+                raise ValueError(f"two fields given: {positional} and --field {field_opt}")
+            field = positional
+    return type_name, field
 
 
 # ------------------------------------------------------------------ ROS graph helpers
@@ -269,6 +296,10 @@ def cmd_list(args) -> int:
             rows.append((topic, ", ".join(types), len(pubs), len(subs)))
     finally:
         _shutdown(node)
+    if args.show_types:         # ros2cli's form: one "topic [type]" a line
+        for r in rows:
+            print(f"{r[0]} [{r[1]}]")
+        return 0
     if args.names:
         for r in rows:
             print(r[0])
@@ -313,9 +344,15 @@ def cmd_echo(args) -> int:
     """Print messages of a topic (all fields as YAML, or one field), then '---' after each."""
     import rclpy
 
+    try:
+        type_arg, field = echo_type_and_field(args.type_or_field, args.type, args.field)
+    except ValueError as exc:
+        print(f"error: {exc}", file=sys.stderr)
+        return 2
+    args.field = field
     node = _ros_node("tiltwing_topic_echo")
     try:
-        type_name = args.type or _wait_for_type(node, args.topic, args.timeout)
+        type_name = type_arg or _wait_for_type(node, args.topic, args.timeout)
         if type_name is None:
             print(f"error: no publisher on {args.topic} within {args.timeout:g} s", file=sys.stderr)
             return 1
@@ -369,9 +406,29 @@ def cmd_hz(args) -> int:
             return 1
         cls = import_message_class(type_name)
         times: collections.deque = collections.deque(maxlen=args.window)
+        if args.use_sim_time:
+            # each message at the simulation time of /clock when it was sent (sim_time_log)
+            from rosgraph_msgs.msg import Clock
+            from rclpy.qos import QoSProfile, ReliabilityPolicy
 
-        def on_msg(_data, info) -> None:
-            times.append(info["received_timestamp"] * 1e-9)
+            from .sim_time_log import SimTimeLog
+
+            sim_log = SimTimeLog(hold_s=1.0)
+
+            def take(resolved) -> None:
+                times.extend(log_ns * 1e-9 for _, log_ns in resolved)
+
+            def on_msg(_data, info) -> None:
+                take(sim_log.on_message(info["source_timestamp"], None, time.monotonic()))
+
+            def on_clock(data, info) -> None:
+                take(sim_log.on_clock(info["source_timestamp"], clock_cdr_ns(data)))
+
+            node.create_subscription(Clock, "/clock", on_clock,
+                                     QoSProfile(depth=1000, reliability=ReliabilityPolicy.RELIABLE), raw=True)
+        else:
+            def on_msg(_data, info) -> None:
+                times.append(info["received_timestamp"] * 1e-9)
 
         qos = adapted_qos(node.get_publishers_info_by_topic(args.topic), depth=1000)
         node.create_subscription(cls, args.topic, on_msg, qos, raw=True)
@@ -382,6 +439,8 @@ def cmd_hz(args) -> int:
             if time.monotonic() < next_report:
                 continue
             next_report += args.period
+            if args.use_sim_time:
+                take(sim_log.due(time.monotonic()))
             st = period_stats(list(times))
             if st is None:
                 print("no new messages", flush=True)
@@ -398,6 +457,8 @@ def cmd_hz(args) -> int:
 def add_subcommands(sub) -> None:
     """Add list/echo/hz/info to an argparse subparsers object (used by ``tiltwing topic``)."""
     p = sub.add_parser("list", help="topics with types and publisher/subscriber counts")
+    p.add_argument("-t", "--show-types", action="store_true",
+                   help="one 'topic [type]' a line, as ros2 topic list -t")
     p.add_argument("--names", "-n", action="store_true", help="print topic names only")
     p.add_argument("--spin-time", type=float, default=2.0,
                    help="seconds to discover the graph first (default 2)")
@@ -409,12 +470,17 @@ def add_subcommands(sub) -> None:
     p.add_argument("--spin-time", type=float, default=2.0)
     p.set_defaults(func=cmd_info)
 
-    p = sub.add_parser("echo", help="print messages (or one field) of a topic")
+    p = sub.add_parser("echo", help="print messages (or one field) of a topic",
+                       description="Print messages of TOPIC as YAML, '---' after each (ros2 topic echo "
+                       "TOPIC [TYPE] --field F). A second positional without '/' is read as a field "
+                       "path (the older form echo TOPIC FIELD).")
     p.add_argument("topic")
-    p.add_argument("field", nargs="?", help="field path, e.g. v_c_mps.x or actuators.thrust_n[2]")
+    p.add_argument("type_or_field", nargs="?", metavar="TYPE",
+                   help="message type, e.g. tiltwing_msgs/msg/AircraftState (default: taken from the graph)")
+    p.add_argument("--field", help="print only this field path, e.g. v_c_mps.x or actuators.thrust_n[2]")
     p.add_argument("--n", "-n", type=int, default=0, help="stop after N messages (default: never)")
     p.add_argument("--once", dest="n", action="store_const", const=1, help="same as --n 1")
-    p.add_argument("--type", help="message type (default: taken from the graph)")
+    p.add_argument("--type", help="message type, as the positional TYPE")
     p.add_argument("--timeout", type=float, default=None,
                    help="give up (exit 1) after this many seconds")
     p.set_defaults(func=cmd_echo)
@@ -424,6 +490,8 @@ def add_subcommands(sub) -> None:
     p.add_argument("--window", "-w", type=int, default=10000, help="messages in the window")
     p.add_argument("--period", type=float, default=1.0, help="seconds between reports")
     p.add_argument("--count", type=int, default=0, help="stop after this many reports")
+    p.add_argument("--use-sim-time", action="store_true",
+                   help="periods in simulation time: each message at the /clock time it was sent")
     p.add_argument("--timeout", type=float, default=None,
                    help="give up (exit 1) if nothing is published within this many seconds")
     p.set_defaults(func=cmd_hz)
