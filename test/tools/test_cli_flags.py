@@ -44,6 +44,7 @@ def test_play_selection_and_remap():
     assert select_topics(GRAPH, exclude_regex="^/fdm/|rosout") == [
         "/clock", "/fcs/command", "/fcs/status", "/pilot/stick", "/parameter_events"]
     assert select_topics(GRAPH, topics=["/fdm/state", "/clock"], exclude_topics=["/clock"]) == ["/fdm/state"]
+    assert select_topics(GRAPH, regex="^/fcs/", topics=["/clock"]) == ["/clock", "/fcs/command", "/fcs/status"]
     with pytest.raises(BagError, match="no topic /nope"):
         select_topics(GRAPH, topics=["/nope"])
     assert parse_remaps(["/fdm/state:=/old/state", "/a:=/b"]) == {"/fdm/state": "/old/state", "/a": "/b"}

@@ -7,7 +7,7 @@ pause shifts t0 by its length). Options as ``ros2 bag play`` has them: ``-r/--ra
 at each message and at HZ in between, 40 Hz when no value is given, so nodes with use_sim_time
 follow the bag's time; a recorded /clock topic is then left out; in a bag recorded with
 ``--use-sim-time`` the log time is the simulation time), ``-m/--remap FROM:=TO``, ``--topics``,
-``--exclude-topics`` and ``-x/--exclude-regex``; and the project's ``--start-offset``,
+``-e/--regex``, ``--exclude-topics`` and ``-x/--exclude-regex``; and the project's ``--start-offset``,
 ``--delay``, ``--wait-for-subscribers`` and ``--qos-depth``. Paused (``-p``, or later), the
 replay waits, /clock holding the paused time, until the service ``/replay/resume`` (or
 ``/replay/toggle_paused``; ``/replay/pause`` pauses again; std_srvs/srv/Trigger) is called.
@@ -88,6 +88,8 @@ def build_parser(parser: argparse.ArgumentParser | None = None) -> argparse.Argu
                      "(the options of ros2 bag play, then the project's own).")
     p.add_argument("bag", help="bag folder (metadata.yaml + MCAP file) or MCAP file")
     p.add_argument("--topics", nargs="+", metavar="TOPIC", help="replay only these topics")
+    p.add_argument("-e", "--regex", metavar="REGEX",
+                   help="also replay every topic whose name this regular expression matches (anywhere)")
     p.add_argument("--exclude-topics", nargs="+", metavar="TOPIC", help="do not replay these topics")
     p.add_argument("-x", "--exclude-regex", metavar="REGEX",
                    help="do not replay topics whose name this regular expression matches (anywhere)")
@@ -115,16 +117,18 @@ def _fail(msg: str, code: int = 1) -> int:
     return code
 
 
-def select_topics(names, topics=None, exclude_topics=None, exclude_regex=None) -> list[str]:
-    """The bag's topic names to replay: ``topics`` (all if None) less ``exclude_topics`` and
-    those ``exclude_regex`` matches anywhere in the name (re.search, as rosbag2). Raises
-    BagError naming a requested topic the bag does not have."""
+def select_topics(names, topics=None, exclude_topics=None, exclude_regex=None, regex=None) -> list[str]:
+    """The bag's topic names to replay: ``topics`` and those ``regex`` matches (all if neither
+    is given), less ``exclude_topics`` and those ``exclude_regex`` matches. Regular expressions
+    match anywhere in the name (re.search, as rosbag2). Raises BagError naming a requested
+    topic the bag does not have."""
     names = list(names)
-    if topics:
-        unknown = [t for t in topics if t not in names]
+    if topics or regex:
+        unknown = [t for t in topics or [] if t not in names]
         if unknown:
             raise BagError(f"no topic {', '.join(unknown)} in the bag; it has " + ", ".join(sorted(names)))
-        names = list(topics)
+        inc = re.compile(regex) if regex else None
+        names = [t for t in names if t in (topics or []) or (inc and inc.search(t))]
     rx = re.compile(exclude_regex) if exclude_regex else None
     return [t for t in names if t not in (exclude_topics or []) and not (rx and rx.search(t))]
 
@@ -134,7 +138,7 @@ def _select(summary, opts) -> tuple[list, list[str]]:
     notes = []
     by_topic = {t.topic: t for t in summary.topics}
     try:
-        names = select_topics(by_topic, opts.topics, opts.exclude_topics, opts.exclude_regex)
+        names = select_topics(by_topic, opts.topics, opts.exclude_topics, opts.exclude_regex, opts.regex)
     except BagError as exc:
         raise BagError(f"{summary.path}: {exc}") from None
     chosen = [by_topic[t] for t in names]
@@ -270,8 +274,9 @@ def main(argv: list[str] | None = None) -> int:
         return _fail(f"--clock must be > 0 Hz (got {opts.clock:g})", 2)
     try:
         remaps = parse_remaps(opts.remap)
-        if opts.exclude_regex:
-            re.compile(opts.exclude_regex)
+        for rx in (opts.regex, opts.exclude_regex):
+            if rx:
+                re.compile(rx)
     except ValueError as exc:   # re.error is a ValueError
         return _fail(str(exc), 2)
     try:
