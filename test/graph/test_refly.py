@@ -109,21 +109,23 @@ def _band(hand_csv, lag_steps):
     r = _in_process(hand_csv)
     late = bands(r, [_in_process(hand_csv, lag_steps), _in_process(hand_csv, max(lag_steps // 2, 1))], 1.5, T_CMP)
     other = bands(r, [_in_process(hand_csv, eps=1e-9), _in_process(hand_csv, cold_every=7)], 1.5, T_CMP)
-    return r, {k: late[k] + other[k] for k in late}
+    return r, {k: late[k] + other[k] for k in late}, other
 
 
 def test_reflown_graph_flight_matches_the_recorded_one_within_the_graph_band(recorded, reflown, tmp_path):
     """Both graph flights, the recorded and the re-flown, stay inside the graph-versus-runner band
     of the in-process flight of the same hand recording (lag measured from each bag, + 2 steps as
-    in the graph test); a changed gain (the forward filter's k_omega halved) gives a difference
-    from the recorded flight larger than that band, and refly reports it."""
+    in the graph test). A changed gain (the forward filter's k_omega halved) moves the in-process
+    flight of the same hand by more than 10x what a start offset and OSQP's history move it (the
+    part of the band that does not depend on the machine's load), and refly reports a difference
+    of that size."""
     from tiltwing_eval.mission_series import series_from_bag
 
     out, _ = reflown
     hand_csv = out / "hand.csv"
     lag = max(hand_lag_steps(recorded / "bag_0.mcap", T_CMP[-1]), hand_lag_steps(out / "bag" / "bag_0.mcap", T_CMP[-1])) + 2
     assert lag <= 100, f"the pilot's hand lagged the stick by {lag} steps: the comparison would say little"
-    r, band = _band(hand_csv, lag)
+    r, band, other = _band(hand_csv, lag)
     a, b = series_from_bag(recorded / "bag_0.mcap"), series_from_bag(out / "bag" / "bag_0.mcap")
     assert_within(a, r, band, T_CMP, "recorded graph flight and in-process flight of its hand")
     assert_within(b, r, band, T_CMP, "re-flown graph flight and in-process flight of the same hand")
@@ -136,10 +138,10 @@ def test_reflown_graph_flight_matches_the_recorded_one_within_the_graph_band(rec
     assert "      k_omega: 3.0   # 1/s\n      k_envelope" in text
     cf.write_text(text.replace("      k_omega: 3.0   # 1/s\n      k_envelope", "      k_omega: 1.5   # 1/s\n      k_envelope", 1))
     c = _in_process(hand_csv, params_dir=changed)
-    dev = deviation(a, c, T_CMP)
-    assert dev["v_c_x"] > 2 * band["v_c_x"], (dev, band)        # the change shows beyond the band
+    dev = deviation(r, c, T_CMP)
+    assert dev["v_c_x"] > 10 * other["v_c_x"], (dev, other)     # the change shows far beyond the band
     status, text = _cli("refly", str(recorded), "--in-process", "--params-dir", str(changed),
                         "--out", str(tmp_path / "changed"), log=tmp_path / "changed.out")
     assert status == 0, text[-3000:]
     row = next(line for line in text.splitlines() if line.startswith("| v^C_x (m/s)"))
-    assert float(row.split("|")[2]) > 2 * band["v_c_x"], row
+    assert float(row.split("|")[2]) > 10 * other["v_c_x"], (row, other)
