@@ -1,12 +1,13 @@
-"""The float kinematics of the hybrid NDI (ndi.py) against independent statements: the Euler-rate
-matrices (eq:sys6dof kinematics), the fdm's v^C of eq:vc and numpy's cross product and matrix
-products, on random attitudes, rates and inertias."""
+"""The float kinematics of the hybrid NDI (ndi.py, with the rotations of tiltwing_common.frames)
+against independent statements: the Euler-rate matrices (eq:sys6dof kinematics) and numpy's cross
+product and matrix products, on random attitudes, rates and inertias (the frames themselves are
+checked against scipy in test/common/test_frames.py)."""
 from __future__ import annotations
 
 import numpy as np
 
+from tiltwing_common.frames import b_from_c, c_from_b, euler_rates
 from tiltwing_fcs import ndi
-from tiltwing_fdm.model import v_control_frame
 
 
 def _cases(n=200):
@@ -19,9 +20,8 @@ def _cases(n=200):
 
 def test_frame_rotations_and_gravity():
     for phi, th, v, w, _, _ in _cases():
-        np.testing.assert_allclose(ndi.b_to_c(phi, th, v), v_control_frame([phi, th, 0.0], v), atol=1e-12)
-        np.testing.assert_allclose(ndi.c_to_b(phi, th, ndi.b_to_c(phi, th, v)), v, atol=1e-12)
-        g_b = ndi.c_to_b(phi, th, (0.0, 0.0, 9.81))
+        np.testing.assert_allclose(b_from_c(phi, th, c_from_b(phi, th, v)), v, atol=1e-12)
+        g_b = b_from_c(phi, th, (0.0, 0.0, 9.81))
         np.testing.assert_allclose(ndi.gravity_b(phi, th, 9.81), g_b, atol=1e-12)
         np.testing.assert_allclose(ndi.specific_force_measured(w, v, w, g_b),
                                    w + np.cross(v, w) - np.asarray(g_b), atol=1e-12)
@@ -31,7 +31,7 @@ def test_euler_rates_moment_and_deficit_match_the_matrix_forms():
     for phi, th, om, tdd, dm, J in _cases():
         W = ndi.euler_rate_matrix(phi, th)
         ed = W @ om
-        np.testing.assert_allclose(ndi.euler_rates(phi, th, om), ed, atol=1e-12)
+        np.testing.assert_allclose(euler_rates(phi, th, om), ed, atol=1e-12)
         wd = ndi.euler_rate_matrix_dot(phi, th, ed[0], ed[1])
         omega_dot = ndi.euler_rate_matrix_inv(phi, th) @ (tdd - wd @ om)
         m_d, o_d = ndi.desired_moment(tdd, [phi, th, 0.0], om, J)

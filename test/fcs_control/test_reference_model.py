@@ -4,7 +4,8 @@ import math
 import numpy as np
 import pytest
 
-from tiltwing_fcs.reference_model import G_MPS2, InnerReference, LimitedSecondOrder, coordination_rate
+from tiltwing_common.frames import G_MPS2
+from tiltwing_fcs.reference_model import InnerReference, LimitedSecondOrder, coordination_rate
 
 BIG = 1e9
 

@@ -5,7 +5,7 @@ import math
 import pytest
 
 from tiltwing_fcs.command_filter import COMMAND_FILTER_SCHEMA
-from tiltwing_fcs.command_filter.yaw import YawFilter, wind_correction_angle, wrap_pi, yaw_fade
+from tiltwing_fcs.command_filter.yaw import YawFilter, wind_correction_angle, yaw_fade
 
 PSI_MAX = math.radians(15.0)
 
@@ -61,4 +61,4 @@ def test_wind_correction_angle_is_air_minus_ground_course_and_wraps():
     assert wind_correction_angle(0.3, -0.1, 0.2) == 0.0          # still air: any sideslip gives 0
     assert wind_correction_angle(0.3, 0.0, 0.2) == pytest.approx(0.1)   # crab into the wind
     assert wind_correction_angle(3.1, 0.0, -3.1) == pytest.approx(6.2 - 2 * math.pi)
-    assert wrap_pi(math.pi) == pytest.approx(math.pi) and wrap_pi(-math.pi) == pytest.approx(math.pi)
+    assert wind_correction_angle(math.pi, 0.0, 0.0) == pytest.approx(-math.pi)   # [-pi, pi) (frames.wrap_pi)

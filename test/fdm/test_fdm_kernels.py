@@ -19,8 +19,8 @@ from tiltwing_fdm import kernels as K
 from tiltwing_fdm.atmosphere import calibrated_airspeed, density
 from tiltwing_fdm.effectiveness import pseudo_control_effectiveness
 from tiltwing_fdm.limits import actuator_limits
-from tiltwing_fdm.model import TiltwingModel, force_model, forces_moments, ground_rest_height, v_control_frame
-from tiltwing_fdm.rigid_body import rotation_nb
+from tiltwing_common.frames import c_from_b, rotation_nb, wrap_pi
+from tiltwing_fdm.model import TiltwingModel, force_model, forces_moments, ground_rest_height
 from tiltwing_fdm.trim import trim_cruise, trim_hover
 from tiltwing_fdm.vehicle import load_vehicle
 
@@ -135,8 +135,8 @@ def test_model_steps_and_outputs_equal_plain_python(veh, aligned):
 
 
 def test_kernel_copies_equal_the_reference_modules(veh):
-    """kernels.density, calibrated_airspeed, rotation_nb and the v^C of outputs_vector against
-    atmosphere.py, rigid_body.py and model.v_control_frame (the reference statements)."""
+    """kernels.density, calibrated_airspeed, rotation_nb, wrap_pi and the v^C of outputs_vector
+    against atmosphere.py and tiltwing_common.frames (the reference statements)."""
     prm = force_model(veh).prm
     for h in (-800.0, 0.0, 123.4, 2000.0, 10999.0, 15000.0):
         assert K.density(prm, h) == pytest.approx(density(h), rel=1e-14)
@@ -149,7 +149,11 @@ def test_kernel_copies_equal_the_reference_modules(veh):
         _close(K.rotation_nb(*e), rotation_nb(*e))
         vb = rng.normal(0, 20, 3)
         m.reset(r_n_m=(0.0, 0.0, -50.0), euler_rad=e * [1, 0.45, 1], v_b_mps=vb)
-        _close(m.outputs().v_c_mps, v_control_frame(e * [1, 0.45, 1], vb))
+        _close(m.outputs().v_c_mps, np.array(c_from_b(*(e * [1, 0.45, 1])[:2], vb)))
+    # the same [-pi, pi) on both sides of the cut (odd multiples of pi map to -pi in both); 1e-12 rad
+    # leaves room for a compiled modulo that rounds differently from the interpreter's
+    for a in [*rng.uniform(-20.0, 20.0, 50), *(k * math.pi for k in range(-3, 4))]:
+        assert K.wrap_pi(a) == pytest.approx(wrap_pi(a), abs=1e-12), a
 
 
 @compiled

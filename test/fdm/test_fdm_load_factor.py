@@ -6,7 +6,8 @@ import math
 import numpy as np
 import pytest
 
-from tiltwing_common.load_factor import G_MPS2, gravity_b, load_factor_b, v_b_dot_from_load_factor
+from tiltwing_common.frames import G_MPS2
+from tiltwing_common.load_factor import gravity_b, load_factor_b, v_b_dot_from_load_factor
 from tiltwing_fdm.convert import state_cdr_to_outputs, state_msg_to_outputs
 from tiltwing_fdm.model import TiltwingModel, force_model
 from tiltwing_fdm.trim import trim_cruise, trim_hover

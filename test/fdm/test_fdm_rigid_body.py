@@ -1,12 +1,14 @@
-"""Rigid-body part of eq:sys6dof: invariants, closed forms, eq:vc and a JSBSim cross-check."""
+"""Rigid-body part of eq:sys6dof: invariants, closed forms, the model's v^C (eq:vc) and a JSBSim
+cross-check."""
 import math
 
 import numpy as np
 import pytest
 from scipy.spatial.transform import Rotation
 
-from tiltwing_fdm.model import TiltwingModel, v_control_frame
-from tiltwing_fdm.rigid_body import RigidBody, rk4_step, rotation_nb_matrix
+from tiltwing_common.frames import c_from_b, rotation_nb_matrix
+from tiltwing_fdm.model import TiltwingModel
+from tiltwing_fdm.rigid_body import RigidBody, rk4_step
 from tiltwing_fdm.vehicle import load_vehicle
 
 J_TEST = np.array([[1400.0, 0.0, -150.0], [0.0, 1100.0, 0.0], [-150.0, 0.0, 2300.0]])
@@ -58,15 +60,6 @@ def test_free_fall_matches_closed_form():
     assert np.allclose(x[3:6], euler, atol=1e-12)
 
 
-@pytest.mark.parametrize("euler", [(0.0, 0.0, 0.0), (0.4, 0.2, 2.0), (-0.7, -0.5, -1.0), (0.1, 1.2, 0.3)])
-def test_v_control_frame_equals_heading_aligned_rotation(euler):
-    """eq:vc: v^C is v^N rotated back by the heading only (independent rotation via scipy)."""
-    v_b = np.array([30.0, -4.0, 2.5])
-    r_nb = Rotation.from_euler("ZYX", [euler[2], euler[1], euler[0]])
-    v_c_ref = Rotation.from_euler("Z", euler[2]).inv().apply(r_nb.apply(v_b))
-    assert np.allclose(v_control_frame(euler, v_b), v_c_ref, atol=1e-12)
-
-
 def test_model_outputs_v_c_and_load_factor():
     from tiltwing_fdm.trim import trim_hover
 
@@ -82,7 +75,7 @@ def test_model_outputs_v_c_and_load_factor():
     m.reset(r_n_m=(0, 0, -100.0), euler_rad=(0.2, 0.1, 0.7), v_b_mps=(3.0, 1.0, -0.5),
             omega_b_radps=(0.1, -0.05, 0.2), u=tr.u)
     o = m.outputs()
-    assert np.allclose(o.v_c_mps, v_control_frame((0.2, 0.1, 0.7), (3.0, 1.0, -0.5)), atol=1e-12)
+    assert np.allclose(o.v_c_mps, c_from_b(0.2, 0.1, (3.0, 1.0, -0.5)), atol=1e-12)
     assert np.allclose(o.v_b_dot_mps2, o.n_b * v.g_mps2 + rotation_nb_matrix(o.euler_rad).T @ [0, 0, v.g_mps2]
                        - np.cross(o.omega_b_radps, o.v_b_mps), atol=1e-9)
 

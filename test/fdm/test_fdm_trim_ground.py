@@ -4,9 +4,9 @@ import math
 import numpy as np
 import pytest
 
+from tiltwing_common.frames import rotation_nb_matrix
 from tiltwing_fdm.limits import actuator_limits, idle_actuators, within_limits
 from tiltwing_fdm.model import TiltwingModel, forces_moments, ground_rest_height
-from tiltwing_fdm.rigid_body import rotation_nb_matrix
 from tiltwing_fdm.trim import trim_cruise, trim_hover
 from tiltwing_fdm.vehicle import load_vehicle
 

@@ -1,6 +1,6 @@
-"""The pure helpers behind the mission evidence, against hand-derived values: Euler-rate
-kinematics and specific force (tiltwing_tools.envelope), the stick-sequence pilot
-(tiltwing_tools.random_pilot) and the release expectation (tiltwing_tools.release)."""
+"""The pure helpers behind the mission evidence, against hand-derived values: specific force
+(tiltwing_tools.envelope), the stick-sequence pilot (tiltwing_tools.random_pilot) and the
+release expectation (tiltwing_tools.release)."""
 from __future__ import annotations
 
 import math
@@ -8,24 +8,14 @@ import math
 import numpy as np
 import pytest
 
-from tiltwing_common.load_factor import G_MPS2
+from tiltwing_common.frames import G_MPS2
 from tiltwing_fcs.interfaces import CMD_ACCELERATION, CMD_VELOCITY
-from tiltwing_tools.envelope import actuator_command_violations, check_envelope, euler_rates, specific_force_g
+from tiltwing_tools.envelope import actuator_command_violations, check_envelope, specific_force_g
 from tiltwing_tools.random_pilot import Piece, SequencePilot
 from tiltwing_tools.release import (CRUISE_EXPECTED, HOVER_EXPECTED, HOVER_OR_STEADY, STEADY_EXPECTED,
                                     expected_state)
 
 G = G_MPS2                   # the g of the load factor (tiltwing_common.load_factor)
-
-
-def test_euler_rates_of_a_level_turn_and_a_pure_roll():
-    phi = math.radians(30.0)
-    r_dot = 0.1                                           # heading rate of a level turn, rad/s
-    omega = np.array([[0.0, r_dot * math.sin(phi), r_dot * math.cos(phi)], [0.2, 0.0, 0.0]])
-    euler = np.array([[phi, 0.0, 0.0], [0.0, 0.0, 0.0]])
-    rates = euler_rates(euler, omega)
-    np.testing.assert_allclose(rates[0], [0.0, 0.0, r_dot], atol=1e-12)
-    np.testing.assert_allclose(rates[1], [0.2, 0.0, 0.0], atol=1e-12)
 
 
 def _turn_row(phi, v, coordinated):

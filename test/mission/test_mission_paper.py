@@ -20,7 +20,7 @@ import math
 import numpy as np
 import pytest
 
-from tiltwing_common.load_factor import G_MPS2
+from tiltwing_common.frames import G_MPS2, euler_rates_stack
 from tiltwing_common.phases import CRUISE, HOVER, TRANSITION
 from tiltwing_fcs.command_filter import CommandFilter
 from tiltwing_fcs.controller import Controller
@@ -30,7 +30,7 @@ from tiltwing_fdm.limits import actuator_limits
 from tiltwing_fdm.model import TiltwingModel
 from tiltwing_fdm.trim import trim_cruise, trim_hover
 from tiltwing_tools.chain_state import copy_controller
-from tiltwing_tools.envelope import (CHECK_NAMES, actuator_command_violations, check_envelope, euler_rates,
+from tiltwing_tools.envelope import (CHECK_NAMES, actuator_command_violations, check_envelope,
                                      specific_force_g)
 
 pytestmark = pytest.mark.slow
@@ -194,7 +194,7 @@ def test_turn_is_coordinated(mission):
     assert banked.size > 1000                            # at least 10 s of steady bank
     steady = np.zeros(t.size, bool)                      # its middle half: roll-in/out transients off
     steady[banked[banked.size // 4: 3 * banked.size // 4]] = True
-    psi_dot = euler_rates(tr["y.euler_rad"], tr["y.omega_b_radps"])[steady, 2]
+    psi_dot = euler_rates_stack(tr["y.euler_rad"], tr["y.omega_b_radps"])[steady, 2]
     v = np.linalg.norm(tr["y.v_n_mps"][steady][:, :2], axis=1)
     expected = G_MPS2 * np.tan(phi[steady]) / v
     assert np.max(np.abs(psi_dot / expected - 1.0)) <= 0.02

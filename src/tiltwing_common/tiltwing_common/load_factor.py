@@ -1,4 +1,4 @@
-"""The load factor n^B (eq:loadfactor) and the one g of the project.
+"""The load factor n^B (eq:loadfactor).
 
     n^B = ( dv^B/dt + omega^B x v^B - g^B ) / g,      g^B = R_BN (0, 0, g)
 
@@ -16,10 +16,8 @@ the specific force an accelerometer at the centre of gravity (and the pilot) fee
   bottom of the loop.
 The body-frame derivative alone would report n^B_y = -sin(phi) in a coordinated turn.
 
-G_MPS2 is the g of the paper's nomenclature (9.81 m/s^2): the unit of n^B (1 g) and the
-gravitational acceleration of the flight dynamics and control laws alike. (The ISA of
-tiltwing_fdm.atmosphere keeps its own defining constant g_0 = 9.80665 m/s^2 of the barometric
-formula, which is part of the atmosphere's definition, not a load factor.)
+g is tiltwing_common.frames.G_MPS2, the g of the paper's nomenclature (9.81 m/s^2): the unit of
+n^B (1 g) and the gravitational acceleration of the flight dynamics and control laws alike.
 
 Pure numpy; every function takes single vectors (3,) or stacks (N, 3).
 """
@@ -29,7 +27,7 @@ import math
 
 import numpy as np
 
-G_MPS2 = 9.81   # g of tab:nomenclature, m/s^2; 1 g of AircraftState.n_b
+from .frames import G_MPS2
 
 
 def _cross(a, b) -> np.ndarray:

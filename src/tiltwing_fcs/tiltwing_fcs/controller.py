@@ -37,6 +37,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from tiltwing_common.frames import c_from_b, euler_rates, wrap_pi
 from tiltwing_common.params import Param, Schema
 from tiltwing_fdm.effectiveness import pseudo_control_effectiveness
 from tiltwing_fdm.layout import AIRBRAKE, ELEVON, N_U, NAMES, THRUST, TILT
@@ -44,9 +45,9 @@ from tiltwing_fdm.limits import actuator_limits, actuator_step_gains
 
 from .allocation import SOLVER_SOLVED, Allocator, AllocatorConfig
 from .interfaces import FilterOutput
-from .ndi import (b_to_c, desired_moment, euler_accel_deficit, euler_rates, gravity_b,
+from .ndi import (desired_moment, euler_accel_deficit, gravity_b,
                   required_specific_force_b, specific_force_measured)
-from .reference_model import InnerReference, wrap_pi
+from .reference_model import InnerReference
 from .tilt_control import TiltControl
 
 D2R = math.pi / 180.0
@@ -288,7 +289,7 @@ class Controller:
 
         # 5. hedge: pseudo-control deficit as control-frame / Euler acceleration
         deficit = (dnu - res.dnu_achieved).tolist()
-        a_def_c = b_to_c(phi, th, (deficit[0] / m, 0.0, deficit[1] / m))
+        a_def_c = c_from_b(phi, th, (deficit[0] / m, 0.0, deficit[1] / m))
         hmax = self._hedge_max
         hedge = a_def_c + euler_accel_deficit(deficit[2:], euler, self._J_inv_rows)
         self.hedge = np.array([min(max(hedge[i], -hmax[i]), hmax[i]) for i in range(6)])

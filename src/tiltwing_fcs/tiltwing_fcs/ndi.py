@@ -24,6 +24,8 @@ import math
 
 import numpy as np
 
+from tiltwing_common.frames import b_from_c, euler_rates
+
 
 def euler_rate_matrix(phi: float, theta: float) -> np.ndarray:
     """R_PhiB (Theta_dot = R_PhiB omega^B) for 3-2-1 Euler angles, 3x3."""
@@ -45,28 +47,6 @@ def euler_rate_matrix_dot(phi: float, theta: float, phi_dot: float, theta_dot: f
     d_th = np.array([[0.0, sf * sec2, cf * sec2], [0.0, 0.0, 0.0],
                      [0.0, sf * tt / ct, cf * tt / ct]])
     return d_phi * phi_dot + d_th * theta_dot
-
-
-def euler_rates(phi: float, theta: float, omega_b) -> tuple:
-    """Theta_dot = R_PhiB omega^B (rad/s), 3-2-1 Euler angles; plain floats."""
-    cf, sf, ct = math.cos(phi), math.sin(phi), math.cos(theta)
-    p, q, r = omega_b
-    sq_cr = sf * q + cf * r
-    return (p + sq_cr * math.tan(theta), cf * q - sf * r, sq_cr / ct)
-
-
-def b_to_c(phi: float, theta: float, v_b) -> tuple:
-    """R_CB v^B of eq:vc (body to control frame, roll then pitch), plain floats."""
-    cf, sf, ct, st = math.cos(phi), math.sin(phi), math.cos(theta), math.sin(theta)
-    x, y, z = v_b
-    return (ct * x + sf * st * y + cf * st * z, cf * y - sf * z, -st * x + sf * ct * y + cf * ct * z)
-
-
-def c_to_b(phi: float, theta: float, v_c) -> tuple:
-    """R_BC v^C = R_CB^T v^C (control frame to body), plain floats."""
-    cf, sf, ct, st = math.cos(phi), math.sin(phi), math.cos(theta), math.sin(theta)
-    x, y, z = v_c
-    return (ct * x - st * z, sf * st * x + cf * y + sf * ct * z, cf * st * x - sf * y + cf * ct * z)
 
 
 def cross(a, b) -> tuple:
@@ -101,7 +81,7 @@ def required_specific_force_b(a_c, v_c, psi_dot: float, phi: float, theta: float
     """s_B = R_BC (a_C + omega_C x v^C - g e_z): body specific force (m/s^2) that gives the
     control-frame acceleration a_C (m/s^2) with the frame turning at psi_dot (rad/s)."""
     s_c = (a_c[0] - psi_dot * v_c[1], a_c[1] + psi_dot * v_c[0], a_c[2] - g)
-    return c_to_b(phi, theta, s_c)
+    return b_from_c(phi, theta, s_c)
 
 
 def desired_moment(theta_ddot_d, euler, omega_b, J) -> tuple:

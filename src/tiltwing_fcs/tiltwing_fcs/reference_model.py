@@ -45,7 +45,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from tiltwing_common.load_factor import G_MPS2   # g of tab:nomenclature, the same as the fdm's
+from tiltwing_common.frames import G_MPS2, wrap_pi   # g of tab:nomenclature, the same as the fdm's
 
 
 @dataclass
@@ -196,11 +196,6 @@ def coordination_rate(phi_ref_rad: float, v_x_ref_mps: float, v_min_mps: float,
     if w == 0.0:
         return 0.0
     return w * G_MPS2 * math.tan(phi_ref_rad) / max(v_x_ref_mps, v_min_mps)
-
-
-def wrap_pi(a: float) -> float:
-    """Angle wrapped to [-pi, pi), rad."""
-    return (a + math.pi) % (2.0 * math.pi) - math.pi
 
 
 class InnerReference:

@@ -13,19 +13,17 @@
 """
 from __future__ import annotations
 
-import math
 import struct
 
 import numpy as np
 from tiltwing_common.cdr import codec
+from tiltwing_common.frames import ENU_FROM_NED, FLU_FROM_FRD, quaternion_xyzw, rotation_nb_matrix
 from tiltwing_common.load_factor import v_b_dot_from_load_factor
 
 from .layout import AIRBRAKE, ELEVON, N_U, THRUST, TILT
 from .outputs import AircraftOutputs
 
 WORLD_FRAME, BODY_FRAME, NED_FRAME = "map", "base_link", "ned"
-_ENU_FROM_NED = np.array([[0.0, 1.0, 0.0], [1.0, 0.0, 0.0], [0.0, 0.0, -1.0]])
-_FRD_FROM_FLU = np.diag([1.0, -1.0, -1.0])
 
 
 def stamp(t_s: float):
@@ -200,28 +198,10 @@ def u_to_actuator_msg(u, stamp_t, state_seq: int):
     return m
 
 
-def _quat(R: np.ndarray) -> tuple[float, float, float, float]:
-    """(x, y, z, w) unit quaternion of a rotation matrix (Shepperd's method)."""
-    t = np.trace(R)
-    if t > 0:
-        s = 2.0 * math.sqrt(1.0 + t)
-        return ((R[2, 1] - R[1, 2]) / s, (R[0, 2] - R[2, 0]) / s, (R[1, 0] - R[0, 1]) / s, 0.25 * s)
-    i = int(np.argmax(np.diag(R)))
-    j, k = (i + 1) % 3, (i + 2) % 3
-    s = 2.0 * math.sqrt(1.0 + R[i, i] - R[j, j] - R[k, k])
-    q = [0.0, 0.0, 0.0]
-    q[i] = 0.25 * s
-    q[j] = (R[j, i] + R[i, j]) / s
-    q[k] = (R[k, i] + R[i, k]) / s
-    return q[0], q[1], q[2], (R[k, j] - R[j, k]) / s
-
-
 def ros_pose(outputs: AircraftOutputs) -> tuple[np.ndarray, tuple]:
     """(position ENU (3), orientation quaternion (x, y, z, w) of base_link FLU in map ENU)."""
-    from .rigid_body import rotation_nb_matrix
-
-    R = _ENU_FROM_NED @ rotation_nb_matrix(outputs.euler_rad) @ _FRD_FROM_FLU
-    return _ENU_FROM_NED @ np.asarray(outputs.r_n_m), _quat(R)
+    R = ENU_FROM_NED @ rotation_nb_matrix(outputs.euler_rad) @ FLU_FROM_FRD
+    return ENU_FROM_NED @ np.asarray(outputs.r_n_m), quaternion_xyzw(R)
 
 
 def outputs_to_odometry(outputs: AircraftOutputs, stamp_t):
@@ -235,8 +215,8 @@ def outputs_to_odometry(outputs: AircraftOutputs, stamp_t):
     _vec(m.pose.pose.position, pos)
     o = m.pose.pose.orientation
     o.x, o.y, o.z, o.w = q
-    _vec(m.twist.twist.linear, _FRD_FROM_FLU @ np.asarray(outputs.v_b_mps))
-    _vec(m.twist.twist.angular, _FRD_FROM_FLU @ np.asarray(outputs.omega_b_radps))
+    _vec(m.twist.twist.linear, FLU_FROM_FRD @ np.asarray(outputs.v_b_mps))
+    _vec(m.twist.twist.angular, FLU_FROM_FRD @ np.asarray(outputs.omega_b_radps))
     return m
 
 

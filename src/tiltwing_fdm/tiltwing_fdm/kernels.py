@@ -86,7 +86,9 @@ def rotation_nb(phi, theta, psi):
 
 @_jit
 def wrap_pi(a):
-    """Angle wrapped to [-pi, pi)."""
+    """Angle wrapped to [-pi, pi): the compiled copy of tiltwing_common.frames.wrap_pi (compiled
+    here so that numba's cache follows this file, module docstring; test_fdm_kernels checks they
+    agree)."""
     return (a + math.pi) % (2.0 * math.pi) - math.pi
 
 

@@ -43,16 +43,6 @@ def forces_moments(x12, u_actual, vehicle) -> tuple[np.ndarray, np.ndarray]:
     return np.array(f), np.array(m)
 
 
-def v_control_frame(euler_rad, v_b) -> np.ndarray:
-    """v^C of eq:vc: body velocity rotated by roll and pitch (heading-aligned, z down), m/s."""
-    phi, th = euler_rad[0], euler_rad[1]
-    cf, sf, ct, st = math.cos(phi), math.sin(phi), math.cos(th), math.sin(th)
-    u, v, w = v_b
-    return np.array([ct * u + sf * st * v + cf * st * w,
-                     cf * v - sf * w,
-                     -st * u + sf * ct * v + cf * ct * w])
-
-
 def ground_rest_height(vehicle) -> float:
     """CG height above flat ground when resting level on the gear (static deflection), m."""
     return force_model(vehicle).gear.static_height(vehicle.mass_kg, vehicle.g_mps2)

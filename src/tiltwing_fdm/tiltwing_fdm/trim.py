@@ -16,12 +16,12 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.optimize import minimize
 
+from tiltwing_common.frames import rotation_nb
 from tiltwing_common.phases import PhaseBoundaries
 
 from .layout import ELEVON, N_U, THRUST, TILT
 from .limits import actuator_limits
 from .model import force_model
-from .rigid_body import rotation_nb
 
 
 @dataclass

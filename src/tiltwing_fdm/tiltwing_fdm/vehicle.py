@@ -17,7 +17,7 @@ from typing import Any, Mapping
 
 import numpy as np
 
-from tiltwing_common.load_factor import G_MPS2
+from tiltwing_common.frames import G_MPS2
 from tiltwing_common.params import Param, Schema, find_params_dir, load_params_file
 
 P = Param
@@ -140,7 +140,7 @@ class Vehicle:
     def __post_init__(self) -> None:
         p = self.p
         self.mass_kg = p["mass_kg"]
-        self.g_mps2 = G_MPS2          # the one g of the project (tiltwing_common.load_factor)
+        self.g_mps2 = G_MPS2          # the one g of the project (tiltwing_common.frames)
         jxz = p["inertia.jxz_kgm2"]
         self.inertia_kgm2 = np.array([[p["inertia.jxx_kgm2"], 0.0, -jxz],
                                       [0.0, p["inertia.jyy_kgm2"], 0.0],

@@ -10,7 +10,7 @@ The trajectory is the dict of tiltwing_fcs.runner ('t', 'y.<AircraftOutputs fiel
 * sec:config phase boundaries: V_min = -5 m/s <= v^C_x <= V_max = 70 m/s;
 * landing gear: ground contact no faster than 2 m/s vertical.
 
-Euler rates come from omega^B through the kinematics of eq:sys6dof. ``specific_force_g`` is the
+Euler rates come from omega^B through the kinematics of eq:sys6dof (tiltwing_common.frames). ``specific_force_g`` is the
 load factor n^B of eq:loadfactor (tiltwing_common.load_factor.load_factor_b, the one definition
 the fdm's n_b follows too): (d v^B/dt + omega^B x v^B - g^B) / g, what an accelerometer at the
 centre of gravity measures, with n^B_y = 0 in a coordinated turn. A bound is violated when a
@@ -23,6 +23,7 @@ import math
 from dataclasses import dataclass, field
 
 import numpy as np
+from tiltwing_common.frames import euler_rates_stack
 from tiltwing_common.load_factor import load_factor_b
 
 D2R = math.pi / 180.0
@@ -55,15 +56,6 @@ REL_TOL = 1e-9
 CHECK_NAMES = ("non-finite", "|phi|", "|theta|", "|omega_x|", "|omega_y|", "|omega_z|", "|phi_dot|",
                "|theta_dot|", "|psi_dot|", "|v_down|", "|tilt_rate|", "v_c_x above V_max", "v_c_x below V_min",
                "tilt above 90 deg", "tilt below 0 deg", "ground contact")
-
-
-def euler_rates(euler_rad: np.ndarray, omega_b_radps: np.ndarray) -> np.ndarray:
-    """Euler angle rates (N x 3, rad/s) from omega^B by the kinematics of eq:sys6dof."""
-    phi, th = euler_rad[:, 0], euler_rad[:, 1]
-    p, q, r = omega_b_radps[:, 0], omega_b_radps[:, 1], omega_b_radps[:, 2]
-    s, c = np.sin(phi), np.cos(phi)
-    qr = q * s + r * c
-    return np.column_stack((p + qr * np.tan(th), q * c - r * s, qr / np.cos(th)))
 
 
 def specific_force_g(traj: dict) -> np.ndarray:
@@ -108,7 +100,7 @@ def check_envelope(traj: dict, env: Envelope = PAPER_ENVELOPE, t_from_s: float |
     if rep.violations:
         return rep
     e, w = traj["y.euler_rad"][sel], traj["y.omega_b_radps"][sel]
-    ed = euler_rates(e, w)
+    ed = euler_rates_stack(e, w)
     tilt = traj["y.actuators"][sel][:, 8:10]
     dt = np.diff(t[sel])
     tilt_rate = (np.abs(np.diff(tilt, axis=0)) / dt[:, None]) if dt.size else np.zeros((0, 2))

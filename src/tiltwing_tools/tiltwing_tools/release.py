@@ -28,9 +28,9 @@ from dataclasses import dataclass
 import numpy as np
 
 from force_feedback.hand import HandInput
+from tiltwing_common.frames import euler_rates_stack
 from tiltwing_fcs.interfaces import CMD_VELOCITY
 
-from .envelope import euler_rates
 
 HOVER_EXPECTED, STEADY_EXPECTED = "stationary hover", "steady straight flight"
 CRUISE_EXPECTED = "steady straight cruise"
@@ -83,6 +83,6 @@ def settled_figures(traj: dict, window_s: float = 5.0) -> SettledFigures:
         v_c_end_mps=v[-1].copy(), v_x_change_mps=float(v[-1, 0] - v[0, 0]),
         max_abs_v_yz_mps=float(np.max(np.abs(v[:, 1:]))),
         max_abs_phi_rad=float(np.max(np.abs(e[:, 0]))), max_abs_theta_rad=float(np.max(np.abs(e[:, 1]))),
-        max_abs_psi_dot_radps=float(np.max(np.abs(euler_rates(e, om)[:, 2]))),
+        max_abs_psi_dot_radps=float(np.max(np.abs(euler_rates_stack(e, om)[:, 2]))),
         max_abs_omega_radps=float(np.max(np.abs(om))), altitude_change_m=float(h[-1] - h[0]),
         on_ground_end=bool(traj["y.on_ground"][-1]))

@@ -20,9 +20,9 @@ import math
 
 import numpy as np
 
-from tiltwing_common.load_factor import G_MPS2
+from tiltwing_common.frames import G_MPS2
 
-G = G_MPS2   # g of tab:nomenclature (tiltwing_common.load_factor)
+G = G_MPS2   # g of tab:nomenclature (tiltwing_common.frames)
 
 
 class TrcFilter:

@@ -7,7 +7,7 @@
 The paper's (v_x/V_h/t - 1)^2 is clipped so that the yaw stick fades out when entering the
 transition and stays out (it would grow again above V_h/t) and is not amplified in backward flight.
 beta^K is the wind-correction angle: the direction of the air-relative velocity (heading plus
-sideslip, psi + beta) minus the flight-path course chi over ground, wrapped to (-pi, pi]. In still
+sideslip, psi + beta) minus the flight-path course chi over ground, wrapped to [-pi, pi). In still
 air it is zero whatever the sideslip, so psi_d does not feed a transient sideslip back into the
 heading; with wind it is the crab angle that keeps the course chi = psi'_d in cruise. In hover
 (weight 0) the heading is held.
@@ -15,15 +15,10 @@ psi_d is continuous (not wrapped). Units rad, rad/s.
 """
 from __future__ import annotations
 
-import math
+from tiltwing_common.frames import wrap_pi
 
 from .funnel import clip01
 from .lateral import course_blend
-
-
-def wrap_pi(a: float) -> float:
-    """Angle wrapped to (-pi, pi]."""
-    return -((-a + math.pi) % (2.0 * math.pi) - math.pi)
 
 
 def yaw_fade(v_c_x: float, v_ht: float) -> float:
@@ -32,7 +27,7 @@ def yaw_fade(v_c_x: float, v_ht: float) -> float:
 
 
 def wind_correction_angle(psi_rad: float, beta_rad: float, chi_rad: float) -> float:
-    """beta^K = psi + beta - chi wrapped to (-pi, pi] (rad): air-relative minus ground course."""
+    """beta^K = psi + beta - chi wrapped to [-pi, pi) (rad): air-relative minus ground course."""
     return wrap_pi(psi_rad + beta_rad - chi_rad)
 
 
