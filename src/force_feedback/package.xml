@@ -13,7 +13,6 @@
   <exec_depend>tiltwing_common</exec_depend>
   <exec_depend>std_msgs</exec_depend>
   <exec_depend>python3-evdev</exec_depend>
-  <exec_depend>tiltwing_fdm</exec_depend>
   <exec_depend>builtin_interfaces</exec_depend>
 
   <test_depend>python3-pytest</test_depend>

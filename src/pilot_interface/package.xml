@@ -11,7 +11,6 @@
   <exec_depend>python3-yaml</exec_depend>
   <exec_depend>tiltwing_msgs</exec_depend>
   <exec_depend>tiltwing_common</exec_depend>
-  <exec_depend>tiltwing_fdm</exec_depend>
   <exec_depend>force_feedback</exec_depend>
   <exec_depend>python3-evdev</exec_depend>
   <exec_depend>sensor_msgs</exec_depend>

@@ -3,7 +3,7 @@
 <package format="3">
   <name>tiltwing_common</name>
   <version>0.1.0</version>
-  <description>Shared plumbing of tiltwing: parameter-file loading and validation, ROS environment defaults, message conversion helpers.</description>
+  <description>Shared plumbing of tiltwing: parameter-file loading and validation, ROS environment defaults, the aircraft-state interface (AircraftOutputs, actuator layout, message codecs), frames and constants.</description>
   <maintainer email="maintainers@tiltwing.dev">tiltwing maintainers</maintainer>
   <license>Apache-2.0</license>
 
@@ -13,6 +13,9 @@
   <exec_depend>tiltwing_msgs</exec_depend>
   <exec_depend>std_msgs</exec_depend>
   <exec_depend>geometry_msgs</exec_depend>
+  <exec_depend>nav_msgs</exec_depend>
+  <exec_depend>builtin_interfaces</exec_depend>
+  <exec_depend>rosgraph_msgs</exec_depend>
   <exec_depend>rcl_interfaces</exec_depend>
   <exec_depend>ament_index_python</exec_depend>
 

@@ -15,7 +15,7 @@ setup(
     zip_safe=True,
     maintainer="tiltwing maintainers",
     maintainer_email="maintainers@tiltwing.dev",
-    description="Shared plumbing of tiltwing: parameter-file loading and validation, ROS environment defaults, message conversion helpers.",
+    description="Shared plumbing of tiltwing: parameter-file loading and validation, ROS environment defaults, the aircraft-state interface (AircraftOutputs, actuator layout, message codecs), frames and constants.",
     license="Apache-2.0",
     entry_points={
         "console_scripts": [

@@ -44,13 +44,6 @@ ALLOWED = {
 # (importing module pattern, imported module) allowed for now (docs/architecture.md,
 # "Allowed for now"); a new module edge across these packages fails until it is listed here
 TRANSITIONAL = {
-    # the aircraft-state interface (AircraftOutputs, the actuator layout and their message
-    # codecs) lives in the fdm; it is to move down to tiltwing_common
-    ("tiltwing_fcs.*", "tiltwing_fdm.outputs"),
-    ("tiltwing_fcs.*", "tiltwing_fdm.layout"),
-    ("tiltwing_fcs.*_node", "tiltwing_fdm.convert"),
-    ("force_feedback.*_node", "tiltwing_fdm.convert"),
-    ("pilot_interface.*_node", "tiltwing_fdm.convert"),
     # the controller's onboard model is the fdm's own model: to be removed when the controller
     # owns its onboard model
     ("tiltwing_fcs.controller", "tiltwing_fdm.effectiveness"),
@@ -264,7 +257,7 @@ def test_self_check_rclpy_in_a_core_fails():
     assert len(rclpy_violations(_synthetic("tiltwing_fcs.ndi", "import rclpy.node\n"))) == 1
     assert len(rclpy_violations(_synthetic("tiltwing_fcs.ndi", "from tiltwing_common.ros import spin\n"))) == 1
     assert rclpy_violations(_synthetic("tiltwing_fcs.controller_node", "import rclpy.node\n")) == []
-    assert rclpy_violations(_synthetic("tiltwing_fdm.convert", "from nav_msgs.msg import Odometry\n")) == []
+    assert rclpy_violations(_synthetic("tiltwing_common.state_convert", "from nav_msgs.msg import Odometry\n")) == []
 
 
 def test_self_check_an_undeclared_dependency_fails():

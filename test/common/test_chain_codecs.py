@@ -30,8 +30,8 @@ def _time():
 
 @pytest.mark.parametrize("seed", range(5))
 def test_state_bytes_are_the_state_message(seed):
-    from tiltwing_fdm.convert import outputs_to_state_cdr, outputs_to_state_msg
-    from tiltwing_fdm.outputs import AircraftOutputs
+    from tiltwing_common.aircraft_state import AircraftOutputs
+    from tiltwing_common.state_convert import outputs_to_state_cdr, outputs_to_state_msg
 
     rng = _rng(seed)
     o = AircraftOutputs(t_s=SEC + NSEC * 1e-9, seq=int(rng.integers(0, 2**62)))
@@ -48,7 +48,7 @@ def test_state_bytes_are_the_state_message(seed):
 def test_clock_bytes():
     from rosgraph_msgs.msg import Clock
 
-    from tiltwing_fdm.convert import clock_cdr, stamp_parts
+    from tiltwing_common.state_convert import clock_cdr, stamp_parts
 
     assert stamp_parts(SEC + NSEC * 1e-9) == (SEC, NSEC)
     assert deserialize_message(clock_cdr(SEC, NSEC), Clock) == Clock(clock=_time())
@@ -56,7 +56,7 @@ def test_clock_bytes():
 
 @pytest.mark.parametrize("seed", range(5))
 def test_actuator_command_both_ways(seed):
-    from tiltwing_fdm.convert import actuator_cdr_to_u, actuator_msg_to_u, u_to_actuator_cdr, u_to_actuator_msg
+    from tiltwing_common.state_convert import actuator_cdr_to_u, actuator_msg_to_u, u_to_actuator_cdr, u_to_actuator_msg
 
     u, seq = _rng(seed).normal(size=15), 10**seed
     data = u_to_actuator_cdr(u, SEC, NSEC, seq)

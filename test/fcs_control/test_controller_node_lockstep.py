@@ -22,7 +22,7 @@ def test_controller_and_fdm_nodes_hold_commanded_hover(ros_proc, ros_node, param
 
     from tiltwing_fcs.command_filter.convert import filter_output_to_msg
     from tiltwing_fcs.runner import run_closed_loop
-    from tiltwing_fdm.convert import state_msg_to_outputs
+    from tiltwing_common.state_convert import state_msg_to_outputs
     from tiltwing_fdm.trim import trim_hover
     from tiltwing_fdm.vehicle import load_vehicle
 

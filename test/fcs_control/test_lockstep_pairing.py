@@ -1,9 +1,9 @@
 """Pairing of states and FcsCommands in the controller node (lockstep.py), without ROS."""
 import numpy as np
 
+from tiltwing_common.aircraft_state import AircraftOutputs
 from tiltwing_fcs.interfaces import FilterOutput
 from tiltwing_fcs.lockstep import HOLD, LATEST, MATCHED, LockstepPairing
-from tiltwing_fdm.outputs import AircraftOutputs
 
 
 def state(seq, v=(3.0, 0.0, 0.0), psi=0.4):

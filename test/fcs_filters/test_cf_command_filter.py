@@ -6,10 +6,10 @@ import math
 import numpy as np
 import pytest
 
+from tiltwing_common.aircraft_state import AircraftOutputs
+from tiltwing_common.phases import CRUISE, HOVER, TRANSITION
 from tiltwing_fcs.command_filter import COMMAND_FILTER_SCHEMA, CommandFilter
 from tiltwing_fcs.interfaces import CMD_ACCELERATION, CMD_ANGLE, CMD_RATE, CMD_VELOCITY
-from tiltwing_fdm.outputs import AircraftOutputs
-from tiltwing_common.phases import CRUISE, HOVER, TRANSITION
 
 P = COMMAND_FILTER_SCHEMA.defaults()
 

@@ -27,8 +27,8 @@ def graph(ros_proc, ros_node, params_dir):
 
 
 def _state(k):
-    from tiltwing_fdm.convert import outputs_to_state_msg
-    from tiltwing_fdm.outputs import AircraftOutputs
+    from tiltwing_common.aircraft_state import AircraftOutputs
+    from tiltwing_common.state_convert import outputs_to_state_msg
 
     o = AircraftOutputs(t_s=0.01 * k, seq=k, altitude_m=50.0, h_hat_m=50.0, on_ground=False)
     o.actuators[8:10] = math.pi / 2

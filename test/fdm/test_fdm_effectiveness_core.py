@@ -133,8 +133,8 @@ def test_core_hover_trim_initial_condition_holds_hover(veh):
 
 
 def test_state_msg_roundtrip_and_ros_frames(veh):
-    from tiltwing_fdm.convert import (actuator_msg_to_u, outputs_to_odometry, outputs_to_state_msg,
-                                      state_msg_to_outputs, u_to_actuator_msg)
+    from tiltwing_common.state_convert import (actuator_msg_to_u, outputs_to_odometry, outputs_to_state_msg,
+                                               state_msg_to_outputs, u_to_actuator_msg)
     core = _core(veh, **{"init.on_ground": False, "init.r_n_m": [100.0, -20.0, -50.0],
                          "init.euler_rad": [0.1, -0.05, 0.8], "init.v_b_mps": [12.0, 1.0, -0.5],
                          "init.u": "hover_trim"})

@@ -8,7 +8,7 @@ import pytest
 
 from tiltwing_common.frames import G_MPS2
 from tiltwing_common.load_factor import gravity_b, load_factor_b, v_b_dot_from_load_factor
-from tiltwing_fdm.convert import state_cdr_to_outputs, state_msg_to_outputs
+from tiltwing_common.state_convert import state_cdr_to_outputs, state_msg_to_outputs
 from tiltwing_fdm.model import TiltwingModel, force_model
 from tiltwing_fdm.trim import trim_cruise, trim_hover
 from tiltwing_fdm.vehicle import load_vehicle
@@ -96,7 +96,7 @@ def test_message_conversion_recovers_dv_dt_with_the_rotation_term():
     """AircraftState carries n^B, not dv^B/dt: state_msg_to_outputs and state_cdr_to_outputs
     rebuild dv^B/dt by the inverse of the same definition (round-off of the message's float64
     fields: 1e-9 m/s^2)."""
-    from tiltwing_fdm.convert import outputs_to_state_cdr, outputs_to_state_msg
+    from tiltwing_common.state_convert import outputs_to_state_cdr, outputs_to_state_msg
 
     _, models = _states()
     for m in models:

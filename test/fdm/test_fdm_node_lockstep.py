@@ -16,7 +16,7 @@ def test_fdm_node_holds_hover_in_lockstep_with_constant_trim_commands(ros_proc, 
     from rosgraph_msgs.msg import Clock
     from tiltwing_msgs.msg import ActuatorCommand, AircraftState
 
-    from tiltwing_fdm.convert import state_msg_to_outputs, u_to_actuator_msg
+    from tiltwing_common.state_convert import state_msg_to_outputs, u_to_actuator_msg
     from tiltwing_fdm.trim import trim_hover
     from tiltwing_fdm.vehicle import load_vehicle
 
@@ -67,7 +67,7 @@ def test_fdm_node_lockstep_timeout_steps_with_last_command(ros_proc, ros_node, p
     """One command for state 0, then silence: the node warns and keeps stepping with it."""
     from tiltwing_msgs.msg import ActuatorCommand, AircraftState
 
-    from tiltwing_fdm.convert import u_to_actuator_msg
+    from tiltwing_common.state_convert import u_to_actuator_msg
     from tiltwing_fdm.limits import idle_actuators
     from tiltwing_fdm.vehicle import load_vehicle
 

@@ -9,8 +9,8 @@ def test_raw_state_decodes_like_the_message(frame_id):
     from rclpy.serialization import deserialize_message, serialize_message
     from tiltwing_msgs.msg import AircraftState
 
-    from tiltwing_fdm.convert import outputs_to_state_msg, state_cdr_to_outputs, state_msg_to_outputs
-    from tiltwing_fdm.outputs import AircraftOutputs
+    from tiltwing_common.aircraft_state import AircraftOutputs
+    from tiltwing_common.state_convert import outputs_to_state_msg, state_cdr_to_outputs, state_msg_to_outputs
 
     rng = np.random.default_rng(len(frame_id))
     o = AircraftOutputs(t_s=12.345, seq=int(rng.integers(1, 2**40)))

@@ -13,8 +13,8 @@ import numpy as np
 import pytest
 from mcap_ros2.reader import read_ros2_messages
 
-from tiltwing_fdm.convert import state_msg_to_outputs, stamp_to_s
-from tiltwing_fdm.outputs import AircraftOutputs
+from tiltwing_common.aircraft_state import AircraftOutputs
+from tiltwing_common.state_convert import stamp_to_s, state_msg_to_outputs
 from tiltwing_tools.envelope import check_envelope
 
 HERE = Path(__file__).resolve().parent

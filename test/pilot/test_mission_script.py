@@ -7,7 +7,7 @@ import pytest
 
 from force_feedback.hand import MODE_FORCE, MODE_POSITION
 from pilot_interface.mission_script import MissionError, ScriptedPilot, load_mission, parse_mission
-from tiltwing_fdm.outputs import AircraftOutputs
+from tiltwing_common.aircraft_state import AircraftOutputs
 
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 PAPER = os.path.join(ROOT, "params", "missions", "paper_mission.yaml")

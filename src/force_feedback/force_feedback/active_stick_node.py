@@ -16,8 +16,8 @@ import sys
 
 from builtin_interfaces.msg import Time
 from rclpy.node import Node
-from tiltwing_fdm.convert import state_cdr_to_outputs
 from tiltwing_common.ros import clock_from_stamps, declare_and_validate, publisher_qos, run_node
+from tiltwing_common.state_convert import state_cdr_to_outputs
 from tiltwing_msgs.msg import AircraftState, FcsCommand, ForceFeedbackCue, Inceptor, PilotHand
 
 from .active_stick import ACTIVE_STICK_SCHEMA, ActiveStick
@@ -65,7 +65,7 @@ class ActiveStickNode(Node):
         self.hand, self.hand_t = hand, self.get_clock().now()
 
     def on_state(self, data: bytes) -> None:
-        """A serialized AircraftState (raw subscription, tiltwing_fdm.convert.state_cdr_to_outputs)."""
+        """A serialized AircraftState (raw subscription, state_convert.state_cdr_to_outputs)."""
         sec, nanosec, out = state_cdr_to_outputs(data)
         stamp = Time(sec=sec, nanosec=nanosec)
         self.v_c_x, self.phi = float(out.v_c_mps[0]), float(out.euler_rad[0])

@@ -8,7 +8,7 @@ Grammar (one clause, or clauses joined all by `` and `` or all by `` or ``):
   (signed: + right, - left; unwrapped, so turns through +-180 deg count correctly);
 * ``on_ground`` / ``airborne``.
 
-Quantities come from tiltwing_fdm.outputs.AircraftOutputs (SI, radians); units are converted at
+Quantities come from tiltwing_common.aircraft_state.AircraftOutputs (SI, radians); units are converted at
 this edge (m, ft; m/s, kt, km/h; deg, rad; g). No rclpy here.
 """
 from __future__ import annotations

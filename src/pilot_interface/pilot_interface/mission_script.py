@@ -178,7 +178,7 @@ class Progress:
 class ScriptedPilot:
     """Flies a MissionScript: step(t_s, outputs) -> HandInput at the caller's (simulation) time.
 
-    ``outputs`` is an AircraftOutputs (tiltwing_fdm.outputs). At most one segment ends per step;
+    ``outputs`` is an AircraftOutputs (tiltwing_common.aircraft_state). At most one segment ends per step;
     a condition true at a segment's start ends it at the next step. Events (segment reached,
     timed out, script done) are queued as texts; events() returns and clears them.
     """

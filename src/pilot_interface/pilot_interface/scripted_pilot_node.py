@@ -13,9 +13,9 @@ import sys
 
 from builtin_interfaces.msg import Time
 from rclpy.node import Node
-from tiltwing_fdm.convert import state_cdr_to_outputs
 from tiltwing_common.params import ParamError, find_params_dir
 from tiltwing_common.ros import clock_from_stamps, declare_and_validate, publisher_qos, request_exit, run_node
+from tiltwing_common.state_convert import state_cdr_to_outputs
 from tiltwing_msgs.msg import AircraftState, PilotHand
 
 from .messages import hand_to_cdr
@@ -41,7 +41,7 @@ class ScriptedPilotNode(Node):
                                f"{len(self.pilot.script.segments)} segments; waiting for /fdm/state")
 
     def on_state(self, data: bytes) -> None:
-        """A serialized AircraftState (raw subscription, tiltwing_fdm.convert.state_cdr_to_outputs)."""
+        """A serialized AircraftState (raw subscription, state_convert.state_cdr_to_outputs)."""
         sec, nanosec, self.state = state_cdr_to_outputs(data)
         self.set_time(Time(sec=sec, nanosec=nanosec))   # after the state: a tick at t_k flies y_k
 

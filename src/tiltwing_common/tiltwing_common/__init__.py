@@ -1,1 +1,1 @@
-"""Shared plumbing of tiltwing: parameter-file loading and validation, ROS environment defaults, message conversion helpers."""
+"""Shared plumbing of tiltwing: parameter-file loading and validation, ROS environment defaults, the aircraft-state interface (AircraftOutputs, actuator layout, message codecs), frames and constants."""

@@ -2,7 +2,7 @@
 
 Pseudo-controls nu = [f_x, f_z (N), m_x, m_y, m_z (N m)] in the body frame B. The allocated
 actuators are the 8 thrusts, 4 elevons and the air brake (13 of the 15 entries of u, layout in
-tiltwing_fdm.layout); the tilt is commanded by feedback (tilt_control), not allocated.
+tiltwing_common.actuator_layout); the tilt is commanded by feedback (tilt_control), not allocated.
 
 Problem per step (B: effectiveness d nu / d u at the linearisation point u_lin, 5 x 13):
 

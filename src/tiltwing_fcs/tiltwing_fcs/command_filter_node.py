@@ -22,7 +22,7 @@ from rclpy.node import Node
 from tiltwing_common.params import Param, Schema
 from tiltwing_common.ros import clock_from_stamps, declare_and_validate, publisher_qos, run_node
 from builtin_interfaces.msg import Time
-from tiltwing_fdm.convert import state_cdr_to_outputs
+from tiltwing_common.state_convert import state_cdr_to_outputs
 from tiltwing_msgs.msg import AircraftState, FcsCommand, Inceptor
 
 from .command_filter import COMMAND_FILTER_SCHEMA, CommandFilter, InceptorGuard

@@ -40,7 +40,7 @@ import numpy as np
 from tiltwing_common.frames import c_from_b, euler_rates, wrap_pi
 from tiltwing_common.params import Param, Schema
 from tiltwing_fdm.effectiveness import pseudo_control_effectiveness
-from tiltwing_fdm.layout import AIRBRAKE, ELEVON, N_U, NAMES, THRUST, TILT
+from tiltwing_common.actuator_layout import AIRBRAKE, ELEVON, N_U, NAMES, THRUST, TILT
 from tiltwing_fdm.limits import actuator_limits, actuator_step_gains
 
 from .allocation import SOLVER_SOLVED, Allocator, AllocatorConfig
@@ -213,7 +213,7 @@ class Controller:
         self.theta_support = 0.0
 
     def step(self, cmd: FilterOutput, outputs) -> tuple[np.ndarray, ControllerStatusData]:
-        """Actuator command u (15, tiltwing_fdm.layout) and status for one step. Raises
+        """Actuator command u (15, tiltwing_common.actuator_layout) and status for one step. Raises
         ValueError for a non-finite command or state, before any internal state changes.
         3-vectors are plain float tuples here (a numpy call on a 3-vector costs more than its arithmetic); numpy
         only where the effectiveness matrix and the allocation need it."""

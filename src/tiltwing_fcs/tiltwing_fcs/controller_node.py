@@ -73,7 +73,7 @@ class ControllerNode(Node):
     def on_state(self, data: bytes) -> None:
         """A serialized AircraftState (raw subscription: decoded straight to AircraftOutputs)."""
         from builtin_interfaces.msg import Time
-        from tiltwing_fdm.convert import state_cdr_to_outputs
+        from tiltwing_common.state_convert import state_cdr_to_outputs
 
         sec, nanosec, out = state_cdr_to_outputs(data)
         stamp = Time(sec=sec, nanosec=nanosec)
@@ -96,7 +96,7 @@ class ControllerNode(Node):
         self.poll()
 
     def poll(self) -> None:
-        from tiltwing_fdm.convert import u_to_actuator_cdr
+        from tiltwing_common.state_convert import u_to_actuator_cdr
 
         ready = self.pairing.ready(time.monotonic())
         if ready is None:

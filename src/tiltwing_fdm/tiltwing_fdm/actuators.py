@@ -10,13 +10,15 @@ from __future__ import annotations
 
 import numpy as np
 
+from tiltwing_common.actuator_layout import N_U
+
 from . import kernels as K
-from .layout import N_U
 from .limits import actuator_limits, actuator_step_gains
 
 
 class Actuators:
-    """Discrete first-order, rate- and position-limited actuators (units of tiltwing_fdm.layout)."""
+    """Discrete first-order, rate- and position-limited actuators (units of
+    tiltwing_common.actuator_layout)."""
 
     def __init__(self, vehicle, dt_s: float) -> None:
         self.lo, self.hi, rate = actuator_limits(vehicle)

@@ -2,7 +2,7 @@
 
 nu = [f_x, f_z, m_x, m_y, m_z]: body-axis force (N) and moment about the CG (N m) of the
 aero-propulsive model (stations, fuselage, fins, air brake; no gravity, no gear) at state x and
-actual actuators u, and B = d nu / d u (5 x 15, layout of tiltwing_fdm.layout).
+actual actuators u, and B = d nu / d u (5 x 15, layout of tiltwing_common.actuator_layout).
 
 The model's structure keeps this cheap: thrust T_i acts only through station i (its thrust line,
 reaction torque and the slipstream over its own strip), a tilt only through the 4 stations of its

@@ -16,10 +16,11 @@ from typing import Any, Mapping
 
 import numpy as np
 
-from .layout import N_U
+from tiltwing_common.actuator_layout import N_U
+from tiltwing_common.aircraft_state import AircraftOutputs
+
 from .limits import actuator_limits, idle_actuators
 from .model import NonFiniteStateError, TiltwingModel, ground_rest_height
-from .outputs import AircraftOutputs
 from .trim import trim_hover
 
 

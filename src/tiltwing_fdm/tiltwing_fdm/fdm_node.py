@@ -3,7 +3,7 @@
 Sub /fcs/actuator_command (tiltwing_msgs/ActuatorCommand). Pub /fdm/state (AircraftState) and
 /clock at every step, /fdm/odom (nav_msgs/Odometry) and /tf (if tf2_msgs is importable) every
 rate_hz/odom_rate_hz steps (odom_rate_hz 0: every step). The command is taken and the state and
-/clock published as serialized CDR (tiltwing_fdm.convert *_cdr, tiltwing_common.cdr says why).
+/clock published as serialized CDR (tiltwing_common.state_convert *_cdr, tiltwing_common.cdr says why).
 mode 'realtime': a steady wall-clock timer at rate_hz; each tick steps until simulation time has
 caught up with the wall time since the first step, less half a step (at most MAX_CATCH_UP_S per tick; behind by more
 than REANCHOR_S, the node warns and restarts the pacing from now). mode 'lockstep': step when the command for
@@ -21,13 +21,12 @@ from rclpy.clock import Clock, ClockType
 from rclpy.node import Node
 from rclpy.qos import QoSProfile, ReliabilityPolicy
 
+from tiltwing_common.cdr import CdrError
 from tiltwing_common.params import Param, Schema
 from tiltwing_common.ros import declare_and_validate, publisher_qos, run_node
+from tiltwing_common.state_convert import (actuator_cdr_to_u, clock_cdr, outputs_to_odometry,
+                                           outputs_to_state_cdr, outputs_to_transform, stamp_parts)
 
-from tiltwing_common.cdr import CdrError
-
-from .convert import (actuator_cdr_to_u, clock_cdr, outputs_to_odometry, outputs_to_state_cdr,
-                      outputs_to_transform, stamp_parts)
 from .fdm_core import FdmCore
 from .vehicle import FDM_SCHEMA, RUN_SCHEMA, vehicle_from_params
 

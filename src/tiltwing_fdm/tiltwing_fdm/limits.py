@@ -1,4 +1,5 @@
-"""Actuator position and rate limits in the layout of tiltwing_fdm.layout (sec:config, tab:Vars).
+"""Actuator position and rate limits in the layout of tiltwing_common.actuator_layout (sec:config,
+tab:Vars).
 
 u = [T_1..8 (N), delta_w,1..2 (rad), delta_e,1..4 (rad), delta_ab (rad)].
 """
@@ -6,7 +7,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from .layout import AIRBRAKE, ELEVON, N_U, THRUST, TILT
+from tiltwing_common.actuator_layout import AIRBRAKE, ELEVON, N_U, THRUST, TILT
 
 
 def actuator_limits(vehicle) -> tuple[np.ndarray, np.ndarray, np.ndarray]:

@@ -2,7 +2,8 @@
 
 TiltwingModel.step(u_cmd) first advances the actuators (first-order, rate and position limits),
 then integrates eq:sys6dof over dt with fixed-step RK4 holding the actual actuators constant.
-outputs() gives tiltwing_fdm.outputs.AircraftOutputs with n^B (eq:loadfactor) and v^C (eq:vc).
+outputs() gives tiltwing_common.aircraft_state.AircraftOutputs with n^B (eq:loadfactor) and v^C
+(eq:vc).
 State x = [r^N, (phi, theta, psi), v^B, omega^B]; N = North-East-Down, B = body; SI units, rad.
 The step and the outputs are compiled kernels (tiltwing_fdm.kernels.model_step, outputs_vector).
 """
@@ -12,14 +13,14 @@ import math
 
 import numpy as np
 
+from tiltwing_common.actuator_layout import N_U
+from tiltwing_common.aircraft_state import AircraftOutputs
 from tiltwing_common.phases import flight_phase
 
 from . import kernels as K
 from .actuators import Actuators
 from .forces import ForceModel
-from .layout import N_U
 from .limits import idle_actuators
-from .outputs import AircraftOutputs
 from .rigid_body import RigidBody
 
 
@@ -74,7 +75,7 @@ class TiltwingModel:
             raise ValueError("reset needs finite 3-vectors r_n_m, euler_rad, v_b_mps, omega_b_radps")
         ua = idle_actuators(self.vehicle) if u is None else np.asarray(u, dtype=float)
         if ua.shape != (N_U,) or not np.all(np.isfinite(ua)):
-            raise ValueError(f"u must be {N_U} finite values (tiltwing_fdm.layout)")
+            raise ValueError(f"u must be {N_U} finite values (tiltwing_common.actuator_layout)")
         self.act.reset(ua)
         self._x = np.array(x)          # float64 (12), replaced (never changed in place) by step()
         self._u = self.act.u           # actual actuators (15), likewise
@@ -89,7 +90,7 @@ class TiltwingModel:
 
     @property
     def u_actual(self) -> np.ndarray:
-        """Actual actuator positions (15, layout of tiltwing_fdm.layout), copy."""
+        """Actual actuator positions (15, layout of tiltwing_common.actuator_layout), copy."""
         return self._u.copy()
 
     # ---- dynamics ----------------------------------------------------------------------------
@@ -105,11 +106,11 @@ class TiltwingModel:
         ValueError for a u_cmd that is not 15 finite numbers."""
         u_cmd = np.ascontiguousarray(u_cmd, dtype=float)
         if u_cmd.shape != (N_U,):
-            raise ValueError(f"u_cmd must be {N_U} finite values (tiltwing_fdm.layout)")
+            raise ValueError(f"u_cmd must be {N_U} finite values (tiltwing_common.actuator_layout)")
         act = self.act
         x_new, u_new, status = K.model_step(self._x, act.u, u_cmd, act.k, act.aligned, self.dt, *self._k)
         if status == 1:
-            raise ValueError(f"u_cmd must be {N_U} finite values (tiltwing_fdm.layout)")
+            raise ValueError(f"u_cmd must be {N_U} finite values (tiltwing_common.actuator_layout)")
         if status == 2:
             raise NonFiniteStateError(f"state became non-finite at t = {self.t_s + self.dt:.3f} s")
         act.u = self._u = u_new

@@ -16,18 +16,18 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.optimize import minimize
 
+from tiltwing_common.actuator_layout import ELEVON, N_U, THRUST, TILT
 from tiltwing_common.frames import rotation_nb
 from tiltwing_common.phases import PhaseBoundaries
 
-from .layout import ELEVON, N_U, THRUST, TILT
 from .limits import actuator_limits
 from .model import force_model
 
 
 @dataclass
 class TrimResult:
-    """Trimmed actuators u (15, tiltwing_fdm.layout), pitch and angle of attack (rad), the norm of
-    the remaining body loads [f (N); m (N m)] with gravity, and whether trim is within limits."""
+    """Trimmed actuators u (15, tiltwing_common.actuator_layout), pitch and angle of attack (rad),
+    the norm of the remaining body loads [f (N); m (N m)] with gravity, and whether trim is within limits."""
 
     u: np.ndarray
     theta_rad: float

@@ -113,7 +113,7 @@ FDM_SCHEMA = Schema("fdm", _VEHICLE_PARAMS + _RUN_PARAMS)
 class Station:
     """One propeller with the wing strip in its slipstream (minimal strip model, sec:config)."""
 
-    index: int          # propeller number - 1 (tiltwing_fdm.layout)
+    index: int          # propeller number - 1 (tiltwing_common.actuator_layout)
     wing: int           # 0 front, 1 rear
     elevon: int         # elevon index 0..3 (front-left, front-right, rear-left, rear-right)
     x_m: float          # pivot x of its wing, body

@@ -16,9 +16,9 @@ import math
 
 import numpy as np
 
+from tiltwing_common.actuator_layout import TILT
+from tiltwing_common.aircraft_state import AircraftOutputs
 from tiltwing_common.phases import PhaseBoundaries, flight_phase
-from tiltwing_fdm.outputs import AircraftOutputs
-from tiltwing_fdm.layout import TILT
 
 from ..interfaces import CMD_ACCELERATION, CMD_ANGLE, CMD_RATE, CMD_VELOCITY, FilterOutput
 from .altitude import AltitudeFilter

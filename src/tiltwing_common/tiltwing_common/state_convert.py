@@ -1,7 +1,7 @@
 """Conversion between the fdm core and ROS messages (no rclpy import; message classes only).
 
 * AircraftOutputs <-> tiltwing_msgs/AircraftState (outputs_to_state_msg, state_msg_to_outputs),
-* u (15, tiltwing_fdm.layout) <-> tiltwing_msgs/ActuatorCommand,
+* u (15, tiltwing_common.actuator_layout) <-> tiltwing_msgs/ActuatorCommand,
 * serialized tiltwing_msgs/AircraftState (CDR bytes of a raw subscription) -> AircraftOutputs
   (state_cdr_to_outputs: 10x cheaper than rclpy's deserialisation plus state_msg_to_outputs), and
   the serialized messages of the lockstep chain straight from and to the cores
@@ -20,8 +20,8 @@ from tiltwing_common.cdr import codec
 from tiltwing_common.frames import ENU_FROM_NED, FLU_FROM_FRD, quaternion_xyzw, rotation_nb_matrix
 from tiltwing_common.load_factor import v_b_dot_from_load_factor
 
-from .layout import AIRBRAKE, ELEVON, N_U, THRUST, TILT
-from .outputs import AircraftOutputs
+from .actuator_layout import AIRBRAKE, ELEVON, N_U, THRUST, TILT
+from .aircraft_state import AircraftOutputs
 
 WORLD_FRAME, BODY_FRAME, NED_FRAME = "map", "base_link", "ned"
 
@@ -162,7 +162,7 @@ def clock_cdr(sec: int, nanosec: int) -> bytes:
 
 
 def actuator_cdr_to_u(data) -> tuple[int, int, np.ndarray, int]:
-    """(stamp sec, stamp nanosec, u (15, tiltwing_fdm.layout), state_seq) of a serialized
+    """(stamp sec, stamp nanosec, u (15, tiltwing_common.actuator_layout), state_seq) of a serialized
     tiltwing_msgs/ActuatorCommand (values not checked). Raises tiltwing_common.cdr.CdrError."""
     v = codec("tiltwing_msgs/msg/ActuatorCommand").decode(data)
     return v[0], v[1], np.array(v[3:18]), v[18]
@@ -172,13 +172,13 @@ def u_to_actuator_cdr(u, sec: int, nanosec: int, state_seq: int) -> bytes:
     """Serialized tiltwing_msgs/ActuatorCommand of u (15) answering AircraftState.seq == state_seq."""
     u = np.asarray(u, dtype=float)
     if u.shape != (N_U,):
-        raise ValueError(f"u must have {N_U} entries (tiltwing_fdm.layout)")
+        raise ValueError(f"u must have {N_U} entries (tiltwing_common.actuator_layout)")
     return codec("tiltwing_msgs/msg/ActuatorCommand").encode(
         (sec, nanosec, "", *u.tolist(), int(state_seq)))
 
 
 def actuator_msg_to_u(msg) -> np.ndarray:
-    """u (15, tiltwing_fdm.layout) of a tiltwing_msgs/ActuatorCommand (values not checked)."""
+    """u (15, tiltwing_common.actuator_layout) of a tiltwing_msgs/ActuatorCommand (values not checked)."""
     return np.concatenate([np.asarray(msg.thrust_n, float), np.asarray(msg.tilt_rad, float),
                            np.asarray(msg.elevon_rad, float), [float(msg.airbrake_rad)]])
 
@@ -189,7 +189,7 @@ def u_to_actuator_msg(u, stamp_t, state_seq: int):
 
     u = np.asarray(u, dtype=float)
     if u.shape != (N_U,):
-        raise ValueError(f"u must have {N_U} entries (tiltwing_fdm.layout)")
+        raise ValueError(f"u must have {N_U} entries (tiltwing_common.actuator_layout)")
     m = ActuatorCommand()
     m.header.stamp = _stamp(stamp_t)
     m.thrust_n, m.tilt_rad, m.elevon_rad = u[THRUST].copy(), u[TILT].copy(), u[ELEVON].copy()

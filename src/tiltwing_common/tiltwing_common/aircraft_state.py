@@ -39,4 +39,4 @@ class AircraftOutputs:
     h_hat_m: float = 0.0                                          # height above terrain of the gear, m
     on_ground: bool = True                                        # gear carries load
     phase: int = 0                                                # tiltwing_common.phases HOVER/TRANSITION/CRUISE
-    actuators: np.ndarray = field(default_factory=lambda: np.zeros(15))  # actual u (tiltwing_fdm.layout)
+    actuators: np.ndarray = field(default_factory=lambda: np.zeros(15))  # actual u (tiltwing_common.actuator_layout)
