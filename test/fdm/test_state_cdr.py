@@ -1,5 +1,6 @@
-"""state_cdr_to_outputs (the nodes' raw /fdm/state decoding) gives exactly what rclpy's
-deserialisation followed by state_msg_to_outputs gives, for any frame ids and values."""
+"""state_cdr_to_outputs (the nodes' raw /fdm/state decoding, on the AircraftState codec of
+tiltwing_common.cdr) gives exactly what rclpy's deserialisation followed by state_msg_to_outputs
+gives, for any frame ids and values, and fails clearly on a short buffer."""
 import numpy as np
 import pytest
 
@@ -29,3 +30,17 @@ def test_raw_state_decodes_like_the_message(frame_id):
     for key in want.__dataclass_fields__:
         assert np.array_equal(np.asarray(getattr(got, key)), np.asarray(getattr(want, key))), key
     assert got.seq == o.seq and got.on_ground and got.phase == 2
+
+
+def test_truncated_state_is_a_clear_error():
+    """Every cut of a serialized state fails with CdrError (nothing decoded from a short buffer)."""
+    from rclpy.serialization import serialize_message
+
+    from tiltwing_common.aircraft_state import AircraftOutputs
+    from tiltwing_common.cdr import CdrError
+    from tiltwing_common.state_convert import outputs_to_state_msg, state_cdr_to_outputs
+
+    data = serialize_message(outputs_to_state_msg(AircraftOutputs(t_s=1.0), 1.0))
+    for cut in range(len(data)):
+        with pytest.raises(CdrError, match="AircraftState"):
+            state_cdr_to_outputs(data[:cut])

@@ -21,6 +21,12 @@ nested messages inlined and fixed arrays spread out (``header.stamp.sec, header.
 header.frame_id, thrust_n[0], ..., thrust_n[7], ...``); a string is a ``str``, an unbounded or
 bounded sequence one ``tuple``. :meth:`MessageCodec.encode` takes the same values (little endian).
 :meth:`MessageCodec.index` gives the position of a field in that tuple. No rclpy import here.
+
+Each codec compiles its decoder once, from the layout, into straight-line Python (one
+``struct.unpack_from`` per run of primitives, constant offsets up to the first string): this is
+the one decoding path of every serialized message, /fdm/state included
+(tiltwing_common.state_convert.state_cdr_to_outputs), and costs what a decoder written by hand for
+one message type costs (``python bench/bench_state_cdr.py``).
 """
 from __future__ import annotations
 
@@ -106,6 +112,26 @@ def _parse(type_name: str):
     raise NotImplementedError(f"field type {type_name!r} is not supported")
 
 
+def _decode_sequence(code: str | None, e: str, data, p: int) -> tuple[tuple, int]:
+    """(elements, offset after them) of a sequence whose count (uint32) sits at offset p (aligned
+    to 4); code: struct code of its elements, None for strings."""
+    (n,) = _U32[e].unpack_from(data, 4 + p)
+    p += 4
+    if code is None:
+        items = []
+        for _ in range(n):
+            p = _align(p, 4)
+            (k,) = _U32[e].unpack_from(data, 4 + p)
+            if 7 + p + k > len(data):
+                raise struct.error("string past the end")
+            items.append(bytes(data[8 + p:7 + p + k]).decode("utf-8"))
+            p += 4 + k
+        return tuple(items), p
+    s = struct.Struct(f"{e}{n}{code}")
+    p = _align(p, s.size // n) if n else p
+    return s.unpack_from(data, 4 + p), p + s.size
+
+
 class MessageCodec:
     """Encode and decode one message type (module docstring); ``MessageCodec(AircraftState)``."""
 
@@ -115,6 +141,10 @@ class MessageCodec:
         self._segments: list = []
         self._flatten(msg_class, "")
         self.size = len(self.names)        # number of values of decode()/encode()
+        # decode(data) -> tuple: every primitive value of a serialized message, flat, in field
+        # order (module docstring); raises CdrError for a truncated buffer or an unknown
+        # encapsulation
+        self.decode = self._compile_decoder()
 
     def _flatten(self, cls, prefix: str) -> None:
         for field, type_name in cls.get_fields_and_field_types().items():
@@ -141,49 +171,65 @@ class MessageCodec:
             return self.names.index(name + "[0]")
         raise KeyError(f"{self.msg_class.__name__} has no field {name!r}")
 
-    def decode(self, data) -> tuple:
-        """Every primitive value of a serialized message, flat, in field order (module docstring).
-        Raises CdrError for a truncated buffer or an unknown encapsulation."""
-        if len(data) < 4 or data[0] != 0 or data[1] > 1:
-            raise CdrError(f"{self.msg_class.__name__}: not a CDR buffer (encapsulation {bytes(data[:4]).hex()})")
-        e = "<" if data[1] == 1 else ">"
-        out: list = []
-        p = 0
-        try:
-            for seg in self._segments:
-                if type(seg) is _Fixed:
-                    s = seg.fmt(e, p)
-                    out.extend(s.unpack_from(data, 4 + p))
-                    p += s.size
-                elif type(seg) is _String:
-                    p = _align(p, 4)
-                    (n,) = _U32[e].unpack_from(data, 4 + p)
-                    out.append(bytes(data[8 + p:7 + p + n]).decode("utf-8"))
-                    if 8 + p + max(n - 1, 0) > len(data):
-                        raise struct.error("string past the end")
-                    p += 4 + n
+    def _compile_decoder(self):
+        """A decode function for this type, generated once as straight-line Python: one
+        ``struct.unpack_from`` per run of primitives with the layout precompiled from the message
+        class. Offsets up to the first string or sequence are constants; after it, the run's
+        format is picked by the offset modulo 8 (its padding depends on nothing else)."""
+        ns = {"CdrError": CdrError, "struct": struct, "_decode_sequence": _decode_sequence}
+        name = self.msg_class.__name__
+        src = ["def decode(data):",
+               "    if len(data) < 4 or data[0] != 0 or data[1] > 1:",
+               f"        raise CdrError('{name}: not a CDR buffer (encapsulation ' + bytes(data[:4]).hex() + ')')",
+               "    try:",
+               "        if data[1] == 1:"]
+        src += self._decoder_body("<", "L", ns, " " * 12)
+        src += ["        else:"]
+        src += self._decoder_body(">", "B", ns, " " * 12)
+        src += ["    except (struct.error, UnicodeDecodeError) as exc:",
+                f"        raise CdrError('{name}: truncated or malformed buffer (' + str(exc) + ')') from None"]
+        exec(compile("\n".join(src), f"<cdr decoder of {name}>", "exec"), ns)
+        decode = ns["decode"]
+        decode.__doc__ = (f"Every primitive value of a serialized {name}, flat, in field order "
+                          "(tiltwing_common.cdr); raises CdrError for a truncated buffer or an "
+                          "unknown encapsulation.")
+        return decode
+
+    def _decoder_body(self, e: str, tag: str, ns: dict, ind: str) -> list[str]:
+        """Source lines decoding the fields in byte order e; constants go into ns."""
+        lines, parts = [], []
+        p: int | None = 0                       # offset after the encapsulation header, if constant
+        ns[f"U32{tag}"] = _U32[e]
+        for i, seg in enumerate(self._segments):
+            if type(seg) is _Fixed:
+                if p is not None:
+                    st = ns[f"F{i}{tag}"] = seg.fmt(e, p)
+                    lines.append(f"v{i} = F{i}{tag}.unpack_from(data, {4 + p})")
+                    p += st.size
                 else:
-                    p = _align(p, 4)
-                    (n,) = _U32[e].unpack_from(data, 4 + p)
-                    p += 4
-                    if seg.code is None:
-                        items = []
-                        for _ in range(n):
-                            p = _align(p, 4)
-                            (k,) = _U32[e].unpack_from(data, 4 + p)
-                            items.append(bytes(data[8 + p:7 + p + k]).decode("utf-8"))
-                            p += 4 + k
-                        out.append(tuple(items))
-                    else:
-                        s = struct.Struct(f"{e}{n}{seg.code}")
-                        p = _align(p, s.size // n) if n else p
-                        out.append(s.unpack_from(data, 4 + p))
-                        p += s.size
-        except (struct.error, UnicodeDecodeError) as exc:
-            raise CdrError(f"{self.msg_class.__name__}: truncated or malformed buffer ({exc})") from None
-        if p + 4 > len(data):
-            raise CdrError(f"{self.msg_class.__name__}: truncated buffer")
-        return tuple(out)
+                    ns[f"F{i}{tag}"] = tuple(seg.fmt(e, k) for k in range(8))
+                    lines += [f"s = F{i}{tag}[p & 7]", f"v{i} = s.unpack_from(data, 4 + p)", "p += s.size"]
+                parts.append(f"v{i}")
+                continue
+            if p is not None:
+                lines.append(f"p = {_align(p, 4)}")
+                p = None
+            else:
+                lines.append("p = (p + 3) & -4")
+            if type(seg) is _String:
+                # a string running past the end fails the next unpack or the final length check
+                lines += [f"(n,) = U32{tag}.unpack_from(data, 4 + p)",
+                          f"x{i} = (str(data[8 + p:7 + p + n], 'utf-8'),)",
+                          "p += 4 + n"]
+            else:
+                ns[f"C{i}"] = seg.code
+                lines.append(f"x{i}, p = _decode_sequence(C{i}, '{e}', data, p)")
+                lines.append(f"x{i} = (x{i},)")
+            parts.append(f"x{i}")
+        end = f"{p + 4} > len(data)" if p is not None else "p + 4 > len(data)"
+        lines += [f"if {end}:", f"    raise CdrError('{self.msg_class.__name__}: truncated buffer')",
+                  "return " + (" + ".join(parts) if parts else "()")]
+        return [ind + ln for ln in lines]
 
     def encode(self, values) -> bytes:
         """Serialized message (little endian) of flat values in field order (module docstring)."""

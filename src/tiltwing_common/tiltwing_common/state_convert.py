@@ -1,27 +1,27 @@
-"""Conversion between the fdm core and ROS messages (no rclpy import; message classes only).
+"""Conversion between the aircraft-state interface and ROS messages (no rclpy import; message
+classes only): the flight dynamics publishes what every other package decodes here.
 
 * AircraftOutputs <-> tiltwing_msgs/AircraftState (outputs_to_state_msg, state_msg_to_outputs),
 * u (15, tiltwing_common.actuator_layout) <-> tiltwing_msgs/ActuatorCommand,
-* serialized tiltwing_msgs/AircraftState (CDR bytes of a raw subscription) -> AircraftOutputs
-  (state_cdr_to_outputs: 10x cheaper than rclpy's deserialisation plus state_msg_to_outputs), and
-  the serialized messages of the lockstep chain straight from and to the cores
-  (outputs_to_state_cdr, actuator_cdr_to_u, u_to_actuator_cdr, clock_cdr; tiltwing_common.cdr
-  says why the nodes publish and take bytes),
+* the serialized messages of the lockstep chain straight from and to the cores, each through
+  its codec of tiltwing_common.cdr (state_cdr_to_outputs, outputs_to_state_cdr,
+  actuator_cdr_to_u, u_to_actuator_cdr, clock_cdr; tiltwing_common.cdr says why the nodes
+  publish and take bytes),
 * AircraftOutputs -> nav_msgs/Odometry and a TF transform in the ROS convention (REP 103/105):
   world frame 'map' East-North-Up, child 'base_link' Forward-Left-Up, converted from N (NED) and
   B (FRD) used everywhere else.
 """
 from __future__ import annotations
 
-import struct
+from functools import lru_cache
 
 import numpy as np
-from tiltwing_common.cdr import codec
-from tiltwing_common.frames import ENU_FROM_NED, FLU_FROM_FRD, quaternion_xyzw, rotation_nb_matrix
-from tiltwing_common.load_factor import v_b_dot_from_load_factor
 
 from .actuator_layout import AIRBRAKE, ELEVON, N_U, THRUST, TILT
 from .aircraft_state import AircraftOutputs
+from .cdr import codec
+from .frames import ENU_FROM_NED, FLU_FROM_FRD, quaternion_xyzw, rotation_nb_matrix
+from .load_factor import v_b_dot_from_load_factor
 
 WORLD_FRAME, BODY_FRAME, NED_FRAME = "map", "base_link", "ned"
 
@@ -108,41 +108,45 @@ def state_msg_to_outputs(msg) -> AircraftOutputs:
         phase=int(msg.phase), actuators=u)
 
 
-# CDR (XCDR1, as rmw writes it) of AircraftState: Header (int32 sec, uint32 nanosec, string frame_id),
-# uint64 seq, 7 x 3 float64 vectors and 9 float64 scalars in .msg order, bool on_ground, uint8 phase,
-# then ActuatorState: Header, float64[8] thrust, [2] tilt, [4] elevon, airbrake. Offsets count from
-# the end of the 4-byte encapsulation header; the second byte of that header names the byte order.
-_HDR = {"<": struct.Struct("<iII"), ">": struct.Struct(">iII")}
-_BODY = {"<": struct.Struct("<Q30d?B"), ">": struct.Struct(">Q30d?B")}
-_U = {"<": struct.Struct("<15d"), ">": struct.Struct(">15d")}
+_STATE_TYPE = "tiltwing_msgs/msg/AircraftState"
 
 
-def _align(p, n):
-    return (p + n - 1) & -n
+@lru_cache(maxsize=None)
+def _state_codec():
+    """(codec, i_seq, i_vec, i_on_ground, i_u) of AircraftState: the codec (tiltwing_common.cdr)
+    and the positions in its flat values of seq, of r_n_m.x (the 21 components of _STATE_VECTORS
+    and the 9 _STATE_SCALARS follow in that order), of on_ground (phase follows) and of
+    actuators.thrust_n[0] (the 15 entries of u follow in actuator_layout order). Checked against
+    the message definition, so a reordered .msg fails here rather than decoding wrong fields."""
+    c = codec(_STATE_TYPE)
+    fields = [f"{v}.{a}" for v in _STATE_VECTORS for a in "xyz"] + list(_STATE_SCALARS) + ["on_ground", "phase"]
+    i_vec, i_u = c.index(fields[0]), c.index("actuators.thrust_n")
+    u_names = (["actuators.thrust_n[%d]" % k for k in range(8)] + ["actuators.tilt_rad[0]", "actuators.tilt_rad[1]"]
+               + ["actuators.elevon_rad[%d]" % k for k in range(4)] + ["actuators.airbrake_rad"])
+    if (c.names[:2] != ["header.stamp.sec", "header.stamp.nanosec"] or c.names[i_vec:i_vec + 32] != fields
+            or c.names[i_u:i_u + N_U] != u_names):
+        raise TypeError(f"{_STATE_TYPE} does not have the field order state_cdr_to_outputs reads")
+    return c, c.index("seq"), i_vec, i_vec + 30, i_u
 
 
-def state_cdr_to_outputs(data: bytes) -> tuple[int, int, AircraftOutputs]:
+def state_cdr_to_outputs(data) -> tuple[int, int, AircraftOutputs]:
     """(stamp sec, stamp nanosec, AircraftOutputs) of a serialized tiltwing_msgs/AircraftState,
     the same values as state_msg_to_outputs(deserialize_message(data)) (v_b_dot from eq:loadfactor
-    likewise). The vector fields are views into one array: read them, do not resize them."""
-    e = "<" if data[1] & 1 else ">"
-    sec, nanosec, n = _HDR[e].unpack_from(data, 4)
-    p = _align(12 + n, 8)
-    body = _BODY[e].unpack_from(data, 4 + p)
-    p = _align(p + _BODY[e].size, 4)
-    _, _, n = _HDR[e].unpack_from(data, 4 + p)
-    p = _align(p + 12 + n, 8)
-    u = np.array(_U[e].unpack_from(data, 4 + p))
-    v = np.array(body[1:31])
-    euler, n_b = v[3:6], v[18:21]
+    likewise), decoded by the AircraftState codec of tiltwing_common.cdr. The vector fields are
+    views into one array: read them, do not resize them. Raises tiltwing_common.cdr.CdrError."""
+    c, i_seq, i_vec, i_gnd, i_u = _state_codec()
+    v = c.decode(data)
+    a = np.array(v[i_vec:i_vec + 21])                         # the 7 vectors in _STATE_VECTORS order
+    r_n, euler, v_b, omega_b, v_c, v_n, n_b = a[0:3], a[3:6], a[6:9], a[9:12], a[12:15], a[15:18], a[18:21]
+    (v_cas, v_tas, v_gnd, gamma, chi, alpha, beta, altitude, h_hat) = v[i_vec + 21:i_vec + 30]
     out = AircraftOutputs(
-        t_s=sec + 1e-9 * nanosec, seq=body[0], r_n_m=v[0:3], euler_rad=euler, v_b_mps=v[6:9],
-        omega_b_radps=v[9:12], v_c_mps=v[12:15], v_n_mps=v[15:18],
-        v_b_dot_mps2=v_b_dot_from_load_factor(n_b, v[9:12], v[6:9], euler), n_b=n_b,
-        v_cas_mps=body[22], v_tas_mps=body[23], v_gnd_mps=body[24], gamma_rad=body[25], chi_rad=body[26],
-        alpha_rad=body[27], beta_rad=body[28], altitude_m=body[29], h_hat_m=body[30],
-        on_ground=bool(body[31]), phase=int(body[32]), actuators=u)
-    return sec, nanosec, out
+        t_s=v[0] + 1e-9 * v[1], seq=v[i_seq], r_n_m=r_n, euler_rad=euler, v_b_mps=v_b,
+        omega_b_radps=omega_b, v_c_mps=v_c, v_n_mps=v_n,
+        v_b_dot_mps2=v_b_dot_from_load_factor(n_b, omega_b, v_b, euler), n_b=n_b,
+        v_cas_mps=v_cas, v_tas_mps=v_tas, v_gnd_mps=v_gnd, gamma_rad=gamma, chi_rad=chi,
+        alpha_rad=alpha, beta_rad=beta, altitude_m=altitude, h_hat_m=h_hat,
+        on_ground=bool(v[i_gnd]), phase=int(v[i_gnd + 1]), actuators=np.array(v[i_u:i_u + N_U]))
+    return v[0], v[1], out
 
 
 def outputs_to_state_cdr(o: AircraftOutputs, sec: int, nanosec: int) -> bytes:
@@ -151,7 +155,7 @@ def outputs_to_state_cdr(o: AircraftOutputs, sec: int, nanosec: int) -> bytes:
     vec = []
     for name in _STATE_VECTORS:
         vec += np.asarray(getattr(o, name), dtype=float).tolist()
-    return codec("tiltwing_msgs/msg/AircraftState").encode(
+    return codec(_STATE_TYPE).encode(
         (sec, nanosec, NED_FRAME, int(o.seq), *vec, *(float(getattr(o, n)) for n in _STATE_SCALARS),
          bool(o.on_ground), int(o.phase), sec, nanosec, "", *np.asarray(o.actuators, dtype=float).tolist()))
 
