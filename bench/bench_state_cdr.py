@@ -4,19 +4,18 @@ Microseconds per call of what the nodes do with each serialized message of the c
 /fdm/state bytes -> AircraftOutputs (every node taking the state), AircraftOutputs -> /fdm/state
 bytes (the fdm), ActuatorCommand bytes <-> u (fdm and controller), and, for reference, rclpy's
 deserialisation plus the message-object conversion of the same state. With ``--baseline REV``
-the same calls of that git revision (its src/ unpacked to a temporary directory) are measured in
-alternating rounds with this tree's, each in its own process, and printed side by side.
+the same calls of that git revision (its src/ unpacked to a temporary directory) run in a second
+process; the two take turns batch by batch, so both see the same load, and print side by side.
 
-    source scripts/env.sh && python bench/bench_state_cdr.py [--baseline main] [--rounds 5]
+    source scripts/env.sh && python bench/bench_state_cdr.py [--baseline main] [--batches 100]
 
-Run by hand, not in a loop: the machine is shared. Medians over the rounds are reported.
+Run by hand, not in a loop: the machine is shared. The best batch is reported (on a shared
+machine the other processes only ever add time).
 """
 from __future__ import annotations
 
 import argparse
-import json
 import os
-import statistics
 import subprocess
 import sys
 import tarfile
@@ -50,8 +49,9 @@ def _per_call_us(fn, n: int) -> float:
     return (time.perf_counter() - t0) / n * 1e6
 
 
-def worker(n: int) -> dict:
-    """One round of every row, microseconds per call (best of three batches of n)."""
+def worker(n: int) -> None:
+    """Serve timed batches: for each row number read from stdin, microseconds per call of n calls
+    of that row, one line each."""
     import numpy as np
     from rclpy.serialization import deserialize_message
     from tiltwing_msgs.msg import AircraftState
@@ -65,27 +65,39 @@ def worker(n: int) -> dict:
     state = c.outputs_to_state_cdr(o, 12, 340_000_000)      # frame ids as the fdm publishes them
     u = rng.normal(size=15)
     act = c.u_to_actuator_cdr(u, 12, 340_000_000, 123456)
-    calls = {
-        ROWS[0]: lambda: c.state_cdr_to_outputs(state),
-        ROWS[1]: lambda: c.outputs_to_state_cdr(o, 12, 340_000_000),
-        ROWS[2]: lambda: c.actuator_cdr_to_u(act),
-        ROWS[3]: lambda: c.u_to_actuator_cdr(u, 12, 340_000_000, 123456),
-        ROWS[4]: lambda: c.state_msg_to_outputs(deserialize_message(state, AircraftState)),
-    }
-    out = {}
-    for row, fn in calls.items():
+    calls = [
+        lambda: c.state_cdr_to_outputs(state),
+        lambda: c.outputs_to_state_cdr(o, 12, 340_000_000),
+        lambda: c.actuator_cdr_to_u(act),
+        lambda: c.u_to_actuator_cdr(u, 12, 340_000_000, 123456),
+        lambda: c.state_msg_to_outputs(deserialize_message(state, AircraftState)),
+    ]
+    for fn in calls:
         fn()
-        out[row] = min(_per_call_us(fn, n) for _ in range(3))
-    return out
+    print("ready", flush=True)
+    for line in sys.stdin:
+        print(_per_call_us(calls[int(line)], n), flush=True)
 
 
-def _run(src_dirs: list[Path] | None, n: int) -> dict:
-    env = dict(os.environ)
-    if src_dirs:
+class _Worker:
+    """A worker process of one tree (its package directories first on the path)."""
+
+    def __init__(self, src_dirs: list[Path], n: int):
+        env = dict(os.environ)
         env["PYTHONPATH"] = os.pathsep.join([str(d) for d in src_dirs] + [env.get("PYTHONPATH", "")])
-    r = subprocess.run([sys.executable, __file__, "--worker", "--calls", str(n)], env=env, check=True,
-                       capture_output=True, text=True)
-    return json.loads(r.stdout.strip().splitlines()[-1])
+        self.proc = subprocess.Popen([sys.executable, __file__, "--worker", "--calls", str(n)], env=env,
+                                     stdin=subprocess.PIPE, stdout=subprocess.PIPE, text=True)
+        if self.proc.stdout.readline().strip() != "ready":
+            raise RuntimeError("bench worker did not start")
+
+    def batch(self, row: int) -> float:
+        self.proc.stdin.write(f"{row}\n")
+        self.proc.stdin.flush()
+        return float(self.proc.stdout.readline())
+
+    def close(self) -> None:
+        self.proc.stdin.close()
+        self.proc.wait()
 
 
 def _unpack(rev: str, into: Path) -> list[Path]:
@@ -101,32 +113,35 @@ def _unpack(rev: str, into: Path) -> list[Path]:
 def main() -> int:
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("--baseline", metavar="REV", help="git revision to measure side by side (e.g. main)")
-    ap.add_argument("--rounds", type=int, default=5, help="alternating rounds per tree (median reported)")
-    ap.add_argument("--calls", type=int, default=20000, help="calls per timed batch")
+    ap.add_argument("--batches", type=int, default=100, help="timed batches per row and tree (best reported)")
+    ap.add_argument("--calls", type=int, default=1000, help="calls per timed batch")
     ap.add_argument("--worker", action="store_true", help=argparse.SUPPRESS)
     args = ap.parse_args()
     if args.worker:
-        print(json.dumps(worker(args.calls)))
+        worker(args.calls)
         return 0
     with tempfile.TemporaryDirectory() as tmp:
-        base_dirs = _unpack(args.baseline, Path(tmp)) if args.baseline else None
-        here, base = [], []
-        for _ in range(args.rounds):
-            if base_dirs:
-                base.append(_run(base_dirs, args.calls))
-            here.append(_run([ROOT / "src" / p for p in PACKAGES], args.calls))
-    med = lambda runs, row: statistics.median(r[row] for r in runs)  # noqa: E731
+        trees = [("this tree", [ROOT / "src" / p for p in PACKAGES])]
+        if args.baseline:
+            trees.insert(0, (args.baseline, _unpack(args.baseline, Path(tmp))))
+        workers = [_Worker(dirs, args.calls) for _, dirs in trees]
+        best = [[float("inf")] * len(ROWS) for _ in trees]
+        try:
+            for _ in range(args.batches):      # batch by batch, tree after tree: the same load for both
+                for row in range(len(ROWS)):
+                    for k, w in enumerate(workers):
+                        best[k][row] = min(best[k][row], w.batch(row))
+        finally:
+            for w in workers:
+                w.close()
     width = max(map(len, ROWS))
-    if base:
-        print(f"{'us per call':{width}}  {args.baseline:>10}  {'this tree':>10}  ratio")
-        for row in ROWS:
-            b, h = med(base, row), med(here, row)
-            print(f"{row:{width}}  {b:10.2f}  {h:10.2f}  {h / b:5.2f}")
-    else:
-        print(f"{'us per call':{width}}  {'this tree':>10}")
-        for row in ROWS:
-            print(f"{row:{width}}  {med(here, row):10.2f}")
-    print(f"({args.rounds} rounds, median; each round the best of 3 batches of {args.calls} calls)")
+    head = "".join(f"  {name:>10}" for name, _ in trees)
+    print(f"{'us per call':{width}}{head}" + ("  ratio" if len(trees) == 2 else ""))
+    for row, name in enumerate(ROWS):
+        cells = "".join(f"  {b[row]:10.2f}" for b in best)
+        print(f"{name:{width}}{cells}" + (f"  {best[1][row] / best[0][row]:5.2f}" if len(trees) == 2 else ""))
+    print(f"(best of {args.batches} batches of {args.calls} calls per row and tree, the trees alternating batch by "
+          "batch; the rclpy row is the same code in both trees)")
     return 0
 
 

@@ -209,7 +209,7 @@ class MessageCodec:
                 else:
                     ns[f"F{i}{tag}"] = tuple(seg.fmt(e, k) for k in range(8))
                     lines += [f"s = F{i}{tag}[p & 7]", f"v{i} = s.unpack_from(data, 4 + p)", "p += s.size"]
-                parts.append(f"v{i}")
+                parts.append(f"*v{i}")
                 continue
             if p is not None:
                 lines.append(f"p = {_align(p, 4)}")
@@ -219,16 +219,15 @@ class MessageCodec:
             if type(seg) is _String:
                 # a string running past the end fails the next unpack or the final length check
                 lines += [f"(n,) = U32{tag}.unpack_from(data, 4 + p)",
-                          f"x{i} = (str(data[8 + p:7 + p + n], 'utf-8'),)",
+                          f"x{i} = str(data[8 + p:7 + p + n], 'utf-8')",
                           "p += 4 + n"]
             else:
                 ns[f"C{i}"] = seg.code
                 lines.append(f"x{i}, p = _decode_sequence(C{i}, '{e}', data, p)")
-                lines.append(f"x{i} = (x{i},)")
             parts.append(f"x{i}")
         end = f"{p + 4} > len(data)" if p is not None else "p + 4 > len(data)"
         lines += [f"if {end}:", f"    raise CdrError('{self.msg_class.__name__}: truncated buffer')",
-                  "return " + (" + ".join(parts) if parts else "()")]
+                  "return (" + "".join(f"{x}, " for x in parts) + ")"]
         return [ind + ln for ln in lines]
 
     def encode(self, values) -> bytes:

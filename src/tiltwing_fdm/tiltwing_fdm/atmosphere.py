@@ -1,6 +1,8 @@
 """ISA atmosphere (troposphere, 0..11 km) and calibrated airspeed, plain floats for speed.
 
 Used by the strip model (sec:config) for the air density and by the outputs for V_CAS.
+G0 = 9.80665 m/s^2 is the ISA's own defining constant of the barometric formula, part of the
+standard atmosphere, not the gravity of the model (tiltwing_common.frames.G_MPS2, 9.81).
 """
 from __future__ import annotations
 
