@@ -4,7 +4,6 @@ import math
 
 import numpy as np
 import pytest
-from scipy.spatial.transform import Rotation
 
 from tiltwing_common.frames import c_from_b, rotation_nb_matrix
 from tiltwing_fdm.model import TiltwingModel
