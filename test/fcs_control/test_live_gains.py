@@ -9,7 +9,7 @@ import pytest
 from tiltwing_common.params import ParamError
 from tiltwing_fcs.controller import LIVE_GAINS, Controller
 from tiltwing_fcs.interfaces import FilterOutput
-from tiltwing_fdm.outputs import AircraftOutputs
+from tiltwing_common.aircraft_state import AircraftOutputs
 from tiltwing_fdm.trim import trim_hover
 from tiltwing_fdm.vehicle import load_vehicle
 

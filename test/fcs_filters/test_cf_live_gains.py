@@ -5,7 +5,7 @@ import pytest
 from tiltwing_common.params import ParamError
 from tiltwing_fcs.command_filter import CommandFilter
 from tiltwing_fcs.command_filter.filter import LIVE_GAINS
-from tiltwing_fdm.outputs import AircraftOutputs
+from tiltwing_common.aircraft_state import AircraftOutputs
 
 
 def _y(k):

@@ -88,8 +88,8 @@ def test_controller_hedge_bound_set_live_bounds_its_next_hedges(ros_proc, ros_no
 
     from tiltwing_fcs.command_filter.convert import filter_output_to_msg
     from tiltwing_fcs.interfaces import FilterOutput
-    from tiltwing_fdm.convert import outputs_to_state_msg
-    from tiltwing_fdm.outputs import AircraftOutputs
+    from tiltwing_common.state_convert import outputs_to_state_msg
+    from tiltwing_common.aircraft_state import AircraftOutputs
     from tiltwing_fdm.trim import trim_hover
     from tiltwing_fdm.vehicle import load_vehicle
 
@@ -129,8 +129,8 @@ def test_controller_hedge_bound_set_live_bounds_its_next_hedges(ros_proc, ros_no
 
 
 def _state(k):
-    from tiltwing_fdm.convert import outputs_to_state_msg
-    from tiltwing_fdm.outputs import AircraftOutputs
+    from tiltwing_common.state_convert import outputs_to_state_msg
+    from tiltwing_common.aircraft_state import AircraftOutputs
 
     o = AircraftOutputs(t_s=0.01 * k, seq=k, altitude_m=50.0, h_hat_m=50.0, on_ground=False)
     o.actuators[8:10] = math.pi / 2

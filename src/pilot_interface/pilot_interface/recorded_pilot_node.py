@@ -12,7 +12,7 @@ import sys
 
 from builtin_interfaces.msg import Time
 from rclpy.node import Node
-from tiltwing_fdm.convert import state_cdr_to_outputs
+from tiltwing_common.state_convert import state_cdr_to_outputs
 from tiltwing_common.params import ParamError
 from tiltwing_common.ros import clock_from_stamps, declare_and_validate, publisher_qos, request_exit, run_node
 from tiltwing_msgs.msg import AircraftState, PilotHand

@@ -37,16 +37,17 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from tiltwing_common.frames import c_from_b, euler_rates, wrap_pi
 from tiltwing_common.params import Param, Schema
 from tiltwing_fdm.effectiveness import pseudo_control_effectiveness
-from tiltwing_fdm.layout import AIRBRAKE, ELEVON, N_U, NAMES, THRUST, TILT
+from tiltwing_common.actuator_layout import AIRBRAKE, ELEVON, N_U, NAMES, THRUST, TILT
 from tiltwing_fdm.limits import actuator_limits, actuator_step_gains
 
 from .allocation import SOLVER_SOLVED, Allocator, AllocatorConfig
 from .interfaces import FilterOutput
-from .ndi import (b_to_c, desired_moment, euler_accel_deficit, euler_rates, gravity_b,
+from .ndi import (desired_moment, euler_accel_deficit, gravity_b,
                   required_specific_force_b, specific_force_measured)
-from .reference_model import InnerReference, wrap_pi
+from .reference_model import InnerReference
 from .tilt_control import TiltControl
 
 D2R = math.pi / 180.0
@@ -233,7 +234,7 @@ class Controller:
         self.theta_support = 0.0
 
     def step(self, cmd: FilterOutput, outputs) -> tuple[np.ndarray, ControllerStatusData]:
-        """Actuator command u (15, tiltwing_fdm.layout) and status for one step. Raises
+        """Actuator command u (15, tiltwing_common.actuator_layout) and status for one step. Raises
         ValueError for a non-finite command or state, before any internal state changes.
         3-vectors are plain float tuples here (a numpy call on a 3-vector costs more than its arithmetic); numpy
         only where the effectiveness matrix and the allocation need it."""
@@ -309,7 +310,7 @@ class Controller:
 
         # 5. hedge: pseudo-control deficit as control-frame / Euler acceleration
         deficit = (dnu - res.dnu_achieved).tolist()
-        a_def_c = b_to_c(phi, th, (deficit[0] / m, 0.0, deficit[1] / m))
+        a_def_c = c_from_b(phi, th, (deficit[0] / m, 0.0, deficit[1] / m))
         hmax = self._hedge_max
         hedge = a_def_c + euler_accel_deficit(deficit[2:], euler, self._J_inv_rows)
         self.hedge = np.array([min(max(hedge[i], -hmax[i]), hmax[i]) for i in range(6)])

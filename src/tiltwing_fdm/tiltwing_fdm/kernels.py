@@ -18,7 +18,7 @@ Inputs are float64 numpy arrays and floats; the constants are packed once per ve
   prm (N_PRM)  load-model and ISA constants, named by the indices K_SS ... ISA_EXP below
   gp  (4, 3)   gear contact points in B, m
   rbp (20)     rigid body: mass (kg), g (m/s^2), J (9, row-major, kg m^2), J^-1 (9)
-  act (4, 15)  actuators: lo, hi, gain 1 - exp(-dt/tau), rate limit * dt (tiltwing_fdm.layout)
+  act (4, 15)  actuators: lo, hi, gain 1 - exp(-dt/tau), rate limit * dt (tiltwing_common.actuator_layout)
 Frames: N = North-East-Down, B = body, W = tilted wing frame (aero.py). SI units, radians.
 
 NUMBA_DISABLE_JIT=1 runs every kernel as plain Python (slow; for debugging). pure_python() does
@@ -86,7 +86,9 @@ def rotation_nb(phi, theta, psi):
 
 @_jit
 def wrap_pi(a):
-    """Angle wrapped to [-pi, pi)."""
+    """Angle wrapped to [-pi, pi): the compiled copy of tiltwing_common.frames.wrap_pi (compiled
+    here so that numba's cache follows this file, module docstring; test_fdm_kernels checks they
+    agree)."""
     return (a + math.pi) % (2.0 * math.pi) - math.pi
 
 

@@ -17,7 +17,7 @@ from typing import Any, Mapping
 
 import numpy as np
 
-from tiltwing_common.load_factor import G_MPS2
+from tiltwing_common.frames import G_MPS2
 from tiltwing_common.params import Param, Schema, find_params_dir, load_params_file
 
 P = Param
@@ -113,7 +113,7 @@ FDM_SCHEMA = Schema("fdm", _VEHICLE_PARAMS + _RUN_PARAMS)
 class Station:
     """One propeller with the wing strip in its slipstream (minimal strip model, sec:config)."""
 
-    index: int          # propeller number - 1 (tiltwing_fdm.layout)
+    index: int          # propeller number - 1 (tiltwing_common.actuator_layout)
     wing: int           # 0 front, 1 rear
     elevon: int         # elevon index 0..3 (front-left, front-right, rear-left, rear-right)
     x_m: float          # pivot x of its wing, body
@@ -140,7 +140,7 @@ class Vehicle:
     def __post_init__(self) -> None:
         p = self.p
         self.mass_kg = p["mass_kg"]
-        self.g_mps2 = G_MPS2          # the one g of the project (tiltwing_common.load_factor)
+        self.g_mps2 = G_MPS2          # the one g of the project (tiltwing_common.frames)
         jxz = p["inertia.jxz_kgm2"]
         self.inertia_kgm2 = np.array([[p["inertia.jxx_kgm2"], 0.0, -jxz],
                                       [0.0, p["inertia.jyy_kgm2"], 0.0],
