@@ -72,7 +72,7 @@ angles = st.tuples(st.floats(-math.pi, math.pi), st.floats(-1.5, 1.5), st.floats
 @given(angles)
 def test_orientation_equals_the_fdm_rotation_matrix(euler):
     """Independent route: the fdm's R_NB (rigid_body) sandwiched between the axis permutations."""
-    from tiltwing_fdm.rigid_body import rotation_nb_matrix
+    from tiltwing_common.frames import rotation_nb_matrix
 
     enu_from_ned = np.array([[0, 1, 0], [1, 0, 0], [0, 0, -1.0]])
     want = enu_from_ned @ rotation_nb_matrix(np.array(euler)) @ np.diag([1.0, -1.0, -1.0])

@@ -7,8 +7,8 @@ MS = 1_000_000
 def test_each_message_gets_the_clock_sent_before_it_whatever_the_arrival_order():
     log = SimTimeLog(hold_s=1.0)
     # the graph: clock k sent at 10k ms (sim k*10 ms), then state k at 10k+1 ms and the command at 10k+5
-    assert log.on_message(1 * MS, "before any clock", 0.0) == []
-    assert log.on_clock(10 * MS, 100 * MS) == [] and log.dropped == 1     # sent before the first /clock
+    assert log.on_message(1 * MS, "before any clock", 0.0) == []         # latched at start-up: kept
+    assert log.on_clock(10 * MS, 100 * MS) == [("before any clock", 100 * MS)]   # at the first /clock's time
     # the recorder lags: it takes state 1 and command 1 only after it has clock 2 ...
     assert log.on_message(11 * MS, "state1", 0.0) == []                  # no later clock yet: pending
     assert log.on_clock(20 * MS, 110 * MS) == [("state1", 100 * MS)]
@@ -32,3 +32,8 @@ def test_a_clock_running_backwards_in_send_time_is_ignored():
     log.on_clock(100, 1000)
     assert log.on_clock(50, 9999) == []
     assert log.on_message(120, "m", 0.0) == [] and log.flush() == [("m", 1000)]
+
+
+def test_a_run_without_any_clock_records_nothing_and_counts_it():
+    log = SimTimeLog()
+    assert log.on_message(5, "a", 0.0) == [] and log.flush() == [] and log.dropped == 1

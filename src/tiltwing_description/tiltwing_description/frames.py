@@ -19,19 +19,16 @@ import math
 
 import numpy as np
 
-from tiltwing_common.load_factor import G_MPS2
+from tiltwing_common.frames import ENU_FROM_NED, FLU_FROM_FRD, G_MPS2
 
 MAP_FRAME, ODOM_FRAME, BASE_FRAME = "map", "odom", "base_link"
 MAP_NED_FRAME, BASE_FRD_FRAME = "map_ned", "base_link_frd"
 
-# ENU from NED (and NED from ENU: the matrix is its own inverse): x_e = y_n, y_e = x_n, z_e = -z_n
-ENU_FROM_NED = np.array([[0.0, 1.0, 0.0], [1.0, 0.0, 0.0], [0.0, 0.0, -1.0]])
-# FRD from FLU (and FLU from FRD): y and z flip
-FRD_FROM_FLU = np.diag([1.0, -1.0, -1.0])
+# ENU_FROM_NED and FLU_FROM_FRD (each its own inverse) are tiltwing_common.frames'
 _S = math.sqrt(0.5)
 # orientation of map_ned in map: a half turn about the axis (1, 1, 0)/sqrt 2, R = ENU_FROM_NED
 Q_MAP_NED = (_S, _S, 0.0, 0.0)
-# orientation of base_link_frd in base_link: a half turn about x, R = FRD_FROM_FLU
+# orientation of base_link_frd in base_link: a half turn about x, R = FLU_FROM_FRD
 Q_BASE_FRD = (1.0, 0.0, 0.0, 0.0)
 
 
@@ -89,7 +86,7 @@ def orientation_enu_flu(euler_rad) -> tuple[float, float, float, float]:
 
 def vector_flu(v_b) -> np.ndarray:
     """A body-frame vector (B, FRD) in base_link (FLU): y and z change sign."""
-    return FRD_FROM_FLU @ np.asarray(v_b, dtype=float)
+    return FLU_FROM_FRD @ np.asarray(v_b, dtype=float)
 
 
 def specific_force_flu_mps2(n_b) -> np.ndarray:

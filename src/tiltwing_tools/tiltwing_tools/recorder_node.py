@@ -211,8 +211,8 @@ class RecorderNode(Node):
                 self._write_resolved(self.sim_log.flush())
                 if self.sim_log.dropped:
                     n = self.sim_log.dropped
-                    print(f"recorder: {n} message{'s' if n != 1 else ''} sent before the first /clock "
-                          "not recorded (use_sim_time)", flush=True)
+                    print(f"recorder: {n} message{'s' if n != 1 else ''} not recorded: no /clock arrived "
+                          "(use_sim_time)", flush=True)
             self.writer.close()
             print(f"recorder: wrote bag {self.writer.metadata_dir}: {self.writer.message_count} messages on "
                   f"{len(self.writer.topics)} topics", flush=True)
@@ -243,7 +243,7 @@ def build_parser(parser: argparse.ArgumentParser | None = None) -> argparse.Argu
     p.add_argument("-s", "--storage", choices=["mcap"], help="storage plugin (only mcap)")
     p.add_argument("--use-sim-time", action="store_true",
                    help="log times from /clock (simulation time) instead of the receive time; "
-                   "messages sent before the first /clock are not recorded")
+                   "messages sent before the first /clock (latched ones) are logged at its time")
     p.add_argument("--compression", choices=["zstd", "lz4", "none"], help="chunk compression (default zstd)")
     p.add_argument("--params-files", nargs="+", default=[], metavar="FILE",
                    help="parameter files of the run, stored in the bag as metadata")

@@ -13,7 +13,9 @@ equals its header stamp.
 A message is resolved once a /clock sent after it has arrived (the /clock topic has one
 publisher and arrives in order, so no earlier /clock can still come), or after ``hold_s`` of
 wall time with the last /clock known (the end of a run, a stalled graph). A message sent before
-the first /clock is not recorded (rosbag2 writes nothing before its first /clock either); the
+the first /clock is logged at the first /clock's time: the latched topics (/tf_static,
+robot_description, transient local) are sent once at start-up, before time starts, and a bag
+without them shows no robot. A message of a run that never sent a /clock is not recorded; the
 count is kept in ``dropped``.
 """
 from __future__ import annotations
@@ -74,12 +76,12 @@ class SimTimeLog:
         return self._resolve(lambda s: True)
 
     def _lookup(self, source_ns: int) -> int | None:
-        """Simulation time of the last /clock sent at or before ``source_ns``; None before the
-        first (a message older than the kept history gets the oldest kept time)."""
+        """Simulation time of the last /clock sent at or before ``source_ns``; the first /clock's
+        (the oldest kept) for a message sent before it; None while there is no /clock at all."""
+        if not self._sim:
+            return None
         i = bisect.bisect_right(self._src, source_ns) - 1
-        if i < 0:
-            return self._sim[0] if self._pruned else None
-        return self._sim[i]
+        return self._sim[max(i, 0)]
 
     def _resolve(self, known, older_than: float | None = None) -> list[tuple[Any, int]]:
         out, keep = [], []
