@@ -22,8 +22,9 @@ import quadprog
 
 from tiltwing_fcs import allocation
 from tiltwing_fcs.controller import Controller
+from tiltwing_fcs.onboard_model import OnboardModel
 from tiltwing_fcs.interfaces import FilterOutput
-from tiltwing_fcs.runner import run_closed_loop
+from tiltwing_tools.sim_chain import run_closed_loop
 from tiltwing_fdm.trim import trim_hover
 from tiltwing_fdm.vehicle import load_vehicle
 
@@ -44,7 +45,7 @@ def commander(t, y):
 
 def record(seconds: float):
     veh = load_vehicle()
-    ctl = Controller(veh, {}, 0.01)
+    ctl = Controller(OnboardModel.from_file(), {}, 0.01)
     problems = []
     solve = ctl.alloc.solve
 

@@ -23,7 +23,8 @@ from bench_allocation import commander  # noqa: E402
 
 import tiltwing_fcs.controller as controller_mod  # noqa: E402
 from tiltwing_fcs.controller import Controller  # noqa: E402
-from tiltwing_fcs.runner import run_closed_loop  # noqa: E402
+from tiltwing_fcs.onboard_model import OnboardModel  # noqa: E402
+from tiltwing_tools.sim_chain import run_closed_loop  # noqa: E402
 from tiltwing_fdm.model import TiltwingModel  # noqa: E402
 from tiltwing_fdm.trim import trim_hover  # noqa: E402
 from tiltwing_fdm.vehicle import load_vehicle  # noqa: E402
@@ -46,7 +47,7 @@ def main(argv=None) -> int:
     reset = dict(r_n_m=x[:3], euler_rad=x[3:6], v_b_mps=x[6:9], u=tr.u)
 
     # per-step timing of controller and fdm, with the controller's parts
-    model, ctl = TiltwingModel(veh, dt), Controller(veh, {}, dt)
+    model, ctl = TiltwingModel(veh, dt), Controller(OnboardModel.from_file(), {}, dt)
     parts = {"effectiveness": [], "allocation": []}
     eff = controller_mod.pseudo_control_effectiveness
 

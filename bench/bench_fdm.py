@@ -97,7 +97,7 @@ def main(argv=None) -> int:
         print(f"{hz:>4}Hz {case:<14} {us:17.1f} {us_out:12.1f} {dt_us / us:7.0f} {jsb:16.1f} "
               f"{dt_us / jsb:11.0f} {us / jsb:21.1f}")
     # pieces the controller calls
-    from tiltwing_fdm.effectiveness import pseudo_control_effectiveness
+    from tiltwing_model.effectiveness import pseudo_control_effectiveness
     from tiltwing_fdm.model import forces_moments
 
     _, v, tr = tiltwing_runner(0.01, "cruise")
@@ -116,7 +116,7 @@ def main(argv=None) -> int:
 def compiled_vs_python(n: int, rep: int) -> None:
     """The same calls compiled and as plain Python (kernels.pure_python), interleaved, 100 Hz."""
     from tiltwing_fdm import kernels
-    from tiltwing_fdm.effectiveness import pseudo_control_effectiveness
+    from tiltwing_model.effectiveness import pseudo_control_effectiveness
     from tiltwing_fdm.model import forces_moments
 
     n_py = max(50, n // 20)                      # plain Python is slow: fewer calls per run

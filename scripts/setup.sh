@@ -6,7 +6,7 @@
 #   2. The wheels' CMake exports made buildable on this machine (their include paths point at the
 #      machine that built them; rewritten inside the venv, nothing outside it is touched).
 #   3. colcon build --symlink-install of the workspace.
-#   4. The flight dynamics' numba kernels compiled into their cache (so the first test or node
+#   4. The model's and flight dynamics' numba kernels compiled into their cache (so the first test or node
 #      does not pay the compile, tens of seconds).
 #
 # Each step is skipped when its inputs have not changed since it last succeeded, so a second run
@@ -113,16 +113,18 @@ if [[ "$(cat "$STAMPS/colcon" 2>/dev/null)" != "$want" || ! -f "$ROOT/install/se
 fi
 
 # ---------------------------------------------------------------- 4. compile the numba kernels
-# tiltwing_fdm.kernels and tiltwing_fcs.allocation_kernels cache their compiled code in the
-# __pycache__ next to them; compiled again when a kernel file or the installed packages changed,
-# or a cache is gone.
+# tiltwing_model.kernels (the loads), tiltwing_fdm.kernels (the plant's step) and
+# tiltwing_fcs.allocation_kernels cache their compiled code in the __pycache__ next to them;
+# compiled again when a kernel file or the installed packages changed, or a cache is gone.
+mdir="$ROOT/src/tiltwing_model/tiltwing_model"
 kdir="$ROOT/src/tiltwing_fdm/tiltwing_fdm"
 adir="$ROOT/src/tiltwing_fcs/tiltwing_fcs"
-want=$(hash_of "$kdir/kernels.py" "$adir/allocation_kernels.py")-$(cat "$STAMPS/pip")
-if [[ "$(cat "$STAMPS/numba" 2>/dev/null)" != "$want" ]] || ! compgen -G "$kdir/__pycache__/kernels.*.nbi" >/dev/null \
+want=$(hash_of "$mdir/kernels.py" "$kdir/kernels.py" "$adir/allocation_kernels.py")-$(cat "$STAMPS/pip")
+if [[ "$(cat "$STAMPS/numba" 2>/dev/null)" != "$want" ]] || ! compgen -G "$mdir/__pycache__/kernels.*.nbi" >/dev/null \
+        || ! compgen -G "$kdir/__pycache__/kernels.*.nbi" >/dev/null \
         || ! compgen -G "$adir/__pycache__/allocation_kernels.*.nbi" >/dev/null; then
-    say "compiling the flight-dynamics and allocation kernels (numba, first run: about 10-30 s)"
-    ( cd "$ROOT" && PYTHONPATH="$ROOT/src/tiltwing_fdm:$ROOT/src/tiltwing_fcs${PYTHONPATH:+:$PYTHONPATH}" \
+    say "compiling the model, flight-dynamics and allocation kernels (numba, first run: about 10-30 s)"
+    ( cd "$ROOT" && PYTHONPATH="$ROOT/src/tiltwing_common:$ROOT/src/tiltwing_model:$ROOT/src/tiltwing_fdm:$ROOT/src/tiltwing_fcs${PYTHONPATH:+:$PYTHONPATH}" \
         "$VENV/bin/python" -c "import tiltwing_fdm.kernels as k; k.warm_up()
 import tiltwing_fcs.allocation_kernels as a; a.warm_up()" ) \
         || die "compiling the numba kernels failed (see the messages above)" \

@@ -3,7 +3,7 @@
 <package format="3">
   <name>tiltwing_fcs</name>
   <version>0.1.0</version>
-  <description>Flight control of the tandem tilt-wing: pilot command filters, reference models, hybrid NDI, OSQP control allocation; the command_filter and controller nodes and the in-process runner.</description>
+  <description>Flight control of the tandem tilt-wing: pilot command filters, reference models, hybrid NDI, OSQP control allocation, the onboard model; the command_filter and controller nodes.</description>
   <maintainer email="maintainers@tiltwing.dev">tiltwing maintainers</maintainer>
   <license>Apache-2.0</license>
 
@@ -12,6 +12,7 @@
   <exec_depend>python3-osqp</exec_depend>
   <exec_depend>tiltwing_msgs</exec_depend>
   <exec_depend>tiltwing_common</exec_depend>
+  <exec_depend>tiltwing_model</exec_depend>
   <exec_depend>tiltwing_fdm</exec_depend>
   <exec_depend>std_msgs</exec_depend>
   <exec_depend>geometry_msgs</exec_depend>

@@ -15,7 +15,7 @@ setup(
     zip_safe=True,
     maintainer="tiltwing maintainers",
     maintainer_email="maintainers@tiltwing.dev",
-    description="Flight control of the tandem tilt-wing: pilot command filters, reference models, hybrid NDI, OSQP control allocation; the command_filter and controller nodes and the in-process runner.",
+    description="Flight control of the tandem tilt-wing: pilot command filters, reference models, hybrid NDI, OSQP control allocation, the onboard model; the command_filter and controller nodes.",
     license="Apache-2.0",
     entry_points={
         "console_scripts": [

@@ -3,7 +3,7 @@
 <package format="3">
   <name>tiltwing_fdm</name>
   <version>0.1.0</version>
-  <description>Flight dynamics of the tandem tilt-wing eVTOL: 6-DoF rigid body, strip aerodynamics, propellers, tilt wings, elevons, air brake, actuators, ground contact, trim; and the fdm node.</description>
+  <description>Flight dynamics (the plant) of the tandem tilt-wing eVTOL: 6-DoF rigid body and RK4 over the loads of tiltwing_model, actuator dynamics, ground contact, trim; and the fdm node.</description>
   <maintainer email="maintainers@tiltwing.dev">tiltwing maintainers</maintainer>
   <license>Apache-2.0</license>
 
@@ -11,6 +11,7 @@
   <exec_depend>python3-numpy</exec_depend>
   <exec_depend>tiltwing_msgs</exec_depend>
   <exec_depend>tiltwing_common</exec_depend>
+  <exec_depend>tiltwing_model</exec_depend>
   <exec_depend>std_msgs</exec_depend>
   <exec_depend>geometry_msgs</exec_depend>
   <exec_depend>nav_msgs</exec_depend>

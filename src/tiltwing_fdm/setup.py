@@ -15,7 +15,7 @@ setup(
     zip_safe=True,
     maintainer="tiltwing maintainers",
     maintainer_email="maintainers@tiltwing.dev",
-    description="Flight dynamics of the tandem tilt-wing eVTOL: 6-DoF rigid body, strip aerodynamics, propellers, tilt wings, elevons, air brake, actuators, ground contact, trim; and the fdm node.",
+    description="Flight dynamics (the plant) of the tandem tilt-wing eVTOL: 6-DoF rigid body and RK4 over the loads of tiltwing_model, actuator dynamics, ground contact, trim; and the fdm node.",
     license="Apache-2.0",
     entry_points={
         "console_scripts": [

@@ -26,19 +26,20 @@ import pytest
 
 ROOT = Path(__file__).resolve().parents[2]
 SRC = ROOT / "src"
-PACKAGES = ("tiltwing_common", "tiltwing_fdm", "tiltwing_fcs", "force_feedback", "pilot_interface",
-            "tiltwing_tools")
+PACKAGES = ("tiltwing_common", "tiltwing_model", "tiltwing_fdm", "tiltwing_fcs", "force_feedback",
+            "pilot_interface", "tiltwing_tools")
 MSGS = "tiltwing_msgs"
 
 # package -> workspace packages it may import (docs/architecture.md, "Allowed edges")
 ALLOWED = {
     "tiltwing_common": {MSGS},
-    "tiltwing_fdm": {MSGS, "tiltwing_common"},
-    "tiltwing_fcs": {MSGS, "tiltwing_common"},
+    "tiltwing_model": {"tiltwing_common"},
+    "tiltwing_fdm": {MSGS, "tiltwing_common", "tiltwing_model"},
+    "tiltwing_fcs": {MSGS, "tiltwing_common", "tiltwing_model"},
     "force_feedback": {MSGS, "tiltwing_common"},
     "pilot_interface": {MSGS, "tiltwing_common", "force_feedback"},
-    "tiltwing_tools": {MSGS, "tiltwing_common", "tiltwing_fdm", "tiltwing_fcs", "force_feedback",
-                       "pilot_interface"},
+    "tiltwing_tools": {MSGS, "tiltwing_common", "tiltwing_model", "tiltwing_fdm", "tiltwing_fcs",
+                       "force_feedback", "pilot_interface"},
 }
 
 # (importing module pattern, imported module) allowed for now (docs/architecture.md,
@@ -51,14 +52,6 @@ TRANSITIONAL = {
     ("tiltwing_fcs.*_node", "tiltwing_fdm.convert"),
     ("force_feedback.*_node", "tiltwing_fdm.convert"),
     ("pilot_interface.*_node", "tiltwing_fdm.convert"),
-    # the controller's onboard model is the fdm's own model: to be removed when the controller
-    # owns its onboard model
-    ("tiltwing_fcs.controller", "tiltwing_fdm.effectiveness"),
-    ("tiltwing_fcs.controller", "tiltwing_fdm.limits"),
-    ("tiltwing_fcs.controller_node", "tiltwing_fdm.vehicle"),
-    # the in-process closed loop with the plant: belongs with the tools
-    ("tiltwing_fcs.runner", "tiltwing_fdm.model"),
-    ("tiltwing_fcs.runner", "tiltwing_fdm.vehicle"),
 }
 
 # ROS client libraries a core may not import (message packages are fine: classes only)
@@ -88,7 +81,7 @@ ROS_PACKAGES_FALLBACK = {"rclpy", "rcl_interfaces", "std_msgs", "nav_msgs", "geo
 @dataclass(frozen=True)
 class Import:
     module: str      # importing module, e.g. tiltwing_fcs.controller
-    target: str      # imported module, e.g. tiltwing_fdm.limits
+    target: str      # imported module, e.g. tiltwing_model.limits
     where: str       # file:line
 
     @property
@@ -250,14 +243,17 @@ def _synthetic(module: str, source: str) -> list[Import]:
 
 
 def test_self_check_a_forbidden_edge_fails():
-    bad = _synthetic("tiltwing_fdm.aero", "def f():\n    from tiltwing_fcs.controller import Controller\n")
+    bad = _synthetic("tiltwing_fdm.model", "def f():\n    from tiltwing_fcs.controller import Controller\n")
     assert len(graph_violations(bad)) == 1
     # a new controller-to-fdm module edge is not covered by the transitional list
     new = _synthetic("tiltwing_fcs.controller", "from tiltwing_fdm import kernels\n")
     assert [i.target for i in new] == ["tiltwing_fdm.kernels"]
     assert len(graph_violations(new)) == 1
-    ok = _synthetic("tiltwing_fcs.controller", "from tiltwing_fdm.limits import actuator_limits\n")
+    ok = _synthetic("tiltwing_fcs.controller", "from tiltwing_fdm.layout import N_U\n")
     assert graph_violations(ok) == []
+    # the model library sits below the plant: it may not import it
+    up = _synthetic("tiltwing_model.forces", "from tiltwing_fdm.model import TiltwingModel\n")
+    assert len(graph_violations(up)) == 1
 
 
 def test_self_check_rclpy_in_a_core_fails():

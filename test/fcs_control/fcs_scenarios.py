@@ -6,7 +6,7 @@ import numpy as np
 from tiltwing_fcs.controller import CONTROLLER_SCHEMA
 from tiltwing_fcs.interfaces import FilterOutput
 from tiltwing_fcs.reference_model import LimitedSecondOrder
-from tiltwing_fcs.runner import run_closed_loop
+from tiltwing_tools.sim_chain import run_closed_loop
 from tiltwing_fdm.trim import trim_cruise, trim_hover
 
 _TRIMS = {}

@@ -124,12 +124,13 @@ def test_pitch_support_reduces_velocity_error_at_tilt_limit(vehicle):
 
 def test_non_finite_command_is_rejected_without_touching_the_controller(vehicle):
     from tiltwing_fcs.controller import Controller
+    from tiltwing_fcs.onboard_model import OnboardModel
     from tiltwing_fdm.model import TiltwingModel
 
     model = TiltwingModel(vehicle, 0.01)
     model.reset(**trim_state(vehicle, 20.0))
     y = model.outputs()
-    a, b = Controller(vehicle, {}, 0.01), Controller(vehicle, {}, 0.01)
+    a, b = Controller(OnboardModel(vehicle), {}, 0.01), Controller(OnboardModel(vehicle), {}, 0.01)
     a.reset(y)
     b.reset(y)
     good = FilterOutput(v_c_d_mps=np.array([21.0, 0.0, 0.0]))

@@ -1,7 +1,7 @@
 """Two processes over DDS: the controller node and the fdm node in lockstep; the test process is
 the command filter (one FcsCommand per state, stamped like the state). The aircraft holds hover
 while it turns to a commanded heading, and the DDS graph flies the same trajectory as the
-in-process runner (tiltwing_fcs.runner) given the same commands."""
+in-process runner (tiltwing_tools.sim_chain) given the same commands."""
 import numpy as np
 import pytest
 
@@ -21,14 +21,14 @@ def test_controller_and_fdm_nodes_hold_commanded_hover(ros_proc, ros_node, param
     from tiltwing_msgs.msg import ActuatorCommand, AircraftState, ControllerStatus, FcsCommand
 
     from tiltwing_fcs.command_filter.convert import filter_output_to_msg
-    from tiltwing_fcs.runner import run_closed_loop
+    from tiltwing_tools.sim_chain import run_closed_loop
     from tiltwing_fdm.convert import state_msg_to_outputs
     from tiltwing_fdm.trim import trim_hover
     from tiltwing_fdm.vehicle import load_vehicle
 
     # controller first, with a long command wait, so that state 0 already gets its own command
     ctl = ros_proc("tiltwing_fcs", "controller", "-p", "command_wait_s:=5.0",
-                   params=[params_dir / "controller.yaml"])
+                   params=[params_dir / "controller.yaml", params_dir / "onboard_model.yaml"])
     node = ros_node.node
     pub = node.create_publisher(FcsCommand, "/fcs/command", 10)
     assert ros_node.wait_for_subscribers(pub, 1, timeout_s=30.0), ctl.output()[-2000:]
@@ -85,11 +85,12 @@ def test_controller_and_fdm_nodes_hold_commanded_hover(ros_proc, ros_node, param
     from tiltwing_common.params import load_params_file
     from tiltwing_fcs.allocation import Allocator
     from tiltwing_fcs.controller import CONTROLLER_SCHEMA, Controller
+    from tiltwing_fcs.onboard_model import OnboardModel
 
     ctl_params = load_params_file(params_dir / "controller.yaml", CONTROLLER_SCHEMA)   # as the node
 
     def runner(eps=0.0, cold_every=0):
-        ctl = Controller(vehicle, ctl_params, 0.01)
+        ctl = Controller(OnboardModel.from_file(params_dir / "onboard_model.yaml"), ctl_params, 0.01)   # as the node
         n = [0]
 
         def commander(t, y):

@@ -12,8 +12,9 @@ import numpy as np
 import pytest
 
 from tiltwing_fcs.controller import Controller
+from tiltwing_fcs.onboard_model import OnboardModel
 from tiltwing_fcs.interfaces import FilterOutput
-from tiltwing_fdm.limits import actuator_limits
+from tiltwing_model.limits import actuator_limits
 from tiltwing_fdm.model import TiltwingModel
 from tiltwing_fdm.trim import trim_hover
 from tiltwing_fdm.vehicle import load_vehicle
@@ -46,7 +47,7 @@ def _touchdown_actuators(veh):
 def test_ground_hold_steps_towards_idle_and_hover_tilt(veh):
     u0 = _touchdown_actuators(veh)
     y = _landed(veh, u0)
-    ctl = Controller(veh, {"ground.thrust_down_rate_nps": 400.0}, DT)
+    ctl = Controller(OnboardModel(veh), {"ground.thrust_down_rate_nps": 400.0}, DT)
     ctl.reset(y)
     ctl.int_v = [1.0, -1.0, 2.0]
     ctl.hedge = np.ones(6)
@@ -78,7 +79,7 @@ def test_ground_hold_only_on_the_ground_without_a_commanded_climb(veh, h_dot_com
         m.reset(r_n_m=(0.0, 0.0, -50.0), u=trim_hover(veh).u)
         y = m.outputs()
         assert not y.on_ground
-    ctl = Controller(veh, {"ground.liftoff_hdot_mps": 0.1}, DT)
+    ctl = Controller(OnboardModel(veh), {"ground.liftoff_hdot_mps": 0.1}, DT)
     ctl.reset(y)
     _, st = ctl.step(FilterOutput(t_s=y.t_s, h_dot_com_mps=h_dot_com), y)
     assert ctl.ground_hold == hold

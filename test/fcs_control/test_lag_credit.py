@@ -15,9 +15,10 @@ import pytest
 from fcs_scenarios import trim_state
 
 from tiltwing_fcs.controller import Controller
+from tiltwing_fcs.onboard_model import OnboardModel
 from tiltwing_fcs.interfaces import FilterOutput
 from tiltwing_fdm.actuators import Actuators
-from tiltwing_fdm.effectiveness import pseudo_control_effectiveness
+from tiltwing_model.effectiveness import pseudo_control_effectiveness
 from tiltwing_fdm.model import TiltwingModel
 from tiltwing_fdm.vehicle import load_vehicle
 
@@ -36,7 +37,7 @@ def _pitch_moment_step(vehicle, lag_credit: float) -> tuple[float, float]:
     model = TiltwingModel(vehicle, DT)
     model.reset(omega_b_radps=(0.0, Q0, 0.0), **trim)
     y = model.outputs()
-    ctl = Controller(vehicle, {"alloc.lag_credit": lag_credit}, DT)
+    ctl = Controller(OnboardModel(vehicle), {"alloc.lag_credit": lag_credit}, DT)
     ctl.reset(y)
     u_cmd, status = ctl.step(FilterOutput(t_s=0.0, v_c_d_mps=np.zeros(3), euler_d_rad=np.asarray(y.euler_rad)), y)
     x12 = np.concatenate([y.r_n_m, y.euler_rad, y.v_b_mps, y.omega_b_radps])

@@ -1,4 +1,4 @@
-"""Closed loop, in process (tiltwing_fcs.runner): stick -> CommandFilter -> Controller -> model.
+"""Closed loop, in process (tiltwing_tools.sim_chain): stick -> CommandFilter -> Controller -> model.
 Requirement 2 of sec:req: releasing the stick in hover converges to stationary hover, in
 transition and cruise keeps speed, altitude and wings-level heading; a full-forward stick from
 hover passes through transition into cruise with no jump in any command."""
@@ -9,7 +9,7 @@ import pytest
 
 from tiltwing_common.phases import CRUISE, HOVER, TRANSITION
 from tiltwing_fcs.command_filter import COMMAND_FILTER_SCHEMA, CommandFilter
-from tiltwing_fcs.runner import run_closed_loop
+from tiltwing_tools.sim_chain import run_closed_loop
 from tiltwing_fdm.trim import trim_cruise, trim_hover
 from tiltwing_fdm.vehicle import load_vehicle
 

@@ -4,10 +4,11 @@ import math
 import numpy as np
 import pytest
 
-from tiltwing_fdm.aero import AeroCoeffs, coefficients, strip_force_w
-from tiltwing_fdm.atmosphere import density, isa
+from reference_models import coefficients, strip_force_w
+from tiltwing_model.aero import AeroCoeffs
+from reference_models import density, isa
 from tiltwing_fdm.model import force_model, forces_moments
-from tiltwing_fdm.propulsion import induced_velocity
+from reference_models import induced_velocity
 from tiltwing_fdm.vehicle import load_vehicle
 
 
@@ -51,7 +52,7 @@ def test_station_uses_momentum_slipstream_over_its_strip(veh):
     """The fused station code equals thrust line + reaction torque + strip_force_w with the
     slipstream k w_i of induced_velocity, composed here by hand for a hover-like station."""
     fm = force_model(veh)
-    p = veh.p
+    p = veh.values
     thrust, tilt, de = 900.0, math.radians(80.0), 0.05
     u, w = 3.0, -1.0                                  # body velocity, no rotation
     rho = density(100.0)
@@ -79,18 +80,18 @@ def _lift_coefficient(veh, alpha, v=50.0, **kw):
     u = np.zeros(15)
     f, _ = forces_moments(x, u, veh)
     lift = f[0] * math.sin(alpha) - f[2] * math.cos(alpha)
-    return lift / (0.5 * density(500.0) * v * v * 2 * veh.p["wing.span_m"] * veh.p["wing.chord_m"])
+    return lift / (0.5 * density(500.0) * v * v * 2 * veh.values["wing.span_m"] * veh.values["wing.chord_m"])
 
 
 def test_clean_lift_slope_near_thin_airfoil_value_for_aspect_ratio(veh):
     """dC_L/d alpha of the wings in clean flow vs 2 pi AR / (AR + 2) (thin airfoil + lifting line)."""
-    ar = veh.p["wing.span_m"] / veh.p["wing.chord_m"]
+    ar = veh.values["wing.span_m"] / veh.values["wing.chord_m"]
     h = math.radians(0.5)
     a = math.radians(3.0)
     slope = (_lift_coefficient(veh, a + h) - _lift_coefficient(veh, a - h)) / (2 * h)
     assert slope == pytest.approx(2 * math.pi * ar / (ar + 2), rel=0.05)
     # and zero lift near the section's zero-lift angle
-    assert abs(_lift_coefficient(veh, veh.p["aero.alpha0_rad"])) < 0.01
+    assert abs(_lift_coefficient(veh, veh.values["aero.alpha0_rad"])) < 0.01
 
 
 def test_coefficients_stall_then_flat_plate(veh):
@@ -98,9 +99,9 @@ def test_coefficients_stall_then_flat_plate(veh):
     cl_max = max(coefficients(math.radians(a), 0.0, c)[0] for a in np.arange(0, 30, 0.25))
     assert 1.2 < cl_max < 1.8
     cl90, cd90, _ = coefficients(math.pi / 2, 0.0, c)
-    assert abs(cl90) < 1e-9 and cd90 == pytest.approx(veh.p["aero.cd0"] + veh.p["aero.cd90"])
+    assert abs(cl90) < 1e-9 and cd90 == pytest.approx(veh.values["aero.cd0"] + veh.values["aero.cd90"])
     cl45 = coefficients(math.pi / 4, 0.0, c)[0]
-    assert cl45 == pytest.approx(veh.p["aero.cd90"] / 2, rel=1e-6)
+    assert cl45 == pytest.approx(veh.values["aero.cd90"] / 2, rel=1e-6)
 
 
 def _sweep(veh, step_deg):
@@ -114,8 +115,8 @@ def _sweep(veh, step_deg):
         u, w = 30.0 * math.cos(ar), 30.0 * math.sin(ar)
         f = fm.strip_loads(sp, u, 0.0, w, 0.0, 0.0, 0.0, 1.2)
         out.append((f[0], f[1], f[3]))
-        ref.append(strip_force_w(u, w, 0.0, veh.p["prop.immersed_fraction"], 0.1, 1.2,
-                                 veh.strip_area_m2, veh.p["wing.chord_m"], fm.coeffs)[:3])
+        ref.append(strip_force_w(u, w, 0.0, veh.values["prop.immersed_fraction"], 0.1, 1.2,
+                                 veh.strip_area_m2, veh.values["wing.chord_m"], fm.coeffs)[:3])
     return np.array(out), np.array(ref)
 
 
@@ -141,7 +142,7 @@ def test_airbrake_is_pure_drag_q_s_cw_sin(veh):
     f0, m0 = forces_moments(x, u0, veh)
     f1, m1 = forces_moments(x, u1, veh)
     q = 0.5 * density(300.0) * 40.0 ** 2
-    expected = q * veh.p["airbrake.area_m2"] * veh.p["airbrake.cw"] * math.sin(u1[14])
+    expected = q * veh.values["airbrake.area_m2"] * veh.values["airbrake.cw"] * math.sin(u1[14])
     assert f1[0] - f0[0] == pytest.approx(-expected, rel=1e-9)
     assert abs(f1[2] - f0[2]) < 1e-9 and np.allclose(m1, m0)
 
@@ -154,12 +155,12 @@ def test_reaction_torques_cancel_and_differential_thrust_yaws_in_hover(veh):
     u[:8] = 900.0
     _, m = forces_moments(x, u, veh)
     assert abs(m[2]) < 1e-6 and abs(m[0]) < 1e-6
-    spin = np.array(veh.p["prop.spin"], dtype=float)
+    spin = np.array(veh.values["prop.spin"], dtype=float)
     u2 = u.copy()
     u2[:8] += 50.0 * spin           # more thrust on the + spinning props, same total
     f2, m2 = forces_moments(x, u2, veh)
     # reaction torque -spin k T along the thrust axis (up = -z): yaw moment + k * 50 * 8
-    assert m2[2] == pytest.approx(veh.p["prop.torque_per_thrust_m"] * 50.0 * 8, rel=1e-6)
+    assert m2[2] == pytest.approx(veh.values["prop.torque_per_thrust_m"] * 50.0 * 8, rel=1e-6)
     # roll cancels exactly; pitch changes only by the strips' nonlinearity in T (second order)
     assert abs(m2[0] - m[0]) < 1e-6 and abs(m2[1] - m[1]) < 1.0
 
@@ -167,7 +168,7 @@ def test_reaction_torques_cancel_and_differential_thrust_yaws_in_hover(veh):
 def test_loads_finite_and_bounded_over_random_states_and_inputs(veh):
     """Anywhere in and beyond the envelope (any attitude, -30..100 m/s, rates, on or below the
     ground, actuators anywhere in their limits) the loads stay finite and of physical size."""
-    from tiltwing_fdm.limits import actuator_limits
+    from tiltwing_model.limits import actuator_limits
 
     rng = np.random.default_rng(3)
     lo, hi, _ = actuator_limits(veh)

@@ -5,7 +5,7 @@ import numpy as np
 import pytest
 from scipy.spatial.transform import Rotation
 
-from tiltwing_fdm.effectiveness import pseudo_control_effectiveness
+from tiltwing_model.effectiveness import pseudo_control_effectiveness
 from tiltwing_fdm.fdm_core import FdmCore
 from tiltwing_fdm.model import forces_moments, ground_rest_height
 from tiltwing_fdm.trim import trim_cruise, trim_hover
@@ -166,7 +166,7 @@ def test_effectiveness_signs_in_hover_match_the_configuration(veh):
     right = [i for i in range(8) if veh.stations[i].y_m > 0]
     assert np.all(B[2, left] > 0) and np.all(B[2, right] < 0)
     assert np.all(B[3, 0:4] > 0) and np.all(B[3, 4:8] < 0)
-    spin = np.array(veh.p["prop.spin"])
+    spin = np.array(veh.values["prop.spin"])
     assert np.all(B[4, :8][spin > 0] > 0) and np.all(B[4, :8][spin < 0] < 0)
     assert np.all(B[1, :8] < -0.9)
     assert np.all(B[0, 8:10] < 0)

@@ -1,4 +1,5 @@
-"""Compiled flight-dynamics kernels (tiltwing_fdm.kernels) against their plain Python (.py_func).
+"""Compiled kernels of the model (tiltwing_model.kernels) and the plant (tiltwing_fdm.kernels)
+against their plain Python (.py_func) and the pure-Python reference statements.
 
 The compiled code must give the same numbers as the same code run by the interpreter (1e-12
 relative, 1e-12 absolute below magnitude 1) on random states and actuators from hover to cruise
@@ -7,8 +8,10 @@ outputs. Each comparison is of one evaluation from the same inputs: the two diff
 rounding (the compiler may fuse multiply-adds, and does so differently on another CPU), a few
 units in the last place of float64 (about 1e-16 relative) per operation, so 1e-12 leaves three
 orders of magnitude for the operations of one step. Trajectories are not compared: over stiff
-gear contact a last-bit difference grows from step to step, which says nothing about the kernels. Also: the kernels' copies of atmosphere.py / rigid_body.py agree with the originals, and
-warm_up covers every argument type the Python wrappers pass (no compile later, mid-flight).
+gear contact a last-bit difference grows from step to step, which says nothing about the kernels.
+Also: the kernels' ISA and R_NB agree with the reference statements (test/support/
+reference_models.py), the kernels' actuator indices are the layout's, and warm_up covers every
+argument type the Python wrappers pass (no compile later, mid-flight).
 """
 import math
 
@@ -16,11 +19,14 @@ import numpy as np
 import pytest
 
 from tiltwing_fdm import kernels as K
-from tiltwing_fdm.atmosphere import calibrated_airspeed, density
-from tiltwing_fdm.effectiveness import pseudo_control_effectiveness
-from tiltwing_fdm.limits import actuator_limits
-from tiltwing_fdm.model import TiltwingModel, force_model, forces_moments, ground_rest_height, v_control_frame
-from tiltwing_fdm.rigid_body import rotation_nb
+from tiltwing_fdm import layout
+from tiltwing_model import kernels as MK
+from reference_models import calibrated_airspeed, density
+from tiltwing_model.effectiveness import pseudo_control_effectiveness
+from tiltwing_model.limits import actuator_limits
+from tiltwing_fdm.model import TiltwingModel, forces_moments, ground_rest_height, v_control_frame
+from tiltwing_model.forces import force_model
+from reference_models import rotation_nb
 from tiltwing_fdm.trim import trim_cruise, trim_hover
 from tiltwing_fdm.vehicle import load_vehicle
 
@@ -119,6 +125,7 @@ def test_model_steps_and_outputs_equal_plain_python(veh, aligned):
             oa = ma.outputs()
             with K.pure_python():
                 assert not hasattr(K.model_step, "py_func")      # the interpreter runs it
+                assert not hasattr(MK.loads, "py_func")          # and the model's kernels too
                 mb.step(cmd)
                 ob = mb.outputs()
             phases.add((oa.on_ground, oa.phase))
@@ -136,17 +143,17 @@ def test_model_steps_and_outputs_equal_plain_python(veh, aligned):
 
 def test_kernel_copies_equal_the_reference_modules(veh):
     """kernels.density, calibrated_airspeed, rotation_nb and the v^C of outputs_vector against
-    atmosphere.py, rigid_body.py and model.v_control_frame (the reference statements)."""
+    the reference statements (reference_models, model.v_control_frame)."""
     prm = force_model(veh).prm
     for h in (-800.0, 0.0, 123.4, 2000.0, 10999.0, 15000.0):
-        assert K.density(prm, h) == pytest.approx(density(h), rel=1e-14)
+        assert MK.density(prm, h) == pytest.approx(density(h), rel=1e-14)
         for v in (0.0, 10.0, 55.0, 120.0):
-            assert K.calibrated_airspeed(prm, v, h) == pytest.approx(calibrated_airspeed(v, h), rel=1e-14, abs=1e-12)
+            assert MK.calibrated_airspeed(prm, v, h) == pytest.approx(calibrated_airspeed(v, h), rel=1e-14, abs=1e-12)
     rng = np.random.default_rng(2)
     m = TiltwingModel(veh, 0.01)
     for _ in range(20):
         e = rng.uniform(-math.pi, math.pi, 3)
-        _close(K.rotation_nb(*e), rotation_nb(*e))
+        _close(MK.rotation_nb(*e), rotation_nb(*e))
         vb = rng.normal(0, 20, 3)
         m.reset(r_n_m=(0.0, 0.0, -50.0), euler_rad=e * [1, 0.45, 1], v_b_mps=vb)
         _close(m.outputs().v_c_mps, v_control_frame(e * [1, 0.45, 1], vb))
@@ -157,7 +164,8 @@ def test_warm_up_covers_the_argument_types_of_every_wrapper(veh):
     """After warm_up, calling the public API with lists, tuples, ints, float32 and strided arrays
     compiles nothing new (a compile in a running node would stall it for seconds)."""
     K.warm_up()
-    before = {name: len(getattr(K, name).signatures) for name in K._KERNELS}
+    kernels = [getattr(K, n) for n in K._KERNELS] + [getattr(MK, n) for n in MK._KERNELS]
+    before = [len(k.signatures) for k in kernels]
     fm = force_model(veh)
     tr = trim_hover(veh)
     x, u = tr.state(), tr.u
@@ -184,13 +192,23 @@ def test_warm_up_covers_the_argument_types_of_every_wrapper(veh):
     m.step(np.repeat(u, 2)[::2])
     m.outputs()
     m.act.step(list(u))
-    after = {name: len(getattr(K, name).signatures) for name in K._KERNELS}
+    fm.effectiveness(list(x), tuple(u))
+    after = [len(k.signatures) for k in kernels]
     assert after == before
+
+
+def test_kernel_actuator_indices_are_the_layout():
+    """The model's kernels name the actuator vector's entries themselves (a compiled kernel's
+    constants come from its own file); they are the entries of tiltwing_fdm.layout."""
+    assert (MK.U_THRUST, MK.U_TILT_FRONT, MK.U_TILT_REAR, MK.U_ELEVON, MK.U_AIRBRAKE, MK.N_U) == (
+        layout.THRUST.start, layout.TILT.start, layout.TILT.start + 1, layout.ELEVON.start, layout.AIRBRAKE,
+        layout.N_U)
+    assert layout.THRUST.stop == MK.U_TILT_FRONT and layout.ELEVON.stop == MK.U_AIRBRAKE
 
 
 _CACHE_SNIPPET = """
 import numpy as np
-from tiltwing_fdm import kernels as K
+from tiltwing_model import kernels as K
 prm = np.full(K.N_PRM, 0.5)
 prm[K.ISA_T0] = 2.0
 R = K.rotation_nb(0.1, -0.2, 0.3)

@@ -68,7 +68,7 @@ def test_fdm_node_lockstep_timeout_steps_with_last_command(ros_proc, ros_node, p
     from tiltwing_msgs.msg import ActuatorCommand, AircraftState
 
     from tiltwing_fdm.convert import u_to_actuator_msg
-    from tiltwing_fdm.limits import idle_actuators
+    from tiltwing_model.limits import idle_actuators
     from tiltwing_fdm.vehicle import load_vehicle
 
     idle = idle_actuators(load_vehicle(params_dir / "aircraft.yaml"))

@@ -6,7 +6,8 @@ import pytest
 from scipy.spatial.transform import Rotation
 
 from tiltwing_fdm.model import TiltwingModel, v_control_frame
-from tiltwing_fdm.rigid_body import RigidBody, rk4_step, rotation_nb_matrix
+from reference_models import rk4_step
+from tiltwing_fdm.rigid_body import RigidBody, rotation_nb_matrix
 from tiltwing_fdm.vehicle import load_vehicle
 
 J_TEST = np.array([[1400.0, 0.0, -150.0], [0.0, 1100.0, 0.0], [-150.0, 0.0, 2300.0]])

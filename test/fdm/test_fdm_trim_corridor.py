@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from tiltwing_common.phases import PhaseBoundaries
-from tiltwing_fdm.limits import within_limits
+from tiltwing_model.limits import within_limits
 from tiltwing_fdm.model import forces_moments
 from tiltwing_fdm.rigid_body import rotation_nb_matrix
 from tiltwing_fdm.trim import TILT_SLOPE_MAX_RADPMPS, _solve, trim_corridor

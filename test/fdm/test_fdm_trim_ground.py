@@ -4,7 +4,7 @@ import math
 import numpy as np
 import pytest
 
-from tiltwing_fdm.limits import actuator_limits, idle_actuators, within_limits
+from tiltwing_model.limits import actuator_limits, idle_actuators, within_limits
 from tiltwing_fdm.model import TiltwingModel, forces_moments, ground_rest_height
 from tiltwing_fdm.rigid_body import rotation_nb_matrix
 from tiltwing_fdm.trim import trim_cruise, trim_hover
@@ -134,7 +134,7 @@ def test_actuator_dynamics_rate_limit_and_bandwidth(veh):
     for _ in range(5):
         m.step(cmd)
     frac = (m.u_actual[10] - e0) / (cmd[10] - e0)
-    assert frac == pytest.approx(1 - math.exp(-0.05 / veh.p["act.elevon_tau_s"]), rel=1e-9)
+    assert frac == pytest.approx(1 - math.exp(-0.05 / veh.values["act.elevon_tau_s"]), rel=1e-9)
 
 
 def test_aligned_tilt_option_moves_both_wings_to_the_mean(veh):

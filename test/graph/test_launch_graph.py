@@ -159,7 +159,7 @@ def test_graph_and_runner_fly_the_same_stick_input_to_the_same_trajectory(graph_
     from tiltwing_fcs.allocation import Allocator
     from tiltwing_fcs.command_filter import CommandFilter
     from tiltwing_fcs.controller import Controller
-    from tiltwing_fcs.runner import run_closed_loop
+    from tiltwing_tools.sim_chain import run_closed_loop
     from tiltwing_fdm.model import TiltwingModel, ground_rest_height
     from tiltwing_tools.mission_series import series_from_bag, series_from_trajectory
     from tiltwing_tools.sim_chain import ChainParams
@@ -169,7 +169,7 @@ def test_graph_and_runner_fly_the_same_stick_input_to_the_same_trajectory(graph_
     P, dt = ChainParams.from_dir(), 0.01
 
     def runner(eps=0.0, cold_every=0, late_steps=0):
-        cf, ctl = CommandFilter(P.command_filter, dt), Controller(P.vehicle, P.controller, dt)
+        cf, ctl = CommandFilter(P.command_filter, dt), Controller(P.onboard, P.controller, dt)
         n = [0]
 
         def commander(t_s, y):
@@ -230,7 +230,7 @@ def test_graph_and_runner_fly_the_same_script_alike(graph_run_20s):
     cold-started every 7 steps), which the end-to-end flight has on top of the lag."""
     from pilot_interface.mission_script import ScriptedPilot, load_mission
     from tiltwing_fcs.allocation import Allocator
-    from tiltwing_fcs.runner import run_closed_loop
+    from tiltwing_tools.sim_chain import run_closed_loop
     from tiltwing_fdm.model import ground_rest_height
     from tiltwing_tools.mission_series import series_from_bag, series_from_trajectory
     from tiltwing_tools.sim_chain import ChainParams, build_chain

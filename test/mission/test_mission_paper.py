@@ -26,7 +26,7 @@ from tiltwing_fcs.command_filter import CommandFilter
 from tiltwing_fcs.controller import Controller
 from tiltwing_fcs.interfaces import CMD_ACCELERATION, CMD_ANGLE, CMD_RATE, CMD_VELOCITY, FilterOutput
 from tiltwing_fcs.reference_model import coordination_rate
-from tiltwing_fdm.limits import actuator_limits
+from tiltwing_model.limits import actuator_limits
 from tiltwing_fdm.model import TiltwingModel
 from tiltwing_fdm.trim import trim_cruise, trim_hover
 from tiltwing_tools.chain_state import copy_controller
@@ -87,7 +87,7 @@ def test_controller_output_ignores_the_reported_phase(chain_params, case):
     model = TiltwingModel(veh, 0.01)
     model.reset(r_n_m=x[0:3], euler_rad=x[3:6], v_b_mps=x[6:9], omega_b_radps=x[9:12], u=tr.u)
     y = model.outputs()
-    ctl = Controller(veh, chain_params.controller, 0.01)
+    ctl = Controller(chain_params.onboard, chain_params.controller, 0.01)
     ctl.reset(y)
     v0 = float(y.v_c_mps[0])
     cmd = dict(v_c_d_mps=np.array([v0 + 2.0, 0.5, -1.0]), euler_d_rad=np.array([0.1, 0.0, 0.2]))

@@ -23,7 +23,7 @@ import pytest
 from hypothesis import HealthCheck, Phase, given, settings
 from hypothesis import strategies as st
 
-from tiltwing_fdm.limits import actuator_limits
+from tiltwing_model.limits import actuator_limits
 from tiltwing_fdm.model import NonFiniteStateError
 from tiltwing_fdm.trim import trim_cruise, trim_hover
 from tiltwing_tools.envelope import actuator_command_violations, check_envelope

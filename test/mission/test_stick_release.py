@@ -18,7 +18,7 @@ import numpy as np
 import pytest
 
 from tiltwing_common.phases import TRANSITION
-from tiltwing_fdm.limits import actuator_limits
+from tiltwing_model.limits import actuator_limits
 from tiltwing_fdm.trim import trim_cruise
 from tiltwing_tools.chain_state import fly_from
 from tiltwing_tools.envelope import actuator_command_violations, check_envelope

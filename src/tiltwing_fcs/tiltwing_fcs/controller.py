@@ -9,7 +9,7 @@ One law from hover to cruise, no mode switch: per step
   3. tilt from the desired force direction with pitch-supported tilting (tilt_control.py);
   4. OSQP allocation of the remaining pseudo-control change onto thrusts, elevons, air brake
      (allocation.py), effectiveness from the onboard model at the current state
-     (tiltwing_fdm.effectiveness.pseudo_control_effectiveness), each column scaled by the share
+     (onboard_model.OnboardModel.effectiveness), each column scaled by the share
      of a commanded change the first-order actuator delivers within the step (alloc.lag_credit);
   5. hedge for the next step: the deficit nu_desired - nu_achieved, as control-frame
      acceleration (v channels) and Euler acceleration (angle channels).
@@ -28,7 +28,8 @@ ground.liftoff_hdot_mps) no loop is closed against the gear (ground hold, _groun
 ground idle, tilt to hover, surfaces neutral, references on the state, integrators and hedge zero);
 a commanded climb runs the law above from there. Not a pilot mode: the same stick and heave mean
 the same on the ground and in the air (CONTROLLER.md "Ground handling").
-Parameters: CONTROLLER_SCHEMA (node 'controller', params/controller.yaml). SI units, radians.
+Parameters: CONTROLLER_SCHEMA (node 'controller', params/controller.yaml); what the controller knows
+of the aircraft is its OnboardModel (onboard_model.py, params/onboard_model.yaml). SI units, radians.
 """
 from __future__ import annotations
 
@@ -38,12 +39,11 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from tiltwing_common.params import Param, Schema
-from tiltwing_fdm.effectiveness import pseudo_control_effectiveness
 from tiltwing_fdm.layout import AIRBRAKE, ELEVON, N_U, NAMES, THRUST, TILT
-from tiltwing_fdm.limits import actuator_limits, actuator_step_gains
 
 from .allocation import SOLVER_SOLVED, Allocator, AllocatorConfig
 from .interfaces import FilterOutput
+from .onboard_model import OnboardModel
 from .ndi import (b_to_c, desired_moment, euler_accel_deficit, euler_rates, gravity_b,
                   required_specific_force_b, specific_force_measured)
 from .reference_model import InnerReference, wrap_pi
@@ -145,15 +145,18 @@ def _vec(params, key, n=3):
 
 
 class Controller:
-    """Hybrid NDI + tilt feedback + OSQP allocation (module docstring), step dt_s."""
+    """Hybrid NDI + tilt feedback + OSQP allocation (module docstring), step dt_s, with what it
+    knows of the aircraft from ``model`` (its OnboardModel)."""
 
-    def __init__(self, vehicle, params: dict | None = None, dt_s: float = 0.01):
+    def __init__(self, model: OnboardModel, params: dict | None = None, dt_s: float = 0.01):
+        if not isinstance(model, OnboardModel):
+            raise TypeError(f"Controller needs an OnboardModel, not {type(model).__name__}")
         p = CONTROLLER_SCHEMA.resolve(params or {}, where="Controller params")
-        self.p, self.dt, self.vehicle = p, float(dt_s), vehicle
-        self.m, self.g = float(vehicle.mass_kg), float(vehicle.g_mps2)
-        self.J = np.asarray(vehicle.inertia_kgm2, float)
+        self.p, self.dt, self.model = p, float(dt_s), model
+        self.m, self.g = model.mass_kg, model.g_mps2
+        self.J = np.asarray(model.inertia_kgm2, float)
         self.J_inv = np.linalg.inv(self.J)
-        lo, hi, rate = actuator_limits(vehicle)
+        lo, hi, rate = model.limits()
         self.u_lo, self.u_hi = lo, hi
         self._rate_step = (np.asarray(rate, float) * self.dt).tolist()
         self.t_sum_max = float(hi[THRUST].sum())
@@ -182,8 +185,8 @@ class Controller:
             lo=lo[ALLOC_IDX], hi=hi[ALLOC_IDX], rate_max=rate[ALLOC_IDX], nu_scale=p["alloc.nu_scale"],
             priority_weights=p["alloc.priority_weights"], pref_weights=pref, eps_abs=p["alloc.eps_abs"],
             eps_rel=p["alloc.eps_rel"], max_iter=p["alloc.max_iter"], rho=p["alloc.rho"]), self.dt)
-        # what of a commanded change arrives within one step (first-order actuators, tiltwing_fdm.actuators)
-        credit = 1.0 - float(p["alloc.lag_credit"]) * (1.0 - actuator_step_gains(vehicle, self.dt))
+        # what of a commanded change arrives within one step (first-order actuators, as the onboard model has them)
+        credit = 1.0 - float(p["alloc.lag_credit"]) * (1.0 - model.step_gains(self.dt))
         self._credit_alloc, self._credit_tilt = credit[ALLOC_IDX], float(credit[TILT][0])
         self.u_prev = np.zeros(N_U)
         self.int_v = [0.0, 0.0, 0.0]
@@ -257,7 +260,7 @@ class Controller:
         m_des, _ = desired_moment(theta_ddot_d, euler, omega, self._J_rows)
 
         # 3. onboard-model effectiveness, tilt from the force direction, pitch support
-        nu_model, B = pseudo_control_effectiveness(list(r_n + euler + v_b + omega), u_act, self.vehicle)
+        nu_model, B = self.model.effectiveness(list(r_n + euler + v_b + omega), u_act)
         nu_des = [m * s_des[0], m * s_des[2], m_des[0], m_des[1], m_des[2]]
         nu_now = [m * s_meas[0], m * s_meas[2], *nu_model.tolist()[2:]]
         b_fx, b_fz = B[0].tolist(), B[1].tolist()

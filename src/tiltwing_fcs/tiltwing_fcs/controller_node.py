@@ -4,9 +4,10 @@ Sub /fdm/state (tiltwing_msgs/AircraftState), /fcs/command (tiltwing_msgs/FcsCom
 /fcs/actuator_command (ActuatorCommand, state_seq = the state's seq) and /fcs/status
 (ControllerStatus), exactly one per state; every message taken and published serialized
 (tiltwing_common.cdr says why). Which command goes with which state: lockstep.py.
-Parameters: CONTROLLER_SCHEMA (params/controller.yaml) and rate_hz; the vehicle and, unless
-rate_hz is given (tiltwing launch passes the fdm's), the step (1 / rate_hz of the fdm) from
-params/aircraft.yaml, the file the fdm node reads.
+Parameters (NODE_SCHEMA): CONTROLLER_SCHEMA (params/controller.yaml), the onboard model's
+ONBOARD_MODEL_SCHEMA (``model.*``, params/onboard_model.yaml) and rate_hz, the control step rate,
+which must be the fdm's (tiltwing launch passes both files and the fdm's rate). The node reads no
+file of its own: what it knows of the aircraft are these parameters.
 """
 from __future__ import annotations
 
@@ -24,11 +25,12 @@ from tiltwing_common.cdr import CdrError
 
 from .controller_convert import stamp_ns, status_to_cdr
 from .lockstep import HOLD, LATEST, LockstepPairing, hold_command
+from .onboard_model import ONBOARD_MODEL_SCHEMA, OnboardModel
 
 
-NODE_SCHEMA = Schema("controller", CONTROLLER_SCHEMA.params + [
-    Param("rate_hz", 0.0, 0.0, 1000.0, "Hz", "control step rate, the fdm's (tiltwing launch passes "
-          "--rate-hz); 0 = the fdm rate_hz of aircraft.yaml"),
+NODE_SCHEMA = Schema("controller", CONTROLLER_SCHEMA.params + ONBOARD_MODEL_SCHEMA.params + [
+    Param("rate_hz", 100.0, 10.0, 1000.0, "Hz", "control step rate: the fdm's rate_hz (tiltwing launch "
+          "passes its --rate-hz to both)"),
 ])
 
 
@@ -37,13 +39,9 @@ class ControllerNode(Node):
         super().__init__("controller", **node_options)
         from tiltwing_msgs.msg import ActuatorCommand, AircraftState, ControllerStatus, FcsCommand
 
-        from tiltwing_common.params import load_params_file
-        from tiltwing_fdm.vehicle import FDM_SCHEMA, default_params_path, vehicle_from_params
-
         p = declare_and_validate(self, NODE_SCHEMA)
-        fdm_params = load_params_file(default_params_path(), FDM_SCHEMA)   # vehicle and fdm rate
-        self.dt_s = 1.0 / (p["rate_hz"] or fdm_params["rate_hz"])
-        self.controller = Controller(vehicle_from_params(fdm_params),
+        self.dt_s = 1.0 / p["rate_hz"]
+        self.controller = Controller(OnboardModel.from_params(p),
                                      {k: p[k] for k in CONTROLLER_SCHEMA.names()}, self.dt_s)
         self.pairing = LockstepPairing(p["command_wait_s"])
         self.started = False
@@ -89,7 +87,7 @@ class ControllerNode(Node):
         elif self._t_prev is not None and out.seq == self._seq_prev + 1 \
                 and abs(out.t_s - self._t_prev - self.dt_s) > 0.01 * self.dt_s:
             self.get_logger().warn(f"state step {out.t_s - self._t_prev:g} s differs from the controller "
-                                   f"step {self.dt_s:g} s (fdm rate_hz in aircraft.yaml)",
+                                   f"step {self.dt_s:g} s (rate_hz of the fdm and the controller differ)",
                                    throttle_duration_sec=10.0)
         self._t_prev, self._seq_prev = out.t_s, out.seq
         self._stamp = stamp

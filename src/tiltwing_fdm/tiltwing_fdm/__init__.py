@@ -1,1 +1,1 @@
-"""Flight dynamics of the tandem tilt-wing eVTOL: 6-DoF rigid body, strip aerodynamics, propellers, tilt wings, elevons, air brake, actuators, ground contact, trim; and the fdm node."""
+"""Flight dynamics (the plant) of the tandem tilt-wing eVTOL: 6-DoF rigid body and RK4 over the loads of tiltwing_model, actuator dynamics, ground contact, trim; and the fdm node."""

@@ -10,9 +10,10 @@ from __future__ import annotations
 
 import numpy as np
 
+from tiltwing_model.limits import actuator_limits, actuator_step_gains
+
 from . import kernels as K
 from .layout import N_U
-from .limits import actuator_limits, actuator_step_gains
 
 
 class Actuators:
@@ -22,7 +23,7 @@ class Actuators:
         self.lo, self.hi, rate = actuator_limits(vehicle)
         self.gain = actuator_step_gains(vehicle, dt_s)
         self.dmax = rate * dt_s
-        self.aligned = bool(vehicle.p["wing.tilt_aligned"])
+        self.aligned = bool(vehicle["wing.tilt_aligned"])
         self.u = np.zeros(N_U)
         self.k = np.vstack([self.lo, self.hi, self.gain, self.dmax])   # packed for the kernels
 

@@ -16,8 +16,9 @@ from typing import Any, Mapping
 
 import numpy as np
 
+from tiltwing_model.limits import actuator_limits, idle_actuators
+
 from .layout import N_U
-from .limits import actuator_limits, idle_actuators
 from .model import NonFiniteStateError, TiltwingModel, ground_rest_height
 from .outputs import AircraftOutputs
 from .trim import trim_hover

@@ -28,8 +28,10 @@ from tiltwing_common.cdr import CdrError
 
 from .convert import (actuator_cdr_to_u, clock_cdr, outputs_to_odometry, outputs_to_state_cdr,
                       outputs_to_transform, stamp_parts)
+from tiltwing_model.vehicle import vehicle_from_params
+
 from .fdm_core import FdmCore
-from .vehicle import FDM_SCHEMA, RUN_SCHEMA, vehicle_from_params
+from .vehicle import FDM_SCHEMA, RUN_SCHEMA
 
 
 NODE_SCHEMA = Schema("fdm", FDM_SCHEMA.params + [

@@ -1,7 +1,8 @@
 """The tandem tilt-wing flight dynamics model (sec:fdm, sec:config): actuators, loads, RK4 of eq:sys6dof.
 
 TiltwingModel.step(u_cmd) first advances the actuators (first-order, rate and position limits),
-then integrates eq:sys6dof over dt with fixed-step RK4 holding the actual actuators constant.
+then integrates eq:sys6dof over dt with fixed-step RK4 holding the actual actuators constant; the
+loads are the aircraft model's (tiltwing_model.forces, from the plant's vehicle, aircraft.yaml).
 outputs() gives tiltwing_fdm.outputs.AircraftOutputs with n^B (eq:loadfactor) and v^C (eq:vc).
 State x = [r^N, (phi, theta, psi), v^B, omega^B]; N = North-East-Down, B = body; SI units, rad.
 The step and the outputs are compiled kernels (tiltwing_fdm.kernels.model_step, outputs_vector).
@@ -13,12 +14,13 @@ import math
 import numpy as np
 
 from tiltwing_common.phases import flight_phase
+from tiltwing_model.forces import force_model
+from tiltwing_model.kernels import U_TILT_FRONT, U_TILT_REAR
+from tiltwing_model.limits import idle_actuators
 
 from . import kernels as K
 from .actuators import Actuators
-from .forces import ForceModel
 from .layout import N_U
-from .limits import idle_actuators
 from .outputs import AircraftOutputs
 from .rigid_body import RigidBody
 
@@ -27,18 +29,10 @@ class NonFiniteStateError(FloatingPointError):
     """The integrated state became NaN or infinite; the model kept its last finite state."""
 
 
-def force_model(vehicle) -> ForceModel:
-    """The ForceModel of a vehicle, built once and cached on the vehicle object."""
-    fm = vehicle.__dict__.get("_force_model")
-    if fm is None:
-        fm = ForceModel(vehicle)
-        vehicle.__dict__["_force_model"] = fm
-    return fm
-
-
 def forces_moments(x12, u_actual, vehicle) -> tuple[np.ndarray, np.ndarray]:
     """(f_b, m_b): non-gravitational body-axis force (N) and moment about the CG (N m) of the
-    aero-propulsive model, air brake and landing gear at state x12 and actual actuators u (15)."""
+    aero-propulsive model, air brake and landing gear at state x12 and actual actuators u (15)
+    (tiltwing_model.forces)."""
     f, m, _ = force_model(vehicle).loads(x12, u_actual)
     return np.array(f), np.array(m)
 
@@ -47,10 +41,10 @@ def v_control_frame(euler_rad, v_b) -> np.ndarray:
     """v^C of eq:vc: body velocity rotated by roll and pitch (heading-aligned, z down), m/s."""
     phi, th = euler_rad[0], euler_rad[1]
     cf, sf, ct, st = math.cos(phi), math.sin(phi), math.cos(th), math.sin(th)
-    u, v, w = v_b
-    return np.array([ct * u + sf * st * v + cf * st * w,
-                     cf * v - sf * w,
-                     -st * u + sf * ct * v + cf * ct * w])
+    vx, vy, vz = v_b
+    return np.array([ct * vx + sf * st * vy + cf * st * vz,
+                     cf * vy - sf * vz,
+                     -st * vx + sf * ct * vy + cf * ct * vz])
 
 
 def ground_rest_height(vehicle) -> float:
@@ -142,6 +136,6 @@ class TiltwingModel:
             v_b_dot_mps2=o[K.OUT_V_B_DOT], n_b=o[K.OUT_N_B], v_cas_mps=v_cas, v_tas_mps=v_tas,
             v_gnd_mps=v_gnd, gamma_rad=gamma, chi_rad=chi, alpha_rad=alpha, beta_rad=beta,
             altitude_m=alt, h_hat_m=h_hat, on_ground=on_ground != 0.0,
-            phase=flight_phase(float(o[12]), 0.5 * (float(self._u[8]) + float(self._u[9]))),
+            phase=flight_phase(float(o[K.OUT_V_C.start]), 0.5 * (float(self._u[U_TILT_FRONT]) + float(self._u[U_TILT_REAR]))),
             actuators=o[K.OUT_U])
         return self._out

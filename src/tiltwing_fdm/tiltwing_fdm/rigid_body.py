@@ -1,34 +1,24 @@
-"""Rigid-body equations of motion eq:sys6dof and a fixed-step RK4, in plain floats.
+"""Rigid-body equations of motion eq:sys6dof.
 
 State x = [r^N (3), theta = (phi, theta, psi) (3), v^B (3), omega^B (3)], N = North-East-Down,
 B = body (x fwd, y right, z down), Euler angles 3-2-1 from N to B. Forces f^B and moments m^B are
 the non-gravitational body-axis loads; gravity enters as R_BN g (eq:sys6dof_v).
-RigidBody.derivative runs tiltwing_fdm.kernels.rigid_body_derivative (numba); rotation_nb is the
-reference statement the kernels' copy is tested against. rk4_step integrates any Python callable.
+RigidBody.derivative runs tiltwing_fdm.kernels.rigid_body_derivative (numba); R_NB is
+tiltwing_model.kernels.rotation_nb.
 """
 from __future__ import annotations
 
 import math
-from typing import Callable, Sequence
+from typing import Sequence
 
 import numpy as np
 
 from . import kernels as K
 
 
-def rotation_nb(phi: float, theta: float, psi: float) -> tuple:
-    """R_NB (body to N) as a row-major 9-tuple for the 3-2-1 Euler angles, rad."""
-    cf, sf = math.cos(phi), math.sin(phi)
-    ct, st = math.cos(theta), math.sin(theta)
-    cp, sp = math.cos(psi), math.sin(psi)
-    return (ct * cp, sf * st * cp - cf * sp, cf * st * cp + sf * sp,
-            ct * sp, sf * st * sp + cf * cp, cf * st * sp - sf * cp,
-            -st, sf * ct, cf * ct)
-
-
 def rotation_nb_matrix(euler_rad: Sequence[float]) -> np.ndarray:
     """R_NB as a 3x3 numpy array (for outputs and tests)."""
-    return np.array(rotation_nb(*euler_rad)).reshape(3, 3)
+    return np.array(K.rotation_nb(*(float(a) for a in euler_rad))).reshape(3, 3)
 
 
 class RigidBody:
@@ -47,20 +37,9 @@ class RigidBody:
         """dx/dt of eq:sys6dof at state x (12) under body force f_b (N) and moment m_b (N m);
         R is R_NB of x if the caller has it already."""
         x = np.ascontiguousarray(x, dtype=float)
-        R = rotation_nb(x[3], x[4], x[5]) if R is None else tuple(float(a) for a in R)
+        R = K.rotation_nb(x[3], x[4], x[5]) if R is None else tuple(float(a) for a in R)
         return K.rigid_body_derivative(self.rbp, x, float(f_b[0]), float(f_b[1]), float(f_b[2]),
                                        float(m_b[0]), float(m_b[1]), float(m_b[2]), R).tolist()
-
-
-def rk4_step(f: Callable[[list], list], x: list, dt: float) -> list:
-    """One classical fixed-step RK4 step of dx/dt = f(x) over dt (s), plain float lists."""
-    k1 = f(x)
-    h = 0.5 * dt
-    k2 = f([a + h * b for a, b in zip(x, k1)])
-    k3 = f([a + h * b for a, b in zip(x, k2)])
-    k4 = f([a + dt * b for a, b in zip(x, k3)])
-    s = dt / 6.0
-    return [a + s * (b1 + 2.0 * b2 + 2.0 * b3 + b4) for a, b1, b2, b3, b4 in zip(x, k1, k2, k3, k4)]
 
 
 def wrap_pi(a: float) -> float:

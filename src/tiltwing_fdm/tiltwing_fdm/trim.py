@@ -17,11 +17,11 @@ import numpy as np
 from scipy.optimize import minimize
 
 from tiltwing_common.phases import PhaseBoundaries
+from tiltwing_model.forces import force_model
+from tiltwing_model.kernels import rotation_nb
+from tiltwing_model.limits import actuator_limits
 
 from .layout import ELEVON, N_U, THRUST, TILT
-from .limits import actuator_limits
-from .model import force_model
-from .rigid_body import rotation_nb
 
 
 @dataclass

@@ -7,7 +7,7 @@ requirement 2 (sec:req) fly each release from a state saved along the one missio
 only the settling time. The OSQP workspace of the allocation cannot be copied; a copied controller
 gets a fresh, identically configured solver (cold start, same tolerances), the rest is bit-exact.
 
-fly_from() logs the trajectory format of tiltwing_fcs.runner ('t', 'y.*', 'u_cmd', 'u_actual',
+fly_from() logs the trajectory format of sim_chain.run_closed_loop ('t', 'y.*', 'u_cmd', 'u_actual',
 'status.*', 'cmd.*') plus 'stick.*' like sim_chain.fly. Pure Python, SI units.
 """
 from __future__ import annotations
@@ -18,10 +18,8 @@ from dataclasses import dataclass
 import numpy as np
 
 from tiltwing_fcs.allocation import Allocator
-from tiltwing_fcs.runner import run_closed_loop
 
-from .sim_chain import ChainParams, PilotedCommander, build_chain
-
+from .sim_chain import ChainParams, PilotedCommander, build_chain, run_closed_loop
 
 
 @dataclass
@@ -77,7 +75,7 @@ def fly_recording(pilot, t_end_s: float, save_at_s=(), params: ChainParams | Non
     ``save_when(t_s, outputs) -> int`` (optional) picks instants by flight state instead: after
     every step it says how many states to save there (0 for none). Returns (trajectory, states),
     the states in flight order (a save time after the end of the run gives no state).
-    ``plant_vehicle`` and ``reset`` as in sim_chain.build_chain and runner.run_closed_loop.
+    ``plant_vehicle`` and ``reset`` as in sim_chain.build_chain and run_closed_loop.
     """
     commander, controller, model = build_chain(pilot, params, dt_s, plant_vehicle)
     pending = sorted(float(t) for t in save_at_s)
@@ -104,7 +102,7 @@ def fly_recording(pilot, t_end_s: float, save_at_s=(), params: ChainParams | Non
 def fly_from(state: ChainState, pilot, duration_s: float, stop=None) -> dict:
     """Continue the chain saved in ``state`` (left untouched) for duration_s with ``pilot``.
 
-    tiltwing_fcs.runner without the controller reset: references, integrators and hedge continue. ``stop(t_s, outputs)`` ends early."""
+    tiltwing_tools.sim_chain without the controller reset: references, integrators and hedge continue. ``stop(t_s, outputs)`` ends early."""
     stick, cf = copy.deepcopy(state.stick), copy.deepcopy(state.command_filter)
     controller, model = copy_controller(state.controller), copy.deepcopy(state.model)
     commander = PilotedCommander(pilot, stick, cf, _vdot_x_cmd=state.vdot_x_cmd_mps2)

@@ -1,6 +1,6 @@
 """Envelope of tab:Vars and sec:config checked on a flown trajectory (in-process runner format).
 
-The trajectory is the dict of tiltwing_fcs.runner ('t', 'y.<AircraftOutputs field>', 'u_cmd',
+The trajectory is the dict of tiltwing_tools.sim_chain ('t', 'y.<AircraftOutputs field>', 'u_cmd',
 'cmd.<FilterOutput field>', ...). Every bound below names its source:
 
 * tab:Vars, state variables, bounds: |phi| <= 45 deg, |theta| <= 15 deg, |omega^B_x| <= 30 deg/s,

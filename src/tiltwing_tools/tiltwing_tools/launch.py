@@ -147,8 +147,8 @@ def graph_specs(opts, params_dir: Path, run_dir: Path) -> list[NodeSpec]:
                  stick_args),
         NodeSpec("command_filter", "tiltwing_fcs", "command_filter", [params_dir / "command_filter.yaml"],
                  sim + ["-p", f"stick_wait_s:={stick_wait_s:g}"]),
-        NodeSpec("controller", "tiltwing_fcs", "controller", [params_dir / "controller.yaml"],
-                 controller_args),
+        NodeSpec("controller", "tiltwing_fcs", "controller",
+                 [params_dir / "controller.yaml", params_dir / "onboard_model.yaml"], controller_args),
         NodeSpec("fdm", "tiltwing_fdm", "fdm", [params_dir / "aircraft.yaml"], fdm_args),
     ]
     return specs

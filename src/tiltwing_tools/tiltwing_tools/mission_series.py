@@ -160,7 +160,7 @@ def summarize(s: dict[str, np.ndarray], segments=()) -> MissionSummary:
 
 def series_from_trajectory(traj: dict) -> dict[str, np.ndarray]:
     """The same series as :func:`series_from_bag`, from an in-process runner trajectory
-    (tiltwing_fcs.runner / tiltwing_tools.sim_chain), so plots and summaries treat both alike."""
+    (tiltwing_tools.sim_chain / tiltwing_tools.sim_chain), so plots and summaries treat both alike."""
     t = np.asarray(traj["t"], dtype=float)
     v, e, n = traj["y.v_c_mps"], traj["y.euler_rad"], traj["y.n_b"]
     s = {"state.t_s": t, "state.v_c_x": v[:, 0], "state.v_c_y": v[:, 1], "state.v_c_z": v[:, 2],

@@ -29,6 +29,7 @@ NODE_SCHEMAS = {
 SHIPPED = {
     "aircraft.yaml": ["fdm"],
     "controller.yaml": ["controller"],
+    "onboard_model.yaml": ["controller"],
     "command_filter.yaml": ["command_filter"],
     "force_feedback.yaml": ["active_stick"],
     "pilot.yaml": ["scripted_pilot", "joy_pilot", "joystick_pilot", "keyboard_pilot"],

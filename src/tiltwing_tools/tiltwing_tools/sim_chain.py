@@ -1,17 +1,30 @@
-"""The whole piloted chain in one process, no DDS: pilot -> active stick -> command filter ->
-controller -> flight dynamics, with the same cores and parameter files as the ROS graph.
+"""The flight loop in one process, no DDS, with the same cores and parameter files as the ROS graph.
 
-Per step k, in the order of the lockstep graph: the pilot's hand input for the outputs y_k, the
-active stick's cue (from y_k and the previous command's forward acceleration) and deflection,
-the command filter's FilterOutput, then the controller and the model (tiltwing_fcs.runner).
-Used for batch runs, the closed-loop mission tests and the graph-versus-runner comparison.
+run_closed_loop is the loop: commander -> Controller -> TiltwingModel. Per step k (the same order
+as the lockstep ROS graph): the model's outputs y_k, the commander's FilterOutput
+c_k = commander(t_k, y_k), the controller's u_k = controller.step(c_k, y_k), then model.step(u_k).
+The commander is any callable (t_s, AircraftOutputs) -> FilterOutput (a time series of reference
+commands, or pilot -> stick -> command filter chained into one: PilotedCommander).
+
+The piloted chain (build_chain, fly, fly_mission): per step the pilot's hand input for the outputs
+y_k, the active stick's cue (from y_k and the previous command's forward acceleration) and
+deflection, the command filter's FilterOutput, then the controller and the model. The plant is
+built from params/aircraft.yaml, the controller's onboard model from params/onboard_model.yaml
+(separate Vehicle objects: the controller meets whatever mismatch the two files hold).
+
+The trajectory is a dict of numpy arrays, one row per step: 't', every numeric AircraftOutputs
+field as 'y.<name>', 'u_cmd', 'u_actual', every numeric ControllerStatusData field as
+'status.<name>', every numeric FilterOutput field as 'cmd.<name>'; 'status.saturated' stays a list
+of lists. Used for batch runs, the closed-loop and mission tests and the graph comparison.
 """
 from __future__ import annotations
 
 import argparse
+import dataclasses
 import sys
 from dataclasses import dataclass, field
 from pathlib import Path
+from typing import Callable
 
 import numpy as np
 
@@ -20,16 +33,82 @@ from pilot_interface.mission_script import ScriptedPilot, load_mission
 from tiltwing_common.params import find_params_dir, load_params_file
 from tiltwing_fcs.command_filter import COMMAND_FILTER_SCHEMA, CommandFilter
 from tiltwing_fcs.controller import CONTROLLER_SCHEMA, Controller
-from tiltwing_fcs.runner import run_closed_loop
+from tiltwing_fcs.interfaces import FilterOutput
+from tiltwing_fcs.onboard_model import OnboardModel
 from tiltwing_fdm.model import TiltwingModel
 from tiltwing_fdm.vehicle import load_vehicle
 
 
+def _numeric_fields(cls) -> list[str]:
+    skip = {"saturated", "solver_status_text"}
+    return [f.name for f in dataclasses.fields(cls) if f.name not in skip]
+
+
+def run_closed_loop(commander: Callable[[float, object], FilterOutput], t_end_s: float,
+                    controller: Controller | None = None, model: TiltwingModel | None = None,
+                    vehicle=None, dt_s: float = 0.01, reset: dict | None = None,
+                    onboard: OnboardModel | None = None,
+                    controller_params: dict | None = None, log: bool = True,
+                    stop: Callable[[float, object], bool] | None = None,
+                    reset_controller: bool = True) -> dict:
+    """Run the loop for t_end_s seconds and return the logged trajectory (module docstring).
+
+    controller/model may be passed already built (their dt must equal dt_s); otherwise the plant
+    is built from ``vehicle`` (default: load_vehicle(), params/aircraft.yaml) and the controller
+    from ``onboard`` (default: OnboardModel.from_file(), params/onboard_model.yaml), each from its
+    own file: nothing is shared between them. ``reset`` (keyword arguments of
+    TiltwingModel.reset) re-initialises the model first; the controller is reset to the model's
+    outputs at the start unless ``reset_controller`` is False (a run continued from a saved chain:
+    references, integrators and hedge go on). ``stop(t_s, outputs) -> bool``, checked after every
+    step, ends the run early (the step that made it true is logged).
+    """
+    model = model or TiltwingModel(vehicle if vehicle is not None else load_vehicle(), dt_s)
+    controller = controller or Controller(onboard or OnboardModel.from_file(), controller_params, dt_s)
+    if abs(model.dt - dt_s) > 1e-12 or abs(controller.dt - dt_s) > 1e-12:
+        raise ValueError(f"model dt {model.dt} s and controller dt {controller.dt} s must equal dt_s {dt_s} s")
+    if reset is not None:
+        model.reset(**reset)
+    y = model.outputs()
+    if reset_controller:
+        controller.reset(y)
+    n = int(round(t_end_s / dt_s))
+    rows: dict[str, list] = {}
+    out_names = None
+    for _ in range(n):
+        c = commander(model.t_s, y)
+        u, st = controller.step(c, y)
+        if log:
+            if out_names is None:
+                out_names = (_numeric_fields(type(y)), _numeric_fields(type(st)), _numeric_fields(type(c)))
+                for key in (["t", "u_cmd", "u_actual", "status.saturated", "status.solver_status_text"]
+                            + ["y." + k for k in out_names[0]] + ["status." + k for k in out_names[1]]
+                            + ["cmd." + k for k in out_names[2]]):
+                    rows[key] = []
+            rows["t"].append(model.t_s)
+            rows["u_cmd"].append(u.copy())
+            rows["u_actual"].append(model.u_actual)
+            rows["status.saturated"].append(st.saturated)
+            rows["status.solver_status_text"].append(st.solver_status_text)
+            for prefix, obj, names in (("y.", y, out_names[0]), ("status.", st, out_names[1]),
+                                       ("cmd.", c, out_names[2])):
+                for k in names:
+                    v = getattr(obj, k)
+                    rows[prefix + k].append(v.copy() if isinstance(v, np.ndarray) else v)
+        model.step(u)
+        y = model.outputs()
+        if stop is not None and stop(model.t_s, y):
+            break
+    keep_lists = {"status.saturated", "status.solver_status_text"}
+    return {k: (v if k in keep_lists else np.array(v)) for k, v in rows.items()}
+
+
 @dataclass
 class ChainParams:
-    """Validated parameters of every stage, from the files in ``params/``."""
+    """Validated parameters of every stage, from the files in ``params/``: the plant's vehicle
+    (aircraft.yaml) and the controller's onboard model (onboard_model.yaml) each from its own file."""
 
     vehicle: object
+    onboard: OnboardModel
     controller: dict
     command_filter: dict
     active_stick: dict
@@ -38,6 +117,7 @@ class ChainParams:
     def from_dir(cls, params_dir: str | Path | None = None) -> "ChainParams":
         d = Path(params_dir or find_params_dir())
         return cls(vehicle=load_vehicle(d / "aircraft.yaml"),
+                   onboard=OnboardModel.from_file(d / "onboard_model.yaml"),
                    controller=load_params_file(d / "controller.yaml", CONTROLLER_SCHEMA),
                    command_filter=load_params_file(d / "command_filter.yaml", COMMAND_FILTER_SCHEMA),
                    active_stick=load_params_file(d / "force_feedback.yaml", ACTIVE_STICK_SCHEMA))
@@ -73,15 +153,15 @@ class PilotedCommander:
 def build_chain(pilot, params: ChainParams | None = None, dt_s: float = 0.01, plant_vehicle=None):
     """(commander, controller, model) for one piloted run at step dt_s.
 
-    The controller's onboard model is ``params.vehicle``; the flight-dynamics model (the plant) is
-    ``plant_vehicle`` where given (a plant that differs from what the controller knows), else the same.
+    The controller's onboard model is ``params.onboard``; the flight-dynamics model (the plant) is
+    built from ``plant_vehicle`` where given, else from ``params.vehicle``.
     """
     params = params or ChainParams.from_dir()
     stick = ActiveStick(params.active_stick, dt_s)
     cf = CommandFilter(params.command_filter, dt_s)
     commander = PilotedCommander(pilot, stick, cf)
     plant = TiltwingModel(plant_vehicle if plant_vehicle is not None else params.vehicle, dt_s)
-    return commander, Controller(params.vehicle, params.controller, dt_s), plant
+    return commander, Controller(params.onboard, params.controller, dt_s), plant
 
 
 def fly(pilot, t_end_s: float, params: ChainParams | None = None, dt_s: float = 0.01,

@@ -10,18 +10,16 @@ wing, an elevon only through the 2 stations of its half wing, the air brake only
 airframe term. Each station gives its loads and their derivatives in its own T, tilt and elevon
 in one analytic pass (ForceModel.station_jacobian); the air-brake column is analytic too
 (ForceModel.airbrake_column). 8 station passes per call, no finite differences, compiled as
-tiltwing_fdm.kernels.effectiveness.
+tiltwing_model.kernels.effectiveness.
 """
 from __future__ import annotations
 
 import numpy as np
 
-from . import kernels as K
-from .model import force_model
+from .forces import force_model
 
 
 def pseudo_control_effectiveness(x12, u_actual, vehicle) -> tuple[np.ndarray, np.ndarray]:
-    """(nu (5), B (5 x 15)) at state x12 (12) and actual actuators u (15); see module doc."""
-    fm = force_model(vehicle)
-    return K.effectiveness(np.ascontiguousarray(x12, dtype=float), np.ascontiguousarray(u_actual, dtype=float),
-                           fm.st, fm.prm)
+    """(nu (5), B (5 x 15)) at state x12 (12) and actual actuators u (15) of ``vehicle``'s model
+    (forces.force_model); see the module doc."""
+    return force_model(vehicle).effectiveness(x12, u_actual)
