@@ -21,7 +21,6 @@ import numpy as np
 sys.path.insert(0, str(Path(__file__).parent))
 from bench_allocation import commander  # noqa: E402
 
-import tiltwing_fcs.controller as controller_mod  # noqa: E402
 from tiltwing_fcs.controller import Controller  # noqa: E402
 from tiltwing_fcs.onboard_model import OnboardModel  # noqa: E402
 from tiltwing_tools.sim_chain import run_closed_loop  # noqa: E402
@@ -49,7 +48,7 @@ def main(argv=None) -> int:
     # per-step timing of controller and fdm, with the controller's parts
     model, ctl = TiltwingModel(veh, dt), Controller(OnboardModel.from_file(), {}, dt)
     parts = {"effectiveness": [], "allocation": []}
-    eff = controller_mod.pseudo_control_effectiveness
+    eff = ctl.model.effectiveness
 
     def timed_eff(*args):
         t0 = time.perf_counter()
@@ -65,7 +64,7 @@ def main(argv=None) -> int:
         parts["allocation"].append(time.perf_counter() - t0)
         return out
 
-    controller_mod.pseudo_control_effectiveness = timed_eff
+    ctl.model.effectiveness = timed_eff
     ctl.alloc.solve = timed_alloc
     model.reset(**reset)
     y = model.outputs()
@@ -81,12 +80,12 @@ def main(argv=None) -> int:
         t2 = time.perf_counter()
         t_ctl.append(t1 - t0)
         t_fdm.append(t2 - t1)
-    controller_mod.pseudo_control_effectiveness = eff
+    del ctl.model.effectiveness                  # the class method again
     print(f"{len(t_ctl)} steps at {1 / dt:g} Hz, hover steps then transition to "
           f"{y.v_c_mps[0]:.0f} m/s\n")
     print(f"{'per step':44s} {'median us':>9s} {'p99 us':>9s}")
     print(f"{'Controller.step (whole)':44s} {stats(t_ctl)}")
-    print(f"{'  of which effectiveness (tiltwing_fdm)':44s} {stats(parts['effectiveness'])}")
+    print(f"{'  of which effectiveness (onboard model)':44s} {stats(parts['effectiveness'])}")
     print(f"{'  of which allocation (Allocator.solve)':44s} {stats(parts['allocation'])}")
     print(f"{'TiltwingModel.step + outputs':44s} {stats(t_fdm)}")
     ratio = np.median(t_ctl) / np.median(t_fdm)

@@ -5,7 +5,7 @@ tiltwing_tools.random_pilot) are flown for FLIGHT_S = 60 s from trimmed hover, t
 cruise states (tiltwing_fdm.trim). For every sequence: no non-finite value, attitude and rates
 within tab:Vars, v^C_x within V_min..V_max (sec:config), no ground contact faster than 2 m/s
 vertical — all in tiltwing_tools.envelope — and the allocation never commands outside
-the actuator limits (tiltwing_fdm.limits).
+the actuator limits (tiltwing_model.limits).
 
 Settings: TILTWING_HYPOTHESIS_PROFILE=ci (default: 2 sequences per initial state, a few minutes in
 all) or =long (25 per initial state). Either draws from the run's seed, a fresh one each run unless

@@ -18,7 +18,7 @@ The body-frame derivative alone would report n^B_y = -sin(phi) in a coordinated 
 
 G_MPS2 is the g of the paper's nomenclature (9.81 m/s^2): the unit of n^B (1 g) and the
 gravitational acceleration of the flight dynamics and control laws alike. (The ISA of
-tiltwing_fdm.atmosphere keeps its own defining constant g_0 = 9.80665 m/s^2 of the barometric
+tiltwing_model.atmosphere keeps its own defining constant g_0 = 9.80665 m/s^2 of the barometric
 formula, which is part of the atmosphere's definition, not a load factor.)
 
 Pure numpy; every function takes single vectors (3,) or stacks (N, 3).

@@ -117,7 +117,7 @@ class ForceModel:
 
     def effectiveness(self, x, u_act) -> tuple[np.ndarray, np.ndarray]:
         """(nu (5), B (5 x 15)) at state x (12) and actual actuators u_act (15): the pseudo-control
-        effectiveness of effectiveness.py, with this model's constants."""
+        effectiveness (effectiveness.py module doc), with this model's constants."""
         return K.effectiveness(np.ascontiguousarray(x, dtype=float), np.ascontiguousarray(u_act, dtype=float),
                                self.st, self.prm)
 

@@ -2,7 +2,7 @@
 gear, and the pseudo-control effectiveness B (sec:config, sec:fdm).
 
 These kernels are the model: the plant (tiltwing_fdm.kernels integrates eq:sys6dof with them) and
-the flight controller's onboard model (tiltwing_fcs.onboard_model, through effectiveness.py) run
+the flight controller's onboard model (tiltwing_fcs.onboard_model, through ForceModel.effectiveness) run
 this code. forces.ForceModel packs a vehicle's constants into the arrays below and wraps the
 kernels for Python callers. Pure-Python statements of the same physics (momentum theory, the
 blended section coefficients, ISA, the rigid body) live with the tests (test/support/
