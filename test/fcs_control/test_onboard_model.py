@@ -2,7 +2,6 @@
 params/onboard_model.yaml, equal to the plant's aircraft.yaml by default, and a value changed there
 reaches the controller and not the plant, in process and in the controller node over DDS. A
 malformed onboard parameter stops the node with a message naming file, key and allowed range."""
-import math
 import shutil
 
 import numpy as np
