@@ -113,7 +113,8 @@ CONTROLLER_SCHEMA = Schema("controller", [
     P("command_wait_s", 0.2, 0.0, 10.0, "s", "wall time to wait for the FcsCommand of a state before using the latest one"),
 ])
 
-ALLOC_IDX = np.r_[np.arange(8), np.arange(10, 14), 14]       # thrusts, elevons, air brake in u
+ALLOC_IDX = np.r_[np.arange(N_U)[THRUST], np.arange(N_U)[ELEVON], AIRBRAKE]   # thrusts, elevons, air brake in u
+TILT_FRONT, TILT_REAR = TILT.start, TILT.start + 1             # the two wing tilts in u
 ALLOC_IDX_L, THRUST_L, ELEVON_L = ALLOC_IDX.tolist(), list(range(N_U))[THRUST], list(range(N_U))[ELEVON]
 
 
@@ -175,7 +176,7 @@ class Controller:
         self.k_p, self.k_d = _vec(p, "ndi.k_p_att_per_s2"), _vec(p, "ndi.k_d_att_per_s")
         self.hedge_max = np.asarray(p["hedge.max"], float)
         w = self.m * self.g
-        self.tilt = TiltControl(lo[8], hi[8], rate[8], self.dt, p["tilt.pitch_support_gain"],
+        self.tilt = TiltControl(lo[TILT_FRONT], hi[TILT_FRONT], rate[TILT_FRONT], self.dt, p["tilt.pitch_support_gain"],
                                 p["tilt.pitch_support_max_rad"], p["tilt.newton_step_max_rad"], w,
                                 p["tilt.schedule_v_mps"], p["tilt.schedule_rad"], p["tilt.schedule_weight"],
                                 p["tilt.v_direction_full_mps"], p["tilt.v_direction_off_mps"])
@@ -198,7 +199,7 @@ class Controller:
         self._hedge_max = np.broadcast_to(self.hedge_max, (6,)).tolist()
         self._coord_v_min = p["ref.coord_v_min_mps"]
         self._coord_v_span = p["ref.coord_v_full_mps"] - p["ref.coord_v_min_mps"]
-        self._tilt_lo_tol, self._tilt_hi_tol = float(lo[8]) + 1e-9, float(hi[8]) - 1e-9
+        self._tilt_lo_tol, self._tilt_hi_tol = float(lo[TILT_FRONT]) + 1e-9, float(hi[TILT_FRONT]) - 1e-9
         self._liftoff_hdot = float(p["ground.liftoff_hdot_mps"])
         self._idle_thrust = float(p["ground.idle_thrust_n"])
         self._thrust_down_step = float(p["ground.thrust_down_rate_nps"]) * self.dt
@@ -270,14 +271,14 @@ class Controller:
         e_tilt_z = nu_des[1] - nu_now[1] + sum(b_fz[j] * u_l[j] for j in ELEVON_L)
         t_sum = sum(u_l[j] for j in THRUST_L)
         t_out = self.tilt.step(e_tilt_x, e_tilt_z, sum(b_fx[j] for j in THRUST_L) / 8.0,
-                               sum(b_fz[j] for j in THRUST_L) / 8.0, b_fx[8] + b_fx[9], b_fz[8] + b_fz[9],
-                               t_sum, self.t_sum_max, 0.5 * (u_l[8] + u_l[9]), th, eul_d[1], v_c[0])
+                               sum(b_fz[j] for j in THRUST_L) / 8.0, b_fx[TILT_FRONT] + b_fx[TILT_REAR], b_fz[TILT_FRONT] + b_fz[TILT_REAR],
+                               t_sum, self.t_sum_max, 0.5 * (u_l[TILT_FRONT] + u_l[TILT_REAR]), th, eul_d[1], v_c[0])
         self.theta_support = t_out.theta_support_rad
 
         # 4. allocation of the remaining change, each actuator credited with what of its commanded
         # change arrives within the step (alloc.lag_credit; the tilt step's share removed first)
         ct = self._credit_tilt
-        d_t1, d_t2 = (t_out.delta_cmd_rad - u_l[8]) * ct, (t_out.delta_cmd_rad - u_l[9]) * ct
+        d_t1, d_t2 = (t_out.delta_cmd_rad - u_l[TILT_FRONT]) * ct, (t_out.delta_cmd_rad - u_l[TILT_REAR]) * ct
         b_t1, b_t2 = B[:, 8].tolist(), B[:, 9].tolist()
         nu_tilt = [b_t1[i] * d_t1 + b_t2[i] * d_t2 for i in range(5)]
         dnu = np.array([nu_des[i] - nu_now[i] - nu_tilt[i] for i in range(5)])
@@ -328,8 +329,8 @@ class Controller:
         rs, idle, down = self._rate_step, self._idle_thrust, self._thrust_down_step
         for j in THRUST_L:
             u[j] = max(u[j] - down, idle) if u[j] > idle else min(u[j] + down, idle)
-        self.tilt.reset(min(self.tilt.delta_cmd + rs[8], self.tilt.hi))
-        u[8] = u[9] = self.tilt.delta_cmd
+        self.tilt.reset(min(self.tilt.delta_cmd + rs[TILT_FRONT], self.tilt.hi))
+        u[TILT_FRONT] = u[TILT_REAR] = self.tilt.delta_cmd
         for j in (*ELEVON_L, AIRBRAKE):
             u[j] = max(u[j] - rs[j], 0.0) if u[j] > 0.0 else min(u[j] + rs[j], 0.0)
         u_cmd = np.array(u)
