@@ -5,9 +5,10 @@ import math
 import numpy as np
 import pytest
 
+from reference_models import rk4_step
 from tiltwing_common.frames import c_from_b, rotation_nb_matrix
 from tiltwing_fdm.model import TiltwingModel
-from tiltwing_fdm.rigid_body import RigidBody, rk4_step
+from tiltwing_fdm.rigid_body import RigidBody
 from tiltwing_fdm.vehicle import load_vehicle
 
 J_TEST = np.array([[1400.0, 0.0, -150.0], [0.0, 1100.0, 0.0], [-150.0, 0.0, 2300.0]])

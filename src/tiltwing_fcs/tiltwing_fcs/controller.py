@@ -9,7 +9,7 @@ One law from hover to cruise, no mode switch: per step
   3. tilt from the desired force direction with pitch-supported tilting (tilt_control.py);
   4. OSQP allocation of the remaining pseudo-control change onto thrusts, elevons, air brake
      (allocation.py), effectiveness from the onboard model at the current state
-     (tiltwing_fdm.effectiveness.pseudo_control_effectiveness), each column scaled by the share
+     (onboard_model.OnboardModel.effectiveness), each column scaled by the share
      of a commanded change the first-order actuator delivers within the step (alloc.lag_credit);
   5. hedge for the next step: the deficit nu_desired - nu_achieved, as control-frame
      acceleration (v channels) and Euler acceleration (angle channels).
@@ -28,7 +28,8 @@ ground.liftoff_hdot_mps) no loop is closed against the gear (ground hold, _groun
 ground idle, tilt to hover, surfaces neutral, references on the state, integrators and hedge zero);
 a commanded climb runs the law above from there. Not a pilot mode: the same stick and heave mean
 the same on the ground and in the air (CONTROLLER.md "Ground handling").
-Parameters: CONTROLLER_SCHEMA (node 'controller', params/controller.yaml). SI units, radians.
+Parameters: CONTROLLER_SCHEMA (node 'controller', params/controller.yaml); what the controller knows
+of the aircraft is its OnboardModel (onboard_model.py, params/onboard_model.yaml). SI units, radians.
 """
 from __future__ import annotations
 
@@ -39,12 +40,11 @@ import numpy as np
 
 from tiltwing_common.frames import c_from_b, euler_rates, wrap_pi
 from tiltwing_common.params import Param, Schema
-from tiltwing_fdm.effectiveness import pseudo_control_effectiveness
 from tiltwing_common.actuator_layout import AIRBRAKE, ELEVON, N_U, NAMES, THRUST, TILT
-from tiltwing_fdm.limits import actuator_limits, actuator_step_gains
 
 from .allocation import SOLVER_SOLVED, Allocator, AllocatorConfig
 from .interfaces import FilterOutput
+from .onboard_model import OnboardModel
 from .ndi import (desired_moment, euler_accel_deficit, gravity_b,
                   required_specific_force_b, specific_force_measured)
 from .reference_model import InnerReference
@@ -120,7 +120,8 @@ CONTROLLER_SCHEMA = Schema("controller", [
 LIVE_GAINS = ("ndi.k_v_per_s", "ndi.k_i_v_per_s2", "ndi.int_max_mps", "ndi.k_p_att_per_s2",
               "ndi.k_d_att_per_s", "ndi.k_vy_roll_per_s", "ndi.roll_corr_max_rad", "hedge.max")
 
-ALLOC_IDX = np.r_[np.arange(8), np.arange(10, 14), 14]       # thrusts, elevons, air brake in u
+ALLOC_IDX = np.r_[np.arange(N_U)[THRUST], np.arange(N_U)[ELEVON], AIRBRAKE]   # thrusts, elevons, air brake in u
+TILT_FRONT, TILT_REAR = TILT.start, TILT.start + 1             # the two wing tilts in u
 ALLOC_IDX_L, THRUST_L, ELEVON_L = ALLOC_IDX.tolist(), list(range(N_U))[THRUST], list(range(N_U))[ELEVON]
 
 
@@ -152,15 +153,18 @@ def _vec(params, key, n=3):
 
 
 class Controller:
-    """Hybrid NDI + tilt feedback + OSQP allocation (module docstring), step dt_s."""
+    """Hybrid NDI + tilt feedback + OSQP allocation (module docstring), step dt_s, with what it
+    knows of the aircraft from ``model`` (its OnboardModel)."""
 
-    def __init__(self, vehicle, params: dict | None = None, dt_s: float = 0.01):
+    def __init__(self, model: OnboardModel, params: dict | None = None, dt_s: float = 0.01):
+        if not isinstance(model, OnboardModel):
+            raise TypeError(f"Controller needs an OnboardModel, not {type(model).__name__}")
         p = CONTROLLER_SCHEMA.resolve(params or {}, where="Controller params")
-        self.p, self.dt, self.vehicle = p, float(dt_s), vehicle
-        self.m, self.g = float(vehicle.mass_kg), float(vehicle.g_mps2)
-        self.J = np.asarray(vehicle.inertia_kgm2, float)
+        self.p, self.dt, self.model = p, float(dt_s), model
+        self.m, self.g = model.mass_kg, model.g_mps2
+        self.J = np.asarray(model.inertia_kgm2, float)
         self.J_inv = np.linalg.inv(self.J)
-        lo, hi, rate = actuator_limits(vehicle)
+        lo, hi, rate = model.limits()
         self.u_lo, self.u_hi = lo, hi
         self._rate_step = (np.asarray(rate, float) * self.dt).tolist()
         self.t_sum_max = float(hi[THRUST].sum())
@@ -179,7 +183,7 @@ class Controller:
         self.k_p, self.k_d = _vec(p, "ndi.k_p_att_per_s2"), _vec(p, "ndi.k_d_att_per_s")
         self.hedge_max = np.asarray(p["hedge.max"], float)
         w = self.m * self.g
-        self.tilt = TiltControl(lo[8], hi[8], rate[8], self.dt, p["tilt.pitch_support_gain"],
+        self.tilt = TiltControl(lo[TILT_FRONT], hi[TILT_FRONT], rate[TILT_FRONT], self.dt, p["tilt.pitch_support_gain"],
                                 p["tilt.pitch_support_max_rad"], p["tilt.newton_step_max_rad"], w,
                                 p["tilt.schedule_v_mps"], p["tilt.schedule_rad"], p["tilt.schedule_weight"],
                                 p["tilt.v_direction_full_mps"], p["tilt.v_direction_off_mps"])
@@ -189,8 +193,8 @@ class Controller:
             lo=lo[ALLOC_IDX], hi=hi[ALLOC_IDX], rate_max=rate[ALLOC_IDX], nu_scale=p["alloc.nu_scale"],
             priority_weights=p["alloc.priority_weights"], pref_weights=pref, eps_abs=p["alloc.eps_abs"],
             eps_rel=p["alloc.eps_rel"], max_iter=p["alloc.max_iter"], rho=p["alloc.rho"]), self.dt)
-        # what of a commanded change arrives within one step (first-order actuators, tiltwing_fdm.actuators)
-        credit = 1.0 - float(p["alloc.lag_credit"]) * (1.0 - actuator_step_gains(vehicle, self.dt))
+        # what of a commanded change arrives within one step (first-order actuators, as the onboard model has them)
+        credit = 1.0 - float(p["alloc.lag_credit"]) * (1.0 - model.step_gains(self.dt))
         self._credit_alloc, self._credit_tilt = credit[ALLOC_IDX], float(credit[TILT][0])
         self.u_prev = np.zeros(N_U)
         self.int_v = [0.0, 0.0, 0.0]
@@ -202,7 +206,7 @@ class Controller:
         self._hedge_max = np.broadcast_to(self.hedge_max, (6,)).tolist()
         self._coord_v_min = p["ref.coord_v_min_mps"]
         self._coord_v_span = p["ref.coord_v_full_mps"] - p["ref.coord_v_min_mps"]
-        self._tilt_lo_tol, self._tilt_hi_tol = float(lo[8]) + 1e-9, float(hi[8]) - 1e-9
+        self._tilt_lo_tol, self._tilt_hi_tol = float(lo[TILT_FRONT]) + 1e-9, float(hi[TILT_FRONT]) - 1e-9
         self._liftoff_hdot = float(p["ground.liftoff_hdot_mps"])
         self._idle_thrust = float(p["ground.idle_thrust_n"])
         self._thrust_down_step = float(p["ground.thrust_down_rate_nps"]) * self.dt
@@ -279,7 +283,7 @@ class Controller:
         m_des, _ = desired_moment(theta_ddot_d, euler, omega, self._J_rows)
 
         # 3. onboard-model effectiveness, tilt from the force direction, pitch support
-        nu_model, B = pseudo_control_effectiveness(list(r_n + euler + v_b + omega), u_act, self.vehicle)
+        nu_model, B = self.model.effectiveness(list(r_n + euler + v_b + omega), u_act)
         nu_des = [m * s_des[0], m * s_des[2], m_des[0], m_des[1], m_des[2]]
         nu_now = [m * s_meas[0], m * s_meas[2], *nu_model.tolist()[2:]]
         b_fx, b_fz = B[0].tolist(), B[1].tolist()
@@ -289,14 +293,14 @@ class Controller:
         e_tilt_z = nu_des[1] - nu_now[1] + sum(b_fz[j] * u_l[j] for j in ELEVON_L)
         t_sum = sum(u_l[j] for j in THRUST_L)
         t_out = self.tilt.step(e_tilt_x, e_tilt_z, sum(b_fx[j] for j in THRUST_L) / 8.0,
-                               sum(b_fz[j] for j in THRUST_L) / 8.0, b_fx[8] + b_fx[9], b_fz[8] + b_fz[9],
-                               t_sum, self.t_sum_max, 0.5 * (u_l[8] + u_l[9]), th, eul_d[1], v_c[0])
+                               sum(b_fz[j] for j in THRUST_L) / 8.0, b_fx[TILT_FRONT] + b_fx[TILT_REAR], b_fz[TILT_FRONT] + b_fz[TILT_REAR],
+                               t_sum, self.t_sum_max, 0.5 * (u_l[TILT_FRONT] + u_l[TILT_REAR]), th, eul_d[1], v_c[0])
         self.theta_support = t_out.theta_support_rad
 
         # 4. allocation of the remaining change, each actuator credited with what of its commanded
         # change arrives within the step (alloc.lag_credit; the tilt step's share removed first)
         ct = self._credit_tilt
-        d_t1, d_t2 = (t_out.delta_cmd_rad - u_l[8]) * ct, (t_out.delta_cmd_rad - u_l[9]) * ct
+        d_t1, d_t2 = (t_out.delta_cmd_rad - u_l[TILT_FRONT]) * ct, (t_out.delta_cmd_rad - u_l[TILT_REAR]) * ct
         b_t1, b_t2 = B[:, 8].tolist(), B[:, 9].tolist()
         nu_tilt = [b_t1[i] * d_t1 + b_t2[i] * d_t2 for i in range(5)]
         dnu = np.array([nu_des[i] - nu_now[i] - nu_tilt[i] for i in range(5)])
@@ -347,8 +351,8 @@ class Controller:
         rs, idle, down = self._rate_step, self._idle_thrust, self._thrust_down_step
         for j in THRUST_L:
             u[j] = max(u[j] - down, idle) if u[j] > idle else min(u[j] + down, idle)
-        self.tilt.reset(min(self.tilt.delta_cmd + rs[8], self.tilt.hi))
-        u[8] = u[9] = self.tilt.delta_cmd
+        self.tilt.reset(min(self.tilt.delta_cmd + rs[TILT_FRONT], self.tilt.hi))
+        u[TILT_FRONT] = u[TILT_REAR] = self.tilt.delta_cmd
         for j in (*ELEVON_L, AIRBRAKE):
             u[j] = max(u[j] - rs[j], 0.0) if u[j] > 0.0 else min(u[j] + rs[j], 0.0)
         u_cmd = np.array(u)

@@ -20,8 +20,8 @@ import numpy as np
 from tiltwing_common.actuator_layout import N_U
 from tiltwing_common.aircraft_state import AircraftOutputs
 from tiltwing_common.lockstep import StepGate
+from tiltwing_model.limits import actuator_limits, idle_actuators
 
-from .limits import actuator_limits, idle_actuators
 from .model import NonFiniteStateError, TiltwingModel, ground_rest_height
 from .trim import trim_hover
 

@@ -33,7 +33,9 @@ from tiltwing_common.state_convert import (actuator_cdr_to_u, clock_cdr, outputs
 from tiltwing_common.lockstep import FDM_STEP_ORDER, REPUBLISH_PERIOD_S, watchdog_period_s
 
 from .fdm_core import FdmCore
-from .vehicle import FDM_SCHEMA, RUN_SCHEMA, vehicle_from_params
+from tiltwing_model.vehicle import vehicle_from_params
+
+from .vehicle import FDM_SCHEMA, RUN_SCHEMA
 
 
 NODE_SCHEMA = Schema("fdm", FDM_SCHEMA.params + [

@@ -1,15 +1,15 @@
-"""Rigid-body equations of motion eq:sys6dof and a fixed-step RK4, in plain floats.
+"""Rigid-body equations of motion eq:sys6dof, in plain floats.
 
 State x = [r^N (3), theta = (phi, theta, psi) (3), v^B (3), omega^B (3)], N = North-East-Down,
 B = body (x fwd, y right, z down), Euler angles 3-2-1 from N to B. Forces f^B and moments m^B are
 the non-gravitational body-axis loads; gravity enters as R_BN g (eq:sys6dof_v).
 RigidBody.derivative runs tiltwing_fdm.kernels.rigid_body_derivative (numba); R_NB is
 tiltwing_common.frames.rotation_nb, the reference statement the kernels' compiled copy is tested
-against. rk4_step integrates any Python callable.
+against.
 """
 from __future__ import annotations
 
-from typing import Callable, Sequence
+from typing import Sequence
 
 import numpy as np
 
@@ -37,14 +37,3 @@ class RigidBody:
         R = rotation_nb(x[3], x[4], x[5]) if R is None else tuple(float(a) for a in R)
         return K.rigid_body_derivative(self.rbp, x, float(f_b[0]), float(f_b[1]), float(f_b[2]),
                                        float(m_b[0]), float(m_b[1]), float(m_b[2]), R).tolist()
-
-
-def rk4_step(f: Callable[[list], list], x: list, dt: float) -> list:
-    """One classical fixed-step RK4 step of dx/dt = f(x) over dt (s), plain float lists."""
-    k1 = f(x)
-    h = 0.5 * dt
-    k2 = f([a + h * b for a, b in zip(x, k1)])
-    k3 = f([a + h * b for a, b in zip(x, k2)])
-    k4 = f([a + dt * b for a, b in zip(x, k3)])
-    s = dt / 6.0
-    return [a + s * (b1 + 2.0 * b2 + 2.0 * b3 + b4) for a, b1, b2, b3, b4 in zip(x, k1, k2, k3, k4)]

@@ -19,9 +19,9 @@ from scipy.optimize import minimize
 from tiltwing_common.actuator_layout import ELEVON, N_U, THRUST, TILT
 from tiltwing_common.frames import rotation_nb
 from tiltwing_common.phases import PhaseBoundaries
+from tiltwing_model.forces import force_model
+from tiltwing_model.limits import actuator_limits
 
-from .limits import actuator_limits
-from .model import force_model
 
 
 @dataclass

@@ -158,8 +158,8 @@ def graph_specs(opts, params_dir: Path, run_dir: Path) -> list[NodeSpec]:
                  stick_args),
         NodeSpec("command_filter", "tiltwing_fcs", "command_filter", [params_dir / "command_filter.yaml"],
                  sim + proto("command_filter")),
-        NodeSpec("controller", "tiltwing_fcs", "controller", [params_dir / "controller.yaml"],
-                 controller_args),
+        NodeSpec("controller", "tiltwing_fcs", "controller",
+                 [params_dir / "controller.yaml", params_dir / "onboard_model.yaml"], controller_args),
         # the aircraft for rviz/Foxglove: /tf, /tf_static, robot_description, joint_states, fdm/imu
         NodeSpec("state_publisher", "tiltwing_description", "state_publisher",
                  [params_dir / "description.yaml"], sim),

@@ -1,7 +1,7 @@
-"""Actuator position and rate limits in the layout of tiltwing_common.actuator_layout (sec:config,
-tab:Vars).
+"""Actuator position and rate limits and time constants of the vehicle (sec:config, tab:Vars).
 
-u = [T_1..8 (N), delta_w,1..2 (rad), delta_e,1..4 (rad), delta_ab (rad)].
+u = [T_1..8 (N), delta_w,1..2 (rad), delta_e,1..4 (rad), delta_ab (rad)], the layout of
+tiltwing_common.actuator_layout (the kernels' U_* name the same entries; test_fdm_kernels checks it).
 """
 from __future__ import annotations
 
@@ -12,30 +12,31 @@ from tiltwing_common.actuator_layout import AIRBRAKE, ELEVON, N_U, THRUST, TILT
 
 def actuator_limits(vehicle) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """(lo[15], hi[15], rate_max[15]) in SI units: N, rad and N/s, rad/s."""
-    p = vehicle.p
+    val = vehicle.values
     lo, hi, rate = np.zeros(N_U), np.zeros(N_U), np.zeros(N_U)
-    lo[THRUST], hi[THRUST], rate[THRUST] = 0.0, p["act.thrust_max_n"], p["act.thrust_rate_nps"]
-    lo[TILT], hi[TILT], rate[TILT] = p["act.tilt_min_rad"], p["act.tilt_max_rad"], p["act.tilt_rate_radps"]
-    e = p["act.elevon_max_rad"]
-    lo[ELEVON], hi[ELEVON], rate[ELEVON] = -e, e, p["act.elevon_rate_radps"]
-    lo[AIRBRAKE], hi[AIRBRAKE], rate[AIRBRAKE] = 0.0, p["act.airbrake_max_rad"], p["act.airbrake_rate_radps"]
+    lo[THRUST], hi[THRUST], rate[THRUST] = 0.0, val["act.thrust_max_n"], val["act.thrust_rate_nps"]
+    lo[TILT], hi[TILT], rate[TILT] = val["act.tilt_min_rad"], val["act.tilt_max_rad"], val["act.tilt_rate_radps"]
+    e = val["act.elevon_max_rad"]
+    lo[ELEVON], hi[ELEVON], rate[ELEVON] = -e, e, val["act.elevon_rate_radps"]
+    lo[AIRBRAKE], hi[AIRBRAKE], rate[AIRBRAKE] = 0.0, val["act.airbrake_max_rad"], val["act.airbrake_rate_radps"]
     return lo, hi, rate
 
 
 def actuator_time_constants(vehicle) -> np.ndarray:
     """First-order time constants (s) of the 15 actuators (motor/servo bandwidth)."""
-    p = vehicle.p
+    val = vehicle.values
     tau = np.zeros(N_U)
-    tau[THRUST] = p["act.thrust_tau_s"]
-    tau[TILT] = p["act.tilt_tau_s"]
-    tau[ELEVON] = p["act.elevon_tau_s"]
-    tau[AIRBRAKE] = p["act.airbrake_tau_s"]
+    tau[THRUST] = val["act.thrust_tau_s"]
+    tau[TILT] = val["act.tilt_tau_s"]
+    tau[ELEVON] = val["act.elevon_tau_s"]
+    tau[AIRBRAKE] = val["act.airbrake_tau_s"]
     return tau
 
 
 def actuator_step_gains(vehicle, dt_s: float) -> np.ndarray:
     """Share g = 1 - exp(-dt/tau) of a commanded change that each of the 15 first-order actuators
-    delivers within one step of dt_s (s); the discretisation tiltwing_fdm.actuators steps with."""
+    delivers within one step of dt_s (s); the discretisation the plant's actuators step with
+    (tiltwing_fdm.actuators)."""
     return 1.0 - np.exp(-float(dt_s) / actuator_time_constants(vehicle))
 
 
