@@ -13,6 +13,7 @@
   <exec_depend>python3-matplotlib</exec_depend>
   <exec_depend>tiltwing_msgs</exec_depend>
   <exec_depend>tiltwing_common</exec_depend>
+  <exec_depend>tiltwing_model</exec_depend>
   <exec_depend>tiltwing_fdm</exec_depend>
   <exec_depend>tiltwing_fcs</exec_depend>
   <exec_depend>pilot_interface</exec_depend>

@@ -242,11 +242,11 @@ def _synthetic(module: str, source: str) -> list[Import]:
 def test_self_check_a_forbidden_edge_fails():
     bad = _synthetic("tiltwing_fdm.model", "def f():\n    from tiltwing_fcs.controller import Controller\n")
     assert len(graph_violations(bad)) == 1
-    # a new controller-to-fdm module edge is not covered by the transitional list
+    # the controller may not reach into the plant, but it may use the model library
     new = _synthetic("tiltwing_fcs.controller", "from tiltwing_fdm import kernels\n")
     assert [i.target for i in new] == ["tiltwing_fdm.kernels"]
     assert len(graph_violations(new)) == 1
-    ok = _synthetic("tiltwing_fcs.controller", "from tiltwing_fdm.layout import N_U\n")
+    ok = _synthetic("tiltwing_fcs.controller", "from tiltwing_model.limits import actuator_limits\n")
     assert graph_violations(ok) == []
     # the model library sits below the plant: it may not import it
     up = _synthetic("tiltwing_model.forces", "from tiltwing_fdm.model import TiltwingModel\n")

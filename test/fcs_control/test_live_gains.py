@@ -9,6 +9,7 @@ import pytest
 from tiltwing_common.params import ParamError
 from tiltwing_fcs.controller import LIVE_GAINS, Controller
 from tiltwing_fcs.interfaces import FilterOutput
+from tiltwing_fcs.onboard_model import OnboardModel
 from tiltwing_common.aircraft_state import AircraftOutputs
 from tiltwing_fdm.trim import trim_hover
 from tiltwing_fdm.vehicle import load_vehicle
@@ -34,7 +35,7 @@ def test_roll_gain_set_live_changes_the_moment_demand_by_its_equation(hover):
     column of T is [1, 0, 0] at any attitude, so raising the roll K_p by dk changes the demanded
     moments by J[:, 0] dk e_phi, and nothing else of nu_desired."""
     vehicle, u = hover
-    base, tuned = Controller(vehicle, {}, 0.01), Controller(vehicle, {}, 0.01)
+    base, tuned = Controller(OnboardModel(vehicle), {}, 0.01), Controller(OnboardModel(vehicle), {}, 0.01)
     base.reset(_outputs(u, 0))
     tuned.reset(_outputs(u, 0))
     cmd = FilterOutput(t_s=0.01)
@@ -55,7 +56,7 @@ def test_roll_gain_set_live_changes_the_moment_demand_by_its_equation(hover):
 
 def test_set_gains_checks_range_and_refuses_start_up_values(hover):
     vehicle, _ = hover
-    c = Controller(vehicle, {}, 0.01)
+    c = Controller(OnboardModel(vehicle), {}, 0.01)
     with pytest.raises(ParamError) as err:
         c.set_gains({"ndi.k_vy_roll_per_s": 1e9})
     assert "ndi.k_vy_roll_per_s" in str(err.value) and "[0, 10] 1/s" in str(err.value)

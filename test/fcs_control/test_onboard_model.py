@@ -138,7 +138,7 @@ def test_controller_node_flies_with_the_onboard_file_it_is_given(ros_proc, ros_n
     from tiltwing_fcs.command_filter.convert import filter_output_to_msg
     from tiltwing_fcs.controller import CONTROLLER_SCHEMA, Controller
     from tiltwing_fcs.lockstep import hold_command
-    from tiltwing_fdm.convert import outputs_to_state_msg
+    from tiltwing_common.state_convert import outputs_to_state_msg
     from tiltwing_fdm.model import TiltwingModel
 
     veh = load_vehicle(params_dir / "aircraft.yaml")

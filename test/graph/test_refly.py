@@ -83,7 +83,7 @@ def _in_process(hand_csv: Path, late_steps=0, eps=0.0, cold_every=0, params_dir=
     from pilot_interface.recorded_pilot import HandRecording, RecordedPilot
     from tiltwing_eval.mission_series import series_from_trajectory
     from tiltwing_fcs.allocation import Allocator
-    from tiltwing_fcs.runner import run_closed_loop
+    from tiltwing_tools.sim_chain import run_closed_loop
     from tiltwing_fdm.model import ground_rest_height
     from tiltwing_tools.sim_chain import ChainParams, build_chain
 

@@ -72,15 +72,15 @@ def test_cases_are_fixed_by_their_seeds(tmp_path):
 
 
 def test_mismatch_factor_reaches_the_plant_and_not_the_controller():
-    """plant.mass_kg x1.1: the flown aircraft is 10 % heavier, the controller's model is not;
-    param.aircraft.* changes both (a changed design)."""
+    """plant.mass_kg x1.1: the flown aircraft is 10 % heavier, the controller's onboard model is
+    not; param.aircraft.* changes both (a changed design)."""
     P, plant = chain_params({"plant.mass_kg": 1.1, "plant.inertia.jyy_kgm2": 0.8}, None)
-    assert plant.p["mass_kg"] == pytest.approx(1.1 * P.vehicle.p["mass_kg"], rel=1e-12)
-    assert plant.p["inertia.jyy_kgm2"] == pytest.approx(0.8 * P.vehicle.p["inertia.jyy_kgm2"], rel=1e-12)
     base, _ = chain_params({}, None)
-    assert P.vehicle.p["mass_kg"] == base.vehicle.p["mass_kg"]
+    assert plant.values["mass_kg"] == pytest.approx(1.1 * base.vehicle.values["mass_kg"], rel=1e-12)
+    assert plant.values["inertia.jyy_kgm2"] == pytest.approx(0.8 * base.vehicle.values["inertia.jyy_kgm2"], rel=1e-12)
+    assert P.onboard.mass_kg == base.onboard.mass_kg == base.vehicle.values["mass_kg"]
     P2, plant2 = chain_params({"param.aircraft.mass_kg": 800.0}, None)
-    assert P2.vehicle.p["mass_kg"] == plant2.p["mass_kg"] == 800.0
+    assert P2.onboard.mass_kg == plant2.values["mass_kg"] == 800.0
 
 
 def test_a_failing_run_keeps_its_inputs_and_its_error(tmp_path):

@@ -9,7 +9,7 @@ never from the plant's: by default the file holds the plant's values (a test che
 equal), so onboard model and plant differ only where the file makes them differ on purpose.
 
 Frames and units: state x = [r^N, (phi, theta, psi), v^B, omega^B] (SI, rad); nu = [f_x, f_z, m_x,
-m_y, m_z] in body axes (N, N m); u in the layout of tiltwing_fdm.layout.
+m_y, m_z] in body axes (N, N m); u in the layout of tiltwing_common.actuator_layout.
 """
 from __future__ import annotations
 

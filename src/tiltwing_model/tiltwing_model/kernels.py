@@ -13,7 +13,7 @@ Inputs are float64 numpy arrays and floats; the constants are packed once per ve
                  elevon (0..3)
   prm   (N_PRM)  load-model and ISA constants, named by the indices K_SS ... ISA_EXP below
   gp    (4, 3)   gear contact points in B, m
-  u_act (15)     actual actuators, indices U_* (the layout of tiltwing_fdm.layout, checked equal by
+  u_act (15)     actual actuators, indices U_* (the layout of tiltwing_common.actuator_layout, checked equal by
                  test/fdm/test_fdm_kernels.py)
 Body velocity (vx, vy, vz) in m/s and body rate (p, q, r) in rad/s are the components of v^B and
 omega^B. Frames: N = North-East-Down, B = body, W = tilted wing frame (x_W along the chord towards
@@ -48,7 +48,7 @@ _jit = numba.njit(cache=True)
 # ---- columns of st (one row per station, packed by forces.ForceModel) ---------------------------
 ST_X, ST_Y, ST_Z, ST_SPIN, ST_WING, ST_ELEVON, N_ST = range(7)
 
-# ---- the actuator vector u_act (tiltwing_fdm.layout) ---------------------------------------------
+# ---- the actuator vector u_act (tiltwing_common.actuator_layout)--------------------------------------
 U_THRUST = 0            # T_1..8 at U_THRUST + station index, N
 U_TILT_FRONT = 8        # delta_w of the front wing, rad; the rear wing's follows (U_TILT_FRONT + wing)
 U_TILT_REAR = 9

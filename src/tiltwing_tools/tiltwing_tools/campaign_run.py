@@ -67,18 +67,25 @@ def random_stick_pilot(seed: int, pieces: list, piece_s: list, climb_s: float):
 
 def chain_params(inputs: dict, params_dir: str | None):
     """(ChainParams, plant vehicle) with the case's param.* values and plant.* factors applied,
-    each checked against its schema (ParamError naming the factor, the key and its range)."""
+    each checked against its schema (ParamError naming the factor, the key and its range).
+
+    ``param.aircraft.<key>`` is a changed design: the plant (aircraft.yaml) and the controller's
+    onboard model (onboard_model.yaml, ``model.<key>``) both get the value. ``plant.<key>`` scales
+    the plant's value only, so the onboard model no longer matches the aircraft it flies."""
     from force_feedback.active_stick import ACTIVE_STICK_SCHEMA
     from tiltwing_common.params import find_params_dir, load_params_file
     from tiltwing_fcs.command_filter import COMMAND_FILTER_SCHEMA
     from tiltwing_fcs.controller import CONTROLLER_SCHEMA
-    from tiltwing_fdm.vehicle import FDM_SCHEMA, vehicle_from_params
+    from tiltwing_fcs.onboard_model import ONBOARD_MODEL_SCHEMA, PREFIX, OnboardModel
+    from tiltwing_fdm.vehicle import FDM_SCHEMA
+    from tiltwing_model.vehicle import vehicle_from_params
 
     from .sim_chain import ChainParams
 
     d = Path(params_dir or find_params_dir())
     P = ChainParams.from_dir(d)
     aircraft = load_params_file(d / "aircraft.yaml", FDM_SCHEMA)
+    onboard = load_params_file(d / "onboard_model.yaml", ONBOARD_MODEL_SCHEMA)
     values = {"aircraft": aircraft, "controller": P.controller, "command_filter": P.command_filter,
               "force_feedback": P.active_stick}
     schemas = {"aircraft": FDM_SCHEMA, "controller": CONTROLLER_SCHEMA, "command_filter": COMMAND_FILTER_SCHEMA,
@@ -89,6 +96,8 @@ def chain_params(inputs: dict, params_dir: str | None):
             file, _, k = rest.partition(".")
             where = f"campaign factor {key}"
             values[file][k] = _schema_param(schemas[file], k, where).check(value, where)
+            if file == "aircraft" and PREFIX + k in onboard:
+                onboard[PREFIX + k] = values[file][k]
     plant = dict(aircraft)
     for key, value in inputs.items():
         head, _, k = key.partition(".")
@@ -96,6 +105,7 @@ def chain_params(inputs: dict, params_dir: str | None):
             where = f"campaign factor {key} (x{float(value):g})"
             plant[k] = _schema_param(FDM_SCHEMA, k, where).check(_scaled(plant[k], float(value)), where)
     P.vehicle = vehicle_from_params(aircraft)
+    P.onboard = OnboardModel.from_params(onboard)
     return P, vehicle_from_params(plant)
 
 
@@ -133,7 +143,7 @@ def _fly_and_judge(spec: CampaignSpec, inputs: dict, params_dir: str | None) -> 
     from tiltwing_eval.compare import envelope_margins
     from tiltwing_eval.envelope import check_envelope
     from tiltwing_eval.mission_series import series_from_trajectory
-    from tiltwing_fcs.runner import run_closed_loop
+    from .sim_chain import run_closed_loop
 
     from .sim_chain import build_chain
 
