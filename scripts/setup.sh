@@ -8,6 +8,8 @@
 #   3. colcon build --symlink-install of the workspace.
 #   4. The flight dynamics' numba kernels compiled into their cache (so the first test or node
 #      does not pay the compile, tens of seconds).
+#   5. A browser for the pilot station's page test: Debian's chromium, installed with apt-get only
+#      when it is missing and apt-get may be used (root); otherwise that test skips and says why.
 #
 # Each step is skipped when its inputs have not changed since it last succeeded, so a second run
 # takes seconds. Source scripts/env.sh afterwards (or use the README commands, which do).
@@ -128,5 +130,18 @@ import tiltwing_fcs.allocation_kernels as a; a.warm_up()" ) \
         || die "compiling the numba kernels failed (see the messages above)" \
                "NUMBA_DISABLE_JIT=1 runs the kernels as plain Python to debug them"
     echo "$want" > "$STAMPS/numba"
+fi
+# ---------------------------------------------------------------- 5. a browser for the PFD test
+# Playwright drives the system's chromium (no browser download of its own, which cannot be
+# fetched here); TILTWING_NO_APT=1 leaves the system alone.
+if ! command -v chromium >/dev/null 2>&1 && [[ -z "${TILTWING_NO_APT:-}" ]]; then
+    if [[ "$(id -u)" == 0 ]] && command -v apt-get >/dev/null 2>&1; then
+        say "installing chromium (Debian package) for the PFD browser test"
+        { apt-get install -y -q chromium >"$STAMPS/apt.log" 2>&1 \
+            || { apt-get update -q >>"$STAMPS/apt.log" 2>&1 && apt-get install -y -q chromium >>"$STAMPS/apt.log" 2>&1; }; } \
+            || say "chromium could not be installed (log: $STAMPS/apt.log): the browser test will skip"
+    else
+        say "no chromium and no root for apt-get: the PFD browser test will skip (apt-get install chromium)"
+    fi
 fi
 say "ready in $(( $(date +%s) - t0 )) s (ROS from: $ROS_MODE; venv: $VENV)"

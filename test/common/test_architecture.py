@@ -27,7 +27,7 @@ import pytest
 ROOT = Path(__file__).resolve().parents[2]
 SRC = ROOT / "src"
 PACKAGES = ("tiltwing_common", "tiltwing_fdm", "tiltwing_fcs", "force_feedback", "pilot_interface",
-            "tiltwing_eval", "tiltwing_tools")
+            "tiltwing_eval", "tiltwing_tools", "tiltwing_station")
 MSGS = "tiltwing_msgs"
 
 # package -> workspace packages it may import (docs/architecture.md, "Allowed edges")
@@ -40,6 +40,10 @@ ALLOWED = {
     "tiltwing_eval": {MSGS, "tiltwing_common", "tiltwing_fcs", "force_feedback"},
     "tiltwing_tools": {MSGS, "tiltwing_common", "tiltwing_fdm", "tiltwing_fcs", "force_feedback",
                        "pilot_interface", "tiltwing_eval"},
+    # the pilot station sits on top: it serves every topic with the recorder's message
+    # definitions and topic helpers and turns client input into the pilots' hand; the launcher
+    # starts it by executable name, so nothing imports it
+    "tiltwing_station": {MSGS, "tiltwing_common", "force_feedback", "pilot_interface", "tiltwing_tools"},
 }
 
 # (importing module pattern, imported module) allowed for now (docs/architecture.md,
@@ -79,7 +83,7 @@ ROS_ADAPTERS = {
 ROSDEP_KEYS = {"numpy": "python3-numpy", "yaml": "python3-yaml", "evdev": "python3-evdev",
                "osqp": "python3-osqp", "matplotlib": "python3-matplotlib", "scipy": "python3-scipy"}
 # third-party modules without a rosdep key: installed from requirements.txt only
-PIP_ONLY = {"numba", "mcap", "mcap_ros2"}
+PIP_ONLY = {"numba", "mcap", "mcap_ros2", "foxglove"}
 # ROS packages known to the project, for a machine whose ament index is not set up
 ROS_PACKAGES_FALLBACK = {"rclpy", "rcl_interfaces", "std_msgs", "nav_msgs", "geometry_msgs",
                          "sensor_msgs", "rosgraph_msgs", "builtin_interfaces", "tf2_msgs",

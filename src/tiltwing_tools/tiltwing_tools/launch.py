@@ -42,7 +42,9 @@ from tiltwing_common.ros import apply_ros_env_defaults
 from .processes import ManagedProcess, NodeSpec
 
 PILOTS = {"scripted": "scripted_pilot", "recorded": "recorded_pilot", "joy": "joy_pilot",
-          "joystick": "joystick_pilot", "keyboard": "keyboard_pilot"}
+          "joystick": "joystick_pilot", "keyboard": "keyboard_pilot", "browser": "station"}
+# a pilot that is not of pilot_interface: the pilot station (the hand from the PFD page in the browser)
+PILOT_PACKAGES = {"browser": "tiltwing_station"}
 GRAPH_TOPICS = ["/fdm/state", "/fcs/command", "/fcs/actuator_command", "/pilot/stick",
                 "/pilot/hand", "/force_feedback/cue", "/fcs/status", "/clock"]
 # the node names of a graph (a node of another graph with one of these names is cross-talk)
@@ -54,7 +56,7 @@ DISCOVERY_WAIT_S = 1.5
 DISCOVERY_SETTLE_S = 0.5
 REFUSED = 3      # exit status: another graph on the domain
 # stop order: the source of inputs first, the recorder last
-STOP_ORDER = ["pilot", "active_stick", "command_filter", "controller", "fdm", "graph", "recorder"]
+STOP_ORDER = ["pilot", "station", "active_stick", "command_filter", "controller", "fdm", "graph", "recorder"]
 
 
 def add_arguments(p: argparse.ArgumentParser) -> None:
@@ -86,6 +88,10 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("--single-process", action="store_true",
                    help="run pilot, active_stick, command_filter, controller and fdm in one process "
                         "with one executor (faster); the recorder keeps its own process")
+    p.add_argument("--live", action="store_true",
+                   help="also start the pilot station (tiltwing_station): the graph over the Foxglove "
+                        "WebSocket protocol on ws://127.0.0.1:8765 and the PFD on http://127.0.0.1:8080 "
+                        "(params/station.yaml); --pilot browser starts it anyway, as the pilot")
     p.add_argument("--quiet", action="store_true",
                    help="no progress lines (with --pilot keyboard the pilot's own status line replaces them)")
 
@@ -146,13 +152,18 @@ def graph_specs(opts, params_dir: Path, run_dir: Path) -> list[NodeSpec]:
             raise SystemExit("error: --pilot recorded needs --hand CSV (a hand recording; tiltwing refly writes one)")
         pilot_args += ["-p", f"hand_path:={Path(hand).resolve()}",
                        "-p", f"exit_when_done:={'false' if keep_running else 'true'}"]
+    if opts.pilot == "browser":
+        pilot_args += ["-p", "pilot:=true"]
     fdm_args = ["-p", f"mode:={opts.mode}", "-p", f"rate_hz:={rate}"]
     if not opts.no_record:
         fdm_args += ["-p", "lockstep_wait_for:=recorder"]   # the bag starts with the first step
     # sources first, the fdm (the clock) last, so every input exists when time starts
+    pilot_pkg = PILOT_PACKAGES.get(opts.pilot, "pilot_interface")
+    if getattr(opts, "live", False) and opts.pilot != "browser":
+        specs.append(NodeSpec("station", "tiltwing_station", "station", [params_dir / "station.yaml"], sim))
     specs += [
-        NodeSpec(PILOTS[opts.pilot], "pilot_interface", PILOTS[opts.pilot],
-                 [params_dir / "pilot.yaml"], pilot_args,
+        NodeSpec(PILOTS[opts.pilot], pilot_pkg, PILOTS[opts.pilot],
+                 [params_dir / ("station.yaml" if opts.pilot == "browser" else "pilot.yaml")], pilot_args,
                  ends_run=opts.pilot in ("scripted", "recorded") and not keep_running),
         NodeSpec("active_stick", "force_feedback", "active_stick", [params_dir / "force_feedback.yaml"],
                  stick_args),
@@ -203,9 +214,9 @@ def _overrides(ros_args: list[str]) -> dict:
 
 
 def single_process_specs(specs: list[NodeSpec]) -> list[NodeSpec]:
-    """The recorder (if any) as it is, every other node in one graph process."""
-    rec = [s for s in specs if s.name == "recorder"]
-    nodes = [s for s in specs if s.name != "recorder"]
+    """The recorder and the station (if any) as they are, every other node in one graph process."""
+    rec = [s for s in specs if s.name in ("recorder", "station")]
+    nodes = [s for s in specs if s.name not in ("recorder", "station")]
     return rec + [GraphProcessSpec("graph", "tiltwing_tools", "graph_process", nodes=nodes,
                                    ends_run=any(n.ends_run for n in nodes))]
 
@@ -269,7 +280,8 @@ def _hang_up_output(log_path: Path) -> None:
 
 
 def _role(spec: NodeSpec) -> str:
-    return "pilot" if spec.pkg == "pilot_interface" else spec.name
+    return ("pilot" if spec.pkg == "pilot_interface" or (spec.exe == "station" and "pilot:=true" in spec.ros_args)
+            else spec.name)
 
 
 def run(opts, progress=None) -> LaunchResult:
@@ -331,6 +343,9 @@ def run(opts, progress=None) -> LaunchResult:
             if spec.name == "recorder":
                 time.sleep(0.5)
         _wait_up(node, procs, specs, opts.startup_timeout)
+        if any(s.exe == "station" for s in specs):
+            print("[launch] pilot station: open http://127.0.0.1:8080/ (PFD; params/station.yaml), "
+                  "Foxglove: ws://127.0.0.1:8765", flush=True)
         os.nice(10)      # this process only watches progress: the loop's nodes get the CPU first
         print(f"[launch] graph up after {time.monotonic() - t_wall0:.1f} s: "
               + ", ".join(f"{s.name} (pid {procs[_role(s)].proc.pid})" for s in specs), flush=True)

@@ -25,6 +25,7 @@ NODE_SCHEMAS = {
     "joystick_pilot": "pilot_interface.pilot_schema:JOYSTICK_SCHEMA",
     "keyboard_pilot": "pilot_interface.pilot_schema:KEYBOARD_SCHEMA",
     "recorder": "tiltwing_tools.recorder_node:SCHEMA",
+    "station": "tiltwing_station.station_schema:STATION_SCHEMA",
 }
 # shipped file -> the nodes it configures
 SHIPPED = {
@@ -33,6 +34,7 @@ SHIPPED = {
     "command_filter.yaml": ["command_filter"],
     "force_feedback.yaml": ["active_stick"],
     "pilot.yaml": ["scripted_pilot", "joy_pilot", "joystick_pilot", "keyboard_pilot"],
+    "station.yaml": ["station"],
 }
 
 

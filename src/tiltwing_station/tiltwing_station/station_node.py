@@ -1,0 +1,234 @@
+"""station node: the live graph over the Foxglove WebSocket protocol, and the PFD page.
+
+* Every graph topic becomes a Foxglove channel (encoding ``cdr``, schema ``ros2msg`` with the
+  full definition, tiltwing_tools.msg_definitions) when it appears; a topic is subscribed raw
+  (the CDR bytes as they arrive, no decoding) while a client subscribes to it, and the bytes go
+  out unchanged. What foxglove_bridge does in C++ on a full ROS install.
+* The JSON channel ``/station/pfd`` carries the PFD frame (tiltwing_station.pfd_view) at up to
+  pfd_rate_hz; ``/station/status`` the client message counts every status_period_s.
+* Clients may publish on the pilot-input topics only (tiltwing_station.client_input): each
+  message is parsed and published as a new message; what does not parse, names an unknown
+  channel or exceeds the rate is dropped and counted, and the counts are logged.
+* pilot:=true (``tiltwing launch --pilot browser``): the station is the run's pilot source and
+  publishes /pilot/hand at rate_hz, hand off once the client has been silent for hand_timeout_s.
+* The page (web/) and ``/config.json`` on http_host:http_port.
+
+Listens on 127.0.0.1 (ws_port 8765, http_port 8080) unless ws_host / http_host say otherwise.
+"""
+from __future__ import annotations
+
+import fnmatch
+import ipaddress
+import json
+import sys
+import threading
+import time
+from pathlib import Path
+
+import foxglove
+from foxglove.websocket import Capability
+from rclpy.clock import Clock, ClockType
+from rclpy.node import Node
+from sensor_msgs.msg import Joy
+from tiltwing_common.params import find_params_dir
+from tiltwing_common.ros import declare_and_validate, publisher_qos, run_node
+from tiltwing_msgs.msg import PilotHand
+
+from pilot_interface.joy_mapping import joy_to_hand
+from pilot_interface.messages import hand_to_msg
+from pilot_interface.pilot_schema import JOY_SCHEMA
+from tiltwing_tools.msg_definitions import DefinitionError, full_definition
+from tiltwing_tools.topic_tools import adapted_qos, import_message_class
+
+from .client_input import HAND_TOPIC, JOY_TOPIC, ClientInputGuard, HandWatch
+from .pfd_view import PFD_JSON_SCHEMA, PfdView, pfd_config
+from .station_schema import STATION_SCHEMA
+from .web_server import PageServer
+
+PFD_INPUTS = ("/fdm/state", "/force_feedback/cue", "/pilot/stick")
+
+
+def _loopback(host: str) -> bool:
+    try:
+        return ipaddress.ip_address(host).is_loopback
+    except ValueError:
+        return host == "localhost"
+
+
+class _Listener(foxglove.websocket.ServerListener):
+    def __init__(self, node: "StationNode"):
+        self.node = node
+
+    def on_subscribe(self, client, channel) -> None:
+        self.node.client_subscribed(channel.topic, +1)
+
+    def on_unsubscribe(self, client, channel) -> None:
+        self.node.client_subscribed(channel.topic, -1)
+
+    def on_client_advertise(self, client, channel) -> None:
+        why = self.node.guard.advertise(client.id, channel.id, channel.topic, channel.encoding)
+        if why:
+            self.node.get_logger().warning(f"client {client.id} advertised {channel.topic} "
+                                           f"({channel.encoding}): its messages are dropped: {why}")
+
+    def on_client_unadvertise(self, client, client_channel_id) -> None:
+        self.node.guard.unadvertise(client.id, client_channel_id)
+
+    def on_message_data(self, client, client_channel_id, data) -> None:
+        self.node.client_message(client.id, client_channel_id, data)
+
+
+class StationNode(Node):
+    def __init__(self, **node_options):
+        super().__init__("station", **node_options)
+        self.p = p = declare_and_validate(self, STATION_SCHEMA)
+        wall = Clock(clock_type=ClockType.STEADY_TIME)
+        self.guard = ClientInputGuard(p["client_rate_max_hz"], p["client_burst"], p["client_max_bytes"])
+        self.watch = HandWatch(p["hand_timeout_s"])
+        self.joy_params = JOY_SCHEMA.resolve({})    # the joy pilot's default mapping (pilot mode)
+        self.hand_pub = self.create_publisher(PilotHand, HAND_TOPIC, publisher_qos())
+        self.joy_pub = self.create_publisher(Joy, JOY_TOPIC, 10)
+        self.view = PfdView()
+        self._latest: dict[str, bytes] = {}
+        self._pfd_period_ns = int(1e9 / p["pfd_rate_hz"])
+        self._pfd_next_ns = 0
+        self._lock = threading.Lock()
+        self._wanted: dict[str, int] = {}
+        self._channels: dict[str, foxglove.Channel] = {}
+        self._subs: dict[str, object] = {}
+        self._types: dict[str, str] = {}
+        self._skipped: set[str] = set()
+        self._last_counts = None
+        for host in (p["ws_host"], p["http_host"]):
+            if not _loopback(host):
+                self.get_logger().warning(f"listening on {host}: the graph and its pilot input are "
+                                          "open to that network")
+        self.pfd_channel = foxglove.Channel("/station/pfd", message_encoding="json", schema=PFD_JSON_SCHEMA)
+        self.status_channel = foxglove.Channel("/station/status", message_encoding="json",
+                                               schema={"type": "object"})
+        self.server = foxglove.start_server(
+            name="tiltwing station", host=p["ws_host"], port=p["ws_port"],
+            capabilities=[Capability.ClientPublish], supported_encodings=["json", "cdr"],
+            server_listener=_Listener(self))
+        self.page = None
+        if p["http_port"]:
+            speeds = p["speeds_file"] or str(Path(find_params_dir()) / "command_filter.yaml")
+            self.page = PageServer(p["http_host"], p["http_port"], pfd_config(
+                speeds, ws_port=self.server.port, pilot=p["pilot"], hand_timeout_s=p["hand_timeout_s"],
+                send_rate_hz=p["rate_hz"]))
+        self._discover()
+        self.create_timer(p["discovery_period_s"], self._discover, clock=wall)
+        self.create_timer(0.1, self._reconcile, clock=wall)
+        self.create_timer(p["status_period_s"], self._status, clock=wall)
+        if p["pilot"]:
+            self.create_timer(1.0 / p["rate_hz"], self._pilot_tick)
+        self.get_logger().info(
+            f"Foxglove WebSocket ws://{p['ws_host']}:{self.server.port}"
+            + (f", PFD http://{p['http_host']}:{self.page.port}/" if self.page else "")
+            + (" (pilot source: /pilot/hand from the client)" if p["pilot"] else ""))
+
+    # graph -> clients
+    def _discover(self) -> None:
+        for topic, types in self.get_topic_names_and_types():
+            if topic in self._channels or topic in self._skipped or any(
+                    fnmatch.fnmatchcase(topic, pat) for pat in self.p["exclude"] if pat):
+                continue
+            try:
+                import_message_class(types[0])
+                schema = foxglove.Schema(name=types[0], encoding="ros2msg",
+                                         data=full_definition(types[0]).encode())
+            except (LookupError, DefinitionError) as exc:
+                self.get_logger().warning(f"not serving {topic}: {exc}")
+                self._skipped.add(topic)
+                continue
+            self._channels[topic] = foxglove.Channel(topic, message_encoding="cdr", schema=schema)
+            self._types[topic] = types[0]
+
+    def client_subscribed(self, topic: str, delta: int) -> None:
+        """Called from the server's thread; the subscriptions follow in :meth:`_reconcile`."""
+        with self._lock:
+            self._wanted[topic] = max(0, self._wanted.get(topic, 0) + delta)
+
+    def _reconcile(self) -> None:
+        with self._lock:
+            wanted = {t for t, n in self._wanted.items() if n > 0}
+        needed = (wanted | set(PFD_INPUTS)) & set(self._channels)
+        for topic in needed - set(self._subs):
+            pubs = self.get_publishers_info_by_topic(topic)
+            if not pubs:
+                continue
+            cls = import_message_class(self._types[topic])
+            self._subs[topic] = self.create_subscription(cls, topic, self._forwarder(topic),
+                                                         adapted_qos(pubs, 10), raw=True)
+        for topic in set(self._subs) - needed:
+            self.destroy_subscription(self._subs.pop(topic))
+
+    def _forwarder(self, topic: str):
+        channel = self._channels[topic]
+        latest = self._latest
+        pfd_input = topic in PFD_INPUTS
+        is_state = topic == "/fdm/state"
+
+        def on_message(data: bytes) -> None:
+            now = time.time_ns()
+            channel.log(data, log_time=now)
+            if pfd_input:
+                latest[topic] = data
+            if is_state and now >= self._pfd_next_ns:
+                self._pfd_next_ns = now + self._pfd_period_ns
+                self.pfd_channel.log(self.view.frame(data, latest.get("/force_feedback/cue"),
+                                                     latest.get("/pilot/stick"), now), log_time=now)
+        return on_message
+
+    # clients -> graph
+    def client_message(self, client_id: int, channel_id: int, data: bytes) -> None:
+        """Called from the server's thread for each client message (client_input decides)."""
+        got = self.guard.accept(client_id, channel_id, data)
+        if got is None:
+            return
+        topic, value = got
+        stamp = self.get_clock().now().to_msg()
+        if topic == JOY_TOPIC:
+            axes, buttons = value
+            msg = Joy()
+            msg.header.stamp = stamp
+            msg.axes, msg.buttons = [float(a) for a in axes], [int(b) for b in buttons]
+            self.joy_pub.publish(msg)
+            if not self.p["pilot"]:
+                return
+            try:
+                value = joy_to_hand(axes, buttons, self.joy_params)
+            except ValueError:
+                return
+        if self.p["pilot"]:
+            self.watch.update(value)
+        self.hand_pub.publish(hand_to_msg(value, stamp))
+
+    def _pilot_tick(self) -> None:
+        self.hand_pub.publish(hand_to_msg(self.watch.current(), self.get_clock().now().to_msg()))
+
+    def _status(self) -> None:
+        counts = self.guard.counts()
+        self.status_channel.log(counts)
+        key = (counts["accepted"], tuple(counts["dropped"].values()))
+        if key != self._last_counts and any(counts["dropped"].values()):
+            self.get_logger().warning(f"client messages: {counts['accepted']} forwarded, dropped "
+                                      + ", ".join(f"{k} {v}" for k, v in counts["dropped"].items())
+                                      + f" (last: {counts['last_error']})")
+        self._last_counts = key
+
+    def close(self) -> None:
+        counts = self.guard.counts()
+        self.get_logger().info(f"client messages: {counts['accepted']} forwarded, dropped "
+                               + ", ".join(f"{k} {v}" for k, v in counts["dropped"].items()))
+        self.server.stop()
+        if self.page is not None:
+            self.page.close()
+
+
+def main(argv=None) -> int:
+    return run_node(StationNode, argv)
+
+
+if __name__ == "__main__":
+    sys.exit(main())
