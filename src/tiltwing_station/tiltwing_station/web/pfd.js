@@ -59,7 +59,7 @@ function send(hand) {
 }
 
 function tick() {
-  if (!pfd.focused || document.visibilityState !== "visible") return;
+  if (!pfd.focused || !document.hasFocus() || document.visibilityState !== "visible") return;
   const h = currentHand();
   pfd.source = h.source;
   send(h);
@@ -81,7 +81,7 @@ window.addEventListener("focus", () => { pfd.focused = true; });
 window.addEventListener("blur", () => { pfd.focused = false; handOff(); });
 document.addEventListener("visibilitychange", () => { if (document.visibilityState !== "visible") handOff(); });
 window.addEventListener("pagehide", handOff);
-cv.addEventListener("mousedown", () => cv.focus());
+cv.addEventListener("mousedown", () => { pfd.focused = true; cv.focus(); });
 
 // ---------- data ----------
 let client = null;
