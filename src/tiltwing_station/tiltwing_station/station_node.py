@@ -227,7 +227,7 @@ class StationNode(Node):
 
 
 def main(argv=None) -> int:
-    return run_node(StationNode, argv)
+    return run_node(StationNode, argv, executor="events")
 
 
 if __name__ == "__main__":

@@ -274,7 +274,7 @@ function draw() {
   stickCue(880, 70, 180, f);
   const now = performance.timeOrigin + performance.now();
   const latMs = now - f.wall_ns / 1e6;
-  pfd.lat.push(latMs); if (pfd.lat.length > 2000) pfd.lat.shift();
+  if (pfd.drawn.seq !== f.seq) { pfd.lat.push(latMs); if (pfd.lat.length > 5000) pfd.lat.shift(); }
   pfd.drawn = { seq: f.seq, hand: pfd.sent, t_s: f.t_s, phi_deg: f.phi_rad * DEG, theta_deg: f.theta_rad * DEG,
                 psi_deg: f.psi_rad * DEG, v_cx_mps: f.v_cx_mps, h_m: f.h_m, phase: f.phase_name,
                 stick: f.stick, cue: f.cue, at_ms: now };
