@@ -33,7 +33,7 @@ SHIPPED = {
     "controller.yaml": ["controller"],
     "command_filter.yaml": ["command_filter"],
     "force_feedback.yaml": ["active_stick"],
-    "pilot.yaml": ["scripted_pilot", "joy_pilot", "joystick_pilot", "keyboard_pilot"],
+    "pilot.yaml": ["scripted_pilot", "recorded_pilot", "joy_pilot", "joystick_pilot", "keyboard_pilot"],
     "station.yaml": ["station"],
 }
 
