@@ -25,9 +25,10 @@ def free_port() -> int:
 
 
 class StationGraph:
-    """``tiltwing launch --mode realtime --pilot browser`` with the station on free ports."""
+    """``tiltwing launch --mode realtime --pilot browser`` (or another pilot with ``--live``) with
+    the station on free ports."""
 
-    def __init__(self, tmp: Path, src_params: Path, *extra: str):
+    def __init__(self, tmp: Path, src_params: Path, *extra: str, pilot: str = "browser"):
         self.params = tmp / "params"
         shutil.copytree(src_params, self.params)
         self.ws_port, self.http_port = free_port(), free_port()
@@ -38,8 +39,8 @@ class StationGraph:
         self.out = tmp / "launch.out"
         self.run_dir = tmp / "run"
         self.proc = subprocess.Popen(
-            [sys.executable, "-m", "tiltwing_tools.cli", "launch", "--mode", "realtime", "--pilot", "browser",
-             "--no-record", "--params-dir", str(self.params), "--out", str(self.run_dir), *extra],
+            [sys.executable, "-m", "tiltwing_tools.cli", "launch", "--mode", "realtime", "--pilot", pilot,
+             *([] if pilot == "browser" else ["--live"]), "--no-record", "--params-dir", str(self.params), "--out", str(self.run_dir), *extra],
             stdout=open(self.out, "wb"), stderr=subprocess.STDOUT, stdin=subprocess.DEVNULL,
             start_new_session=True)
         wait_text(lambda: self.out.read_text(errors="replace"), r"graph up after", self.proc, 120.0)
