@@ -11,9 +11,12 @@ full graph rate). Measured:
   first /pilot/hand that carries the new input (the station publishes it, its own raw
   subscription receives it over DDS and stamps the log time), p50/p95/max over ``--keys`` presses;
 * the station process's CPU (utime + stime of /proc/<pid>/stat) as a share of one core over the
-  measuring window.
+  measuring window;
+* with ``--spread S``: the real-time fdm's step-period spread (from its send times of /fdm/state
+  in the bag, bench_graph.pacing) for the scripted mission's first S simulated seconds at 100 Hz,
+  without and with the station (``--live``, a Foxglove client on every topic), runs alternated.
 
-    source scripts/env.sh && python bench/bench_station.py [--seconds 30] [--keys 40]
+    source scripts/env.sh && python bench/bench_station.py [--seconds 30] [--keys 40] [--spread 40 --pairs 2]
 """
 from __future__ import annotations
 
@@ -28,7 +31,9 @@ from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT / "test" / "support"))
-from station_graph import FoxgloveTestClient, StationGraph  # noqa: E402
+from station_graph import FoxgloveTestClient, StationGraph, station_params  # noqa: E402
+
+sys.path.insert(0, str(ROOT / "bench"))
 
 
 def _cpu_s(pid: int) -> float:
@@ -98,11 +103,59 @@ async def measure(graph: StationGraph, seconds: float, keys: int) -> dict:
             "cpu_share": cpu / wall, "ws_msgs_hz": (n_msgs - msgs0) / wall, "states": drawn1 - drawn0}
 
 
+def spread_run(tmp: Path, live: bool, sim_s: float) -> dict:
+    """One real-time scripted run (recorder on) with or without the station and a client on every
+    topic; the fdm's pacing from the bag."""
+    import subprocess
+
+    from bench_graph import pacing
+    from waiting import wait_text
+
+    params, ws_port, _ = station_params(tmp, ROOT / "params")
+    out = tmp / "launch.out"
+    proc = subprocess.Popen([sys.executable, "-m", "tiltwing_tools.cli", "launch", "--mode", "realtime",
+                             "--rate-hz", "100", "--duration", f"{sim_s:g}", "--params-dir", str(params),
+                             "--out", str(tmp / "run"), *(["--live"] if live else [])],
+                            stdout=open(out, "wb"), stderr=subprocess.STDOUT, stdin=subprocess.DEVNULL)
+    if live:
+        wait_text(lambda: out.read_text(errors="replace"), r"graph up after", proc, 120.0)
+
+        async def watch():
+            c = await FoxgloveTestClient.connect(f"ws://127.0.0.1:{ws_port}")
+            await c.subscribe(*[t for t in c.channels])
+            while proc.poll() is None:
+                try:
+                    await c.recv(1.0)
+                except asyncio.TimeoutError:
+                    pass
+            await c.close()
+        try:
+            asyncio.run(watch())
+        except Exception:       # noqa: BLE001 - the server going away at the end of the run
+            pass
+    if proc.wait(timeout=3600) != 0:
+        raise RuntimeError(f"launch failed: {out.read_text()[-2000:]}")
+    return pacing(tmp / "run" / "bag" / "bag_0.mcap")
+
+
 def main() -> int:
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--seconds", type=float, default=30.0)
     ap.add_argument("--keys", type=int, default=40)
+    ap.add_argument("--spread", type=float, default=0.0, metavar="S",
+                    help="also the fdm's period spread without and with the station over S simulated s")
+    ap.add_argument("--pairs", type=int, default=2, help="alternated runs without/with the station")
     args = ap.parse_args()
+    if args.spread:
+        rows = {False: [], True: []}
+        for i in range(args.pairs):
+            for live in (False, True):
+                with tempfile.TemporaryDirectory() as tmp:
+                    rows[live].append(spread_run(Path(tmp), live, args.spread))
+        for live in (False, True):
+            for r in rows[live]:
+                print(f"fdm period {'with' if live else 'without'} station: std {r['period_std_ms']:.2f} ms, "
+                      f"p99 {r['period_p99_ms']:.2f} ms, max {r['period_max_ms']:.1f} ms over {r['span_s']:.0f} s")
     with tempfile.TemporaryDirectory() as tmp:
         graph = StationGraph(Path(tmp), ROOT / "params")
         try:

@@ -24,18 +24,24 @@ def free_port() -> int:
         return s.getsockname()[1]
 
 
+def station_params(tmp: Path, src_params: Path) -> tuple[Path, int, int]:
+    """A copy of the parameter folder whose station.yaml names free ports: (folder, ws, http)."""
+    params = tmp / "params"
+    shutil.copytree(src_params, params)
+    ws_port, http_port = free_port(), free_port()
+    path = params / "station.yaml"
+    doc = yaml.safe_load(path.read_text())
+    doc["station"]["ros__parameters"].update(ws_port=ws_port, http_port=http_port)
+    path.write_text(yaml.safe_dump(doc))
+    return params, ws_port, http_port
+
+
 class StationGraph:
     """``tiltwing launch --mode realtime --pilot browser`` (or another pilot with ``--live``) with
     the station on free ports."""
 
     def __init__(self, tmp: Path, src_params: Path, *extra: str, pilot: str = "browser"):
-        self.params = tmp / "params"
-        shutil.copytree(src_params, self.params)
-        self.ws_port, self.http_port = free_port(), free_port()
-        path = self.params / "station.yaml"
-        doc = yaml.safe_load(path.read_text())
-        doc["station"]["ros__parameters"].update(ws_port=self.ws_port, http_port=self.http_port)
-        path.write_text(yaml.safe_dump(doc))
+        self.params, self.ws_port, self.http_port = station_params(tmp, src_params)
         self.out = tmp / "launch.out"
         self.run_dir = tmp / "run"
         self.proc = subprocess.Popen(
