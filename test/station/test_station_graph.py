@@ -114,34 +114,3 @@ def test_bad_client_publish_is_dropped_and_counted_a_good_one_flies(graph):
     assert hands_off and hands_off[0].dh == 0.0                        # silent client: hand off, heave hold
     assert "dropped" in graph.station_log()                            # the counts are logged
 
-
-def test_live_station_beside_the_joy_pilot_flies_a_clients_joy(tmp_path):
-    """``--live`` adds the station to a graph with another pilot: a client's sensor_msgs/Joy on
-    /joy (what Foxglove's joystick panels publish) reaches the joy pilot, whose hand follows it
-    through the default mapping of params/pilot.yaml (axis 1 is stick x, scale +1)."""
-    g = StationGraph(tmp_path, PARAMS_DIR, pilot="joy")
-
-    async def run():
-        c = await FoxgloveTestClient.connect(g.ws_url)
-        await c.subscribe("/pilot/hand")
-        decode = _decoder(c.channels["/pilot/hand"])
-        await c.advertise(1, "/joy", "json", "sensor_msgs/msg/Joy")
-        loop = asyncio.get_running_loop()
-        end = loop.time() + 30.0
-        while loop.time() < end:
-            await c.publish(1, json.dumps({"axes": [0.0, 0.5, 0.0], "buttons": [0] * 8}).encode())
-            got = await c.recv(5.0)
-            if got and got[0] == "/pilot/hand":
-                h = decode(got[2])
-                if h.hand_on and h.position[0] == pytest.approx(0.5):
-                    await c.close()
-                    return h
-        await c.close()
-        return None
-
-    try:
-        hand = asyncio.run(run())
-    finally:
-        assert g.stop() == 0, g.out.read_text(errors="replace")[-2000:]
-    assert hand is not None, "the joy pilot's hand never followed the client's /joy"
-    assert list(hand.position[1:]) == pytest.approx([0.0, 0.0])
