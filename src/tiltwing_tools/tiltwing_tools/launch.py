@@ -344,8 +344,12 @@ def run(opts, progress=None) -> LaunchResult:
                 time.sleep(0.5)
         _wait_up(node, procs, specs, opts.startup_timeout)
         if any(s.exe == "station" for s in specs):
-            print("[launch] pilot station: open http://127.0.0.1:8080/ (PFD; params/station.yaml), "
-                  "Foxglove: ws://127.0.0.1:8765", flush=True)
+            from tiltwing_common.params import read_params_section
+
+            st = {"ws_host": "127.0.0.1", "ws_port": 8765, "http_host": "127.0.0.1", "http_port": 8080,
+                  **read_params_section(params_dir / "station.yaml", "station")}
+            print(f"[launch] pilot station: PFD http://{st['http_host']}:{st['http_port']}/ (open it in a "
+                  f"browser), Foxglove ws://{st['ws_host']}:{st['ws_port']}", flush=True)
         os.nice(10)      # this process only watches progress: the loop's nodes get the CPU first
         print(f"[launch] graph up after {time.monotonic() - t_wall0:.1f} s: "
               + ", ".join(f"{s.name} (pid {procs[_role(s)].proc.pid})" for s in specs), flush=True)
