@@ -118,7 +118,10 @@ def test_pfd_follows_the_state_and_flies_the_aircraft(tmp_path):
             await page.keyboard.up("w")
             await watch.until("hand off after the key", lambda s, h: not h.hand_on)
 
-            # the virtual gamepad: left stick forward -> stick x +1 -> the aircraft moves forward (in hover the stick commands a ground speed of a few m/s)
+            # the virtual gamepad: left stick forward -> stick x +1 -> the aircraft moves forward
+            # (near the ground the HAT funnel eta = (h_HAT / 30 m)^2 scales the acceleration command
+            # and the hover damping holds v^C_x = eta vdot_max / K_zeta: at h_HAT 10 m
+            # 0.11 * 5 / 0.35 = 1.6 m/s for the full stick, hence 1 m/s as "it moves forward")
             await page.evaluate("window.__pad.axes[1] = -1.0")
             await watch.until("gamepad on /pilot/hand", lambda s, h: h.hand_on and h.position[0] > 0.99)
             s, _ = await watch.until("v^C_x above 1 m/s", lambda s, h: s.v_c_mps.x > 1.0)
