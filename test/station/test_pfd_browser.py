@@ -146,6 +146,12 @@ def test_pfd_follows_the_state_and_flies_the_aircraft(tmp_path):
             # and it stays off while the page is out of focus (the station's rate republishes it)
             await asyncio.sleep(0.5)
             assert not watch.latest["/pilot/hand"].hand_on
+            # focus back, the hand on again; then the page is closed: its pagehide sends the hand
+            # off (a page that just falls silent: the station's timeout, test_station_graph.py)
+            await page.evaluate("window.dispatchEvent(new Event('focus'))")
+            await watch.until("gamepad after focus", lambda s, h: h.hand_on)
+            await page.close()
+            await watch.until("hand off after close", lambda s, h: not h.hand_on and h.dh == 0.0)
             await browser.close()
         task.cancel()
         await client.close()
