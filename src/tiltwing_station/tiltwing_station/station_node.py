@@ -29,6 +29,7 @@ import foxglove
 from foxglove.websocket import Capability
 from rclpy.clock import Clock, ClockType
 from rclpy.node import Node
+from rclpy.qos import DurabilityPolicy
 from sensor_msgs.msg import Joy
 from tiltwing_common.params import find_params_dir
 from tiltwing_common.ros import declare_and_validate, publisher_qos, run_node
@@ -97,6 +98,8 @@ class StationNode(Node):
         self._channels: dict[str, foxglove.Channel] = {}
         self._subs: dict[str, object] = {}
         self._types: dict[str, str] = {}
+        self._latched: set[str] = set()     # subscribed transient-local (/tf_static, /robot_description)
+        self._joined: set[str] = set()      # topics a client subscribed to since the last reconcile
         self._skipped: set[str] = set()
         self._last_counts = None
         for host in (p["ws_host"], p["http_host"]):
@@ -148,18 +151,28 @@ class StationNode(Node):
         """Called from the server's thread; the subscriptions follow in :meth:`_reconcile`."""
         with self._lock:
             self._wanted[topic] = max(0, self._wanted.get(topic, 0) + delta)
+            if delta > 0:
+                self._joined.add(topic)
 
     def _reconcile(self) -> None:
         with self._lock:
             wanted = {t for t, n in self._wanted.items() if n > 0}
+            joined, self._joined = self._joined, set()
         needed = (wanted | set(PFD_INPUTS)) & set(self._channels)
+        # a latched topic's samples came once, when the station subscribed: for a client that
+        # joins later the subscription is made anew, so DDS delivers them again (to every
+        # client of the channel; a repeated latched sample is harmless)
+        for topic in joined & self._latched & set(self._subs):
+            self.destroy_subscription(self._subs.pop(topic))
         for topic in needed - set(self._subs):
             pubs = self.get_publishers_info_by_topic(topic)
             if not pubs:
                 continue
             cls = import_message_class(self._types[topic])
-            self._subs[topic] = self.create_subscription(cls, topic, self._forwarder(topic),
-                                                         adapted_qos(pubs, 10), raw=True)
+            qos = adapted_qos(pubs, 10)
+            self._subs[topic] = self.create_subscription(cls, topic, self._forwarder(topic), qos, raw=True)
+            if qos.durability == DurabilityPolicy.TRANSIENT_LOCAL:
+                self._latched.add(topic)
         for topic in set(self._subs) - needed:
             self.destroy_subscription(self._subs.pop(topic))
 
