@@ -3,7 +3,9 @@
 * Every graph topic becomes a Foxglove channel (encoding ``cdr``, schema ``ros2msg`` with the
   full definition, tiltwing_tools.msg_definitions) when it appears; a topic is subscribed raw
   (the CDR bytes as they arrive, no decoding) while a client subscribes to it, and the bytes go
-  out unchanged. What foxglove_bridge does in C++ on a full ROS install.
+  out unchanged; /tf, /tf_static and /robot_description too, once the graph publishes them (a
+  latched topic is subscribed anew for each client that joins, so it gets the samples). What
+  foxglove_bridge does in C++ on a full ROS install.
 * The JSON channel ``/station/pfd`` carries the PFD frame (tiltwing_station.pfd_view) at up to
   pfd_rate_hz; ``/station/status`` the client message counts every status_period_s.
 * Clients may publish on the pilot-input topics only (tiltwing_station.client_input): each
