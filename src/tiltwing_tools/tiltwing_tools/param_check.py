@@ -31,6 +31,7 @@ NODE_SCHEMAS = {
     "keyboard_pilot": "pilot_interface.pilot_schema:KEYBOARD_SCHEMA",
     "recorder": "tiltwing_tools.recorder_node:SCHEMA",
     "state_publisher": "tiltwing_description.state_publisher_node:SCHEMA",
+    "station": "tiltwing_station.station_schema:STATION_SCHEMA",
 }
 # shipped file -> the nodes it configures
 SHIPPED = {
@@ -41,6 +42,7 @@ SHIPPED = {
     "force_feedback.yaml": ["active_stick"],
     "pilot.yaml": ["scripted_pilot", "recorded_pilot", "joy_pilot", "joystick_pilot", "keyboard_pilot"],
     "description.yaml": ["state_publisher"],
+    "station.yaml": ["station"],
 }
 
 
