@@ -1,0 +1,1 @@
+"""Optimal-control study of sec:res:ocp (CasADi + IPOPT); see docs/ocp.md."""

@@ -1,0 +1,62 @@
+"""The one module of tiltwing_ocp that imports the simulation (tiltwing_fdm, tiltwing_fcs).
+
+Everything the optimal-control study takes from the simulation goes through here: the Vehicle
+loaded from params/aircraft.yaml as the simulation loads it, the packed constants of its load
+model (st, prm, gp, rbp of tiltwing_fdm.kernels), the simulation's derivative of eq:sys6dof, the
+actuator layout and limits, the trim corridor (initial guess) and the in-process model (re-fly).
+When the model packages move their modules, this file is the one to edit.
+"""
+from __future__ import annotations
+
+import numpy as np
+
+from tiltwing_fdm import kernels as _K
+from tiltwing_fdm import layout as _layout
+from tiltwing_fdm.limits import actuator_limits as _actuator_limits
+from tiltwing_fdm.model import TiltwingModel, force_model
+from tiltwing_fdm.trim import trim_corridor as _trim_corridor
+from tiltwing_fdm.vehicle import load_vehicle
+
+N_U = _layout.N_U
+ACTUATOR_NAMES = list(_layout.NAMES)
+
+# indices of the packed load-model constants prm (tiltwing_fdm.kernels)
+PRM = {name: getattr(_K, name) for name in (
+    "K_SS", "ETA", "S_STRIP", "CHORD", "CL_A", "ALPHA0", "ALPHA_S", "BLEND", "CD0", "K_I", "CD90",
+    "CM0", "TAU_E", "CM_E", "TAU_ES", "L_HUB", "DISC", "K_Q", "CDA", "FIN_SA", "FIN_X", "FIN_Z",
+    "AB_SCW", "AB_X", "AB_Z", "GEAR_REACH", "ISA_T0", "ISA_LAPSE", "ISA_RHO0", "ISA_EXP")}
+
+__all__ = ["load_vehicle", "TiltwingModel", "constants", "sim_derivative", "actuator_limits",
+           "trim_corridor", "N_U", "ACTUATOR_NAMES", "PRM"]
+
+
+def constants(vehicle) -> dict:
+    """The simulation's packed constants for a vehicle: st (8 x 6 stations), prm (load model and
+    ISA), gp (4 x 3 gear points, m, B), rbp (mass, g, J, J^-1), as tiltwing_fdm.kernels takes them."""
+    fm = force_model(vehicle)
+    model = TiltwingModel(vehicle)
+    st, prm, gp, rbp = model._k
+    return {"st": np.array(st), "prm": np.array(prm), "gp": np.array(gp), "rbp": np.array(rbp),
+            "fm": fm}
+
+
+def sim_derivative(vehicle, x12, u15) -> np.ndarray:
+    """dx/dt of eq:sys6dof as the simulation computes it (tiltwing_fdm.kernels.derivative) at state
+    x12 = [r^N, euler, v^B, omega^B] and actual actuators u15 (tiltwing_fdm.layout)."""
+    c = vehicle.__dict__.get("_ocp_constants")
+    if c is None:
+        c = vehicle.__dict__["_ocp_constants"] = constants(vehicle)     # built once per vehicle
+    return np.asarray(_K.derivative(np.ascontiguousarray(x12, dtype=float),
+                                    np.ascontiguousarray(u15, dtype=float),
+                                    c["st"], c["prm"], c["gp"], c["rbp"]))
+
+
+def actuator_limits(vehicle) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """(lo, hi, rate) of the 15 actuators, SI (tiltwing_fdm.limits.actuator_limits)."""
+    return _actuator_limits(vehicle)
+
+
+def trim_corridor(vehicle, v_max_mps: float) -> list:
+    """Level trims at fuselage pitch 0 from hover to v_max_mps (tiltwing_fdm.trim.trim_corridor):
+    each has .v_mps, .u (15), .theta_rad, .ok."""
+    return _trim_corridor(vehicle, v_max_mps=v_max_mps, dv_mps=1.0)
