@@ -27,7 +27,7 @@ import pytest
 ROOT = Path(__file__).resolve().parents[2]
 SRC = ROOT / "src"
 PACKAGES = ("tiltwing_common", "tiltwing_fdm", "tiltwing_fcs", "force_feedback", "pilot_interface",
-            "tiltwing_tools")
+            "tiltwing_tools", "tiltwing_ocp")
 MSGS = "tiltwing_msgs"
 
 # package -> workspace packages it may import (docs/architecture.md, "Allowed edges")
@@ -39,6 +39,9 @@ ALLOWED = {
     "pilot_interface": {MSGS, "tiltwing_common", "force_feedback"},
     "tiltwing_tools": {MSGS, "tiltwing_common", "tiltwing_fdm", "tiltwing_fcs", "force_feedback",
                        "pilot_interface"},
+    # top layer beside the tools: the optimal-control study writes the simulation's model and
+    # control laws symbolically and re-flies its optima in the simulation (through tiltwing_ocp.sim)
+    "tiltwing_ocp": {MSGS, "tiltwing_common", "tiltwing_fdm", "tiltwing_fcs"},
 }
 
 # (importing module pattern, imported module) allowed for now (docs/architecture.md,
@@ -78,7 +81,7 @@ ROS_ADAPTERS = {
 ROSDEP_KEYS = {"numpy": "python3-numpy", "yaml": "python3-yaml", "evdev": "python3-evdev",
                "osqp": "python3-osqp", "matplotlib": "python3-matplotlib", "scipy": "python3-scipy"}
 # third-party modules without a rosdep key: installed from requirements.txt only
-PIP_ONLY = {"numba", "mcap", "mcap_ros2"}
+PIP_ONLY = {"numba", "mcap", "mcap_ros2", "casadi"}
 # ROS packages known to the project, for a machine whose ament index is not set up
 ROS_PACKAGES_FALLBACK = {"rclpy", "rcl_interfaces", "std_msgs", "nav_msgs", "geometry_msgs",
                          "sensor_msgs", "rosgraph_msgs", "builtin_interfaces", "tf2_msgs",

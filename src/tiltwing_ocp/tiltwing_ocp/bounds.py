@@ -5,9 +5,8 @@ SI units and radians inside; tab:Vars gives angles in degrees (converted here, l
 Controls of case 0 (the open-loop aircraft, actuators are the controls), tab:Vars' thrust
 variables on this airframe's eight propellers:
     T_i = (T_sum + s_x,i T_dx + s_y,i T_dy + s_z,i T_dz) / 8,
-s_x = -sign(y_i) (positive T_dx rolls right wing down... i.e. a positive roll moment),
-s_y = +1 front / -1 rear (positive pitch moment), s_z = the propeller's spin sense (its reaction
-torque in hover gives yaw). The three sign vectors are orthogonal, so T_dx = sum_i s_x,i T_i, and
+s_x = -sign(y_i) (more thrust on the left: a positive roll moment), s_y = +1 front / -1 rear
+(a positive pitch moment), s_z = the propeller's spin sense (its reaction torque in hover yaws). The three sign vectors are orthogonal, so T_dx = sum_i s_x,i T_i, and
 so on. Tilts, elevons and air brake are the simulation's actuators: tab:Vars has one tilt
 delta_w and no elevons; this airframe has two tilts and four elevons (params/aircraft.yaml),
 bounded by the simulation's own limits where tab:Vars has none.

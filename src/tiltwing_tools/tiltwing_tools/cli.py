@@ -7,6 +7,7 @@
     tiltwing sim [options]                    fly a mission in one process, no DDS (batch runs)
     tiltwing params check [FILE...]           validate parameter files against the node schemas
     tiltwing trim                             trim table hover..70 m/s (the transition corridor)
+    tiltwing ocp [--case C] [--nodes N]       optimal-control study of sec:res:ocp (tiltwing_ocp)
     tiltwing topic list|echo|hz|info          inspect live topics (like ros2 topic)
     tiltwing bag record|play|info|repair      MCAP bags (like ros2 bag)
 
@@ -28,6 +29,7 @@ DELEGATED = {
     "sim": ("tiltwing_tools.sim_chain", "fly a mission in one process without DDS, print its summary"),
     "params": ("tiltwing_tools.param_check", "params check [FILE...]: validate parameter files"),
     "trim": ("tiltwing_fdm.trim_table", "print the trim table from hover to 70 m/s"),
+    "ocp": ("tiltwing_ocp.cli", "optimal-control study of sec:res:ocp: solve, write results and figure"),
 }
 BAG_DELEGATED = {
     "record": ("tiltwing_tools.recorder_node", "record topics to an MCAP bag"),

@@ -1,0 +1,92 @@
+"""``tiltwing ocp``: solve the optimal-control cases of sec:res:ocp and write results and figure.
+
+    tiltwing ocp [--case 0|1|2a|2b|2c|all] [--nodes 60] [--out DIR]
+
+Per case: the feasibility pre-check (contradicting bounds are named, exit 2), IPOPT with one
+progress line every --print-every iterations, status, iterations and solve time; on success
+DIR/ocp_<case>.json and DIR/ocp.png (every case in DIR), and the table beside the paper's. A
+failed solve prints IPOPT's status and the most violated constraint, writes no result file and
+exits 1. Cases not built yet exit 2 with a note.
+"""
+from __future__ import annotations
+
+import argparse
+import os
+import sys
+
+CASES = ("0", "1", "2a", "2b", "2c")
+BUILT = ("0",)
+
+
+def build(case: str, nodes: int, model):
+    """The Transcription of one case."""
+    from .bounds import case0_spec
+    from .collocation import Transcription
+
+    if case == "0":
+        return Transcription(model, case0_spec(model.vehicle), nodes, case="0")
+    raise NotImplementedError(f"case {case} is not built yet (docs/ocp.md says which cases are done)")
+
+
+def solve_and_write(tr, out_dir: str, command: str, max_iter: int = 3000, print_every: int = 25,
+                    verbose: bool = True) -> int:
+    """Solve one Transcription; on success write DIR/ocp_<case>.json and return 0, on failure
+    print IPOPT's status and the most violated constraint to stderr, write nothing, return 1."""
+    from .report import write_result
+
+    case = tr.case
+    print(f"case {case}: {tr.N} nodes per phase, {tr.w.shape[0]} variables, "
+          f"{tr.g.shape[0]} constraints", flush=True)
+    sol = tr.solve(max_iter=max_iter, print_every=print_every, verbose=verbose)
+    print(f"case {case}: IPOPT {sol.status} after {sol.iterations} iterations, {sol.solve_s:.1f} s", flush=True)
+    if not sol.success:
+        stale = os.path.join(out_dir, f"ocp_{case}.json")
+        if os.path.exists(stale):
+            os.remove(stale)          # an older result would look like this run's
+        print(f"case {case}: FAILED, IPOPT status {sol.status}; most violated: {sol.worst}; "
+              f"no result file written", file=sys.stderr)
+        return 1
+    path = write_result(sol, out_dir, command)
+    print(f"case {case}: t_f = {sol.t_f:.2f} s, J = {sol.J:.2f}, phases "
+          + " / ".join(f"{v:.1f}" for v in sol.phase_s) + f" s -> {path}", flush=True)
+    return 0
+
+
+def main(argv=None) -> int:
+    ap = argparse.ArgumentParser(prog="tiltwing ocp", description=__doc__.split("\n")[0])
+    ap.add_argument("--case", default="0", choices=CASES + ("all",))
+    ap.add_argument("--nodes", type=int, default=60, help="nodes per phase (default 60, as the paper)")
+    ap.add_argument("--out", default="ocp_out", help="output directory (default ./ocp_out)")
+    ap.add_argument("--max-iter", type=int, default=3000)
+    ap.add_argument("--print-every", type=int, default=25, help="IPOPT progress line every N iterations")
+    ap.add_argument("--quiet", action="store_true", help="no IPOPT output")
+    args = ap.parse_args(argv)
+
+    from .bounds import InfeasibleBounds
+    from .dynamics import SymbolicModel
+    from .report import figure, load_results, table
+
+    cases = BUILT if args.case == "all" else (args.case,)
+    command = "tiltwing ocp " + " ".join(argv if argv is not None else sys.argv[1:])
+    model = SymbolicModel()
+    rc = 0
+    for case in cases:
+        try:
+            tr = build(case, args.nodes, model)
+        except InfeasibleBounds as exc:
+            print(f"case {case}: rejected before solving: {exc}", file=sys.stderr)
+            return 2
+        except NotImplementedError as exc:
+            print(f"case {case}: {exc}", file=sys.stderr)
+            return 2
+        rc = max(rc, solve_and_write(tr, args.out, command, max_iter=args.max_iter,
+                                     print_every=args.print_every, verbose=not args.quiet))
+    results = load_results(args.out) if os.path.isdir(args.out) else []
+    if results:
+        print(table(results))
+        print("figure:", figure(results, os.path.join(args.out, "ocp.png")))
+    return rc
+
+
+if __name__ == "__main__":
+    sys.exit(main())
