@@ -6,9 +6,10 @@ duration T_p; t_f = T_1 + T_2 + T_3 in [1, 300] s. All node states, controls and
 NLP variables (scaled to order one). Constraints, each block named (so that a failed solve can
 name the most violated one):
   defect      x_{k+1} - x_k - h/2 (f_k + f_{k+1}) = 0, h = T_p / (N - 1)
-  state_rate  f(x_k, u_k) within tab:Vars' rate bounds of the states
+  path        at every node: state_rate, f(x_k, u_k) within tab:Vars' rate bounds of the states;
+              thrust, every propeller 0 <= T_i <= T_max (the mixed thrust variables); and the
+              case extension's own (case 1: exact tracking of the reference model)
   ctrl_rate   (u_{k+1} - u_k) / h within tab:Vars' rate bounds of the controls
-  thrust      every propeller 0 <= T_i <= T_max (case 0's mixed thrust variables)
   link        states and controls continuous across the phase boundaries
   v_c         v^C (eq:vc) at x_1, x_2, x_3
   t_f         1 s <= t_f <= 300 s
@@ -45,13 +46,15 @@ class Solution:
     J: float
     phase_s: list
     t_s: np.ndarray
-    x: np.ndarray                 # (n, 12)
+    x: np.ndarray                 # (n, 12) aircraft states
     u: np.ndarray                 # (n, n_controls)
     u15: np.ndarray               # (n, 15) the simulation's actuators
     control_names: list
     nodes: int
     worst: str = ""
     extra: dict = field(default_factory=dict)
+    x_ext: np.ndarray | None = None   # (n, nx - 12) the case extension's states
+    ext_names: list = field(default_factory=list)
 
     @property
     def t_f(self) -> float:
@@ -59,15 +62,21 @@ class Solution:
 
 
 class Transcription:
-    """The NLP of case 0 on N nodes per phase for a vehicle and a ProblemSpec."""
+    """The NLP of one case on N nodes per phase for a vehicle and a ProblemSpec.
 
-    def __init__(self, model: SymbolicModel, spec: ProblemSpec, nodes: int, case: str = "0") -> None:
+    The aircraft's 12 states and the 11 actuator controls of case 0 come first in the state and
+    control vectors; a case extension ``ext`` (case 1: closed_loop.ClosedLoop) appends its own
+    states and controls and supplies their dynamics, path constraints and initial conditions."""
+
+    def __init__(self, model: SymbolicModel, spec: ProblemSpec, nodes: int, case: str = "0",
+                 ext=None) -> None:
         if nodes < 3:
             raise ValueError("nodes per phase must be >= 3")
         check_feasible(spec, N_PHASES)
-        self.model, self.spec, self.N, self.case = model, spec, int(nodes), case
+        self.model, self.spec, self.N, self.case, self.ext = model, spec, int(nodes), case, ext
         self.mix = thrust_mixer(model.vehicle)
         self.nx, self.nu = len(spec.states), len(spec.controls)
+        self.x_scale = np.concatenate([X_SCALE, [max(abs(b.lo), abs(b.hi), 1e-3) for b in spec.states[12:]]])
         self.u_scale = np.array([max(abs(b.lo), abs(b.hi), 1e-3) for b in spec.controls])
         self._build()
 
@@ -76,8 +85,34 @@ class Transcription:
         """The 15 simulation actuators from the case-0 controls (bounds module docstring)."""
         M = self.mix
         if isinstance(u, np.ndarray):
-            return np.concatenate([M @ u[:4], u[4:]])
-        return ca.vertcat(ca.mtimes(ca.DM(M), u[:4]), u[4:])
+            return np.concatenate([M @ u[:4], u[4:11]])
+        return ca.vertcat(ca.mtimes(ca.DM(M), u[:4]), u[4:11])
+
+    def _node_functions(self):
+        """F(x, u) = dx/dt of the whole state and P(x, u) = path constraints at one node, with
+        their bounds and names."""
+        x = ca.SX.sym("x", self.nx)
+        u = ca.SX.sym("u", self.nu)
+        f = self.model.derivative(x[:12], self.u15(u), smooth=True)
+        path = [("thrust", ca.mtimes(ca.DM(self.mix), u[:4]) / self.spec.thrust_max_n, 0.0, 1.0)]
+        if self.ext is not None:
+            f = ca.vertcat(f, self.ext.f(x, u, f))
+            path += self.ext.path(x, u, f)
+        rlo = np.array([b.rate_lo for b in self.spec.states])
+        rhi = np.array([b.rate_hi for b in self.spec.states])
+        idx = [i for i in range(self.nx) if math.isfinite(rlo[i]) and math.isfinite(rhi[i])]
+        rs = np.maximum(np.abs(rlo[idx]), np.abs(rhi[idx]))
+        path.insert(0, ("state_rate", f[idx] / rs, rlo[idx] / rs, rhi[idx] / rs))
+        names, exprs, lo, hi = [], [], [], []
+        for name, e, l, h in path:
+            n = e.shape[0]
+            names += [f"{name}[{i}]" for i in range(n)]
+            exprs.append(e)
+            lo.append(np.broadcast_to(np.asarray(l, float), (n,)))
+            hi.append(np.broadcast_to(np.asarray(h, float), (n,)))
+        F = ca.Function("F", [x, u], [f])
+        P = ca.Function("P", [x, u], [ca.vertcat(*exprs)])
+        return F, P, names, np.concatenate(lo), np.concatenate(hi)
 
     def _build(self) -> None:
         N, nx, nu, spec = self.N, self.nx, self.nu, self.spec
@@ -85,10 +120,14 @@ class Transcription:
         Zx = [ca.MX.sym(f"zx{p}", nx, N) for p in range(N_PHASES)]
         Zu = [ca.MX.sym(f"zu{p}", nu, N) for p in range(N_PHASES)]
         self.w = ca.vertcat(T, *[ca.vec(z) for z in Zx], *[ca.vec(z) for z in Zu])
-        sx, su = ca.DM(X_SCALE), ca.DM(self.u_scale)
+        cn = [b.name for b in spec.controls]
+        self.w_names = ([f"T phase {p + 1}" for p in range(N_PHASES)]
+                        + [f"{b.name} phase {p + 1} node {k}" for p in range(N_PHASES) for k in range(N) for b in spec.states]
+                        + [f"{c} phase {p + 1} node {k}" for p in range(N_PHASES) for k in range(N) for c in cn])
+        sx, su = ca.DM(self.x_scale), ca.DM(self.u_scale)
         # variable bounds (scaled)
-        lbx_s = np.array([b.lo for b in spec.states]) / X_SCALE
-        ubx_s = np.array([b.hi for b in spec.states]) / X_SCALE
+        lbx_s = np.array([b.lo for b in spec.states]) / self.x_scale
+        ubx_s = np.array([b.hi for b in spec.states]) / self.x_scale
         lbu_s = np.array([b.lo for b in spec.controls]) / self.u_scale
         ubu_s = np.array([b.hi for b in spec.controls]) / self.u_scale
         LX = [np.tile(lbx_s[:, None], (1, N)) for _ in range(N_PHASES)]
@@ -101,7 +140,7 @@ class Transcription:
                 if name == "v_c_mps":
                     continue
                 i = names.index(name)
-                LX[p][i, j] = UX[p][i, j] = val / X_SCALE[i]
+                LX[p][i, j] = UX[p][i, j] = val / self.x_scale[i]
         self.lbw = np.concatenate([np.full(N_PHASES, spec.phase_lo_s / T_SCALE_S),
                                    *[l.ravel(order="F") for l in LX],
                                    *[np.tile(lbu_s[:, None], (1, N)).ravel(order="F") for _ in range(N_PHASES)]])
@@ -111,49 +150,48 @@ class Transcription:
         # constraints
         g, lbg, ubg, self.g_names = [], [], [], []
 
-        def add(name, expr, lo, hi):
+        def add(name, expr, lo, hi, entry_names=None):
             expr = ca.vec(expr)
             n = expr.shape[0]
             g.append(expr)
-            lbg.append(np.broadcast_to(np.asarray(lo, float).ravel(order="F"), (n,)) if np.size(lo) != n
-                       else np.asarray(lo, float).ravel(order="F"))
-            ubg.append(np.broadcast_to(np.asarray(hi, float).ravel(order="F"), (n,)) if np.size(hi) != n
-                       else np.asarray(hi, float).ravel(order="F"))
-            self.g_names.extend([(name, i) for i in range(n)])
+            lbg.append(np.broadcast_to(np.asarray(lo, float).ravel(order="F"), (n,)).copy())
+            ubg.append(np.broadcast_to(np.asarray(hi, float).ravel(order="F"), (n,)).copy())
+            self.g_names.extend([(name, entry_names[i] if entry_names else i) for i in range(n)])
 
-        f_map = self.model.f.map(N)
-        rate_x_lo = np.array([b.rate_lo for b in spec.states])
-        rate_x_hi = np.array([b.rate_hi for b in spec.states])
-        rate_x_s = np.maximum(np.abs(rate_x_lo), np.abs(rate_x_hi))
+        F, P, p_names, p_lo, p_hi = self._node_functions()
+        f_map, p_map = F.map(N), P.map(N)
         rate_u_lo = np.array([b.rate_lo for b in spec.controls])
         rate_u_hi = np.array([b.rate_hi for b in spec.controls])
         rate_u_s = np.maximum(np.abs(rate_u_lo), np.abs(rate_u_hi))
-        M = ca.DM(self.mix)
         Xp, Up = [], []
         for p in range(N_PHASES):
             X = ca.repmat(sx, 1, N) * Zx[p]
             U = ca.repmat(su, 1, N) * Zu[p]
             Xp.append(X)
             Up.append(U)
-            U15 = ca.vertcat(ca.mtimes(M, U[:4, :]), U[4:, :])
-            F = f_map(X, U15)
+            Fx = f_map(X, U)
             h = T[p] * T_SCALE_S / (N - 1)
-            defect = X[:, 1:] - X[:, :-1] - 0.5 * h * (F[:, 1:] + F[:, :-1])
-            add(f"defect phase {p + 1}", defect / ca.repmat(sx, 1, N - 1), 0.0, 0.0)
-            add(f"state_rate phase {p + 1}", F / ca.repmat(ca.DM(rate_x_s), 1, N),
-                np.tile((rate_x_lo / rate_x_s)[:, None], (1, N)), np.tile((rate_x_hi / rate_x_s)[:, None], (1, N)))
+            defect = X[:, 1:] - X[:, :-1] - 0.5 * h * (Fx[:, 1:] + Fx[:, :-1])
+            add(f"defect phase {p + 1}", defect / ca.repmat(sx, 1, N - 1), 0.0, 0.0,
+                [f"{names[i % nx]} node {i // nx}" for i in range(nx * (N - 1))])
+            add(f"path phase {p + 1}", p_map(X, U), np.tile(p_lo[:, None], (1, N)), np.tile(p_hi[:, None], (1, N)),
+                [f"{p_names[i % len(p_names)]} node {i // len(p_names)}" for i in range(len(p_names) * N)])
             du = (U[:, 1:] - U[:, :-1]) / h
             add(f"ctrl_rate phase {p + 1}", du / ca.repmat(ca.DM(rate_u_s), 1, N - 1),
-                np.tile((rate_u_lo / rate_u_s)[:, None], (1, N - 1)), np.tile((rate_u_hi / rate_u_s)[:, None], (1, N - 1)))
-            add(f"thrust phase {p + 1}", ca.mtimes(M, U[:4, :]) / spec.thrust_max_n, 0.0, 1.0)
+                np.tile((rate_u_lo / rate_u_s)[:, None], (1, N - 1)), np.tile((rate_u_hi / rate_u_s)[:, None], (1, N - 1)),
+                [f"{spec.controls[i % nu].name} interval {i // nu}" for i in range(nu * (N - 1))])
         for p in range(N_PHASES - 1):
-            add(f"link x phase {p + 1}-{p + 2}", Zx[p][:, -1] - Zx[p + 1][:, 0], 0.0, 0.0)
-            add(f"link u phase {p + 1}-{p + 2}", Zu[p][:, -1] - Zu[p + 1][:, 0], 0.0, 0.0)
+            add(f"link x phase {p + 1}-{p + 2}", Zx[p][:, -1] - Zx[p + 1][:, 0], 0.0, 0.0, names)
+            add(f"link u phase {p + 1}-{p + 2}", Zu[p][:, -1] - Zu[p + 1][:, 0], 0.0, 0.0,
+                [b.name for b in spec.controls])
         node_x = [Xp[0][:, 0], Xp[0][:, -1], Xp[1][:, -1], Xp[2][:, -1]]
         for k, bc in enumerate(spec.boundary):
             if "v_c_mps" in bc:
-                vc = self.model.v_c(node_x[k])
-                add(f"v_c x_{k}", (vc - ca.DM(bc["v_c_mps"])) / 50.0, 0.0, 0.0)
+                vc = self.model.v_c(node_x[k][:12])
+                add(f"v_c x_{k}", (vc - ca.DM(bc["v_c_mps"])) / 50.0, 0.0, 0.0, ["x", "y", "z"])
+        if self.ext is not None:
+            for name, e in self.ext.initial(Xp[0][:, 0], Up[0][:, 0]):
+                add(name, e, 0.0, 0.0)
         tf = ca.sum1(T) * T_SCALE_S
         add("t_f", tf, spec.tf_lo, spec.tf_hi)
         self.g = ca.vertcat(*g)
@@ -179,7 +217,7 @@ class Transcription:
             return np.concatenate([pinv @ u15[:8], u15[8:]]), float(np.interp(v, v_tab, th_tab))
 
         s = np.linspace(0.0, 1.0, N)
-        X, U = np.zeros((N_PHASES, 12, N)), np.zeros((N_PHASES, self.nu, N))
+        X, U = np.zeros((N_PHASES, self.nx, N)), np.zeros((N_PHASES, self.nu, N))
         T0, T1, T2 = guess_T
         # phase 1
         v = 50.0 * s
@@ -206,12 +244,34 @@ class Transcription:
         X[2, 6] = v3
         for p, vv in enumerate((v, np.full(N, 50.0), v3)):
             for k in range(N):
-                U[p, :, k], X[p, 4, k] = ctrl(vv[k])
+                U[p, :11, k], X[p, 4, k] = ctrl(vv[k])
         X[:, 4] = 0.0          # the boundary conditions fix theta = 0 at x_0; trims are at 0
-        zx = [(X[p] / X_SCALE[:, None]).ravel(order="F") for p in range(N_PHASES)]
+        if self.ext is not None:
+            self.ext.guess(X, U)
+        return self.pack(guess_T, X, U)
+
+    def pack(self, T, X, U) -> np.ndarray:
+        """NLP vector (scaled, clipped to the bounds) of phase durations T (3, s), states X
+        (3 x nx x N) and controls U (3 x nu x N)."""
+        zx = [(X[p] / self.x_scale[:, None]).ravel(order="F") for p in range(N_PHASES)]
         zu = [(U[p] / self.u_scale[:, None]).ravel(order="F") for p in range(N_PHASES)]
-        w0 = np.concatenate([np.array(guess_T) / T_SCALE_S, *zx, *zu])
+        w0 = np.concatenate([np.asarray(T, float) / T_SCALE_S, *zx, *zu])
         return np.clip(w0, self.lbw, self.ubw)
+
+    def guess_from(self, sol: "Solution") -> np.ndarray:
+        """Warm start from another solution of the same case (any grid): its states and controls
+        interpolated linearly in each phase's normalised time, its phase durations."""
+        n_old = sol.nodes
+        s_old, s_new = np.linspace(0.0, 1.0, n_old), np.linspace(0.0, 1.0, self.N)
+        X, U = np.zeros((N_PHASES, self.nx, self.N)), np.zeros((N_PHASES, self.nu, self.N))
+        xs = np.column_stack([sol.x, sol.x_ext]) if sol.x_ext is not None else sol.x
+        for p in range(N_PHASES):
+            seg = slice(p * n_old, (p + 1) * n_old)
+            for i in range(self.nx):
+                X[p, i] = np.interp(s_new, s_old, xs[seg, i])
+            for i in range(self.nu):
+                U[p, i] = np.interp(s_new, s_old, sol.u[seg, i])
+        return self.pack(sol.phase_s, X, U)
 
     # ---- solve -----------------------------------------------------------------------------
     def solve(self, w0=None, max_iter: int = 3000, print_every: int = 25, verbose: bool = True) -> Solution:
@@ -241,7 +301,7 @@ class Transcription:
         if vg[i] >= vw[j]:
             name, e = self.g_names[i]
             return f"{name} [entry {e}]: value {gv[i]:.4g} outside [{self.lbg[i]:.4g}, {self.ubg[i]:.4g}] (scaled) by {vg[i]:.3g}"
-        return f"variable bound [entry {j}]: value {w[j]:.4g} outside [{self.lbw[j]:.4g}, {self.ubw[j]:.4g}] (scaled) by {vw[j]:.3g}"
+        return f"variable bound {self.w_names[j]}: value {w[j]:.4g} outside [{self.lbw[j]:.4g}, {self.ubw[j]:.4g}] (scaled) by {vw[j]:.3g}"
 
     def _solution(self, w, status, success, iters, solve_s) -> Solution:
         T, X, U = (np.asarray(a) for a in self._unpack(w))
@@ -250,7 +310,10 @@ class Transcription:
         t = np.concatenate([sum(T[:p]) + np.linspace(0.0, T[p], N) for p in range(N_PHASES)])
         u = U.T
         u15 = np.array([self.u15(row) for row in u])
+        xt = X.T
         return Solution(case=self.case, success=success, status=status, iterations=iters,
-                        solve_s=solve_s, J=float(T.sum()), phase_s=[float(v) for v in T], t_s=t, x=X.T,
+                        solve_s=solve_s, J=float(T.sum()), phase_s=[float(v) for v in T], t_s=t, x=xt[:, :12],
+                        x_ext=xt[:, 12:] if self.nx > 12 else None,
+                        ext_names=[b.name for b in self.spec.states[12:]],
                         u=u, u15=u15, control_names=[b.name for b in self.spec.controls], nodes=N,
                         worst="" if success else self.most_violated(w))
