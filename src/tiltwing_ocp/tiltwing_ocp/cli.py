@@ -15,7 +15,7 @@ import os
 import sys
 
 CASES = ("0", "1", "2a", "2b", "2c")
-BUILT = ("0",)
+BUILT = ("0", "1")
 
 
 def build(case: str, nodes: int, model):
@@ -25,6 +25,11 @@ def build(case: str, nodes: int, model):
 
     if case == "0":
         return Transcription(model, case0_spec(model.vehicle), nodes, case="0")
+    if case == "1":
+        from .closed_loop import ClosedLoop
+
+        cl = ClosedLoop()
+        return Transcription(model, cl.spec(model.vehicle), nodes, case="1", ext=cl)
     raise NotImplementedError(f"case {case} is not built yet (docs/ocp.md says which cases are done)")
 
 

@@ -160,9 +160,11 @@ class Transcription:
 
         F, P, p_names, p_lo, p_hi = self._node_functions()
         f_map, p_map = F.map(N), P.map(N)
-        rate_u_lo = np.array([b.rate_lo for b in spec.controls])
-        rate_u_hi = np.array([b.rate_hi for b in spec.controls])
+        ur = [i for i, b in enumerate(spec.controls) if math.isfinite(b.rate_lo) and math.isfinite(b.rate_hi)]
+        rate_u_lo = np.array([spec.controls[i].rate_lo for i in ur])
+        rate_u_hi = np.array([spec.controls[i].rate_hi for i in ur])
         rate_u_s = np.maximum(np.abs(rate_u_lo), np.abs(rate_u_hi))
+        nur = len(ur)
         Xp, Up = [], []
         for p in range(N_PHASES):
             X = ca.repmat(sx, 1, N) * Zx[p]
@@ -176,10 +178,10 @@ class Transcription:
                 [f"{names[i % nx]} node {i // nx}" for i in range(nx * (N - 1))])
             add(f"path phase {p + 1}", p_map(X, U), np.tile(p_lo[:, None], (1, N)), np.tile(p_hi[:, None], (1, N)),
                 [f"{p_names[i % len(p_names)]} node {i // len(p_names)}" for i in range(len(p_names) * N)])
-            du = (U[:, 1:] - U[:, :-1]) / h
+            du = (U[ur, 1:] - U[ur, :-1]) / h
             add(f"ctrl_rate phase {p + 1}", du / ca.repmat(ca.DM(rate_u_s), 1, N - 1),
                 np.tile((rate_u_lo / rate_u_s)[:, None], (1, N - 1)), np.tile((rate_u_hi / rate_u_s)[:, None], (1, N - 1)),
-                [f"{spec.controls[i % nu].name} interval {i // nu}" for i in range(nu * (N - 1))])
+                [f"{spec.controls[ur[i % nur]].name} interval {i // nur}" for i in range(nur * (N - 1))])
         for p in range(N_PHASES - 1):
             add(f"link x phase {p + 1}-{p + 2}", Zx[p][:, -1] - Zx[p + 1][:, 0], 0.0, 0.0, names)
             add(f"link u phase {p + 1}-{p + 2}", Zu[p][:, -1] - Zu[p + 1][:, 0], 0.0, 0.0,

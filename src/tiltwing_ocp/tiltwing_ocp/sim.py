@@ -60,3 +60,14 @@ def trim_corridor(vehicle, v_max_mps: float) -> list:
     """Level trims at fuselage pitch 0 from hover to v_max_mps (tiltwing_fdm.trim.trim_corridor):
     each has .v_mps, .u (15), .theta_rad, .ok."""
     return _trim_corridor(vehicle, v_max_mps=v_max_mps, dv_mps=1.0)
+
+
+def controller_params() -> dict:
+    """The inner controller's parameters (reference models, NDI gains) from params/controller.yaml,
+    validated by tiltwing_fcs.controller.CONTROLLER_SCHEMA as the controller node loads them."""
+    import os
+
+    from tiltwing_common.params import find_params_dir, load_params_file
+    from tiltwing_fcs.controller import CONTROLLER_SCHEMA
+
+    return load_params_file(os.path.join(find_params_dir(), "controller.yaml"), CONTROLLER_SCHEMA)
