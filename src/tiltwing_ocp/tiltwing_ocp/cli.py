@@ -11,6 +11,7 @@ exits 1. Cases not built yet exit 2 with a note.
 from __future__ import annotations
 
 import argparse
+import math
 import os
 import sys
 
@@ -34,7 +35,7 @@ def build(case: str, nodes: int, model):
 
 
 def solve_and_write(tr, out_dir: str, command: str, max_iter: int = 3000, print_every: int = 25,
-                    verbose: bool = True) -> int:
+                    verbose: bool = True, refly: bool = False, coarse: int = 0) -> int:
     """Solve one Transcription; on success write DIR/ocp_<case>.json and return 0, on failure
     print IPOPT's status and the most violated constraint to stderr, write nothing, return 1."""
     from .report import write_result
@@ -42,7 +43,20 @@ def solve_and_write(tr, out_dir: str, command: str, max_iter: int = 3000, print_
     case = tr.case
     print(f"case {case}: {tr.N} nodes per phase, {tr.w.shape[0]} variables, "
           f"{tr.g.shape[0]} constraints", flush=True)
-    sol = tr.solve(max_iter=max_iter, print_every=print_every, verbose=verbose)
+    w0, pre = None, None
+    if coarse and coarse < tr.N:
+        from .collocation import Transcription
+
+        tc = Transcription(tr.model, tr.spec, coarse, case=case, ext=tr.ext)
+        pre = tc.solve(max_iter=max_iter, print_every=print_every, verbose=False)
+        print(f"case {case}: warm start from {coarse} nodes per phase: IPOPT {pre.status}, "
+              f"{pre.iterations} iterations, {pre.solve_s:.1f} s, t_f = {pre.t_f:.2f} s", flush=True)
+        if pre.success:
+            w0 = tr.guess_from(pre)
+    sol = tr.solve(w0=w0, max_iter=max_iter, print_every=print_every, verbose=verbose)
+    if pre is not None and pre.success:
+        sol.extra["warm_start"] = {"nodes_per_phase": coarse, "iterations": pre.iterations,
+                                   "solve_s": pre.solve_s, "t_f_s": pre.t_f}
     print(f"case {case}: IPOPT {sol.status} after {sol.iterations} iterations, {sol.solve_s:.1f} s", flush=True)
     if not sol.success:
         stale = os.path.join(out_dir, f"ocp_{case}.json")
@@ -51,6 +65,18 @@ def solve_and_write(tr, out_dir: str, command: str, max_iter: int = 3000, print_
         print(f"case {case}: FAILED, IPOPT status {sol.status}; most violated: {sol.worst}; "
               f"no result file written", file=sys.stderr)
         return 1
+    if refly:
+        from .refly import refly as fly
+
+        r = fly(sol, tr.spec.boundary)
+        sol.extra["refly"] = r
+        if r.get("done"):
+            print(f"case {case}: re-flown in the simulation: "
+                  + ("reproduced" if r.get("reproduced") else "NOT REPRODUCED (flagged)")
+                  + "".join(f"; at x_{k + 1}: dz {a['r_n_z_m']:+.1f} m, |dv^C| {a['v_c_mps']:.1f} m/s, "
+                            f"dphi {math.degrees(a['phi_rad']):+.1f} deg, dpsi {math.degrees(a['psi_rad']):+.1f} deg"
+                            for k, a in enumerate(r.get("at_boundaries", [])))
+                  + (f"; {r['note']}" if r.get("note") else ""), flush=True)
     path = write_result(sol, out_dir, command)
     print(f"case {case}: t_f = {sol.t_f:.2f} s, J = {sol.J:.2f}, phases "
           + " / ".join(f"{v:.1f}" for v in sol.phase_s) + f" s -> {path}", flush=True)
@@ -65,6 +91,9 @@ def main(argv=None) -> int:
     ap.add_argument("--max-iter", type=int, default=3000)
     ap.add_argument("--print-every", type=int, default=25, help="IPOPT progress line every N iterations")
     ap.add_argument("--quiet", action="store_true", help="no IPOPT output")
+    ap.add_argument("--no-refly", action="store_true", help="do not re-fly the optimum in the simulation")
+    ap.add_argument("--coarse-start", type=int, default=0, metavar="N0",
+                    help="warm start from the same case solved on N0 nodes per phase (0: from the trim guess)")
     args = ap.parse_args(argv)
 
     from .bounds import InfeasibleBounds
@@ -85,7 +114,8 @@ def main(argv=None) -> int:
             print(f"case {case}: {exc}", file=sys.stderr)
             return 2
         rc = max(rc, solve_and_write(tr, args.out, command, max_iter=args.max_iter,
-                                     print_every=args.print_every, verbose=not args.quiet))
+                                     print_every=args.print_every, verbose=not args.quiet,
+                                     refly=not args.no_refly, coarse=args.coarse_start))
     results = load_results(args.out) if os.path.isdir(args.out) else []
     if results:
         print(table(results))

@@ -13,9 +13,10 @@ import numpy as np
 from tiltwing_fdm import kernels as _K
 from tiltwing_fdm import layout as _layout
 from tiltwing_fdm.limits import actuator_limits as _actuator_limits
-from tiltwing_fdm.model import TiltwingModel, force_model
+from tiltwing_fdm.model import NonFiniteStateError, TiltwingModel, force_model
 from tiltwing_fdm.trim import trim_corridor as _trim_corridor
 from tiltwing_fdm.vehicle import load_vehicle
+from tiltwing_fcs.interfaces import FilterOutput
 
 N_U = _layout.N_U
 ACTUATOR_NAMES = list(_layout.NAMES)
@@ -26,8 +27,9 @@ PRM = {name: getattr(_K, name) for name in (
     "CM0", "TAU_E", "CM_E", "TAU_ES", "L_HUB", "DISC", "K_Q", "CDA", "FIN_SA", "FIN_X", "FIN_Z",
     "AB_SCW", "AB_X", "AB_Z", "GEAR_REACH", "ISA_T0", "ISA_LAPSE", "ISA_RHO0", "ISA_EXP")}
 
-__all__ = ["load_vehicle", "TiltwingModel", "constants", "sim_derivative", "actuator_limits",
-           "trim_corridor", "N_U", "ACTUATOR_NAMES", "PRM"]
+__all__ = ["load_vehicle", "TiltwingModel", "NonFiniteStateError", "constants", "sim_derivative",
+           "actuator_limits", "trim_corridor", "controller_params", "make_controller", "run_closed_loop",
+           "FilterOutput", "N_U", "ACTUATOR_NAMES", "PRM"]
 
 
 def constants(vehicle) -> dict:
@@ -71,3 +73,19 @@ def controller_params() -> dict:
     from tiltwing_fcs.controller import CONTROLLER_SCHEMA
 
     return load_params_file(os.path.join(find_params_dir(), "controller.yaml"), CONTROLLER_SCHEMA)
+
+
+def make_controller(vehicle, dt_s: float):
+    """The simulation's inner controller (tiltwing_fcs.controller.Controller) with the
+    parameters of params/controller.yaml, step dt_s."""
+    from tiltwing_fcs.controller import Controller
+
+    return Controller(vehicle, controller_params(), dt_s)
+
+
+def run_closed_loop(commander, t_end_s: float, **kwargs) -> dict:
+    """The in-process closed loop commander -> controller -> model (tiltwing_fcs.runner)."""
+    from tiltwing_fcs.runner import run_closed_loop as _run
+
+    return _run(commander, t_end_s, **kwargs)
+
