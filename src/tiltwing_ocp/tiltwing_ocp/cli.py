@@ -65,6 +65,12 @@ def solve_and_write(tr, out_dir: str, command: str, max_iter: int = 3000, print_
         print(f"case {case}: FAILED, IPOPT status {sol.status}; most violated: {sol.worst}; "
               f"no result file written", file=sys.stderr)
         return 1
+    from .dynamics import difference_along
+
+    sol.extra["smoothing_along_optimum"] = difference_along(tr.model, sol.x, sol.u15)
+    print(f"case {case}: smooth stand-ins along the optimum: largest relative difference from the "
+          f"simulation's derivative {sol.extra['smoothing_along_optimum']['smooth_rel']:.2e} "
+          f"({sol.extra['smoothing_along_optimum']['worst_component']})", flush=True)
     if refly:
         from .refly import refly as fly
 

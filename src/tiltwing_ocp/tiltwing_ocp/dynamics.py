@@ -201,3 +201,16 @@ def check_against_simulation(model: SymbolicModel, n: int = 300, seed: int = 1) 
         if s.max() > worst_smooth:
             worst_smooth, where = float(s.max()), STATE_NAMES[int(s.argmax())] + "_dot"
     return {"n": n, "exact_rel": worst_exact, "smooth_rel": worst_smooth, "smooth_worst_component": where}
+
+
+def difference_along(model: SymbolicModel, X: np.ndarray, U15: np.ndarray) -> dict:
+    """Largest relative difference (as check_against_simulation) of the smooth model from the
+    simulation's derivative at given states X (n x 12) and actuators U15 (n x 15): the stand-ins'
+    effect along an optimum."""
+    worst, where = 0.0, ""
+    for x, u in zip(X, U15):
+        ref = sim.sim_derivative(model.vehicle, x, u)
+        s = np.abs(np.asarray(model.f(x, u)).ravel() - ref) / np.maximum(np.abs(ref), 1.0)
+        if s.max() > worst:
+            worst, where = float(s.max()), STATE_NAMES[int(s.argmax())] + "_dot"
+    return {"smooth_rel": worst, "worst_component": where, "n": int(len(X))}
