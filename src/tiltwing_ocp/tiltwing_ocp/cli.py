@@ -107,6 +107,10 @@ def main(argv=None) -> int:
     from .report import figure, load_results, table
 
     cases = BUILT if args.case == "all" else (args.case,)
+    if any(c not in BUILT for c in cases):
+        print(f"case {args.case}: not built yet (built: {', '.join(BUILT)}; docs/ocp.md says what is left)",
+              file=sys.stderr)
+        return 2
     command = "tiltwing ocp " + " ".join(argv if argv is not None else sys.argv[1:])
     model = SymbolicModel()
     rc = 0
