@@ -76,17 +76,53 @@ def solve_and_write(tr, out_dir: str, command: str, max_iter: int = 3000, print_
 
         r = fly(sol, tr.spec.boundary)
         sol.extra["refly"] = r
-        if r.get("done"):
-            print(f"case {case}: re-flown in the simulation: "
-                  + ("reproduced" if r.get("reproduced") else "NOT REPRODUCED (flagged)")
-                  + "".join(f"; at x_{k + 1}: dz {a['r_n_z_m']:+.1f} m, |dv^C| {a['v_c_mps']:.1f} m/s, "
-                            f"dphi {math.degrees(a['phi_rad']):+.1f} deg, dpsi {math.degrees(a['psi_rad']):+.1f} deg"
-                            for k, a in enumerate(r.get("at_boundaries", [])))
-                  + (f"; {r['note']}" if r.get("note") else ""), flush=True)
+        _print_refly(case, r)
     path = write_result(sol, out_dir, command)
     print(f"case {case}: t_f = {sol.t_f:.2f} s, J = {sol.J:.2f}, phases "
           + " / ".join(f"{v:.1f}" for v in sol.phase_s) + f" s -> {path}", flush=True)
     return 0
+
+
+def cases_of(arg: str) -> tuple:
+    return BUILT if arg == "all" else (arg,)
+
+
+def _print_refly(case: str, r: dict) -> None:
+    if not r.get("done"):
+        print(f"case {case}: {r.get('note', 'not re-flown')}", flush=True)
+        return
+    print(f"case {case}: re-flown in the simulation: "
+          + ("reproduced" if r.get("reproduced") else "NOT REPRODUCED (flagged)")
+          + "".join(f"; at x_{k + 1}: dz {a['r_n_z_m']:+.1f} m, |dv^C| {a['v_c_mps']:.1f} m/s, "
+                    f"dphi {math.degrees(a['phi_rad']):+.1f} deg, dpsi {math.degrees(a['psi_rad']):+.1f} deg"
+                    for k, a in enumerate(r.get("at_boundaries", [])))
+          + (f"; follows the optimum for {r['max_deviation']['follows_until_s']:.1f} s" if "max_deviation" in r else "")
+          + (f"; {r['note']}" if r.get("note") else ""), flush=True)
+
+
+def _refly_only(cases, out_dir: str) -> int:
+    """Re-fly stored results (no solve) and write the re-flight back into each file."""
+    import json
+
+    from .refly import refly, solution_from_file
+
+    rc = 0
+    for case in cases:
+        path = os.path.join(out_dir, f"ocp_{case}.json")
+        if not os.path.exists(path):
+            print(f"case {case}: no result file {path}", file=sys.stderr)
+            rc = 2
+            continue
+        sol, bc = solution_from_file(path)
+        r = refly(sol, bc)
+        _print_refly(case, r)
+        with open(path) as fh:
+            data = json.load(fh)
+        data["refly"] = r
+        with open(path + ".tmp", "w") as fh:
+            json.dump(data, fh, indent=1)
+        os.replace(path + ".tmp", path)
+    return rc
 
 
 def main(argv=None) -> int:
@@ -98,9 +134,14 @@ def main(argv=None) -> int:
     ap.add_argument("--print-every", type=int, default=25, help="IPOPT progress line every N iterations")
     ap.add_argument("--quiet", action="store_true", help="no IPOPT output")
     ap.add_argument("--no-refly", action="store_true", help="do not re-fly the optimum in the simulation")
+    ap.add_argument("--refly-only", action="store_true",
+                    help="no solve: re-fly DIR/ocp_<case>.json in the simulation and update its re-flight")
     ap.add_argument("--coarse-start", type=int, default=0, metavar="N0",
                     help="warm start from the same case solved on N0 nodes per phase (0: from the trim guess)")
     args = ap.parse_args(argv)
+
+    if args.refly_only:
+        return _refly_only(cases_of(args.case), args.out)
 
     from .bounds import InfeasibleBounds
     from .dynamics import SymbolicModel

@@ -73,12 +73,37 @@ def refly(sol: Solution, boundary: list[dict], dt_s: float = 0.01) -> dict:
            "v_c_mps": float(np.max(np.linalg.norm(vc - vc_opt, axis=1))),
            "phi_rad": float(np.max(np.abs(X[:, 3] - x_opt[:, 3]))),
            "psi_rad": float(np.max(np.abs(_wrap(X[:, 5] - x_opt[:, 5]))))}
+    # how long the re-flight stays with the optimum: the first time it leaves the tolerances
+    off = ((np.abs(X[:, 2] - x_opt[:, 2]) > REPRODUCED_TOL["r_n_z_m"])
+           | (np.linalg.norm(vc - vc_opt, axis=1) > REPRODUCED_TOL["v_c_mps"])
+           | (np.abs(X[:, 3] - x_opt[:, 3]) > REPRODUCED_TOL["phi_rad"])
+           | (np.abs(_wrap(X[:, 5] - x_opt[:, 5])) > REPRODUCED_TOL["psi_rad"]))
+    dev["follows_until_s"] = float(t[int(np.argmax(off))]) if off.any() else float(t[-1])
     if not reproduced:
         note = "NOT reproduced by the simulation: its t_f is the optimum's only, not a simulated result"
     return {"done": True, "reproduced": bool(reproduced), "tolerance": REPRODUCED_TOL, "t_f_s": t_f,
             "at_boundaries": at, "max_deviation": dev, "note": note,
             "series": {"t_s": t[::10].tolist(), "r_n_z_m": X[::10, 2].tolist(), "v_c_x_mps": vc[::10, 0].tolist(),
                        "phi_rad": X[::10, 3].tolist()}}
+
+
+def solution_from_file(path: str) -> tuple[Solution, list]:
+    """(Solution, boundary conditions) of a result file DIR/ocp_<case>.json, for a re-flight."""
+    import json
+
+    from .bounds import boundary_conditions
+    from .dynamics import STATE_NAMES
+
+    with open(path) as fh:
+        r = json.load(fh)
+    s = r["series"]
+    names = list(s["controls"])
+    sol = Solution(case=r["case"], success=True, status=r["ipopt_status"], iterations=r["iterations"],
+                   solve_s=r["solve_s"], J=r["J"], phase_s=r["phase_s"], t_s=np.asarray(s["t_s"]),
+                   x=np.column_stack([s["x"][n] for n in STATE_NAMES]),
+                   u=np.column_stack([s["controls"][n] for n in names]),
+                   u15=np.asarray(s["actuators_15"]), control_names=names, nodes=r["nodes_per_phase"])
+    return sol, boundary_conditions()
 
 
 def _fly_open_loop(vehicle, sol, reset, t_nodes, dt_s):
