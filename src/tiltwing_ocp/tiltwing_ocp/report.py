@@ -87,7 +87,8 @@ def table(results: list[dict]) -> str:
 
 
 def figure(results: list[dict], path: str) -> str:
-    """fig:results_ocp over normalised time t / t_f: v^C_x, h, phi (commanded dashed if any) and
+    """fig:results_ocp over normalised time t / t_f: v^C_x, h, phi (commanded dashed: case 1's
+    reference-model input) and
     the inputs (inceptors where the case has them, else tilt and T_sum / (m g))."""
     import matplotlib
     matplotlib.use("Agg")
@@ -104,12 +105,10 @@ def figure(results: list[dict], path: str) -> str:
         ax[0].plot(t, vc[:, 0], color=c, label=lab)
         ax[1].plot(t, -np.asarray(x["r_n_z_m"]), color=c)
         ax[2].plot(t, np.degrees(x["phi_rad"]), color=c)
-        cmd = s.get("commands", {})
-        if "v_c_x_d_mps" in cmd:
-            ax[0].plot(t, cmd["v_c_x_d_mps"], color=c, ls="--")
-        if "phi_d_rad" in cmd:
-            ax[2].plot(t, np.degrees(cmd["phi_d_rad"]), color=c, ls="--")
         ctrl = s["controls"]
+        if "vx_d" in ctrl:            # case 1: the reference model's input, commanded (dashed)
+            ax[0].plot(t, ctrl["vx_d"], color=c, ls="--", lw=0.8)
+            ax[2].plot(t, np.degrees(ctrl["phi_d"]), color=c, ls="--", lw=0.8)
         if "delta_x" in ctrl:
             ax[3].plot(t, ctrl["delta_x"], color=c)
             ax[3].plot(t, ctrl["delta_y"], color=c)
@@ -124,8 +123,8 @@ def figure(results: list[dict], path: str) -> str:
     ax[2].set_ylabel("phi (deg)")
     ax[3].set_ylabel("inputs (1)")
     ax[3].set_xlabel("t / t_f (1)")
-    ax[3].set_title("case 0: front tilt / 90 deg (solid), T_sum / (m g) (dashed); "
-                    "cases 1-2: delta_x, delta_y (solid), delta_h, delta_z (dashed)", fontsize=7)
+    ax[3].set_title("cases without inceptors (0, 1): front tilt / 90 deg (solid), T_sum / (m g) (dashed); "
+                    "with inceptors (2a-c): delta_x, delta_y (solid), delta_h, delta_z (dashed)", fontsize=7)
     ax[0].legend(fontsize=8)
     for a in ax:
         a.grid(alpha=0.3)
