@@ -57,7 +57,8 @@ def solve_and_write(tr, out_dir: str, command: str, max_iter: int = 3000, print_
     if pre is not None and pre.success:
         sol.extra["warm_start"] = {"nodes_per_phase": coarse, "iterations": pre.iterations,
                                    "solve_s": pre.solve_s, "t_f_s": pre.t_f}
-    print(f"case {case}: IPOPT {sol.status} after {sol.iterations} iterations, {sol.solve_s:.1f} s", flush=True)
+    print(f"case {case}: IPOPT {sol.status} after {sol.iterations} iterations, {sol.solve_s:.1f} s "
+          f"({sol.extra['solve_cpu_s']:.1f} s CPU)", flush=True)
     if not sol.success:
         stale = os.path.join(out_dir, f"ocp_{case}.json")
         if os.path.exists(stale):

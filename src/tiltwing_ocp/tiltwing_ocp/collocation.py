@@ -284,15 +284,17 @@ class Transcription:
                 "ipopt.mu_strategy": "adaptive", "ipopt.sb": "yes", "print_time": False}
         solver = ca.nlpsol("ocp", "ipopt", nlp, opts)
         w0 = self.guess() if w0 is None else w0
-        t0 = time.perf_counter()
+        t0, c0 = time.perf_counter(), time.process_time()
         res = solver(x0=w0, lbx=self.lbw, ubx=self.ubw, lbg=self.lbg, ubg=self.ubg)
-        solve_s = time.perf_counter() - t0
+        solve_s, cpu_s = time.perf_counter() - t0, time.process_time() - c0
         st = solver.stats()
         status = str(st.get("return_status", "?"))
         success = bool(st.get("success", False)) or status == "Solved_To_Acceptable_Level"
         w = np.asarray(res["x"]).ravel()
         self.w_opt = w
-        return self._solution(w, status, success, int(st.get("iter_count", -1)), solve_s)
+        sol = self._solution(w, status, success, int(st.get("iter_count", -1)), solve_s)
+        sol.extra["solve_cpu_s"] = cpu_s      # this process's CPU time: comparable on a shared machine
+        return sol
 
     def most_violated(self, w) -> str:
         """Name, entry and amount of the most violated constraint or variable bound at w."""
