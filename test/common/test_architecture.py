@@ -27,7 +27,8 @@ import pytest
 ROOT = Path(__file__).resolve().parents[2]
 SRC = ROOT / "src"
 PACKAGES = ("tiltwing_common", "tiltwing_model", "tiltwing_fdm", "tiltwing_fcs", "force_feedback",
-            "pilot_interface", "tiltwing_eval", "tiltwing_description", "tiltwing_tools", "tiltwing_station")
+            "pilot_interface", "tiltwing_eval", "tiltwing_description", "tiltwing_tools", "tiltwing_station",
+            "tiltwing_ocp")
 MSGS = "tiltwing_msgs"
 
 # package -> workspace packages it may import (docs/architecture.md, "Allowed edges")
@@ -47,6 +48,9 @@ ALLOWED = {
     # definitions and topic helpers and turns client input into the pilots' hand; the launcher
     # starts it by executable name, so nothing imports it
     "tiltwing_station": {MSGS, "tiltwing_common", "force_feedback", "pilot_interface", "tiltwing_tools"},
+    # top layer beside the tools: the optimal-control study writes the simulation's model and
+    # control laws symbolically and re-flies its optima in the simulation (through tiltwing_ocp.sim)
+    "tiltwing_ocp": {MSGS, "tiltwing_common", "tiltwing_model", "tiltwing_fdm", "tiltwing_fcs", "tiltwing_tools"},
 }
 
 # (importing module pattern, imported module) allowed for now (docs/architecture.md,
@@ -72,7 +76,7 @@ ROS_ADAPTERS = {
 ROSDEP_KEYS = {"numpy": "python3-numpy", "yaml": "python3-yaml", "evdev": "python3-evdev",
                "osqp": "python3-osqp", "matplotlib": "python3-matplotlib", "scipy": "python3-scipy"}
 # third-party modules without a rosdep key: installed from requirements.txt only
-PIP_ONLY = {"numba", "mcap", "mcap_ros2", "distributed", "foxglove"}
+PIP_ONLY = {"numba", "mcap", "mcap_ros2", "distributed", "foxglove", "casadi"}
 # ROS packages known to the project, for a machine whose ament index is not set up
 ROS_PACKAGES_FALLBACK = {"rclpy", "rcl_interfaces", "std_msgs", "nav_msgs", "geometry_msgs",
                          "sensor_msgs", "rosgraph_msgs", "builtin_interfaces", "tf2_msgs",

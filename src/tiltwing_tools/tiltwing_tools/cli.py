@@ -8,6 +8,7 @@
     tiltwing params check [FILE...]           validate parameter files against the node schemas
     tiltwing param list|get|set|describe|dump a running node's parameters (like ros2 param)
     tiltwing trim                             trim table hover..70 m/s (the transition corridor)
+    tiltwing ocp [--case C] [--nodes N]       optimal-control study of sec:res:ocp (tiltwing_ocp)
     tiltwing topic list|echo|hz|info          inspect live topics (like ros2 topic)
     tiltwing bag record|play|info|repair      MCAP bags (like ros2 bag)
 
@@ -33,6 +34,7 @@ DELEGATED = {
     "param": ("tiltwing_tools.param_tool", "param list|get|set|describe|dump NODE: a running node's "
               "parameters (like ros2 param)"),
     "trim": ("tiltwing_fdm.trim_table", "print the trim table from hover to 70 m/s"),
+    "ocp": ("tiltwing_ocp.cli", "optimal-control study of sec:res:ocp: solve, write results and figure"),
 }
 BAG_DELEGATED = {
     "record": ("tiltwing_tools.recorder_node", "record topics to an MCAP bag"),
