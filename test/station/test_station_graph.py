@@ -56,7 +56,7 @@ def test_fdm_state_is_served_as_ros2msg_cdr(graph):
     for s in states:
         # the decoded fields are the fdm's: its altitude is -r^N_z by definition (AircraftState.msg)
         assert s.altitude_m == pytest.approx(-s.r_n_m.z, abs=1e-9)
-        assert s.header.frame_id == "ned" and s.phase in (0, 1, 2)
+        assert s.header.frame_id == "map_ned" and s.phase in (0, 1, 2)
     t = [s.header.stamp.sec + 1e-9 * s.header.stamp.nanosec for s in states]
     assert t == sorted(t) and t[-1] > t[0]
 

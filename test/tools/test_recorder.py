@@ -215,7 +215,8 @@ def test_sigterm_finishes_file_with_late_topics_and_run_metadata(ros_proc, ros_n
 def test_use_sim_time_logs_each_message_at_the_clock_sent_before_it(ros_proc, ros_node, tmp_path):
     """--use-sim-time: a graph that sends /clock t_k and then a message stamped t_k (the fdm's
     order) gives a bag whose log times are the stamps, whatever the recorder's receive order;
-    what was sent before the first /clock is not recorded (as rosbag2)."""
+    what was sent before the first /clock (latched topics at start-up) is logged at the first
+    /clock's time."""
     from rosgraph_msgs.msg import Clock
 
     bag = tmp_path / "sim"
@@ -228,7 +229,7 @@ def test_use_sim_time_logs_each_message_at_the_clock_sent_before_it(ros_proc, ro
     assert ros_node.wait_for_subscribers(pub_clock, 2, timeout_s=20), rec.output()
     assert ros_node.wait_for_subscribers(pub_state, 1, timeout_s=20), rec.output()
     t0_ns, n = 500 * 10**9, 200
-    pub_state.publish(state_cls(seq=999_999))          # before any /clock: not recorded
+    pub_state.publish(state_cls(seq=999_999))          # before any /clock: at the first /clock's time
     time.sleep(0.05)
     for k in range(n):
         t = t0_ns + k * 10_000_000
@@ -246,12 +247,13 @@ def test_use_sim_time_logs_each_message_at_the_clock_sent_before_it(ros_proc, ro
     assert rec.wait_exit(20) == 0, rec.output()
     got = read_mcap_ros2(bag / "sim_0.mcap")
     states = got["/rec_sim/state"]
-    assert [m["seq"] for _, _, m in states] == list(range(n)), rec.output()
+    assert [m["seq"] for _, _, m in states] == [999_999, *range(n)], rec.output()
+    assert states[0][0] == t0_ns                        # logged at the first /clock
     stamp = lambda m: m["header"]["stamp"]["sec"] * 10**9 + m["header"]["stamp"]["nanosec"]  # noqa: E731
-    assert [log for log, _, _ in states] == [stamp(m) for _, _, m in states]
+    assert [log for log, _, _ in states[1:]] == [stamp(m) for _, _, m in states[1:]]
     clocks = got["/clock"]
     assert [log for log, _, _ in clocks] == [m["clock"]["sec"] * 10**9 + m["clock"]["nanosec"]
                                              for _, _, m in clocks]
-    assert "1 message sent before the first /clock not recorded" in rec.output()
+    assert "not recorded" not in rec.output()
     summary = read_summary(bag)
     assert summary.start_ns == t0_ns and summary.end_ns == t0_ns + (n - 1) * 10_000_000
