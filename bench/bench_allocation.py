@@ -11,6 +11,7 @@ DAQP, the worst bound violation in % of the actuator range and the objective rel
 
     python bench/bench_allocation.py [--seconds 40]
 """
+
 from __future__ import annotations
 
 import argparse
@@ -22,11 +23,11 @@ import quadprog
 
 from tiltwing_fcs import allocation
 from tiltwing_fcs.controller import Controller
-from tiltwing_fcs.onboard_model import OnboardModel
 from tiltwing_fcs.interfaces import FilterOutput
-from tiltwing_tools.sim_chain import run_closed_loop
+from tiltwing_fcs.onboard_model import OnboardModel
 from tiltwing_fdm.trim import trim_hover
 from tiltwing_fdm.vehicle import load_vehicle
+from tiltwing_tools.sim_chain import run_closed_loop
 
 
 def commander(t, y):
@@ -56,8 +57,14 @@ def record(seconds: float):
     ctl.alloc.solve = recording
     tr = trim_hover(veh)
     x = tr.state()
-    run_closed_loop(commander, seconds, controller=ctl, vehicle=veh, log=False,
-                    reset=dict(r_n_m=x[:3], euler_rad=x[3:6], v_b_mps=x[6:9], u=tr.u))
+    run_closed_loop(
+        commander,
+        seconds,
+        controller=ctl,
+        vehicle=veh,
+        log=False,
+        reset=dict(r_n_m=x[:3], euler_rad=x[3:6], v_b_mps=x[6:9], u=tr.u),
+    )
     return ctl, problems
 
 
@@ -87,8 +94,10 @@ def main(argv=None) -> int:
     a = ap.parse_args(argv)
     ctl, problems = record(a.seconds)
     cfg = ctl.alloc.cfg
-    print(f"{len(problems)} allocation problems recorded ({ctl.alloc.n} variables, 5 pseudo-controls), "
-          f"OSQP eps_abs {cfg.eps_abs:g} eps_rel {cfg.eps_rel:g}")
+    print(
+        f"{len(problems)} allocation problems recorded ({ctl.alloc.n} variables, 5 pseudo-controls), "
+        f"OSQP eps_abs {cfg.eps_abs:g} eps_rel {cfg.eps_rel:g}"
+    )
     fresh = allocation.Allocator(cfg, ctl.dt)
     cond = [condensed(fresh, *p) for p in problems]
     res = {}
@@ -97,7 +106,7 @@ def main(argv=None) -> int:
         """fn(problem) -> scaled solution; timed from the raw recorded problem (each solver builds
         its own data: OSQP updates its matrices in place, the others get the condensed QP)."""
         times, viol, obj = [], [], []
-        for p, (H, f, sl, su, M, c, sp) in zip(problems, cond):
+        for p, (_H, _f, sl, su, M, c, sp) in zip(problems, cond):
             t0 = time.perf_counter()
             s_opt = fn(p)
             times.append(time.perf_counter() - t0)
@@ -108,7 +117,7 @@ def main(argv=None) -> int:
     raw = {"t": [], "iter": [], "status": []}
     orig_osqp = fresh._osqp
 
-    def keep_x():                     # OSQP's own solution, before the controller's final clip
+    def keep_x():  # OSQP's own solution, before the controller's final clip
         t0 = time.perf_counter()
         x, ok, status, iters = out = orig_osqp()
         raw["t"].append(time.perf_counter() - t0)
@@ -150,16 +159,24 @@ def main(argv=None) -> int:
 
     ref_t = np.median(res["DAQP"][0])
     ref_obj = res["DAQP"][2]
-    print(f"\n{'solver':38s} {'median us':>10s} {'p99 us':>9s} {'x DAQP':>7s} {'max viol % range':>17s} "
-          f"{'obj / DAQP (median, max)':>25s}")
+    print(
+        f"\n{'solver':38s} {'median us':>10s} {'p99 us':>9s} {'x DAQP':>7s} {'max viol % range':>17s} "
+        f"{'obj / DAQP (median, max)':>25s}"
+    )
     for name, (t, v, o) in res.items():
         rel = o / np.maximum(ref_obj, 1e-30)
-        print(f"{name:38s} {np.median(t):10.1f} {np.percentile(t, 99):9.1f} {np.median(t) / ref_t:7.2f} "
-              f"{v.max():17.4f} {np.median(rel):12.4f} {rel.max():12.4f}")
-    print(f"{'  OSQP update + solve calls only':38s} {np.median(t_raw):10.1f} {np.percentile(t_raw, 99):9.1f} "
-          f"{np.median(t_raw) / ref_t:7.2f}")
-    print(f"\nOSQP iterations: median {np.median(iters):.0f}, p99 {np.percentile(iters, 99):.0f}, max {iters.max()}; "
-          f"not 'solved' (fallback used) in {n_bad} of {len(iters)} problems")
+        print(
+            f"{name:38s} {np.median(t):10.1f} {np.percentile(t, 99):9.1f} {np.median(t) / ref_t:7.2f} "
+            f"{v.max():17.4f} {np.median(rel):12.4f} {rel.max():12.4f}"
+        )
+    print(
+        f"{'  OSQP update + solve calls only':38s} {np.median(t_raw):10.1f} {np.percentile(t_raw, 99):9.1f} "
+        f"{np.median(t_raw) / ref_t:7.2f}"
+    )
+    print(
+        f"\nOSQP iterations: median {np.median(iters):.0f}, p99 {np.percentile(iters, 99):.0f}, max {iters.max()}; "
+        f"not 'solved' (fallback used) in {n_bad} of {len(iters)} problems"
+    )
     return 0
 
 

@@ -9,6 +9,7 @@ logging, against the target of 50x at 100 Hz.
 
     python bench/bench_controller.py [--seconds 30]
 """
+
 from __future__ import annotations
 
 import argparse
@@ -23,10 +24,10 @@ from bench_allocation import commander  # noqa: E402
 
 from tiltwing_fcs.controller import Controller  # noqa: E402
 from tiltwing_fcs.onboard_model import OnboardModel  # noqa: E402
-from tiltwing_tools.sim_chain import run_closed_loop  # noqa: E402
 from tiltwing_fdm.model import TiltwingModel  # noqa: E402
 from tiltwing_fdm.trim import trim_hover  # noqa: E402
 from tiltwing_fdm.vehicle import load_vehicle  # noqa: E402
+from tiltwing_tools.sim_chain import run_closed_loop  # noqa: E402
 
 
 def stats(t_s) -> str:
@@ -80,9 +81,8 @@ def main(argv=None) -> int:
         t2 = time.perf_counter()
         t_ctl.append(t1 - t0)
         t_fdm.append(t2 - t1)
-    del ctl.model.effectiveness                  # the class method again
-    print(f"{len(t_ctl)} steps at {1 / dt:g} Hz, hover steps then transition to "
-          f"{y.v_c_mps[0]:.0f} m/s\n")
+    del ctl.model.effectiveness  # the class method again
+    print(f"{len(t_ctl)} steps at {1 / dt:g} Hz, hover steps then transition to {y.v_c_mps[0]:.0f} m/s\n")
     print(f"{'per step':44s} {'median us':>9s} {'p99 us':>9s}")
     print(f"{'Controller.step (whole)':44s} {stats(t_ctl)}")
     print(f"{'  of which effectiveness (onboard model)':44s} {stats(parts['effectiveness'])}")
@@ -95,13 +95,15 @@ def main(argv=None) -> int:
     print(f"{'closed loop (run_closed_loop)':44s} {'wall s':>9s} {'x real time':>11s}")
     for log in (False, True):
         walls = []
-        for _ in range(a.repeat):       # the machine is shared: report the median of the repeats
+        for _ in range(a.repeat):  # the machine is shared: report the median of the repeats
             t0 = time.perf_counter()
             run_closed_loop(commander, a.seconds, vehicle=veh, reset=reset, log=log)
             walls.append(time.perf_counter() - t0)
         wall = float(np.median(walls))
-        print(f"{'log=' + str(log) + f' (median of {a.repeat}; best {a.seconds / min(walls):.1f}x)':44s} "
-              f"{wall:9.2f} {a.seconds / wall:11.1f}")
+        print(
+            f"{'log=' + str(log) + f' (median of {a.repeat}; best {a.seconds / min(walls):.1f}x)':44s} "
+            f"{wall:9.2f} {a.seconds / wall:11.1f}"
+        )
     t0 = time.perf_counter()
     model.reset(**reset)
     for _ in range(int(round(a.seconds / dt))):

@@ -11,6 +11,7 @@ calls compiled (numba, tiltwing_fdm.kernels) next to the same kernels run as pla
 
 Run by hand, not in a loop: the machine is shared. Medians over the repeats are reported.
 """
+
 from __future__ import annotations
 
 import argparse
@@ -46,6 +47,7 @@ def tiltwing_runner(dt: float, case: str):
             m.step(u)
             if with_outputs:
                 m.outputs()
+
     return run, v, tr
 
 
@@ -66,6 +68,7 @@ def jsbsim_runner(dt: float):
         step = f.run
         for _ in range(n):
             step()
+
     return run
 
 
@@ -81,23 +84,31 @@ def main(argv=None) -> int:
         for case in ("cruise", "hover"):
             run, _, _ = tiltwing_runner(1.0 / hz, case)
             runners[(hz, case)] = run
-            runners[(hz, case + "+out")] = (lambda r: (lambda k: r(k, True)))(run)
+            runners[(hz, case + "+out")] = (lambda r: lambda k: r(k, True))(run)
     samples = {key: [] for key in runners}
-    for _ in range(rep):                      # interleaved: load on the machine hits all alike
+    for _ in range(rep):  # interleaved: load on the machine hits all alike
         for key, fn in runners.items():
             samples[key].append(_median_us(fn, n, 1))
     med = {key: statistics.median(v) for key, v in samples.items()}
-    rows = [(hz, label, med[(hz, case)], med[(hz, case + "+out")], med[(hz, "jsbsim")])
-            for hz in (100, 200) for case, label in (("cruise", "cruise 50 m/s"), ("hover", "hover"))]
+    rows = [
+        (hz, label, med[(hz, case)], med[(hz, case + "+out")], med[(hz, "jsbsim")])
+        for hz in (100, 200)
+        for case, label in (("cruise", "cruise 50 m/s"), ("hover", "hover"))
+    ]
     print(f"{n} steps per run, median of {rep} runs, same process, interleaved")
-    print(f"{'rate':>6} {'case':<14} {'tiltwing us/step':>17} {'+outputs us':>12} {'RTF':>7} "
-          f"{'JSBSim c172x us':>16} {'JSBSim RTF':>11} {'tiltwing/JSBSim time':>21}")
+    print(
+        f"{'rate':>6} {'case':<14} {'tiltwing us/step':>17} {'+outputs us':>12} {'RTF':>7} "
+        f"{'JSBSim c172x us':>16} {'JSBSim RTF':>11} {'tiltwing/JSBSim time':>21}"
+    )
     for hz, case, us, us_out, jsb in rows:
         dt_us = 1e6 / hz
-        print(f"{hz:>4}Hz {case:<14} {us:17.1f} {us_out:12.1f} {dt_us / us:7.0f} {jsb:16.1f} "
-              f"{dt_us / jsb:11.0f} {us / jsb:21.1f}")
+        print(
+            f"{hz:>4}Hz {case:<14} {us:17.1f} {us_out:12.1f} {dt_us / us:7.0f} {jsb:16.1f} "
+            f"{dt_us / jsb:11.0f} {us / jsb:21.1f}"
+        )
     # pieces the controller calls
     from tiltwing_model.effectiveness import pseudo_control_effectiveness
+
     from tiltwing_fdm.model import forces_moments
 
     _, v, tr = tiltwing_runner(0.01, "cruise")
@@ -105,30 +116,35 @@ def main(argv=None) -> int:
     k = max(200, n // 10)
     fm_us = _median_us(lambda m: [forces_moments(x, tr.u, v) for _ in range(m)], k, rep)
     eff_us = _median_us(lambda m: [pseudo_control_effectiveness(x, tr.u, v) for _ in range(m)], k, rep)
-    print(f"forces_moments (numpy in/out): {fm_us:.1f} us   pseudo_control_effectiveness: {eff_us:.1f} us"
-          f"  ({eff_us / fm_us:.1f} x one load evaluation)")
-    print(f"target: <= 100 us per step at 100 Hz (RTF >= 100); met: "
-          f"{all(r[2] <= 100.0 for r in rows if r[0] == 100)}")
+    print(
+        f"forces_moments (numpy in/out): {fm_us:.1f} us   pseudo_control_effectiveness: {eff_us:.1f} us"
+        f"  ({eff_us / fm_us:.1f} x one load evaluation)"
+    )
+    print(f"target: <= 100 us per step at 100 Hz (RTF >= 100); met: {all(r[2] <= 100.0 for r in rows if r[0] == 100)}")
     compiled_vs_python(n, rep)
     return 0
 
 
 def compiled_vs_python(n: int, rep: int) -> None:
     """The same calls compiled and as plain Python (kernels.pure_python), interleaved, 100 Hz."""
-    from tiltwing_fdm import kernels
     from tiltwing_model.effectiveness import pseudo_control_effectiveness
+
+    from tiltwing_fdm import kernels
     from tiltwing_fdm.model import forces_moments
 
-    n_py = max(50, n // 20)                      # plain Python is slow: fewer calls per run
+    n_py = max(50, n // 20)  # plain Python is slow: fewer calls per run
     calls = {}
     for case in ("hover", "cruise"):
         run, v, tr = tiltwing_runner(0.01, case)
         x = tr.state()
         calls[f"TiltwingModel.step, {case}"] = run
-        calls[f"step + outputs, {case}"] = (lambda r: (lambda k: r(k, True)))(run)
-        calls[f"forces_moments, {case}"] = (lambda x, u, v: lambda k: [forces_moments(x, u, v) for _ in range(k)])(x, tr.u, v)
+        calls[f"step + outputs, {case}"] = (lambda r: lambda k: r(k, True))(run)
+        calls[f"forces_moments, {case}"] = (
+            lambda x0, u0, v0: lambda k: [forces_moments(x0, u0, v0) for _ in range(k)]
+        )(x, tr.u, v)
         calls[f"pseudo_control_effectiveness, {case}"] = (
-            lambda x, u, v: lambda k: [pseudo_control_effectiveness(x, u, v) for _ in range(k)])(x, tr.u, v)
+            lambda x0, u0, v0: lambda k: [pseudo_control_effectiveness(x0, u0, v0) for _ in range(k)]
+        )(x, tr.u, v)
     jit = {key: [] for key in calls}
     py = {key: [] for key in calls}
     for _ in range(rep):
@@ -136,8 +152,10 @@ def compiled_vs_python(n: int, rep: int) -> None:
             jit[key].append(_median_us(fn, n, 1))
             with kernels.pure_python():
                 py[key].append(_median_us(fn, n_py, 1))
-    print(f"\ncompiled (numba) vs the same kernels as plain Python (.py_func), 100 Hz, median of {rep} "
-          f"runs of {n} / {n_py} calls, interleaved")
+    print(
+        f"\ncompiled (numba) vs the same kernels as plain Python (.py_func), 100 Hz, median of {rep} "
+        f"runs of {n} / {n_py} calls, interleaved"
+    )
     print(f"{'call':<40} {'compiled us':>12} {'plain Python us':>16} {'python/compiled':>16}")
     med = {}
     for key in calls:
@@ -146,8 +164,10 @@ def compiled_vs_python(n: int, rep: int) -> None:
         print(f"{key:<40} {a:12.1f} {b:16.1f} {b / a:16.1f}")
     so = max(med["step + outputs, hover"], med["step + outputs, cruise"])
     ef = max(med["pseudo_control_effectiveness, hover"], med["pseudo_control_effectiveness, cruise"])
-    print(f"targets: step + outputs <= 25 us: {so:.1f} us, met {so <= 25.0}; "
-          f"effectiveness <= 10 us: {ef:.1f} us, met {ef <= 10.0}")
+    print(
+        f"targets: step + outputs <= 25 us: {so:.1f} us, met {so <= 25.0}; "
+        f"effectiveness <= 10 us: {ef:.1f} us, met {ef <= 10.0}"
+    )
 
 
 if __name__ == "__main__":

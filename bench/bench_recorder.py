@@ -10,6 +10,7 @@ message, bag bytes per message, and the recorder/bare CPU ratio.
 
 Uses its own ROS_DOMAIN_ID (default 77) and keeps DDS on localhost.
 """
+
 from __future__ import annotations
 
 import argparse
@@ -22,7 +23,7 @@ import time
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
-CASES = [(3, 200), (5, 200), (5, 600), (10, 400)]   # (topics, Hz per topic)
+CASES = [(3, 200), (5, 200), (5, 600), (10, 400)]  # (topics, Hz per topic)
 TICK = os.sysconf("SC_CLK_TCK")
 
 
@@ -36,12 +37,12 @@ def publisher(n_topics: int, rate: float, seconds: float) -> None:
     """Paced publisher: waits for a subscriber on every topic, then sends rate Hz per topic."""
     import rclpy
     from rclpy.qos import QoSProfile
+
     from tiltwing_msgs.msg import AircraftState
 
     rclpy.init()
     node = rclpy.create_node("bench_publisher")
-    pubs = [node.create_publisher(AircraftState, f"/bench/t{i}", QoSProfile(depth=1000))
-            for i in range(n_topics)]
+    pubs = [node.create_publisher(AircraftState, f"/bench/t{i}", QoSProfile(depth=1000)) for i in range(n_topics)]
     end = time.monotonic() + 30
     while any(p.get_subscription_count() == 0 for p in pubs) and time.monotonic() < end:
         time.sleep(0.05)
@@ -66,6 +67,7 @@ def sink(n_topics: int) -> None:
     import rclpy
     from rclpy.executors import ExternalShutdownException
     from rclpy.qos import QoSProfile
+
     from tiltwing_msgs.msg import AircraftState
 
     rclpy.init()
@@ -74,6 +76,7 @@ def sink(n_topics: int) -> None:
 
     def cb(_data, _info):
         count[0] += 1
+
     for i in range(n_topics):
         node.create_subscription(AircraftState, f"/bench/t{i}", cb, QoSProfile(depth=1000), raw=True)
     try:
@@ -86,18 +89,19 @@ def sink(n_topics: int) -> None:
 def run_case(kind: str, n_topics: int, rate: float, seconds: float, tmp: Path) -> dict:
     bag = tmp / f"{kind}-{n_topics}x{rate:g}.mcap"
     if kind == "recorder":
-        cmd = [str(ROOT / "install/tiltwing_tools/lib/tiltwing_tools/recorder"), "-o", str(bag),
-               "/bench/*"]
+        cmd = [str(ROOT / "install/tiltwing_tools/lib/tiltwing_tools/recorder"), "-o", str(bag), "/bench/*"]
     else:
         cmd = [sys.executable, __file__, "--sink", str(n_topics)]
-    sub = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True,
-                           start_new_session=True)
-    pub = subprocess.Popen([sys.executable, __file__, "--publisher", str(n_topics), str(rate),
-                            str(seconds)], stdout=subprocess.PIPE, text=True)
+    sub = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, start_new_session=True)
+    pub = subprocess.Popen(
+        [sys.executable, __file__, "--publisher", str(n_topics), str(rate), str(seconds)],
+        stdout=subprocess.PIPE,
+        text=True,
+    )
     assert pub.stdout.readline().strip() == "START"
     c0, w0 = cpu_seconds(sub.pid), time.monotonic()
     done = pub.stdout.readline().split()
-    time.sleep(0.5)                                  # let the last messages arrive
+    time.sleep(0.5)  # let the last messages arrive
     c1, w1 = cpu_seconds(sub.pid), time.monotonic()
     pub.wait()
     os.killpg(sub.pid, signal.SIGINT)
@@ -112,8 +116,7 @@ def run_case(kind: str, n_topics: int, rate: float, seconds: float, tmp: Path) -
     else:
         got = int(out.split("COUNT")[-1].split()[0])
         size = 0
-    return {"sent": sent, "got": got, "cpu": (c1 - c0) / (w1 - w0), "cpu_s": c1 - c0,
-            "bytes": size}
+    return {"sent": sent, "got": got, "cpu": (c1 - c0) / (w1 - w0), "cpu_s": c1 - c0, "bytes": size}
 
 
 def main() -> None:
@@ -134,17 +137,20 @@ def main() -> None:
             rec = run_case("recorder", n, hz, a.seconds, Path(tmp))
             bare = run_case("bare", n, hz, a.seconds, Path(tmp))
             rows.append((n, hz, rec, bare))
-    print(f"\nrecorder vs bare raw subscriber, AircraftState, {a.seconds:g} s per case, "
-          f"{os.cpu_count()} cores\n")
-    print("| topics x Hz | msg/s | recorded/sent | loss | recorder CPU | bare CPU | "
-          "recorder us/msg | bare us/msg | CPU ratio rec/bare | bag B/msg |")
+    print(f"\nrecorder vs bare raw subscriber, AircraftState, {a.seconds:g} s per case, {os.cpu_count()} cores\n")
+    print(
+        "| topics x Hz | msg/s | recorded/sent | loss | recorder CPU | bare CPU | "
+        "recorder us/msg | bare us/msg | CPU ratio rec/bare | bag B/msg |"
+    )
     print("|---|---|---|---|---|---|---|---|---|---|")
     for n, hz, rec, bare in rows:
         us = lambda r: 1e6 * r["cpu_s"] / max(1, r["got"])  # noqa: E731
-        print(f"| {n} x {hz} | {n * hz} | {rec['got']}/{rec['sent']} | "
-              f"{rec['sent'] - rec['got']} (bare {bare['sent'] - bare['got']}) | "
-              f"{100 * rec['cpu']:.1f} % | {100 * bare['cpu']:.1f} % | {us(rec):.0f} | {us(bare):.0f} | "
-              f"{rec['cpu'] / max(bare['cpu'], 1e-9):.2f} | {rec['bytes'] / max(1, rec['got']):.0f} |")
+        print(
+            f"| {n} x {hz} | {n * hz} | {rec['got']}/{rec['sent']} | "
+            f"{rec['sent'] - rec['got']} (bare {bare['sent'] - bare['got']}) | "
+            f"{100 * rec['cpu']:.1f} % | {100 * bare['cpu']:.1f} % | {us(rec):.0f} | {us(bare):.0f} | "
+            f"{rec['cpu'] / max(bare['cpu'], 1e-9):.2f} | {rec['bytes'] / max(1, rec['got']):.0f} |"
+        )
 
 
 if __name__ == "__main__":

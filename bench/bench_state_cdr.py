@@ -12,6 +12,7 @@ process; the two take turns batch by batch, so both see the same load, and print
 Run by hand, not in a loop: the machine is shared. The best batch is reported (on a shared
 machine the other processes only ever add time).
 """
+
 from __future__ import annotations
 
 import argparse
@@ -24,10 +25,14 @@ import time
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
-PACKAGES = ("tiltwing_common", "tiltwing_fdm", "tiltwing_fcs", "force_feedback", "pilot_interface",
-            "tiltwing_tools")
-ROWS = ("state bytes -> AircraftOutputs", "AircraftOutputs -> state bytes", "actuator bytes -> u",
-        "u -> actuator bytes", "rclpy state -> message -> AircraftOutputs")
+PACKAGES = ("tiltwing_common", "tiltwing_fdm", "tiltwing_fcs", "force_feedback", "pilot_interface", "tiltwing_tools")
+ROWS = (
+    "state bytes -> AircraftOutputs",
+    "AircraftOutputs -> state bytes",
+    "actuator bytes -> u",
+    "u -> actuator bytes",
+    "rclpy state -> message -> AircraftOutputs",
+)
 
 
 def _functions():
@@ -54,6 +59,7 @@ def worker(n: int) -> None:
     of that row, one line each."""
     import numpy as np
     from rclpy.serialization import deserialize_message
+
     from tiltwing_msgs.msg import AircraftState
 
     c, AircraftOutputs = _functions()
@@ -62,7 +68,7 @@ def worker(n: int) -> None:
     for name in ("r_n_m", "euler_rad", "v_b_mps", "omega_b_radps", "v_c_mps", "v_n_mps", "n_b"):
         setattr(o, name, rng.normal(size=3))
     o.actuators = rng.normal(size=15)
-    state = c.outputs_to_state_cdr(o, 12, 340_000_000)      # frame ids as the fdm publishes them
+    state = c.outputs_to_state_cdr(o, 12, 340_000_000)  # frame ids as the fdm publishes them
     u = rng.normal(size=15)
     act = c.u_to_actuator_cdr(u, 12, 340_000_000, 123456)
     calls = [
@@ -85,8 +91,13 @@ class _Worker:
     def __init__(self, src_dirs: list[Path], n: int):
         env = dict(os.environ)
         env["PYTHONPATH"] = os.pathsep.join([str(d) for d in src_dirs] + [env.get("PYTHONPATH", "")])
-        self.proc = subprocess.Popen([sys.executable, __file__, "--worker", "--calls", str(n)], env=env,
-                                     stdin=subprocess.PIPE, stdout=subprocess.PIPE, text=True)
+        self.proc = subprocess.Popen(
+            [sys.executable, __file__, "--worker", "--calls", str(n)],
+            env=env,
+            stdin=subprocess.PIPE,
+            stdout=subprocess.PIPE,
+            text=True,
+        )
         if self.proc.stdout.readline().strip() != "ready":
             raise RuntimeError("bench worker did not start")
 
@@ -127,7 +138,7 @@ def main() -> int:
         workers = [_Worker(dirs, args.calls) for _, dirs in trees]
         best = [[float("inf")] * len(ROWS) for _ in trees]
         try:
-            for _ in range(args.batches):      # batch by batch, tree after tree: the same load for both
+            for _ in range(args.batches):  # batch by batch, tree after tree: the same load for both
                 for row in range(len(ROWS)):
                     for k, w in enumerate(workers):
                         best[k][row] = min(best[k][row], w.batch(row))
@@ -140,8 +151,10 @@ def main() -> int:
     for row, name in enumerate(ROWS):
         cells = "".join(f"  {b[row]:10.2f}" for b in best)
         print(f"{name:{width}}{cells}" + (f"  {best[1][row] / best[0][row]:5.2f}" if len(trees) == 2 else ""))
-    print(f"(best of {args.batches} batches of {args.calls} calls per row and tree, the trees alternating batch by "
-          "batch; the rclpy row is the same code in both trees)")
+    print(
+        f"(best of {args.batches} batches of {args.calls} calls per row and tree, the trees alternating batch by "
+        "batch; the rclpy row is the same code in both trees)"
+    )
     return 0
 
 

@@ -18,6 +18,7 @@ full graph rate). Measured:
 
     source scripts/env.sh && python bench/bench_station.py [--seconds 30] [--keys 40] [--spread 40 --pairs 2]
 """
+
 from __future__ import annotations
 
 import argparse
@@ -47,15 +48,17 @@ def _pct(xs, q):
 
 
 async def measure(graph: StationGraph, seconds: float, keys: int) -> dict:
+    import re
+
     from playwright.async_api import async_playwright
 
-    import re
     pid = int(re.search(r"station \(pid (\d+)\)", graph.out.read_text()).group(1))
     client = await FoxgloveTestClient.connect(graph.ws_url)
     topics = [t for t in client.channels if not t.startswith("/station/")]
     await client.subscribe(*topics)
-    hands = []          # (log_ns, position x)
+    hands = []  # (log_ns, position x)
     from mcap_ros2._dynamic import generate_dynamic
+
     ch = client.channels["/pilot/hand"]
     decode = generate_dynamic(ch["schemaName"], ch["schema"])[ch["schemaName"]]
     n_msgs = 0
@@ -68,10 +71,12 @@ async def measure(graph: StationGraph, seconds: float, keys: int) -> dict:
                 n_msgs += 1
                 if got[0] == "/pilot/hand":
                     hands.append((got[1], decode(got[2]).position[0]))
+
     task = asyncio.create_task(pump())
     async with async_playwright() as p:
-        browser = await p.chromium.launch(executable_path=shutil.which("chromium"), headless=True,
-                                          args=["--no-sandbox"])
+        browser = await p.chromium.launch(
+            executable_path=shutil.which("chromium"), headless=True, args=["--no-sandbox"]
+        )
         page = await browser.new_page(viewport={"width": 1140, "height": 760})
         await page.goto(graph.page_url)
         await page.click("#pfd")
@@ -99,8 +104,15 @@ async def measure(graph: StationGraph, seconds: float, keys: int) -> dict:
         await browser.close()
     task.cancel()
     await client.close()
-    return {"wall_s": wall, "pfd_ms": lat, "frames_hz": frames / wall, "key_ms": key_lat,
-            "cpu_share": cpu / wall, "ws_msgs_hz": (n_msgs - msgs0) / wall, "states": drawn1 - drawn0}
+    return {
+        "wall_s": wall,
+        "pfd_ms": lat,
+        "frames_hz": frames / wall,
+        "key_ms": key_lat,
+        "cpu_share": cpu / wall,
+        "ws_msgs_hz": (n_msgs - msgs0) / wall,
+        "states": drawn1 - drawn0,
+    }
 
 
 def spread_run(tmp: Path, live: bool, sim_s: float) -> dict:
@@ -113,10 +125,28 @@ def spread_run(tmp: Path, live: bool, sim_s: float) -> dict:
 
     params, ws_port, _ = station_params(tmp, ROOT / "params")
     out = tmp / "launch.out"
-    proc = subprocess.Popen([sys.executable, "-m", "tiltwing_tools.cli", "launch", "--mode", "realtime",
-                             "--rate-hz", "100", "--duration", f"{sim_s:g}", "--params-dir", str(params),
-                             "--out", str(tmp / "run"), *(["--live"] if live else [])],
-                            stdout=open(out, "wb"), stderr=subprocess.STDOUT, stdin=subprocess.DEVNULL)
+    proc = subprocess.Popen(
+        [
+            sys.executable,
+            "-m",
+            "tiltwing_tools.cli",
+            "launch",
+            "--mode",
+            "realtime",
+            "--rate-hz",
+            "100",
+            "--duration",
+            f"{sim_s:g}",
+            "--params-dir",
+            str(params),
+            "--out",
+            str(tmp / "run"),
+            *(["--live"] if live else []),
+        ],
+        stdout=open(out, "wb"),
+        stderr=subprocess.STDOUT,
+        stdin=subprocess.DEVNULL,
+    )
     if live:
         wait_text(lambda: out.read_text(errors="replace"), r"graph up after", proc, 120.0)
 
@@ -126,12 +156,13 @@ def spread_run(tmp: Path, live: bool, sim_s: float) -> dict:
             while proc.poll() is None:
                 try:
                     await c.recv(1.0)
-                except asyncio.TimeoutError:
+                except TimeoutError:
                     pass
             await c.close()
+
         try:
             asyncio.run(watch())
-        except Exception:       # noqa: BLE001 - the server going away at the end of the run
+        except Exception:  # noqa: BLE001 - the server going away at the end of the run
             pass
     if proc.wait(timeout=3600) != 0:
         raise RuntimeError(f"launch failed: {out.read_text()[-2000:]}")
@@ -142,20 +173,27 @@ def main() -> int:
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--seconds", type=float, default=30.0)
     ap.add_argument("--keys", type=int, default=40)
-    ap.add_argument("--spread", type=float, default=0.0, metavar="S",
-                    help="also the fdm's period spread without and with the station over S simulated s")
+    ap.add_argument(
+        "--spread",
+        type=float,
+        default=0.0,
+        metavar="S",
+        help="also the fdm's period spread without and with the station over S simulated s",
+    )
     ap.add_argument("--pairs", type=int, default=2, help="alternated runs without/with the station")
     args = ap.parse_args()
     if args.spread:
         rows = {False: [], True: []}
-        for i in range(args.pairs):
+        for _ in range(args.pairs):
             for live in (False, True):
                 with tempfile.TemporaryDirectory() as tmp:
                     rows[live].append(spread_run(Path(tmp), live, args.spread))
         for live in (False, True):
             for r in rows[live]:
-                print(f"fdm period {'with' if live else 'without'} station: std {r['period_std_ms']:.2f} ms, "
-                      f"p99 {r['period_p99_ms']:.2f} ms, max {r['period_max_ms']:.1f} ms over {r['span_s']:.0f} s")
+                print(
+                    f"fdm period {'with' if live else 'without'} station: std {r['period_std_ms']:.2f} ms, "
+                    f"p99 {r['period_p99_ms']:.2f} ms, max {r['period_max_ms']:.1f} ms over {r['span_s']:.0f} s"
+                )
     with tempfile.TemporaryDirectory() as tmp:
         graph = StationGraph(Path(tmp), ROOT / "params")
         try:
@@ -163,10 +201,14 @@ def main() -> int:
         finally:
             graph.stop()
     print(f"window {r['wall_s']:.1f} s wall; Foxglove client received {r['ws_msgs_hz']:.0f} msg/s (every topic)")
-    print(f"state to PFD on screen: p50 {_pct(r['pfd_ms'], .5):.1f} ms, p95 {_pct(r['pfd_ms'], .95):.1f} ms, "
-          f"max {max(r['pfd_ms']):.1f} ms over {len(r['pfd_ms'])} frames; {r['frames_hz']:.1f} frames/s drawn")
-    print(f"key press to /pilot/hand: p50 {_pct(r['key_ms'], .5):.1f} ms, p95 {_pct(r['key_ms'], .95):.1f} ms, "
-          f"max {max(r['key_ms']):.1f} ms over {len(r['key_ms'])} presses")
+    print(
+        f"state to PFD on screen: p50 {_pct(r['pfd_ms'], 0.5):.1f} ms, p95 {_pct(r['pfd_ms'], 0.95):.1f} ms, "
+        f"max {max(r['pfd_ms']):.1f} ms over {len(r['pfd_ms'])} frames; {r['frames_hz']:.1f} frames/s drawn"
+    )
+    print(
+        f"key press to /pilot/hand: p50 {_pct(r['key_ms'], 0.5):.1f} ms, p95 {_pct(r['key_ms'], 0.95):.1f} ms, "
+        f"max {max(r['key_ms']):.1f} ms over {len(r['key_ms'])} presses"
+    )
     print(f"station process CPU: {100 * r['cpu_share']:.1f} % of one core")
     return 0
 

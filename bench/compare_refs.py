@@ -19,6 +19,7 @@ between revisions (a renamed row) are listed as unmatched rather than guessed at
 Run by hand, not in a loop and not by a test (a timing threshold in a test would fail on a
 loaded machine).
 """
+
 from __future__ import annotations
 
 import argparse
@@ -113,9 +114,11 @@ def _quote(s: str) -> str:
 
 def main(argv: list[str] | None = None) -> int:
     argv = sys.argv[1:] if argv is None else argv
-    own, rest = (argv[: argv.index("--")], argv[argv.index("--"):]) if "--" in argv else (argv, [])
-    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0],
-                                 epilog="example: python bench/compare_refs.py --rounds 3 -- bench/bench_fdm.py -- bench/bench_controller.py")
+    own, rest = (argv[: argv.index("--")], argv[argv.index("--") :]) if "--" in argv else (argv, [])
+    ap = argparse.ArgumentParser(
+        description=__doc__.split("\n\n")[0],
+        epilog="example: python bench/compare_refs.py --rounds 3 -- bench/bench_fdm.py -- bench/bench_controller.py",
+    )
     ap.add_argument("--base", default=None, help="base revision (default: merge base of HEAD with main)")
     ap.add_argument("--rounds", type=int, default=3, help="runs of each bench per revision, interleaved (default 3)")
     ap.add_argument("--worktree", type=Path, default=ROOT / ".bench-base", help="where the base is checked out")
@@ -128,9 +131,11 @@ def main(argv: list[str] | None = None) -> int:
     base_ref = a.base or _git("merge-base", "HEAD", "main")
     base = prepare_base(base_ref, a.worktree.resolve())
     head = ROOT
-    print(f"[compare] base {_git('rev-parse', '--short', base_ref)}, head {_git('rev-parse', '--short', 'HEAD')}"
-          f"{' (+ uncommitted changes)' if _git('status', '--porcelain', '--untracked-files=no') else ''}; "
-          f"{a.rounds} interleaved rounds; load {os.getloadavg()[0]:.2f} on {os.cpu_count()} cores")
+    print(
+        f"[compare] base {_git('rev-parse', '--short', base_ref)}, head {_git('rev-parse', '--short', 'HEAD')}"
+        f"{' (+ uncommitted changes)' if _git('status', '--porcelain', '--untracked-files=no') else ''}; "
+        f"{a.rounds} interleaved rounds; load {os.getloadavg()[0]:.2f} on {os.cpu_count()} cores"
+    )
     for cmd in cmds:
         outs: dict[str, list[str]] = {"base": [], "head": []}
         for k in range(a.rounds):

@@ -22,6 +22,7 @@ summed over every role's process (utime + stime from /proc over the timed steps)
 
     source scripts/env.sh && python bench/dds_graph_floor.py [--steps 3000] [--compare] [--compare-take]
 """
+
 from __future__ import annotations
 
 import argparse
@@ -34,16 +35,19 @@ ROLES = ("fdm", "pilot", "stick", "filter", "controller", "recorder", "watcher")
 OPTIONAL = ("pilot", "recorder", "watcher")
 # topic -> message type (module, class) as in the real graph
 TOPICS = {
-    "/fdm/state": ("tiltwing_msgs.msg", "AircraftState"), "/clock": ("rosgraph_msgs.msg", "Clock"),
-    "/fdm/odom": ("nav_msgs.msg", "Odometry"), "/tf": ("tf2_msgs.msg", "TFMessage"),
-    "/pilot/hand": ("tiltwing_msgs.msg", "PilotHand"), "/pilot/stick": ("tiltwing_msgs.msg", "Inceptor"),
+    "/fdm/state": ("tiltwing_msgs.msg", "AircraftState"),
+    "/clock": ("rosgraph_msgs.msg", "Clock"),
+    "/fdm/odom": ("nav_msgs.msg", "Odometry"),
+    "/tf": ("tf2_msgs.msg", "TFMessage"),
+    "/pilot/hand": ("tiltwing_msgs.msg", "PilotHand"),
+    "/pilot/stick": ("tiltwing_msgs.msg", "Inceptor"),
     "/force_feedback/cue": ("tiltwing_msgs.msg", "ForceFeedbackCue"),
     "/fcs/command": ("tiltwing_msgs.msg", "FcsCommand"),
     "/fcs/actuator_command": ("tiltwing_msgs.msg", "ActuatorCommand"),
     "/fcs/status": ("tiltwing_msgs.msg", "ControllerStatus"),
 }
 WARMUP_STEPS = 200
-try:                        # as in the fdm node: no /tf where tf2_msgs is not installed
+try:  # as in the fdm node: no /tf where tf2_msgs is not installed
     import tf2_msgs.msg  # noqa: F401
 except ImportError:
     del TOPICS["/tf"]
@@ -66,14 +70,23 @@ def _decoder(take: str, cls):
 
         return codec(cls).decode
     if take == "rosbags":
-        from rosbags.typesys import Stores, get_typestore, get_types_from_msg
+        from rosbags.typesys import Stores, get_types_from_msg, get_typestore
+
         from tiltwing_tools.msg_definitions import msg_text
 
         store = get_typestore(Stores.ROS2_JAZZY)
         name = f"{cls.__module__.split('.')[0]}/msg/{cls.__name__}"
         types = {}
-        for t in ("ActuatorCommand", "ActuatorState", "AircraftState", "ControllerStatus", "FcsCommand",
-                  "ForceFeedbackCue", "Inceptor", "PilotHand"):
+        for t in (
+            "ActuatorCommand",
+            "ActuatorState",
+            "AircraftState",
+            "ControllerStatus",
+            "FcsCommand",
+            "ForceFeedbackCue",
+            "Inceptor",
+            "PilotHand",
+        ):
             types.update(get_types_from_msg(msg_text(f"tiltwing_msgs/msg/{t}"), f"tiltwing_msgs/msg/{t}"))
         store.register(types)
         return lambda data: store.deserialize_cdr(data, name)
@@ -104,17 +117,18 @@ def role_main(role: str, steps: int, roles: set[str], take: str = "raw", publish
 
     def sub(topic: str, callback, qos=sub_qos) -> None:
         cls = _type(topic)
-        if take == "objects":        # rclpy builds a message object for each delivery
+        if take == "objects":  # rclpy builds a message object for each delivery
             node.create_subscription(cls, topic, callback, qos)
             return
         decode = _decoder(take, cls)
         node.create_subscription(cls, topic, lambda data: callback(decode(data)), qos, raw=True)
 
-    count = {"state": 0, "b": 0, "sent": 0}   # states seen, second inputs seen, answers sent
+    count = {"state": 0, "b": 0, "sent": 0}  # states seen, second inputs seen, answers sent
     done = []
 
     def pair(second_topic: str, *out: str):
         """A role that answers state k once the second input of step k has arrived too."""
+
         def on_state(_data):
             count["state"] += 1
             maybe()
@@ -127,6 +141,7 @@ def role_main(role: str, steps: int, roles: set[str], take: str = "raw", publish
             if count["sent"] < min(count["state"], count["b"]):
                 count["sent"] += 1
                 send(*out)
+
         sub("/fdm/state", on_state)
         sub(second_topic, on_second)
 
@@ -150,6 +165,7 @@ def role_main(role: str, steps: int, roles: set[str], take: str = "raw", publish
             send("/fdm/state", "/clock")
             if n % 5 == 0:
                 send(*[t for t in ("/fdm/odom", "/tf") if t in TOPICS])
+
         sub("/fcs/actuator_command", on_actuator)
     elif role == "pilot":
         pub("/pilot/hand")
@@ -171,16 +187,22 @@ def role_main(role: str, steps: int, roles: set[str], take: str = "raw", publish
         for t in TOPICS:
             node.create_subscription(_type(t), t, lambda _d, _i: None, sub_qos, raw=True)
     elif role == "watcher":
-        node.create_subscription(_type("/fdm/state"), "/fdm/state", lambda _d: None,   # raw, as the launch's
-                                 QoSProfile(depth=1, reliability=ReliabilityPolicy.BEST_EFFORT), raw=True)
+        node.create_subscription(
+            _type("/fdm/state"),
+            "/fdm/state",
+            lambda _d: None,  # raw, as the launch's
+            QoSProfile(depth=1, reliability=ReliabilityPolicy.BEST_EFFORT),
+            raw=True,
+        )
     ex = make_executor(kind)
     ex.add_node(node)
     if role == "fdm":
         # wait for every role's subscription of /fdm/state, then start the chain
         readers = len(roles & {"pilot", "stick", "filter", "controller", "recorder", "watcher"})
         end = time.monotonic() + 60.0
-        while (pubs["/fdm/state"].get_subscription_count() < readers
-               or node.count_publishers("/fcs/actuator_command") < 1) and time.monotonic() < end:
+        while (
+            pubs["/fdm/state"].get_subscription_count() < readers or node.count_publishers("/fcs/actuator_command") < 1
+        ) and time.monotonic() < end:
             ex.spin_once(timeout_sec=0.05)
         time.sleep(1.0)
         send("/fdm/state", "/clock")
@@ -199,16 +221,28 @@ def _cpu_s(pid: int) -> float:
     return (int(fields[11]) + int(fields[12])) / os.sysconf("SC_CLK_TCK")
 
 
-def floor(roles: set[str], steps: int = 3000, take: str = "raw",
-          publish: str = "bytes") -> tuple[float, float, dict[str, float]]:
+def floor(
+    roles: set[str], steps: int = 3000, take: str = "raw", publish: str = "bytes"
+) -> tuple[float, float, dict[str, float]]:
     """(wall us per step, CPU us per step summed over every process, CPU us per step of each
     role) of the graph of ``roles``; ``take``/``publish`` as the command-line options."""
     os.environ.setdefault("ROS_AUTOMATIC_DISCOVERY_RANGE", "LOCALHOST")
-    me = [sys.executable, os.path.abspath(__file__), "--steps", str(steps), "--roles", ",".join(sorted(roles)),
-          "--take", take, "--publish", publish]
+    me = [
+        sys.executable,
+        os.path.abspath(__file__),
+        "--steps",
+        str(steps),
+        "--roles",
+        ",".join(sorted(roles)),
+        "--take",
+        take,
+        "--publish",
+        publish,
+    ]
     names = sorted(roles - {"fdm"}) + ["fdm"]
-    procs = [subprocess.Popen(me + ["--role", r], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
-             for r in names[:-1]]
+    procs = [
+        subprocess.Popen(me + ["--role", r], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL) for r in names[:-1]
+    ]
     fdm = subprocess.Popen(me + ["--role", "fdm"], stdout=subprocess.PIPE, text=True)
     procs.append(fdm)
     try:
@@ -237,20 +271,33 @@ TAKES = ("raw", "codec", "rosbags", "objects")
 
 
 def main() -> int:
-    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0],
-                                 epilog="Roles: " + ", ".join(ROLES) + "; optional: " + ", ".join(OPTIONAL))
+    ap = argparse.ArgumentParser(
+        description=__doc__.split("\n\n")[0], epilog="Roles: " + ", ".join(ROLES) + "; optional: " + ", ".join(OPTIONAL)
+    )
     ap.add_argument("--steps", type=int, default=3000, help="timed lockstep steps (after 200 warm-up)")
     ap.add_argument("--without", default="", help="comma-separated optional roles to leave out")
-    ap.add_argument("--take", choices=TAKES, default="raw",
-                    help="how a role takes a message: raw bytes (default), decoded by the project's struct "
-                         "codec (tiltwing_common.cdr), by a rosbags typestore, or as an rclpy message object")
-    ap.add_argument("--publish", choices=("bytes", "objects"), default="bytes",
-                    help="publish pre-serialized bytes (default) or message objects (rclpy converts each)")
-    ap.add_argument("--compare", action="store_true",
-                    help="also run without the watcher, without the recorder and without the pilot, "
-                         "and the bare 4-process chain, side by side")
-    ap.add_argument("--compare-take", action="store_true",
-                    help="also run every --take and --publish objects, side by side")
+    ap.add_argument(
+        "--take",
+        choices=TAKES,
+        default="raw",
+        help="how a role takes a message: raw bytes (default), decoded by the project's struct "
+        "codec (tiltwing_common.cdr), by a rosbags typestore, or as an rclpy message object",
+    )
+    ap.add_argument(
+        "--publish",
+        choices=("bytes", "objects"),
+        default="bytes",
+        help="publish pre-serialized bytes (default) or message objects (rclpy converts each)",
+    )
+    ap.add_argument(
+        "--compare",
+        action="store_true",
+        help="also run without the watcher, without the recorder and without the pilot, "
+        "and the bare 4-process chain, side by side",
+    )
+    ap.add_argument(
+        "--compare-take", action="store_true", help="also run every --take and --publish objects, side by side"
+    )
     ap.add_argument("--role", default=None, help=argparse.SUPPRESS)
     ap.add_argument("--roles", default="", help=argparse.SUPPRESS)
     a = ap.parse_args()
@@ -269,18 +316,30 @@ def main() -> int:
         configs += [(f"{label}, take {t}, publish bytes", full, t, "bytes") for t in TAKES if t != a.take]
         configs += [(f"{label}, take objects, publish objects", full, "objects", "objects")]
     if a.compare:
-        configs += [(name, set(ROLES) - leave, a.take, a.publish) for name, leave in (
-            ("without watcher", {"watcher"}), ("without recorder", {"recorder"}), ("without pilot", {"pilot"}),
-            ("chain only (fdm, stick, filter, controller)", set(OPTIONAL)))]
+        configs += [
+            (name, set(ROLES) - leave, a.take, a.publish)
+            for name, leave in (
+                ("without watcher", {"watcher"}),
+                ("without recorder", {"recorder"}),
+                ("without pilot", {"pilot"}),
+                ("chain only (fdm, stick, filter, controller)", set(OPTIONAL)),
+            )
+        ]
     rows = []
     for name, roles, take, publish in configs:
         print(f"  {name}: {a.steps} steps ...", file=sys.stderr, flush=True)
         rows.append((name, len(roles)) + floor(roles, a.steps, take, publish))
-    print("\nCPU us per step of each role, " + rows[0][0] + ": "
-          + ", ".join(f"{r} {c:.0f}" for r, c in rows[0][4].items()))
+    print(
+        "\nCPU us per step of each role, "
+        + rows[0][0]
+        + ": "
+        + ", ".join(f"{r} {c:.0f}" for r, c in rows[0][4].items())
+    )
     base = rows[0][2]
-    print(f"\n{'graph (no work)':52s} {'procs':>5s} {'us/step':>8s} {'CPU us/step':>11s} "
-          f"{'RTF @100 Hz':>11s} {'vs first':>8s}")
+    print(
+        f"\n{'graph (no work)':52s} {'procs':>5s} {'us/step':>8s} {'CPU us/step':>11s} "
+        f"{'RTF @100 Hz':>11s} {'vs first':>8s}"
+    )
     for name, n, wall, cpu, _ in rows:
         print(f"{name:52s} {n:5d} {wall:8.0f} {cpu:11.0f} {1e6 / (100.0 * wall):10.1f}x {base / wall:7.2f}x")
     return 0

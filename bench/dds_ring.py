@@ -9,6 +9,7 @@ factor from above on this machine.
 
     source scripts/env.sh && python bench/dds_ring.py [--procs 4] [--rounds 2000]
 """
+
 from __future__ import annotations
 
 import argparse
@@ -23,9 +24,9 @@ def relay(n: int, idx: int, rounds: int) -> None:
     from rclpy.experimental import EventsExecutor
     from rclpy.qos import QoSProfile, ReliabilityPolicy
     from rclpy.serialization import serialize_message
-    from tiltwing_msgs.msg import AircraftState
 
     from tiltwing_common.ros import publisher_qos
+    from tiltwing_msgs.msg import AircraftState
 
     rclpy.init()
     node = rclpy.create_node(f"ring_{idx}")
@@ -36,7 +37,7 @@ def relay(n: int, idx: int, rounds: int) -> None:
     def on_msg(data: bytes) -> None:
         if idx == 0:
             state["n"] += 1
-            if state["n"] == 100:                         # after a warm-up of 100 rounds
+            if state["n"] == 100:  # after a warm-up of 100 rounds
                 state["t0"], state["c0"] = time.perf_counter(), time.process_time()
             if state["n"] == 100 + rounds:
                 wall = time.perf_counter() - state["t0"]
@@ -46,14 +47,16 @@ def relay(n: int, idx: int, rounds: int) -> None:
                 return
         pub.publish(data)
 
-    node.create_subscription(AircraftState, f"/ring_{idx}", on_msg,
-                             QoSProfile(depth=10, reliability=ReliabilityPolicy.RELIABLE), raw=True)
+    node.create_subscription(
+        AircraftState, f"/ring_{idx}", on_msg, QoSProfile(depth=10, reliability=ReliabilityPolicy.RELIABLE), raw=True
+    )
     ex = EventsExecutor()
     ex.add_node(node)
     if idx == 0:
         end = time.monotonic() + 30.0
-        while (pub.get_subscription_count() < 1 or node.count_publishers(f"/ring_{idx}") < 1) \
-                and time.monotonic() < end:
+        while (
+            pub.get_subscription_count() < 1 or node.count_publishers(f"/ring_{idx}") < 1
+        ) and time.monotonic() < end:
             ex.spin_once(timeout_sec=0.05)
         time.sleep(0.5)
         pub.publish(serialize_message(AircraftState()))
@@ -66,8 +69,10 @@ def ring_round_us(procs: int = 4, rounds: int = 2000) -> tuple[float, float]:
     """(wall us per round, CPU us of process 0 per round) of a ring of ``procs`` processes."""
     os.environ.setdefault("ROS_AUTOMATIC_DISCOVERY_RANGE", "LOCALHOST")
     me = [sys.executable, os.path.abspath(__file__), "--procs", str(procs), "--rounds", str(rounds)]
-    others = [subprocess.Popen(me + ["--index", str(i)], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
-              for i in range(1, procs)]
+    others = [
+        subprocess.Popen(me + ["--index", str(i)], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+        for i in range(1, procs)
+    ]
     try:
         out = subprocess.run(me + ["--index", "0"], capture_output=True, text=True, timeout=300).stdout.split()
     finally:
@@ -89,9 +94,11 @@ def main() -> int:
         relay(a.procs, a.index, a.rounds)
         return 0
     wall, cpu = ring_round_us(a.procs, a.rounds)
-    print(f"{a.procs}-process ring: {wall:.0f} us per round ({wall / a.procs:.0f} us per hop), process 0 "
-          f"CPU {cpu:.0f} us per round; a {a.procs}-hop lockstep chain at 100 Hz: at most "
-          f"{1e6 / (100.0 * wall):.1f}x real time")
+    print(
+        f"{a.procs}-process ring: {wall:.0f} us per round ({wall / a.procs:.0f} us per hop), process 0 "
+        f"CPU {cpu:.0f} us per round; a {a.procs}-hop lockstep chain at 100 Hz: at most "
+        f"{1e6 / (100.0 * wall):.1f}x real time"
+    )
     return 0
 
 

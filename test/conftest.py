@@ -8,6 +8,7 @@
   the whole group, even when the test fails.
 * ``ros_node`` gives an rclpy node in the test process with helpers to wait on conditions.
 """
+
 from __future__ import annotations
 
 import fcntl
@@ -20,6 +21,7 @@ import time
 from pathlib import Path
 
 import pytest
+
 from tiltwing_tools.processes import signal_group, stop_process_group
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -44,7 +46,7 @@ def _claim_domain_id() -> int:
     raise RuntimeError("no free ROS_DOMAIN_ID in 1..100 for this test run")
 
 
-@pytest.hookimpl(tryfirst=True)      # before hypothesis' plugin reads --hypothesis-seed
+@pytest.hookimpl(tryfirst=True)  # before hypothesis' plugin reads --hypothesis-seed
 def pytest_configure(config):
     # property-based tests draw a fresh seed on every run, printed in the header, so that a
     # failure is reproduced with --hypothesis-seed=N (given, that seed is used)
@@ -59,10 +61,12 @@ def pytest_configure(config):
 
 
 def pytest_report_header(config):
-    return (f"ROS_DOMAIN_ID={os.environ.get('ROS_DOMAIN_ID')} "
-            f"ROS_AUTOMATIC_DISCOVERY_RANGE={os.environ.get('ROS_AUTOMATIC_DISCOVERY_RANGE')}\n"
-            f"hypothesis seed {config.getoption('hypothesis_seed')} (reproduce a failure with "
-            f"--hypothesis-seed={config.getoption('hypothesis_seed')})")
+    return (
+        f"ROS_DOMAIN_ID={os.environ.get('ROS_DOMAIN_ID')} "
+        f"ROS_AUTOMATIC_DISCOVERY_RANGE={os.environ.get('ROS_AUTOMATIC_DISCOVERY_RANGE')}\n"
+        f"hypothesis seed {config.getoption('hypothesis_seed')} (reproduce a failure with "
+        f"--hypothesis-seed={config.getoption('hypothesis_seed')})"
+    )
 
 
 def find_executable(pkg: str, exe: str) -> Path:
@@ -73,8 +77,9 @@ def find_executable(pkg: str, exe: str) -> Path:
         cand = Path(prefix) / "lib" / pkg / exe
         if cand.is_file() and os.access(cand, os.X_OK):
             return cand
-    raise FileNotFoundError(f"executable {exe!r} of package {pkg!r} not found; "
-                            "run scripts/setup.sh and source scripts/env.sh")
+    raise FileNotFoundError(
+        f"executable {exe!r} of package {pkg!r} not found; run scripts/setup.sh and source scripts/env.sh"
+    )
 
 
 class NodeProcess:
@@ -84,8 +89,9 @@ class NodeProcess:
         self.argv = argv
         self.log_path = log_path
         self._log = open(log_path, "wb")
-        self.proc = subprocess.Popen(argv, stdout=self._log, stderr=subprocess.STDOUT, env=env,
-                                     stdin=subprocess.DEVNULL, start_new_session=True)
+        self.proc = subprocess.Popen(
+            argv, stdout=self._log, stderr=subprocess.STDOUT, env=env, stdin=subprocess.DEVNULL, start_new_session=True
+        )
 
     @property
     def pid(self) -> int:
@@ -131,8 +137,9 @@ def ros_proc(tmp_path):
     """
     started: list[NodeProcess] = []
 
-    def start(pkg: str, exe: str, *ros_args: str, params=(), args=(), name: str | None = None,
-              env: dict | None = None) -> NodeProcess:
+    def start(
+        pkg: str, exe: str, *ros_args: str, params=(), args=(), name: str | None = None, env: dict | None = None
+    ) -> NodeProcess:
         argv = [str(find_executable(pkg, exe)), *args, "--ros-args"]
         for p in params:
             argv += ["--params-file", str(p)]

@@ -1,4 +1,5 @@
 """ament_python package tiltwing_common: executables land in install/tiltwing_common/lib/tiltwing_common/ where `ros2 run` looks."""
+
 from setuptools import find_packages, setup
 
 PACKAGE = "tiltwing_common"
@@ -18,7 +19,6 @@ setup(
     description="Shared plumbing of tiltwing: parameter-file loading and validation, ROS environment defaults, the aircraft-state interface (AircraftOutputs, actuator layout, message codecs), frames and constants.",
     license="Apache-2.0",
     entry_points={
-        "console_scripts": [
-        ],
+        "console_scripts": [],
     },
 )

@@ -1,5 +1,6 @@
 """ament_python package tiltwing_description: the URDF in share/tiltwing_description/urdf/, the
 state_publisher executable in install/tiltwing_description/lib/tiltwing_description/."""
+
 from glob import glob
 
 from setuptools import find_packages, setup

@@ -1,4 +1,5 @@
 """ament_python package tiltwing_eval: how a run is judged (no executables; tiltwing_tools has the commands)."""
+
 from setuptools import find_packages, setup
 
 PACKAGE = "tiltwing_eval"

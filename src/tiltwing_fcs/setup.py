@@ -1,4 +1,5 @@
 """ament_python package tiltwing_fcs: executables land in install/tiltwing_fcs/lib/tiltwing_fcs/ where `ros2 run` looks."""
+
 import glob
 import os
 
@@ -11,6 +12,7 @@ HERE = os.path.dirname(os.path.realpath(__file__))
 def config(pattern: str) -> list[str]:
     """Files of config/ (links to the workspace's params/, the files' source) relative to here."""
     return sorted(os.path.relpath(p, HERE) for p in glob.glob(os.path.join(HERE, pattern)))
+
 
 setup(
     name=PACKAGE,

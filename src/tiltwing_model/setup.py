@@ -1,4 +1,5 @@
 """ament_python package tiltwing_model: the aircraft model library (no nodes, no executables)."""
+
 from setuptools import find_packages, setup
 
 PACKAGE = "tiltwing_model"

@@ -1,4 +1,5 @@
 """ament_python package tiltwing_ocp: the optimal-control study of sec:res:ocp (CasADi, IPOPT)."""
+
 from setuptools import find_packages, setup
 
 PACKAGE = "tiltwing_ocp"

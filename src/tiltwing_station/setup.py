@@ -1,4 +1,5 @@
 """ament_python package tiltwing_station: executables land in install/tiltwing_station/lib/tiltwing_station/ where `ros2 run` looks."""
+
 from setuptools import find_packages, setup
 
 PACKAGE = "tiltwing_station"
@@ -18,7 +19,7 @@ setup(
     maintainer="tiltwing maintainers",
     maintainer_email="maintainers@tiltwing.dev",
     description="Pilot station: a Foxglove WebSocket bridge of the live graph (every topic as ros2msg/CDR, "
-                "client publishing on the pilot-input topics only) and the primary flight display in the browser.",
+    "client publishing on the pilot-input topics only) and the primary flight display in the browser.",
     license="Apache-2.0",
     entry_points={
         "console_scripts": [

@@ -1,4 +1,5 @@
 """ament_python package tiltwing_tools: executables land in install/tiltwing_tools/lib/tiltwing_tools/ where `ros2 run` looks."""
+
 from setuptools import find_packages, setup
 
 PACKAGE = "tiltwing_tools"

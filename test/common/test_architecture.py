@@ -13,6 +13,7 @@ Every src/<package>/<package>/**/*.py is parsed (ast, nothing is imported), ever
 The checks are plain functions of a {module: [imports]} map, so the self-checks at the end feed
 them a synthetic forbidden import and see them fail.
 """
+
 from __future__ import annotations
 
 import ast
@@ -26,9 +27,19 @@ import pytest
 
 ROOT = Path(__file__).resolve().parents[2]
 SRC = ROOT / "src"
-PACKAGES = ("tiltwing_common", "tiltwing_model", "tiltwing_fdm", "tiltwing_fcs", "force_feedback",
-            "pilot_interface", "tiltwing_eval", "tiltwing_description", "tiltwing_tools", "tiltwing_station",
-            "tiltwing_ocp")
+PACKAGES = (
+    "tiltwing_common",
+    "tiltwing_model",
+    "tiltwing_fdm",
+    "tiltwing_fcs",
+    "force_feedback",
+    "pilot_interface",
+    "tiltwing_eval",
+    "tiltwing_description",
+    "tiltwing_tools",
+    "tiltwing_station",
+    "tiltwing_ocp",
+)
 MSGS = "tiltwing_msgs"
 
 # package -> workspace packages it may import (docs/architecture.md, "Allowed edges")
@@ -42,8 +53,17 @@ ALLOWED = {
     "tiltwing_eval": {MSGS, "tiltwing_common", "tiltwing_fcs", "force_feedback"},
     # the robot model reads AircraftState field by field: no edge to the plant
     "tiltwing_description": {MSGS, "tiltwing_common"},
-    "tiltwing_tools": {MSGS, "tiltwing_common", "tiltwing_model", "tiltwing_fdm", "tiltwing_fcs",
-                       "force_feedback", "pilot_interface", "tiltwing_eval", "tiltwing_description"},
+    "tiltwing_tools": {
+        MSGS,
+        "tiltwing_common",
+        "tiltwing_model",
+        "tiltwing_fdm",
+        "tiltwing_fcs",
+        "force_feedback",
+        "pilot_interface",
+        "tiltwing_eval",
+        "tiltwing_description",
+    },
     # the pilot station sits on top: it serves every topic with the recorder's message
     # definitions and topic helpers and turns client input into the pilots' hand; the launcher
     # starts it by executable name, so nothing imports it
@@ -55,39 +75,53 @@ ALLOWED = {
 
 # (importing module pattern, imported module) allowed for now (docs/architecture.md,
 # "Allowed for now"); a new module edge across these packages fails until it is listed here
-TRANSITIONAL = {
-}
+TRANSITIONAL = {}
 
 # ROS client libraries a core may not import (message packages are fine: classes only)
 ROS_CLIENT = {"rclpy", "rcl_interfaces", "launch", "launch_ros", "rosbag2_py"}
 # ROS adapters besides the *_node.py modules: they own rclpy for the rest of their package
 ROS_ADAPTERS = {
-    "tiltwing_common.ros",          # node/executor/parameter/QoS helpers of every node
-    "tiltwing_common.drain",        # the recorder's executor
-    "tiltwing_tools.launch",        # graph launcher
+    "tiltwing_common.ros",  # node/executor/parameter/QoS helpers of every node
+    "tiltwing_common.drain",  # the recorder's executor
+    "tiltwing_tools.launch",  # graph launcher
     "tiltwing_tools.graph_process",  # one node process of the graph
-    "tiltwing_tools.replay",        # bag replay onto the graph
-    "tiltwing_tools.topic_tools",   # echo/hz/record helpers on a live graph
-    "tiltwing_tools.cli",           # the `tiltwing` command (finds params, starts the graph)
-    "tiltwing_tools.param_tool",    # `tiltwing param`: a running node's parameter services
+    "tiltwing_tools.replay",  # bag replay onto the graph
+    "tiltwing_tools.topic_tools",  # echo/hz/record helpers on a live graph
+    "tiltwing_tools.cli",  # the `tiltwing` command (finds params, starts the graph)
+    "tiltwing_tools.param_tool",  # `tiltwing param`: a running node's parameter services
 }
 
 # third-party Python modules -> rosdep key declared in package.xml
-ROSDEP_KEYS = {"numpy": "python3-numpy", "yaml": "python3-yaml", "evdev": "python3-evdev",
-               "osqp": "python3-osqp", "matplotlib": "python3-matplotlib", "scipy": "python3-scipy"}
+ROSDEP_KEYS = {
+    "numpy": "python3-numpy",
+    "yaml": "python3-yaml",
+    "evdev": "python3-evdev",
+    "osqp": "python3-osqp",
+    "matplotlib": "python3-matplotlib",
+    "scipy": "python3-scipy",
+}
 # third-party modules without a rosdep key: installed from requirements.txt only
 PIP_ONLY = {"numba", "mcap", "mcap_ros2", "distributed", "foxglove", "casadi"}
 # ROS packages known to the project, for a machine whose ament index is not set up
-ROS_PACKAGES_FALLBACK = {"rclpy", "rcl_interfaces", "std_msgs", "nav_msgs", "geometry_msgs",
-                         "sensor_msgs", "rosgraph_msgs", "builtin_interfaces", "tf2_msgs",
-                         "ament_index_python"}
+ROS_PACKAGES_FALLBACK = {
+    "rclpy",
+    "rcl_interfaces",
+    "std_msgs",
+    "nav_msgs",
+    "geometry_msgs",
+    "sensor_msgs",
+    "rosgraph_msgs",
+    "builtin_interfaces",
+    "tf2_msgs",
+    "ament_index_python",
+}
 
 
 @dataclass(frozen=True)
 class Import:
-    module: str      # importing module, e.g. tiltwing_fcs.controller
-    target: str      # imported module, e.g. tiltwing_model.limits
-    where: str       # file:line
+    module: str  # importing module, e.g. tiltwing_fcs.controller
+    target: str  # imported module, e.g. tiltwing_model.limits
+    where: str  # file:line
 
     @property
     def package(self) -> str:
@@ -100,7 +134,7 @@ class Import:
 
 def module_name(path: Path) -> str:
     rel = path.relative_to(SRC).with_suffix("")
-    parts = list(rel.parts[1:])           # drop src/<package>/
+    parts = list(rel.parts[1:])  # drop src/<package>/
     if parts[-1] == "__init__":
         parts.pop()
     return ".".join(parts)
@@ -113,8 +147,11 @@ def module_files() -> list[Path]:
 def _is_module(name: str) -> bool:
     top, *rest = name.split(".")
     base = SRC / top / top
-    return (base.joinpath(*rest).with_suffix(".py").exists() or (base.joinpath(*rest) / "__init__.py").exists()
-            if rest else base.is_dir())
+    return (
+        base.joinpath(*rest).with_suffix(".py").exists() or (base.joinpath(*rest) / "__init__.py").exists()
+        if rest
+        else base.is_dir()
+    )
 
 
 def parse_imports(path: Path, source: str | None = None, module: str | None = None) -> list[Import]:
@@ -142,8 +179,10 @@ def is_ros_module(module: str) -> bool:
 
 
 def _transitional(imp: Import) -> bool:
-    return any(fnmatch.fnmatchcase(imp.module, pat) and (imp.target == tgt or imp.target.startswith(tgt + "."))
-               for pat, tgt in TRANSITIONAL)
+    return any(
+        fnmatch.fnmatchcase(imp.module, pat) and (imp.target == tgt or imp.target.startswith(tgt + "."))
+        for pat, tgt in TRANSITIONAL
+    )
 
 
 def graph_violations(imports: list[Import]) -> list[str]:
@@ -179,7 +218,7 @@ def ros_packages() -> set[str]:
         from ament_index_python.packages import get_packages_with_prefixes
 
         found = set(get_packages_with_prefixes())
-    except Exception:   # no ament index on this machine: the project's known ROS packages
+    except Exception:  # no ament index on this machine: the project's known ROS packages
         found = set()
     return (found | ROS_PACKAGES_FALLBACK) - set(PACKAGES) - {MSGS}
 
@@ -195,13 +234,16 @@ def dependency_violations(imports: list[Import], depends: dict[str, set[str]], r
         elif top in ROSDEP_KEYS:
             key = ROSDEP_KEYS[top]
         else:
-            bad.add(f"{imp.where}: {top} is neither a ROS package nor listed in ROSDEP_KEYS/PIP_ONLY "
-                    "(test_architecture.py)")
+            bad.add(
+                f"{imp.where}: {top} is neither a ROS package nor listed in ROSDEP_KEYS/PIP_ONLY (test_architecture.py)"
+            )
             continue
         if key not in depends[imp.package]:
             missing.setdefault((imp.package, key), imp.where)
-    bad |= {f"src/{pkg}/package.xml lacks <exec_depend>{key}</exec_depend> (imported at {where})"
-            for (pkg, key), where in missing.items()}
+    bad |= {
+        f"src/{pkg}/package.xml lacks <exec_depend>{key}</exec_depend> (imported at {where})"
+        for (pkg, key), where in missing.items()
+    }
     return sorted(bad)
 
 
@@ -227,8 +269,12 @@ def test_package_xml_declares_every_imported_package(imports):
 
 def test_transitional_edges_are_all_still_used(imports):
     """An edge removed from the code leaves the list too (else it silently allows it again)."""
-    used = {(pat, tgt) for pat, tgt in TRANSITIONAL for i in imports
-            if fnmatch.fnmatchcase(i.module, pat) and (i.target == tgt or i.target.startswith(tgt + "."))}
+    used = {
+        (pat, tgt)
+        for pat, tgt in TRANSITIONAL
+        for i in imports
+        if fnmatch.fnmatchcase(i.module, pat) and (i.target == tgt or i.target.startswith(tgt + "."))
+    }
     assert set(TRANSITIONAL) - used == set()
 
 
@@ -242,6 +288,7 @@ def test_the_documented_graph_is_the_tested_one():
 
 
 # --- self-checks: the rules catch a forbidden import -------------------------------------------
+
 
 def _synthetic(module: str, source: str) -> list[Import]:
     return parse_imports(SRC / module.split(".")[0] / "synthetic.py", source, module)

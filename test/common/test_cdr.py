@@ -4,27 +4,53 @@ rclpy serializes a message with random values; the codec must decode exactly tho
 rclpy must deserialize what the codec encodes back to an equal message. Strings of every length
 shift the alignment of the fields after them, so the headers carry frame ids of 0 to 9 characters.
 """
+
 from __future__ import annotations
 
 import math
 import random
 
 import pytest
-from rclpy.serialization import deserialize_message, serialize_message
-
-from tiltwing_common.cdr import CdrError, MessageCodec, codec
-
 from nav_msgs.msg import Odometry
+from rclpy.serialization import deserialize_message, serialize_message
 from rosgraph_msgs.msg import Clock
 from sensor_msgs.msg import Joy
-from tiltwing_msgs.msg import (ActuatorCommand, AircraftState, ControllerStatus, FcsCommand,
-                               ForceFeedbackCue, Inceptor, PilotHand)
 
-TYPES = [ActuatorCommand, AircraftState, ControllerStatus, FcsCommand, ForceFeedbackCue, Inceptor,
-         PilotHand, Clock, Joy, Odometry]   # Joy: sequences of float32 and int32; Odometry: float64[36]
-_INT_RANGE = {"octet": (0, 255), "uint8": (0, 255), "char": (0, 255), "int8": (-128, 127),
-              "uint16": (0, 65535), "int16": (-32768, 32767), "uint32": (0, 2**32 - 1),
-              "int32": (-2**31, 2**31 - 1), "uint64": (0, 2**64 - 1), "int64": (-2**63, 2**63 - 1)}
+from tiltwing_common.cdr import CdrError, MessageCodec, codec
+from tiltwing_msgs.msg import (
+    ActuatorCommand,
+    AircraftState,
+    ControllerStatus,
+    FcsCommand,
+    ForceFeedbackCue,
+    Inceptor,
+    PilotHand,
+)
+
+TYPES = [
+    ActuatorCommand,
+    AircraftState,
+    ControllerStatus,
+    FcsCommand,
+    ForceFeedbackCue,
+    Inceptor,
+    PilotHand,
+    Clock,
+    Joy,
+    Odometry,
+]  # Joy: sequences of float32 and int32; Odometry: float64[36]
+_INT_RANGE = {
+    "octet": (0, 255),
+    "uint8": (0, 255),
+    "char": (0, 255),
+    "int8": (-128, 127),
+    "uint16": (0, 65535),
+    "int16": (-32768, 32767),
+    "uint32": (0, 2**32 - 1),
+    "int32": (-(2**31), 2**31 - 1),
+    "uint64": (0, 2**64 - 1),
+    "int64": (-(2**63), 2**63 - 1),
+}
 
 
 def _value(t: str, rng: random.Random):
@@ -50,7 +76,7 @@ def random_message(cls, rng: random.Random):
     msg, flat = cls(), []
     for field, t in cls.get_fields_and_field_types().items():
         if t.startswith("sequence<"):
-            inner = t[len("sequence<"):-1].split(",")[0]
+            inner = t[len("sequence<") : -1].split(",")[0]
             v = [_value(inner, rng) for _ in range(rng.randint(0, 4))]
             setattr(msg, field, v)
             flat.append(tuple(v))
@@ -89,7 +115,7 @@ def test_codec_decodes_what_rclpy_serializes_and_rclpy_reads_what_it_encodes(cls
         bad = [(c.names[i], a, b) for i, (a, b) in enumerate(zip(values, flat)) if not _same(a, b)]
         assert not bad, bad[:3]
         encoded = c.encode(values)
-        assert len(encoded) == len(data)          # same layout, no trailing padding
+        assert len(encoded) == len(data)  # same layout, no trailing padding
         assert deserialize_message(encoded, cls) == msg
 
 
@@ -100,7 +126,7 @@ def test_names_and_index_follow_the_msg_file():
     assert c.index("airbrake_rad") == 17 and c.index("state_seq") == 18 and c.size == 19
     with pytest.raises(KeyError):
         c.index("thrust")
-    assert codec("tiltwing_msgs/msg/ActuatorCommand").names == c.names   # by type name
+    assert codec("tiltwing_msgs/msg/ActuatorCommand").names == c.names  # by type name
 
 
 def test_big_endian_buffer_is_decoded():
@@ -125,9 +151,9 @@ def test_truncated_or_foreign_buffer_is_a_clear_error(cut):
 
 def test_invalid_utf8_in_a_string_is_a_clear_error():
     data = bytearray(serialize_message(Inceptor(dx=0.5)))
-    assert data[12:17] == b"\x01\x00\x00\x00\x00"        # frame_id "": length 1, the NUL
-    data[12:16] = (2).to_bytes(4, "little")               # one byte and the NUL: same layout after
-    data[16], data[17] = 0xFF, 0                          # 0xFF is not UTF-8
+    assert data[12:17] == b"\x01\x00\x00\x00\x00"  # frame_id "": length 1, the NUL
+    data[12:16] = (2).to_bytes(4, "little")  # one byte and the NUL: same layout after
+    data[16], data[17] = 0xFF, 0  # 0xFF is not UTF-8
     with pytest.raises(CdrError, match="Inceptor: truncated or malformed.*utf-8"):
         codec(Inceptor).decode(bytes(data))
     data[16] = ord("a")

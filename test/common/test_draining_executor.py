@@ -1,5 +1,6 @@
 """DrainingExecutor (tiltwing_common.drain): every queued message per wake-up, in receive order,
 with message info for two-argument callbacks; timers run; executor choice honours the override."""
+
 from __future__ import annotations
 
 import time
@@ -13,7 +14,7 @@ pytestmark = pytest.mark.ros
 
 def test_env_override_never_gives_a_drain_node_the_events_executor(monkeypatch):
     monkeypatch.setenv("TILTWING_EXECUTOR", "events")
-    assert executor_kind("drain") == "drain"        # its callbacks take (msg, info)
+    assert executor_kind("drain") == "drain"  # its callbacks take (msg, info)
     assert executor_kind("events") == "events"
     monkeypatch.setenv("TILTWING_EXECUTOR", "single")
     assert executor_kind("drain") == "single"
@@ -34,24 +35,21 @@ def test_one_wake_up_takes_every_queued_message_in_receive_order(ros_node):
     pub_b = node.create_publisher(Float64, "/drain_test/b", qos)
     got = []
     other = node.context  # the sink node lives on the same context, spun only by the drainer
-    sink = __import__("rclpy").create_node(f"drain_sink_{id(got)}", context=other,
-                                           start_parameter_services=False)
+    sink = __import__("rclpy").create_node(f"drain_sink_{id(got)}", context=other, start_parameter_services=False)
     try:
-        sink.create_subscription(Int32, "/drain_test/a", lambda m, info: got.append(("a", m, info)), qos,
-                                 raw=True)
-        sink.create_subscription(Float64, "/drain_test/b", lambda m, info: got.append(("b", m, info)), qos,
-                                 raw=True)
+        sink.create_subscription(Int32, "/drain_test/a", lambda m, info: got.append(("a", m, info)), qos, raw=True)
+        sink.create_subscription(Float64, "/drain_test/b", lambda m, info: got.append(("b", m, info)), qos, raw=True)
         only_msg = []
-        sink.create_subscription(Int32, "/drain_test/a", only_msg.append, qos)   # message only, decoded
+        sink.create_subscription(Int32, "/drain_test/a", only_msg.append, qos)  # message only, decoded
         ticks = []
         sink.create_timer(0.01, lambda: ticks.append(time.monotonic()))
         ex = DrainingExecutor(context=other)
         ex.add_node(sink)
         assert ros_node.spin_until(lambda: pub_a.get_subscription_count() == 2 and pub_b.get_subscription_count())
-        for i in range(20):                           # interleaved: a0 b0 a1 b1 ...
+        for i in range(20):  # interleaved: a0 b0 a1 b1 ...
             pub_a.publish(Int32(data=i))
             pub_b.publish(Float64(data=float(i)))
-        time.sleep(0.3)                               # all queued before the first wake-up
+        time.sleep(0.3)  # all queued before the first wake-up
         ex.spin_once(timeout_sec=1.0)
         assert len(got) == 40 and len(only_msg) == 20, f"one wake-up took {len(got)} + {len(only_msg)} of 60"
         stamps = [info["received_timestamp"] for _, _, info in got]
@@ -64,7 +62,7 @@ def test_one_wake_up_takes_every_queued_message_in_receive_order(ros_node):
         for i in range(5):
             pub_a.publish(Int32(data=100 + i))
         time.sleep(0.3)
-        assert ex.drain_pending() == 10                 # 5 raw with info + 5 decoded, no waiting
+        assert ex.drain_pending() == 10  # 5 raw with info + 5 decoded, no waiting
         assert ex.drain_pending() == 0 and [m.data for m in only_msg[-5:]] == list(range(100, 105))
         end = time.monotonic() + 1.0
         while not ticks and time.monotonic() < end:
@@ -86,8 +84,9 @@ def test_min_wake_period_batches_paced_messages_and_loses_none(ros_node):
     node, period_s, n = ros_node.node, 0.04, 150
     qos = QoSProfile(depth=1000, reliability=ReliabilityPolicy.RELIABLE)
     pub = node.create_publisher(Int32, "/drain_test/paced", qos)
-    sink = __import__("rclpy").create_node(f"drain_paced_{id(qos)}", context=node.context,
-                                           start_parameter_services=False)
+    sink = __import__("rclpy").create_node(
+        f"drain_paced_{id(qos)}", context=node.context, start_parameter_services=False
+    )
     got, wakes = [], []
     try:
         sink.create_subscription(Int32, "/drain_test/paced", lambda m, info: got.append(m), qos, raw=True)

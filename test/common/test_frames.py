@@ -1,5 +1,6 @@
 """tiltwing_common.frames against independent statements: scipy's rotations for R_NB, eq:vc and
 the quaternion, hand-derived Euler rates, and the ROS axis conventions (REP 103)."""
+
 from __future__ import annotations
 
 import math
@@ -8,9 +9,19 @@ import numpy as np
 import pytest
 from scipy.spatial.transform import Rotation
 
-from tiltwing_common.frames import (ENU_FROM_NED, FLU_FROM_FRD, G_MPS2, b_from_c, c_from_b, euler_rates,
-                                    euler_rates_stack, quaternion_xyzw, rotation_nb, rotation_nb_matrix,
-                                    wrap_pi)
+from tiltwing_common.frames import (
+    ENU_FROM_NED,
+    FLU_FROM_FRD,
+    G_MPS2,
+    b_from_c,
+    c_from_b,
+    euler_rates,
+    euler_rates_stack,
+    quaternion_xyzw,
+    rotation_nb,
+    rotation_nb_matrix,
+    wrap_pi,
+)
 
 EULERS = [(0.0, 0.0, 0.0), (0.4, 0.2, 2.0), (-0.7, -0.5, -1.0), (0.1, 1.2, 0.3), (2.5, -0.3, -2.9)]
 
@@ -21,7 +32,7 @@ def _r_nb_scipy(euler):
 
 
 def test_g_is_the_papers():
-    assert G_MPS2 == 9.81   # tab:nomenclature; the ISA's g_0 = 9.80665 is the atmosphere's own
+    assert G_MPS2 == 9.81  # tab:nomenclature; the ISA's g_0 = 9.80665 is the atmosphere's own
 
 
 def test_wrap_pi_is_half_open_and_keeps_the_angle():
@@ -57,7 +68,7 @@ def test_euler_rates_of_a_level_turn_and_a_pure_roll():
     """A level turn at bank phi and heading rate r_dot has omega^B = (0, r_dot sin phi, r_dot cos phi)
     and only psi_dot = r_dot; a pure roll rate is phi_dot alone. The stack form gives the same."""
     phi = math.radians(30.0)
-    r_dot = 0.1                                           # heading rate of a level turn, rad/s
+    r_dot = 0.1  # heading rate of a level turn, rad/s
     omega = np.array([[0.0, r_dot * math.sin(phi), r_dot * math.cos(phi)], [0.2, 0.0, 0.0]])
     euler = np.array([[phi, 0.0, 0.0], [0.0, 0.0, 0.0]])
     rates = euler_rates_stack(euler, omega)
@@ -90,7 +101,7 @@ def test_ros_axes():
     np.testing.assert_array_equal(ENU_FROM_NED @ east, [1, 0, 0])
     np.testing.assert_array_equal(ENU_FROM_NED @ down, [0, 0, -1])
     np.testing.assert_array_equal(FLU_FROM_FRD @ [1.0, 2.0, 3.0], [1.0, -2.0, -3.0])
-    np.testing.assert_array_equal(ENU_FROM_NED @ ENU_FROM_NED, np.eye(3))   # each its own inverse
+    np.testing.assert_array_equal(ENU_FROM_NED @ ENU_FROM_NED, np.eye(3))  # each its own inverse
     np.testing.assert_array_equal(FLU_FROM_FRD @ FLU_FROM_FRD, np.eye(3))
 
 
@@ -100,6 +111,6 @@ def test_quaternion_of_a_rotation_matrix_is_scipys(euler):
     equal to scipy's up to the sign of q (the same rotation)."""
     R = rotation_nb_matrix(euler)
     q = np.array(quaternion_xyzw(R))
-    ref = Rotation.from_matrix(R).as_quat()   # (x, y, z, w)
+    ref = Rotation.from_matrix(R).as_quat()  # (x, y, z, w)
     assert np.linalg.norm(q) == pytest.approx(1.0, abs=1e-12)
     assert min(np.linalg.norm(q - ref), np.linalg.norm(q + ref)) < 1e-12

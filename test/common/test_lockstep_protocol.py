@@ -1,22 +1,34 @@
 """The lockstep protocol's rules (tiltwing_common.lockstep), without ROS: the fdm's step gate,
 stamp pairing, the nesting of the waits and the step order."""
+
 import pytest
 
-from tiltwing_common.lockstep import (COMMAND_WAIT_S, CONTROLLER_STEP_ORDER, FDM_STEP_ORDER,
-                                      FDM_TIMEOUT_S, HOLD, LATEST, LOOP_TOPICS, MATCHED,
-                                      STICK_STEP_ORDER, STICK_WAIT_S, StampPairing, StepGate,
-                                      lockstep_parameters)
+from tiltwing_common.lockstep import (
+    COMMAND_WAIT_S,
+    CONTROLLER_STEP_ORDER,
+    FDM_STEP_ORDER,
+    FDM_TIMEOUT_S,
+    HOLD,
+    LATEST,
+    LOOP_TOPICS,
+    MATCHED,
+    STICK_STEP_ORDER,
+    STICK_WAIT_S,
+    StampPairing,
+    StepGate,
+    lockstep_parameters,
+)
 
 
 def test_gate_steps_only_on_the_command_of_the_current_state():
     g = StepGate(timeout_s=1.0)
-    assert g.republish() and not g.step_now()          # no command yet: state 0 again
-    g.on_command(state_seq=4, seq=5)                    # an answer to an older state
+    assert g.republish() and not g.step_now()  # no command yet: state 0 again
+    g.on_command(state_seq=4, seq=5)  # an answer to an older state
     assert g.have_command and not g.step_now() and not g.republish()
     g.on_command(state_seq=5, seq=5)
     assert g.step_now()
     g.on_step()
-    assert not g.step_now()                             # the next state needs its own answer
+    assert not g.step_now()  # the next state needs its own answer
     assert not g.timed_out(0.9) and g.timed_out(1.1)
 
 
@@ -26,7 +38,7 @@ def test_gate_holds_the_first_step_until_the_awaited_nodes_subscribe():
     g.on_command(0, 0)
     assert not g.step_now() and not g.timed_out(5.0) and g.republish()
     assert not g.subscribed(["controller"])
-    assert g.subscribed(["controller", "recorder"])     # released by this call
+    assert g.subscribed(["controller", "recorder"])  # released by this call
     assert g.step_now() and not g.subscribed(["recorder"])
 
 
@@ -34,12 +46,12 @@ def test_pairing_matches_by_stamp_then_latest_then_fallback():
     p = StampPairing(0.2, fallback=lambda state: ("hold", state))
     assert p.on_state(10, "s0", 0, wall_s=0.0)
     assert p.ready(0.1) is None
-    assert p.ready(0.25) == ("s0", ("hold", "s0"), HOLD)      # none ever came
-    p.on_partner(30, "c30")                                   # partner before its state
+    assert p.ready(0.25) == ("s0", ("hold", "s0"), HOLD)  # none ever came
+    p.on_partner(30, "c30")  # partner before its state
     assert p.on_state(30, "s2", 2, 1.0) and p.ready(1.0) == ("s2", "c30", MATCHED)
     p.on_state(40, "s3", 3, 2.0)
     assert p.ready(2.1, force=True) == ("s3", "c30", LATEST)  # a newer state forces the answer
-    assert not p.on_state(40, "s3", 3, 2.5)                   # seq 3 answered: resend the cache
+    assert not p.on_state(40, "s3", 3, 2.5)  # seq 3 answered: resend the cache
 
 
 def test_waits_nest_inside_the_fdm_timeout():
@@ -48,17 +60,17 @@ def test_waits_nest_inside_the_fdm_timeout():
     command = params["controller"]["command_wait_s"]
     fdm = params["fdm"]["lockstep_timeout_s"]
     assert (stick, command, fdm) == (STICK_WAIT_S, COMMAND_WAIT_S, FDM_TIMEOUT_S)
-    assert stick < command < fdm                 # each fallback answers before the outer one
+    assert stick < command < fdm  # each fallback answers before the outer one
     assert params["fdm"]["lockstep_wait_for"] == "recorder"
     assert params["recorder"]["hold_topic"] == "/fdm/state"
     assert set(params["recorder"]["hold_until"]) == set(LOOP_TOPICS)
-    assert "/fdm/state" not in LOOP_TOPICS       # the held topic waits for the others
+    assert "/fdm/state" not in LOOP_TOPICS  # the held topic waits for the others
     rt = lockstep_parameters("realtime", record=True, rate_hz=200.0)
-    assert rt == {"command_filter": {"stick_wait_s": pytest.approx(0.0025)}}   # half a step
+    assert rt == {"command_filter": {"stick_wait_s": pytest.approx(0.0025)}}  # half a step
     assert "recorder" not in lockstep_parameters("lockstep", record=False, rate_hz=100.0)
 
 
 def test_step_order_sends_time_first_and_the_releasing_message_last():
     assert FDM_STEP_ORDER[:2] == ("/clock", "/fdm/state")
-    assert STICK_STEP_ORDER[-1] == "/pilot/stick"          # releases the command filter
-    assert CONTROLLER_STEP_ORDER[-1] == "/fcs/actuator_command"   # releases the fdm
+    assert STICK_STEP_ORDER[-1] == "/pilot/stick"  # releases the command filter
+    assert CONTROLLER_STEP_ORDER[-1] == "/fcs/actuator_command"  # releases the fdm

@@ -1,6 +1,7 @@
 """tiltwing_common.private_api against the installed rclpy and osqp: every private attribute the
 project uses is there and means what the accessor assumes. A library upgrade that drops or
 renames one fails here, by name, instead of somewhere deep in a graph run."""
+
 import numpy as np
 import pytest
 import scipy.sparse as sp
@@ -20,9 +21,17 @@ def test_osqp_extension_solves_the_problem_set_up_in_the_wrapper():
     import osqp
 
     solver = osqp.OSQP()
-    solver.setup(P=sp.csc_matrix(2.0 * np.eye(2)), q=np.array([0.0, -2.0]),
-                 A=sp.csc_matrix([[1.0, 1.0]]), l=np.array([2.0]), u=np.array([np.inf]),
-                 verbose=False, eps_abs=1e-9, eps_rel=1e-9, polishing=True)
+    solver.setup(
+        P=sp.csc_matrix(2.0 * np.eye(2)),
+        q=np.array([0.0, -2.0]),
+        A=sp.csc_matrix([[1.0, 1.0]]),
+        l=np.array([2.0]),
+        u=np.array([np.inf]),
+        verbose=False,
+        eps_abs=1e-9,
+        eps_rel=1e-9,
+        polishing=True,
+    )
     ext = private_api.osqp_extension(solver)
     for name in ("update_data_vec", "update_data_mat", "solve"):
         assert callable(getattr(ext, name)), name
@@ -47,8 +56,7 @@ def test_rclpy_time_source_and_clock_subscription(rclpy_context):
     from rclpy.node import Node
     from rclpy.parameter import Parameter
 
-    node = Node("private_api_probe", context=rclpy_context,
-                parameter_overrides=[Parameter("use_sim_time", value=True)])
+    node = Node("private_api_probe", context=rclpy_context, parameter_overrides=[Parameter("use_sim_time", value=True)])
     try:
         source = private_api.time_source(node)
         assert source.ros_time_is_active

@@ -1,16 +1,24 @@
 """NED/FRD to ENU/FLU (REP 103) against hand-derived values, and against the fdm's own rotation
 matrix for arbitrary attitudes."""
+
 import math
 
 import numpy as np
 import pytest
-from hypothesis import given, settings, strategies as st
-
-from tiltwing_description.frames import (Q_MAP_NED, orientation_enu_flu, position_enu, quat_multiply,
-                                         quat_to_matrix, specific_force_flu_mps2, vector_flu)
+from hypothesis import given, settings
+from hypothesis import strategies as st
+from tiltwing_description.frames import (
+    Q_MAP_NED,
+    orientation_enu_flu,
+    position_enu,
+    quat_multiply,
+    quat_to_matrix,
+    specific_force_flu_mps2,
+    vector_flu,
+)
 
 DEG = math.pi / 180.0
-TOL = 1e-12   # exact arithmetic on sines and cosines of the given angles: only round-off
+TOL = 1e-12  # exact arithmetic on sines and cosines of the given angles: only round-off
 
 
 def ros_rpy(q):
@@ -68,7 +76,7 @@ def test_map_ned_axes():
 angles = st.tuples(st.floats(-math.pi, math.pi), st.floats(-1.5, 1.5), st.floats(-math.pi, math.pi))
 
 
-@settings(deadline=None)    # no timing threshold: the first example imports the fdm (numba)
+@settings(deadline=None)  # no timing threshold: the first example imports the fdm (numba)
 @given(angles)
 def test_orientation_equals_the_fdm_rotation_matrix(euler):
     """Independent route: the fdm's R_NB (rigid_body) sandwiched between the axis permutations."""
@@ -82,4 +90,5 @@ def test_orientation_equals_the_fdm_rotation_matrix(euler):
     assert quat_to_matrix(q) == pytest.approx(want, abs=1e-12)
     # and ENU -> base_link composes as map -> map_ned -> (NED attitude) -> FRD -> FLU
     assert quat_to_matrix(quat_multiply(q, (1.0, 0.0, 0.0, 0.0))) == pytest.approx(
-        enu_from_ned @ rotation_nb_matrix(np.array(euler)), abs=1e-12)
+        enu_from_ned @ rotation_nb_matrix(np.array(euler)), abs=1e-12
+    )

@@ -1,31 +1,46 @@
 """`tiltwing launch` as a user runs it: the bag holds one TF tree rooted at map (every frame named
 in the issue, AircraftState's frame_id among them), and the joint states, odom -> base_link and
 the IMU agree with the recorded AircraftState of the same stamp."""
+
 from __future__ import annotations
 
 import subprocess
 import sys
 from pathlib import Path
 
-import numpy as np
 import pytest
-
 from tiltwing_description.frames import position_enu, specific_force_flu_mps2
 
 pytestmark = pytest.mark.ros
 
 MISSION = Path(__file__).resolve().parents[1] / "graph" / "short_mission.yaml"
-SIM_S = 16.0       # past the hover climb, into the forward acceleration: the wings tilt forward
-EXACT = 1e-12      # the state publisher copies float64 values (sign changes, one product with g)
+SIM_S = 16.0  # past the hover climb, into the forward acceleration: the wings tilt forward
+EXACT = 1e-12  # the state publisher copies float64 values (sign changes, one product with g)
 
 
 @pytest.fixture(scope="module")
 def run(tmp_path_factory):
     tmp = tmp_path_factory.mktemp("launch_tf")
-    out = subprocess.run([sys.executable, "-m", "tiltwing_tools.cli", "launch", "--mission", str(MISSION),
-                          "--duration", f"{SIM_S:g}", "--out", str(tmp / "run"), "--quiet"],
-                         stdout=subprocess.PIPE, stderr=subprocess.STDOUT, stdin=subprocess.DEVNULL,
-                         timeout=600, text=True)
+    out = subprocess.run(
+        [
+            sys.executable,
+            "-m",
+            "tiltwing_tools.cli",
+            "launch",
+            "--mission",
+            str(MISSION),
+            "--duration",
+            f"{SIM_S:g}",
+            "--out",
+            str(tmp / "run"),
+            "--quiet",
+        ],
+        stdout=subprocess.PIPE,
+        stderr=subprocess.STDOUT,
+        stdin=subprocess.DEVNULL,
+        timeout=600,
+        text=True,
+    )
     assert out.returncode == 0, out.stdout[-4000:]
     from mcap_ros2.reader import read_ros2_messages
 
@@ -46,8 +61,9 @@ def test_one_tree_rooted_at_map_with_every_frame(run):
     for topic in ("/tf_static", "/tf"):
         for msg in got[topic]:
             for t in msg.transforms:
-                assert parent.setdefault(t.child_frame_id, t.header.frame_id) == t.header.frame_id, \
+                assert parent.setdefault(t.child_frame_id, t.header.frame_id) == t.header.frame_id, (
                     f"{t.child_frame_id} has two parents"
+                )
     frames = set(parent) | set(parent.values())
     for f in frames:
         seen = [f]
@@ -89,8 +105,9 @@ def test_joint_states_odom_and_imu_follow_the_recorded_state(run):
     for imu in got["/fdm/imu"]:
         s = states[_key(imu.header.stamp)]
         f = imu.linear_acceleration
-        assert [f.x, f.y, f.z] == pytest.approx(specific_force_flu_mps2((s.n_b.x, s.n_b.y, s.n_b.z)).tolist(),
-                                                 abs=EXACT)
+        assert [f.x, f.y, f.z] == pytest.approx(
+            specific_force_flu_mps2((s.n_b.x, s.n_b.y, s.n_b.z)).tolist(), abs=EXACT
+        )
     # the wings tilt: hover (near pi/2) on the ground, forward in the acceleration
     on_ground = [js for js in got["/joint_states"] if states[_key(js.header.stamp)].on_ground]
     assert on_ground and on_ground[0].position[0] > 1.3

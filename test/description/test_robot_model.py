@@ -1,21 +1,30 @@
 """The URDF: generated from params/aircraft.yaml (the shipped file is that output), a well-formed
 tree, and its kinematics put propellers, wings and surfaces where the fdm's geometry has them,
 moving the way the actuator sign conventions say."""
+
 import math
 import xml.etree.ElementTree as ET
 from pathlib import Path
 
 import numpy as np
 import pytest
-
-from tiltwing_description.frames import quat_multiply, quat_to_matrix
-from tiltwing_description.robot_model import (AIRBRAKE_JOINTS, ELEVON_JOINTS, JOINT_NAMES, TILT_JOINTS,
-                                              joint_transform, link_names, load_geometry, moving_joints,
-                                              parse_urdf, urdf_from_geometry)
+from tiltwing_description.frames import quat_to_matrix
+from tiltwing_description.robot_model import (
+    AIRBRAKE_JOINTS,
+    ELEVON_JOINTS,
+    JOINT_NAMES,
+    TILT_JOINTS,
+    joint_transform,
+    link_names,
+    load_geometry,
+    moving_joints,
+    parse_urdf,
+    urdf_from_geometry,
+)
 
 ROOT = Path(__file__).resolve().parents[2]
 URDF = ROOT / "src" / "tiltwing_description" / "urdf" / "tiltwing.urdf"
-TOL = 1e-9   # the URDF prints 12 significant digits; sums of a few of them
+TOL = 1e-9  # the URDF prints 12 significant digits; sums of a few of them
 
 
 @pytest.fixture(scope="module")
@@ -34,9 +43,10 @@ def joints(text):
 
 
 def test_shipped_urdf_is_generated_from_the_aircraft_parameters(geometry, text):
-    assert text == urdf_from_geometry(geometry), \
-        "regenerate: install/tiltwing_description/lib/tiltwing_description/generate_urdf params/aircraft.yaml " \
+    assert text == urdf_from_geometry(geometry), (
+        "regenerate: install/tiltwing_description/lib/tiltwing_description/generate_urdf params/aircraft.yaml "
         "-o src/tiltwing_description/urdf/tiltwing.urdf"
+    )
 
 
 def test_urdf_is_one_tree_rooted_at_base_link(text, joints):
@@ -103,7 +113,7 @@ def test_surfaces_move_the_way_the_actuator_signs_say(geometry, joints):
         te = np.array([-0.25 * c, 0.0, 0.0])
         p0, R0 = _pose(joints, link)
         p1, R1 = _pose(joints, link, {name: 0.3})
-        assert (p1 + R1 @ te)[2] < (p0 + R0 @ te)[2] - 0.25 * c * 0.25   # sin(0.3) ~ 0.3 of its chord
+        assert (p1 + R1 @ te)[2] < (p0 + R0 @ te)[2] - 0.25 * c * 0.25  # sin(0.3) ~ 0.3 of its chord
     # elevons 1 and 3 on the left (FLU +y), 2 and 4 on the right
     ys = [_pose(joints, f"{n}_surface")[0][1] for n in ELEVON_JOINTS]
     assert ys[0] > 0 > ys[1] and ys[2] > 0 > ys[3]
@@ -111,8 +121,9 @@ def test_surfaces_move_the_way_the_actuator_signs_say(geometry, joints):
     for name in AIRBRAKE_JOINTS:
         link = name.replace("airbrake", "airbrake_panel")
         te = np.array([-0.5, 0.0, 0.0])
-        assert (lambda p, R: (p + R @ te)[2])(*_pose(joints, link, {name: 1.0})) > \
-            (lambda p, R: (p + R @ te)[2])(*_pose(joints, link)) + 0.3
+        assert (lambda p, R: (p + R @ te)[2])(*_pose(joints, link, {name: 1.0})) > (lambda p, R: (p + R @ te)[2])(
+            *_pose(joints, link)
+        ) + 0.3
     # the front wing's leading edge rises when it tilts (0 cruise, pi/2 hover)
     le = np.array([0.25 * c, 0.0, 0.0])
     p, R = _pose(joints, "front_wing", {"front_wing_tilt": math.pi / 2})

@@ -2,6 +2,7 @@
 bag, and the bag read back by rosbags (through metadata.yaml) and by mcap-ros2-support. The TF
 tree, the URDF on robot_description, joint_states and fdm/imu carry the values the state implies
 (hand-derived below)."""
+
 from __future__ import annotations
 
 import math
@@ -16,13 +17,13 @@ pytestmark = pytest.mark.ros
 
 N_STATES = 20
 TILT, ELEVON, AIRBRAKE = (0.4, 0.5), (0.1, -0.1, 0.2, -0.2), 0.3
-R_N = (10.0, 20.0, -30.0)            # 10 m north, 20 m east, 30 m up
+R_N = (10.0, 20.0, -30.0)  # 10 m north, 20 m east, 30 m up
 OMEGA_B = (0.1, 0.2, 0.3)
 TOPICS = ["/tf", "/tf_static", "/robot_description", "/joint_states", "/fdm/imu"]
 # the type hash of upstream tf2_msgs/msg/TFMessage (Jazzy), as `ros2 topic info -v /tf` reports it
 # for robot_state_publisher and rosidl computes it from the definition
 TF_HASH = "RIHS01_e369d0f05a23ae52508854b66f6aa0437f3449d652e8cbf22d5abe85d020f087"
-TOL = 1e-9   # values pass through CDR as float64 and a few products of sines: round-off only
+TOL = 1e-9  # values pass through CDR as float64 and a few products of sines: round-off only
 
 
 def _state(k: int):
@@ -34,9 +35,9 @@ def _state(k: int):
     s.header.frame_id = "map_ned"
     s.seq = k
     s.r_n_m.x, s.r_n_m.y, s.r_n_m.z = R_N
-    s.euler_rad.z = math.pi / 2          # level, heading east: ENU yaw 0, base_link x along map x
+    s.euler_rad.z = math.pi / 2  # level, heading east: ENU yaw 0, base_link x along map x
     s.omega_b_radps.x, s.omega_b_radps.y, s.omega_b_radps.z = OMEGA_B
-    s.n_b.z = -1.0                       # hover (eq:loadfactor)
+    s.n_b.z = -1.0  # hover (eq:loadfactor)
     s.actuators.tilt_rad, s.actuators.elevon_rad, s.actuators.airbrake_rad = list(TILT), list(ELEVON), AIRBRAKE
     return s
 
@@ -52,8 +53,11 @@ def plain(v):
     import numpy as np
 
     if dataclasses.is_dataclass(v):
-        return {f.name: plain(getattr(v, f.name)) for f in dataclasses.fields(v)
-                if not f.name.startswith("__") and not f.name.isupper()}
+        return {
+            f.name: plain(getattr(v, f.name))
+            for f in dataclasses.fields(v)
+            if not f.name.startswith("__") and not f.name.isupper()
+        }
     if hasattr(v, "__slots__") and hasattr(v, "__dict__"):
         return {k: plain(getattr(v, k)) for k in v.__slots__}
     if isinstance(v, np.ndarray):
@@ -70,17 +74,24 @@ def bag(tmp_path_factory, _rclpy_session):
 
     from rclpy.executors import SingleThreadedExecutor
     from rclpy.qos import QoSProfile, ReliabilityPolicy
+
     from tiltwing_msgs.msg import AircraftState
     from tiltwing_tools.processes import ManagedProcess, NodeSpec
 
     tmp = tmp_path_factory.mktemp("tf")
     out = tmp / "bag"
     env = dict(os.environ)
-    rec = ManagedProcess(NodeSpec("recorder", "tiltwing_tools", "recorder", args=["-o", str(out), *TOPICS]),
-                         tmp / "recorder.log", env=env)
-    sp = ManagedProcess(NodeSpec("state_publisher", "tiltwing_description", "state_publisher",
-                                 ros_args=["-p", "publish_rate_hz:=0.0"]), tmp / "state_publisher.log", env=env)
-    logs = lambda: f"recorder:\n{rec.tail(40)}\nstate_publisher:\n{sp.tail(40)}"   # noqa: E731
+    rec = ManagedProcess(
+        NodeSpec("recorder", "tiltwing_tools", "recorder", args=["-o", str(out), *TOPICS]),
+        tmp / "recorder.log",
+        env=env,
+    )
+    sp = ManagedProcess(
+        NodeSpec("state_publisher", "tiltwing_description", "state_publisher", ros_args=["-p", "publish_rate_hz:=0.0"]),
+        tmp / "state_publisher.log",
+        env=env,
+    )
+    logs = lambda: f"recorder:\n{rec.tail(40)}\nstate_publisher:\n{sp.tail(40)}"  # noqa: E731
     node = _rclpy_session.create_node(f"test_tf_source_{os.getpid()}")
     ex = SingleThreadedExecutor()
     ex.add_node(node)
@@ -92,12 +103,12 @@ def bag(tmp_path_factory, _rclpy_session):
         return pred()
 
     try:
-        pub = node.create_publisher(AircraftState, "/fdm/state",
-                                    QoSProfile(depth=100, reliability=ReliabilityPolicy.RELIABLE))
+        pub = node.create_publisher(
+            AircraftState, "/fdm/state", QoSProfile(depth=100, reliability=ReliabilityPolicy.RELIABLE)
+        )
 
         def recorder_listens():
-            return all(any(i.node_name == "recorder" for i in node.get_subscriptions_info_by_topic(t))
-                       for t in TOPICS)
+            return all(any(i.node_name == "recorder" for i in node.get_subscriptions_info_by_topic(t)) for t in TOPICS)
 
         assert spin_until(lambda: pub.get_subscription_count() >= 1 and recorder_listens(), 60.0), logs()
         for k in range(N_STATES):
@@ -123,7 +134,7 @@ def by_rosbags(bag):
 
     got: dict[str, list] = {}
     with AnyReader([Path(bag)], default_typestore=get_typestore(Stores.ROS2_JAZZY)) as reader:
-        for con, t, raw in reader.messages():
+        for con, _, raw in reader.messages():
             got.setdefault(con.topic, []).append(plain(reader.deserialize(raw, con.msgtype)))
     return got
 
@@ -149,26 +160,28 @@ def test_every_topic_is_in_the_bag_with_the_upstream_tf_type_hash(bag, by_rosbag
         assert [q["durability"] for q in topics[name]["offered_qos_profiles"]] == ["transient_local"], name
     assert [q["durability"] for q in topics["/tf"]["offered_qos_profiles"]] == ["volatile"]
     from rosbags.typesys import Stores, get_typestore
+
     assert get_typestore(Stores.ROS2_JAZZY).hash_rihs01("tf2_msgs/msg/TFMessage") == TF_HASH
 
 
 @pytest.mark.parametrize("reader", ["by_rosbags", "by_mcap_ros2"])
 def test_static_frames_world_ned_and_body_frd(reader, request):
     got = request.getfixturevalue(reader)
-    assert len(got["/tf_static"]) == 1                       # latched once
+    assert len(got["/tf_static"]) == 1  # latched once
     f = _frames(got["/tf_static"][0])
     s = math.sqrt(0.5)
     assert f[("map", "odom")]["transform"]["rotation"] == pytest.approx({"x": 0, "y": 0, "z": 0, "w": 1.0})
     assert f[("map", "map_ned")]["transform"]["rotation"] == pytest.approx({"x": s, "y": s, "z": 0, "w": 0}, abs=TOL)
     assert f[("base_link", "base_link_frd")]["transform"]["rotation"] == pytest.approx(
-        {"x": 1.0, "y": 0, "z": 0, "w": 0}, abs=1e-12)   # rpy (pi, 0, 0): cos(pi/2) ~ 6e-17
+        {"x": 1.0, "y": 0, "z": 0, "w": 0}, abs=1e-12
+    )  # rpy (pi, 0, 0): cos(pi/2) ~ 6e-17
     assert ("front_wing", "prop_1") in f and ("rear_wing", "prop_8") in f
 
 
 @pytest.mark.parametrize("reader", ["by_rosbags", "by_mcap_ros2"])
 def test_odom_to_base_link_and_the_tilting_wing(reader, request):
     got = request.getfixturevalue(reader)
-    assert len(got["/tf"]) == N_STATES                      # publish_rate_hz 0: one per state
+    assert len(got["/tf"]) == N_STATES  # publish_rate_hz 0: one per state
     for k, msg in enumerate(got["/tf"]):
         f = _frames(msg)
         t = f[("odom", "base_link")]

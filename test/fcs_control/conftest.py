@@ -1,4 +1,5 @@
 """Makes this folder's helper modules (fcs_synthetic, fcs_scenarios) importable by its tests."""
+
 import sys
 from pathlib import Path
 

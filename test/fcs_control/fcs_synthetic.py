@@ -4,6 +4,7 @@ Eight propellers with vertical thrust lines (tilt 90 deg) at x = +-1.9 m, y = +-
 alternating rotation directions (reaction torque 0.05 N m per N), four elevons in the slipstream
 (deflecting it fore/aft), an air brake acting on f_x. Columns: 8 thrusts, 4 elevons, air brake.
 """
+
 import numpy as np
 
 X = np.array([1.9] * 4 + [-1.9] * 4)
@@ -20,7 +21,7 @@ def hover_effectiveness() -> np.ndarray:
     B = np.zeros((5, 13))
     B[1, :8] = -1.0
     B[2, :8] = -Y
-    B[3, :8] = X                  # m_y = -x f_z = x T
+    B[3, :8] = X  # m_y = -x f_z = x T
     B[4, :8] = 0.05 * SPIN
     ye = np.array([-1.8, 1.8, -1.8, 1.8])
     B[0, 8:12] = -300.0

@@ -1,18 +1,20 @@
 """OSQP control allocation (allocation.py) against a synthetic hover effectiveness matrix."""
+
 import numpy as np
 from fcs_synthetic import HI, LO, NU_SCALE, RATE, hover_effectiveness
 
 from tiltwing_fcs.allocation import SOLVER_FALLBACK, SOLVER_SOLVED, Allocator, AllocatorConfig
 
-WEIGHTS = np.array([1.0, 10.0, 100.0, 100.0, 10.0])   # f_x, f_z, m_x, m_y, m_z
+WEIGHTS = np.array([1.0, 10.0, 100.0, 100.0, 10.0])  # f_x, f_z, m_x, m_y, m_z
 PREF = np.array([1e-3] * 12 + [1e-2])
 U0 = np.array([920.0] * 8 + [0.0] * 4 + [0.0])
 U_PREF = np.r_[np.full(8, 920.0), np.zeros(5)]
 
 
 def make(rate_scale=1.0, **kw):
-    cfg = AllocatorConfig(lo=LO, hi=HI, rate_max=RATE * rate_scale, nu_scale=NU_SCALE,
-                          priority_weights=WEIGHTS, pref_weights=PREF, **kw)
+    cfg = AllocatorConfig(
+        lo=LO, hi=HI, rate_max=RATE * rate_scale, nu_scale=NU_SCALE, priority_weights=WEIGHTS, pref_weights=PREF, **kw
+    )
     return Allocator(cfg, 0.01)
 
 
@@ -41,8 +43,8 @@ def test_limits_never_violated_and_priority_holds_when_infeasible():
         dnu = rng.uniform(-1, 1, 5) * np.array([3000.0, 6000.0, 4000.0, 4000.0, 2000.0])
         r = alloc.solve(B, dnu, u_prev, u_prev, U_PREF)
         blo, bhi = alloc.bounds(u_prev)
-        assert np.all(r.u >= blo) and np.all(r.u <= bhi)               # rate bounds
-        assert np.all(r.u >= LO) and np.all(r.u <= HI)                 # position bounds
+        assert np.all(r.u >= blo) and np.all(r.u <= bhi)  # rate bounds
+        assert np.all(r.u >= LO) and np.all(r.u <= HI)  # position bounds
         assert np.all(np.abs(r.u - u_prev) <= RATE * 0.01 * (1 + 1e-12))
         u_prev = r.u
 
@@ -51,11 +53,11 @@ def test_pitch_moment_has_priority_over_vertical_force():
     """Demand more lift than the rotors give plus a pitch moment: f_z gives, m_y is kept."""
     alloc = make(rate_scale=100.0)
     B = hover_effectiveness()
-    dnu = np.array([0.0, -4000.0, 0.0, 1500.0, 0.0])     # 2640 N of thrust margin only
+    dnu = np.array([0.0, -4000.0, 0.0, 1500.0, 0.0])  # 2640 N of thrust margin only
     r = alloc.solve(B, dnu, U0, U0, U_PREF)
     res = (r.dnu_achieved - dnu) / NU_SCALE
-    assert abs(res[1]) > 0.1                              # f_z is short by > 700 N
-    assert abs(res[3]) < abs(res[1]) * (WEIGHTS[1] / WEIGHTS[3]) ** 2 * 1.5   # m_y kept
+    assert abs(res[1]) > 0.1  # f_z is short by > 700 N
+    assert abs(res[3]) < abs(res[1]) * (WEIGHTS[1] / WEIGHTS[3]) ** 2 * 1.5  # m_y kept
     assert abs(res[2]) < 1e-3 and abs(res[4]) < 1e-2
     assert np.all(r.u <= HI)
 
@@ -64,7 +66,7 @@ def test_vertical_force_has_priority_over_forward_force():
     """Elevons (f_x) also pitch; when f_x is infeasible it gives, f_z and moments are met."""
     alloc = make(rate_scale=100.0)
     B = hover_effectiveness()
-    dnu = np.array([-900.0, -500.0, 0.0, 0.0, 0.0])       # elevons + air brake give < 900 N
+    dnu = np.array([-900.0, -500.0, 0.0, 0.0, 0.0])  # elevons + air brake give < 900 N
     r = alloc.solve(B, dnu, U0, U0, U_PREF)
     res = (r.dnu_achieved - dnu) / NU_SCALE
     assert abs(res[0]) > 0.01

@@ -1,11 +1,12 @@
 """The compiled QP data preparation and read-out (tiltwing_fcs.allocation_kernels) against the
 allocation's formulas written out with numpy (allocation.py module docstring)."""
+
 from __future__ import annotations
 
 import numpy as np
 import pytest
 
-from tiltwing_fcs.allocation import Allocator, AllocatorConfig, N_NU
+from tiltwing_fcs.allocation import N_NU, Allocator, AllocatorConfig
 from tiltwing_fcs.allocation_kernels import finish, prepare
 
 
@@ -15,9 +16,17 @@ def alloc():
     lo = np.r_[np.zeros(8), np.full(4, -0.5), 0.0]
     hi = np.r_[np.full(8, 1250.0), np.full(4, 0.5), 1.2]
     rate = np.r_[np.full(8, 5000.0), np.full(4, 3.0), 1.0]
-    return Allocator(AllocatorConfig(lo=lo, hi=hi, rate_max=rate, nu_scale=np.array([7355.0, 7355.0, 4000, 4000, 4000]),
-                                     priority_weights=np.array([1.0, 10, 100, 100, 10]),
-                                     pref_weights=np.full(n, 1e-3)), 0.01)
+    return Allocator(
+        AllocatorConfig(
+            lo=lo,
+            hi=hi,
+            rate_max=rate,
+            nu_scale=np.array([7355.0, 7355.0, 4000, 4000, 4000]),
+            priority_weights=np.array([1.0, 10, 100, 100, 10]),
+            pref_weights=np.full(n, 1e-3),
+        ),
+        0.01,
+    )
 
 
 def _case(rng, alloc):
@@ -35,17 +44,35 @@ def test_prepare_writes_m_c_q_and_the_rate_limited_box(alloc):
     for _ in range(50):
         B, dnu, u_lin, u_prev, u_pref = _case(rng, alloc)
         a = alloc
-        prepare(B, dnu, u_lin, u_prev, u_pref, a.lo, a.hi, a._inv_range, a.rate_step, a.nu_scale, a._m_scale_t,
-                a._neg_wp2, a._a_mt, a._l, a._u, a._q, a._blo, a._bhi)
+        prepare(
+            B,
+            dnu,
+            u_lin,
+            u_prev,
+            u_pref,
+            a.lo,
+            a.hi,
+            a._inv_range,
+            a.rate_step,
+            a.nu_scale,
+            a._m_scale_t,
+            a._neg_wp2,
+            a._a_mt,
+            a._l,
+            a._u,
+            a._q,
+            a._blo,
+            a._bhi,
+        )
         M = B * a.range[None, :] / a.nu_scale[:, None]
         c = (dnu - B @ (a.lo - u_lin)) / a.nu_scale
         blo = np.maximum(a.lo, u_prev - a.rate_step)
         bhi = np.minimum(a.hi, u_prev + a.rate_step)
         np.testing.assert_allclose(a._a_mt.T, M, rtol=1e-14)
         np.testing.assert_allclose(a._l[:N_NU], c, rtol=1e-12, atol=1e-12)
-        np.testing.assert_array_equal(a._u[:N_NU], a._l[:N_NU])          # equality rows
-        np.testing.assert_allclose(a._q[:a.n], -a.wp2 * (u_pref - a.lo) / a.range, rtol=1e-12, atol=1e-15)
-        assert np.all(a._q[a.n:] == 0.0)
+        np.testing.assert_array_equal(a._u[:N_NU], a._l[:N_NU])  # equality rows
+        np.testing.assert_allclose(a._q[: a.n], -a.wp2 * (u_pref - a.lo) / a.range, rtol=1e-12, atol=1e-15)
+        assert np.all(a._q[a.n :] == 0.0)
         np.testing.assert_allclose(a._l[N_NU:], (blo - a.lo) / a.range, atol=1e-15)
         np.testing.assert_allclose(a._u[N_NU:], (bhi - a.lo) / a.range, atol=1e-15)
         assert np.all(a._l[N_NU:] >= 0.0) and np.all(a._u[N_NU:] <= 1.0 + 1e-15)
@@ -58,9 +85,10 @@ def test_finish_clips_to_the_box_and_reports_the_achieved_change(alloc):
         B, dnu, u_lin, u_prev, _ = _case(rng, a)
         blo = np.maximum(a.lo, u_prev - a.rate_step)
         bhi = np.minimum(a.hi, u_prev + a.rate_step)
-        s = rng.uniform(-0.2, 1.2, size=a.n)                               # partly outside the box
-        u, dnu_ach, at_pos, at_rate, r_norm = finish(s, a.range, a.lo, blo, bhi, B, u_lin, dnu, a.w_nu,
-                                                     a._lo_tol, a._hi_tol, a._tol)
+        s = rng.uniform(-0.2, 1.2, size=a.n)  # partly outside the box
+        u, dnu_ach, at_pos, at_rate, r_norm = finish(
+            s, a.range, a.lo, blo, bhi, B, u_lin, dnu, a.w_nu, a._lo_tol, a._hi_tol, a._tol
+        )
         u_ref = np.clip(a.lo + a.range * s, blo, bhi)
         np.testing.assert_allclose(u, u_ref, rtol=1e-15, atol=1e-12)
         np.testing.assert_allclose(dnu_ach, B @ (u_ref - u_lin), rtol=1e-10, atol=1e-9)

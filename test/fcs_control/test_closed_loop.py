@@ -8,6 +8,7 @@ only keeps v^C_y near its reference, checked in its own test); during the full t
 altitude stays within +-1.0 m of the start and v^C_x within 1.5 m/s (3 % of 50 m/s) of its
 reference.
 """
+
 import math
 
 import numpy as np
@@ -25,18 +26,17 @@ def vehicle():
     return load_vehicle()
 
 
-STEPS = {   # speed: (v^C step [x, y, z] m/s, Euler step [phi, theta, psi] rad)
-    0.0: ([1.0, 0.0, 0.5], [0.0, 2 * D2R, 5 * D2R]),     # hover: velocities, pitch and heading
-    20.0: ([1.0, 0.0, 0.5], [5 * D2R, 0.0, 0.0]),        # transition: speed, sink, coordinated roll
-    50.0: ([1.0, 0.0, 0.5], [5 * D2R, 0.0, 0.0]),        # cruise
+STEPS = {  # speed: (v^C step [x, y, z] m/s, Euler step [phi, theta, psi] rad)
+    0.0: ([1.0, 0.0, 0.5], [0.0, 2 * D2R, 5 * D2R]),  # hover: velocities, pitch and heading
+    20.0: ([1.0, 0.0, 0.5], [5 * D2R, 0.0, 0.0]),  # transition: speed, sink, coordinated roll
+    50.0: ([1.0, 0.0, 0.5], [5 * D2R, 0.0, 0.0]),  # cruise
 }
 
 
 @pytest.mark.parametrize("v0", sorted(STEPS))
 def test_small_steps_follow_reference_model(vehicle, v0):
     dv, de = STEPS[v0]
-    log = run_closed_loop(step_commander([v0, 0, 0], dv, de), 8.0, vehicle=vehicle,
-                          reset=trim_state(vehicle, v0))
+    log = run_closed_loop(step_commander([v0, 0, 0], dv, de), 8.0, vehicle=vehicle, reset=trim_state(vehicle, v0))
     v_ref, e_ref = expected_reference(log)
     tol_v = np.maximum(0.2 * np.abs(dv), 0.1)
     err_v = np.abs(log["y.v_c_mps"] - v_ref).max(axis=0)
@@ -56,12 +56,13 @@ def test_small_steps_follow_reference_model(vehicle, v0):
 
 
 def test_hover_sideward_velocity_converges_through_roll(vehicle):
-    log = run_closed_loop(step_commander([0, 0, 0], [0, 0.5, 0], [0, 0, 0]), 10.0, vehicle=vehicle,
-                          reset=trim_state(vehicle, 0.0))
+    log = run_closed_loop(
+        step_commander([0, 0, 0], [0, 0.5, 0], [0, 0, 0]), 10.0, vehicle=vehicle, reset=trim_state(vehicle, 0.0)
+    )
     v_y = log["y.v_c_mps"][:, 1]
     assert v_y[-1] == pytest.approx(0.5, abs=0.05)
-    assert v_y.max() < 0.5 * 1.2                       # no large overshoot
-    assert log["y.euler_rad"][:, 0].max() > 0.5 * D2R   # reached by rolling right
+    assert v_y.max() < 0.5 * 1.2  # no large overshoot
+    assert log["y.euler_rad"][:, 0].max() > 0.5 * D2R  # reached by rolling right
 
 
 def transition_commander(acc=2.0, v_max=50.0, hold_s=10.0, h0=100.0):
@@ -81,8 +82,10 @@ def transition_commander(acc=2.0, v_max=50.0, hold_s=10.0, h0=100.0):
         else:
             vx, a = 0.0, 0.0
         vz = float(np.clip(-0.5 * (h0 - y.altitude_m), -3.0, 3.0))
-        return FilterOutput(t_s=t, v_c_d_mps=np.array([vx, 0.0, vz]),
-                            v_c_dot_d_mps2=np.array([a, 0.0, 0.0]), h_com_m=h0)
+        return FilterOutput(
+            t_s=t, v_c_d_mps=np.array([vx, 0.0, vz]), v_c_dot_d_mps2=np.array([a, 0.0, 0.0]), h_com_m=h0
+        )
+
     return commander
 
 
@@ -92,10 +95,10 @@ def test_transition_to_cruise_and_back_holds_altitude(vehicle):
     h = log["y.altitude_m"]
     assert np.all(np.abs(h - 100.0) <= 1.0), f"altitude {h.min():.2f}..{h.max():.2f} m"
     vx = log["y.v_c_mps"][:, 0]
-    assert vx.max() == pytest.approx(50.0, abs=1.0)                 # reached cruise
-    assert abs(vx[-1]) < 0.3                                        # back in hover
+    assert vx.max() == pytest.approx(50.0, abs=1.0)  # reached cruise
+    assert abs(vx[-1]) < 0.3  # back in hover
     tilt = log["u_actual"][:, 8]
-    assert tilt.min() < 6 * D2R and tilt[-1] > 80 * D2R              # wings down in cruise (trim 4.6 deg), up again
+    assert tilt.min() < 6 * D2R and tilt[-1] > 80 * D2R  # wings down in cruise (trim 4.6 deg), up again
     assert np.abs(vx - log["status.v_c_ref_mps"][:, 0]).max() <= 1.5
     assert np.mean(log["status.solver_status"] == 0) > 0.99
 
@@ -109,8 +112,7 @@ def test_pitch_support_reduces_velocity_error_at_tilt_limit(vehicle):
     for gain in (1.0, 0.0):
         # -5 m/s inside the reference's value bounds (at a bound the reference brakes onto it)
         params = {"tilt.pitch_support_gain": gain, "ref.vel.lo_mps": [-8.0, -5.0, -5.0]}
-        log = run_closed_loop(cmd, 8.0, vehicle=vehicle, reset=trim_state(vehicle, 0.0),
-                              controller_params=params)
+        log = run_closed_loop(cmd, 8.0, vehicle=vehicle, reset=trim_state(vehicle, 0.0), controller_params=params)
         at_limit = np.mean(log["u_actual"][:, 8] >= 89.5 * D2R)
         assert at_limit > 0.8, f"tilt at its 90 deg end only {at_limit:.0%} of the time"
         v_ref, _ = expected_reference(log, params)

@@ -4,17 +4,18 @@ ground idle by ground.thrust_down_rate_nps * dt per step, the tilt rises to 90 d
 limit, elevons and air brake return to 0 at theirs, integrators and hedge are zero and the
 references sit on the measured state; a commanded climb (h_dot_com above ground.liftoff_hdot_mps)
 or the gear clear of the ground runs the normal law."""
+
 from __future__ import annotations
 
 import math
 
 import numpy as np
 import pytest
+from tiltwing_model.limits import actuator_limits
 
 from tiltwing_fcs.controller import Controller
-from tiltwing_fcs.onboard_model import OnboardModel
 from tiltwing_fcs.interfaces import FilterOutput
-from tiltwing_model.limits import actuator_limits
+from tiltwing_fcs.onboard_model import OnboardModel
 from tiltwing_fdm.model import TiltwingModel
 from tiltwing_fdm.trim import trim_hover
 from tiltwing_fdm.vehicle import load_vehicle
@@ -38,9 +39,9 @@ def _landed(veh, u):
 
 def _touchdown_actuators(veh):
     u = trim_hover(veh).u.copy()
-    u[8:10] = math.radians(80.0)          # wings short of hover
-    u[10:14] = [0.1, -0.1, 0.05, -0.05]   # elevons deflected
-    u[14] = 0.2                           # air brake out
+    u[8:10] = math.radians(80.0)  # wings short of hover
+    u[10:14] = [0.1, -0.1, 0.05, -0.05]  # elevons deflected
+    u[14] = 0.2  # air brake out
     return u
 
 
@@ -51,8 +52,9 @@ def test_ground_hold_steps_towards_idle_and_hover_tilt(veh):
     ctl.reset(y)
     ctl.int_v = [1.0, -1.0, 2.0]
     ctl.hedge = np.ones(6)
-    cmd = FilterOutput(t_s=y.t_s, v_c_d_mps=np.array([2.0, 1.0, 0.3]), euler_d_rad=np.array([0.2, 0.1, 0.5]),
-                       h_dot_com_mps=-0.3)        # sink held
+    cmd = FilterOutput(
+        t_s=y.t_s, v_c_d_mps=np.array([2.0, 1.0, 0.3]), euler_d_rad=np.array([0.2, 0.1, 0.5]), h_dot_com_mps=-0.3
+    )  # sink held
     u, st = ctl.step(cmd, y)
     _, _, rate = actuator_limits(veh)
     assert ctl.ground_hold
@@ -70,8 +72,9 @@ def test_ground_hold_steps_towards_idle_and_hover_tilt(veh):
     np.testing.assert_allclose(u[8:10], math.pi / 2, atol=1e-9)
 
 
-@pytest.mark.parametrize("h_dot_com, on_ground, hold", [(0.0, True, True), (0.1, True, True),
-                                                         (0.5, True, False), (-0.3, False, False)])
+@pytest.mark.parametrize(
+    "h_dot_com, on_ground, hold", [(0.0, True, True), (0.1, True, True), (0.5, True, False), (-0.3, False, False)]
+)
 def test_ground_hold_only_on_the_ground_without_a_commanded_climb(veh, h_dot_com, on_ground, hold):
     y = _landed(veh, trim_hover(veh).u)
     if not on_ground:

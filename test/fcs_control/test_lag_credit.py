@@ -8,22 +8,23 @@ reports the whole change and the actuators deliver only a fraction. Checked from
 a pitch rate of 3 deg/s that the rate loop brakes at once: the effectiveness model at the
 actuators after one Actuators.step against the controller's nu_achieved (pitch moment row).
 """
+
 import math
 
 import numpy as np
 import pytest
 from fcs_scenarios import trim_state
+from tiltwing_model.effectiveness import pseudo_control_effectiveness
 
 from tiltwing_fcs.controller import Controller
-from tiltwing_fcs.onboard_model import OnboardModel
 from tiltwing_fcs.interfaces import FilterOutput
+from tiltwing_fcs.onboard_model import OnboardModel
 from tiltwing_fdm.actuators import Actuators
-from tiltwing_model.effectiveness import pseudo_control_effectiveness
 from tiltwing_fdm.model import TiltwingModel
 from tiltwing_fdm.vehicle import load_vehicle
 
 DT = 0.01
-Q0 = math.radians(3.0)          # pitch rate at the start, rad/s
+Q0 = math.radians(3.0)  # pitch rate at the start, rad/s
 
 
 @pytest.fixture(scope="module")
@@ -54,13 +55,13 @@ def test_with_the_credit_the_reported_moment_is_the_one_delivered(vehicle):
     rate limits let the actuators deliver about a quarter of it, which is what is reported (the
     rest is the deficit the hedge sees)."""
     reported, delivered = _pitch_moment_step(vehicle, 1.0)
-    assert reported < -50.0                          # nose-down moment that brakes the pitch rate
+    assert reported < -50.0  # nose-down moment that brakes the pitch rate
     assert delivered == pytest.approx(reported, rel=0.02)
 
 
 def test_without_the_credit_the_actuators_deliver_a_fraction(vehicle):
     reported, delivered = _pitch_moment_step(vehicle, 0.0)
-    want = -1100.0 * 7.0 * Q0                        # J_yy K_d q (aircraft.yaml, controller schema)
+    want = -1100.0 * 7.0 * Q0  # J_yy K_d q (aircraft.yaml, controller schema)
     assert reported == pytest.approx(want, rel=0.02)
     # thrust g 0.118 and elevon g 0.181 (aircraft.yaml): about an eighth of what is reported
     assert 0.05 < delivered / reported < 0.3

@@ -1,16 +1,17 @@
 """Controller gains set while it runs (Controller.set_gains, the controller node's live
 parameters): a retuned gain changes the next step's pseudo-control demand by exactly what the
 rate loop's equation says, and nothing outside LIVE_GAINS can be set."""
+
 import math
 
 import numpy as np
 import pytest
 
+from tiltwing_common.aircraft_state import AircraftOutputs
 from tiltwing_common.params import ParamError
 from tiltwing_fcs.controller import LIVE_GAINS, Controller
 from tiltwing_fcs.interfaces import FilterOutput
 from tiltwing_fcs.onboard_model import OnboardModel
-from tiltwing_common.aircraft_state import AircraftOutputs
 from tiltwing_fdm.trim import trim_hover
 from tiltwing_fdm.vehicle import load_vehicle
 
@@ -24,9 +25,16 @@ def hover():
 
 
 def _outputs(u, seq, phi_rad=0.0):
-    return AircraftOutputs(t_s=0.01 * seq, seq=seq, r_n_m=np.array([0.0, 0.0, -50.0]),
-                           euler_rad=np.array([phi_rad, 0.0, 0.0]), altitude_m=50.0, h_hat_m=50.0,
-                           on_ground=False, actuators=u.copy())
+    return AircraftOutputs(
+        t_s=0.01 * seq,
+        seq=seq,
+        r_n_m=np.array([0.0, 0.0, -50.0]),
+        euler_rad=np.array([phi_rad, 0.0, 0.0]),
+        altitude_m=50.0,
+        h_hat_m=50.0,
+        on_ground=False,
+        actuators=u.copy(),
+    )
 
 
 def test_roll_gain_set_live_changes_the_moment_demand_by_its_equation(hover):
@@ -41,11 +49,11 @@ def test_roll_gain_set_live_changes_the_moment_demand_by_its_equation(hover):
     cmd = FilterOutput(t_s=0.01)
     k_p = list(base.p["ndi.k_p_att_per_s2"])
     tuned.set_gains({"ndi.k_p_att_per_s2": [k_p[0] + 10.0, k_p[1], k_p[2]]})
-    y = _outputs(u, 1, phi_rad=0.05)            # disturbed in roll, the reference still at 0
+    y = _outputs(u, 1, phi_rad=0.05)  # disturbed in roll, the reference still at 0
     _, st0 = base.step(cmd, y)
     _, st1 = tuned.step(cmd, y)
     e_phi = st0.euler_ref_rad[0] - 0.05
-    assert st1.euler_ref_rad[0] == st0.euler_ref_rad[0]         # the reference does not see K_p
+    assert st1.euler_ref_rad[0] == st0.euler_ref_rad[0]  # the reference does not see K_p
     assert abs(e_phi) > 0.04
     dnu = st1.nu_desired - st0.nu_desired
     J = np.asarray(vehicle.inertia_kgm2, float)

@@ -1,4 +1,5 @@
 """Pairing of states and FcsCommands in the controller node (lockstep.py), without ROS."""
+
 import numpy as np
 
 from tiltwing_common.aircraft_state import AircraftOutputs
@@ -14,14 +15,14 @@ def test_matched_command_is_used_in_either_arrival_order():
     p = LockstepPairing(0.2)
     c0, c1 = FilterOutput(t_s=0.0), FilterOutput(t_s=0.01)
     p.on_state(0, state(0), 0.0)
-    assert p.ready(0.05) is None                       # waits for the command of state 0
+    assert p.ready(0.05) is None  # waits for the command of state 0
     p.on_command(0, c0)
     out, cmd, how = p.ready(0.06)
     assert out.seq == 0 and cmd is c0 and how == MATCHED
-    p.on_command(10_000_000, c1)                       # command before its state
+    p.on_command(10_000_000, c1)  # command before its state
     p.on_state(10_000_000, state(1), 0.1)
     assert p.ready(0.1)[1:] == (c1, MATCHED)
-    assert p.ready(0.2) is None                        # answered once
+    assert p.ready(0.2) is None  # answered once
 
 
 def test_timeout_uses_latest_then_hold_when_none_ever_arrived():
@@ -31,7 +32,7 @@ def test_timeout_uses_latest_then_hold_when_none_ever_arrived():
     out, cmd, how = p.ready(0.21)
     assert how == HOLD
     np.testing.assert_allclose(cmd.v_c_d_mps, [3.0, 0.5, -1.0])
-    np.testing.assert_allclose(cmd.euler_d_rad, [0.0, 0.0, 0.4])   # wings level, heading kept
+    np.testing.assert_allclose(cmd.euler_d_rad, [0.0, 0.0, 0.4])  # wings level, heading kept
     # the hold command is kept (not re-derived from a drifting state)
     p.on_state(1, state(1, v=(2.0, 0.0, 0.0)), 1.0)
     assert p.ready(1.3)[1] is cmd
@@ -46,5 +47,5 @@ def test_repeated_state_is_not_answered_twice():
     p.on_command(0, FilterOutput())
     assert p.on_state(0, state(0), 0.0)
     assert p.ready(0.0) is not None
-    assert not p.on_state(0, state(0), 0.5)            # republished state 0: cached answer
+    assert not p.on_state(0, state(0), 0.5)  # republished state 0: cached answer
     assert p.ready(1.0) is None

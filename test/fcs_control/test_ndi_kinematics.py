@@ -2,6 +2,7 @@
 against independent statements: the Euler-rate matrices (eq:sys6dof kinematics) and numpy's cross
 product and matrix products, on random attitudes, rates and inertias (the frames themselves are
 checked against scipy in test/common/test_frames.py)."""
+
 from __future__ import annotations
 
 import numpy as np
@@ -23,8 +24,9 @@ def test_frame_rotations_and_gravity():
         np.testing.assert_allclose(b_from_c(phi, th, c_from_b(phi, th, v)), v, atol=1e-12)
         g_b = b_from_c(phi, th, (0.0, 0.0, 9.81))
         np.testing.assert_allclose(ndi.gravity_b(phi, th, 9.81), g_b, atol=1e-12)
-        np.testing.assert_allclose(ndi.specific_force_measured(w, v, w, g_b),
-                                   w + np.cross(v, w) - np.asarray(g_b), atol=1e-12)
+        np.testing.assert_allclose(
+            ndi.specific_force_measured(w, v, w, g_b), w + np.cross(v, w) - np.asarray(g_b), atol=1e-12
+        )
 
 
 def test_euler_rates_moment_and_deficit_match_the_matrix_forms():
@@ -37,5 +39,6 @@ def test_euler_rates_moment_and_deficit_match_the_matrix_forms():
         m_d, o_d = ndi.desired_moment(tdd, [phi, th, 0.0], om, J)
         np.testing.assert_allclose(o_d, omega_dot, rtol=1e-12, atol=1e-12)
         np.testing.assert_allclose(m_d, J @ omega_dot + np.cross(om, J @ om), rtol=1e-12, atol=1e-9)
-        np.testing.assert_allclose(ndi.euler_accel_deficit(dm, [phi, th], np.linalg.inv(J)),
-                                   W @ np.linalg.inv(J) @ dm, atol=1e-12)
+        np.testing.assert_allclose(
+            ndi.euler_accel_deficit(dm, [phi, th], np.linalg.inv(J)), W @ np.linalg.inv(J) @ dm, atol=1e-12
+        )

@@ -2,18 +2,19 @@
 params/onboard_model.yaml, equal to the plant's aircraft.yaml by default, and a value changed there
 reaches the controller and not the plant, in process and in the controller node over DDS. A
 malformed onboard parameter stops the node with a message naming file, key and allowed range."""
+
 import shutil
 
 import numpy as np
 import pytest
 import yaml
+from tiltwing_model.vehicle import VEHICLE_PARAMS
 
 from tiltwing_common.params import ParamError, load_params_file, read_params_section
 from tiltwing_fcs.onboard_model import ONBOARD_MODEL_SCHEMA, PREFIX, OnboardModel
 from tiltwing_fdm.model import forces_moments
 from tiltwing_fdm.trim import trim_cruise, trim_hover
 from tiltwing_fdm.vehicle import FDM_SCHEMA, load_vehicle
-from tiltwing_model.vehicle import VEHICLE_PARAMS
 from tiltwing_tools.sim_chain import ChainParams, build_chain
 
 
@@ -70,7 +71,7 @@ def test_an_aero_factor_changes_the_onboard_effectiveness_and_not_the_plant_load
     k_q = plant_veh["prop.torque_per_thrust_m"]
     d = _with_onboard(params_dir, tmp_path, **{"prop.torque_per_thrust_m": 2.0 * k_q})
     _, controller, plant = build_chain(pilot=None, params=ChainParams.from_dir(d))
-    tr = trim_cruise(plant_veh, 30.0)          # a transition state: both tilt components present
+    tr = trim_cruise(plant_veh, 30.0)  # a transition state: both tilt components present
     x, u = tr.state(), tr.u
     _, B_onboard = controller.model.effectiveness(x, u)
     _, B_plant = OnboardModel(plant_veh).effectiveness(x, u)
@@ -81,8 +82,8 @@ def test_an_aero_factor_changes_the_onboard_effectiveness_and_not_the_plant_load
     assert np.allclose(dB[2, :8], -spin * k_q * np.cos(tilt), rtol=0.0, atol=1e-9)
     assert np.allclose(dB[4, :8], spin * k_q * np.sin(tilt), rtol=0.0, atol=1e-9)
     assert np.allclose(dB[[0, 1, 3], :], 0.0, rtol=0.0, atol=1e-9)
-    assert np.allclose(dB[:, 8:], 0.0, rtol=0.0, atol=1e-6)       # tilts: through T_i, 1e-6 per rad
-    assert np.max(np.abs(dB[4, :8])) > 1e-3                         # and the change is there
+    assert np.allclose(dB[:, 8:], 0.0, rtol=0.0, atol=1e-6)  # tilts: through T_i, 1e-6 per rad
+    assert np.max(np.abs(dB[4, :8])) > 1e-3  # and the change is there
     # the plant's loads are those of a vehicle from aircraft.yaml alone (1e-9 N m: rounding)
     m_plant = forces_moments(x, u, plant.vehicle)[1]
     m_ref = forces_moments(x, u, load_vehicle(params_dir / "aircraft.yaml"))[1]
@@ -133,13 +134,13 @@ def test_controller_node_flies_with_the_onboard_file_it_is_given(ros_proc, ros_n
     model does (thrusts on their way down to the limit at the thrust rate limit), not as one with
     the plant's 1250 N; with the shipped file it answers as the plant's model does."""
     from builtin_interfaces.msg import Time
-    from tiltwing_msgs.msg import ActuatorCommand, AircraftState, FcsCommand
 
+    from tiltwing_common.state_convert import outputs_to_state_msg
     from tiltwing_fcs.command_filter.convert import filter_output_to_msg
     from tiltwing_fcs.controller import CONTROLLER_SCHEMA, Controller
     from tiltwing_fcs.lockstep import hold_command
-    from tiltwing_common.state_convert import outputs_to_state_msg
     from tiltwing_fdm.model import TiltwingModel
+    from tiltwing_msgs.msg import ActuatorCommand, AircraftState, FcsCommand
 
     veh = load_vehicle(params_dir / "aircraft.yaml")
     tr = trim_hover(veh, 50.0)
@@ -147,7 +148,7 @@ def test_controller_node_flies_with_the_onboard_file_it_is_given(ros_proc, ros_n
     x = tr.state()
     model.reset(r_n_m=x[:3], euler_rad=x[3:6], v_b_mps=x[6:9], omega_b_radps=x[9:12], u=tr.u)
     out = model.outputs()
-    assert float(np.min(tr.u[:8])) > 800.0          # the state needs more than the onboard limit
+    assert float(np.min(tr.u[:8])) > 800.0  # the state needs more than the onboard limit
     node = ros_node.node
     pub_state = node.create_publisher(AircraftState, "/fdm/state", 10)
     pub_cmd = node.create_publisher(FcsCommand, "/fcs/command", 10)
@@ -155,15 +156,23 @@ def test_controller_node_flies_with_the_onboard_file_it_is_given(ros_proc, ros_n
     node.create_subscription(ActuatorCommand, "/fcs/actuator_command", answers.append, 10)
 
     def expected(d):
-        ctl = Controller(OnboardModel.from_file(d / "onboard_model.yaml"),
-                         load_params_file(d / "controller.yaml", CONTROLLER_SCHEMA), 0.01)
+        ctl = Controller(
+            OnboardModel.from_file(d / "onboard_model.yaml"),
+            load_params_file(d / "controller.yaml", CONTROLLER_SCHEMA),
+            0.01,
+        )
         ctl.reset(out)
         return ctl.step(hold_command(out), out)[0][:8]
 
     def node_thrusts(d):
         answers.clear()
-        ctl = ros_proc("tiltwing_fcs", "controller", "-p", "command_wait_s:=5.0",
-                       params=[d / "controller.yaml", d / "onboard_model.yaml"])
+        ctl = ros_proc(
+            "tiltwing_fcs",
+            "controller",
+            "-p",
+            "command_wait_s:=5.0",
+            params=[d / "controller.yaml", d / "onboard_model.yaml"],
+        )
         assert ros_node.wait_for_subscribers(pub_state, 1, timeout_s=30.0), ctl.output()[-2000:]
         assert ros_node.wait_for_subscribers(pub_cmd, 1, timeout_s=30.0), ctl.output()[-2000:]
         assert ros_node.wait_for_publishers("/fcs/actuator_command", 1, timeout_s=30.0)

@@ -1,4 +1,5 @@
 """Reference models (sec:refmodel, eq:pt2_filter): step response, limits, derivative consistency."""
+
 import math
 
 import numpy as np
@@ -16,7 +17,7 @@ def unlimited(omega, zeta, dt):
 
 def pt2_step(t, omega, zeta):
     """Analytic unit-step response of eq:pt2_filter for zeta < 1."""
-    wd = omega * math.sqrt(1.0 - zeta ** 2)
+    wd = omega * math.sqrt(1.0 - zeta**2)
     return 1.0 - np.exp(-zeta * omega * t) * (np.cos(wd * t) + zeta * omega / wd * np.sin(wd * t))
 
 
@@ -29,8 +30,7 @@ def test_step_response_matches_pt2(omega, zeta):
     t = np.arange(n) * dt
     assert np.max(np.abs(y - pt2_step(t, omega, zeta))) < 2e-3
     # overshoot of a second-order system: exp(-pi zeta / sqrt(1 - zeta^2))
-    assert y.max() - 1.0 == pytest.approx(math.exp(-math.pi * zeta / math.sqrt(1 - zeta ** 2)),
-                                          abs=2e-3)
+    assert y.max() - 1.0 == pytest.approx(math.exp(-math.pi * zeta / math.sqrt(1 - zeta**2)), abs=2e-3)
 
 
 def test_critically_damped_step_has_no_overshoot_and_rise_time():
@@ -51,7 +51,7 @@ def test_rate_and_acceleration_limits_hold_and_are_reached():
     acc = np.array([o.sigma_ddot[0] for o in outs])
     assert rate.max() <= 5.0 + 1e-12 and rate.min() >= -2.5 - 1e-12
     assert np.abs(acc).max() <= 5.0 + 1e-12
-    assert rate.max() == pytest.approx(5.0)          # the rate limit is active on a big step
+    assert rate.max() == pytest.approx(5.0)  # the rate limit is active on a big step
     assert acc.max() == pytest.approx(5.0)
     assert outs[-1].sigma[0] == pytest.approx(50.0, abs=1e-3)
     # desired beyond the value bound: clipped to hi
@@ -100,7 +100,7 @@ def test_rate_feedforward_removes_ramp_lag():
 def test_turn_coordination_rate():
     phi = math.radians(20.0)
     assert coordination_rate(phi, 50.0, 10.0, 20.0) == pytest.approx(G_MPS2 * math.tan(phi) / 50.0)
-    assert coordination_rate(phi, 5.0, 10.0, 20.0) == 0.0          # hover: roll means sideward motion
+    assert coordination_rate(phi, 5.0, 10.0, 20.0) == 0.0  # hover: roll means sideward motion
     assert coordination_rate(phi, 15.0, 10.0, 20.0) == pytest.approx(0.5 * G_MPS2 * math.tan(phi) / 15.0)
     assert coordination_rate(phi, -3.0, 10.0, 20.0) == 0.0
 
@@ -108,8 +108,13 @@ def test_turn_coordination_rate():
 def test_inner_reference_turns_heading_with_roll_in_cruise():
     dt = 0.01
     big = dict(lo=-BIG, hi=BIG, rate_lo=-BIG, rate_hi=BIG, acc_lo=-BIG, acc_hi=BIG)
-    ref = InnerReference(dt, dict(omega_rad_s=[1.0] * 3, zeta=[1.0] * 3, **big),
-                         dict(omega_rad_s=[3.0] * 3, zeta=[1.0] * 3, **big), 10.0, 20.0)
+    ref = InnerReference(
+        dt,
+        dict(omega_rad_s=[1.0] * 3, zeta=[1.0] * 3, **big),
+        dict(omega_rad_s=[3.0] * 3, zeta=[1.0] * 3, **big),
+        10.0,
+        20.0,
+    )
     ref.reset([50.0, 0.0, 0.0], [0.0, 0.0, 3.0])
     phi = math.radians(15.0)
     for _ in range(1000):
@@ -135,8 +140,9 @@ def test_required_specific_force_in_hover_and_turn():
 
     g = 9.80665
     # level hover, no acceleration: the body must push up with 1 g
-    np.testing.assert_allclose(required_specific_force_b(np.zeros(3), np.zeros(3), 0.0, 0.0, 0.0, g),
-                               [0.0, 0.0, -g], atol=1e-12)
+    np.testing.assert_allclose(
+        required_specific_force_b(np.zeros(3), np.zeros(3), 0.0, 0.0, 0.0, g), [0.0, 0.0, -g], atol=1e-12
+    )
     # steady coordinated turn at bank phi: centripetal psi_dot v in C-y, total along body -z only
     phi, v = 0.3, 40.0
     psi_dot = g * math.tan(phi) / v
@@ -161,7 +167,7 @@ def test_rate_hedge_slows_the_reference_but_never_breaks_its_rate_bounds():
     hedged.reset([40.0])
     for _ in range(200):
         free.step([0.0])
-        hedged.step([0.0], 0.0, 0.0, [-1.0])      # the aircraft decelerates 1 m/s^2 less
+        hedged.step([0.0], 0.0, 0.0, [-1.0])  # the aircraft decelerates 1 m/s^2 less
     assert hedged.sigma[0] > free.sigma[0] + 1.0
 
 
@@ -176,7 +182,7 @@ def test_first_steps_equal_the_hand_derived_recurrence():
         acc = k_a * (k_r * (1.0 - s) - sd)
         expected.append((s, sd, acc))
         s, sd = s + (sd + 0.5 * acc * dt) * dt, sd + acc * dt
-    assert expected[0][2] == pytest.approx(omega ** 2, rel=1e-12)       # first step: omega_0^2
+    assert expected[0][2] == pytest.approx(omega**2, rel=1e-12)  # first step: omega_0^2
     for want in expected:
         o = rm.step(1.0)
         np.testing.assert_allclose([o.sigma[0], o.sigma_dot[0], o.sigma_ddot[0]], want, rtol=1e-12, atol=1e-15)
@@ -224,8 +230,16 @@ def test_heading_reference_rate_with_turn_coordination_stays_in_its_bound():
     dt, d2r = 0.01, math.pi / 180.0
     big = dict(lo=-BIG, hi=BIG, rate_lo=-BIG, rate_hi=BIG, acc_lo=-BIG, acc_hi=BIG)
     r_max = 14.5 * d2r
-    ang = dict(omega_rad_s=[2.5, 2.0, 1.5], zeta=[0.9] * 3, lo=-BIG, hi=BIG, rate_lo=-r_max, rate_hi=r_max,
-               acc_lo=-BIG, acc_hi=BIG)
+    ang = dict(
+        omega_rad_s=[2.5, 2.0, 1.5],
+        zeta=[0.9] * 3,
+        lo=-BIG,
+        hi=BIG,
+        rate_lo=-r_max,
+        rate_hi=r_max,
+        acc_lo=-BIG,
+        acc_hi=BIG,
+    )
     ref = InnerReference(dt, dict(omega_rad_s=[1.0] * 3, zeta=[1.0] * 3, **big), ang, 10.0, 20.0)
     ref.reset([20.0, 0.0, 0.0], [0.0, 0.0, 0.0])
     phi = 35 * d2r
@@ -237,7 +251,7 @@ def test_heading_reference_rate_with_turn_coordination_stays_in_its_bound():
         psi.append(e.sigma[2])
     assert max(np.abs(rates)) <= r_max + 1e-12
     assert rates[-1] == pytest.approx(r_max, rel=1e-9)
-    assert (psi[-1] - psi[-2]) / dt <= r_max + 1e-5      # trapezoidal step of the model part
+    assert (psi[-1] - psi[-2]) / dt <= r_max + 1e-5  # trapezoidal step of the model part
 
 
 def test_roll_reference_is_bounded_to_the_bank_of_the_fastest_coordinated_turn():
@@ -249,13 +263,23 @@ def test_roll_reference_is_bounded_to_the_bank_of_the_fastest_coordinated_turn()
     big = dict(lo=-BIG, hi=BIG, rate_lo=-BIG, rate_hi=BIG, acc_lo=-BIG, acc_hi=BIG)
     r_max = 14.5 * d2r
     att = np.array([45 * d2r, 15 * d2r, BIG])
-    ang = dict(omega_rad_s=[2.5, 2.0, 1.5], zeta=[0.9] * 3, lo=-att, hi=att, rate_lo=[-BIG, -BIG, -r_max],
-               rate_hi=[BIG, BIG, r_max], acc_lo=-BIG, acc_hi=BIG)
+    ang = dict(
+        omega_rad_s=[2.5, 2.0, 1.5],
+        zeta=[0.9] * 3,
+        lo=-att,
+        hi=att,
+        rate_lo=[-BIG, -BIG, -r_max],
+        rate_hi=[BIG, BIG, r_max],
+        acc_lo=-BIG,
+        acc_hi=BIG,
+    )
     for v, want in ((20.0, math.atan(r_max * 20.0 / G_MPS2)), (5.0, 45 * d2r)):
         ref = InnerReference(dt, dict(omega_rad_s=[1.0] * 3, zeta=[1.0] * 3, **big), ang, 10.0, 20.0)
         ref.reset([v, 0.0, 0.0], [0.0, 0.0, 0.0])
         assert ref.coordinated_roll_bound(v) == pytest.approx(want, rel=1e-12)
-        phis = [ref.step([v, 0, 0], np.zeros(3), [60 * d2r, 0.0, 0.0], np.zeros(3), np.zeros(6))[1].sigma[0]
-                for _ in range(1000)]
+        phis = [
+            ref.step([v, 0, 0], np.zeros(3), [60 * d2r, 0.0, 0.0], np.zeros(3), np.zeros(6))[1].sigma[0]
+            for _ in range(1000)
+        ]
         assert max(phis) <= want + 1e-12
         assert phis[-1] == pytest.approx(want, abs=1e-3)

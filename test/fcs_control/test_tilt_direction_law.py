@@ -1,5 +1,6 @@
 """Tilt from the desired force direction (tilt_control.TiltControl, sec:config, fig:pitch): the
 global thrust-direction step and the preferred-tilt schedule, against hand-derived values."""
+
 import math
 
 import numpy as np
@@ -8,14 +9,13 @@ import pytest
 from tiltwing_fcs.tilt_control import TiltControl
 
 D2R = math.pi / 180.0
-F_REF = 7355.0   # m g of the 750 kg vehicle, N
+F_REF = 7355.0  # m g of the 750 kg vehicle, N
 SCHED_V = [0.0, 10.0, 30.0, 70.0]
 SCHED_D = [90 * D2R, 70 * D2R, 13 * D2R, 1 * D2R]
 
 
 def law() -> TiltControl:
-    return TiltControl(0.0, 90 * D2R, 30 * D2R, 0.01, 1.0, 10 * D2R, 30 * D2R, F_REF,
-                       SCHED_V, SCHED_D, 2.0, 30.0, 45.0)
+    return TiltControl(0.0, 90 * D2R, 30 * D2R, 0.01, 1.0, 10 * D2R, 30 * D2R, F_REF, SCHED_V, SCHED_D, 2.0, 30.0, 45.0)
 
 
 def f_p_step(tc, f_x, f_z, delta):
@@ -73,8 +73,11 @@ def test_downward_force_gives_a_continuous_tilt_demand_across_the_former_cut():
         tc = law()
         tc.reset(11 * D2R)
         f = 0.03 * F_REF
-        out.append(tc.step(f * math.cos(a * D2R), -f * math.sin(a * D2R), 0.0, 0.0, 0.0, 0.0, 0.0, F_REF,
-                           11 * D2R, 0.0, 0.0, 20.0))
+        out.append(
+            tc.step(
+                f * math.cos(a * D2R), -f * math.sin(a * D2R), 0.0, 0.0, 0.0, 0.0, 0.0, F_REF, 11 * D2R, 0.0, 0.0, 20.0
+            )
+        )
     assert out[0].iota_desired_rad == pytest.approx(-13.0 * D2R, rel=1e-9)
     assert out[1].iota_desired_rad == pytest.approx(-12.4 * D2R, rel=1e-9)
     assert [o.theta_support_rad for o in out] == pytest.approx([-10 * D2R, -10 * D2R], rel=1e-12)
@@ -99,7 +102,19 @@ def test_step_is_continuous_in_the_force_direction_all_round(delta_deg):
     assert np.max(np.abs(np.diff(d))) <= 0.5 * D2R + 1e-9
 
 
-@pytest.mark.parametrize("v,want_deg", [(-3.0, 90.0), (0.0, 90.0), (5.0, 80.0), (10.0, 70.0), (20.0, 41.5),
-                                        (30.0, 13.0), (50.0, 7.0), (70.0, 1.0), (80.0, 1.0)])
+@pytest.mark.parametrize(
+    "v,want_deg",
+    [
+        (-3.0, 90.0),
+        (0.0, 90.0),
+        (5.0, 80.0),
+        (10.0, 70.0),
+        (20.0, 41.5),
+        (30.0, 13.0),
+        (50.0, 7.0),
+        (70.0, 1.0),
+        (80.0, 1.0),
+    ],
+)
 def test_schedule_is_linear_between_its_points_and_held_at_its_ends(v, want_deg):
     assert law().scheduled(v) == pytest.approx(want_deg * D2R, rel=1e-12)

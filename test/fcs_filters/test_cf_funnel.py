@@ -1,11 +1,13 @@
 """HAT funnel eta(h_HAT) = ([h_HAT / h_f]_0^1)^2 (sec:pilotcontrol)."""
+
 import pytest
 
 from tiltwing_fcs.command_filter.funnel import funnel_eta
 
 
-@pytest.mark.parametrize("h, eta", [(0.0, 0.0), (-1.0, 0.0), (7.5, 0.0625), (15.0, 0.25),
-                                    (30.0, 1.0), (30.0001, 1.0), (500.0, 1.0)])
+@pytest.mark.parametrize(
+    "h, eta", [(0.0, 0.0), (-1.0, 0.0), (7.5, 0.0625), (15.0, 0.25), (30.0, 1.0), (30.0001, 1.0), (500.0, 1.0)]
+)
 def test_funnel_values_with_h_f_30(h, eta):
     assert funnel_eta(h, 30.0) == pytest.approx(eta)
 

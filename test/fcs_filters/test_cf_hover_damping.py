@@ -1,12 +1,12 @@
 """Hover damping eq:hover_damping: both branches, the boundary r = r_th, its equilibria and the
 phase portrait (fig:hover_damping_portrait) for the forward channel's gains."""
+
 import math
 
 import pytest
 
 from tiltwing_fcs.command_filter.forward import forward_k_zeta
-from tiltwing_fcs.command_filter.hover_damping import (HoverDamping, hover_damping_equilibrium,
-                                                       hover_damping_rate)
+from tiltwing_fcs.command_filter.hover_damping import HoverDamping, hover_damping_equilibrium, hover_damping_rate
 
 # forward channel of the paper: K_eff = vdot_max = 5, delta_th = 0.7, V_h/t = r_th = 10, K_omega = 3
 K_EFF, R_TH, K_OMEGA = 5.0, 10.0, 3.0
@@ -37,11 +37,11 @@ def test_equilibrium_at_delta_th_is_the_threshold():
 
 def test_step_is_exact_for_a_held_input_in_both_branches():
     hd = HoverDamping(R_TH, K_OMEGA, K_ZETA, r=2.0)
-    hd.step(K_EFF * 0.2, 0.1)           # damped: r_eq = 1/0.35, decay rate 3*0.35
+    hd.step(K_EFF * 0.2, 0.1)  # damped: r_eq = 1/0.35, decay rate 3*0.35
     r_eq = 1.0 / 0.35
     assert hd.r == pytest.approx(r_eq + (2.0 - r_eq) * math.exp(-1.05 * 0.1))
     hd.reset(15.0)
-    hd.step(K_EFF * -0.2, 0.1)          # undamped: pure integration
+    hd.step(K_EFF * -0.2, 0.1)  # undamped: pure integration
     assert hd.r == pytest.approx(15.0 - 0.1)
 
 
@@ -50,7 +50,7 @@ def test_phase_portrait_converges_to_the_damped_equilibrium(delta):
     """fig:hover_damping_portrait: below delta_th each fixed deflection has r = K_eff delta / K_zeta."""
     for r0 in (-5.0, 0.0, 9.0):
         hd = HoverDamping(R_TH, K_OMEGA, K_ZETA, r=r0)
-        for _ in range(3000):                       # 30 s at 100 Hz, >> 1/(K_omega K_zeta) = 0.95 s
+        for _ in range(3000):  # 30 s at 100 Hz, >> 1/(K_omega K_zeta) = 0.95 s
             hd.step(K_EFF * delta, 0.01)
         assert hd.r == pytest.approx(K_EFF * delta / K_ZETA, abs=1e-6)
         assert hd.damped()
@@ -63,14 +63,14 @@ def test_phase_portrait_above_delta_th_leaves_hover_and_accelerates():
     assert not hd.damped()
     r1 = hd.r
     hd.step(K_EFF * 0.75, 0.01)
-    assert hd.r - r1 == pytest.approx(K_EFF * 0.75 * 0.01)     # undamped acceleration command
+    assert hd.r - r1 == pytest.approx(K_EFF * 0.75 * 0.01)  # undamped acceleration command
 
 
 def test_above_threshold_only_delta_zero_is_an_equilibrium():
     hd = HoverDamping(R_TH, K_OMEGA, K_ZETA, r=25.0)
     for _ in range(1000):
         hd.step(0.0, 0.01)
-    assert hd.r == 25.0                              # released stick in cruise: speed kept
+    assert hd.r == 25.0  # released stick in cruise: speed kept
     hd.step(K_EFF * -0.1, 1.0)
     assert hd.r == pytest.approx(24.5)
 

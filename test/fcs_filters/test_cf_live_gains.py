@@ -1,11 +1,12 @@
 """Command-filter gains set while it runs (CommandFilter.set_gains): the altitude channel follows
 v^C_z,d = -K_h (h_com - h) with the new K_h from the next step on."""
+
 import pytest
 
+from tiltwing_common.aircraft_state import AircraftOutputs
 from tiltwing_common.params import ParamError
 from tiltwing_fcs.command_filter import CommandFilter
 from tiltwing_fcs.command_filter.filter import LIVE_GAINS
-from tiltwing_common.aircraft_state import AircraftOutputs
 
 
 def _y(k):
@@ -17,7 +18,7 @@ def _y(k):
 def test_altitude_gain_set_live_applies_from_the_next_step():
     cf = CommandFilter()
     for k in range(1, 11):
-        out = cf.step((0.0, 0.0, 0.0, 0.8), _y(k))          # climb: h_com runs ahead of h
+        out = cf.step((0.0, 0.0, 0.0, 0.8), _y(k))  # climb: h_com runs ahead of h
     assert out.h_com_m > 50.0
     assert out.v_c_d_mps[2] == pytest.approx(-0.5 * (out.h_com_m - 50.0), rel=1e-12)
     cf.set_gains({"altitude.k_h": 2.0})

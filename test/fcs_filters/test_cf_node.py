@@ -1,6 +1,7 @@
 """command_filter node as its own process: one /fcs/command per /fdm/state with that state's
 stamp, and the bad-input rules (NaN/inf released and counted, out of range clipped, stale
 released), each with its warning in the node's log."""
+
 import math
 import time
 
@@ -16,8 +17,10 @@ def graph(ros_proc, ros_node, params_dir):
 
     proc = ros_proc("tiltwing_fcs", "command_filter", params=[params_dir / "command_filter.yaml"])
     n = ros_node.node
-    pubs = {"stick": n.create_publisher(Inceptor, "/pilot/stick", 10),
-            "state": n.create_publisher(AircraftState, "/fdm/state", 10)}
+    pubs = {
+        "stick": n.create_publisher(Inceptor, "/pilot/stick", 10),
+        "state": n.create_publisher(AircraftState, "/fdm/state", 10),
+    }
     received = []
     n.create_subscription(FcsCommand, "/fcs/command", received.append, 50)
     for pub in pubs.values():
@@ -75,7 +78,7 @@ def test_commands_follow_states_and_bad_input_is_released(graph):
     _send_stick(ros, pubs, _stick(math.inf))
     assert _exchange(ros, pubs, received, 7).stick_released
     assert proc.wait_output("dx=nan counted as released (1 so far)", 5), proc.output()
-    assert "(2 so far)" not in proc.output()        # the second warning falls in the throttle period
+    assert "(2 so far)" not in proc.output()  # the second warning falls in the throttle period
 
     _send_stick(ros, pubs, _stick(2.0))
     cmd = _exchange(ros, pubs, received, 8)
@@ -85,7 +88,7 @@ def test_commands_follow_states_and_bad_input_is_released(graph):
 
     t0 = time.monotonic()
     k = 9
-    while time.monotonic() - t0 < 0.8:              # longer than stick.timeout_s = 0.5 s
+    while time.monotonic() - t0 < 0.8:  # longer than stick.timeout_s = 0.5 s
         cmd = _exchange(ros, pubs, received, k)
         k += 1
         ros.spin_for(0.05)

@@ -1,5 +1,6 @@
 """Yaw/course command filter: yaw-rate fade with speed, heading hold in hover, course hold with
 the wind-correction angle in cruise."""
+
 import math
 
 import pytest
@@ -10,8 +11,7 @@ from tiltwing_fcs.command_filter.yaw import YawFilter, wind_correction_angle, ya
 PSI_MAX = math.radians(15.0)
 
 
-@pytest.mark.parametrize("v, fade", [(0.0, 1.0), (5.0, 0.25), (9.0, 0.01), (10.0, 0.0),
-                                     (20.0, 0.0), (-5.0, 1.0)])
+@pytest.mark.parametrize("v, fade", [(0.0, 1.0), (5.0, 0.25), (9.0, 0.01), (10.0, 0.0), (20.0, 0.0), (-5.0, 1.0)])
 def test_yaw_fade_vanishes_at_v_ht(v, fade):
     assert yaw_fade(v, 10.0) == pytest.approx(fade)
 
@@ -42,9 +42,9 @@ def test_yaw_stick_has_no_effect_from_v_ht_on():
 
 def test_course_hold_adds_the_wind_correction_angle():
     y = make()
-    y.reset(1.0, 0.1, 50.0)                     # psi_d starts at the current heading
+    y.reset(1.0, 0.1, 50.0)  # psi_d starts at the current heading
     assert y.step(0.0, 50.0, 0.1, 0.0, 0.01)[0] == pytest.approx(1.0)
-    assert y.step(0.0, 50.0, 0.2, 0.0, 0.01)[0] == pytest.approx(1.1)   # crab more, same course
+    assert y.step(0.0, 50.0, 0.2, 0.0, 0.01)[0] == pytest.approx(1.1)  # crab more, same course
     assert y.step(0.0, 23.5, 0.2, 0.0, 0.01)[0] == pytest.approx(0.9 + 0.5 * 0.2)
 
 
@@ -58,7 +58,7 @@ def test_turn_rate_enters_psi_d_only_when_configured():
 
 
 def test_wind_correction_angle_is_air_minus_ground_course_and_wraps():
-    assert wind_correction_angle(0.3, -0.1, 0.2) == 0.0          # still air: any sideslip gives 0
-    assert wind_correction_angle(0.3, 0.0, 0.2) == pytest.approx(0.1)   # crab into the wind
+    assert wind_correction_angle(0.3, -0.1, 0.2) == 0.0  # still air: any sideslip gives 0
+    assert wind_correction_angle(0.3, 0.0, 0.2) == pytest.approx(0.1)  # crab into the wind
     assert wind_correction_angle(3.1, 0.0, -3.1) == pytest.approx(6.2 - 2 * math.pi)
-    assert wind_correction_angle(math.pi, 0.0, 0.0) == pytest.approx(-math.pi)   # [-pi, pi) (frames.wrap_pi)
+    assert wind_correction_angle(math.pi, 0.0, 0.0) == pytest.approx(-math.pi)  # [-pi, pi) (frames.wrap_pi)

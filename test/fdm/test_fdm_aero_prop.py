@@ -1,14 +1,13 @@
 """Propulsion and strip aerodynamics (sec:config): momentum theory, lift slope, continuity."""
+
 import math
 
 import numpy as np
 import pytest
-
-from reference_models import coefficients, strip_force_w
+from reference_models import coefficients, density, induced_velocity, isa, strip_force_w
 from tiltwing_model.aero import AeroCoeffs
-from reference_models import density, isa
+
 from tiltwing_fdm.model import force_model, forces_moments
-from reference_models import induced_velocity
 from tiltwing_fdm.vehicle import load_vehicle
 
 
@@ -28,7 +27,7 @@ def test_isa_sea_level_and_11km():
 
 @pytest.mark.parametrize("thrust", [50.0, 919.0, 1250.0])
 def test_static_induced_velocity_is_sqrt_t_over_2_rho_a(thrust):
-    rho, area = 1.225, math.pi * 0.7 ** 2
+    rho, area = 1.225, math.pi * 0.7**2
     assert induced_velocity(thrust, 0.0, rho, area) == pytest.approx(math.sqrt(thrust / (2 * rho * area)), rel=1e-12)
 
 
@@ -54,20 +53,32 @@ def test_station_uses_momentum_slipstream_over_its_strip(veh):
     fm = force_model(veh)
     p = veh.values
     thrust, tilt, de = 900.0, math.radians(80.0), 0.05
-    u, w = 3.0, -1.0                                  # body velocity, no rotation
+    u, w = 3.0, -1.0  # body velocity, no rotation
     rho = density(100.0)
     x, y, z = p["wing.front_x_m"], p["prop.y_m"][0], p["wing.front_z_m"]
     cd, sd = math.cos(tilt), math.sin(tilt)
     v0 = u * cd - w * sd
     wi = induced_velocity(thrust, v0, rho, veh.disc_area_m2)
-    X, Z, M, _ = strip_force_w(u * cd - w * sd, u * sd + w * cd, p["prop.slipstream_factor"] * wi,
-                               p["prop.immersed_fraction"], de, rho, veh.strip_area_m2,
-                               p["wing.chord_m"], AeroCoeffs.from_vehicle(veh))
+    X, Z, M, _ = strip_force_w(
+        u * cd - w * sd,
+        u * sd + w * cd,
+        p["prop.slipstream_factor"] * wi,
+        p["prop.immersed_fraction"],
+        de,
+        rho,
+        veh.strip_area_m2,
+        p["wing.chord_m"],
+        AeroCoeffs.from_vehicle(veh),
+    )
     f = np.array([thrust * cd + X * cd + Z * sd, 0.0, -thrust * sd + Z * cd - X * sd])
     hub = np.array([x + p["prop.hub_offset_m"] * cd, y, z - p["prop.hub_offset_m"] * sd])
     axis = np.array([cd, 0.0, -sd])
-    m = (np.cross(hub, thrust * axis) + np.cross([x, y, z], f - thrust * axis)
-         + np.array([0.0, M, 0.0]) - p["prop.spin"][0] * p["prop.torque_per_thrust_m"] * thrust * axis)
+    m = (
+        np.cross(hub, thrust * axis)
+        + np.cross([x, y, z], f - thrust * axis)
+        + np.array([0.0, M, 0.0])
+        - p["prop.spin"][0] * p["prop.torque_per_thrust_m"] * thrust * axis
+    )
     got = fm.station(0, u, 0.0, w, 0.0, 0.0, 0.0, rho, thrust, tilt, de)
     assert np.allclose(got, [f[0], f[2], m[0], m[1], m[2]], rtol=1e-12, atol=1e-9)
 
@@ -115,8 +126,19 @@ def _sweep(veh, step_deg):
         u, w = 30.0 * math.cos(ar), 30.0 * math.sin(ar)
         f = fm.strip_loads(sp, u, 0.0, w, 0.0, 0.0, 0.0, 1.2)
         out.append((f[0], f[1], f[3]))
-        ref.append(strip_force_w(u, w, 0.0, veh.values["prop.immersed_fraction"], 0.1, 1.2,
-                                 veh.strip_area_m2, veh.values["wing.chord_m"], fm.coeffs)[:3])
+        ref.append(
+            strip_force_w(
+                u,
+                w,
+                0.0,
+                veh.values["prop.immersed_fraction"],
+                0.1,
+                1.2,
+                veh.strip_area_m2,
+                veh.values["wing.chord_m"],
+                fm.coeffs,
+            )[:3]
+        )
     return np.array(out), np.array(ref)
 
 
@@ -141,7 +163,7 @@ def test_airbrake_is_pure_drag_q_s_cw_sin(veh):
     u1[14] = math.radians(40.0)
     f0, m0 = forces_moments(x, u0, veh)
     f1, m1 = forces_moments(x, u1, veh)
-    q = 0.5 * density(300.0) * 40.0 ** 2
+    q = 0.5 * density(300.0) * 40.0**2
     expected = q * veh.values["airbrake.area_m2"] * veh.values["airbrake.cw"] * math.sin(u1[14])
     assert f1[0] - f0[0] == pytest.approx(-expected, rel=1e-9)
     assert abs(f1[2] - f0[2]) < 1e-9 and np.allclose(m1, m0)
@@ -157,7 +179,7 @@ def test_reaction_torques_cancel_and_differential_thrust_yaws_in_hover(veh):
     assert abs(m[2]) < 1e-6 and abs(m[0]) < 1e-6
     spin = np.array(veh.values["prop.spin"], dtype=float)
     u2 = u.copy()
-    u2[:8] += 50.0 * spin           # more thrust on the + spinning props, same total
+    u2[:8] += 50.0 * spin  # more thrust on the + spinning props, same total
     f2, m2 = forces_moments(x, u2, veh)
     # reaction torque -spin k T along the thrust axis (up = -z): yaw moment + k * 50 * 8
     assert m2[2] == pytest.approx(veh.values["prop.torque_per_thrust_m"] * 50.0 * 8, rel=1e-6)
@@ -173,9 +195,15 @@ def test_loads_finite_and_bounded_over_random_states_and_inputs(veh):
     rng = np.random.default_rng(3)
     lo, hi, _ = actuator_limits(veh)
     for _ in range(400):
-        x = np.concatenate([rng.uniform(-50, 50, 2), [rng.uniform(-300.0, 0.5)],
-                            rng.uniform(-math.pi, math.pi, 3) * [1, 0.45, 1],
-                            rng.uniform(-30, 100, 3) * [1, 0.3, 0.3], rng.uniform(-2, 2, 3)])
+        x = np.concatenate(
+            [
+                rng.uniform(-50, 50, 2),
+                [rng.uniform(-300.0, 0.5)],
+                rng.uniform(-math.pi, math.pi, 3) * [1, 0.45, 1],
+                rng.uniform(-30, 100, 3) * [1, 0.3, 0.3],
+                rng.uniform(-2, 2, 3),
+            ]
+        )
         u = rng.uniform(lo, hi)
         if rng.random() < 0.2:
             u[:8] = 0.0

@@ -1,11 +1,12 @@
 """Effectiveness matrix vs finite differences, the fdm node's core logic, and msg conversion."""
+
 import math
 
 import numpy as np
 import pytest
 from scipy.spatial.transform import Rotation
-
 from tiltwing_model.effectiveness import pseudo_control_effectiveness
+
 from tiltwing_fdm.fdm_core import FdmCore
 from tiltwing_fdm.model import forces_moments, ground_rest_height
 from tiltwing_fdm.trim import trim_cruise, trim_hover
@@ -26,14 +27,17 @@ def _cases(veh):
     h = trim_hover(veh)
     c20, c50 = trim_cruise(veh, 20.0), trim_cruise(veh, 50.0)
     out = []
-    for tr, rates, extra in ((h, (0.05, -0.02, 0.1), 0.0), (c20, (0.0, 0.03, -0.05), 0.1),
-                             (c50, (0.1, 0.05, 0.02), 0.3)):
+    for tr, rates, extra in (
+        (h, (0.05, -0.02, 0.1), 0.0),
+        (c20, (0.0, 0.03, -0.05), 0.1),
+        (c50, (0.1, 0.05, 0.02), 0.3),
+    ):
         x = tr.state()
         x[9:12] = rates
         x[7] = 1.5
         u = tr.u.copy()
         u[14] = extra
-        u[[0, 5, 10, 13]] += [20.0, -30.0, 0.02, -0.03]      # break the symmetry
+        u[[0, 5, 10, 13]] += [20.0, -30.0, 0.02, -0.03]  # break the symmetry
         out.append((x, u))
     return out
 
@@ -74,20 +78,23 @@ def test_core_starts_on_ground_and_pairs_commands_in_lockstep(veh):
     o = core.outputs()
     assert o.seq == 0 and o.on_ground and o.altitude_m == pytest.approx(ground_rest_height(veh))
     u = core.last_cmd.copy()
-    assert core.on_command(u, state_seq=5) is None and not core.matched   # valid, wrong seq
+    assert core.on_command(u, state_seq=5) is None and not core.matched  # valid, wrong seq
     assert core.on_command(u, state_seq=0) is None and core.matched
     o = core.step()
     assert o.seq == 1 and not core.matched
 
 
-@pytest.mark.parametrize("bad, why", [
-    (lambda u: u.__setitem__(3, math.nan), "NaN"),
-    (lambda u: u.__setitem__(9, math.inf), "NaN or inf"),
-    (lambda u: u.__setitem__(0, -10.0), "outside"),
-    (lambda u: u.__setitem__(0, 2000.0), "outside"),
-    (lambda u: u.__setitem__(8, 2.0), "outside"),
-    (lambda u: u.__setitem__(12, -1.0), "outside"),
-])
+@pytest.mark.parametrize(
+    "bad, why",
+    [
+        (lambda u: u.__setitem__(3, math.nan), "NaN"),
+        (lambda u: u.__setitem__(9, math.inf), "NaN or inf"),
+        (lambda u: u.__setitem__(0, -10.0), "outside"),
+        (lambda u: u.__setitem__(0, 2000.0), "outside"),
+        (lambda u: u.__setitem__(8, 2.0), "outside"),
+        (lambda u: u.__setitem__(12, -1.0), "outside"),
+    ],
+)
 def test_core_rejects_bad_commands_and_holds_last_valid(veh, bad, why):
     core = _core(veh)
     good = trim_hover(veh).u
@@ -115,9 +122,8 @@ def test_core_rejects_wrong_length(veh):
 
 
 def test_core_stops_on_non_finite_state_and_reports_nothing(veh):
-    core = _core(veh, **{"init.on_ground": False, "init.r_n_m": [0.0, 0.0, -100.0],
-                         "init.v_b_mps": [0.0, 0.0, 0.0]})
-    core.model._x[6] = 1e300          # an absurd speed: the loads overflow to inf in one step
+    core = _core(veh, **{"init.on_ground": False, "init.r_n_m": [0.0, 0.0, -100.0], "init.v_b_mps": [0.0, 0.0, 0.0]})
+    core.model._x[6] = 1e300  # an absurd speed: the loads overflow to inf in one step
     assert core.step() is None
     assert core.stopped and "non-finite" in core.stopped
     assert core.outputs() is None and core.step() is None
@@ -133,11 +139,24 @@ def test_core_hover_trim_initial_condition_holds_hover(veh):
 
 
 def test_state_msg_roundtrip_and_ros_frames(veh):
-    from tiltwing_common.state_convert import (actuator_msg_to_u, outputs_to_odometry, outputs_to_state_msg,
-                                               state_msg_to_outputs, u_to_actuator_msg)
-    core = _core(veh, **{"init.on_ground": False, "init.r_n_m": [100.0, -20.0, -50.0],
-                         "init.euler_rad": [0.1, -0.05, 0.8], "init.v_b_mps": [12.0, 1.0, -0.5],
-                         "init.u": "hover_trim"})
+    from tiltwing_common.state_convert import (
+        actuator_msg_to_u,
+        outputs_to_odometry,
+        outputs_to_state_msg,
+        state_msg_to_outputs,
+        u_to_actuator_msg,
+    )
+
+    core = _core(
+        veh,
+        **{
+            "init.on_ground": False,
+            "init.r_n_m": [100.0, -20.0, -50.0],
+            "init.euler_rad": [0.1, -0.05, 0.8],
+            "init.v_b_mps": [12.0, 1.0, -0.5],
+            "init.u": "hover_trim",
+        },
+    )
     for _ in range(10):
         o = core.step()
     back = state_msg_to_outputs(outputs_to_state_msg(o, o.t_s))
@@ -152,8 +171,10 @@ def test_state_msg_roundtrip_and_ros_frames(veh):
     e_x_ned = Rotation.from_euler("ZYX", o.euler_rad[::-1]).apply([1.0, 0.0, 0.0])
     e_x_enu = np.array([e_x_ned[1], e_x_ned[0], -e_x_ned[2]])
     assert np.allclose(r_map_base.apply([1.0, 0.0, 0.0]), e_x_enu, atol=1e-9)
-    assert np.allclose([odom.pose.pose.position.x, odom.pose.pose.position.y, odom.pose.pose.position.z],
-                       [o.r_n_m[1], o.r_n_m[0], -o.r_n_m[2]])
+    assert np.allclose(
+        [odom.pose.pose.position.x, odom.pose.pose.position.y, odom.pose.pose.position.z],
+        [o.r_n_m[1], o.r_n_m[0], -o.r_n_m[2]],
+    )
 
 
 def test_effectiveness_signs_in_hover_match_the_configuration(veh):

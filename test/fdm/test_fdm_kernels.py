@@ -13,22 +13,23 @@ Also: the kernels' ISA and R_NB agree with the reference statements (test/suppor
 reference_models.py), the kernels' actuator indices are the layout's, and warm_up covers every
 argument type the Python wrappers pass (no compile later, mid-flight).
 """
+
 import math
 
 import numpy as np
 import pytest
-
-from tiltwing_fdm import kernels as K
-from tiltwing_common import actuator_layout as layout
-from tiltwing_common.frames import c_from_b, rotation_nb, wrap_pi
-from tiltwing_model import kernels as MK
 from reference_models import calibrated_airspeed, density
 from tiltwing_model.effectiveness import pseudo_control_effectiveness
-from tiltwing_model.limits import actuator_limits
-from tiltwing_fdm.model import TiltwingModel, forces_moments, ground_rest_height
 from tiltwing_model.forces import force_model
+from tiltwing_model.limits import actuator_limits
+
+from tiltwing_common import actuator_layout as layout
+from tiltwing_common.frames import c_from_b, rotation_nb, wrap_pi
+from tiltwing_fdm import kernels as K
+from tiltwing_fdm.model import TiltwingModel, forces_moments, ground_rest_height
 from tiltwing_fdm.trim import trim_cruise, trim_hover
 from tiltwing_fdm.vehicle import load_vehicle
+from tiltwing_model import kernels as MK
 
 compiled = pytest.mark.skipif(not K._KERNELS, reason="NUMBA_DISABLE_JIT=1: nothing compiled to compare")
 
@@ -59,7 +60,7 @@ def _states(veh, n, seed):
         x[6:9] += rng.normal(0.0, 4.0, 3)
         x[9:12] = rng.normal(0.0, 0.5, 3)
         if k % 3 == 0:
-            x[2] = -h_rest + rng.uniform(-0.3, 0.1)         # gear in and out of contact
+            x[2] = -h_rest + rng.uniform(-0.3, 0.1)  # gear in and out of contact
             x[3:5] *= 0.2
         u = np.clip(tr.u + rng.normal(0.0, 0.2, 15) * (hi - lo), lo, hi)
         if rng.random() < 0.15:
@@ -76,10 +77,18 @@ def test_loads_gear_and_effectiveness_equal_plain_python(veh):
     for x, u in cases:
         R = rotation_nb(*x[3:6])
         rho = density(-x[2])
-        jit.append((fm.loads(x, u), forces_moments(x, u, veh), pseudo_control_effectiveness(x, u, veh),
-                    fm.gear.loads(x[2], R, *x[6:12]),
-                    [fm.station_jacobian(i, *x[6:12], rho, u[i], u[8 + i // 4], u[10 + fm.stations[i][5]])
-                     for i in range(8)]))
+        jit.append(
+            (
+                fm.loads(x, u),
+                forces_moments(x, u, veh),
+                pseudo_control_effectiveness(x, u, veh),
+                fm.gear.loads(x[2], R, *x[6:12]),
+                [
+                    fm.station_jacobian(i, *x[6:12], rho, u[i], u[8 + i // 4], u[10 + fm.stations[i][5]])
+                    for i in range(8)
+                ],
+            )
+        )
     with K.pure_python():
         for (x, u), (ld, fmm, eff, gear, jac) in zip(cases, jit):
             R = rotation_nb(*x[3:6])
@@ -96,10 +105,9 @@ def test_loads_gear_and_effectiveness_equal_plain_python(veh):
             _close(gear[:6], g_p[:6])
             assert gear[6] == g_p[6]
             for i in range(8):
-                _close(jac[i], fm.station_jacobian(i, *x[6:12], rho, u[i], u[8 + i // 4],
-                                                   u[10 + fm.stations[i][5]]))
+                _close(jac[i], fm.station_jacobian(i, *x[6:12], rho, u[i], u[8 + i // 4], u[10 + fm.stations[i][5]]))
     contact = [c[3][6] for c in jit]
-    assert any(contact) and not all(contact)        # both sides of the gear's contact were tested
+    assert any(contact) and not all(contact)  # both sides of the gear's contact were tested
 
 
 @compiled
@@ -119,20 +127,21 @@ def test_model_steps_and_outputs_equal_plain_python(veh, aligned):
         for _ in range(60):
             cmd = np.clip(u + rng.normal(0.0, 0.1, 15) * (hi - lo), lo, hi)
             xa = ma.x
-            mb.reset(r_n_m=xa[:3], euler_rad=xa[3:6], v_b_mps=xa[6:9], omega_b_radps=xa[9:12],
-                     u=ma.u_actual, t_s=ma.t_s)
+            mb.reset(
+                r_n_m=xa[:3], euler_rad=xa[3:6], v_b_mps=xa[6:9], omega_b_radps=xa[9:12], u=ma.u_actual, t_s=ma.t_s
+            )
             ma.step(cmd)
             oa = ma.outputs()
             with K.pure_python():
-                assert not hasattr(K.model_step, "py_func")      # the interpreter runs it
-                assert not hasattr(MK.loads, "py_func")          # and the model's kernels too
+                assert not hasattr(K.model_step, "py_func")  # the interpreter runs it
+                assert not hasattr(MK.loads, "py_func")  # and the model's kernels too
                 mb.step(cmd)
                 ob = mb.outputs()
             phases.add((oa.on_ground, oa.phase))
             _close(ma.x, mb.x)
             _close(ma.u_actual, mb.u_actual)
             for name, val in vars(ob).items():
-                if name == "seq":                                # step counters: mb restarts each step
+                if name == "seq":  # step counters: mb restarts each step
                     continue
                 if isinstance(val, (bool, int)):
                     assert getattr(oa, name) == val, name
@@ -205,8 +214,13 @@ def test_kernel_actuator_indices_are_the_layout():
     """The model's kernels name the actuator vector's entries themselves (a compiled kernel's
     constants come from its own file); they are the entries of tiltwing_common.actuator_layout."""
     assert (MK.U_THRUST, MK.U_TILT_FRONT, MK.U_TILT_REAR, MK.U_ELEVON, MK.U_AIRBRAKE, MK.N_U) == (
-        layout.THRUST.start, layout.TILT.start, layout.TILT.start + 1, layout.ELEVON.start, layout.AIRBRAKE,
-        layout.N_U)
+        layout.THRUST.start,
+        layout.TILT.start,
+        layout.TILT.start + 1,
+        layout.ELEVON.start,
+        layout.AIRBRAKE,
+        layout.N_U,
+    )
     assert layout.THRUST.stop == MK.U_TILT_FRONT and layout.ELEVON.stop == MK.U_AIRBRAKE
 
 
@@ -233,11 +247,18 @@ def test_processes_compiling_into_one_cache_at_once_agree_and_fill_it(tmp_path):
     import sys
 
     env = dict(os.environ, NUMBA_CACHE_DIR=str(tmp_path))
-    procs = [subprocess.Popen([sys.executable, "-c", _CACHE_SNIPPET], env=env, stdout=subprocess.PIPE,
-                              text=True) for _ in range(2)]
+    procs = [
+        subprocess.Popen([sys.executable, "-c", _CACHE_SNIPPET], env=env, stdout=subprocess.PIPE, text=True)
+        for _ in range(2)
+    ]
     first = [p.communicate(timeout=120)[0].strip().split("|") for p in procs]
     assert all(p.returncode == 0 for p in procs)
-    assert first[0][0] == first[1][0] and all(int(f[1]) > 0 for f in first)   # both compiled
-    third = subprocess.run([sys.executable, "-c", _CACHE_SNIPPET], env=env, stdout=subprocess.PIPE,
-                           text=True, timeout=120, check=True).stdout.strip().split("|")
+    assert first[0][0] == first[1][0] and all(int(f[1]) > 0 for f in first)  # both compiled
+    third = (
+        subprocess.run(
+            [sys.executable, "-c", _CACHE_SNIPPET], env=env, stdout=subprocess.PIPE, text=True, timeout=120, check=True
+        )
+        .stdout.strip()
+        .split("|")
+    )
     assert third[0] == first[0][0] and third[1] == "0" and int(third[2]) == 4

@@ -1,6 +1,7 @@
 """n^B of eq:loadfactor (d/dt in the inertial sense: the specific force an accelerometer feels)
 against hand-derived values, and the fdm's n_b, the envelope check and the message conversion
 against that one definition (tiltwing_common.load_factor)."""
+
 import math
 
 import numpy as np
@@ -9,10 +10,10 @@ import pytest
 from tiltwing_common.frames import G_MPS2
 from tiltwing_common.load_factor import gravity_b, load_factor_b, v_b_dot_from_load_factor
 from tiltwing_common.state_convert import state_cdr_to_outputs, state_msg_to_outputs
+from tiltwing_eval.envelope import specific_force_g
 from tiltwing_fdm.model import TiltwingModel, force_model
 from tiltwing_fdm.trim import trim_cruise, trim_hover
 from tiltwing_fdm.vehicle import load_vehicle
-from tiltwing_eval.envelope import specific_force_g
 
 # closed forms evaluated in float64: agreement to round-off (a few 1e-16 relative, bound 1e-12)
 EXACT = 1e-12
@@ -53,7 +54,7 @@ def test_stacks_and_inverse():
     rng = np.random.default_rng(3)
     vd, w, v, e = (rng.normal(size=(5, 3)) for _ in range(4))
     n = load_factor_b(vd, w, v, e)
-    for k in range(5):                                   # a stack is its rows
+    for k in range(5):  # a stack is its rows
         np.testing.assert_allclose(n[k], load_factor_b(vd[k], w[k], v[k], e[k]), atol=EXACT)
     np.testing.assert_allclose(v_b_dot_from_load_factor(n, w, v, e), vd, atol=EXACT)
 
@@ -66,8 +67,13 @@ def _states():
     out = []
     for tr, v_b in ((hover, (2.0, -1.0, 0.5)), (cruise, (50.0, 3.0, 2.0))):
         m = TiltwingModel(v, 0.01)
-        m.reset(r_n_m=(0.0, 0.0, -150.0), euler_rad=(0.35, 0.05, 0.7), v_b_mps=v_b,
-                omega_b_radps=(0.05, -0.03, 0.12), u=tr.u)
+        m.reset(
+            r_n_m=(0.0, 0.0, -150.0),
+            euler_rad=(0.35, 0.05, 0.7),
+            v_b_mps=v_b,
+            omega_b_radps=(0.05, -0.03, 0.12),
+            u=tr.u,
+        )
         out.append(m)
     return v, out
 
@@ -83,13 +89,18 @@ def test_fdm_n_b_is_the_aerodynamic_and_thrust_force_over_weight():
         x12 = np.concatenate((o.r_n_m, o.euler_rad, o.v_b_mps, o.omega_b_radps))
         f_b, _, _ = force_model(veh).loads(x12, o.actuators)
         np.testing.assert_allclose(o.n_b, np.asarray(f_b) / (veh.mass_kg * G_MPS2), atol=1e-9)
-        np.testing.assert_allclose(o.n_b, load_factor_b(o.v_b_dot_mps2, o.omega_b_radps, o.v_b_mps, o.euler_rad),
-                                   atol=1e-9)
-        assert np.linalg.norm(np.cross(o.omega_b_radps, o.v_b_mps)) > 0.1    # the term is 1e8 x the tolerance
-        traj = {"y.v_b_dot_mps2": o.v_b_dot_mps2[None], "y.omega_b_radps": o.omega_b_radps[None],
-                "y.v_b_mps": o.v_b_mps[None], "y.euler_rad": o.euler_rad[None]}
+        np.testing.assert_allclose(
+            o.n_b, load_factor_b(o.v_b_dot_mps2, o.omega_b_radps, o.v_b_mps, o.euler_rad), atol=1e-9
+        )
+        assert np.linalg.norm(np.cross(o.omega_b_radps, o.v_b_mps)) > 0.1  # the term is 1e8 x the tolerance
+        traj = {
+            "y.v_b_dot_mps2": o.v_b_dot_mps2[None],
+            "y.omega_b_radps": o.omega_b_radps[None],
+            "y.v_b_mps": o.v_b_mps[None],
+            "y.euler_rad": o.euler_rad[None],
+        }
         np.testing.assert_allclose(specific_force_g(traj)[0], o.n_b, atol=1e-9)
-    assert veh.g_mps2 == G_MPS2                          # one g: the model's gravity is the unit of n^B
+    assert veh.g_mps2 == G_MPS2  # one g: the model's gravity is the unit of n^B
 
 
 def test_message_conversion_recovers_dv_dt_with_the_rotation_term():

@@ -1,6 +1,7 @@
 """Two processes over DDS: the fdm node in lockstep, a test node answering every state with the
 hover-trim command. The aircraft must hold hover; a NaN command and a truncated serialized command
 in between are rejected."""
+
 import math
 import struct
 
@@ -15,16 +16,26 @@ N_STEPS = 300
 def test_fdm_node_holds_hover_in_lockstep_with_constant_trim_commands(ros_proc, ros_node, params_dir):
     from rclpy.serialization import serialize_message
     from rosgraph_msgs.msg import Clock
-    from tiltwing_msgs.msg import ActuatorCommand, AircraftState
 
     from tiltwing_common.state_convert import state_msg_to_outputs, u_to_actuator_msg
     from tiltwing_fdm.trim import trim_hover
     from tiltwing_fdm.vehicle import load_vehicle
+    from tiltwing_msgs.msg import ActuatorCommand, AircraftState
 
     u_trim = trim_hover(load_vehicle(params_dir / "aircraft.yaml")).u
-    fdm = ros_proc("tiltwing_fdm", "fdm", "-p", "mode:=lockstep", "-p", "init.on_ground:=false",
-                   "-p", "init.r_n_m:=[0.0, 0.0, -50.0]", "-p", "init.u:=hover_trim",
-                   params=[params_dir / "aircraft.yaml"])
+    fdm = ros_proc(
+        "tiltwing_fdm",
+        "fdm",
+        "-p",
+        "mode:=lockstep",
+        "-p",
+        "init.on_ground:=false",
+        "-p",
+        "init.r_n_m:=[0.0, 0.0, -50.0]",
+        "-p",
+        "init.u:=hover_trim",
+        params=[params_dir / "aircraft.yaml"],
+    )
     node = ros_node.node
     pub = node.create_publisher(ActuatorCommand, "/fcs/actuator_command", 10)
     states, clocks = {}, []
@@ -42,7 +53,7 @@ def test_fdm_node_holds_hover_in_lockstep_with_constant_trim_commands(ros_proc, 
         if k == 150 and "cut_sent" not in states:
             states["cut_sent"] = True
             whole = serialize_message(u_to_actuator_msg(u_trim * 0.5, msg.header.stamp, k))
-            pub.publish(whole[:60])          # raw bytes cut mid-array: not a command at all
+            pub.publish(whole[:60])  # raw bytes cut mid-array: not a command at all
         pub.publish(u_to_actuator_msg(u_trim, msg.header.stamp, k))
 
     node.create_subscription(AircraftState, "/fdm/state", on_state, 10)
@@ -54,24 +65,31 @@ def test_fdm_node_holds_hover_in_lockstep_with_constant_trim_commands(ros_proc, 
         def on_raw(data, info):
             sec, nanosec = struct.unpack_from("<iI", data, 4)
             sent[kind].setdefault(sec * 10**9 + nanosec, info["source_timestamp"])
+
         return on_raw
+
     node.create_subscription(Clock, "/clock", sent_at("clock"), 1000, raw=True)
     node.create_subscription(AircraftState, "/fdm/state", sent_at("state"), 1000, raw=True)
-    ok = ros_node.spin_until(lambda: max((k for k in states if isinstance(k, int)), default=-1) >= N_STEPS
-                             and max(clocks, default=0.0) >= N_STEPS * 0.01 - 1e-9, timeout_s=90.0)
+    ok = ros_node.spin_until(
+        lambda: (
+            max((k for k in states if isinstance(k, int)), default=-1) >= N_STEPS
+            and max(clocks, default=0.0) >= N_STEPS * 0.01 - 1e-9
+        ),
+        timeout_s=90.0,
+    )
     log = fdm.output()
     assert ok, f"lockstep stalled at {len(states)} states\n{log[-3000:]}"
     seqs = sorted(k for k in states if isinstance(k, int))
-    assert seqs[:N_STEPS + 1] == list(range(N_STEPS + 1))       # every step, in order, none skipped
+    assert seqs[: N_STEPS + 1] == list(range(N_STEPS + 1))  # every step, in order, none skipped
     last = states[N_STEPS]
     assert last.t_s == pytest.approx(N_STEPS * 0.01, abs=1e-9)
     assert max(clocks) >= last.t_s - 1e-9
     assert last.altitude_m == pytest.approx(50.0, abs=0.05)
     assert np.all(np.abs(last.euler_rad[:2]) < 1e-3) and np.linalg.norm(last.v_n_mps) < 0.05
     assert not last.on_ground
-    assert np.allclose(last.actuators, u_trim, atol=1e-6)       # the NaN command was not applied
+    assert np.allclose(last.actuators, u_trim, atol=1e-6)  # the NaN command was not applied
     assert fdm.wait_output("rejected actuator command", timeout_s=5.0), log[-3000:]
-    assert fdm.wait_output("truncated", timeout_s=5.0), log[-3000:]     # the cut bytes, named
+    assert fdm.wait_output("truncated", timeout_s=5.0), log[-3000:]  # the cut bytes, named
     # the time first, then the state of that time (tiltwing_common.lockstep, rule 1)
     both = sorted(set(sent["clock"]) & set(sent["state"]))
     assert len(both) >= N_STEPS
@@ -81,15 +99,22 @@ def test_fdm_node_holds_hover_in_lockstep_with_constant_trim_commands(ros_proc, 
 
 def test_fdm_node_lockstep_timeout_steps_with_last_command(ros_proc, ros_node, params_dir):
     """One command for state 0, then silence: the node warns and keeps stepping with it."""
-    from tiltwing_msgs.msg import ActuatorCommand, AircraftState
+    from tiltwing_model.limits import idle_actuators
 
     from tiltwing_common.state_convert import u_to_actuator_msg
-    from tiltwing_model.limits import idle_actuators
     from tiltwing_fdm.vehicle import load_vehicle
+    from tiltwing_msgs.msg import ActuatorCommand, AircraftState
 
     idle = idle_actuators(load_vehicle(params_dir / "aircraft.yaml"))
-    fdm = ros_proc("tiltwing_fdm", "fdm", "-p", "mode:=lockstep", "-p", "lockstep_timeout_s:=0.1",
-                   params=[params_dir / "aircraft.yaml"])
+    fdm = ros_proc(
+        "tiltwing_fdm",
+        "fdm",
+        "-p",
+        "mode:=lockstep",
+        "-p",
+        "lockstep_timeout_s:=0.1",
+        params=[params_dir / "aircraft.yaml"],
+    )
     node = ros_node.node
     pub = node.create_publisher(ActuatorCommand, "/fcs/actuator_command", 10)
     seqs = []
@@ -105,8 +130,9 @@ def test_fdm_node_lockstep_timeout_steps_with_last_command(ros_proc, ros_node, p
 
 
 def test_fdm_node_realtime_publishes_without_commands(ros_proc, ros_node, params_dir):
-    from rosgraph_msgs.msg import Clock
     from nav_msgs.msg import Odometry
+    from rosgraph_msgs.msg import Clock
+
     from tiltwing_msgs.msg import AircraftState
 
     fdm = ros_proc("tiltwing_fdm", "fdm", "-p", "mode:=realtime", params=[params_dir / "aircraft.yaml"])
@@ -115,11 +141,10 @@ def test_fdm_node_realtime_publishes_without_commands(ros_proc, ros_node, params
     node.create_subscription(AircraftState, "/fdm/state", lambda m: got["state"].append(m), 10)
     node.create_subscription(Clock, "/clock", lambda m: got["clock"].append(m), 10)
     node.create_subscription(Odometry, "/fdm/odom", lambda m: got["odom"].append(m), 10)
-    assert ros_node.spin_until(lambda: all(len(v) >= 20 for v in got.values()), timeout_s=60.0), \
-        fdm.output()[-3000:]
+    assert ros_node.spin_until(lambda: all(len(v) >= 20 for v in got.values()), timeout_s=60.0), fdm.output()[-3000:]
     s = got["state"]
     assert all(b.seq > a.seq for a, b in zip(s, s[1:]))
-    assert s[-1].on_ground and s[-1].altitude_m > 0.5               # resting on the gear
+    assert s[-1].on_ground and s[-1].altitude_m > 0.5  # resting on the gear
     assert got["odom"][-1].header.frame_id == "odom" and got["odom"][-1].child_frame_id == "base_link"
 
 

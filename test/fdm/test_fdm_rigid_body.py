@@ -1,11 +1,12 @@
 """Rigid-body part of eq:sys6dof: invariants, closed forms, the model's v^C (eq:vc) and a JSBSim
 cross-check."""
+
 import math
 
 import numpy as np
 import pytest
-
 from reference_models import rk4_step
+
 from tiltwing_common.frames import c_from_b, rotation_nb_matrix
 from tiltwing_fdm.model import TiltwingModel
 from tiltwing_fdm.rigid_body import RigidBody
@@ -25,7 +26,7 @@ def _tumble(dt, t_end, omega0=(0.3, 0.2, 1.0), euler0=(0.17, 0.09, 0.5), J=J_TES
 
 def _invariants(x, J=J_TEST):
     w = np.array(x[9:12])
-    h_n = rotation_nb_matrix(x[3:6]) @ (J @ w)   # angular momentum in the inertial frame N
+    h_n = rotation_nb_matrix(x[3:6]) @ (J @ w)  # angular momentum in the inertial frame N
     return h_n, 0.5 * w @ J @ w
 
 
@@ -72,12 +73,20 @@ def test_model_outputs_v_c_and_load_factor():
     # hover: n = (0, 0, -1) (the thrust holding the aircraft up points up, z down); trim residual 1e-6
     assert np.allclose(o.n_b, [0.0, 0.0, -1.0], atol=1e-6)
     assert not o.on_ground and o.h_hat_m == pytest.approx(99.0, abs=1e-9)
-    m.reset(r_n_m=(0, 0, -100.0), euler_rad=(0.2, 0.1, 0.7), v_b_mps=(3.0, 1.0, -0.5),
-            omega_b_radps=(0.1, -0.05, 0.2), u=tr.u)
+    m.reset(
+        r_n_m=(0, 0, -100.0),
+        euler_rad=(0.2, 0.1, 0.7),
+        v_b_mps=(3.0, 1.0, -0.5),
+        omega_b_radps=(0.1, -0.05, 0.2),
+        u=tr.u,
+    )
     o = m.outputs()
     assert np.allclose(o.v_c_mps, c_from_b(0.2, 0.1, (3.0, 1.0, -0.5)), atol=1e-12)
-    assert np.allclose(o.v_b_dot_mps2, o.n_b * v.g_mps2 + rotation_nb_matrix(o.euler_rad).T @ [0, 0, v.g_mps2]
-                       - np.cross(o.omega_b_radps, o.v_b_mps), atol=1e-9)
+    assert np.allclose(
+        o.v_b_dot_mps2,
+        o.n_b * v.g_mps2 + rotation_nb_matrix(o.euler_rad).T @ [0, 0, v.g_mps2] - np.cross(o.omega_b_radps, o.v_b_mps),
+        atol=1e-9,
+    )
 
 
 JSB_XML = """<?xml version="1.0"?>
@@ -106,8 +115,7 @@ def test_torque_free_tumble_agrees_with_jsbsim(tmp_path):
     jsbsim = pytest.importorskip("jsbsim")
     d = tmp_path / "aircraft" / "ball"
     d.mkdir(parents=True)
-    (d / "ball.xml").write_text(JSB_XML.format(jxx=J_TEST[0, 0], jyy=J_TEST[1, 1], jzz=J_TEST[2, 2],
-                                               ixz=J_TEST[0, 2]))
+    (d / "ball.xml").write_text(JSB_XML.format(jxx=J_TEST[0, 0], jyy=J_TEST[1, 1], jzz=J_TEST[2, 2], ixz=J_TEST[0, 2]))
     f = jsbsim.FGFDMExec(str(tmp_path), None)
     f.set_debug_level(0)
     f.load_model("ball")

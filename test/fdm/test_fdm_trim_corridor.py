@@ -1,19 +1,20 @@
 """The transition corridor (tiltwing_fdm.trim.trim_corridor): level trims from hover to V_max by
 continuation in speed, continuous in tilt and in cruise (tilt <= 12 deg) from V_t/c = 37 m/s on."""
+
 import math
 
 import numpy as np
 import pytest
-
-from tiltwing_common.phases import PhaseBoundaries
-from tiltwing_common.frames import rotation_nb_matrix
 from tiltwing_model.limits import within_limits
+
+from tiltwing_common.frames import rotation_nb_matrix
+from tiltwing_common.phases import PhaseBoundaries
 from tiltwing_fdm.model import forces_moments
 from tiltwing_fdm.trim import TILT_SLOPE_MAX_RADPMPS, _solve, trim_corridor
 from tiltwing_fdm.vehicle import load_vehicle
 
 D2R = math.pi / 180.0
-DV = 0.5          # m/s, the continuation step
+DV = 0.5  # m/s, the continuation step
 
 
 @pytest.fixture(scope="module")

@@ -1,11 +1,12 @@
 """Trim (hover, cruise) and landing gear of the tandem tilt-wing."""
+
 import math
 
 import numpy as np
 import pytest
+from tiltwing_model.limits import actuator_limits, idle_actuators, within_limits
 
 from tiltwing_common.frames import rotation_nb_matrix
-from tiltwing_model.limits import actuator_limits, idle_actuators, within_limits
 from tiltwing_fdm.model import TiltwingModel, forces_moments, ground_rest_height
 from tiltwing_fdm.trim import trim_cruise, trim_hover
 from tiltwing_fdm.vehicle import load_vehicle
@@ -56,8 +57,8 @@ def test_cruise_trim_needs_more_tilt_and_thrust_share_at_lower_speed(veh):
     lo = trim_cruise(veh, 40.0)
     tr20 = trim_cruise(veh, 20.0)
     assert lo.u[8] > hi.u[8]
-    assert tr20.ok and tr20.u[8] > math.radians(30.0)   # deep in the transition: wing tilted up
-    assert tr20.u[:8].sum() > 3 * lo.u[:8].sum()         # thrust carries much of the weight
+    assert tr20.ok and tr20.u[8] > math.radians(30.0)  # deep in the transition: wing tilted up
+    assert tr20.u[:8].sum() > 3 * lo.u[:8].sum()  # thrust carries much of the weight
 
 
 def test_at_rest_on_ground_60_s_within_1_cm_no_oscillation_growth(veh):
@@ -81,7 +82,7 @@ def test_drop_settles_lift_off_and_land(veh):
     m = TiltwingModel(veh, 0.01)
     h_rest = ground_rest_height(veh)
     idle = idle_actuators(veh)
-    m.reset(r_n_m=(0.0, 0.0, -(h_rest + 0.1)))             # dropped from 10 cm
+    m.reset(r_n_m=(0.0, 0.0, -(h_rest + 0.1)))  # dropped from 10 cm
     for _ in range(300):
         m.step(idle)
     assert m.outputs().on_ground and m.outputs().altitude_m == pytest.approx(h_rest, abs=0.005)
@@ -113,7 +114,7 @@ def test_drop_settles_lift_off_and_land(veh):
 def test_actuator_limits_layout(veh):
     lo, hi, rate = actuator_limits(veh)
     assert lo.shape == hi.shape == rate.shape == (15,)
-    assert np.all(hi[:8] * 8 == pytest.approx(10000.0))       # 10 kN total
+    assert np.all(hi[:8] * 8 == pytest.approx(10000.0))  # 10 kN total
     assert hi[8] == pytest.approx(math.pi / 2) and lo[8] == 0.0
     assert rate[8] == pytest.approx(math.radians(30.0), rel=1e-6)
 
@@ -123,7 +124,7 @@ def test_actuator_dynamics_rate_limit_and_bandwidth(veh):
     tr = trim_hover(veh)
     m.reset(r_n_m=(0, 0, -100.0), u=tr.u)
     cmd = tr.u.copy()
-    cmd[8:10] = 0.0                   # command cruise tilt: 90 deg at 30 deg/s takes 3 s
+    cmd[8:10] = 0.0  # command cruise tilt: 90 deg at 30 deg/s takes 3 s
     for _ in range(100):
         m.step(cmd)
     lo, hi, rate = actuator_limits(veh)
@@ -165,7 +166,7 @@ def test_trim_table_prints_corridor_from_hover_to_70(capsys):
     tilts = [float(r[1]) for r in rows]
     assert tilts[0] == pytest.approx(90.0) and tilts[2] <= 12.0 and tilts[0] > tilts[1] > tilts[2]
     assert all(r[7] == "yes" for r in rows)
-    lo, hi = float(rows[2][8]), float(rows[2][10])          # corridor at 70 m/s: "lo .. hi"
+    lo, hi = float(rows[2][8]), float(rows[2][10])  # corridor at 70 m/s: "lo .. hi"
     assert lo <= tilts[2] <= hi
 
 

@@ -1,5 +1,6 @@
 """ActiveStick (cue laws + virtual stick), its parameter file, and the active_stick executable's
 clear failure without a force-feedback device."""
+
 import math
 
 import pytest
@@ -51,8 +52,9 @@ def test_parameter_file_matches_schema(params_dir, tmp_path):
 
 @pytest.mark.ros
 def test_evdev_backend_without_device_exits_with_clear_message(ros_proc):
-    proc = ros_proc("force_feedback", "active_stick", "-p", "backend:=evdev",
-                    "-p", "evdev.device_path:=/nonexistent/event42")
+    proc = ros_proc(
+        "force_feedback", "active_stick", "-p", "backend:=evdev", "-p", "evdev.device_path:=/nonexistent/event42"
+    )
     assert proc.wait_exit(30) == 1
     assert "no force-feedback joystick" in proc.output() and "/nonexistent/event42" in proc.output()
 
@@ -63,10 +65,12 @@ def test_state_trigger_steps_once_per_state_with_its_stamp(ros_proc, ros_node, p
     (a keep-last queue may drop states when the machine stalls), and the released stick follows
     the cue: delta_0,x = (10.5 - 8.5)/5 = 0.4 (V_h/t less the capture margin: 8.5 m/s) with a commanded acceleration."""
     from builtin_interfaces.msg import Time
+
     from tiltwing_msgs.msg import AircraftState, FcsCommand, Inceptor
 
-    proc = ros_proc("force_feedback", "active_stick", "-p", "trigger:=state",
-                    params=[params_dir / "force_feedback.yaml"])
+    proc = ros_proc(
+        "force_feedback", "active_stick", "-p", "trigger:=state", params=[params_dir / "force_feedback.yaml"]
+    )
     node = ros_node.node
     state_pub = node.create_publisher(AircraftState, "/fdm/state", 100)
     cmd_pub = node.create_publisher(FcsCommand, "/fcs/command", 10)
@@ -91,5 +95,5 @@ def test_state_trigger_steps_once_per_state_with_its_stamp(ros_proc, ros_node, p
     ros_node.spin_for(0.3)
     sent = {100 * 10**9 + k * 10_000_000 for k in range(1, n)}
     stamps = [stamp(m) for m in got]
-    assert set(stamps) <= sent and stamps == sorted(set(stamps))   # each from one state, none twice
+    assert set(stamps) <= sent and stamps == sorted(set(stamps))  # each from one state, none twice
     assert got[-1].dx == pytest.approx(0.4, abs=1e-4) and got[-1].hand_on is False

@@ -4,6 +4,7 @@ Parameters used for the hand calculations: V_h/t = 10, V_t/c = 37, Delta V_ffb =
 phi_lim = 15 deg, phi_max = 45 deg (the CUE_SCHEMA defaults, restated here on purpose), and the
 capture margin Delta V_cap = 0 (the paper's printed law) unless a test says otherwise.
 """
+
 import math
 
 import pytest
@@ -11,9 +12,15 @@ import pytest
 from force_feedback.cue_laws import CUE_SCHEMA, CueParams, cue, cue_params
 from tiltwing_common.params import ParamError
 
-P = {"cue.v_ht_mps": 10.0, "cue.v_tc_mps": 37.0, "cue.dv_ffb_mps": 5.0,
-     "cue.phi_lim_deg": 15.0, "cue.phi_max_deg": 45.0, "cue.accel_sign_deadband_mps2": 0.05,
-     "cue.capture_margin_mps": 0.0}
+P = {
+    "cue.v_ht_mps": 10.0,
+    "cue.v_tc_mps": 37.0,
+    "cue.dv_ffb_mps": 5.0,
+    "cue.phi_lim_deg": 15.0,
+    "cue.phi_max_deg": 45.0,
+    "cue.accel_sign_deadband_mps2": 0.05,
+    "cue.capture_margin_mps": 0.0,
+}
 D = math.radians
 EPS = 1e-7
 
@@ -28,58 +35,67 @@ def lon(v, a):
     return d0[0], r[0]
 
 
-@pytest.mark.parametrize("v, phi_deg, d0, r", [
-    (20.0, 30.0, 0.5, 1.0),          # (30 - 15) / (45 - 15)
-    (20.0, -30.0, -0.5, 1.0),        # mirror image of a left bank
-    (20.0, 10.0, 0.0, 10.0 / 15.0),  # inside phi_lim: centred, resistance grows with |phi|
-    (20.0, -10.0, 0.0, 10.0 / 15.0),
-    (20.0, 15.0, 0.0, 1.0),          # at phi_lim: second case not yet active, R reaches 1
-    (20.0, 16.5, 0.05, 1.0),         # just beyond phi_lim
-    (20.0, 14.0, 0.0, 14.0 / 15.0),  # just inside phi_lim
-    (20.0, 45.0, 1.0, 1.0),          # at phi_max: full deflection
-    (20.0, 60.0, 1.0, 1.0),          # beyond phi_max: clipped to the stick range
-    (10.0, 30.0, 0.0, 1.0),          # v = V_h/t is not above V_h/t: no zero-point shift in hover
-    (10.5, 30.0, 0.5, 1.0),          # just above V_h/t
-    (0.0, 0.0, 0.0, 0.0),
-])
+@pytest.mark.parametrize(
+    "v, phi_deg, d0, r",
+    [
+        (20.0, 30.0, 0.5, 1.0),  # (30 - 15) / (45 - 15)
+        (20.0, -30.0, -0.5, 1.0),  # mirror image of a left bank
+        (20.0, 10.0, 0.0, 10.0 / 15.0),  # inside phi_lim: centred, resistance grows with |phi|
+        (20.0, -10.0, 0.0, 10.0 / 15.0),
+        (20.0, 15.0, 0.0, 1.0),  # at phi_lim: second case not yet active, R reaches 1
+        (20.0, 16.5, 0.05, 1.0),  # just beyond phi_lim
+        (20.0, 14.0, 0.0, 14.0 / 15.0),  # just inside phi_lim
+        (20.0, 45.0, 1.0, 1.0),  # at phi_max: full deflection
+        (20.0, 60.0, 1.0, 1.0),  # beyond phi_max: clipped to the stick range
+        (10.0, 30.0, 0.0, 1.0),  # v = V_h/t is not above V_h/t: no zero-point shift in hover
+        (10.5, 30.0, 0.5, 1.0),  # just above V_h/t
+        (0.0, 0.0, 0.0, 0.0),
+    ],
+)
 def test_lateral_hand_worked(v, phi_deg, d0, r):
     got = lat(v, phi_deg)
     assert got == pytest.approx((d0, r), abs=1e-12)
 
 
-@pytest.mark.parametrize("v, a, d0, r", [
-    (4.0, 1.0, 0.0, 0.0),     # below V_h/t - dV: nothing
-    (5.0, 1.0, 0.0, 0.0),     # at V_h/t - dV: R ramp starts at 0
-    (7.0, 1.0, 0.0, 0.4),     # R = 1 + (7 - 10)/5
-    (9.9, 1.0, 0.0, 0.98),
-    (10.0, 1.0, 0.0, 1.0),    # at V_h/t: zero-point ramp starts at 0, R = 1
-    (12.0, 1.0, 0.4, 1.0),    # (12 - 10)/5
-    (12.0, -1.0, -0.4, 1.0),  # decelerating: pulled back
-    (14.9, 2.0, 0.98, 1.0),
-    (15.0, 1.0, 1.0, 1.0),    # V_h/t + dV
-    (20.0, 1.0, 1.0, 1.0),
-    (32.0, 1.0, 1.0, 1.0),    # V_t/c - dV
-    (34.0, 1.0, 0.6, 0.6),    # (37 - 34)/5 for both
-    (34.0, -3.0, -0.6, 0.6),
-    (37.0, 1.0, 0.0, 0.0),    # V_t/c
-    (45.0, 1.0, 0.0, 0.0),    # cruise: free stick
-    (20.0, 0.0, 0.0, 1.0),    # sign(0) = 0
-    (20.0, 0.04, 0.0, 1.0),   # inside the sign dead band
-    (20.0, -0.06, -1.0, 1.0), # just outside it
-])
+@pytest.mark.parametrize(
+    "v, a, d0, r",
+    [
+        (4.0, 1.0, 0.0, 0.0),  # below V_h/t - dV: nothing
+        (5.0, 1.0, 0.0, 0.0),  # at V_h/t - dV: R ramp starts at 0
+        (7.0, 1.0, 0.0, 0.4),  # R = 1 + (7 - 10)/5
+        (9.9, 1.0, 0.0, 0.98),
+        (10.0, 1.0, 0.0, 1.0),  # at V_h/t: zero-point ramp starts at 0, R = 1
+        (12.0, 1.0, 0.4, 1.0),  # (12 - 10)/5
+        (12.0, -1.0, -0.4, 1.0),  # decelerating: pulled back
+        (14.9, 2.0, 0.98, 1.0),
+        (15.0, 1.0, 1.0, 1.0),  # V_h/t + dV
+        (20.0, 1.0, 1.0, 1.0),
+        (32.0, 1.0, 1.0, 1.0),  # V_t/c - dV
+        (34.0, 1.0, 0.6, 0.6),  # (37 - 34)/5 for both
+        (34.0, -3.0, -0.6, 0.6),
+        (37.0, 1.0, 0.0, 0.0),  # V_t/c
+        (45.0, 1.0, 0.0, 0.0),  # cruise: free stick
+        (20.0, 0.0, 0.0, 1.0),  # sign(0) = 0
+        (20.0, 0.04, 0.0, 1.0),  # inside the sign dead band
+        (20.0, -0.06, -1.0, 1.0),  # just outside it
+    ],
+)
 def test_longitudinal_hand_worked(v, a, d0, r):
     assert lon(v, a) == pytest.approx((d0, r), abs=1e-12)
 
 
-@pytest.mark.parametrize("v, a, d0, r", [
-    (8.0, -1.0, 0.0, 0.6),     # below V_h/t - Delta V_cap = 8.5: no zero point; R = 1 + (8 - 10)/5 as the paper
-    (9.0, 1.0, 0.1, 0.8),      # (9 - 8.5)/5
-    (10.0, -1.0, -0.3, 1.0),   # at V_h/t the released stick still sits beyond the 0.1 dead zone
-    (13.5, 1.0, 1.0, 1.0),     # plateau from 8.5 + 5
-    (33.5, -1.0, -1.0, 0.7),   # plateau up to 38.5 - 5; R ramps on the paper's interval
-    (37.0, 1.0, 0.3, 0.0),     # (38.5 - 37)/5: pushed on into cruise
-    (38.5, -1.0, 0.0, 0.0),    # V_t/c + Delta V_cap
-])
+@pytest.mark.parametrize(
+    "v, a, d0, r",
+    [
+        (8.0, -1.0, 0.0, 0.6),  # below V_h/t - Delta V_cap = 8.5: no zero point; R = 1 + (8 - 10)/5 as the paper
+        (9.0, 1.0, 0.1, 0.8),  # (9 - 8.5)/5
+        (10.0, -1.0, -0.3, 1.0),  # at V_h/t the released stick still sits beyond the 0.1 dead zone
+        (13.5, 1.0, 1.0, 1.0),  # plateau from 8.5 + 5
+        (33.5, -1.0, -1.0, 0.7),  # plateau up to 38.5 - 5; R ramps on the paper's interval
+        (37.0, 1.0, 0.3, 0.0),  # (38.5 - 37)/5: pushed on into cruise
+        (38.5, -1.0, 0.0, 0.0),  # V_t/c + Delta V_cap
+    ],
+)
 def test_capture_margin_widens_the_zero_point_band(v, a, d0, r):
     d, res = cue(v, 0.0, a, {**P, "cue.capture_margin_mps": 1.5})
     assert (d[0], res[0]) == pytest.approx((d0, r), abs=1e-12)

@@ -2,6 +2,7 @@
 recorded to a rosbag2 bag folder (runs/<t>/bag: metadata.yaml, bag_0.mcap); stopped by SIGINT with a
 finished bag and no process left; and the same scripted
 input flown by the in-process runner gives the same trajectory within a stated tolerance."""
+
 import os
 import re
 import signal
@@ -22,10 +23,23 @@ pytestmark = pytest.mark.ros
 
 def _launch(tmp_path, *extra):
     log = open(tmp_path / "launch.out", "wb")
-    proc = subprocess.Popen([sys.executable, "-m", "tiltwing_tools.cli", "launch", "--mission", str(MISSION),
-                             "--out", str(tmp_path / "run"), *extra],
-                            stdout=log, stderr=subprocess.STDOUT, stdin=subprocess.DEVNULL,
-                            start_new_session=True)
+    proc = subprocess.Popen(
+        [
+            sys.executable,
+            "-m",
+            "tiltwing_tools.cli",
+            "launch",
+            "--mission",
+            str(MISSION),
+            "--out",
+            str(tmp_path / "run"),
+            *extra,
+        ],
+        stdout=log,
+        stderr=subprocess.STDOUT,
+        stdin=subprocess.DEVNULL,
+        start_new_session=True,
+    )
     return proc, tmp_path / "launch.out"
 
 
@@ -38,7 +52,7 @@ def _alive(pid: int) -> bool:
         os.kill(pid, 0)
     except ProcessLookupError:
         return False
-    with open(f"/proc/{pid}/stat") as fh:        # a zombie is gone for our purposes
+    with open(f"/proc/{pid}/stat") as fh:  # a zombie is gone for our purposes
         return fh.read().split()[2] != "Z"
 
 
@@ -62,18 +76,18 @@ def sigint_run(tmp_path_factory):
 def test_sigint_stops_every_node_and_leaves_a_finished_bag(sigint_run):
     status, pids, bag, text = sigint_run
     assert status == 0, text
-    assert len(pids) == 7, text                                    # recorder + 6 nodes
+    assert len(pids) == 7, text  # recorder + 6 nodes
     time.sleep(0.5)
     assert not [p for p in pids if _alive(p)], text
     assert "[launch] stopping (interrupted)" in text, text
     from rosbags.highlevel import AnyReader
 
     assert sorted(p.name for p in bag.parent.iterdir()) == ["bag_0.mcap", "metadata.yaml"]
-    with AnyReader([bag.parent]) as reader:       # the bag folder, through its metadata.yaml
+    with AnyReader([bag.parent]) as reader:  # the bag folder, through its metadata.yaml
         topics = {c.topic for c in reader.connections}
         assert {"/fdm/state", "/fcs/command", "/fcs/actuator_command", "/pilot/stick", "/clock"} <= topics
         state = [c for c in reader.connections if c.topic == "/fdm/state"]
-        assert sum(1 for _ in reader.messages(connections=state)) > 2000   # >= 20 s at 100 Hz
+        assert sum(1 for _ in reader.messages(connections=state)) > 2000  # >= 20 s at 100 Hz
 
 
 def test_bag_holds_the_flight_from_its_first_step(sigint_run):
@@ -85,7 +99,7 @@ def test_bag_holds_the_flight_from_its_first_step(sigint_run):
     assert seq[0] == 0 and s["state.t_s"][-1] >= 20.0, text
     steps = np.diff(np.unique(seq))
     assert np.all(steps == 1), "a state is missing from the bag"
-    assert s["state.h"].max() > 10.0                                # it climbed
+    assert s["state.h"].max() > 10.0  # it climbed
     # the loop's other topics from the first steps too: in lockstep the recorder subscribes
     # /fdm/state, for which the fdm holds its first step, only once it has matched a publisher on
     # each of them (recorder hold_topic); 5 steps allowed because a publisher learns of the
@@ -96,8 +110,15 @@ def test_bag_holds_the_flight_from_its_first_step(sigint_run):
 
 # the stamped topics of the release chain (tiltwing_common.lockstep, rules 1-3), and the pilot's,
 # which no node waits for
-STAMPED_LOOP_TOPICS = ("/fdm/state", "/fdm/odom", "/pilot/stick", "/force_feedback/cue",
-                       "/fcs/command", "/fcs/actuator_command", "/fcs/status")
+STAMPED_LOOP_TOPICS = (
+    "/fdm/state",
+    "/fdm/odom",
+    "/pilot/stick",
+    "/force_feedback/cue",
+    "/fcs/command",
+    "/fcs/actuator_command",
+    "/fcs/status",
+)
 OFF_CHAIN = ("/pilot/hand",)
 
 
@@ -124,7 +145,7 @@ def test_lockstep_bag_is_in_simulation_time(sigint_run):
         stamp = t.sec * 10**9 + t.nanosec
         if topic in OFF_CHAIN:
             ok = m.log_time_ns >= stamp
-        else:   # a repeat of state 0 answered after one step of 10 ms (launch --rate-hz 100)
+        else:  # a repeat of state 0 answered after one step of 10 ms (launch --rate-hz 100)
             ok = m.log_time_ns == stamp or (stamp == 0 and m.log_time_ns == 10_000_000)
         if not ok:
             wrong.setdefault(topic, []).append((m.log_time_ns, stamp))
@@ -133,8 +154,8 @@ def test_lockstep_bag_is_in_simulation_time(sigint_run):
     import yaml
 
     meta = yaml.safe_load((bag.parent / "metadata.yaml").read_text())["rosbag2_bagfile_information"]
-    assert meta["starting_time"]["nanoseconds_since_epoch"] == 0        # simulation time 0
-    assert 20e9 <= meta["duration"]["nanoseconds"] < 40e9               # >= 20 s flown, not wall
+    assert meta["starting_time"]["nanoseconds_since_epoch"] == 0  # simulation time 0
+    assert 20e9 <= meta["duration"]["nanoseconds"] < 40e9  # >= 20 s flown, not wall
 
 
 @pytest.fixture(scope="module")
@@ -150,14 +171,21 @@ def graph_run_20s(tmp_path_factory):
 def _stick_samples(bag):
     from mcap_ros2.reader import read_ros2_messages
 
-    rows = sorted((m.ros_msg.header.stamp.sec + 1e-9 * m.ros_msg.header.stamp.nanosec,
-                   m.ros_msg.dx, m.ros_msg.dy, m.ros_msg.dz, m.ros_msg.dh)
-                  for m in read_ros2_messages(str(bag), topics=["/pilot/stick"]))
+    rows = sorted(
+        (
+            m.ros_msg.header.stamp.sec + 1e-9 * m.ros_msg.header.stamp.nanosec,
+            m.ros_msg.dx,
+            m.ros_msg.dy,
+            m.ros_msg.dz,
+            m.ros_msg.dh,
+        )
+        for m in read_ros2_messages(str(bag), topics=["/pilot/stick"])
+    )
     a = np.array(rows)
     return a[:, 0], a[:, 1:]
 
 
-T_CMP = np.linspace(1.0, 19.5, 200)     # s: the compared instants (the flight starts on the ground)
+T_CMP = np.linspace(1.0, 19.5, 200)  # s: the compared instants (the flight starts on the ground)
 
 
 def _bands(nominal, variants, factor: float, floors: dict) -> dict:
@@ -177,13 +205,12 @@ def test_graph_and_runner_fly_the_same_stick_input_to_the_same_trajectory(graph_
     wait (the previous one is used, one 10 ms step late). Band: 4x the largest deviation, from the
     nominal runner, of runners (a) started 1e-9 m and m/s off, (b) with the solver cold-started
     every 7 steps, (c) with every stick sample one step late (more than any run of missed waits)."""
+    from tiltwing_eval.mission_series import series_from_bag, series_from_trajectory
     from tiltwing_fcs.allocation import Allocator
     from tiltwing_fcs.command_filter import CommandFilter
     from tiltwing_fcs.controller import Controller
-    from tiltwing_tools.sim_chain import run_closed_loop
     from tiltwing_fdm.model import TiltwingModel, ground_rest_height
-    from tiltwing_eval.mission_series import series_from_bag, series_from_trajectory
-    from tiltwing_tools.sim_chain import ChainParams
+    from tiltwing_tools.sim_chain import ChainParams, run_closed_loop
 
     g = series_from_bag(graph_run_20s)
     t_stick, sticks = _stick_samples(graph_run_20s)
@@ -197,8 +224,9 @@ def test_graph_and_runner_fly_the_same_stick_input_to_the_same_trajectory(graph_
             n[0] += 1
             if cold_every and n[0] % cold_every == 0:
                 ctl.alloc = Allocator(ctl.alloc.cfg, ctl.alloc.dt)
-            k = max(int(np.searchsorted(t_stick, t_s - late_steps * dt + 1e-6)) - 1, 0)   # stamped t_s
+            k = max(int(np.searchsorted(t_stick, t_s - late_steps * dt + 1e-6)) - 1, 0)  # stamped t_s
             return cf.step(sticks[k], y)
+
         model = TiltwingModel(P.vehicle, dt)
         model.reset(r_n_m=(eps, eps, -ground_rest_height(P.vehicle) + eps), v_b_mps=(eps, eps, eps))
         return series_from_trajectory(run_closed_loop(commander, 20.0, controller=ctl, model=model, dt_s=dt))
@@ -206,7 +234,7 @@ def test_graph_and_runner_fly_the_same_stick_input_to_the_same_trajectory(graph_
     r = runner()
     bands = _bands(r, [runner(eps=1e-9), runner(cold_every=7), runner(late_steps=1)], 4.0, FLOORS)
     _compare(g, r, bands)
-    assert r["state.h"].max() > 10.0 and r["state.v_c_x"].max() > 2.0   # the comparison saw motion
+    assert r["state.h"].max() > 10.0 and r["state.v_c_x"].max() > 2.0  # the comparison saw motion
 
 
 def _hand_lag_steps(bag, dt_s: float = 0.01) -> int:
@@ -224,11 +252,10 @@ def test_graph_and_runner_fly_the_same_script_alike(graph_run_20s):
     variants of the stick-input comparison above (start 1e-9 m and m/s off, the solver
     cold-started every 7 steps), which the end-to-end flight has on top of the lag."""
     from pilot_interface.mission_script import ScriptedPilot, load_mission
-    from tiltwing_fcs.allocation import Allocator
-    from tiltwing_tools.sim_chain import run_closed_loop
-    from tiltwing_fdm.model import ground_rest_height
     from tiltwing_eval.mission_series import series_from_bag, series_from_trajectory
-    from tiltwing_tools.sim_chain import ChainParams, build_chain
+    from tiltwing_fcs.allocation import Allocator
+    from tiltwing_fdm.model import ground_rest_height
+    from tiltwing_tools.sim_chain import ChainParams, build_chain, run_closed_loop
 
     P = ChainParams.from_dir()
 
@@ -241,6 +268,7 @@ def test_graph_and_runner_fly_the_same_script_alike(graph_run_20s):
             if cold_every and n[0] % cold_every == 0:
                 ctl.alloc = Allocator(ctl.alloc.cfg, ctl.alloc.dt)
             return commander(t_s, y)
+
         model.reset(r_n_m=(eps, eps, -ground_rest_height(P.vehicle) + eps), v_b_mps=(eps, eps, eps))
         return series_from_trajectory(run_closed_loop(cmd, 20.0, controller=ctl, model=model, dt_s=model.dt))
 
@@ -255,8 +283,12 @@ def test_graph_and_runner_fly_the_same_script_alike(graph_run_20s):
 def test_plot_and_summary_of_the_recorded_run(sigint_run, tmp_path):
     _, _, bag, _ = sigint_run
     png = tmp_path / "run.png"
-    res = subprocess.run([sys.executable, "-m", "tiltwing_tools.cli", "plot", str(bag.parent), "-o", str(png),
-                          "--summary"], capture_output=True, text=True, timeout=300)
+    res = subprocess.run(
+        [sys.executable, "-m", "tiltwing_tools.cli", "plot", str(bag.parent), "-o", str(png), "--summary"],
+        capture_output=True,
+        text=True,
+        timeout=300,
+    )
     assert res.returncode == 0, res.stderr
     assert png.stat().st_size > 20_000 and png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
     assert re.search(r"lift-off at\s+\d", res.stdout) and "max altitude" in res.stdout, res.stdout

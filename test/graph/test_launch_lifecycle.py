@@ -9,6 +9,7 @@ never share a DDS domain: real `tiltwing launch` processes in real time, real DD
   rosbag2 Reader (which needs metadata.yaml) and by mcap-ros2-support.
 * A second launch on the domain of a running graph refuses to start and names the graph's nodes.
 """
+
 import os
 import pty
 import re
@@ -43,7 +44,7 @@ def _launcher_children(launcher_pid: int) -> list[int]:
                 env = fh.read().split(b"\0")
             with open(f"/proc/{entry}/stat") as fh:
                 state = fh.read().rsplit(")", 1)[1].split()[0]
-        except OSError:               # gone meanwhile, or not ours to read
+        except OSError:  # gone meanwhile, or not ours to read
             continue
         if tag in env and state != "Z":
             found.append(int(entry))
@@ -107,42 +108,56 @@ def _check_bag(bag: Path, min_states: int) -> None:
     # from there on no state is missing up to the last one before the stop, and none repeated but
     # state 0, which the lockstep fdm republishes (every 0.5 s) until the first command comes
     unique = sorted(set(seqs))
-    assert len(seqs) == n_read and unique == list(range(unique[0], unique[0] + len(unique))), \
-        "states missing"
+    assert len(seqs) == n_read and unique == list(range(unique[0], unique[0] + len(unique))), "states missing"
     assert {q for q in seqs if seqs.count(q) > 1} <= {0}, "states repeated"
 
 
 def _launch_args(run: Path, *extra, mode: str = "realtime") -> list[str]:
-    return [sys.executable, "-m", "tiltwing_tools.cli", "launch", "--mode", mode, "--quiet",
-            "--out", str(run), *extra]
+    return [sys.executable, "-m", "tiltwing_tools.cli", "launch", "--mode", mode, "--quiet", "--out", str(run), *extra]
 
 
-@pytest.mark.parametrize("sig, mode", [(signal.SIGTERM, "realtime"), (signal.SIGKILL, "realtime"),
-                                       (signal.SIGKILL, "lockstep")],
-                         ids=["SIGTERM", "SIGKILL", "SIGKILL-lockstep"])
+@pytest.mark.parametrize(
+    "sig, mode",
+    [(signal.SIGTERM, "realtime"), (signal.SIGKILL, "realtime"), (signal.SIGKILL, "lockstep")],
+    ids=["SIGTERM", "SIGKILL", "SIGKILL-lockstep"],
+)
 def test_launcher_ended_by_a_signal_leaves_no_node_and_a_readable_bag(tmp_path, sig, mode):
     """In lockstep the recorder lags the graph and still drains its queues when the death signal
     comes, which the kernel repeats for each thread of the dying launcher: the repeats must not
     cut the finishing of the bag short."""
     out = tmp_path / "launch.out"
     with open(out, "wb") as log:
-        proc = subprocess.Popen(_launch_args(tmp_path / "run", "--mission", str(MISSION), mode=mode),
-                                stdout=log, stderr=subprocess.STDOUT, stdin=subprocess.DEVNULL,
-                                start_new_session=True)
+        proc = subprocess.Popen(
+            _launch_args(tmp_path / "run", "--mission", str(MISSION), mode=mode),
+            stdout=log,
+            stderr=subprocess.STDOUT,
+            stdin=subprocess.DEVNULL,
+            start_new_session=True,
+        )
     try:
         up = wait_text(out.read_text, r"graph up after .*", proc, UP_TIMEOUT_S)
         pids = [int(p) for p in re.findall(r"\(pid (\d+)\)", up.group(0))]
         assert sorted(pids) == sorted(_launcher_children(proc.pid)), up.group(0)
-        _wait_states(tmp_path / "run" / "bag", 200, proc)           # 2 s of flight recorded
+        _wait_states(tmp_path / "run" / "bag", 200, proc)  # 2 s of flight recorded
         if sig == signal.SIGTERM:
             # meanwhile a second graph on the same domain: refused before it starts anything
-            second = subprocess.run(_launch_args(tmp_path / "second"), capture_output=True, text=True,
-                                    timeout=120, stdin=subprocess.DEVNULL)
+            second = subprocess.run(
+                _launch_args(tmp_path / "second"), capture_output=True, text=True, timeout=120, stdin=subprocess.DEVNULL
+            )
             assert second.returncode == 3, second.stdout + second.stderr
             listed = second.stderr.split("another graph:", 1)[1].split(". Stop", 1)[0].split("; ")
             named = {e.split(" (", 1)[0].strip() for e in listed}
-            ours = {"/fdm", "/controller", "/command_filter", "/active_stick", "/scripted_pilot",
-                    "/state_publisher", "/recorder", "/tiltwing_launch", "a node DDS has not named yet"}
+            ours = {
+                "/fdm",
+                "/controller",
+                "/command_filter",
+                "/active_stick",
+                "/scripted_pilot",
+                "/state_publisher",
+                "/recorder",
+                "/tiltwing_launch",
+                "a node DDS has not named yet",
+            }
             # DDS reports the nodes one by one (an endpoint may come before its node's name): the
             # refusal lists those seen by then, all of them this graph's
             assert listed and named <= ours, second.stderr
@@ -165,26 +180,29 @@ def test_launcher_ended_by_a_signal_leaves_no_node_and_a_readable_bag(tmp_path, 
     # after SIGKILL the kernel's SIGTERM stopped the recorder, which finished the bag itself
     logs = {p.name: p.read_text(errors="replace") for p in (tmp_path / "run" / "logs").glob("*.log")}
     assert "recorder: wrote bag" in logs["recorder.log"], logs["recorder.log"][-2000:]
-    assert not [n for n, t in logs.items() if "Traceback" in t], {n: t[-1500:] for n, t in logs.items()
-                                                                    if "Traceback" in t}
+    assert not [n for n, t in logs.items() if "Traceback" in t], {
+        n: t[-1500:] for n, t in logs.items() if "Traceback" in t
+    }
     _check_bag(tmp_path / "run" / "bag", 200)
 
 
 def test_closing_the_terminal_stops_the_keyboard_graph_in_order(tmp_path):
     """`tiltwing launch --mode realtime --pilot keyboard` on a terminal that is then closed."""
-    master, slave = pty.openpty()      # the slave stays open here: reading the master of a pty
-    slave_name = os.ttyname(slave)     # no process holds gives EIO
+    master, slave = pty.openpty()  # the slave stays open here: reading the master of a pty
+    slave_name = os.ttyname(slave)  # no process holds gives EIO
     # a new session whose controlling terminal is the pty (opening a tty after setsid makes it
     # one), then the launcher in its place: the situation of a launcher typed into a terminal
-    boot = ("import os, sys; os.setsid(); fd = os.open(sys.argv[1], os.O_RDWR); "
-            "[os.dup2(fd, i) for i in (0, 1, 2)]; os.execv(sys.executable, [sys.executable] + sys.argv[2:])")
+    boot = (
+        "import os, sys; os.setsid(); fd = os.open(sys.argv[1], os.O_RDWR); "
+        "[os.dup2(fd, i) for i in (0, 1, 2)]; os.execv(sys.executable, [sys.executable] + sys.argv[2:])"
+    )
     args = _launch_args(tmp_path / "run", "--pilot", "keyboard")
     proc = subprocess.Popen([sys.executable, "-c", boot, slave_name, *args[1:]], close_fds=True)
     buf = bytearray()
     closing = threading.Event()
 
-    def drain():                      # the terminal's screen: what the launcher and pilot print
-        while not closing.is_set():   # (a read blocked in the kernel would keep the pty open)
+    def drain():  # the terminal's screen: what the launcher and pilot print
+        while not closing.is_set():  # (a read blocked in the kernel would keep the pty open)
             if not select.select([master], [], [], 0.1)[0]:
                 continue
             try:
@@ -194,6 +212,7 @@ def test_closing_the_terminal_stops_the_keyboard_graph_in_order(tmp_path):
             if not data:
                 return
             buf.extend(data)
+
     reader = threading.Thread(target=drain, daemon=True)
     reader.start()
     screen = lambda: buf.decode(errors="replace")  # noqa: E731
@@ -202,7 +221,7 @@ def test_closing_the_terminal_stops_the_keyboard_graph_in_order(tmp_path):
         _wait_states(tmp_path / "run" / "bag", 200, proc)
         closing.set()
         reader.join()
-        os.close(master)              # the terminal window closes: the kernel hangs the session up
+        os.close(master)  # the terminal window closes: the kernel hangs the session up
         status = proc.wait(timeout=120)
         left, took_s = _wait_gone(proc.pid)
         print(f"SIGHUP: every node gone {took_s:.2f} s after the launcher ended")
@@ -216,5 +235,5 @@ def test_closing_the_terminal_stops_the_keyboard_graph_in_order(tmp_path):
     assert not left, f"still running after the hang-up: {left}\n{screen()[-2000:]}\n{log}"
     assert status == 0, screen()[-2000:] + log
     assert "[launch] stopping (hung up)" in log, log
-    assert "exited with status" not in log, log          # every node stopped cleanly
+    assert "exited with status" not in log, log  # every node stopped cleanly
     _check_bag(tmp_path / "run" / "bag", 200)

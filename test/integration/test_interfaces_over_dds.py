@@ -1,4 +1,5 @@
 """Every tiltwing_msgs type crosses a process boundary over real DDS with every field intact."""
+
 import subprocess
 import sys
 import time
@@ -12,12 +13,19 @@ pytestmark = pytest.mark.ros
 
 
 def test_every_message_type_arrives_field_for_field(ros_node, tmp_path):
-    receiver = subprocess.Popen([sys.executable, str(SUPPORT / "msg_receiver.py"), "40"],
-                                stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True,
-                                cwd=SUPPORT, start_new_session=True)
+    receiver = subprocess.Popen(
+        [sys.executable, str(SUPPORT / "msg_receiver.py"), "40"],
+        stdout=subprocess.PIPE,
+        stderr=subprocess.STDOUT,
+        text=True,
+        cwd=SUPPORT,
+        start_new_session=True,
+    )
     try:
-        pubs = {n: ros_node.node.create_publisher(message_class(f"tiltwing_msgs/{n}"), f"/roundtrip/{n}", 10)
-                for n in TILTWING_TYPES}
+        pubs = {
+            n: ros_node.node.create_publisher(message_class(f"tiltwing_msgs/{n}"), f"/roundtrip/{n}", 10)
+            for n in TILTWING_TYPES
+        }
         for name, pub in pubs.items():
             assert ros_node.wait_for_subscribers(pub, 1, timeout_s=30), f"receiver never subscribed {name}"
         samples = {n: fill(message_class(f"tiltwing_msgs/{n}")(), 7) for n in TILTWING_TYPES}
@@ -32,7 +40,7 @@ def test_every_message_type_arrives_field_for_field(ros_node, tmp_path):
             receiver.kill()
     lines = out.splitlines()
     assert receiver.returncode == 0, out
-    assert sorted(l.split()[1] for l in lines if l.startswith("OK ")) == sorted(TILTWING_TYPES)
+    assert sorted(line.split()[1] for line in lines if line.startswith("OK ")) == sorted(TILTWING_TYPES)
 
 
 def test_sample_filler_sets_distinct_values():

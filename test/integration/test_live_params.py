@@ -2,6 +2,7 @@
 reason, a start-up value is refused as read-only, a live gain is accepted and reaches the core
 (the node's next output follows the equation with the new gain), and a dump loads back into a
 new node with the same values; list/get/set/dump through `tiltwing param`."""
+
 import math
 import os
 import subprocess
@@ -34,8 +35,13 @@ def _set(ros, client, name, value):
 
 def tiltwing(*args, timeout_s=60.0):
     """`tiltwing ARGS` as a user runs it: (exit status, stdout, stderr)."""
-    r = subprocess.run([sys.executable, "-m", "tiltwing_tools.cli", *args], capture_output=True, text=True,
-                       timeout=timeout_s, env=dict(os.environ))
+    r = subprocess.run(
+        [sys.executable, "-m", "tiltwing_tools.cli", *args],
+        capture_output=True,
+        text=True,
+        timeout=timeout_s,
+        env=dict(os.environ),
+    )
     return r.returncode, r.stdout, r.stderr
 
 
@@ -49,20 +55,24 @@ def test_controller_refuses_out_of_range_and_read_only_and_takes_a_live_gain(ros
     res = _set(ros_node, client, "ndi.k_vy_roll_per_s", 1e9)
     assert not res.successful
     assert "ndi.k_vy_roll_per_s" in res.reason and "[0, 10] 1/s" in res.reason, res.reason
-    res = _set(ros_node, client, "ndi.k_p_att_per_s2", [16.0, 16.0, 1e4])     # an array element
+    res = _set(ros_node, client, "ndi.k_p_att_per_s2", [16.0, 16.0, 1e4])  # an array element
     assert not res.successful and "[0, 400]" in res.reason, res.reason
     res = _set(ros_node, client, "rate_hz", 50.0)
     assert not res.successful and "read-only" in res.reason and "-p rate_hz:=" in res.reason, res.reason
     res = _set(ros_node, client, "ndi.k_v_per_s", [2.0, 1.0, 1.5])
     assert res.successful, res.reason
-    res = _set(ros_node, client, "ndi.k_vy_roll_per_s", 1)         # a whole number for a float
+    res = _set(ros_node, client, "ndi.k_vy_roll_per_s", 1)  # a whole number for a float
     assert res.successful, res.reason
     values = _call(ros_node, client.get_parameters(["ndi.k_v_per_s", "ndi.k_vy_roll_per_s", "rate_hz"])).values
     assert [parameter_value_to_python(v) for v in values][:2] == [[2.0, 1.0, 1.5], 1.0]
-    assert proc.wait_output("set ndi.k_v_per_s = [2.0, 1.0, 1.5]", 10), proc.output()    # applied
+    assert proc.wait_output("set ndi.k_v_per_s = [2.0, 1.0, 1.5]", 10), proc.output()  # applied
 
-    desc = {d.name: d for d in _call(ros_node, client.describe_parameters(
-        ["rate_hz", "ndi.k_vy_roll_per_s", "alloc.max_iter", "ndi.k_v_per_s"])).descriptors}
+    desc = {
+        d.name: d
+        for d in _call(
+            ros_node, client.describe_parameters(["rate_hz", "ndi.k_vy_roll_per_s", "alloc.max_iter", "ndi.k_v_per_s"])
+        ).descriptors
+    }
     assert desc["rate_hz"].read_only and not desc["ndi.k_vy_roll_per_s"].read_only
     r = desc["ndi.k_vy_roll_per_s"].floating_point_range[0]
     assert (r.from_value, r.to_value) == (0.0, 10.0) and "1/s" in desc["ndi.k_vy_roll_per_s"].description
@@ -84,14 +94,14 @@ def test_controller_hedge_bound_set_live_bounds_its_next_hedges(ros_proc, ros_no
     the v_z hedge sits on its bound; with the bound set lower while the node runs, the next hedges
     sit on the new bound."""
     from rclpy.parameter import parameter_value_to_python
-    from tiltwing_msgs.msg import AircraftState, ControllerStatus, FcsCommand
 
+    from tiltwing_common.aircraft_state import AircraftOutputs
+    from tiltwing_common.state_convert import outputs_to_state_msg
     from tiltwing_fcs.command_filter.convert import filter_output_to_msg
     from tiltwing_fcs.interfaces import FilterOutput
-    from tiltwing_common.state_convert import outputs_to_state_msg
-    from tiltwing_common.aircraft_state import AircraftOutputs
     from tiltwing_fdm.trim import trim_hover
     from tiltwing_fdm.vehicle import load_vehicle
+    from tiltwing_msgs.msg import AircraftState, ControllerStatus, FcsCommand
 
     proc = ros_proc("tiltwing_fcs", "controller", "-p", "command_wait_s:=5.0", params=[params_dir / "controller.yaml"])
     n = ros_node.node
@@ -105,10 +115,18 @@ def test_controller_hedge_bound_set_live_bounds_its_next_hedges(ros_proc, ros_no
     u = trim_hover(load_vehicle()).u
 
     def exchange(k):
-        o = AircraftOutputs(t_s=0.01 * k, seq=k, r_n_m=[0.0, 0.0, -50.0], euler_rad=[0.05 if k else 0.0, 0.0, 0.0],
-                            altitude_m=50.0, h_hat_m=50.0, on_ground=False, actuators=list(u))
+        o = AircraftOutputs(
+            t_s=0.01 * k,
+            seq=k,
+            r_n_m=[0.0, 0.0, -50.0],
+            euler_rad=[0.05 if k else 0.0, 0.0, 0.0],
+            altitude_m=50.0,
+            h_hat_m=50.0,
+            on_ground=False,
+            actuators=list(u),
+        )
         state = outputs_to_state_msg(o, 0.01 * k)
-        cmd = filter_output_to_msg(FilterOutput(t_s=0.01 * k))      # wings level commanded
+        cmd = filter_output_to_msg(FilterOutput(t_s=0.01 * k))  # wings level commanded
         cmd.header.stamp = state.header.stamp
         pub_cmd.publish(cmd)
         ros_node.spin_for(0.05)
@@ -119,18 +137,18 @@ def test_controller_hedge_bound_set_live_bounds_its_next_hedges(ros_proc, ros_no
     client = _client(ros_node, "controller")
     bound = parameter_value_to_python(_call(ros_node, client.get_parameters(["hedge.max"])).values[0])
     before = [exchange(k) for k in range(4)]
-    assert max(abs(h[2]) for h in before) == bound[2]            # on its bound (a clip: exact)
+    assert max(abs(h[2]) for h in before) == bound[2]  # on its bound (a clip: exact)
     new = list(bound)
     new[2] = bound[2] / 3.0
     assert _set(ros_node, client, "hedge.max", new).successful
     after = [exchange(k) for k in range(4, 8)]
-    assert max(abs(h[2]) for h in after) == new[2], after        # on the new bound
+    assert max(abs(h[2]) for h in after) == new[2], after  # on the new bound
     assert all(abs(h[i]) <= new[i] for h in after for i in range(6))
 
 
 def _state(k):
-    from tiltwing_common.state_convert import outputs_to_state_msg
     from tiltwing_common.aircraft_state import AircraftOutputs
+    from tiltwing_common.state_convert import outputs_to_state_msg
 
     o = AircraftOutputs(t_s=0.01 * k, seq=k, altitude_m=50.0, h_hat_m=50.0, on_ground=False)
     o.actuators[8:10] = math.pi / 2
@@ -152,10 +170,12 @@ def test_command_filter_gain_set_live_reaches_the_core(ros_proc, ros_node, param
         assert ros_node.wait_for_subscribers(pub, 1, timeout_s=30), proc.output()
     assert ros_node.wait_for_publishers("/fcs/command", 1, timeout_s=30), proc.output()
     client = _client(ros_node, "command_filter")
-    k_h = yaml.safe_load((params_dir / "command_filter.yaml").read_text())["command_filter"]["ros__parameters"]["altitude"]["k_h"]
+    k_h = yaml.safe_load((params_dir / "command_filter.yaml").read_text())["command_filter"]["ros__parameters"][
+        "altitude"
+    ]["k_h"]
 
     def exchange(k):
-        pub_stick.publish(Inceptor(dx=0.0, dy=0.0, dz=0.0, dh=0.8, hand_on=True))    # climb
+        pub_stick.publish(Inceptor(dx=0.0, dy=0.0, dz=0.0, dh=0.8, hand_on=True))  # climb
         ros_node.spin_for(0.05)
         msg = _state(k)
         pub_state.publish(msg)
@@ -175,7 +195,7 @@ def test_command_filter_gain_set_live_reaches_the_core(ros_proc, ros_node, param
     res = _set(ros_node, client, "altitude.k_h", 1e9)
     assert not res.successful and "[0.01, 10] 1/s" in res.reason, res.reason
     cmd = exchange(9)
-    assert cmd.v_c_d_mps.z == pytest.approx(-4.0 * k_h * (cmd.h_com_m - 50.0), rel=1e-9)   # unchanged
+    assert cmd.v_c_d_mps.z == pytest.approx(-4.0 * k_h * (cmd.h_com_m - 50.0), rel=1e-9)  # unchanged
 
 
 def test_dump_passes_the_checker_and_loads_back_into_a_new_node(ros_proc, params_dir, tmp_path):

@@ -1,7 +1,9 @@
 """Shipped parameter files validate; a malformed file stops each node with a message naming the
 file and the key, and a non-zero exit status."""
+
 import pytest
 import yaml
+
 from tiltwing_tools.param_check import NODE_SCHEMAS, SHIPPED, check_file, schema_of
 
 NODE_EXECUTABLES = {  # node -> (package, executable, shipped file)

@@ -10,6 +10,7 @@ Environment:
   TILTWING_HYPOTHESIS_PROFILE  'ci' (default: few examples) or 'long'; both draw from the run's seed (test/conftest.py)
   TILTWING_PROPERTY_SURVEY     1: fly every drawn sequence and count violations without stopping
 """
+
 from __future__ import annotations
 
 import os
@@ -26,12 +27,12 @@ from tiltwing_tools.sim_chain import ChainParams
 PARAMS_DIR = Path(__file__).resolve().parents[2] / "params"
 MISSION = PARAMS_DIR / "missions" / "paper_mission.yaml"
 RELEASE_SEED = 8
-RELEASE_WINDOW_S = (1.0, 225.0)     # release instants are drawn uniformly over the nominal mission
+RELEASE_WINDOW_S = (1.0, 225.0)  # release instants are drawn uniformly over the nominal mission
 # targeted releases in the transitions, by flight state: accelerating through 25 m/s (above 30 m),
 # decelerating (after cruise) through 38 m/s (air brake saturated) and through 22 m/s
 TARGETED_RELEASES = ("accelerating-25mps", "decelerating-38mps", "decelerating-22mps")
 DT_S = 0.01
-PERTURBATION = 1e-9   # m and m/s: the start offset of the 'perturbed' mission (module docstring)
+PERTURBATION = 1e-9  # m and m/s: the start offset of the 'perturbed' mission (module docstring)
 
 _TALLY: dict = {"ran": 0, "failed": 0, "by_start": {}}
 
@@ -74,9 +75,11 @@ class ReleaseInstants:
     def __call__(self, t_s, y) -> int:
         vx = float(y.v_c_mps[0])
         self.cruised |= vx > 40.0
-        hit = {"accelerating-25mps": not self.cruised and vx >= 25.0 and y.altitude_m > 30.0,
-               "decelerating-38mps": self.cruised and vx <= 38.0,
-               "decelerating-22mps": self.cruised and vx <= 22.0}
+        hit = {
+            "accelerating-25mps": not self.cruised and vx >= 25.0 and y.altitude_m > 30.0,
+            "decelerating-38mps": self.cruised and vx <= 38.0,
+            "decelerating-22mps": self.cruised and vx <= 22.0,
+        }
         n = len(self.labels)
         while self.timed and t_s >= self.timed[0][0] - 1e-9:
             self.labels.append(self.timed.pop(0)[1])
@@ -90,7 +93,7 @@ class MissionRun:
     traj: dict
     pilot: ScriptedPilot
     params: ChainParams
-    states: dict = field(default_factory=dict)     # ChainState per release id
+    states: dict = field(default_factory=dict)  # ChainState per release id
 
     def state_at(self, release: str):
         """The saved state of a release id (a random one's 'randomNN', or a targeted name)."""
@@ -110,8 +113,15 @@ def mission(request, chain_params) -> MissionRun:
     pilot = ScriptedPilot(load_mission(MISSION))
     instants = ReleaseInstants(release_instants(release_count()))
     reset = perturbed_ground_start(chain_params.vehicle) if request.param == "perturbed" else None
-    traj, states = fly_recording(pilot, 900.0, params=chain_params, dt_s=DT_S, save_when=instants,
-                                 stop=lambda t, y: pilot.progress.done, reset=reset)
+    traj, states = fly_recording(
+        pilot,
+        900.0,
+        params=chain_params,
+        dt_s=DT_S,
+        save_when=instants,
+        stop=lambda t, y: pilot.progress.done,
+        reset=reset,
+    )
     return MissionRun(traj, pilot, chain_params, dict(zip(instants.labels, states)))
 
 
@@ -121,8 +131,14 @@ def touchdown(chain_params):
     the nominal start: the ground-handling tests fly on from it."""
     pilot = ScriptedPilot(load_mission(MISSION))
     first = FirstTouchdown()
-    _, states = fly_recording(pilot, 900.0, params=chain_params, dt_s=DT_S, save_when=first,
-                              stop=lambda t, y: pilot.progress.done or first.done)
+    _, states = fly_recording(
+        pilot,
+        900.0,
+        params=chain_params,
+        dt_s=DT_S,
+        save_when=first,
+        stop=lambda t, y: pilot.progress.done or first.done,
+    )
     assert states, "the paper mission never touched down"
     return states[0]
 
@@ -136,18 +152,25 @@ def pytest_generate_tests(metafunc):
     if "release" in metafunc.fixturenames:
         times = [float(t) for t in release_instants(release_count())]
         ids = [f"random{i:02d}" for i in range(len(times))]
-        metafunc.parametrize("release", ids + list(TARGETED_RELEASES),
-                             ids=[f"{i}-{t:.1f}s" for i, t in zip(ids, times)] + list(TARGETED_RELEASES))
+        metafunc.parametrize(
+            "release",
+            ids + list(TARGETED_RELEASES),
+            ids=[f"{i}-{t:.1f}s" for i, t in zip(ids, times)] + list(TARGETED_RELEASES),
+        )
 
 
 def pytest_terminal_summary(terminalreporter):
     if _TALLY["ran"]:
         per = ", ".join(f"{k}: {v[0]} ran / {v[1]} failed" for k, v in sorted(_TALLY["by_start"].items()))
-        terminalreporter.write_line(f"stick-sequence properties: {_TALLY['ran']} sequences flown, "
-                                    f"{_TALLY['failed']} violated the envelope ({per})")
+        terminalreporter.write_line(
+            f"stick-sequence properties: {_TALLY['ran']} sequences flown, "
+            f"{_TALLY['failed']} violated the envelope ({per})"
+        )
         closest = sorted(_TALLY.get("closest", {}).items(), key=lambda kv: -kv[1][0])[:6]
         if closest:
-            terminalreporter.write_line("  closest approach to the envelope (largest fraction of each bound used): " + ", ".join(
-                f"{name} {100 * frac:.1f} % (from {start})" for name, (frac, start) in closest))
+            terminalreporter.write_line(
+                "  closest approach to the envelope (largest fraction of each bound used): "
+                + ", ".join(f"{name} {100 * frac:.1f} % (from {start})" for name, (frac, start) in closest)
+            )
         for text in _TALLY.get("failures", []):
             terminalreporter.write_line(f"  {text}")

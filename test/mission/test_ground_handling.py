@@ -14,6 +14,7 @@ Requirements and the reasons of their bounds:
 Instants are picked by flight state (the touchdown is the first step on the ground after
 take-off), never by a clock time.
 """
+
 from __future__ import annotations
 
 import itertools
@@ -23,17 +24,17 @@ import numpy as np
 import pytest
 
 from pilot_interface.mission_script import ScriptedPilot, parse_mission
+from pilot_interface.random_pilot import Piece, SequencePilot
+from tiltwing_eval.envelope import check_envelope
 from tiltwing_fdm.model import ground_rest_height
 from tiltwing_fdm.trim import trim_hover
 from tiltwing_tools.chain_state import fly_from
-from tiltwing_eval.envelope import check_envelope
-from pilot_interface.random_pilot import Piece, SequencePilot
 from tiltwing_tools.sim_chain import fly
 
 pytestmark = pytest.mark.slow
 
-V_GND_MAX_MPS = 0.2            # ground-handling requirement: stays where it is
-DRIFT_MAX_M = 0.5              # ground-handling requirement, over 60 s
+V_GND_MAX_MPS = 0.2  # ground-handling requirement: stays where it is
+DRIFT_MAX_M = 0.5  # ground-handling requirement, over 60 s
 HOLD_S = 60.0
 
 
@@ -56,7 +57,7 @@ def test_paper_mission_touchdown_state_is_the_first_step_on_the_ground(touchdown
     st = touchdown
     assert st is not None, "the paper mission never touched down"
     y = st.model.outputs()
-    assert y.on_ground and 0.0 < y.v_n_mps[2] < 1.0     # touchdown requirement: sink below 1 m/s
+    assert y.on_ground and 0.0 < y.v_n_mps[2] < 1.0  # touchdown requirement: sink below 1 m/s
 
 
 def test_sink_held_60_s_after_the_paper_mission_touchdown_stays_put(touchdown):
@@ -80,8 +81,15 @@ def test_any_held_stick_and_heave_on_the_ground_stays_put(touchdown, stick, heav
     assert abs(psi[-1] - psi[0]) < math.radians(0.5), "the yaw stick turned the aircraft on the ground"
 
 
-TAKEOFF_STICKS = [(1.0, 0.0, 0.0), (-1.0, 0.0, 0.0), (0.0, 1.0, 0.0), (0.0, -1.0, 0.0), (0.0, 0.0, 1.0),
-                  (1.0, 1.0, 1.0), (-1.0, -1.0, -1.0)]
+TAKEOFF_STICKS = [
+    (1.0, 0.0, 0.0),
+    (-1.0, 0.0, 0.0),
+    (0.0, 1.0, 0.0),
+    (0.0, -1.0, 0.0),
+    (0.0, 0.0, 1.0),
+    (1.0, 1.0, 1.0),
+    (-1.0, -1.0, -1.0),
+]
 
 
 @pytest.mark.parametrize("stick", TAKEOFF_STICKS, ids=[f"x{x:+.0f}y{y:+.0f}z{z:+.0f}" for x, y, z in TAKEOFF_STICKS])
@@ -90,7 +98,7 @@ def test_takeoff_with_deflected_stick_does_not_slide_or_tip(chain_params, stick)
     traj = fly(SequencePilot([Piece("step", 12.0, stick, heave=1)]), 12.0, params=chain_params)
     air = np.nonzero(~traj["y.on_ground"].astype(bool))[0]
     assert air.size, "did not lift off"
-    k = int(air[0])                                   # first step with the gear clear
+    k = int(air[0])  # first step with the gear clear
     assert traj["y.altitude_m"][-1] > 10.0, "did not climb away"
     ground = slice(0, k)
     assert traj["y.v_gnd_mps"][ground].max() <= V_GND_MAX_MPS
@@ -108,24 +116,34 @@ def test_landing_with_3_mps_forward_speed_stops_within_a_few_metres(chain_params
     about 3 m/s (checked), the skids stop it."""
     veh = chain_params.vehicle
     h0 = ground_rest_height(veh) + 0.15
-    traj = fly(SequencePilot([Piece("step", 20.0, (0.0, 0.0, 0.0), heave=-1)]), 20.0, params=chain_params,
-               reset=dict(r_n_m=(0.0, 0.0, -h0), v_b_mps=(3.3, 0.0, 0.3), u=trim_hover(veh).u))
+    traj = fly(
+        SequencePilot([Piece("step", 20.0, (0.0, 0.0, 0.0), heave=-1)]),
+        20.0,
+        params=chain_params,
+        reset=dict(r_n_m=(0.0, 0.0, -h0), v_b_mps=(3.3, 0.0, 0.3), u=trim_hover(veh).u),
+    )
     og = traj["y.on_ground"].astype(bool)
     k = int(np.nonzero(og)[0][0])
     assert traj["y.v_gnd_mps"][k] >= 2.9, "precondition: touchdown with about 3 m/s"
     assert og[k:].all(), "bounced off the ground"
     assert _drift_m(traj, k) <= 3.0
-    assert traj["y.v_gnd_mps"][-1] <= 0.01              # at rest at the end
+    assert traj["y.v_gnd_mps"][-1] <= 0.01  # at rest at the end
     rep = check_envelope(traj)
     assert not rep.violations, rep.violations
 
 
-HOP = {"name": "short_hop", "default_timeout_s": 60, "on_timeout": "abort", "segments": [
-    {"name": "ground", "hand": {"x": 0.0, "y": 0.0, "z": 0.0}, "heave": 0, "duration_s": 2.0},
-    {"name": "climb", "hand": {"x": 0.0, "y": 0.0, "z": 0.0}, "heave": 1, "until": "h > 12 m", "timeout_s": 30},
-    {"name": "hover", "hand": {"x": 0.0, "y": 0.0, "z": 0.0}, "heave": 0, "duration_s": 5.0},
-    {"name": "land", "hand": {"x": 0.0, "y": 0.0, "z": 0.0}, "heave": -1, "until": "on_ground", "timeout_s": 120},
-    {"name": "sink_held", "hand": {"x": 0.0, "y": 0.0, "z": 0.0}, "heave": -1, "duration_s": HOLD_S}]}
+HOP = {
+    "name": "short_hop",
+    "default_timeout_s": 60,
+    "on_timeout": "abort",
+    "segments": [
+        {"name": "ground", "hand": {"x": 0.0, "y": 0.0, "z": 0.0}, "heave": 0, "duration_s": 2.0},
+        {"name": "climb", "hand": {"x": 0.0, "y": 0.0, "z": 0.0}, "heave": 1, "until": "h > 12 m", "timeout_s": 30},
+        {"name": "hover", "hand": {"x": 0.0, "y": 0.0, "z": 0.0}, "heave": 0, "duration_s": 5.0},
+        {"name": "land", "hand": {"x": 0.0, "y": 0.0, "z": 0.0}, "heave": -1, "until": "on_ground", "timeout_s": 120},
+        {"name": "sink_held", "hand": {"x": 0.0, "y": 0.0, "z": 0.0}, "heave": -1, "duration_s": HOLD_S},
+    ],
+}
 
 
 def test_short_hop_with_sink_held_after_touchdown_stays_put(chain_params):
@@ -134,7 +152,7 @@ def test_short_hop_with_sink_held_after_touchdown_stays_put(chain_params):
     assert pilot.progress.done and not pilot.progress.failed, pilot.progress.message
     og = traj["y.on_ground"].astype(bool)
     k_air = int(np.nonzero(~og)[0][0])
-    k = k_air + int(np.nonzero(og[k_air:])[0][0])     # touchdown: first step on the ground after take-off
+    k = k_air + int(np.nonzero(og[k_air:])[0][0])  # touchdown: first step on the ground after take-off
     after = {key: v[k:] for key, v in traj.items() if isinstance(v, np.ndarray) and v.shape[:1] == og.shape}
     assert after["t"][-1] - after["t"][0] >= HOLD_S - 0.5
     _assert_stays_put(after, "short hop, sink held after touchdown")

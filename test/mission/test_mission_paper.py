@@ -12,6 +12,7 @@ Bounds and their sources:
 * touchdown: project requirement, vertical and ground speed below 1 m/s;
 * mission time: tab:Vars t_f in [1, 300] s.
 """
+
 from __future__ import annotations
 
 import dataclasses
@@ -19,23 +20,22 @@ import math
 
 import numpy as np
 import pytest
+from tiltwing_model.limits import actuator_limits
 
 from tiltwing_common.frames import G_MPS2, euler_rates_stack
 from tiltwing_common.phases import CRUISE, HOVER, TRANSITION
+from tiltwing_eval.envelope import CHECK_NAMES, actuator_command_violations, check_envelope, specific_force_g
 from tiltwing_fcs.command_filter import CommandFilter
 from tiltwing_fcs.controller import Controller
 from tiltwing_fcs.interfaces import CMD_ACCELERATION, CMD_ANGLE, CMD_RATE, CMD_VELOCITY, FilterOutput
 from tiltwing_fcs.reference_model import coordination_rate
-from tiltwing_model.limits import actuator_limits
 from tiltwing_fdm.model import TiltwingModel
 from tiltwing_fdm.trim import trim_cruise, trim_hover
 from tiltwing_tools.chain_state import copy_controller
-from tiltwing_eval.envelope import (CHECK_NAMES, actuator_command_violations, check_envelope,
-                                     specific_force_g)
 
 pytestmark = pytest.mark.slow
 D2R = math.pi / 180.0
-V_HT = 10.0                                   # sec:config V_h/t, m/s
+V_HT = 10.0  # sec:config V_h/t, m/s
 
 
 def _segment_times(mission) -> dict:
@@ -66,13 +66,13 @@ def test_channel_semantics_never_depend_on_phase(mission):
     assert np.all(mode[:, 1:3] == CMD_VELOCITY)
     assert np.all(mode[:, 3:5] == CMD_ANGLE)
     v_d = tr["cmd.v_c_d_mps"][:, 0]
-    step = 5.0 * 0.01                                  # one step at vdot_x,max (tab:Vars)
+    step = 5.0 * 0.01  # one step at vdot_x,max (tab:Vars)
     assert np.all(v_d[mode[:, 0] == CMD_VELOCITY] <= V_HT + step)
     assert np.all(v_d[mode[:, 0] == CMD_ACCELERATION] >= V_HT - step)
     v_x = tr["y.v_c_mps"][:, 0]
     assert np.all(v_x[mode[:, 5] == CMD_RATE] < V_HT + 1e-9)
     assert np.all(v_x[mode[:, 5] == CMD_ANGLE] >= V_HT - 1e-9)
-    for ph in (TRANSITION, CRUISE):                     # above V_h/t the same semantics in both
+    for ph in (TRANSITION, CRUISE):  # above V_h/t the same semantics in both
         sel = tr["y.phase"] == ph
         assert np.all(mode[sel, 5] == CMD_ANGLE)
 
@@ -96,7 +96,7 @@ def test_controller_output_ignores_the_reported_phase(chain_params, case):
         c = copy_controller(ctl)
         u = [c.step(FilterOutput(t_s=0.01 * k, phase=ph, **cmd), y)[0] for k in range(5)]
         outs.append(np.array(u))
-    assert not np.allclose(outs[0][-1], tr.u)          # the command does move the actuators
+    assert not np.allclose(outs[0][-1], tr.u)  # the command does move the actuators
     assert np.array_equal(outs[0], outs[1]) and np.array_equal(outs[0], outs[2])
 
 
@@ -136,8 +136,12 @@ def test_reference_commands_have_no_jump(mission, chain_params):
     allowed_v = (rate_v[None, :] + np.abs(hedge[:-1, :3])) * dt + 1e-9
     assert np.all(np.abs(np.diff(v, axis=0)) <= allowed_v)
     rate_e = np.asarray(p["ref.att.rate_max_radps"], float)
-    coord = np.array([abs(coordination_rate(ph, vx, p["ref.coord_v_min_mps"], p["ref.coord_v_full_mps"]))
-                      for ph, vx in zip(e[:, 0], v[:, 0])])
+    coord = np.array(
+        [
+            abs(coordination_rate(ph, vx, p["ref.coord_v_min_mps"], p["ref.coord_v_full_mps"]))
+            for ph, vx in zip(e[:, 0], v[:, 0])
+        ]
+    )
     allowed_e = rate_e[None, :] * dt + 1e-9
     allowed_e[:, 2] += np.maximum(coord[:-1], coord[1:]) * dt[:, 0]
     assert np.all(np.abs(np.diff(e, axis=0)) <= allowed_e)
@@ -191,9 +195,9 @@ def test_turn_is_coordinated(mission):
     assert abs(math.degrees(psi[k1] - psi[k0]) - 90.0) <= 3.0
     phi = tr["y.euler_rad"][:, 0]
     banked = np.nonzero(turn & (np.abs(phi) > 0.9 * np.abs(phi[turn]).max()))[0]
-    assert banked.size > 1000                            # at least 10 s of steady bank
-    steady = np.zeros(t.size, bool)                      # its middle half: roll-in/out transients off
-    steady[banked[banked.size // 4: 3 * banked.size // 4]] = True
+    assert banked.size > 1000  # at least 10 s of steady bank
+    steady = np.zeros(t.size, bool)  # its middle half: roll-in/out transients off
+    steady[banked[banked.size // 4 : 3 * banked.size // 4]] = True
     psi_dot = euler_rates_stack(tr["y.euler_rad"], tr["y.omega_b_radps"])[steady, 2]
     v = np.linalg.norm(tr["y.v_n_mps"][steady][:, :2], axis=1)
     expected = G_MPS2 * np.tan(phi[steady]) / v
@@ -227,7 +231,7 @@ def test_altitude_settles_after_each_change_without_overshoot(mission):
     tr = mission.traj
     h, h_com, v_z = tr["y.altitude_m"], tr["cmd.h_com_m"], tr["y.v_c_mps"][:, 2]
     holds = _heave_holds(tr)
-    assert len(holds) >= 2                              # after the climb and after the descent
+    assert len(holds) >= 2  # after the climb and after the descent
     for i, j, direction in holds:
         h_final = h_com[j - 1]
         overshoot = direction * (h[i:j] - h_final)
@@ -249,7 +253,7 @@ def test_altitude_descends_while_decelerating(mission):
     after = t >= seg["roll_out"]
     k0 = int(np.argmax(after & (v_x < 45.0)))
     k1 = k0 + int(np.argmax(v_x[k0:] < V_HT))
-    assert after[k0] and v_x[k1] < V_HT and k1 - k0 > 1000          # decelerated for over 10 s
+    assert after[k0] and v_x[k1] < V_HT and k1 - k0 > 1000  # decelerated for over 10 s
     h_dot_com = tr["cmd.h_dot_com_mps"][k0:k1]
     assert h_dot_com.max() <= -0.5, f"altitude command sinks at only {-h_dot_com.max():.2f} m/s"
     h_com = tr["cmd.h_com_m"]
@@ -261,7 +265,7 @@ def test_altitude_descends_while_decelerating(mission):
 
 def test_touchdown_soft_and_slow(mission):
     rep = check_envelope(mission.traj)
-    assert len(rep.touchdowns) == 1, rep.touchdowns      # one touchdown, no bounce
+    assert len(rep.touchdowns) == 1, rep.touchdowns  # one touchdown, no bounce
     t_td, v_down = rep.touchdowns[0]
     k = int(np.searchsorted(mission.traj["t"], t_td))
     v_gnd = float(mission.traj["y.v_gnd_mps"][k - 1])

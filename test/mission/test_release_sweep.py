@@ -12,16 +12,17 @@ of it and the flight ends in steady cruise above V_t/c; where the zero point was
 zone either end state is right. Bands: test/support/release_checks.py. The envelope of tab:Vars
 holds throughout.
 """
+
 from __future__ import annotations
 
 import numpy as np
 import pytest
+from release_checks import release_faults
 
 from pilot_interface.mission_script import ScriptedPilot, load_mission
-from tiltwing_tools.chain_state import fly_from, fly_recording
 from tiltwing_eval.envelope import check_envelope
 from tiltwing_eval.release import CRUISE_EXPECTED, HOVER_EXPECTED, HandOff, expected_state
-from release_checks import release_faults
+from tiltwing_tools.chain_state import fly_from, fly_recording
 
 pytestmark = pytest.mark.slow
 TAUS = ("act.thrust_tau_s", "act.tilt_tau_s", "act.elevon_tau_s", "act.airbrake_tau_s")
@@ -43,8 +44,9 @@ class SpeedInstants:
         self.cruised |= vx > 40.0
         n = 0
         while self.pending and (
-                (self.decelerating and self.cruised and vx <= self.pending[0])
-                or (not self.decelerating and not self.cruised and y.altitude_m > 30.0 and vx >= self.pending[0])):
+            (self.decelerating and self.cruised and vx <= self.pending[0])
+            or (not self.decelerating and not self.cruised and y.altitude_m > 30.0 and vx >= self.pending[0])
+        ):
             self.pending.pop(0)
             n += 1
         return n
@@ -59,8 +61,14 @@ def test_release_anywhere_in_the_transition_ends_in_hover_or_cruise(chain_params
     plant = veh.replace(**{k: veh[k] * tau_scale for k in TAUS})
     instants = SpeedInstants(speeds, decel)
     pilot = ScriptedPilot(load_mission(params_dir / "missions" / "paper_mission.yaml"))
-    traj, states = fly_recording(pilot, 900.0, params=chain_params, save_when=instants, plant_vehicle=plant,
-                                 stop=lambda t, y: pilot.progress.done or not instants.pending)
+    traj, states = fly_recording(
+        pilot,
+        900.0,
+        params=chain_params,
+        save_when=instants,
+        plant_vehicle=plant,
+        stop=lambda t, y: pilot.progress.done or not instants.pending,
+    )
     assert len(states) == len(speeds), f"the mission never passed {instants.pending} m/s"
     dead_zone = chain_params.command_filter["stick.dead_zone"]
     failures, outcomes = [], {}

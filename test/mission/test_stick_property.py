@@ -15,6 +15,7 @@ bounds were tuned on seeds 3, 5 and 8 (docs/results.md); every other seed checks
 were flown and how many violated the envelope. Shrinking is off (each example is a 60 s flight);
 a failure reports the generated sequence as drawn.
 """
+
 from __future__ import annotations
 
 import os
@@ -22,18 +23,22 @@ import os
 import pytest
 from hypothesis import HealthCheck, Phase, given, settings
 from hypothesis import strategies as st
-
 from tiltwing_model.limits import actuator_limits
+
+from pilot_interface.random_pilot import KINDS, Piece, SequencePilot
+from tiltwing_eval.envelope import actuator_command_violations, check_envelope
 from tiltwing_fdm.model import NonFiniteStateError
 from tiltwing_fdm.trim import trim_cruise, trim_hover
-from tiltwing_eval.envelope import actuator_command_violations, check_envelope
-from pilot_interface.random_pilot import KINDS, Piece, SequencePilot
 from tiltwing_tools.sim_chain import fly
 
 pytestmark = pytest.mark.slow
 FLIGHT_S = 60.0
-_common = dict(deadline=None, suppress_health_check=[HealthCheck.too_slow, HealthCheck.data_too_large],
-               print_blob=True, phases=[Phase.explicit, Phase.reuse, Phase.generate])   # no shrinking: 60 s flights
+_common = dict(
+    deadline=None,
+    suppress_health_check=[HealthCheck.too_slow, HealthCheck.data_too_large],
+    print_blob=True,
+    phases=[Phase.explicit, Phase.reuse, Phase.generate],
+)  # no shrinking: 60 s flights
 settings.register_profile("tiltwing-mission-ci", max_examples=2, **_common)
 settings.register_profile("tiltwing-mission-long", max_examples=25, **_common)
 _profile = os.environ.get("TILTWING_HYPOTHESIS_PROFILE", "ci")
@@ -41,14 +46,21 @@ if _profile not in ("ci", "long"):
     raise pytest.UsageError(f"TILTWING_HYPOTHESIS_PROFILE = {_profile!r}: use 'ci' or 'long'")
 PROFILE = settings.get_profile(f"tiltwing-mission-{_profile}")
 
-deflection = st.one_of(st.sampled_from([-1.0, -0.5, 0.0, 0.5, 1.0]),
-                       st.floats(-1.0, 1.0, allow_nan=False))
-pieces = st.lists(st.builds(Piece, kind=st.sampled_from(KINDS), duration_s=st.floats(0.5, 20.0),
-                            target=st.tuples(deflection, deflection, deflection),
-                            heave=st.sampled_from([-1, 0, 1]), period_s=st.floats(0.2, 3.0)),
-                  min_size=1, max_size=10)
+deflection = st.one_of(st.sampled_from([-1.0, -0.5, 0.0, 0.5, 1.0]), st.floats(-1.0, 1.0, allow_nan=False))
+pieces = st.lists(
+    st.builds(
+        Piece,
+        kind=st.sampled_from(KINDS),
+        duration_s=st.floats(0.5, 20.0),
+        target=st.tuples(deflection, deflection, deflection),
+        heave=st.sampled_from([-1, 0, 1]),
+        period_s=st.floats(0.2, 3.0),
+    ),
+    min_size=1,
+    max_size=10,
+)
 
-STARTS = {"hover": (0.0, 100.0), "transition": (25.0, 120.0), "cruise": (50.0, 150.0)}   # m/s, m
+STARTS = {"hover": (0.0, 100.0), "transition": (25.0, 120.0), "cruise": (50.0, 150.0)}  # m/s, m
 
 
 @pytest.fixture(scope="session")
@@ -91,7 +103,7 @@ def test_no_stick_sequence_leaves_the_envelope(start, seq, trims, chain_params, 
     text = f"from {start}: " + "; ".join(p.describe() for p in seq) + " -> " + "; ".join(problems)
     key = (start, repr(seq))
     seen = property_tally.setdefault("seen", set())
-    if key not in seen:                       # hypothesis replays a failing example once to report it
+    if key not in seen:  # hypothesis replays a failing example once to report it
         seen.add(key)
         ran, failed = property_tally["by_start"].get(start, (0, 0))
         property_tally["by_start"][start] = (ran + 1, failed + bool(problems))
@@ -101,22 +113,23 @@ def test_no_stick_sequence_leaves_the_envelope(start, seq, trims, chain_params, 
         for name, frac in used.items():
             if frac > closest.get(name, (0.0, ""))[0]:
                 closest[name] = (frac, start)
-        if problems:      # with the sequence as Python (Piece(...)) so that it can be flown again
+        if problems:  # with the sequence as Python (Piece(...)) so that it can be flown again
             property_tally.setdefault("failures", []).append(f"{text}\n    sequence: {seq!r}")
     if not SURVEY:
         assert not problems, text
 
 
 def _hover_flight(trims, chain_params, target, duration_s, heave=0):
-    return fly(SequencePilot([Piece("step", duration_s, target, heave)]), duration_s, chain_params,
-               reset=trims["hover"])
+    return fly(
+        SequencePilot([Piece("step", duration_s, target, heave)]), duration_s, chain_params, reset=trims["hover"]
+    )
 
 
 def test_combined_full_deflection_in_hover_stays_in_envelope(trims, chain_params):
     """Full aft + full left + full left yaw twist held in hover, heave centred and full sink: the
     aircraft yaws at the yaw-rate limit in backward-sideward flight and stays in the envelope
     (this diverged while the hover roll lacked the frame-rotation term psi_dot v^C_x)."""
-    for heave in (0, -1):                 # heave switch: -1 sink
+    for heave in (0, -1):  # heave switch: -1 sink
         tr = _hover_flight(trims, chain_params, (-1.0, -1.0, -1.0), 30.0, heave)
         rep = check_envelope(tr)
         assert rep.ok, (heave, rep.violations)

@@ -12,19 +12,20 @@ for SETTLE_S seconds. Checked:
   (tiltwing_eval.release.expected_state; bands in test/support/release_checks.py).
 A release in a steady transition keeps its speed (from the trim at 25 m/s).
 """
+
 from __future__ import annotations
 
 import numpy as np
 import pytest
+from release_checks import release_faults
+from tiltwing_model.limits import actuator_limits
 
 from tiltwing_common.phases import TRANSITION
-from tiltwing_model.limits import actuator_limits
-from tiltwing_fdm.trim import trim_cruise
-from tiltwing_tools.chain_state import fly_from
 from tiltwing_eval.envelope import actuator_command_violations, check_envelope
 from tiltwing_eval.release import HandOff, expected_state
+from tiltwing_fdm.trim import trim_cruise
+from tiltwing_tools.chain_state import fly_from
 from tiltwing_tools.sim_chain import fly
-from release_checks import release_faults
 
 pytestmark = pytest.mark.slow
 SETTLE_S = 30.0
@@ -36,8 +37,9 @@ def test_release(mission, release):
     k = int(np.searchsorted(tr_m["t"], state.t_s))
     assert 0 < k < tr_m["t"].size, f"mission ended before the release instant {release}"
     zero_x = float(tr_m["stick.zero_point"][k - 1][0])
-    expect = expected_state(tr_m["cmd.channel_mode"][k - 1][0], zero_x,
-                            mission.params.command_filter["stick.dead_zone"])
+    expect = expected_state(
+        tr_m["cmd.channel_mode"][k - 1][0], zero_x, mission.params.command_filter["stick.dead_zone"]
+    )
     tr = fly_from(state, HandOff(), SETTLE_S)
 
     rep = check_envelope(tr)
@@ -45,8 +47,10 @@ def test_release(mission, release):
     lo, hi, rate = actuator_limits(mission.params.vehicle)
     assert actuator_command_violations(tr, lo, hi, rate) == []
     faults = release_faults(tr, expect, airborne_at_release=not bool(tr_m["y.on_ground"][k]))
-    assert not faults, (f"released at {state.t_s:.1f} s (v^C_x {tr_m['y.v_c_mps'][k, 0]:.1f} m/s, zero point "
-                        f"{zero_x:.2f}, h {tr_m['y.altitude_m'][k]:.1f} m), expected {expect}: {faults}")
+    assert not faults, (
+        f"released at {state.t_s:.1f} s (v^C_x {tr_m['y.v_c_mps'][k, 0]:.1f} m/s, zero point "
+        f"{zero_x:.2f}, h {tr_m['y.altitude_m'][k]:.1f} m), expected {expect}: {faults}"
+    )
 
 
 def test_release_in_steady_transition_keeps_speed(chain_params):
@@ -56,8 +60,12 @@ def test_release_in_steady_transition_keeps_speed(chain_params):
     veh = chain_params.vehicle
     tr0 = trim_cruise(veh, 25.0, altitude_m=120.0)
     x = tr0.state()
-    tr = fly(HandOff(), SETTLE_S, chain_params,
-             reset=dict(r_n_m=x[0:3], euler_rad=x[3:6], v_b_mps=x[6:9], omega_b_radps=x[9:12], u=tr0.u))
+    tr = fly(
+        HandOff(),
+        SETTLE_S,
+        chain_params,
+        reset=dict(r_n_m=x[0:3], euler_rad=x[3:6], v_b_mps=x[6:9], omega_b_radps=x[9:12], u=tr0.u),
+    )
     rep = check_envelope(tr)
     assert rep.ok, rep.violations
     assert np.all(tr["y.phase"] == TRANSITION)

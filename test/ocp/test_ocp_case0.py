@@ -6,6 +6,7 @@ simulation's derivative there (the smoothing is small along the optimum). A prob
 contradict each other is rejected before solving with the bounds' names; a problem IPOPT cannot
 solve exits 1, says IPOPT's status and the most violated constraint, and writes no result file.
 """
+
 from __future__ import annotations
 
 import math
@@ -13,13 +14,13 @@ import os
 
 import numpy as np
 import pytest
-
-from tiltwing_ocp import sim
 from tiltwing_ocp.bounds import Bound, InfeasibleBounds, case0_spec, check_feasible
 from tiltwing_ocp.cli import solve_and_write
 from tiltwing_ocp.collocation import Transcription
 from tiltwing_ocp.dynamics import SymbolicModel
 from tiltwing_ocp.report import v_control_frame_np
+
+from tiltwing_ocp import sim
 
 N = 8
 
@@ -44,7 +45,11 @@ def test_case0_coarse_grid_meets_the_boundary_conditions(solved):
     # IPOPT's tolerance 1e-6 on scaled constraints (scales 50-300): 1e-3 m and m/s are met
     tol = 1e-3
     assert abs(x[0, 2] + 30.0) < tol and np.all(np.abs(x[0, 6:12]) < tol) and abs(x[0, 4]) < tol
-    for k, (z, v, psi) in {1: (-200.0, 50.0, 0.0), 2: (-200.0, 50.0, math.pi / 2), 3: (-30.0, 0.0, math.pi / 2)}.items():
+    for k, (z, v, psi) in {
+        1: (-200.0, 50.0, 0.0),
+        2: (-200.0, 50.0, math.pi / 2),
+        3: (-30.0, 0.0, math.pi / 2),
+    }.items():
         i = nodes[k]
         assert abs(x[i, 2] - z) < tol, (k, x[i, 2])
         assert np.allclose(vc[i], [v, 0.0, 0.0], atol=tol), (k, vc[i])
@@ -73,9 +78,9 @@ def test_case0_optimum_is_flyable_by_the_simulation_model(solved, model):
 
 def test_contradicting_bounds_are_rejected_by_name(model):
     spec = case0_spec(model.vehicle)
-    spec.states[4] = Bound("theta_rad", "rad", 0.3, 0.1, -0.1, 0.1)     # lower above upper
-    spec.boundary[1]["r_n_z_m"] = -400.0                              # below r_z's bound -220
-    spec.tf_hi = 0.5                                                  # below 1 s lower bound
+    spec.states[4] = Bound("theta_rad", "rad", 0.3, 0.1, -0.1, 0.1)  # lower above upper
+    spec.boundary[1]["r_n_z_m"] = -400.0  # below r_z's bound -220
+    spec.tf_hi = 0.5  # below 1 s lower bound
     with pytest.raises(InfeasibleBounds) as exc:
         check_feasible(spec)
     msg = str(exc.value)
@@ -91,7 +96,7 @@ def test_unsolvable_problem_fails_loudly_and_writes_nothing(model, tmp_path, cap
     spec = case0_spec(model.vehicle)
     spec.states[2].rate_lo, spec.states[2].rate_hi = -1.0, 1.0
     spec.tf_hi = 60.0
-    check_feasible(spec)                  # the pre-check cannot see this one
+    check_feasible(spec)  # the pre-check cannot see this one
     tr = Transcription(model, spec, 5)
     out = tmp_path / "out"
     out.mkdir()

@@ -5,13 +5,13 @@ of the NDI, tiltwing_ocp.closed_loop), the reference must keep the reference mod
 start at rest, and the closed loop may not be faster than the open-loop aircraft (case 0 solves
 a relaxation of case 1: every case-1 trajectory is a case-0 trajectory).
 """
+
 from __future__ import annotations
 
 import math
 
 import numpy as np
 import pytest
-
 from tiltwing_ocp.bounds import case0_spec
 from tiltwing_ocp.closed_loop import CHANNELS, ClosedLoop
 from tiltwing_ocp.collocation import Transcription
@@ -38,9 +38,13 @@ def test_case1_coarse_grid_meets_the_boundary_conditions_and_tracks(solved):
     assert sol.success, (sol.status, sol.worst)
     x, xe = sol.x, sol.x_ext
     vc = v_control_frame_np(x)
-    tol = 1e-3     # IPOPT's 1e-6 on constraints scaled by 50-300
+    tol = 1e-3  # IPOPT's 1e-6 on constraints scaled by 50-300
     assert abs(x[0, 2] + 30.0) < tol and np.all(np.abs(x[0, 6:12]) < tol)
-    for k, (z, v, psi) in {1: (-200.0, 50.0, 0.0), 2: (-200.0, 50.0, math.pi / 2), 3: (-30.0, 0.0, math.pi / 2)}.items():
+    for k, (z, v, psi) in {
+        1: (-200.0, 50.0, 0.0),
+        2: (-200.0, 50.0, math.pi / 2),
+        3: (-30.0, 0.0, math.pi / 2),
+    }.items():
         i = (k * N - 1) if k else 0
         assert abs(x[i, 2] - z) < tol and np.allclose(vc[i], [v, 0.0, 0.0], atol=tol), (k, x[i, 2], vc[i])
         assert abs(x[i, 3]) < tol and abs(x[i, 5] - psi) < tol
@@ -67,6 +71,6 @@ def test_closed_loop_is_not_faster_than_open_loop(solved, model):
 
 def _split(tr, sol, nu0):
     """(X, U) of a case-1 solution restricted to the aircraft's states and case 0's controls."""
-    X = np.stack([sol.x[p * tr.N:(p + 1) * tr.N].T for p in range(3)])
-    U = np.stack([sol.u[p * tr.N:(p + 1) * tr.N, :nu0].T for p in range(3)])
+    X = np.stack([sol.x[p * tr.N : (p + 1) * tr.N].T for p in range(3)])
+    U = np.stack([sol.u[p * tr.N : (p + 1) * tr.N, :nu0].T for p in range(3)])
     return X, U

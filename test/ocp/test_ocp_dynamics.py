@@ -6,13 +6,14 @@ any larger difference is a wrong term, not rounding (rounding gives ~1e-14). The
 which the collocation uses, differs only by its documented stand-ins; its largest difference is
 reported and bounded.
 """
+
 from __future__ import annotations
 
 import numpy as np
 import pytest
+from tiltwing_ocp.dynamics import SymbolicModel, check_against_simulation, random_flight_points
 
 from tiltwing_ocp import sim
-from tiltwing_ocp.dynamics import SymbolicModel, check_against_simulation, random_flight_points
 
 
 @pytest.fixture(scope="module")

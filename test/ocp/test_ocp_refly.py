@@ -5,13 +5,14 @@ A hover "optimum" held at the simulation's own hover trim must be reproduced (th
 stays within the tolerances of x_1..x_3 over 3 s); the same with 20 % less thrust must be
 flagged (it sinks at about 0.2 g: some 9 m in 3 s, beyond the 5 m height tolerance).
 """
+
 from __future__ import annotations
 
 import numpy as np
-
-from tiltwing_ocp import sim
 from tiltwing_ocp.collocation import Solution
 from tiltwing_ocp.refly import refly
+
+from tiltwing_ocp import sim
 
 
 def _hover_solution(thrust_factor: float) -> tuple[Solution, list]:
@@ -19,13 +20,25 @@ def _hover_solution(thrust_factor: float) -> tuple[Solution, list]:
     trim = [t for t in sim.trim_corridor(vehicle, 1.0) if t.ok][0]
     u15 = trim.u.copy()
     u15[:8] *= thrust_factor
-    n = 4                                  # nodes per phase, three phases of 1 s
+    n = 4  # nodes per phase, three phases of 1 s
     t = np.concatenate([p + np.linspace(0.0, 1.0, n) for p in range(3)])
     x = np.zeros((3 * n, 12))
     x[:, 2] = -30.0
-    sol = Solution(case="0", success=True, status="test", iterations=0, solve_s=0.0, J=3.0,
-                   phase_s=[1.0, 1.0, 1.0], t_s=t, x=x, u=np.zeros((3 * n, 11)),
-                   u15=np.tile(u15, (3 * n, 1)), control_names=[], nodes=n)
+    sol = Solution(
+        case="0",
+        success=True,
+        status="test",
+        iterations=0,
+        solve_s=0.0,
+        J=3.0,
+        phase_s=[1.0, 1.0, 1.0],
+        t_s=t,
+        x=x,
+        u=np.zeros((3 * n, 11)),
+        u15=np.tile(u15, (3 * n, 1)),
+        control_names=[],
+        nodes=n,
+    )
     hover = {"r_n_z_m": -30.0, "v_c_mps": (0.0, 0.0, 0.0), "phi_rad": 0.0, "psi_rad": 0.0}
     return sol, [dict(hover) for _ in range(4)]
 
@@ -42,5 +55,5 @@ def test_thrust_deficit_is_flagged_not_reproduced():
     sol, bc = _hover_solution(0.8)
     r = refly(sol, bc)
     assert r["done"] and not r["reproduced"]
-    assert r["at_boundaries"][-1]["r_n_z_m"] > 5.0          # sank (r_z grows downwards)
+    assert r["at_boundaries"][-1]["r_n_z_m"] > 5.0  # sank (r_z grows downwards)
     assert "NOT reproduced" in r["note"]

@@ -1,4 +1,5 @@
 """Joy (sensor_msgs/Joy convention) and keyboard mappings to the hand on the stick."""
+
 import pytest
 
 from force_feedback.hand import MODE_POSITION
@@ -20,8 +21,8 @@ def test_heave_buttons_axis_and_release():
     p = {**DEFAULTS, "joy.button_climb": 1, "joy.button_sink": 3, "joy.axis_heave": 3, "joy.button_release": 0}
     assert joy_to_hand([0, 0, 0, 0], [0, 1, 0, 0], p).dh == 1.0
     assert joy_to_hand([0, 0, 0, 0], [0, 0, 0, 1], p).dh == -1.0
-    assert joy_to_hand([0, 0, 0, 0], [0, 1, 0, 1], p).dh == 0.0       # both held: hold altitude
-    assert joy_to_hand([0, 0, 0, -1.0], [0, 0, 0, 0], p).dh == -1.0   # hat down
+    assert joy_to_hand([0, 0, 0, 0], [0, 1, 0, 1], p).dh == 0.0  # both held: hold altitude
+    assert joy_to_hand([0, 0, 0, -1.0], [0, 0, 0, 0], p).dh == -1.0  # hat down
     assert joy_to_hand([0, 0, 0, 0.3], [0, 0, 0, 0], p).dh == 0.0
     assert joy_to_hand([0, 0, 0, 0], [1, 0, 0, 0], p).hand_on is False
 
@@ -42,11 +43,11 @@ def test_missing_axis_or_button_names_the_parameter():
 
 def test_keyboard_steps_heave_and_hand_toggle():
     k = KeyboardPilot(step=0.25)
-    assert k.press_all("ww\x1b[A" + "d" + "q")        # every key of a chunk counts
+    assert k.press_all("ww\x1b[A" + "d" + "q")  # every key of a chunk counts
     assert k.position == [0.75, 0.25, -0.25]
     for key in "wwww":
         k.press(key)
-    assert k.position[0] == 1.0                     # clipped at the stop
+    assert k.position[0] == 1.0  # clipped at the stop
     k.press("r")
     assert k.hand().dh == 1.0
     k.press(" ")

@@ -1,4 +1,5 @@
 """keyboard_pilot in a (pseudo-)terminal: key presses arrive as the held stick on /pilot/hand."""
+
 import os
 import pty
 import signal
@@ -17,19 +18,24 @@ def test_keys_typed_in_a_terminal_move_the_held_stick(ros_node, tmp_path):
     exe = ROOT / "install" / "pilot_interface" / "lib" / "pilot_interface" / "keyboard_pilot"
     master, slave = pty.openpty()
     log = open(tmp_path / "keyboard_pilot.log", "wb")
-    proc = subprocess.Popen([str(exe), "--ros-args", "-p", "keyboard.step:=0.25"], stdin=slave,
-                            stdout=log, stderr=subprocess.STDOUT, start_new_session=True)
+    proc = subprocess.Popen(
+        [str(exe), "--ros-args", "-p", "keyboard.step:=0.25"],
+        stdin=slave,
+        stdout=log,
+        stderr=subprocess.STDOUT,
+        start_new_session=True,
+    )
     os.close(slave)
     try:
         hands = []
         ros_node.node.create_subscription(PilotHand, "/pilot/hand", hands.append, 50)
         assert ros_node.spin_until(lambda: hands, timeout_s=30), (tmp_path / "keyboard_pilot.log").read_text()
         assert list(hands[-1].position) == [0.0, 0.0, 0.0] and hands[-1].hand_on
-        os.write(master, b"ww\x1b[Cqr")        # x +0.5, right arrow y +0.25, twist left, climb
+        os.write(master, b"ww\x1b[Cqr")  # x +0.5, right arrow y +0.25, twist left, climb
         target = ([0.5, 0.25, -0.25], 1.0)
         ok = ros_node.spin_until(lambda: (list(hands[-1].position), hands[-1].dh) == target, timeout_s=30)
         assert ok, (hands[-1], (tmp_path / "keyboard_pilot.log").read_text())
-        os.write(master, b"h")                  # hand off
+        os.write(master, b"h")  # hand off
         assert ros_node.spin_until(lambda: not hands[-1].hand_on, timeout_s=30)
     finally:
         try:
@@ -64,9 +70,8 @@ def test_help_and_live_status_are_shown_on_the_keys_terminal(ros_node, tmp_path)
     keys are typed into."""
     import math
 
-    from tiltwing_msgs.msg import AircraftState
-
     from pilot_interface.keyboard import HELP
+    from tiltwing_msgs.msg import AircraftState
 
     exe = ROOT / "install" / "pilot_interface" / "lib" / "pilot_interface" / "keyboard_pilot"
     master, slave = pty.openpty()
@@ -80,12 +85,13 @@ def test_help_and_live_status_are_shown_on_the_keys_terminal(ros_node, tmp_path)
         msg = AircraftState()
         msg.phase, msg.v_c_mps.x, msg.altitude_m = AircraftState.PHASE_TRANSITION, 23.4, 57.0
         msg.euler_rad.x, msg.euler_rad.z = math.radians(-12.0), math.radians(90.0)
-        os.write(master, b"wr")                 # stick x +0.1, heave climb
+        os.write(master, b"wr")  # stick x +0.1, heave climb
 
         def state_shown(t):
             ros_node.spin_until(lambda: False, timeout_s=0.05)
             pub.publish(msg)
             return "transition" in t and "x +0.10" in t
+
         shown = _read_terminal(master, state_shown, 30)
         line = shown.split("\r")[-1]
         # the newest status line: inputs and the state, angles in degrees as published

@@ -1,4 +1,5 @@
 """Scripted pilot and mission-script schema (pilot_interface.mission_script, sec:res:sim)."""
+
 import math
 import os
 
@@ -14,8 +15,9 @@ PAPER = os.path.join(ROOT, "params", "missions", "paper_mission.yaml")
 
 
 def state(h=0.0, v=0.0, psi=0.0, phi=0.0, on_ground=False):
-    return AircraftOutputs(altitude_m=h, v_c_mps=np.array([v, 0.0, 0.0]),
-                           euler_rad=np.array([phi, 0.0, psi]), on_ground=on_ground)
+    return AircraftOutputs(
+        altitude_m=h, v_c_mps=np.array([v, 0.0, 0.0]), euler_rad=np.array([phi, 0.0, psi]), on_ground=on_ground
+    )
 
 
 def fly(pilot, traj, t_end, dt=0.01):
@@ -30,14 +32,19 @@ def fly(pilot, traj, t_end, dt=0.01):
 
 
 def test_condition_met_ends_segment_and_next_one_starts():
-    script = parse_mission({"segments": [
-        {"name": "climb", "hand": {"x": 0.2}, "heave": 1, "until": "h > 30 m", "timeout_s": 60},
-        {"name": "level", "heave": 0, "duration_s": 2.0}]})
+    script = parse_mission(
+        {
+            "segments": [
+                {"name": "climb", "hand": {"x": 0.2}, "heave": 1, "until": "h > 30 m", "timeout_s": 60},
+                {"name": "level", "heave": 0, "duration_s": 2.0},
+            ]
+        }
+    )
     pilot = ScriptedPilot(script)
     hands = fly(pilot, lambda t: state(h=2.0 * t), 30.0)
     assert [n for n, _ in pilot.progress.reached] == ["climb", "level"]
     t_climb = pilot.progress.reached[0][1]
-    assert t_climb == pytest.approx(15.01, abs=1e-9)        # first sample with h > 30 m
+    assert t_climb == pytest.approx(15.01, abs=1e-9)  # first sample with h > 30 m
     assert pilot.progress.reached[1][1] == pytest.approx(17.01, abs=1e-9)
     before = [h for t, h in hands if t < t_climb]
     after = [h for t, h in hands if t_climb <= t < 17.0]
@@ -50,9 +57,14 @@ def test_condition_met_ends_segment_and_next_one_starts():
 
 
 def test_condition_never_met_times_out_with_segment_named():
-    script = parse_mission({"segments": [
-        {"name": "warmup", "duration_s": 1.0},
-        {"name": "climb", "heave": 1, "until": "h > 30 m", "timeout_s": 10}]})
+    script = parse_mission(
+        {
+            "segments": [
+                {"name": "warmup", "duration_s": 1.0},
+                {"name": "climb", "heave": 1, "until": "h > 30 m", "timeout_s": 10},
+            ]
+        }
+    )
     pilot = ScriptedPilot(script)
     hands = fly(pilot, lambda t: state(h=5.0), 30.0)
     p = pilot.progress
@@ -60,15 +72,18 @@ def test_condition_never_met_times_out_with_segment_named():
     assert hands[-1][0] == pytest.approx(11.0, abs=0.011)
     assert "segment 2 'climb' timed out at t=11.00 s after 10 s" in p.message
     assert "'h > 30 m' not met (h = 5.00 m)" in p.message
-    assert hands[-1][1].hand_on is False          # abort: the pilot lets go
+    assert hands[-1][1].hand_on is False  # abort: the pilot lets go
     events = pilot.events()
     assert any("timed out" in e for e in events) and pilot.events() == []
 
 
 def test_on_timeout_continue_goes_on_and_reports():
-    script = parse_mission({"on_timeout": "continue", "segments": [
-        {"name": "a", "until": "v_c_x > 10 m/s", "timeout_s": 1},
-        {"name": "b", "duration_s": 1}]})
+    script = parse_mission(
+        {
+            "on_timeout": "continue",
+            "segments": [{"name": "a", "until": "v_c_x > 10 m/s", "timeout_s": 1}, {"name": "b", "duration_s": 1}],
+        }
+    )
     pilot = ScriptedPilot(script)
     fly(pilot, lambda t: state(v=0.0), 5.0)
     assert pilot.progress.done and pilot.progress.failed
@@ -82,13 +97,14 @@ def test_psi_turned_counts_through_the_wrap_and_sign():
     fly(pilot, lambda t: state(psi=math.remainder(math.radians(170.0) + rate * t, 2 * math.pi)), 20.0)
     assert pilot.progress.reached[0][1] == pytest.approx(9.01, abs=1e-9)
     left = ScriptedPilot(parse_mission({"segments": [{"name": "t", "until": "psi turned -45 deg", "timeout_s": 15}]}))
-    fly(left, lambda t: state(psi=rate * t), 20.0)          # turning right never satisfies a left turn
+    fly(left, lambda t: state(psi=rate * t), 20.0)  # turning right never satisfies a left turn
     assert left.progress.failed
 
 
 def test_hold_and_or_conditions():
-    script = parse_mission({"segments": [
-        {"name": "settle", "until": "phi > -2 deg and phi < 2 deg", "hold_s": 1.0, "timeout_s": 20}]})
+    script = parse_mission(
+        {"segments": [{"name": "settle", "until": "phi > -2 deg and phi < 2 deg", "hold_s": 1.0, "timeout_s": 20}]}
+    )
     pilot = ScriptedPilot(script)
     # phi decays through the band, bounces out once at t in [3, 3.5), then stays in
     fly(pilot, lambda t: state(phi=math.radians(5.0 if t < 2.0 or 3.0 <= t < 3.5 else 1.0)), 20.0)
@@ -98,23 +114,26 @@ def test_hold_and_or_conditions():
     assert pilot.progress.reached[0][1] == pytest.approx(7.01, abs=1e-9)
 
 
-@pytest.mark.parametrize("segment, fragment", [
-    ({"name": "a", "duration_s": 1, "speed": 3}, "unknown key"),
-    ({"name": "a", "duration_s": 1, "hand": {"w": 0.1}}, "unknown axis 'w'"),
-    ({"name": "a", "duration_s": 1, "hand": {"x": 1.5}}, "hand.x = 1.5 is outside"),
-    ({"name": "a", "duration_s": 1, "heave": 2}, "heave = 2"),
-    ({"name": "a", "duration_s": 1, "until": "h > 3 m"}, "exactly one of"),
-    ({"name": "a"}, "exactly one of"),
-    ({"name": "a", "until": "h > 30 km"}, "unit 'km'"),
-    ({"name": "a", "until": "h > 30"}, "needs a unit"),
-    ({"name": "a", "until": "altitude > 30 m"}, "unknown quantity 'altitude'"),
-    ({"name": "a", "until": "h >> 30 m"}, "is not '<quantity>"),
-    ({"name": "a", "until": "h > 1 m and v_c_x > 1 m/s or on_ground"}, "mixing"),
-    ({"name": "a", "hand": "off", "force": {"x": 3}, "duration_s": 1}, "hand is off"),
-    ({"name": "a", "hand": {"x": 0.1}, "force": {"x": 3}, "duration_s": 1}, "both a hand position and a force"),
-    ({"name": "a", "duration_s": 5, "timeout_s": 2}, "shorter than duration_s"),
-    ({"name": "a", "duration_s": float("nan")}, "not a finite number"),
-])
+@pytest.mark.parametrize(
+    "segment, fragment",
+    [
+        ({"name": "a", "duration_s": 1, "speed": 3}, "unknown key"),
+        ({"name": "a", "duration_s": 1, "hand": {"w": 0.1}}, "unknown axis 'w'"),
+        ({"name": "a", "duration_s": 1, "hand": {"x": 1.5}}, "hand.x = 1.5 is outside"),
+        ({"name": "a", "duration_s": 1, "heave": 2}, "heave = 2"),
+        ({"name": "a", "duration_s": 1, "until": "h > 3 m"}, "exactly one of"),
+        ({"name": "a"}, "exactly one of"),
+        ({"name": "a", "until": "h > 30 km"}, "unit 'km'"),
+        ({"name": "a", "until": "h > 30"}, "needs a unit"),
+        ({"name": "a", "until": "altitude > 30 m"}, "unknown quantity 'altitude'"),
+        ({"name": "a", "until": "h >> 30 m"}, "is not '<quantity>"),
+        ({"name": "a", "until": "h > 1 m and v_c_x > 1 m/s or on_ground"}, "mixing"),
+        ({"name": "a", "hand": "off", "force": {"x": 3}, "duration_s": 1}, "hand is off"),
+        ({"name": "a", "hand": {"x": 0.1}, "force": {"x": 3}, "duration_s": 1}, "both a hand position and a force"),
+        ({"name": "a", "duration_s": 5, "timeout_s": 2}, "shorter than duration_s"),
+        ({"name": "a", "duration_s": float("nan")}, "not a finite number"),
+    ],
+)
 def test_malformed_segment_rejected_with_segment_named(segment, fragment):
     doc = {"segments": [{"name": "ok", "duration_s": 1.0}, segment]}
     with pytest.raises(MissionError) as err:
@@ -165,10 +184,21 @@ def test_progress_events_parse_with_the_mission_job_log_pattern():
     """The mission job (tiltwing_tools.mission) reads segment progress back from these log lines."""
     from tiltwing_tools.mission import SEGMENT_LINE
 
-    pilot = ScriptedPilot(parse_mission({"segments": [
-        {"name": "climb", "heave": 1, "until": "h > 3 m", "timeout_s": 60},
-        {"name": "stuck", "until": "h > 300 m", "timeout_s": 1}]}))
+    pilot = ScriptedPilot(
+        parse_mission(
+            {
+                "segments": [
+                    {"name": "climb", "heave": 1, "until": "h > 3 m", "timeout_s": 60},
+                    {"name": "stuck", "until": "h > 300 m", "timeout_s": 1},
+                ]
+            }
+        )
+    )
     fly(pilot, lambda t: state(h=t), 10.0)
     found = [(m["i"], m["name"], m["what"], m["t"]) for e in pilot.events() for m in [SEGMENT_LINE.search(e)] if m]
-    assert found == [("1", "climb", "started", "0.00"), ("1", "climb", "reached", "3.01"),
-                     ("2", "stuck", "started", "3.01"), ("2", "stuck", "timed out", "4.01")]
+    assert found == [
+        ("1", "climb", "started", "0.00"),
+        ("1", "climb", "reached", "3.01"),
+        ("2", "stuck", "started", "3.01"),
+        ("2", "stuck", "timed out", "4.01"),
+    ]

@@ -1,6 +1,7 @@
 """Pilot executables as processes: scripted pilot exit status on completion and on a timed-out
 segment (on simulation time from /clock published here), and clear refusals of the keyboard and
 joystick pilots where no terminal or joystick exists."""
+
 import pytest
 
 from pilot_interface.pilot_schema import JOY_SCHEMA, JOYSTICK_SCHEMA, KEYBOARD_SCHEMA, RECORDED_SCHEMA, SCRIPTED_SCHEMA
@@ -30,12 +31,21 @@ def test_pilot_parameter_file_matches_schemas(params_dir, tmp_path):
 def _fly(ros_proc, ros_node, script_text, tmp_path, climb_rate_mps):
     from builtin_interfaces.msg import Time
     from rosgraph_msgs.msg import Clock
+
     from tiltwing_msgs.msg import AircraftState, PilotHand
 
     script = tmp_path / "m.yaml"
     script.write_text(script_text)
-    proc = ros_proc("pilot_interface", "scripted_pilot", "-p", "use_sim_time:=true",
-                    "-p", f"script_path:={script}", "-p", "exit_when_done:=true")
+    proc = ros_proc(
+        "pilot_interface",
+        "scripted_pilot",
+        "-p",
+        "use_sim_time:=true",
+        "-p",
+        f"script_path:={script}",
+        "-p",
+        "exit_when_done:=true",
+    )
     node = ros_node.node
     clock_pub = node.create_publisher(Clock, "/clock", 10)
     state_pub = node.create_publisher(AircraftState, "/fdm/state", 10)
@@ -76,15 +86,14 @@ def test_scripted_pilot_exits_zero_when_the_script_completes(ros_proc, ros_node,
 
 
 def test_scripted_pilot_exits_nonzero_naming_the_timed_out_segment(ros_proc, ros_node, tmp_path):
-    proc, _ = _fly(ros_proc, ros_node, SCRIPT.replace("timeout_s: 20", "timeout_s: 3"), tmp_path,
-                   climb_rate_mps=0.0)
+    proc, _ = _fly(ros_proc, ros_node, SCRIPT.replace("timeout_s: 20", "timeout_s: 3"), tmp_path, climb_rate_mps=0.0)
     assert proc.wait_exit(10) == 1, proc.output()
     assert "error: segment 1 'climb' timed out" in proc.output()
     assert "'h > 5 m' not met (h = 0.00 m)" in proc.output()
 
 
 def test_keyboard_pilot_refuses_without_a_terminal(ros_proc):
-    proc = ros_proc("pilot_interface", "keyboard_pilot")   # stdin is /dev/null here
+    proc = ros_proc("pilot_interface", "keyboard_pilot")  # stdin is /dev/null here
     assert proc.wait_exit(30) == 2
     assert "stdin is not a TTY" in proc.output()
 

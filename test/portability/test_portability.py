@@ -12,6 +12,7 @@ run again in a child pytest (its own ROS domain), with
     the graph against the runner.
 Marked ``portability`` (deselect with -m "not portability"); a few minutes on 2 cores.
 """
+
 from __future__ import annotations
 
 import os
@@ -25,15 +26,23 @@ import pytest
 ROOT = Path(__file__).resolve().parents[2]
 pytestmark = [pytest.mark.portability, pytest.mark.slow]
 MISSION_TESTS = ["test/mission/test_mission_paper.py", "test/mission/test_stick_release.py"]
-GRAPH_TESTS = ["test/graph/test_launch_graph.py::test_graph_and_runner_fly_the_same_stick_input_to_the_same_trajectory",
-               "test/graph/test_launch_graph.py::test_graph_and_runner_fly_the_same_script_alike"]
+GRAPH_TESTS = [
+    "test/graph/test_launch_graph.py::test_graph_and_runner_fly_the_same_stick_input_to_the_same_trajectory",
+    "test/graph/test_launch_graph.py::test_graph_and_runner_fly_the_same_script_alike",
+]
 
 
 def _child_pytest(env_extra: dict, args: list[str], timeout_s: float = 1800.0) -> str:
     env = {k: v for k, v in os.environ.items() if k not in ("TILTWING_TEST_DOMAIN_ID", "PYTEST_ADDOPTS")}
     env.update(env_extra)
-    res = subprocess.run([sys.executable, "-m", "pytest", "-q", "-p", "no:cacheprovider", *args],
-                         cwd=ROOT, env=env, capture_output=True, text=True, timeout=timeout_s)
+    res = subprocess.run(
+        [sys.executable, "-m", "pytest", "-q", "-p", "no:cacheprovider", *args],
+        cwd=ROOT,
+        env=env,
+        capture_output=True,
+        text=True,
+        timeout=timeout_s,
+    )
     tail = (res.stdout + res.stderr)[-6000:]
     assert res.returncode == 0, f"child pytest with {env_extra} failed:\n{tail}"
     assert re.search(r"\d+ passed", res.stdout) and " failed" not in res.stdout.splitlines()[-1], tail

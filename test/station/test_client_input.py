@@ -1,10 +1,12 @@
 """What a station client may publish: the pilot-input topics only, parsed, rate-limited; every
 other message dropped under its reason (tiltwing_station.client_input). Pure, no graph."""
+
 import json
 
 import pytest
-from force_feedback.hand import MODE_POSITION
 from tiltwing_station.client_input import ClientInputGuard, HandWatch, hand_from_json
+
+from force_feedback.hand import MODE_POSITION
 
 
 class FakeClock:
@@ -21,17 +23,22 @@ GOOD = json.dumps({"hand_on": True, "position": [0.5, -0.25, 0.0], "dh": 1}).enc
 def test_good_hand_is_parsed_into_the_hand_it_names():
     hand = hand_from_json(GOOD)
     assert hand.hand_on and hand.position == [0.5, -0.25, 0.0] and hand.dh == 1.0
-    assert hand.mode == [MODE_POSITION] * 3          # position mode unless the client says otherwise
+    assert hand.mode == [MODE_POSITION] * 3  # position mode unless the client says otherwise
 
 
-@pytest.mark.parametrize("bad", [
-    b"{not json", b"[1, 2]", b'{"hand_on": 1}',                       # not a hand at all
-    json.dumps({"hand_on": True, "position": [2.0, 0, 0]}).encode(),   # beyond full deflection
-    json.dumps({"hand_on": True, "position": [float("nan"), 0, 0]}).encode(),
-    json.dumps({"hand_on": True, "dh": 0.5}).encode(),                 # the switch has three positions
-    json.dumps({"hand_on": True, "mode": [0, 1, 2]}).encode(),
-    json.dumps({"hand_on": True, "thrust": 1}).encode(),               # a field PilotHand does not have
-])
+@pytest.mark.parametrize(
+    "bad",
+    [
+        b"{not json",
+        b"[1, 2]",
+        b'{"hand_on": 1}',  # not a hand at all
+        json.dumps({"hand_on": True, "position": [2.0, 0, 0]}).encode(),  # beyond full deflection
+        json.dumps({"hand_on": True, "position": [float("nan"), 0, 0]}).encode(),
+        json.dumps({"hand_on": True, "dh": 0.5}).encode(),  # the switch has three positions
+        json.dumps({"hand_on": True, "mode": [0, 1, 2]}).encode(),
+        json.dumps({"hand_on": True, "thrust": 1}).encode(),  # a field PilotHand does not have
+    ],
+)
 def test_malformed_hand_is_dropped_as_parse(bad):
     g = ClientInputGuard()
     assert g.advertise(1, 7, "/pilot/hand", "json") is None
@@ -41,11 +48,11 @@ def test_malformed_hand_is_dropped_as_parse(bad):
 
 def test_unknown_or_forbidden_channels_are_dropped():
     g = ClientInputGuard()
-    assert g.advertise(1, 1, "/fcs/actuator_command", "json")          # refused with a reason
-    assert g.accept(1, 1, GOOD) is None                                # a topic that is not pilot input
-    assert g.accept(1, 99, GOOD) is None                               # never advertised
+    assert g.advertise(1, 1, "/fcs/actuator_command", "json")  # refused with a reason
+    assert g.accept(1, 1, GOOD) is None  # a topic that is not pilot input
+    assert g.accept(1, 99, GOOD) is None  # never advertised
     g.advertise(2, 1, "/pilot/hand", "json")
-    assert g.accept(1, 1, GOOD) is None                                # client 2's channel is not client 1's
+    assert g.accept(1, 1, GOOD) is None  # client 2's channel is not client 1's
     assert g.counts()["dropped"]["unknown_channel"] == 3
     g.advertise(1, 2, "/pilot/hand", "protobuf")
     assert g.accept(1, 2, GOOD) is None and g.counts()["dropped"]["encoding"] == 1
@@ -55,10 +62,10 @@ def test_rate_above_the_bucket_is_dropped_and_the_channel_recovers():
     clock = FakeClock()
     g = ClientInputGuard(rate_max_hz=100.0, burst=5, clock=clock)
     g.advertise(1, 1, "/pilot/hand", "json")
-    got = [g.accept(1, 1, GOOD) is not None for _ in range(8)]        # 8 at one instant
-    assert got == [True] * 5 + [False] * 3                             # the burst, then dropped
+    got = [g.accept(1, 1, GOOD) is not None for _ in range(8)]  # 8 at one instant
+    assert got == [True] * 5 + [False] * 3  # the burst, then dropped
     assert g.counts()["dropped"]["rate"] == 3
-    clock.t += 0.02                                                    # 2 tokens at 100 Hz
+    clock.t += 0.02  # 2 tokens at 100 Hz
     assert [g.accept(1, 1, GOOD) is not None for _ in range(3)] == [True, True, False]
 
 
@@ -73,30 +80,33 @@ def test_too_large_is_dropped_before_parsing():
 def test_joy_is_parsed_for_the_joy_pilot():
     g = ClientInputGuard()
     g.advertise(1, 3, "/joy", "json")
-    assert g.accept(1, 3, json.dumps({"axes": [0.1, -0.2], "buttons": [0, 1]}).encode()) == \
-        ("/joy", ([0.1, -0.2], [0, 1]))
+    assert g.accept(1, 3, json.dumps({"axes": [0.1, -0.2], "buttons": [0, 1]}).encode()) == (
+        "/joy",
+        ([0.1, -0.2], [0, 1]),
+    )
     assert g.accept(1, 3, json.dumps({"axes": [0.1], "buttons": [2]}).encode()) is None
 
 
 def test_cdr_hand_round_trip():
     from force_feedback.hand import HandInput
     from pilot_interface.messages import hand_to_cdr
+
     g = ClientInputGuard()
     g.advertise(1, 1, "/pilot/hand", "cdr")
     data = hand_to_cdr(HandInput.holding(0.3, 0.0, -0.1, dh=-1.0), 1, 2)
     topic, hand = g.accept(1, 1, data)
     assert hand.position == pytest.approx([0.3, 0.0, -0.1]) and hand.dh == -1.0
-    assert g.accept(1, 1, data[:20]) is None                           # truncated CDR
+    assert g.accept(1, 1, data[:20]) is None  # truncated CDR
     assert g.counts()["dropped"]["parse"] == 1
 
 
 def test_hand_watch_takes_the_hand_off_when_the_client_is_silent():
     clock = FakeClock()
     w = HandWatch(0.3, clock=clock)
-    assert not w.current().hand_on                                     # nothing sent yet: hand off
+    assert not w.current().hand_on  # nothing sent yet: hand off
     w.update(hand_from_json(GOOD))
     clock.t += 0.29
     assert w.current().hand_on and w.current().dh == 1.0
-    clock.t += 0.02                                                    # past the timeout
+    clock.t += 0.02  # past the timeout
     off = w.current()
-    assert not off.hand_on and off.dh == 0.0                           # hand off, heave at hold
+    assert not off.hand_on and off.dh == 0.0  # hand off, heave at hold

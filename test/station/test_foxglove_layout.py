@@ -1,6 +1,7 @@
 """The shipped Foxglove layout (foxglove/tiltwing-layout.json) plots fields that exist: every
 message path of its panels names a graph topic and a field chain of that topic's message type
 (the rosidl classes), so the same layout shows the live bridge and a recorded bag."""
+
 import json
 import re
 from pathlib import Path
@@ -8,9 +9,14 @@ from pathlib import Path
 import pytest
 
 LAYOUT = Path(__file__).resolve().parents[2] / "foxglove" / "tiltwing-layout.json"
-TOPIC_TYPES = {"/fdm/state": "tiltwing_msgs/AircraftState", "/fcs/command": "tiltwing_msgs/FcsCommand",
-               "/fcs/status": "tiltwing_msgs/ControllerStatus", "/pilot/stick": "tiltwing_msgs/Inceptor",
-               "/pilot/hand": "tiltwing_msgs/PilotHand", "/force_feedback/cue": "tiltwing_msgs/ForceFeedbackCue"}
+TOPIC_TYPES = {
+    "/fdm/state": "tiltwing_msgs/AircraftState",
+    "/fcs/command": "tiltwing_msgs/FcsCommand",
+    "/fcs/status": "tiltwing_msgs/ControllerStatus",
+    "/pilot/stick": "tiltwing_msgs/Inceptor",
+    "/pilot/hand": "tiltwing_msgs/PilotHand",
+    "/force_feedback/cue": "tiltwing_msgs/ForceFeedbackCue",
+}
 
 
 def _paths(layout: dict) -> list[str]:
@@ -29,7 +35,7 @@ def _resolve(path: str) -> None:
     topic, _, fields = path.partition(".")
     assert topic in TOPIC_TYPES, f"{path}: {topic} is not a graph topic the layout knows"
     cls = import_message_class(TOPIC_TYPES[topic])
-    for name in [f for f in fields.split(".") if f and not f.startswith("@")]:   # @degrees: a modifier
+    for name in [f for f in fields.split(".") if f and not f.startswith("@")]:  # @degrees: a modifier
         assert cls is not None, f"{path}: {name!r} after a primitive field"
         base = re.sub(r"\[\d+\]$", "", name)
         types = cls.get_fields_and_field_types()

@@ -3,6 +3,7 @@ real-time graph whose pilot is the page: the horizon and the tapes follow the st
 virtual gamepad move /pilot/hand and then the aircraft, and a page that loses the focus takes the
 hand off the stick. Instants are picked by flight state (altitude, speed), never by clock time;
 the screenshot of the page in flight is written to docs/pfd.png when TILTWING_SHOTS=1."""
+
 import asyncio
 import math
 import os
@@ -17,8 +18,10 @@ ROOT = Path(__file__).resolve().parents[2]
 CHROMIUM = shutil.which("chromium") or shutil.which("chromium-browser")
 playwright = pytest.importorskip("playwright.async_api", reason="playwright is not installed (requirements.txt)")
 if CHROMIUM is None:
-    pytest.skip("no chromium on this machine (scripts/setup.sh installs Debian's chromium with apt-get "
-                "when it runs as root)", allow_module_level=True)
+    pytest.skip(
+        "no chromium on this machine (scripts/setup.sh installs Debian's chromium with apt-get when it runs as root)",
+        allow_module_level=True,
+    )
 
 # a gamepad the page finds through the Gamepad API: the test moves its axes and buttons
 VIRTUAL_PAD = """
@@ -37,8 +40,12 @@ class Watch:
         from mcap_ros2._dynamic import generate_dynamic
 
         self.client, self.latest, self.by_seq = client, {}, {}
-        self.decode = {t: generate_dynamic(client.channels[t]["schemaName"], client.channels[t]["schema"])[
-            client.channels[t]["schemaName"]] for t in ("/fdm/state", "/pilot/hand")}
+        self.decode = {
+            t: generate_dynamic(client.channels[t]["schemaName"], client.channels[t]["schema"])[
+                client.channels[t]["schemaName"]
+            ]
+            for t in ("/fdm/state", "/pilot/hand")
+        }
 
     async def run(self):
         while True:
@@ -57,8 +64,10 @@ class Watch:
             if s is not None and h is not None and cond(s, h):
                 return s, h
             await asyncio.sleep(0.05)
-        raise AssertionError(f"not reached within {timeout_s:g} s: {what}; state "
-                             f"{self.latest.get('/fdm/state')}, hand {self.latest.get('/pilot/hand')}")
+        raise AssertionError(
+            f"not reached within {timeout_s:g} s: {what}; state "
+            f"{self.latest.get('/fdm/state')}, hand {self.latest.get('/pilot/hand')}"
+        )
 
 
 async def _drawn(page):
@@ -72,8 +81,9 @@ async def _tape_and_readout(page, key: str, name: str) -> tuple[float, float]:
 
 
 async def _pixel(page, x: int, y: int):
-    return await page.evaluate(f"Array.from(document.getElementById('pfd').getContext('2d')"
-                               f".getImageData({x}, {y}, 1, 1).data)")
+    return await page.evaluate(
+        f"Array.from(document.getElementById('pfd').getContext('2d').getImageData({x}, {y}, 1, 1).data)"
+    )
 
 
 def test_pfd_follows_the_state_and_flies_the_aircraft(tmp_path):
@@ -97,9 +107,9 @@ def test_pfd_follows_the_state_and_flies_the_aircraft(tmp_path):
             # on the ground before any input: the hand is off, the horizon level, sky above, ground below
             s0, _ = await watch.until("a state", lambda s, h: True)
             d = await _drawn(page)
-            assert d["h_m"] == pytest.approx(s0.altitude_m, abs=0.5)   # on the ground it hardly moves
+            assert d["h_m"] == pytest.approx(s0.altitude_m, abs=0.5)  # on the ground it hardly moves
             sky, ground = await _pixel(page, 460, 110), await _pixel(page, 460, 390)
-            assert sky[2] > sky[0] and ground[0] > ground[2], (sky, ground)   # blue above, brown below
+            assert sky[2] > sky[0] and ground[0] > ground[2], (sky, ground)  # blue above, brown below
 
             # keys: r sets the heave switch to climb; the hand topic, then the aircraft, then the tape
             await page.keyboard.press("r")
@@ -108,13 +118,12 @@ def test_pfd_follows_the_state_and_flies_the_aircraft(tmp_path):
             await page.wait_for_function(f"window.pfd.drawn.h_m > {s0.altitude_m + 3.0}", timeout=WAIT_S * 1000)
             h_tape, h_text = await _tape_and_readout(page, "h_m", "h")
             assert h_tape > s0.altitude_m + 3.0 and h_text == pytest.approx(h_tape, abs=0.006)  # 2 decimals
-            await page.keyboard.press("v")                           # heave switch to hold
+            await page.keyboard.press("v")  # heave switch to hold
             await watch.until("heave switch hold", lambda s, h: h.dh == 0.0)
 
             # a held key is the hand on the stick at 0.6 deflection (pfd.js), released: hand off
             await page.keyboard.down("w")
-            await watch.until("key w on /pilot/hand",
-                              lambda s, h: h.hand_on and abs(h.position[0] - 0.6) < 1e-9)
+            await watch.until("key w on /pilot/hand", lambda s, h: h.hand_on and abs(h.position[0] - 0.6) < 1e-9)
             await page.keyboard.up("w")
             await watch.until("hand off after the key", lambda s, h: not h.hand_on)
 
@@ -127,7 +136,7 @@ def test_pfd_follows_the_state_and_flies_the_aircraft(tmp_path):
             s, _ = await watch.until("v^C_x above 1 m/s", lambda s, h: s.v_c_mps.x > 1.0)
             await page.wait_for_function("window.pfd.drawn.v_cx_mps > 1.0", timeout=WAIT_S * 1000)
             v_tape, v_text = await _tape_and_readout(page, "v_cx_mps", "v")
-            assert v_tape > 1.0 and v_text == pytest.approx(v_tape, abs=0.006)          # 2 decimals
+            assert v_tape > 1.0 and v_text == pytest.approx(v_tape, abs=0.006)  # 2 decimals
             # the horizon drawn is the attitude of the state it names (pitched to accelerate)
             d = await _drawn(page)
             drawn_state = watch.by_seq[d["seq"]]

@@ -3,12 +3,12 @@ with ``websockets``: /fdm/state arrives as the CDR bytes of its ros2msg schema a
 independent decoder (mcap_ros2, from the advertised schema text alone); a client publish that
 does not parse or names a forbidden topic is counted and dropped, the graph goes on, and a good
 one reaches /pilot/hand; a client that falls silent leaves the hand off the stick."""
+
 import asyncio
 import json
 from pathlib import Path
 
 import pytest
-
 from station_graph import FoxgloveTestClient, StationGraph
 
 pytestmark = pytest.mark.ros
@@ -42,9 +42,12 @@ def test_fdm_state_is_served_as_ros2msg_cdr(graph):
     async def run():
         c = await FoxgloveTestClient.connect(graph.ws_url)
         ch = c.channels["/fdm/state"]
-        assert (ch["encoding"], ch["schemaEncoding"], ch["schemaName"]) == \
-            ("cdr", "ros2msg", "tiltwing_msgs/msg/AircraftState")
-        assert "MSG: tiltwing_msgs/ActuatorState" in ch["schema"]      # the full definition
+        assert (ch["encoding"], ch["schemaEncoding"], ch["schemaName"]) == (
+            "cdr",
+            "ros2msg",
+            "tiltwing_msgs/msg/AircraftState",
+        )
+        assert "MSG: tiltwing_msgs/ActuatorState" in ch["schema"]  # the full definition
         await c.subscribe("/fdm/state")
         states = await _states(c, 20)
         await c.close()
@@ -52,7 +55,7 @@ def test_fdm_state_is_served_as_ros2msg_cdr(graph):
 
     states = asyncio.run(run())
     seqs = [s.seq for s in states]
-    assert seqs == sorted(seqs) and len(set(seqs)) == len(seqs)        # in order, none twice
+    assert seqs == sorted(seqs) and len(set(seqs)) == len(seqs)  # in order, none twice
     for s in states:
         # the decoded fields are the fdm's: its altitude is -r^N_z by definition (AircraftState.msg)
         assert s.altitude_m == pytest.approx(-s.r_n_m.z, abs=1e-9)
@@ -71,7 +74,7 @@ def test_bad_client_publish_is_dropped_and_counted_a_good_one_flies(graph):
         hand_decode = _decoder(c.channels["/pilot/hand"])
         await c.advertise(1, "/pilot/hand", "json", "tiltwing_msgs/msg/PilotHand")
         await c.advertise(2, "/fcs/actuator_command", "json", "tiltwing_msgs/msg/ActuatorCommand")
-        await c.publish(1, b'{"hand_on": tru')                            # does not parse
+        await c.publish(1, b'{"hand_on": tru')  # does not parse
         await c.publish(1, json.dumps({"hand_on": True, "position": [3, 0, 0]}).encode())  # beyond the stick
         await c.publish(2, json.dumps({"thrust_n": [1e4] * 8}).encode())  # not a pilot input
         status, hands, states_after = None, [], 0
@@ -106,11 +109,10 @@ def test_bad_client_publish_is_dropped_and_counted_a_good_one_flies(graph):
     status, hands, states_after, hands_off = asyncio.run(run())
     assert status is not None, "no /station/status"
     assert status["dropped"]["parse"] == 2, status
-    assert status["dropped"]["unknown_channel"] >= 1, status           # the actuator command
+    assert status["dropped"]["unknown_channel"] >= 1, status  # the actuator command
     assert status["accepted"] >= 1
     on = [h for h in hands if h.hand_on]
     assert on and list(on[-1].position) == pytest.approx(good["position"])
-    assert states_after > 10                                           # the graph went on
-    assert hands_off and hands_off[0].dh == 0.0                        # silent client: hand off, heave hold
-    assert "dropped" in graph.station_log()                            # the counts are logged
-
+    assert states_after > 10  # the graph went on
+    assert hands_off and hands_off[0].dh == 0.0  # silent client: hand off, heave hold
+    assert "dropped" in graph.station_log()  # the counts are logged

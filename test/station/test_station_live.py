@@ -1,5 +1,6 @@
 """``tiltwing launch --live`` beside another pilot (its own module: the graph of
 test_station_graph.py must be gone first, one graph per ROS domain)."""
+
 import asyncio
 import json
 from pathlib import Path

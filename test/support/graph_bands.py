@@ -8,13 +8,21 @@ quantity is a factor times the largest deviation, from the nominal in-process fl
 in-process variants that carry those effects, and at least a floor no instrument of the test
 could call wrong (FLOORS).
 """
+
 from __future__ import annotations
 
 import numpy as np
 
 COMPARED = ("h", "v_c_x", "v_c_y", "v_c_z", "phi", "theta", "psi")
-FLOORS = {"h": 1e-3, "v_c_x": 1e-3, "v_c_y": 1e-3, "v_c_z": 1e-3,       # m, m/s: 1 mm, 1 mm/s
-          "phi": 1e-5, "theta": 1e-5, "psi": 1e-5}                     # rad
+FLOORS = {
+    "h": 1e-3,
+    "v_c_x": 1e-3,
+    "v_c_y": 1e-3,
+    "v_c_z": 1e-3,  # m, m/s: 1 mm, 1 mm/s
+    "phi": 1e-5,
+    "theta": 1e-5,
+    "psi": 1e-5,
+}  # rad
 
 
 def deviation(a: dict, b: dict, t_cmp: np.ndarray) -> dict:
@@ -65,8 +73,11 @@ def hand_lag_steps(bag, t_until_s: float, dt_s: float = 0.01) -> int:
     from mcap_ros2.reader import read_ros2_messages
 
     def rows(topic):
-        return sorted((m.log_time_ns, m.ros_msg.header.stamp.sec + 1e-9 * m.ros_msg.header.stamp.nanosec)
-                      for m in read_ros2_messages(str(bag), topics=[topic]))
+        return sorted(
+            (m.log_time_ns, m.ros_msg.header.stamp.sec + 1e-9 * m.ros_msg.header.stamp.nanosec)
+            for m in read_ros2_messages(str(bag), topics=[topic])
+        )
+
     hands, sticks = np.array(rows("/pilot/hand")), np.array(rows("/pilot/stick"))
     k = np.searchsorted(hands[:, 0], sticks[:, 0]) - 1
     ok = (k >= 0) & (sticks[:, 1] <= t_until_s)

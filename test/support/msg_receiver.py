@@ -2,6 +2,7 @@
 type, checks each received message field by field against msg_samples.fill(Type(), seed), prints
 one line per type ("OK Type" or "MISMATCH Type: field: a != b") and exits 0 once every type
 matched, 1 on a mismatch or after the timeout (argv[1], seconds)."""
+
 import sys
 import time
 
@@ -31,10 +32,13 @@ def main() -> int:
                 print(f"MISMATCH {name}: {diff}", flush=True)
             else:
                 print(f"OK {name}", flush=True)
+
         return cb
 
-    subs = [node.create_subscription(message_class(f"tiltwing_msgs/{n}"), f"/roundtrip/{n}", make_cb(n), 10)
-            for n in TILTWING_TYPES]
+    subs = [
+        node.create_subscription(message_class(f"tiltwing_msgs/{n}"), f"/roundtrip/{n}", make_cb(n), 10)
+        for n in TILTWING_TYPES
+    ]
     print(f"READY {len(subs)}", flush=True)
     end = time.monotonic() + timeout_s
     while pending and time.monotonic() < end:

@@ -1,5 +1,6 @@
 """Deterministic, distinctive field values for any ROS message type (every field set, nested too),
 and a comparison that names the first differing field. Used by the two-process interface test."""
+
 from __future__ import annotations
 
 import importlib
@@ -7,16 +8,30 @@ import re
 
 import numpy as np
 
-TILTWING_TYPES = ["Inceptor", "PilotHand", "ForceFeedbackCue", "FcsCommand", "ActuatorCommand",
-                  "ActuatorState", "AircraftState", "ControllerStatus"]
+TILTWING_TYPES = [
+    "Inceptor",
+    "PilotHand",
+    "ForceFeedbackCue",
+    "FcsCommand",
+    "ActuatorCommand",
+    "ActuatorState",
+    "AircraftState",
+    "ControllerStatus",
+]
 
 _SCALARS = {
-    "double": lambda k: 0.125 * k - 3.0, "float": lambda k: 0.5 * k,
-    "boolean": lambda k: k % 2 == 1, "octet": lambda k: k % 256,
-    "uint8": lambda k: (7 * k) % 256, "int8": lambda k: (k % 100) - 50,
-    "uint16": lambda k: 300 + k, "int16": lambda k: -300 - k,
-    "uint32": lambda k: 70000 + k, "int32": lambda k: -70000 - k,
-    "uint64": lambda k: 2**40 + k, "int64": lambda k: -(2**40) - k,
+    "double": lambda k: 0.125 * k - 3.0,
+    "float": lambda k: 0.5 * k,
+    "boolean": lambda k: k % 2 == 1,
+    "octet": lambda k: k % 256,
+    "uint8": lambda k: (7 * k) % 256,
+    "int8": lambda k: (k % 100) - 50,
+    "uint16": lambda k: 300 + k,
+    "int16": lambda k: -300 - k,
+    "uint32": lambda k: 70000 + k,
+    "int32": lambda k: -70000 - k,
+    "uint64": lambda k: 2**40 + k,
+    "int64": lambda k: -(2**40) - k,
     "string": lambda k: f"s{k}",
 }
 

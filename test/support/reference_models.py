@@ -6,10 +6,11 @@ test can check the fused kernels against an independent, readable composition: t
 section coefficients and one strip's force, momentum theory's induced velocity, the ISA and a
 generic RK4 step (the rotation R_NB's statement is tiltwing_common.frames.rotation_nb).
 """
+
 from __future__ import annotations
 
 import math
-from typing import Callable
+from collections.abc import Callable
 
 from tiltwing_model.aero import AeroCoeffs
 from tiltwing_model.atmosphere import A0_MPS, BARO_EXP, GAMMA, LAPSE_KPM, P0_PA, R_JPKGK, RHO0_KGPM3, T0_K
@@ -40,8 +41,17 @@ def coefficients(alpha: float, delta_e: float, c: AeroCoeffs) -> tuple[float, fl
     return t * cl_a + s * cl_f, t * cd_a + s * cd_f, t * cm_a + s * cm_f
 
 
-def strip_force_w(u_f: float, w_f: float, u_slip: float, eta: float, delta_e: float, rho: float,
-                  area: float, chord: float, c: AeroCoeffs) -> tuple[float, float, float, float]:
+def strip_force_w(
+    u_f: float,
+    w_f: float,
+    u_slip: float,
+    eta: float,
+    delta_e: float,
+    rho: float,
+    area: float,
+    chord: float,
+    c: AeroCoeffs,
+) -> tuple[float, float, float, float]:
     """Force (X_W, Z_W, N) and pitching moment about y_W (N m) of one strip, plus its alpha (rad).
 
     u_f, w_f: strip velocity relative to the air in W (m/s) without slipstream; u_slip: the

@@ -9,17 +9,17 @@ Bands over the last 5 s of a 30 s release flight:
   |psi_dot| <= 0.1 deg/s, altitude change <= 0.2 m, airborne, V_h/t < v^C_x <= V_max;
 * steady straight cruise: the same at V_t/c <= v^C_x (the accelerating transition is complete).
 """
+
 from __future__ import annotations
 
 import math
 
 import numpy as np
 
-from tiltwing_eval.release import (CRUISE_EXPECTED, HOVER_EXPECTED, HOVER_OR_STEADY, STEADY_EXPECTED,
-                                    settled_figures)
+from tiltwing_eval.release import CRUISE_EXPECTED, HOVER_EXPECTED, HOVER_OR_STEADY, STEADY_EXPECTED, settled_figures
 
 D2R = math.pi / 180.0
-V_HT, V_TC, V_MAX = 10.0, 37.0, 70.0      # sec:config
+V_HT, V_TC, V_MAX = 10.0, 37.0, 70.0  # sec:config
 
 
 def _hover_faults(f, airborne_at_release: bool) -> list[str]:

@@ -1,5 +1,6 @@
 """A real-time graph with the pilot station as its pilot (tiltwing launch --pilot browser), on
 free ports, and a small Foxglove-protocol client (websockets) for the station tests."""
+
 from __future__ import annotations
 
 import asyncio
@@ -15,7 +16,7 @@ from pathlib import Path
 import yaml
 from waiting import wait_text
 
-SUBPROTOCOL = "foxglove.sdk.v1"     # what foxglove-sdk's server speaks
+SUBPROTOCOL = "foxglove.sdk.v1"  # what foxglove-sdk's server speaks
 
 
 def free_port() -> int:
@@ -45,10 +46,28 @@ class StationGraph:
         self.out = tmp / "launch.out"
         self.run_dir = tmp / "run"
         self.proc = subprocess.Popen(
-            [sys.executable, "-m", "tiltwing_tools.cli", "launch", "--mode", "realtime", "--pilot", pilot,
-             *([] if pilot == "browser" else ["--live"]), "--no-record", "--params-dir", str(self.params), "--out", str(self.run_dir), *extra],
-            stdout=open(self.out, "wb"), stderr=subprocess.STDOUT, stdin=subprocess.DEVNULL,
-            start_new_session=True)
+            [
+                sys.executable,
+                "-m",
+                "tiltwing_tools.cli",
+                "launch",
+                "--mode",
+                "realtime",
+                "--pilot",
+                pilot,
+                *([] if pilot == "browser" else ["--live"]),
+                "--no-record",
+                "--params-dir",
+                str(self.params),
+                "--out",
+                str(self.run_dir),
+                *extra,
+            ],
+            stdout=open(self.out, "wb"),
+            stderr=subprocess.STDOUT,
+            stdin=subprocess.DEVNULL,
+            start_new_session=True,
+        )
         wait_text(lambda: self.out.read_text(errors="replace"), r"graph up after", self.proc, 120.0)
 
     @property
@@ -78,7 +97,7 @@ class FoxgloveTestClient:
         self.ws, self.channels, self.subs, self.server_info = ws, {}, {}, None
 
     @classmethod
-    async def connect(cls, url: str) -> "FoxgloveTestClient":
+    async def connect(cls, url: str) -> FoxgloveTestClient:
         import websockets
 
         c = cls(await websockets.connect(url, subprotocols=[SUBPROTOCOL], max_size=None))
@@ -117,8 +136,14 @@ class FoxgloveTestClient:
         await self.ws.send(json.dumps({"op": "subscribe", "subscriptions": subs}))
 
     async def advertise(self, channel_id: int, topic: str, encoding: str, schema_name: str) -> None:
-        await self.ws.send(json.dumps({"op": "advertise", "channels": [
-            {"id": channel_id, "topic": topic, "encoding": encoding, "schemaName": schema_name}]}))
+        await self.ws.send(
+            json.dumps(
+                {
+                    "op": "advertise",
+                    "channels": [{"id": channel_id, "topic": topic, "encoding": encoding, "schemaName": schema_name}],
+                }
+            )
+        )
 
     async def publish(self, channel_id: int, payload: bytes) -> None:
         await self.ws.send(struct.pack("<BI", 1, channel_id) + payload)

@@ -1,4 +1,5 @@
 """Waiting on a process's text output in the multi-process tests."""
+
 from __future__ import annotations
 
 import re

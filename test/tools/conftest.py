@@ -1,4 +1,5 @@
 """Makes the tools area's reader helpers (tools_readers.py) importable by its tests."""
+
 import sys
 from pathlib import Path
 

@@ -1,6 +1,7 @@
 """MCAP files and rosbag2 bag folders written by tiltwing_tools.mcap_writer, read back by
 independent readers (rosbags, its rosbag2 Reader through metadata.yaml, mcap-ros2-support);
 truncation, repair and corrupt-file handling. No ROS graph needed."""
+
 from __future__ import annotations
 
 import os
@@ -18,10 +19,19 @@ from tiltwing_tools.bag_repair import repair
 from tiltwing_tools.mcap_writer import BagWriter
 from tiltwing_tools.msg_definitions import SEPARATOR, full_definition, msg_text
 
-QOS = [{"history": "keep_last", "depth": 10, "reliability": "reliable", "durability": "volatile",
-        "deadline": {"sec": 0, "nsec": 0}, "lifespan": {"sec": 0, "nsec": 0},
-        "liveliness": "automatic", "liveliness_lease_duration": {"sec": 0, "nsec": 0},
-        "avoid_ros_namespace_conventions": False}]
+QOS = [
+    {
+        "history": "keep_last",
+        "depth": 10,
+        "reliability": "reliable",
+        "durability": "volatile",
+        "deadline": {"sec": 0, "nsec": 0},
+        "lifespan": {"sec": 0, "nsec": 0},
+        "liveliness": "automatic",
+        "liveliness_lease_duration": {"sec": 0, "nsec": 0},
+        "avoid_ros_namespace_conventions": False,
+    }
+]
 
 
 def test_full_definition_is_own_text_then_each_dependency_once_depth_first_sorted():
@@ -31,8 +41,13 @@ def test_full_definition_is_own_text_then_each_dependency_once_depth_first_sorte
     names = [p.split("\n", 1)[0] for p in parts[1:]]
     # AircraftState uses Point, Vector3, Header (-> builtin_interfaces/Time) and ActuatorState
     # (whose Header is already listed): sorted per level, each dependency followed by its own.
-    assert names == ["geometry_msgs/Point", "geometry_msgs/Vector3", "std_msgs/Header",
-                     "builtin_interfaces/Time", "tiltwing_msgs/ActuatorState"]
+    assert names == [
+        "geometry_msgs/Point",
+        "geometry_msgs/Vector3",
+        "std_msgs/Header",
+        "builtin_interfaces/Time",
+        "tiltwing_msgs/ActuatorState",
+    ]
     for p in parts[1:]:
         name, body = p.split("\n", 1)
         assert body == msg_text(name)
@@ -42,7 +57,7 @@ def _write_samples(path, n_per_type=3, folder=False, type_hash=lambda type_name:
     """Every tiltwing_msgs type on its own topic, filled with distinct values; returns what was
     written as {topic: [(log_ns, publish_ns, plain)]}. ``folder``: ``path`` names a bag folder."""
     written = {}
-    with (BagWriter.folder(path) if folder else BagWriter(path)) as w:
+    with BagWriter.folder(path) if folder else BagWriter(path) as w:
         for k, name in enumerate(TILTWING_TYPES):
             topic = f"/samples/{name.lower()}"
             cid = w.add_topic(topic, f"tiltwing_msgs/msg/{name}", QOS, type_hash(f"tiltwing_msgs/msg/{name}"))
@@ -84,25 +99,32 @@ def test_bag_folder_is_what_rosbag2_readers_open(tmp_path):
     assert info["relative_file_paths"] == ["samples_0.mcap"]
     assert info["starting_time"] == {"nanoseconds_since_epoch": logs[0]}
     assert info["duration"] == {"nanoseconds": logs[-1] - logs[0]}
-    assert info["files"] == [{"path": "samples_0.mcap", "starting_time": info["starting_time"],
-                              "duration": info["duration"], "message_count": len(logs)}]
+    assert info["files"] == [
+        {
+            "path": "samples_0.mcap",
+            "starting_time": info["starting_time"],
+            "duration": info["duration"],
+            "message_count": len(logs),
+        }
+    ]
     assert (info["compression_format"], info["compression_mode"], info["custom_data"]) == ("", "", {})
     for t in info["topics_with_message_count"]:
-        assert t["topic_metadata"]["offered_qos_profiles"] == QOS            # a YAML list in v9
+        assert t["topic_metadata"]["offered_qos_profiles"] == QOS  # a YAML list in v9
         assert t["topic_metadata"]["type_description_hash"] == hashes(t["topic_metadata"]["type"])
     with Reader(bag) as reader:
         assert reader.message_count == len(logs)
         assert (reader.start_time, reader.end_time) == (logs[0], logs[-1] + 1)
         assert {c.topic: c.msgcount for c in reader.connections} == {k: len(v) for k, v in written.items()}
-        assert {c.topic: c.ext.offered_qos_profiles[0].depth for c in reader.connections} == \
-            {k: QOS[0]["depth"] for k in written}
+        assert {c.topic: c.ext.offered_qos_profiles[0].depth for c in reader.connections} == {
+            k: QOS[0]["depth"] for k in written
+        }
     by_rosbags, by_mcap = read_rosbags(bag), read_mcap_ros2(bag / "samples_0.mcap")
     for topic, msgs in written.items():
         for (_, _, want), (_, got_rb), (_, _, got_m) in zip(msgs, by_rosbags[topic], by_mcap[topic]):
             assert first_difference(want, got_rb) is None, (topic, first_difference(want, got_rb))
             assert first_difference(want, got_m) is None, (topic, first_difference(want, got_m))
     with pytest.raises(FileExistsError):
-        BagWriter.folder(bag)                          # a recording is never replaced
+        BagWriter.folder(bag)  # a recording is never replaced
 
 
 def test_layout_and_metadata_are_rosbag2s(tmp_path):
@@ -145,7 +167,7 @@ def _flushed_batches(path, batches=3, per_batch=10):
 
 def test_truncated_file_is_rejected_and_repair_recovers_every_flushed_message(tmp_path):
     path = tmp_path / "cut.mcap"
-    w, sizes = _flushed_batches(path)   # never closed: like a recorder killed with SIGKILL
+    w, sizes = _flushed_batches(path)  # never closed: like a recorder killed with SIGKILL
     with open(path, "rb") as fh:
         data = fh.read()
     cut = tmp_path / "cut_in_third_chunk.mcap"
@@ -158,8 +180,9 @@ def test_truncated_file_is_rejected_and_repair_recovers_every_flushed_message(tm
     assert res.mcap == str(tmp_path / "fixed" / "fixed_0.mcap")
     got = read_mcap_ros2(res.mcap)["/pilot/stick"]
     assert [m["dx"] for _, _, m in got] == [pytest.approx(0.01 * i, abs=0) for i in range(20)]
-    assert [m["dx"] for _, m in read_rosbags(tmp_path / "fixed")["/pilot/stick"]] == \
-        [m["dx"] for _, _, m in got]                  # the folder, through its metadata.yaml
+    assert [m["dx"] for _, m in read_rosbags(tmp_path / "fixed")["/pilot/stick"]] == [
+        m["dx"] for _, _, m in got
+    ]  # the folder, through its metadata.yaml
     assert read_summary(tmp_path / "fixed").message_count == 20
     # the metadata (file and record) describe the copy, not the source
     info = yaml.safe_load((tmp_path / "fixed" / "metadata.yaml").read_text())["rosbag2_bagfile_information"]
@@ -184,19 +207,23 @@ def test_bad_files_give_one_line_errors_without_traceback(tmp_path):
         "empty.mcap": b"",
         "text.mcap": b"this is not an mcap file\n" * 20,
         "truncated.mcap": data[: len(data) // 2],
-        "garbled.mcap": data[:mid] + bytes(64) + data[mid + 64:],  # summary intact, chunk not
+        "garbled.mcap": data[:mid] + bytes(64) + data[mid + 64 :],  # summary intact, chunk not
     }
     for name, content in cases.items():
         p = tmp_path / name
         p.write_bytes(content)
         cmds = [["play", str(p)]] + ([["info", str(p)]] if name != "garbled.mcap" else [])
         for cmd in cmds:
-            res = subprocess.run([sys.executable, "-m", "tiltwing_tools.cli", "bag", *cmd],
-                                 capture_output=True, text=True, timeout=60)
+            res = subprocess.run(
+                [sys.executable, "-m", "tiltwing_tools.cli", "bag", *cmd], capture_output=True, text=True, timeout=60
+            )
             assert res.returncode != 0, (name, cmd, res.stdout)
             assert "Traceback" not in res.stderr, (name, cmd, res.stderr)
             lines = res.stderr.strip().splitlines()
             assert len(lines) == 1 and lines[0].startswith("error:"), (name, cmd, res.stderr)
-    missing = subprocess.run([sys.executable, "-m", "tiltwing_tools.cli", "bag", "info",
-                              str(tmp_path / "nope.mcap")], capture_output=True, text=True)
+    missing = subprocess.run(
+        [sys.executable, "-m", "tiltwing_tools.cli", "bag", "info", str(tmp_path / "nope.mcap")],
+        capture_output=True,
+        text=True,
+    )
     assert missing.returncode == 1 and "cannot open" in missing.stderr

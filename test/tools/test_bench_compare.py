@@ -1,4 +1,5 @@
 """The pairing logic of bench/compare_refs.py (no timing: it only parses bench output)."""
+
 from __future__ import annotations
 
 import importlib.util
@@ -20,7 +21,9 @@ def test_line_key_ignores_numbers_and_spacing():
 
 def test_figure_is_first_number_that_varies():
     # '100Hz' and the step count 3000 are the same in every run: the figure is the third number
-    runs = [C.numbers_by_line("100Hz case 3000 steps 12.5 us")[C.line_key("100Hz case 3000 steps 12.5 us")],
-            C.numbers_by_line("100Hz case 3000 steps 14.0 us")[C.line_key("100Hz case 3000 steps 14.0 us")]]
+    runs = [
+        C.numbers_by_line("100Hz case 3000 steps 12.5 us")[C.line_key("100Hz case 3000 steps 12.5 us")],
+        C.numbers_by_line("100Hz case 3000 steps 14.0 us")[C.line_key("100Hz case 3000 steps 14.0 us")],
+    ]
     assert C.figure_index(runs) == 2
-    assert C.figure_index([[1.0, 2.0], [1.0, 2.0]]) == 0   # nothing varies: the first number
+    assert C.figure_index([[1.0, 2.0], [1.0, 2.0]]) == 0  # nothing varies: the first number

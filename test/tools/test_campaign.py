@@ -2,6 +2,7 @@
 kept with its inputs and its error, mismatch factors reaching the plant only, the same rows from
 one worker, two local workers and a Dask LocalCluster, and an interrupted campaign resumed
 without flying a finished run again."""
+
 import csv
 import os
 import signal
@@ -41,15 +42,21 @@ def _spec(tmp_path, n=3, text=None):
     return load_spec(p)
 
 
-@pytest.mark.parametrize("text, message", [
-    ("seed: 1\n", "'name' is missing"),
-    ("name: a\nseed: -1\n", "seed = -1"),
-    ("name: a\nseed: 1\nwind: 3\n", "unknown key 'wind'"),
-    ("name: a\nseed: 1\ngrid:\n  plant: [1]\n", "unknown factor 'plant'"),
-    ("name: a\nseed: 1\ngrid:\n  param.nofile.k: [1]\n", "param.<file>.<key>"),
-    ("name: a\nseed: 1\nrandom:\n  n: 2\n  factors:\n    plant.mass_kg: {gauss: [1, 2]}\n", "plant.mass_kg must be one of"),
-    ("name: a\nseed: 1\npilot: autopilot\n", "pilot = 'autopilot'"),
-])
+@pytest.mark.parametrize(
+    "text, message",
+    [
+        ("seed: 1\n", "'name' is missing"),
+        ("name: a\nseed: -1\n", "seed = -1"),
+        ("name: a\nseed: 1\nwind: 3\n", "unknown key 'wind'"),
+        ("name: a\nseed: 1\ngrid:\n  plant: [1]\n", "unknown factor 'plant'"),
+        ("name: a\nseed: 1\ngrid:\n  param.nofile.k: [1]\n", "param.<file>.<key>"),
+        (
+            "name: a\nseed: 1\nrandom:\n  n: 2\n  factors:\n    plant.mass_kg: {gauss: [1, 2]}\n",
+            "plant.mass_kg must be one of",
+        ),
+        ("name: a\nseed: 1\npilot: autopilot\n", "pilot = 'autopilot'"),
+    ],
+)
 def test_a_spec_that_cannot_run_is_refused_naming_file_and_key(tmp_path, text, message):
     p = tmp_path / "bad.yaml"
     p.write_text(text)
@@ -65,10 +72,19 @@ def test_cases_are_fixed_by_their_seeds(tmp_path):
     assert a == b and more[:3] == a and len({c["seed"] for c in more}) == 5
     for c in a:
         assert 0.9 <= c["inputs"]["plant.mass_kg"] <= 1.1
-    g = cases(_spec(tmp_path, text="name: g\nseed: 1\ngrid:\n  release.at_v_c_x_mps: [10, 20]\n"
-                                   "  release.direction: [accelerating, decelerating]\n"))
-    assert [(c["inputs"]["release.at_v_c_x_mps"], c["inputs"]["release.direction"]) for c in g] == \
-        [(10, "accelerating"), (10, "decelerating"), (20, "accelerating"), (20, "decelerating")]
+    g = cases(
+        _spec(
+            tmp_path,
+            text="name: g\nseed: 1\ngrid:\n  release.at_v_c_x_mps: [10, 20]\n"
+            "  release.direction: [accelerating, decelerating]\n",
+        )
+    )
+    assert [(c["inputs"]["release.at_v_c_x_mps"], c["inputs"]["release.direction"]) for c in g] == [
+        (10, "accelerating"),
+        (10, "decelerating"),
+        (20, "accelerating"),
+        (20, "decelerating"),
+    ]
 
 
 def test_mismatch_factor_reaches_the_plant_and_not_the_controller():
@@ -85,7 +101,7 @@ def test_mismatch_factor_reaches_the_plant_and_not_the_controller():
 
 def test_a_failing_run_keeps_its_inputs_and_its_error(tmp_path):
     spec = _spec(tmp_path)
-    case = {"run_id": "r9", "seed": 5, "inputs": {"plant.mass_kg": 50.0}}          # 37 t: outside the schema
+    case = {"run_id": "r9", "seed": 5, "inputs": {"plant.mass_kg": 50.0}}  # 37 t: outside the schema
     row = run_case(spec, case)
     assert row["status"] == "error" and row["in.plant.mass_kg"] == 50.0
     assert "mass_kg" in row["error"] and "out of range" in row["error"]
@@ -116,11 +132,11 @@ def test_one_worker_two_workers_and_a_dask_cluster_give_the_same_rows(tmp_path):
     assert len(one) == 3 and all(r["status"] in ("ok", "incomplete") for r in one), one
     _assert_same(_comparable(one), _comparable(two))
     # loopback only, no dashboard: the cluster's traffic stays on this machine
-    with LocalCluster(n_workers=2, threads_per_worker=1, processes=True, host="127.0.0.1",
-                      dashboard_address=None) as cluster:
+    with LocalCluster(
+        n_workers=2, threads_per_worker=1, processes=True, host="127.0.0.1", dashboard_address=None
+    ) as cluster:
         assert cluster.scheduler_address.startswith("tcp://127.0.0.1:")
-        dask_rows = run_campaign(spec, tmp_path / "dask", scheduler=cluster.scheduler_address,
-                                 progress=lambda s: None)
+        dask_rows = run_campaign(spec, tmp_path / "dask", scheduler=cluster.scheduler_address, progress=lambda s: None)
     _assert_same(_comparable(one), _comparable(dask_rows))
 
 
@@ -145,9 +161,9 @@ def test_an_interrupted_campaign_resumes_without_flying_a_finished_run_again(tmp
     assert f"{len(first)} already in" in done.stdout
     rows = read_rows(out / "results.csv")
     assert sorted(r["run_id"] for r in rows) == ["r00000", "r00001", "r00002", "r00003"]
-    assert rows[:len(first)] == first                       # the finished rows are left as they were
+    assert rows[: len(first)] == first  # the finished rows are left as they were
     with open(out / "results.csv", newline="") as f:
-        assert len(list(csv.reader(f))) == 5                 # header + 4 rows, none twice
+        assert len(list(csv.reader(f))) == 5  # header + 4 rows, none twice
     assert (out / "summary.png").stat().st_size > 5000
     spec_path.write_text(SPEC.format(n=4).replace("seed: 11", "seed: 12"))
     refused = subprocess.run(cmd, capture_output=True, text=True, timeout=120)

@@ -1,6 +1,7 @@
 """The ``tiltwing`` entry point: help, ``run`` lookup errors, lazy dispatch, ``bag record``
 through the command line (SIGINT -> finished bag folder), ``bag info``, ``bag repair`` and
 ``bag play`` taking the folder or its MCAP file."""
+
 from __future__ import annotations
 
 import os
@@ -17,8 +18,9 @@ from tiltwing_tools import cli
 
 
 def tiltwing(*args, timeout=60):
-    return subprocess.run([sys.executable, "-m", "tiltwing_tools.cli", *args],
-                          capture_output=True, text=True, timeout=timeout)
+    return subprocess.run(
+        [sys.executable, "-m", "tiltwing_tools.cli", *args], capture_output=True, text=True, timeout=timeout
+    )
 
 
 def test_help_lists_every_command():
@@ -52,11 +54,25 @@ def test_missing_delegated_module_is_reported_with_status_2(capsys):
 
 @pytest.mark.ros
 def test_bag_record_info_repair_through_the_command_line(ros_node, tmp_path):
-    bag = tmp_path / "cli.mcap"         # -o cli.mcap: the bag folder cli/ with cli/cli_0.mcap
-    rec = subprocess.Popen([sys.executable, "-m", "tiltwing_tools.cli", "bag", "record",
-                            "-o", str(bag), "/cli_test/*", "--compression", "lz4"],
-                           stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True,
-                           start_new_session=True)
+    bag = tmp_path / "cli.mcap"  # -o cli.mcap: the bag folder cli/ with cli/cli_0.mcap
+    rec = subprocess.Popen(
+        [
+            sys.executable,
+            "-m",
+            "tiltwing_tools.cli",
+            "bag",
+            "record",
+            "-o",
+            str(bag),
+            "/cli_test/*",
+            "--compression",
+            "lz4",
+        ],
+        stdout=subprocess.PIPE,
+        stderr=subprocess.STDOUT,
+        text=True,
+        start_new_session=True,
+    )
     try:
         cls = message_class("tiltwing_msgs/Inceptor")
         pub = ros_node.node.create_publisher(cls, "/cli_test/stick", QoSProfile(depth=1000))
@@ -75,7 +91,7 @@ def test_bag_record_info_repair_through_the_command_line(ros_node, tmp_path):
     folder = tmp_path / "cli"
     assert sorted(p.name for p in folder.iterdir()) == ["cli_0.mcap", "metadata.yaml"], out
     assert not bag.exists()
-    for given in (folder, folder / "cli_0.mcap"):            # info takes the folder or the file
+    for given in (folder, folder / "cli_0.mcap"):  # info takes the folder or the file
         info = tiltwing("bag", "info", str(given))
         assert info.returncode == 0, info.stderr
         assert f"Files:             {folder / 'cli_0.mcap'}" in info.stdout
@@ -91,7 +107,7 @@ def test_bag_record_info_repair_through_the_command_line(ros_node, tmp_path):
     assert fixed.returncode == 0, fixed.stderr
     assert "100 messages on 1 topics; the source was complete" in fixed.stdout
     assert sorted(p.name for p in (tmp_path / "copy").iterdir()) == ["copy_0.mcap", "metadata.yaml"]
-    default = tiltwing("bag", "repair", str(bag / "cli_0.mcap"))   # the file given: cli_repaired beside cli/
+    default = tiltwing("bag", "repair", str(bag / "cli_0.mcap"))  # the file given: cli_repaired beside cli/
     assert default.returncode == 0, default.stderr
     copy = tiltwing("bag", "info", str(tmp_path / "cli_repaired"))
     assert copy.returncode == 0 and "/cli_test/stick" in copy.stdout, copy.stderr + default.stdout

@@ -1,13 +1,15 @@
 """Mission summary and plot inputs: figures worked out by hand from a synthetic flight, the
 commanded heading's turn integral, the pilot-log parser, and the plot command on a real bag."""
+
 import math
 import subprocess
 import sys
 
 import numpy as np
 import pytest
-from tiltwing_tools.mission import segments_from_log
+
 from tiltwing_eval.mission_series import commanded_heading, summarize
+from tiltwing_tools.mission import segments_from_log
 
 
 def synthetic_flight():
@@ -20,17 +22,30 @@ def synthetic_flight():
     phase = np.where((t >= 4.0) & (t < 6.0), 1.0, np.where((t >= 6.0) & (t < 8.0), 2.0, 0.0))
     h = np.where(on > 0, 0.0, 5.0)
     phi = np.where((t > 5.0) & (t < 5.5), math.radians(-20.0), 0.0)
-    psi = np.linspace(0.0, math.radians(350.0), t.size)          # crosses +-180 deg via unwrap
+    psi = np.linspace(0.0, math.radians(350.0), t.size)  # crosses +-180 deg via unwrap
     psi = (psi + math.pi) % (2 * math.pi) - math.pi
     v_n_z = np.where(np.isclose(t, 7.9), 0.5, 0.0)
     v_gnd = np.where(np.isclose(t, 7.9), 0.2, np.where(np.isclose(t, 8.5), 0.5, 0.0))
     x_n = np.where(t >= 8.0, np.round((t - 8.0) / 0.1) * 0.05, 0.0) + 100.0
     z = np.zeros_like(t)
-    return {"state.t_s": t, "state.on_ground": on, "state.phase": phase, "state.h": h, "state.h_hat": h,
-            "state.phi": phi, "state.theta": z, "state.psi": psi, "state.n_z": -1.0 + z, "state.beta": z,
-            "state.n_y": np.where(t < 2.0, 0.3, np.where(np.isclose(t, 5.2), -0.04, 0.0)),
-            "state.v_c_x": 30.0 + z, "state.v_n_z": v_n_z, "state.v_gnd": v_gnd,
-            "state.x_n": x_n, "state.y_n": z}
+    return {
+        "state.t_s": t,
+        "state.on_ground": on,
+        "state.phase": phase,
+        "state.h": h,
+        "state.h_hat": h,
+        "state.phi": phi,
+        "state.theta": z,
+        "state.psi": psi,
+        "state.n_z": -1.0 + z,
+        "state.beta": z,
+        "state.n_y": np.where(t < 2.0, 0.3, np.where(np.isclose(t, 5.2), -0.04, 0.0)),
+        "state.v_c_x": 30.0 + z,
+        "state.v_n_z": v_n_z,
+        "state.v_gnd": v_gnd,
+        "state.x_n": x_n,
+        "state.y_n": z,
+    }
 
 
 def test_summary_figures_match_the_hand_values():
@@ -41,7 +56,7 @@ def test_summary_figures_match_the_hand_values():
     assert math.degrees(s.heading_change_rad) == pytest.approx(350.0)
     assert s.liftoff_t_s == pytest.approx(2.0) and s.touchdown_t_s == pytest.approx(8.0)
     assert s.touchdown_v_down_mps == pytest.approx(0.5) and s.touchdown_v_gnd_mps == pytest.approx(0.2)
-    assert s.max_abs_n_y_air == pytest.approx(0.04)         # the 0.3 g on the ground does not count
+    assert s.max_abs_n_y_air == pytest.approx(0.04)  # the 0.3 g on the ground does not count
     assert s.ground_after_touchdown_s == pytest.approx(1.9)  # 8.0 .. 9.9 s
     assert s.ground_max_v_gnd_mps == pytest.approx(0.5) and s.ground_drift_m == pytest.approx(0.95)
     text = "\n".join(s.lines())
@@ -58,7 +73,7 @@ def test_no_touchdown_is_said():
 
 def test_commanded_heading_adds_the_turn_rate_integral():
     t = np.linspace(0.0, 10.0, 1001)
-    rate = np.where(t < 5.0, math.radians(18.0), 0.0)             # 18 deg/s for 5 s = 90 deg
+    rate = np.where(t < 5.0, math.radians(18.0), 0.0)  # 18 deg/s for 5 s = 90 deg
     psi = commanded_heading(t, np.full_like(t, math.radians(10.0)), rate)
     assert math.degrees(psi[-1]) == pytest.approx(100.0, abs=0.2)
     assert math.degrees(psi[0]) == pytest.approx(10.0)
@@ -77,11 +92,13 @@ def test_commanded_heading_restarts_the_integral_where_the_filter_was_reset():
 
 def test_segments_from_the_pilot_log(tmp_path):
     log = tmp_path / "scripted_pilot.log"
-    log.write_text("[INFO] [1.0] [scripted_pilot]: segment 1 'ground' started at t=0.02 s (1 of 3)\n"
-                   "[INFO] [2.0] [scripted_pilot]: segment 1 'ground' reached at t=3.02 s\n"
-                   "[INFO] [2.0] [scripted_pilot]: segment 2 'climb' started at t=3.02 s (2 of 3)\n"
-                   "[WARN] [9.0] [scripted_pilot]: segment 2 'climb' timed out at t=63.02 s after 60 s: x\n"
-                   "[INFO] [9.0] [scripted_pilot]: segment 3 'land' started at t=63.02 s (3 of 3)\n")
+    log.write_text(
+        "[INFO] [1.0] [scripted_pilot]: segment 1 'ground' started at t=0.02 s (1 of 3)\n"
+        "[INFO] [2.0] [scripted_pilot]: segment 1 'ground' reached at t=3.02 s\n"
+        "[INFO] [2.0] [scripted_pilot]: segment 2 'climb' started at t=3.02 s (2 of 3)\n"
+        "[WARN] [9.0] [scripted_pilot]: segment 2 'climb' timed out at t=63.02 s after 60 s: x\n"
+        "[INFO] [9.0] [scripted_pilot]: segment 3 'land' started at t=63.02 s (3 of 3)\n"
+    )
     assert segments_from_log(log) == [("ground", True, 3.02), ("climb", False, 63.02), ("land", False, None)]
     assert segments_from_log(tmp_path / "missing.log") == []
 
@@ -89,6 +106,7 @@ def test_segments_from_the_pilot_log(tmp_path):
 def test_plot_command_rejects_a_broken_bag_in_one_line(tmp_path):
     bad = tmp_path / "bad.mcap"
     bad.write_bytes(b"\x89MCAP0\r\n" + b"\x00" * 40)
-    res = subprocess.run([sys.executable, "-m", "tiltwing_tools.cli", "plot", str(bad)],
-                         capture_output=True, text=True, timeout=120)
+    res = subprocess.run(
+        [sys.executable, "-m", "tiltwing_tools.cli", "plot", str(bad)], capture_output=True, text=True, timeout=120
+    )
     assert res.returncode == 2 and "error:" in res.stderr and "Traceback" not in res.stderr

@@ -1,4 +1,5 @@
 """``tiltwing topic list|info|echo|hz`` against a live publisher, plus their pure helpers."""
+
 from __future__ import annotations
 
 import math
@@ -18,7 +19,7 @@ RATE_HZ = 50.0
 
 
 def test_period_stats_hand_derived():
-    st = period_stats([0.0, 0.1, 0.3, 0.6])        # periods 0.1, 0.2, 0.3
+    st = period_stats([0.0, 0.1, 0.3, 0.6])  # periods 0.1, 0.2, 0.3
     assert st["rate_hz"] == pytest.approx(5.0)
     assert (st["min_s"], st["max_s"]) == pytest.approx((0.1, 0.3))
     assert st["std_s"] == pytest.approx(math.sqrt(0.02 / 3))
@@ -53,6 +54,7 @@ def live_state(ros_node):
             pub.publish(m)
             i += 1
             time.sleep(max(0.0, t0 + i / RATE_HZ - time.monotonic()))
+
     th = threading.Thread(target=run, daemon=True)
     th.start()
     yield pub
@@ -61,8 +63,9 @@ def live_state(ros_node):
 
 
 def tiltwing(*args, timeout=60):
-    return subprocess.run([sys.executable, "-m", "tiltwing_tools.cli", *args],
-                          capture_output=True, text=True, timeout=timeout)
+    return subprocess.run(
+        [sys.executable, "-m", "tiltwing_tools.cli", *args], capture_output=True, text=True, timeout=timeout
+    )
 
 
 @pytest.mark.ros
@@ -71,7 +74,7 @@ def test_echo_prints_n_consecutive_values_of_one_field(live_state):
     assert res.returncode == 0, res.stderr
     values = [float(v) for v in res.stdout.split("---") if v.strip()]
     assert len(values) == 3
-    assert values[1] - values[0] == 1.0 and values[2] - values[1] == 1.0   # no gap, in order
+    assert values[1] - values[0] == 1.0 and values[2] - values[1] == 1.0  # no gap, in order
 
 
 @pytest.mark.ros
@@ -85,8 +88,7 @@ def test_echo_whole_message_and_bad_field(live_state):
 
 @pytest.mark.ros
 def test_hz_reports_the_publish_rate(live_state):
-    res = tiltwing("topic", "hz", "/topic_test/state", "--count", "2", "--period", "1.5",
-                   "--timeout", "30")
+    res = tiltwing("topic", "hz", "/topic_test/state", "--count", "2", "--period", "1.5", "--timeout", "30")
     assert res.returncode == 0, res.stderr
     rates = [float(r) for r in re.findall(r"average rate: ([\d.]+)", res.stdout)]
     stats = re.findall(r"min: ([\d.]+)s max: ([\d.]+)s std dev: ([\d.]+)s", res.stdout)
@@ -99,7 +101,7 @@ def test_hz_reports_the_publish_rate(live_state):
 
 @pytest.mark.ros
 def test_list_and_info_show_type_and_endpoint_counts(live_state):
-    res = tiltwing("topic", "list", "--spin-time", "5")   # a loaded machine discovers slowly
+    res = tiltwing("topic", "list", "--spin-time", "5")  # a loaded machine discovers slowly
     assert res.returncode == 0, res.stderr
     lines = [ln for ln in res.stdout.splitlines() if ln.startswith("/topic_test/state ")]
     assert lines, res.stdout + res.stderr
@@ -116,11 +118,21 @@ def test_list_and_info_show_type_and_endpoint_counts(live_state):
 
 @pytest.mark.ros
 def test_echo_takes_a_type_and_field_as_ros2cli_does(live_state):
-    res = tiltwing("topic", "echo", "/topic_test/state", "tiltwing_msgs/msg/AircraftState",
-                   "--field", "v_c_mps.x", "-n", "3", "--timeout", "30")
+    res = tiltwing(
+        "topic",
+        "echo",
+        "/topic_test/state",
+        "tiltwing_msgs/msg/AircraftState",
+        "--field",
+        "v_c_mps.x",
+        "-n",
+        "3",
+        "--timeout",
+        "30",
+    )
     assert res.returncode == 0, res.stderr
     values = [float(v) for v in res.stdout.split("---") if v.strip()]
-    assert len(values) == 3 and values[2] - values[0] == 2.0          # -n 3: three in a row
+    assert len(values) == 3 and values[2] - values[0] == 2.0  # -n 3: three in a row
     wrong = tiltwing("topic", "echo", "/topic_test/state", "std_msgs/msg/Nope", "--timeout", "5")
     assert wrong.returncode == 1 and "not installed" in wrong.stderr
 
@@ -148,6 +160,7 @@ def live_sim_state(ros_node):
             pub.publish(m)
             i += 1
             time.sleep(max(0.0, t0 + i / RATE_HZ - time.monotonic()))
+
     th = threading.Thread(target=run, daemon=True)
     th.start()
     yield pub
@@ -157,8 +170,9 @@ def live_sim_state(ros_node):
 
 @pytest.mark.ros
 def test_hz_use_sim_time_measures_periods_in_simulation_time(live_sim_state):
-    res = tiltwing("topic", "hz", "/topic_sim/state", "--use-sim-time", "--count", "2", "--period", "2",
-                   "--timeout", "30")
+    res = tiltwing(
+        "topic", "hz", "/topic_sim/state", "--use-sim-time", "--count", "2", "--period", "2", "--timeout", "30"
+    )
     assert res.returncode == 0, res.stderr
     rates = [float(r) for r in re.findall(r"average rate: ([\d.]+)", res.stdout)]
     stds = [float(s) for s in re.findall(r"std dev: ([\d.]+)s", res.stdout)]

@@ -1,6 +1,7 @@
 """Independent readers for the bags the tools write: ``rosbags`` (with the tiltwing_msgs types
 registered from their installed .msg text) and ``mcap-ros2-support`` (decoding from the schema the
 bag carries). Both yield plain nested dicts/lists so that values compare across libraries."""
+
 from __future__ import annotations
 
 import dataclasses
@@ -13,11 +14,14 @@ from msg_samples import first_difference  # noqa: F401 - re-exported: one compar
 
 def plain(v):
     """A message from rclpy, rosbags or mcap_ros2 as nested dicts/lists of Python scalars."""
-    if hasattr(v, "get_fields_and_field_types"):          # rclpy
+    if hasattr(v, "get_fields_and_field_types"):  # rclpy
         return {f: plain(getattr(v, f)) for f in v.get_fields_and_field_types()}
-    if dataclasses.is_dataclass(v):                        # rosbags
-        return {f.name: plain(getattr(v, f.name)) for f in dataclasses.fields(v)
-                if not f.name.startswith("__") and not f.name.isupper()}  # constants
+    if dataclasses.is_dataclass(v):  # rosbags
+        return {
+            f.name: plain(getattr(v, f.name))
+            for f in dataclasses.fields(v)
+            if not f.name.startswith("__") and not f.name.isupper()
+        }  # constants
     if hasattr(v, "__slots__") and hasattr(v, "__dict__"):  # mcap_ros2 (SimpleNamespace + slots)
         return {s: plain(getattr(v, s)) for s in v.__slots__}
     if isinstance(v, (bytes, bytearray)):
@@ -62,6 +66,5 @@ def read_mcap_ros2(path) -> dict[str, list]:
 
     out: dict[str, list] = {}
     for m in read_ros2_messages(os.fspath(path)):
-        out.setdefault(m.channel.topic, []).append(
-            (m.log_time_ns, m.publish_time_ns, plain(m.ros_msg)))
+        out.setdefault(m.channel.topic, []).append((m.log_time_ns, m.publish_time_ns, plain(m.ros_msg)))
     return out

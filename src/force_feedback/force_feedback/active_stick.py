@@ -5,10 +5,12 @@ aircraft's control-frame forward speed v^C_x (m/s), roll angle phi (rad) and the
 acceleration (m/s^2, FcsCommand.v_c_dot_d_mps2.x), then advances the virtual stick (virtual_stick)
 under the pilot's hand. Used by the active_stick node and by in-process runs alike. No rclpy here.
 """
+
 from __future__ import annotations
 
+from collections.abc import Mapping
 from dataclasses import dataclass, field
-from typing import Any, Mapping
+from typing import Any
 
 from tiltwing_common.params import Param, Schema
 
@@ -19,13 +21,27 @@ from .virtual_stick import STICK_SCHEMA, StickOutput, VirtualStick
 __all__ = ["ACTIVE_STICK_SCHEMA", "LIVE_CUE", "ActiveStick", "ActiveStickOutput"]
 
 NODE_PARAMS = [
-    Param("backend", "virtual", choices=("virtual", "evdev"),
-          doc="virtual: stick model driven by /pilot/hand; evdev: a Linux force-feedback joystick"),
+    Param(
+        "backend",
+        "virtual",
+        choices=("virtual", "evdev"),
+        doc="virtual: stick model driven by /pilot/hand; evdev: a Linux force-feedback joystick",
+    ),
     Param("rate_hz", 100.0, 1.0, 2000.0, "Hz", "stick step rate (simulation time) in trigger 'timer'"),
-    Param("trigger", "timer", choices=("timer", "state"),
-          doc="step on a sim-time timer at rate_hz, or once per /fdm/state with dt from the stamps"),
-    Param("hand_timeout_s", 0.5, 0.0, 60.0, "s",
-          "no /pilot/hand for this long (simulation time) counts as hand off; 0 = never"),
+    Param(
+        "trigger",
+        "timer",
+        choices=("timer", "state"),
+        doc="step on a sim-time timer at rate_hz, or once per /fdm/state with dt from the stamps",
+    ),
+    Param(
+        "hand_timeout_s",
+        0.5,
+        0.0,
+        60.0,
+        "s",
+        "no /pilot/hand for this long (simulation time) counts as hand off; 0 = never",
+    ),
 ]
 # the cue-law parameters may change while the stick runs (ActiveStick.set_cue); the stick model,
 # the backend and the rates are set at start-up
@@ -63,8 +79,9 @@ class ActiveStick:
     def cue(self, v_c_x_mps: float, phi_rad: float, v_c_dot_x_cmd_mps2: float) -> tuple[list, list]:
         return cue(v_c_x_mps, phi_rad, v_c_dot_x_cmd_mps2, self.cue_params)
 
-    def step(self, hand, v_c_x_mps: float, phi_rad: float, v_c_dot_x_cmd_mps2: float,
-             dt_s: float | None = None) -> ActiveStickOutput:
+    def step(
+        self, hand, v_c_x_mps: float, phi_rad: float, v_c_dot_x_cmd_mps2: float, dt_s: float | None = None
+    ) -> ActiveStickOutput:
         """One step: cue from the state and command, stick moved by the hand under that cue."""
         d0, r = self.cue(v_c_x_mps, phi_rad, v_c_dot_x_cmd_mps2)
         out = self.stick.step(hand, d0, r, dt_s)

@@ -10,6 +10,7 @@ The cue-law parameters (cue.*) may be set while the node runs; the rest is read-
 With use_sim_time and trigger 'state' the node's clock follows the state stamps
 (tiltwing_common.ros.clock_from_stamps); with trigger 'timer' it follows /clock.
 """
+
 from __future__ import annotations
 
 import math
@@ -17,6 +18,8 @@ import sys
 
 from builtin_interfaces.msg import Time
 from rclpy.node import Node
+
+from tiltwing_common.cdr import CdrError
 from tiltwing_common.ros import clock_from_stamps, declare_and_validate, publisher_qos, run_node
 from tiltwing_common.state_convert import state_cdr_to_outputs
 from tiltwing_msgs.msg import AircraftState, FcsCommand, ForceFeedbackCue, Inceptor, PilotHand
@@ -24,16 +27,15 @@ from tiltwing_msgs.msg import AircraftState, FcsCommand, ForceFeedbackCue, Incep
 from .active_stick import ACTIVE_STICK_SCHEMA, LIVE_CUE, ActiveStick
 from .evdev_bridge import EvdevStick, NoDeviceError, find_joystick
 from .hand import HandInput, validate_hand
-from tiltwing_common.cdr import CdrError
-
 from .messages import cue_cdr, forward_accel_from_cdr, hand_from_cdr, inceptor_cdr
 
 
 class ActiveStickNode(Node):
     def __init__(self, **node_options):
         super().__init__("active_stick", **node_options)
-        self.p = p = declare_and_validate(self, ACTIVE_STICK_SCHEMA, live=LIVE_CUE,
-                                          apply=lambda changes: self.core.set_cue(changes))
+        self.p = p = declare_and_validate(
+            self, ACTIVE_STICK_SCHEMA, live=LIVE_CUE, apply=lambda changes: self.core.set_cue(changes)
+        )
         self.core = ActiveStick(p, 1.0 / p["rate_hz"])
         self.device = None
         if p["backend"] == "evdev":

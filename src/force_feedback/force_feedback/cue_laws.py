@@ -58,33 +58,55 @@ acceleration). Any commanded acceleration beyond the dead band pushes the zero p
 Yaw twist z: the paper gives no law; delta_0,z = 0 and R_z = 0 (base resistance only).
 All outputs are clipped to their ranges (delta_0 in [-1, 1], R in [0, 1]). No rclpy here.
 """
+
 from __future__ import annotations
 
 import math
+from collections.abc import Mapping
 from dataclasses import dataclass
-from typing import Any, Mapping
+from typing import Any
 
 from tiltwing_common.params import Param, ParamError, Schema
 
-__all__ = ["CUE_SCHEMA", "CueParams", "cue", "cue_params", "lateral_cue", "longitudinal_cue",
-           "sign_with_deadband"]
+__all__ = ["CUE_SCHEMA", "CueParams", "cue", "cue_params", "lateral_cue", "longitudinal_cue", "sign_with_deadband"]
 
-CUE_SCHEMA = Schema("active_stick", [
-    Param("cue.v_ht_mps", 10.0, 0.0, 100.0, "m/s", "hover/transition boundary V_h/t (sec:config)"),
-    Param("cue.v_tc_mps", 37.0, 0.0, 100.0, "m/s", "transition/cruise boundary V_t/c (sec:config)"),
-    Param("cue.dv_ffb_mps", 5.0, 0.1, 50.0, "m/s",
-          "blending width Delta V_ffb at the borders of the transition band"),
-    Param("cue.capture_margin_mps", 1.5, 0.0, 10.0, "m/s",
-          "Delta V_cap: the longitudinal zero-point band is widened by this at both ends, so a "
-          "released stick carries a transition into hover or cruise (0: the paper's law)"),
-    Param("cue.phi_lim_deg", 15.0, 0.1, 89.0, "deg", "roll limit angle phi_lim (< phi_max)"),
-    Param("cue.phi_max_deg", 45.0, 0.2, 90.0, "deg", "maximum roll angle phi_max (tab:Vars: 45 deg)"),
-    Param("cue.base_resistance", 0.25, 0.0, 1.0, "", "base resistance always applied (paper: 0.25)"),
-    Param("cue.accel_sign_deadband_mps2", 0.05, 0.0, 5.0, "m/s^2",
-          "|commanded forward acceleration| up to this counts as zero for sign() (sign(0) = 0)"),
-    Param("cue.lat_zero_point_direction", "with_roll", unit="", choices=("with_roll", "against_roll"),
-          doc="lateral zero point beyond phi_lim: paper's printed sign (with_roll) or flipped"),
-])
+CUE_SCHEMA = Schema(
+    "active_stick",
+    [
+        Param("cue.v_ht_mps", 10.0, 0.0, 100.0, "m/s", "hover/transition boundary V_h/t (sec:config)"),
+        Param("cue.v_tc_mps", 37.0, 0.0, 100.0, "m/s", "transition/cruise boundary V_t/c (sec:config)"),
+        Param(
+            "cue.dv_ffb_mps", 5.0, 0.1, 50.0, "m/s", "blending width Delta V_ffb at the borders of the transition band"
+        ),
+        Param(
+            "cue.capture_margin_mps",
+            1.5,
+            0.0,
+            10.0,
+            "m/s",
+            "Delta V_cap: the longitudinal zero-point band is widened by this at both ends, so a "
+            "released stick carries a transition into hover or cruise (0: the paper's law)",
+        ),
+        Param("cue.phi_lim_deg", 15.0, 0.1, 89.0, "deg", "roll limit angle phi_lim (< phi_max)"),
+        Param("cue.phi_max_deg", 45.0, 0.2, 90.0, "deg", "maximum roll angle phi_max (tab:Vars: 45 deg)"),
+        Param("cue.base_resistance", 0.25, 0.0, 1.0, "", "base resistance always applied (paper: 0.25)"),
+        Param(
+            "cue.accel_sign_deadband_mps2",
+            0.05,
+            0.0,
+            5.0,
+            "m/s^2",
+            "|commanded forward acceleration| up to this counts as zero for sign() (sign(0) = 0)",
+        ),
+        Param(
+            "cue.lat_zero_point_direction",
+            "with_roll",
+            unit="",
+            choices=("with_roll", "against_roll"),
+            doc="lateral zero point beyond phi_lim: paper's printed sign (with_roll) or flipped",
+        ),
+    ],
+)
 
 
 @dataclass(frozen=True)
@@ -103,11 +125,15 @@ class CueParams:
 
     def __post_init__(self) -> None:
         if not self.phi_lim_rad < self.phi_max_rad:
-            raise ParamError(f"cue: phi_lim ({math.degrees(self.phi_lim_rad):g} deg) must be below "
-                             f"phi_max ({math.degrees(self.phi_max_rad):g} deg)")
+            raise ParamError(
+                f"cue: phi_lim ({math.degrees(self.phi_lim_rad):g} deg) must be below "
+                f"phi_max ({math.degrees(self.phi_max_rad):g} deg)"
+            )
         if not self.v_ht_mps + self.dv_ffb_mps <= self.v_tc_mps - self.dv_ffb_mps:
-            raise ParamError(f"cue: V_h/t + Delta V_ffb ({self.v_ht_mps + self.dv_ffb_mps:g} m/s) must "
-                             f"not exceed V_t/c - Delta V_ffb ({self.v_tc_mps - self.dv_ffb_mps:g} m/s)")
+            raise ParamError(
+                f"cue: V_h/t + Delta V_ffb ({self.v_ht_mps + self.dv_ffb_mps:g} m/s) must "
+                f"not exceed V_t/c - Delta V_ffb ({self.v_tc_mps - self.dv_ffb_mps:g} m/s)"
+            )
 
 
 def cue_params(values: Mapping[str, Any] | CueParams | None = None) -> CueParams:
@@ -120,12 +146,16 @@ def cue_params(values: Mapping[str, Any] | CueParams | None = None) -> CueParams
     names = set(CUE_SCHEMA.names())
     v = CUE_SCHEMA.resolve({k: x for k, x in (values or {}).items() if k in names}, where="cue")
     return CueParams(
-        v_ht_mps=v["cue.v_ht_mps"], v_tc_mps=v["cue.v_tc_mps"], dv_ffb_mps=v["cue.dv_ffb_mps"],
+        v_ht_mps=v["cue.v_ht_mps"],
+        v_tc_mps=v["cue.v_tc_mps"],
+        dv_ffb_mps=v["cue.dv_ffb_mps"],
         capture_margin_mps=v["cue.capture_margin_mps"],
-        phi_lim_rad=math.radians(v["cue.phi_lim_deg"]), phi_max_rad=math.radians(v["cue.phi_max_deg"]),
+        phi_lim_rad=math.radians(v["cue.phi_lim_deg"]),
+        phi_max_rad=math.radians(v["cue.phi_max_deg"]),
         base_resistance=v["cue.base_resistance"],
         accel_sign_deadband_mps2=v["cue.accel_sign_deadband_mps2"],
-        lat_sign=1.0 if v["cue.lat_zero_point_direction"] == "with_roll" else -1.0)
+        lat_sign=1.0 if v["cue.lat_zero_point_direction"] == "with_roll" else -1.0,
+    )
 
 
 def _clip(x: float, lo: float, hi: float) -> float:
@@ -176,8 +206,9 @@ def longitudinal_cue(v_c_x_mps: float, v_c_dot_x_cmd_mps2: float, p: CueParams) 
     return _clip(d0, -1.0, 1.0), _clip(r, 0.0, 1.0)
 
 
-def cue(v_c_x_mps: float, phi_rad: float, v_c_dot_x_cmd_mps2: float,
-        params: Mapping[str, Any] | CueParams | None = None) -> tuple[list[float], list[float]]:
+def cue(
+    v_c_x_mps: float, phi_rad: float, v_c_dot_x_cmd_mps2: float, params: Mapping[str, Any] | CueParams | None = None
+) -> tuple[list[float], list[float]]:
     """Zero point [delta_0,x, delta_0,y, delta_0,z] and resistance [R_x, R_y, R_z] of the stick.
 
     Inputs: control-frame forward speed v^C_x (m/s), roll angle phi (rad), commanded forward

@@ -15,21 +15,44 @@ range and at most once per ``evdev.min_upload_interval_s`` (UploadLimiter), beca
 an ioctl the device driver may process slowly. The device part (find_ff_joystick, EvdevStick) needs
 a real /dev/input/event* device.
 """
+
 from __future__ import annotations
 
 import math
 import os
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
-from typing import Any, Mapping, Sequence
+from typing import Any
 
 from tiltwing_common.params import Param
 
-__all__ = ["EVDEV_PARAMS", "NoDeviceError", "condition_params", "spring_conditions", "damper_conditions",
-           "make_effect", "UploadLimiter", "normalise_axis", "find_joystick", "EvdevStick"]
+__all__ = [
+    "EVDEV_PARAMS",
+    "NoDeviceError",
+    "condition_params",
+    "spring_conditions",
+    "damper_conditions",
+    "make_effect",
+    "UploadLimiter",
+    "normalise_axis",
+    "find_joystick",
+    "EvdevStick",
+]
 
 S16, U16 = 32767, 65535
-AXIS_NAMES = ("ABS_X", "ABS_Y", "ABS_Z", "ABS_RX", "ABS_RY", "ABS_RZ", "ABS_THROTTLE", "ABS_RUDDER",
-              "ABS_HAT0X", "ABS_HAT0Y", "none")
+AXIS_NAMES = (
+    "ABS_X",
+    "ABS_Y",
+    "ABS_Z",
+    "ABS_RX",
+    "ABS_RY",
+    "ABS_RZ",
+    "ABS_THROTTLE",
+    "ABS_RUDDER",
+    "ABS_HAT0X",
+    "ABS_HAT0Y",
+    "none",
+)
 EVDEV_PARAMS = [
     Param("evdev.device_path", "", doc="event device of the stick, e.g. /dev/input/event5; empty: first one found"),
     Param("evdev.axis_x", "ABS_Y", choices=AXIS_NAMES, doc="device axis of stick x (longitudinal)"),
@@ -40,7 +63,9 @@ EVDEV_PARAMS = [
     Param("evdev.sign_y", 1.0, -1.0, 1.0, "", "device-to-stick sign of y"),
     Param("evdev.sign_z", 1.0, -1.0, 1.0, "", "device-to-stick sign of z"),
     Param("evdev.sign_heave", -1.0, -1.0, 1.0, "", "device-to-switch sign of heave (hat up is negative)"),
-    Param("evdev.coeff_max", 1.0, 0.0, 1.0, "", "spring coefficient at full resistance, fraction of the device maximum"),
+    Param(
+        "evdev.coeff_max", 1.0, 0.0, 1.0, "", "spring coefficient at full resistance, fraction of the device maximum"
+    ),
     Param("evdev.saturation", 1.0, 0.0, 1.0, "", "spring force saturation, fraction of the device maximum"),
     Param("evdev.damper_coeff", 0.2, 0.0, 1.0, "", "damper coefficient, fraction of the device maximum"),
     Param("evdev.min_upload_interval_s", 0.05, 0.0, 10.0, "s", "shortest time between two effect uploads"),
@@ -60,37 +85,53 @@ def _u16(x: float) -> int:
     return int(max(0, min(U16, round(x * U16))))
 
 
-def condition_params(zero_point: float, resistance: float, base_resistance: float, sign: float,
-                     coeff_max: float, saturation: float) -> dict:
+def condition_params(
+    zero_point: float, resistance: float, base_resistance: float, sign: float, coeff_max: float, saturation: float
+) -> dict:
     """ff_condition_effect fields of one axis for the spring rendering delta_0 and R (see module doc)."""
     d0 = max(-1.0, min(1.0, zero_point)) if math.isfinite(zero_point) else 0.0
     r = max(0.0, min(1.0, resistance)) if math.isfinite(resistance) else 1.0
     coeff = _s16((base_resistance + (1.0 - base_resistance) * r) * coeff_max)
     sat = _u16(saturation)
-    return {"center": _s16(sign * d0), "left_coeff": coeff, "right_coeff": coeff,
-            "left_saturation": sat, "right_saturation": sat, "deadband": 0}
+    return {
+        "center": _s16(sign * d0),
+        "left_coeff": coeff,
+        "right_coeff": coeff,
+        "left_saturation": sat,
+        "right_saturation": sat,
+        "deadband": 0,
+    }
 
 
-def spring_conditions(zero_point: Sequence[float], resistance: Sequence[float], base_resistance: float,
-                      p: Mapping[str, Any]) -> list[dict]:
+def spring_conditions(
+    zero_point: Sequence[float], resistance: Sequence[float], base_resistance: float, p: Mapping[str, Any]
+) -> list[dict]:
     """[device X condition, device Y condition] of FF_SPRING for the stick cue; a device axis with no
     stick axis mapped to it gets a centred spring at base stiffness."""
-    out = [condition_params(0.0, 0.0, base_resistance, 1.0, p["evdev.coeff_max"], p["evdev.saturation"])
-           for _ in range(2)]
+    out = [
+        condition_params(0.0, 0.0, base_resistance, 1.0, p["evdev.coeff_max"], p["evdev.saturation"]) for _ in range(2)
+    ]
     for i, a in enumerate("xyz"):
         dev = p[f"evdev.axis_{a}"]
         if dev in ("ABS_X", "ABS_Y"):
             out[0 if dev == "ABS_X" else 1] = condition_params(
-                zero_point[i], resistance[i], base_resistance, p[f"evdev.sign_{a}"],
-                p["evdev.coeff_max"], p["evdev.saturation"])
+                zero_point[i],
+                resistance[i],
+                base_resistance,
+                p[f"evdev.sign_{a}"],
+                p["evdev.coeff_max"],
+                p["evdev.saturation"],
+            )
     return out
 
 
 def damper_conditions(p: Mapping[str, Any]) -> list[dict]:
     """[device X, device Y] conditions of the constant FF_DAMPER."""
     c = _s16(p["evdev.damper_coeff"])
-    return [{"center": 0, "left_coeff": c, "right_coeff": c, "left_saturation": U16,
-             "right_saturation": U16, "deadband": 0} for _ in range(2)]
+    return [
+        {"center": 0, "left_coeff": c, "right_coeff": c, "left_saturation": U16, "right_saturation": U16, "deadband": 0}
+        for _ in range(2)
+    ]
 
 
 def make_effect(effect_type: int, conditions: Sequence[Mapping[str, int]], effect_id: int = -1):
@@ -100,9 +141,9 @@ def make_effect(effect_type: int, conditions: Sequence[Mapping[str, int]], effec
     # replay length 0: play until stopped (how the kernel's ff-memless and common drivers read it)
     eff = ff.Effect(effect_type, effect_id, 0, ff.Trigger(0, 0), ff.Replay(0, 0))
     for k, c in enumerate(conditions):
-        eff.u.ff_condition_effect[k] = ff.Condition(c["right_saturation"], c["left_saturation"],
-                                                    c["right_coeff"], c["left_coeff"], c["deadband"],
-                                                    c["center"])
+        eff.u.ff_condition_effect[k] = ff.Condition(
+            c["right_saturation"], c["left_saturation"], c["right_coeff"], c["left_coeff"], c["deadband"], c["center"]
+        )
     return eff
 
 
@@ -117,8 +158,11 @@ class UploadLimiter:
     _last: tuple | None = None
 
     def due(self, t_s: float, values: Sequence[Mapping[str, int]]) -> bool:
-        flat = tuple(v for c in values for v in (c["center"], c["left_coeff"], c["right_coeff"],
-                                                   c["left_saturation"], c["right_saturation"]))
+        flat = tuple(
+            v
+            for c in values
+            for v in (c["center"], c["left_coeff"], c["right_coeff"], c["left_saturation"], c["right_saturation"])
+        )
         if self._last is not None:
             if max(abs(a - b) for a, b in zip(flat, self._last)) <= self.tolerance * S16:
                 return False
@@ -164,8 +208,10 @@ def find_joystick(path: str = "", require_ff: bool = True):
         seen.append(f"{cand} '{dev.name}' ({'no ABS_X/ABS_Y' if not has_abs else 'no FF_SPRING'})")
         dev.close()
     detail = "; ".join(seen) if seen else "no readable /dev/input/event* devices"
-    raise NoDeviceError(f"no {what} found ({detail}). Plug one in, make /dev/input/event* readable and "
-                        "writable for this user (group 'input'), or set evdev.device_path")
+    raise NoDeviceError(
+        f"no {what} found ({detail}). Plug one in, make /dev/input/event* readable and "
+        "writable for this user (group 'input'), or set evdev.device_path"
+    )
 
 
 class EvdevStick:

@@ -6,6 +6,7 @@ either applies a force (MODE_FORCE, N, + in the + deflection direction) or holds
 hand off the stick, which then returns to its zero point by itself. ``dh``: heave switch,
 -1 sink, 0 hold, +1 climb. No rclpy here.
 """
+
 from __future__ import annotations
 
 import math
@@ -27,12 +28,12 @@ class HandInput:
     dh: float = 0.0
 
     @classmethod
-    def off(cls, dh: float = 0.0) -> "HandInput":
+    def off(cls, dh: float = 0.0) -> HandInput:
         """Hand off the stick (heave switch left at ``dh``)."""
         return cls(hand_on=False, dh=dh)
 
     @classmethod
-    def holding(cls, x: float = 0.0, y: float = 0.0, z: float = 0.0, dh: float = 0.0) -> "HandInput":
+    def holding(cls, x: float = 0.0, y: float = 0.0, z: float = 0.0, dh: float = 0.0) -> HandInput:
         """Hand on, holding deflections x, y, z on every axis (MODE_POSITION)."""
         return cls(hand_on=True, mode=[MODE_POSITION] * 3, position=[x, y, z], dh=dh)
 

@@ -2,6 +2,7 @@
 cue -> ForceFeedbackCue (tiltwing_msgs), as message objects or serialized (``*_cdr``: the lockstep
 chain publishes and takes bytes, tiltwing_common.cdr). Field meanings and units are those of the
 .msg files."""
+
 from __future__ import annotations
 
 from tiltwing_common.cdr import codec
@@ -9,16 +10,27 @@ from tiltwing_msgs.msg import FcsCommand, ForceFeedbackCue, Inceptor, PilotHand
 
 from .hand import HandInput
 
-__all__ = ["hand_from_msg", "inceptor_msg", "cue_msg", "hand_from_cdr", "inceptor_cdr", "cue_cdr",
-           "forward_accel_from_cdr"]
+__all__ = [
+    "hand_from_msg",
+    "inceptor_msg",
+    "cue_msg",
+    "hand_from_cdr",
+    "inceptor_cdr",
+    "cue_cdr",
+    "forward_accel_from_cdr",
+]
 _A_X = codec(FcsCommand).index("v_c_dot_d_mps2.x")
 
 
 def hand_from_msg(msg) -> HandInput:
     """HandInput from a tiltwing_msgs/PilotHand."""
-    return HandInput(hand_on=bool(msg.hand_on), mode=[int(m) for m in msg.mode],
-                     force_n=[float(f) for f in msg.force_n], position=[float(p) for p in msg.position],
-                     dh=float(msg.dh))
+    return HandInput(
+        hand_on=bool(msg.hand_on),
+        mode=[int(m) for m in msg.mode],
+        force_n=[float(f) for f in msg.force_n],
+        position=[float(p) for p in msg.position],
+        dh=float(msg.dh),
+    )
 
 
 def inceptor_msg(deflection, dh: float, hand_on: bool, stamp) -> Inceptor:
@@ -44,8 +56,7 @@ def hand_from_cdr(data) -> HandInput:
     """HandInput from a serialized tiltwing_msgs/PilotHand (the values of hand_from_msg).
     Raises tiltwing_common.cdr.CdrError."""
     v = codec(PilotHand).decode(data)
-    return HandInput(hand_on=v[3], mode=list(v[4:7]), force_n=list(v[7:10]), position=list(v[10:13]),
-                     dh=v[13])
+    return HandInput(hand_on=v[3], mode=list(v[4:7]), force_n=list(v[7:10]), position=list(v[10:13]), dh=v[13])
 
 
 def forward_accel_from_cdr(data) -> float:
@@ -61,5 +72,6 @@ def inceptor_cdr(deflection, dh: float, hand_on: bool, sec: int, nanosec: int) -
 
 def cue_cdr(zero_point, resistance, base_resistance: float, sec: int, nanosec: int) -> bytes:
     """Serialized tiltwing_msgs/ForceFeedbackCue (as cue_msg), stamped (sec, nanosec)."""
-    return codec(ForceFeedbackCue).encode((sec, nanosec, "", *(float(v) for v in zero_point),
-                                           *(float(v) for v in resistance), float(base_resistance)))
+    return codec(ForceFeedbackCue).encode(
+        (sec, nanosec, "", *(float(v) for v in zero_point), *(float(v) for v in resistance), float(base_resistance))
+    )

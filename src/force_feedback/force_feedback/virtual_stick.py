@@ -20,11 +20,13 @@ is stable and the samples equal the continuous response. Hard stops at +-1 are i
 The heave switch dh is a three-position switch (-1, 0, +1, threshold stick.heave_threshold) with
 no feedback; it stays where the hand set it, also with the hand off the stick. No rclpy here.
 """
+
 from __future__ import annotations
 
 import math
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
-from typing import Any, Mapping, Sequence
+from typing import Any
 
 from tiltwing_common.params import Param, Schema
 
@@ -33,15 +35,31 @@ from .hand import MODE_POSITION, validate_hand
 
 __all__ = ["STICK_SCHEMA", "StickOutput", "VirtualStick", "heave_switch", "propagate"]
 
-STICK_SCHEMA = Schema("active_stick", [
-    Param("stick.mass_kg", 0.2, 1e-4, 100.0, "kg",
-          "equivalent grip mass referred to a full deflection (N s^2 per unit deflection)"),
-    Param("stick.stiffness_max_n", 40.0, 0.01, 1e5, "N", "spring stiffness at resistance 1, N per full deflection"),
-    Param("stick.damping_ratio", 0.7, 0.0, 10.0, "", "damping ratio zeta of the released stick"),
-    Param("stick.grip_stiffness_n", 2000.0, 0.01, 1e7, "N", "hand grip stiffness in MODE_POSITION, N per full deflection"),
-    Param("stick.grip_damping_ratio", 0.7, 0.0, 10.0, "", "grip damping ratio zeta_g (c_g = 2 zeta_g sqrt(k_g m))"),
-    Param("stick.heave_threshold", 0.5, 0.01, 1.0, "", "|dh| from which the heave switch leaves its centre"),
-])
+STICK_SCHEMA = Schema(
+    "active_stick",
+    [
+        Param(
+            "stick.mass_kg",
+            0.2,
+            1e-4,
+            100.0,
+            "kg",
+            "equivalent grip mass referred to a full deflection (N s^2 per unit deflection)",
+        ),
+        Param("stick.stiffness_max_n", 40.0, 0.01, 1e5, "N", "spring stiffness at resistance 1, N per full deflection"),
+        Param("stick.damping_ratio", 0.7, 0.0, 10.0, "", "damping ratio zeta of the released stick"),
+        Param(
+            "stick.grip_stiffness_n",
+            2000.0,
+            0.01,
+            1e7,
+            "N",
+            "hand grip stiffness in MODE_POSITION, N per full deflection",
+        ),
+        Param("stick.grip_damping_ratio", 0.7, 0.0, 10.0, "", "grip damping ratio zeta_g (c_g = 2 zeta_g sqrt(k_g m))"),
+        Param("stick.heave_threshold", 0.5, 0.01, 1.0, "", "|dh| from which the heave switch leaves its centre"),
+    ],
+)
 
 
 def heave_switch(dh: float, threshold: float = 0.5) -> float:
@@ -57,7 +75,7 @@ def _cs(w2: float, t: float) -> tuple[float, float]:
     if w2 * t * t < -1e-8:
         w = math.sqrt(-w2)
         return math.cosh(w * t), math.sinh(w * t) / w
-    return 1.0 - 0.5 * w2 * t * t, t - w2 * t ** 3 / 6.0
+    return 1.0 - 0.5 * w2 * t * t, t - w2 * t**3 / 6.0
 
 
 def propagate(x: float, v: float, m: float, c: float, k: float, u: float, dt: float) -> tuple[float, float]:
@@ -92,7 +110,8 @@ class VirtualStick:
         own = {k: v for k, v in (params or {}).items() if k in names}
         p = STICK_SCHEMA.resolve({k: v for k, v in own.items() if k.startswith("stick.")}, where="stick")
         self.base_resistance = CUE_SCHEMA.get("cue.base_resistance").check(
-            own.get("cue.base_resistance", CUE_SCHEMA.get("cue.base_resistance").default), "stick")
+            own.get("cue.base_resistance", CUE_SCHEMA.get("cue.base_resistance").default), "stick"
+        )
         if not (dt_s > 0.0 and math.isfinite(dt_s)):
             raise ValueError(f"virtual stick: dt_s = {dt_s!r} must be a positive number of seconds")
         self.dt_s = float(dt_s)
@@ -117,8 +136,9 @@ class VirtualStick:
         r = min(1.0, max(0.0, resistance)) if math.isfinite(resistance) else 1.0
         return self.k_max * (self.base_resistance + (1.0 - self.base_resistance) * r)
 
-    def step(self, hand, zero_point: Sequence[float], resistance: Sequence[float],
-             dt_s: float | None = None) -> StickOutput:
+    def step(
+        self, hand, zero_point: Sequence[float], resistance: Sequence[float], dt_s: float | None = None
+    ) -> StickOutput:
         """Advance dt_s (default: the constructor's) with the hand (HandInput-like) and the cue held
         constant; return the stick. Raises ValueError for an unusable hand input (NaN, bad mode);
         a NaN zero point counts as 0.

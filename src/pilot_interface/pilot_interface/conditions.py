@@ -11,12 +11,13 @@ Grammar (one clause, or clauses joined all by `` and `` or all by `` or ``):
 Quantities come from tiltwing_common.aircraft_state.AircraftOutputs (SI, radians); units are converted at
 this edge (m, ft; m/s, kt, km/h; deg, rad; g). No rclpy here.
 """
+
 from __future__ import annotations
 
 import math
 import re
+from collections.abc import Callable
 from dataclasses import dataclass
-from typing import Callable
 
 __all__ = ["ConditionError", "Condition", "parse_condition", "QUANTITIES"]
 
@@ -43,10 +44,12 @@ QUANTITIES: dict[str, tuple[Callable, str]] = {
     "chi": (lambda o: o.chi_rad, "angle"),
     "n_z": (lambda o: o.n_b[2], "load"),
 }
-UNITS = {"length": {"m": 1.0, "ft": 0.3048},
-         "speed": {"m/s": 1.0, "kt": 1852.0 / 3600.0, "km/h": 1.0 / 3.6},
-         "angle": {"deg": math.pi / 180.0, "rad": 1.0},
-         "load": {"g": 1.0}}
+UNITS = {
+    "length": {"m": 1.0, "ft": 0.3048},
+    "speed": {"m/s": 1.0, "kt": 1852.0 / 3600.0, "km/h": 1.0 / 3.6},
+    "angle": {"deg": math.pi / 180.0, "rad": 1.0},
+    "load": {"g": 1.0},
+}
 OPS = {"<": lambda a, b: a < b, "<=": lambda a, b: a <= b, ">": lambda a, b: a > b, ">=": lambda a, b: a >= b}
 _NUM = r"[-+]?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?"
 _CMP = re.compile(rf"^(\w+)\s*(<=|>=|<|>)\s*({_NUM})\s*(\S+)?$")
@@ -65,11 +68,11 @@ def _unit(dim: str, unit: str | None, text: str) -> float:
 @dataclass
 class _Clause:
     text: str
-    kind: str                    # "cmp", "turn", "ground"
+    kind: str  # "cmp", "turn", "ground"
     quantity: str = ""
     op: str = ""
     value_si: float = 0.0
-    scale: float = 1.0           # SI per display unit
+    scale: float = 1.0  # SI per display unit
     unit: str = ""
     ground: bool = True
     psi_prev: float = 0.0
@@ -109,8 +112,9 @@ def _clause(text: str) -> _Clause:
         return _Clause(t, "turn", value_si=float(m.group(1)) * scale, scale=scale, unit=m.group(2))
     m = _CMP.match(t)
     if not m:
-        raise ConditionError(f"{t!r} is not '<quantity> <op> <value> <unit>', 'psi turned <value> deg', "
-                             "'on_ground' or 'airborne'")
+        raise ConditionError(
+            f"{t!r} is not '<quantity> <op> <value> <unit>', 'psi turned <value> deg', 'on_ground' or 'airborne'"
+        )
     name, op, value, unit = m.groups()
     if name not in QUANTITIES:
         raise ConditionError(f"{t!r}: unknown quantity {name!r}; known: {', '.join(QUANTITIES)}")

@@ -7,10 +7,12 @@ axis around), and either two buttons or one axis (a hat) for the heave switch. T
 joystick's position (MODE_POSITION); a ``button_release`` held down takes the hand off the stick.
 No rclpy here.
 """
+
 from __future__ import annotations
 
 import math
-from typing import Any, Mapping, Sequence
+from collections.abc import Mapping, Sequence
+from typing import Any
 
 from force_feedback.hand import MODE_POSITION, HandInput
 from tiltwing_common.params import Param

@@ -4,12 +4,14 @@ Each Joy message is mapped (pilot_interface.joy_mapping, parameters joy.*) and p
 the last hand is also republished at rate_hz so the stick keeps its hand while the joystick driver
 is quiet (joy publishes on change unless autorepeat is set).
 """
+
 from __future__ import annotations
 
 import sys
 
 from rclpy.node import Node
 from sensor_msgs.msg import Joy
+
 from tiltwing_common.ros import declare_and_validate, publisher_qos, run_node
 from tiltwing_msgs.msg import PilotHand
 
@@ -32,8 +34,7 @@ class JoyPilotNode(Node):
         try:
             self.hand = joy_to_hand(msg.axes, msg.buttons, self.p)
         except JoyMappingError as exc:
-            self.get_logger().error(f"/joy ignored: {exc}; fix the joy.* parameters",
-                                    throttle_duration_sec=5.0)
+            self.get_logger().error(f"/joy ignored: {exc}; fix the joy.* parameters", throttle_duration_sec=5.0)
             return
         self.publish()
 

@@ -4,13 +4,15 @@ The first event device with ABS_X and ABS_Y (or evdev.device_path) is read at ra
 (evdev.axis_*, evdev.sign_*) become the held stick position, its hat the heave switch. Exits with
 a clear message when no joystick is found.
 """
+
 from __future__ import annotations
 
 import sys
 
+from rclpy.node import Node
+
 from force_feedback.evdev_bridge import EvdevStick, NoDeviceError, find_joystick
 from force_feedback.hand import HandInput
-from rclpy.node import Node
 from tiltwing_common.ros import declare_and_validate, publisher_qos, run_node
 from tiltwing_msgs.msg import PilotHand
 

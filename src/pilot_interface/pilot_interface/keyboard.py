@@ -14,6 +14,7 @@ hand and the aircraft's phase, v^C_x, h, phi, psi) on the terminal the keys are 
 
 No rclpy here.
 """
+
 from __future__ import annotations
 
 from dataclasses import dataclass, field
@@ -29,8 +30,10 @@ KEYBOARD_PARAMS = [
 ARROWS = {"\x1b[A": "w", "\x1b[B": "s", "\x1b[C": "d", "\x1b[D": "a"}
 MOVES = {"w": (0, +1), "s": (0, -1), "d": (1, +1), "a": (1, -1), "e": (2, +1), "q": (2, -1)}
 HEAVE = {"r": 1.0, "f": -1.0, "v": 0.0}
-HELP = ("keys: w/s stick x (or up/down), d/a stick y (or right/left), e/q twist z, space centre, "
-        "r/f/v heave climb/sink/hold, h hand off/on, Ctrl-C quit")
+HELP = (
+    "keys: w/s stick x (or up/down), d/a stick y (or right/left), e/q twist z, space centre, "
+    "r/f/v heave climb/sink/hold, h hand off/on, Ctrl-C quit"
+)
 
 
 @dataclass
@@ -68,8 +71,7 @@ class KeyboardPilot:
 
     def status(self) -> str:
         x, y, z = self.position
-        return (f"x {x:+.2f}  y {y:+.2f}  z {z:+.2f}  heave {self.dh:+.0f}  "
-                f"hand {'on' if self.hand_on else 'OFF'}")
+        return f"x {x:+.2f}  y {y:+.2f}  z {z:+.2f}  heave {self.dh:+.0f}  hand {'on' if self.hand_on else 'OFF'}"
 
 
 PHASE_NAMES = {0: "hover", 1: "transition", 2: "cruise"}
@@ -97,8 +99,10 @@ def status_line(keys: KeyboardPilot, flight: FlightStatus | None) -> str:
         state = "no state yet"
     else:
         phase = PHASE_NAMES.get(flight.phase, "?") + (" (on ground)" if flight.on_ground else "")
-        state = (f"{phase}  v_x {flight.v_c_x_mps + 0.0:5.1f} m/s  h {flight.altitude_m:6.1f} m  "
-                 f"phi {math.degrees(flight.phi_rad) + 0.0:+5.1f} deg  psi {math.degrees(flight.psi_rad) % 360.0:5.1f} deg")
+        state = (
+            f"{phase}  v_x {flight.v_c_x_mps + 0.0:5.1f} m/s  h {flight.altitude_m:6.1f} m  "
+            f"phi {math.degrees(flight.phi_rad) + 0.0:+5.1f} deg  psi {math.degrees(flight.psi_rad) % 360.0:5.1f} deg"
+        )
     return f"{keys.status()} | {state}"
 
 
@@ -107,7 +111,7 @@ def split_keys(text: str) -> list[str]:
     keys, i = [], 0
     while i < len(text):
         if text.startswith("\x1b[", i) and i + 2 < len(text):
-            keys.append(text[i:i + 3])
+            keys.append(text[i : i + 3])
             i += 3
         else:
             keys.append(text[i])

@@ -7,6 +7,7 @@ at STATUS_HZ) are written to that same terminal, also when the node's output goe
 (as under ``tiltwing launch --pilot keyboard``). Refuses to start, with a clear message, when
 stdin is not a terminal.
 """
+
 from __future__ import annotations
 
 import os
@@ -16,6 +17,7 @@ import termios
 import tty
 
 from rclpy.node import Node
+
 from tiltwing_common.ros import declare_and_validate, publisher_qos, run_node
 from tiltwing_msgs.msg import AircraftState, PilotHand
 
@@ -23,8 +25,7 @@ from .keyboard import HELP, FlightStatus, KeyboardPilot, status_line
 from .messages import hand_to_msg
 from .pilot_schema import KEYBOARD_SCHEMA
 
-
-STATUS_HZ = 5.0     # redraw rate of the status line: readable, and cheap for the terminal
+STATUS_HZ = 5.0  # redraw rate of the status line: readable, and cheap for the terminal
 
 
 class KeyboardPilotNode(Node):
@@ -47,8 +48,9 @@ class KeyboardPilotNode(Node):
             self.term.write(HELP + "\n")
 
     def on_state(self, msg) -> None:
-        self.flight = FlightStatus(int(msg.phase), msg.v_c_mps.x, msg.altitude_m, msg.euler_rad.x,
-                                   msg.euler_rad.z, bool(msg.on_ground))
+        self.flight = FlightStatus(
+            int(msg.phase), msg.v_c_mps.x, msg.altitude_m, msg.euler_rad.x, msg.euler_rad.z, bool(msg.on_ground)
+        )
 
     def tick(self) -> None:
         if select.select([self.fd], [], [], 0.0)[0]:
@@ -63,7 +65,7 @@ class KeyboardPilotNode(Node):
             self.term.write("\r\x1b[K" + status_line(self.keys, self.flight))
             self.term.flush()
         except OSError:
-            pass        # the terminal is gone (hung up): the node stops on the signal that follows
+            pass  # the terminal is gone (hung up): the node stops on the signal that follows
 
     def close(self) -> None:
         termios.tcsetattr(self.fd, termios.TCSADRAIN, self.saved)
@@ -76,8 +78,12 @@ class KeyboardPilotNode(Node):
 
 def main(argv=None) -> int:
     if not sys.stdin.isatty():
-        print("error: keyboard_pilot reads keys from a terminal, but stdin is not a TTY; run it in a "
-              "terminal of its own (or use joy_pilot / scripted_pilot)", file=sys.stderr, flush=True)
+        print(
+            "error: keyboard_pilot reads keys from a terminal, but stdin is not a TTY; run it in a "
+            "terminal of its own (or use joy_pilot / scripted_pilot)",
+            file=sys.stderr,
+            flush=True,
+        )
         return 2
     return run_node(KeyboardPilotNode, argv, executor="events")
 

@@ -1,5 +1,6 @@
 """Message conversions of the pilot nodes: HandInput -> tiltwing_msgs/PilotHand (fields and units as
 in the .msg file)."""
+
 from __future__ import annotations
 
 from tiltwing_msgs.msg import PilotHand
@@ -23,7 +24,15 @@ def hand_to_cdr(hand, sec: int, nanosec: int) -> bytes:
     pilot publishes bytes on the lockstep chain (tiltwing_common.cdr says why)."""
     from tiltwing_common.cdr import codec
 
-    return codec(PilotHand).encode((sec, nanosec, "", bool(hand.hand_on), *(int(v) for v in hand.mode),
-                                    *(float(v) for v in hand.force_n), *(float(v) for v in hand.position),
-                                    float(hand.dh)))
-
+    return codec(PilotHand).encode(
+        (
+            sec,
+            nanosec,
+            "",
+            bool(hand.hand_on),
+            *(int(v) for v in hand.mode),
+            *(float(v) for v in hand.force_n),
+            *(float(v) for v in hand.position),
+            float(hand.dh),
+        )
+    )

@@ -20,20 +20,21 @@ the heave switch, and ends after a time or on a condition on the aircraft state:
 Units: s, N, deflections normalised. Validation errors name the file and the segment.
 No rclpy here.
 """
+
 from __future__ import annotations
 
 import math
 import os
+from collections.abc import Mapping
 from dataclasses import dataclass, field
-from typing import Any, Mapping
+from typing import Any
 
 from force_feedback.hand import MODE_FORCE, MODE_POSITION, HandInput
 from tiltwing_common.params import read_yaml_file
 
 from .conditions import Condition, ConditionError
 
-__all__ = ["MissionError", "Segment", "MissionScript", "Progress", "ScriptedPilot",
-           "parse_mission", "load_mission"]
+__all__ = ["MissionError", "Segment", "MissionScript", "Progress", "ScriptedPilot", "parse_mission", "load_mission"]
 
 AXES = ("x", "y", "z")
 SEGMENT_KEYS = {"name", "hand", "force", "heave", "until", "duration_s", "hold_s", "timeout_s", "note"}
@@ -151,8 +152,7 @@ def parse_mission(doc: Any, src: str = "mission") -> MissionScript:
     dup = sorted({n for n in names if names.count(n) > 1})
     if dup:
         raise MissionError(f"{src}: segment names must be unique; repeated: {dup}")
-    return MissionScript(name=str(doc.get("name", os.path.basename(src))), segments=segments,
-                         on_timeout=on_timeout)
+    return MissionScript(name=str(doc.get("name", os.path.basename(src))), segments=segments, on_timeout=on_timeout)
 
 
 def load_mission(path: str | os.PathLike) -> MissionScript:
@@ -169,7 +169,7 @@ class Progress:
     name: str = ""
     segment_start_s: float = 0.0
     reached: list = field(default_factory=list)
-    timeouts: list = field(default_factory=list)   # messages of segments that timed out
+    timeouts: list = field(default_factory=list)  # messages of segments that timed out
     done: bool = False
     failed: bool = False
     message: str = ""
@@ -201,15 +201,15 @@ class ScriptedPilot:
         seg = self.script.segments[i]
         if seg.until is not None:
             seg.until.reset(outputs)
-        self._events.append(f"segment {i + 1} {seg.name!r} started at t={t_s:.2f} s "
-                            f"({i + 1} of {len(self.script.segments)})")
+        self._events.append(
+            f"segment {i + 1} {seg.name!r} started at t={t_s:.2f} s ({i + 1} of {len(self.script.segments)})"
+        )
 
     def _finish(self, t_s: float, outputs, timed_out: bool) -> None:
         p, seg = self.progress, self.script.segments[self.progress.index]
         if timed_out:
             cond = f"condition {seg.until.text!r} not met ({seg.until.status(outputs)})" if seg.until else "time"
-            msg = (f"segment {p.index + 1} {seg.name!r} timed out at t={t_s:.2f} s after {seg.timeout_s:g} s: "
-                   f"{cond}")
+            msg = f"segment {p.index + 1} {seg.name!r} timed out at t={t_s:.2f} s after {seg.timeout_s:g} s: {cond}"
             p.timeouts.append(msg)
             self._events.append(msg)
             if self.script.on_timeout == "abort":
@@ -217,15 +217,18 @@ class ScriptedPilot:
                 return
         else:
             p.reached.append((seg.name, t_s))
-            self._events.append(f"segment {p.index + 1} {seg.name!r} reached at t={t_s:.2f} s"
-                                + (f" ({seg.until.status(outputs)})" if seg.until else ""))
+            self._events.append(
+                f"segment {p.index + 1} {seg.name!r} reached at t={t_s:.2f} s"
+                + (f" ({seg.until.status(outputs)})" if seg.until else "")
+            )
         if p.index + 1 < len(self.script.segments):
             self._start(p.index + 1, t_s, outputs)
         else:
             p.done = True
             p.failed = bool(p.timeouts)
-            p.message = (f"mission {self.script.name!r} complete at t={t_s:.2f} s"
-                         + (f" with {len(p.timeouts)} timed-out segment(s)" if p.timeouts else ""))
+            p.message = f"mission {self.script.name!r} complete at t={t_s:.2f} s" + (
+                f" with {len(p.timeouts)} timed-out segment(s)" if p.timeouts else ""
+            )
             self._events.append(p.message)
 
     def step(self, t_s: float, outputs) -> HandInput:
@@ -257,5 +260,4 @@ class ScriptedPilot:
 
 
 def _copy(h: HandInput) -> HandInput:
-    return HandInput(hand_on=h.hand_on, mode=list(h.mode), force_n=list(h.force_n),
-                     position=list(h.position), dh=h.dh)
+    return HandInput(hand_on=h.hand_on, mode=list(h.mode), force_n=list(h.force_n), position=list(h.position), dh=h.dh)

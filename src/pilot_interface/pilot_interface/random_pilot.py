@@ -12,6 +12,7 @@ The heave switch is set at the start of each piece. After the last piece the han
 value. Times are relative to the pilot's first step. Which sequences to fly is the caller's
 choice (test/mission draws them with hypothesis). No rclpy here.
 """
+
 from __future__ import annotations
 
 import math
@@ -62,8 +63,11 @@ class SequencePilot:
         for p in self.pieces:
             starts.append((t, prev))
             t += p.duration_s
-            prev = p.target if p.kind != "reversal" else tuple(-v if _second_half(p, p.duration_s) else v
-                                                                 for v in p.target)
+            prev = (
+                p.target
+                if p.kind != "reversal"
+                else tuple(-v if _second_half(p, p.duration_s) else v for v in p.target)
+            )
         self._starts = starts
         self.total_s = t
 

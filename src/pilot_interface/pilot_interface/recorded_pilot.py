@@ -8,6 +8,7 @@ before t (zero-order hold, as the stick saw the hand in the recorded run); befor
 sample the hand is off; after the last one the last is held and :attr:`RecordedPilot.done` is
 true. No rclpy here.
 """
+
 from __future__ import annotations
 
 import csv
@@ -16,12 +17,25 @@ from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
+
 from force_feedback.hand import HandInput, validate_hand
 
 __all__ = ["COLUMNS", "HandRecording", "RecordedPilot", "RecordingError"]
 
-COLUMNS = ("t_s", "hand_on", "mode_x", "mode_y", "mode_z", "force_x_n", "force_y_n", "force_z_n",
-           "position_x", "position_y", "position_z", "dh")
+COLUMNS = (
+    "t_s",
+    "hand_on",
+    "mode_x",
+    "mode_y",
+    "mode_z",
+    "force_x_n",
+    "force_y_n",
+    "force_z_n",
+    "position_x",
+    "position_y",
+    "position_z",
+    "dh",
+)
 # s: a sample stamped up to this much after t still counts as "at t" (stamps are integer ns; a
 # float sum of steps lands within a few ns of the stamp of the same step)
 STAMP_SLACK_S = 1e-6
@@ -36,11 +50,11 @@ class HandRecording:
     """Hand samples: stamps t_s (n, s, increasing) and the PilotHand fields per sample."""
 
     t_s: np.ndarray
-    hand_on: np.ndarray        # (n,) bool
-    mode: np.ndarray           # (n, 3) int: MODE_FORCE / MODE_POSITION per axis x, y, z
-    force_n: np.ndarray        # (n, 3) N
-    position: np.ndarray       # (n, 3) deflection, [-1, 1]
-    dh: np.ndarray             # (n,) heave switch -1 / 0 / +1
+    hand_on: np.ndarray  # (n,) bool
+    mode: np.ndarray  # (n, 3) int: MODE_FORCE / MODE_POSITION per axis x, y, z
+    force_n: np.ndarray  # (n, 3) N
+    position: np.ndarray  # (n, 3) deflection, [-1, 1]
+    dh: np.ndarray  # (n,) heave switch -1 / 0 / +1
 
     @classmethod
     def from_hands(cls, stamped: list[tuple[float, HandInput]]) -> HandRecording:
@@ -51,19 +65,26 @@ class HandRecording:
             last[float(t)] = h
         ts = sorted(last)
         hs = [last[t] for t in ts]
-        return cls(np.array(ts, dtype=float), np.array([bool(h.hand_on) for h in hs], dtype=bool),
-                   np.array([list(h.mode) for h in hs], dtype=int).reshape(-1, 3),
-                   np.array([list(h.force_n) for h in hs], dtype=float).reshape(-1, 3),
-                   np.array([list(h.position) for h in hs], dtype=float).reshape(-1, 3),
-                   np.array([float(h.dh) for h in hs], dtype=float))
+        return cls(
+            np.array(ts, dtype=float),
+            np.array([bool(h.hand_on) for h in hs], dtype=bool),
+            np.array([list(h.mode) for h in hs], dtype=int).reshape(-1, 3),
+            np.array([list(h.force_n) for h in hs], dtype=float).reshape(-1, 3),
+            np.array([list(h.position) for h in hs], dtype=float).reshape(-1, 3),
+            np.array([float(h.dh) for h in hs], dtype=float),
+        )
 
     def __len__(self) -> int:
         return int(self.t_s.size)
 
     def hand(self, k: int) -> HandInput:
-        return HandInput(hand_on=bool(self.hand_on[k]), mode=[int(m) for m in self.mode[k]],
-                         force_n=[float(f) for f in self.force_n[k]],
-                         position=[float(p) for p in self.position[k]], dh=float(self.dh[k]))
+        return HandInput(
+            hand_on=bool(self.hand_on[k]),
+            mode=[int(m) for m in self.mode[k]],
+            force_n=[float(f) for f in self.force_n[k]],
+            position=[float(p) for p in self.position[k]],
+            dh=float(self.dh[k]),
+        )
 
     def save_csv(self, path: str | Path) -> Path:
         path = Path(path)
@@ -71,9 +92,16 @@ class HandRecording:
             w = csv.writer(f)
             w.writerow(COLUMNS)
             for k in range(len(self)):
-                w.writerow([repr(float(self.t_s[k])), int(self.hand_on[k]), *map(int, self.mode[k]),
-                            *map(repr, map(float, self.force_n[k])), *map(repr, map(float, self.position[k])),
-                            repr(float(self.dh[k]))])
+                w.writerow(
+                    [
+                        repr(float(self.t_s[k])),
+                        int(self.hand_on[k]),
+                        *map(int, self.mode[k]),
+                        *map(repr, map(float, self.force_n[k])),
+                        *map(repr, map(float, self.position[k])),
+                        repr(float(self.dh[k])),
+                    ]
+                )
         return path
 
     @classmethod
@@ -101,8 +129,9 @@ class HandRecording:
             if not all(math.isfinite(x) for x in v):
                 bad = COLUMNS[next(j for j, x in enumerate(v) if not math.isfinite(x))]
                 raise RecordingError(f"{path}: row {i}, column {bad}: not finite")
-            hand = HandInput(hand_on=bool(v[1]), mode=[int(m) for m in v[2:5]], force_n=v[5:8],
-                             position=v[8:11], dh=v[11])
+            hand = HandInput(
+                hand_on=bool(v[1]), mode=[int(m) for m in v[2:5]], force_n=v[5:8], position=v[8:11], dh=v[11]
+            )
             try:
                 validate_hand(hand)
             except ValueError as exc:

@@ -6,15 +6,17 @@ before that time. With exit_when_done the process exits 0 once the simulation ti
 last sample (so a launch ends with the recording). ``tiltwing refly`` writes the recording from a
 bag and starts this node through ``tiltwing launch --pilot recorded --hand FILE``.
 """
+
 from __future__ import annotations
 
 import sys
 
 from builtin_interfaces.msg import Time
 from rclpy.node import Node
-from tiltwing_common.state_convert import state_cdr_to_outputs
+
 from tiltwing_common.params import ParamError
 from tiltwing_common.ros import clock_from_stamps, declare_and_validate, publisher_qos, request_exit, run_node
+from tiltwing_common.state_convert import state_cdr_to_outputs
 from tiltwing_msgs.msg import AircraftState, PilotHand
 
 from .messages import hand_to_cdr
@@ -27,19 +29,23 @@ class RecordedPilotNode(Node):
         super().__init__("recorded_pilot", **node_options)
         self.p = p = declare_and_validate(self, RECORDED_SCHEMA)
         if not p["hand_path"]:
-            raise ParamError("recorded_pilot: parameter hand_path is empty; give the hand recording "
-                             "(CSV, written by `tiltwing refly`) with -p hand_path:=FILE")
+            raise ParamError(
+                "recorded_pilot: parameter hand_path is empty; give the hand recording "
+                "(CSV, written by `tiltwing refly`) with -p hand_path:=FILE"
+            )
         try:
             self.pilot = RecordedPilot(HandRecording.load_csv(p["hand_path"]))
         except RecordingError as exc:
             raise ParamError(str(exc)) from None
         self.have_state = False
-        self.set_time = clock_from_stamps(self)   # sim time from the state stamps, not /clock
+        self.set_time = clock_from_stamps(self)  # sim time from the state stamps, not /clock
         self.pub = self.create_publisher(PilotHand, "/pilot/hand", publisher_qos())
         self.create_subscription(AircraftState, "/fdm/state", self.on_state, 10, raw=True)
         self.create_timer(1.0 / p["rate_hz"], self.tick)
-        self.get_logger().info(f"{len(self.pilot.recording)} hand samples to {self.pilot.end_s:.2f} s "
-                               f"from {p['hand_path']}; waiting for /fdm/state")
+        self.get_logger().info(
+            f"{len(self.pilot.recording)} hand samples to {self.pilot.end_s:.2f} s "
+            f"from {p['hand_path']}; waiting for /fdm/state"
+        )
 
     def on_state(self, data: bytes) -> None:
         sec, nanosec, _ = state_cdr_to_outputs(data)

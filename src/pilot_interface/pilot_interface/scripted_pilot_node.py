@@ -6,13 +6,14 @@ tiltwing_common.ros.clock_from_stamps), logs each segment started / reached / ti
 process exits 0 when the script completes and 1 (segment named) when a segment timed out. State
 and hand are taken and published serialized (tiltwing_common.cdr says why).
 """
+
 from __future__ import annotations
 
-import os
 import sys
 
 from builtin_interfaces.msg import Time
 from rclpy.node import Node
+
 from tiltwing_common.params import ParamError, find_params_file
 from tiltwing_common.ros import clock_from_stamps, declare_and_validate, publisher_qos, request_exit, run_node
 from tiltwing_common.state_convert import state_cdr_to_outputs
@@ -33,17 +34,19 @@ class ScriptedPilotNode(Node):
         except MissionError as exc:
             raise ParamError(str(exc)) from None
         self.state = None
-        self.set_time = clock_from_stamps(self)   # sim time from the state stamps, not /clock
+        self.set_time = clock_from_stamps(self)  # sim time from the state stamps, not /clock
         self.pub = self.create_publisher(PilotHand, "/pilot/hand", publisher_qos())
         self.create_subscription(AircraftState, "/fdm/state", self.on_state, 10, raw=True)
         self.create_timer(1.0 / p["rate_hz"], self.tick)
-        self.get_logger().info(f"mission {self.pilot.script.name!r} from {path}: "
-                               f"{len(self.pilot.script.segments)} segments; waiting for /fdm/state")
+        self.get_logger().info(
+            f"mission {self.pilot.script.name!r} from {path}: "
+            f"{len(self.pilot.script.segments)} segments; waiting for /fdm/state"
+        )
 
     def on_state(self, data: bytes) -> None:
         """A serialized AircraftState (raw subscription, state_convert.state_cdr_to_outputs)."""
         sec, nanosec, self.state = state_cdr_to_outputs(data)
-        self.set_time(Time(sec=sec, nanosec=nanosec))   # after the state: a tick at t_k flies y_k
+        self.set_time(Time(sec=sec, nanosec=nanosec))  # after the state: a tick at t_k flies y_k
 
     def tick(self) -> None:
         if self.state is None:

@@ -5,6 +5,7 @@ Propellers 1-4 sit on the front wing from the left tip to the right tip, 5-8 on 
 Tilt 1 is the front wing, 2 the rear (0 = chord horizontal for cruise, pi/2 = hover).
 Elevons: 1 front-left, 2 front-right, 3 rear-left, 4 rear-right; + trailing edge down.
 """
+
 from __future__ import annotations
 
 N_PROP, N_TILT, N_ELEVON = 8, 2, 4
@@ -14,5 +15,9 @@ ELEVON = slice(10, 14)
 AIRBRAKE = 14
 N_U = 15
 
-NAMES = ([f"thrust_{i + 1}" for i in range(N_PROP)] + [f"tilt_{i + 1}" for i in range(N_TILT)]
-         + [f"elevon_{i + 1}" for i in range(N_ELEVON)] + ["airbrake"])
+NAMES = (
+    [f"thrust_{i + 1}" for i in range(N_PROP)]
+    + [f"tilt_{i + 1}" for i in range(N_TILT)]
+    + [f"elevon_{i + 1}" for i in range(N_ELEVON)]
+    + ["airbrake"]
+)

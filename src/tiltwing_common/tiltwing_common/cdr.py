@@ -28,18 +28,29 @@ the one decoding path of every serialized message, /fdm/state included
 (tiltwing_common.state_convert.state_cdr_to_outputs), and costs what a decoder written by hand for
 one message type costs (``python bench/bench_state_cdr.py``).
 """
+
 from __future__ import annotations
 
 import importlib
 import re
 import struct
-from functools import lru_cache
+from functools import cache
 
 __all__ = ["CdrError", "MessageCodec", "codec"]
 
-_PRIMITIVES = {   # rosidl Python type name -> struct code
-    "boolean": "?", "octet": "B", "char": "B", "uint8": "B", "int8": "b", "uint16": "H",
-    "int16": "h", "uint32": "I", "int32": "i", "uint64": "Q", "int64": "q", "float": "f",
+_PRIMITIVES = {  # rosidl Python type name -> struct code
+    "boolean": "?",
+    "octet": "B",
+    "char": "B",
+    "uint8": "B",
+    "int8": "b",
+    "uint16": "H",
+    "int16": "h",
+    "uint32": "I",
+    "int32": "i",
+    "uint64": "Q",
+    "int64": "q",
+    "float": "f",
     "double": "d",
 }
 _ENCAPSULATION_LE = b"\x00\x01\x00\x00"
@@ -59,8 +70,8 @@ class _Fixed:
     one struct format per start offset modulo 8 and byte order."""
 
     def __init__(self):
-        self.items: list[tuple[str, int]] = []   # (struct code, count)
-        self.count = 0                           # number of values
+        self.items: list[tuple[str, int]] = []  # (struct code, count)
+        self.count = 0  # number of values
         self._formats: dict = {}
 
     def fmt(self, endian: str, start: int) -> struct.Struct:
@@ -85,7 +96,7 @@ class _String:
 
 class _Sequence:
     def __init__(self, code: str | None):
-        self.code = code                   # struct code of the elements; None: strings
+        self.code = code  # struct code of the elements; None: strings
 
 
 def _parse(type_name: str):
@@ -124,7 +135,7 @@ def _decode_sequence(code: str | None, e: str, data, p: int) -> tuple[tuple, int
             (k,) = _U32[e].unpack_from(data, 4 + p)
             if 7 + p + k > len(data):
                 raise struct.error("string past the end")
-            items.append(bytes(data[8 + p:7 + p + k]).decode("utf-8"))
+            items.append(bytes(data[8 + p : 7 + p + k]).decode("utf-8"))
             p += 4 + k
         return tuple(items), p
     s = struct.Struct(f"{e}{n}{code}")
@@ -140,7 +151,7 @@ class MessageCodec:
         self.names: list[str] = []
         self._segments: list = []
         self._flatten(msg_class, "")
-        self.size = len(self.names)        # number of values of decode()/encode()
+        self.size = len(self.names)  # number of values of decode()/encode()
         # decode(data) -> tuple: every primitive value of a serialized message, flat, in field
         # order (module docstring); raises CdrError for a truncated buffer or an unknown
         # encapsulation
@@ -178,27 +189,33 @@ class MessageCodec:
         format is picked by the offset modulo 8 (its padding depends on nothing else)."""
         ns = {"CdrError": CdrError, "struct": struct, "_decode_sequence": _decode_sequence}
         name = self.msg_class.__name__
-        src = ["def decode(data):",
-               "    if len(data) < 4 or data[0] != 0 or data[1] > 1:",
-               f"        raise CdrError('{name}: not a CDR buffer (encapsulation ' + bytes(data[:4]).hex() + ')')",
-               "    try:",
-               "        if data[1] == 1:"]
+        src = [
+            "def decode(data):",
+            "    if len(data) < 4 or data[0] != 0 or data[1] > 1:",
+            f"        raise CdrError('{name}: not a CDR buffer (encapsulation ' + bytes(data[:4]).hex() + ')')",
+            "    try:",
+            "        if data[1] == 1:",
+        ]
         src += self._decoder_body("<", "L", ns, " " * 12)
         src += ["        else:"]
         src += self._decoder_body(">", "B", ns, " " * 12)
-        src += ["    except (struct.error, UnicodeDecodeError) as exc:",
-                f"        raise CdrError('{name}: truncated or malformed buffer (' + str(exc) + ')') from None"]
+        src += [
+            "    except (struct.error, UnicodeDecodeError) as exc:",
+            f"        raise CdrError('{name}: truncated or malformed buffer (' + str(exc) + ')') from None",
+        ]
         exec(compile("\n".join(src), f"<cdr decoder of {name}>", "exec"), ns)
         decode = ns["decode"]
-        decode.__doc__ = (f"Every primitive value of a serialized {name}, flat, in field order "
-                          "(tiltwing_common.cdr); raises CdrError for a truncated buffer or an "
-                          "unknown encapsulation.")
+        decode.__doc__ = (
+            f"Every primitive value of a serialized {name}, flat, in field order "
+            "(tiltwing_common.cdr); raises CdrError for a truncated buffer or an "
+            "unknown encapsulation."
+        )
         return decode
 
     def _decoder_body(self, e: str, tag: str, ns: dict, ind: str) -> list[str]:
         """Source lines decoding the fields in byte order e; constants go into ns."""
         lines, parts = [], []
-        p: int | None = 0                       # offset after the encapsulation header, if constant
+        p: int | None = 0  # offset after the encapsulation header, if constant
         ns[f"U32{tag}"] = _U32[e]
         for i, seg in enumerate(self._segments):
             if type(seg) is _Fixed:
@@ -218,16 +235,21 @@ class MessageCodec:
                 lines.append("p = (p + 3) & -4")
             if type(seg) is _String:
                 # a string running past the end fails the next unpack or the final length check
-                lines += [f"(n,) = U32{tag}.unpack_from(data, 4 + p)",
-                          f"x{i} = str(data[8 + p:7 + p + n], 'utf-8')",
-                          "p += 4 + n"]
+                lines += [
+                    f"(n,) = U32{tag}.unpack_from(data, 4 + p)",
+                    f"x{i} = str(data[8 + p:7 + p + n], 'utf-8')",
+                    "p += 4 + n",
+                ]
             else:
                 ns[f"C{i}"] = seg.code
                 lines.append(f"x{i}, p = _decode_sequence(C{i}, '{e}', data, p)")
             parts.append(f"x{i}")
         end = f"{p + 4} > len(data)" if p is not None else "p + 4 > len(data)"
-        lines += [f"if {end}:", f"    raise CdrError('{self.msg_class.__name__}: truncated buffer')",
-                  "return (" + "".join(f"{x}, " for x in parts) + ")"]
+        lines += [
+            f"if {end}:",
+            f"    raise CdrError('{self.msg_class.__name__}: truncated buffer')",
+            "return (" + "".join(f"{x}, " for x in parts) + ")",
+        ]
         return [ind + ln for ln in lines]
 
     def encode(self, values) -> bytes:
@@ -239,7 +261,7 @@ class MessageCodec:
         for seg in self._segments:
             if type(seg) is _Fixed:
                 s = seg.fmt("<", p)
-                chunks.append(s.pack(*values[i:i + seg.count]))
+                chunks.append(s.pack(*values[i : i + seg.count]))
                 p += s.size
                 i += seg.count
                 continue
@@ -263,13 +285,14 @@ class MessageCodec:
                 size = struct.calcsize(seg.code)
                 q = p + pad + 4
                 k = _align(q, size) - q if v else 0
-                chunks.append(b"\0" * pad + struct.pack("<I", len(v)) + b"\0" * k
-                              + struct.pack(f"<{len(v)}{seg.code}", *v))
+                chunks.append(
+                    b"\0" * pad + struct.pack("<I", len(v)) + b"\0" * k + struct.pack(f"<{len(v)}{seg.code}", *v)
+                )
                 p = q + k + size * len(v)
         return b"".join(chunks)
 
 
-@lru_cache(maxsize=None)
+@cache
 def codec(msg_type) -> MessageCodec:
     """The (cached) codec of a message class or of a type name ``'pkg/msg/Name'`` (imported on
     first use, so a converter module need not import the message package at load time)."""

@@ -14,6 +14,7 @@ Driven like the EventsExecutor by :func:`tiltwing_common.ros.spin` (a loop of ``
 after a stop, :func:`tiltwing_common.ros.run_nodes` calls ``drain_pending`` once, so messages that
 had arrived before the signal are still handed over (and written) before the node closes.
 """
+
 from __future__ import annotations
 
 import time

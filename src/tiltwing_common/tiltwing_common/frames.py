@@ -21,17 +21,29 @@ conversions at that edge are ENU_FROM_NED and FLU_FROM_FRD (each its own inverse
 Pure Python on floats where the controller calls per step (tuples: math on floats costs far
 less than numpy on 3-vectors), numpy for stacks and matrices; SI units, radians. No rclpy.
 """
+
 from __future__ import annotations
 
 import math
-from typing import Sequence
+from collections.abc import Sequence
 
 import numpy as np
 
-__all__ = ["G_MPS2", "ENU_FROM_NED", "FLU_FROM_FRD", "wrap_pi", "rotation_nb", "rotation_nb_matrix",
-           "c_from_b", "b_from_c", "euler_rates", "euler_rates_stack", "quaternion_xyzw"]
+__all__ = [
+    "G_MPS2",
+    "ENU_FROM_NED",
+    "FLU_FROM_FRD",
+    "wrap_pi",
+    "rotation_nb",
+    "rotation_nb_matrix",
+    "c_from_b",
+    "b_from_c",
+    "euler_rates",
+    "euler_rates_stack",
+    "quaternion_xyzw",
+]
 
-G_MPS2 = 9.81   # g of tab:nomenclature, m/s^2; 1 g of AircraftState.n_b
+G_MPS2 = 9.81  # g of tab:nomenclature, m/s^2; 1 g of AircraftState.n_b
 
 # NED -> ENU (swap north and east, flip down): r^ENU = ENU_FROM_NED r^N; its own inverse
 ENU_FROM_NED = np.array([[0.0, 1.0, 0.0], [1.0, 0.0, 0.0], [0.0, 0.0, -1.0]])
@@ -49,9 +61,17 @@ def rotation_nb(phi: float, theta: float, psi: float) -> tuple:
     cf, sf = math.cos(phi), math.sin(phi)
     ct, st = math.cos(theta), math.sin(theta)
     cp, sp = math.cos(psi), math.sin(psi)
-    return (ct * cp, sf * st * cp - cf * sp, cf * st * cp + sf * sp,
-            ct * sp, sf * st * sp + cf * cp, cf * st * sp - sf * cp,
-            -st, sf * ct, cf * ct)
+    return (
+        ct * cp,
+        sf * st * cp - cf * sp,
+        cf * st * cp + sf * sp,
+        ct * sp,
+        sf * st * sp + cf * cp,
+        cf * st * sp - sf * cp,
+        -st,
+        sf * ct,
+        cf * ct,
+    )
 
 
 def rotation_nb_matrix(euler_rad: Sequence[float]) -> np.ndarray:
@@ -91,8 +111,7 @@ def euler_rates_stack(euler_rad, omega_b_radps) -> np.ndarray:
     """euler_rates of stacks: Euler angles (N, 3) and omega^B (N, 3) -> Theta_dot (N, 3), rad/s."""
     e, w = np.asarray(euler_rad, float), np.asarray(omega_b_radps, float)
     phi, th = e[:, 0], e[:, 1]
-    return np.column_stack(_euler_rates(np.sin(phi), np.cos(phi), np.cos(th), np.tan(th),
-                                        w[:, 0], w[:, 1], w[:, 2]))
+    return np.column_stack(_euler_rates(np.sin(phi), np.cos(phi), np.cos(th), np.tan(th), w[:, 0], w[:, 1], w[:, 2]))
 
 
 def quaternion_xyzw(R: np.ndarray) -> tuple[float, float, float, float]:

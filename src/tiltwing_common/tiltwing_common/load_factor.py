@@ -23,6 +23,7 @@ barometric formula, which is part of the atmosphere's definition, not a load fac
 
 Pure numpy; every function takes single vectors (3,) or stacks (N, 3).
 """
+
 from __future__ import annotations
 
 import math
@@ -35,8 +36,14 @@ from .frames import G_MPS2
 def _cross(a, b) -> np.ndarray:
     """a x b for (3,) or (N, 3) (np.cross costs ten times more on single vectors)."""
     a, b = np.asarray(a, float), np.asarray(b, float)
-    return np.stack((a[..., 1] * b[..., 2] - a[..., 2] * b[..., 1], a[..., 2] * b[..., 0] - a[..., 0] * b[..., 2],
-                     a[..., 0] * b[..., 1] - a[..., 1] * b[..., 0]), axis=-1)
+    return np.stack(
+        (
+            a[..., 1] * b[..., 2] - a[..., 2] * b[..., 1],
+            a[..., 2] * b[..., 0] - a[..., 0] * b[..., 2],
+            a[..., 0] * b[..., 1] - a[..., 1] * b[..., 0],
+        ),
+        axis=-1,
+    )
 
 
 def gravity_b(euler_rad, g_mps2: float = G_MPS2) -> np.ndarray:
@@ -62,8 +69,11 @@ def v_b_dot_from_load_factor(n_b, omega_b_radps, v_b_mps, euler_rad, g_mps2: flo
         u, v, w = np.asarray(v_b_mps, float).tolist()
         phi, th = np.asarray(euler_rad, float).tolist()[:2]
         ct = math.cos(th)
-        return np.array((g_mps2 * (nx - math.sin(th)) - (q * w - r * v),
-                         g_mps2 * (ny + math.sin(phi) * ct) - (r * u - p * w),
-                         g_mps2 * (nz + math.cos(phi) * ct) - (p * v - q * u)))
-    return (g_mps2 * np.asarray(n_b, float) + gravity_b(euler_rad, g_mps2)
-            - _cross(omega_b_radps, v_b_mps))
+        return np.array(
+            (
+                g_mps2 * (nx - math.sin(th)) - (q * w - r * v),
+                g_mps2 * (ny + math.sin(phi) * ct) - (r * u - p * w),
+                g_mps2 * (nz + math.cos(phi) * ct) - (p * v - q * u),
+            )
+        )
+    return g_mps2 * np.asarray(n_b, float) + gravity_b(euler_rad, g_mps2) - _cross(omega_b_radps, v_b_mps)

@@ -41,10 +41,12 @@ Rules
 8. **Real time** uses none of the waits above but the stick wait: the fdm steps on the wall
    clock, the filter waits at most half a step for the stick sample of its state.
 """
+
 from __future__ import annotations
 
 from collections import OrderedDict
-from typing import Any, Callable, Iterable
+from collections.abc import Callable, Iterable
+from typing import Any
 
 MATCHED, LATEST, HOLD = "matched", "latest", "hold"
 
@@ -55,16 +57,22 @@ CONTROLLER_STEP_ORDER = ("/fcs/status", "/fcs/actuator_command")
 
 # --- timeouts (rule 5), wall seconds. The machine stalls for 50-140 ms now and then; waits of a
 # few stalls keep a run repeatable through them (0.1 s let a stalled stick sample go by).
-STICK_WAIT_S = 0.5       # command filter: a state waits this long for the stick sample of its stamp
-COMMAND_WAIT_S = 0.7     # controller: a state waits this long for the FcsCommand of its stamp
-FDM_TIMEOUT_S = 1.0      # fdm: waits this long for the actuator command of its state
+STICK_WAIT_S = 0.5  # command filter: a state waits this long for the stick sample of its stamp
+COMMAND_WAIT_S = 0.7  # controller: a state waits this long for the FcsCommand of its stamp
+FDM_TIMEOUT_S = 1.0  # fdm: waits this long for the actuator command of its state
 REPUBLISH_PERIOD_S = 0.5  # fdm: state 0 again until the first command (rule 6)
 RECORDER_HOLD_TIMEOUT_S = 10.0  # recorder: longest hold of HOLD_TOPIC (rule 6)
 
 # --- the recorder's hold (rule 6)
 HOLD_TOPIC = "/fdm/state"
-LOOP_TOPICS = ("/pilot/hand", "/pilot/stick", "/force_feedback/cue", "/fcs/command",
-               "/fcs/actuator_command", "/fcs/status")
+LOOP_TOPICS = (
+    "/pilot/hand",
+    "/pilot/stick",
+    "/force_feedback/cue",
+    "/fcs/command",
+    "/fcs/actuator_command",
+    "/fcs/status",
+)
 
 
 def watchdog_period_s(timeout_s: float) -> float:
@@ -90,8 +98,11 @@ def lockstep_parameters(mode: str, record: bool, rate_hz: float) -> dict[str, di
     }
     if record:
         params["fdm"]["lockstep_wait_for"] = "recorder"
-        params["recorder"] = {"hold_topic": HOLD_TOPIC, "hold_until": list(LOOP_TOPICS),
-                              "hold_timeout_s": RECORDER_HOLD_TIMEOUT_S}
+        params["recorder"] = {
+            "hold_topic": HOLD_TOPIC,
+            "hold_until": list(LOOP_TOPICS),
+            "hold_timeout_s": RECORDER_HOLD_TIMEOUT_S,
+        }
     return params
 
 
@@ -152,8 +163,9 @@ class StampPairing:
     With ``answer_once`` a state whose seq was already answered is not pending again
     (``on_state`` returns False: the caller resends its cached answer)."""
 
-    def __init__(self, wait_s: float, fallback: Callable[[Any], Any] | None = None,
-                 keep: int = 64, answer_once: bool = True) -> None:
+    def __init__(
+        self, wait_s: float, fallback: Callable[[Any], Any] | None = None, keep: int = 64, answer_once: bool = True
+    ) -> None:
         self.wait_s = float(wait_s)
         self.fallback = fallback
         self.keep = int(keep)
@@ -161,7 +173,7 @@ class StampPairing:
         self.partners: OrderedDict[int, Any] = OrderedDict()
         self.latest = None
         self.hold = None
-        self.pending = None          # (stamp_ns, state, seq, wall arrival time)
+        self.pending = None  # (stamp_ns, state, seq, wall arrival time)
         self.answered_seq = None
 
     def on_partner(self, stamp_ns: int, value: Any) -> None:

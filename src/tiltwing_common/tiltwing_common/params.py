@@ -20,17 +20,29 @@ package installs to ``share/<pkg>/config`` (:data:`CONFIG_OWNERS`), found throug
 
 No rclpy import here: this module is part of the pure cores.
 """
+
 from __future__ import annotations
 
 import math
 import os
+from collections.abc import Iterable, Mapping, Sequence
 from dataclasses import dataclass, field
-from typing import Any, Iterable, Mapping, Sequence
+from typing import Any
 
 import yaml
 
-__all__ = ["Param", "Schema", "ParamError", "load_params_file", "flatten", "find_params_dir",
-           "find_params_file", "CONFIG_OWNERS", "ROS_BUILTIN_PARAMS", "is_ros_builtin"]
+__all__ = [
+    "Param",
+    "Schema",
+    "ParamError",
+    "load_params_file",
+    "flatten",
+    "find_params_dir",
+    "find_params_file",
+    "CONFIG_OWNERS",
+    "ROS_BUILTIN_PARAMS",
+    "is_ros_builtin",
+]
 
 # parameters rclpy declares on every node (and ros2 param dump writes), no schema of ours
 ROS_BUILTIN_PARAMS = ("use_sim_time", "start_type_description_service")
@@ -91,8 +103,10 @@ class Param:
         kind = _kind(self.default)
 
         def fail(why: str) -> ParamError:
-            return ParamError(f"{where}: {self.name} = {value!r} {why}; allowed: {self.allowed()}"
-                              + (f" ({self.doc})" if self.doc else ""))
+            return ParamError(
+                f"{where}: {self.name} = {value!r} {why}; allowed: {self.allowed()}"
+                + (f" ({self.doc})" if self.doc else "")
+            )
 
         if kind == "bool":
             if not isinstance(value, bool):
@@ -171,18 +185,19 @@ class Schema:
         return self._by_name[name]
 
     def defaults(self) -> dict[str, Any]:
-        return {p.name: (list(p.default) if isinstance(p.default, (list, tuple)) else p.default)
-                for p in self.params}
+        return {p.name: (list(p.default) if isinstance(p.default, (list, tuple)) else p.default) for p in self.params}
 
-    def resolve(self, overrides: Mapping[str, Any] | None = None, where: str = "parameters",
-                defaults: bool = True) -> dict[str, Any]:
+    def resolve(
+        self, overrides: Mapping[str, Any] | None = None, where: str = "parameters", defaults: bool = True
+    ) -> dict[str, Any]:
         """Defaults (or, with ``defaults=False``, nothing) updated by ``overrides`` (flat dotted
         names), each checked; unknown keys rejected."""
         values = self.defaults() if defaults else {}
         for key, value in (overrides or {}).items():
             if key not in self._by_name:
-                raise ParamError(f"{where}: unknown parameter {key!r} for node {self.node!r}"
-                                 + _close_match(key, self.names()))
+                raise ParamError(
+                    f"{where}: unknown parameter {key!r} for node {self.node!r}" + _close_match(key, self.names())
+                )
             values[key] = self._by_name[key].check(value, where)
         return values
 
@@ -270,8 +285,9 @@ def section_nodes(path: str | os.PathLike) -> list[str]:
     return [str(k).rsplit("/", 1)[-1] for k in doc if "*" not in str(k)]
 
 
-def load_params_file(path: str | os.PathLike, schema: Schema, base: Mapping[str, Any] | None = None,
-                     node: str | None = None) -> dict[str, Any]:
+def load_params_file(
+    path: str | os.PathLike, schema: Schema, base: Mapping[str, Any] | None = None, node: str | None = None
+) -> dict[str, Any]:
     """Validated parameters of ``node`` (default ``schema.node``) from one ROS parameter file.
 
     Starts from ``base`` (default: the schema defaults), applies the file's values and checks each
@@ -279,8 +295,9 @@ def load_params_file(path: str | os.PathLike, schema: Schema, base: Mapping[str,
     """
     raw = read_params_section(path, node or schema.node)
     values = dict(base) if base is not None else schema.defaults()
-    values.update(schema.resolve({k: v for k, v in raw.items() if not is_ros_builtin(k)},
-                                 where=os.fspath(path), defaults=False))
+    values.update(
+        schema.resolve({k: v for k, v in raw.items() if not is_ros_builtin(k)}, where=os.fspath(path), defaults=False)
+    )
     return values
 
 
@@ -325,7 +342,7 @@ def _installed_config(name: str) -> str | None:
         return None
     try:
         from ament_index_python.packages import PackageNotFoundError, get_package_share_directory
-    except ImportError:          # ament_index_python absent: no installed workspace to look in
+    except ImportError:  # ament_index_python absent: no installed workspace to look in
         return None
     try:
         cand = os.path.join(get_package_share_directory(owner), "config", name)
@@ -344,8 +361,10 @@ def find_params_file(name: str) -> str:
     inst = _installed_config(name)
     if inst is not None:
         return inst
-    raise FileNotFoundError(f"cannot find the parameter file {name!r}: no params/ folder in the "
-                            "workspace and no installed share/<pkg>/config copy; set TILTWING_PARAMS_DIR")
+    raise FileNotFoundError(
+        f"cannot find the parameter file {name!r}: no params/ folder in the "
+        "workspace and no installed share/<pkg>/config copy; set TILTWING_PARAMS_DIR"
+    )
 
 
 def find_params_dir() -> str:

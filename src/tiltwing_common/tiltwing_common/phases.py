@@ -4,6 +4,7 @@ Hover: V_min <= v^C_x <= V_h/t. Cruise: V_t/c <= v^C_x <= V_max and tilt <= 12 d
 Transition: everything in between. The phase is information for the pilot, plots and tests;
 no control law switches on it (requirement 3 of sec:req, "no mode switching").
 """
+
 from __future__ import annotations
 
 import math

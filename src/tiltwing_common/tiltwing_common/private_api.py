@@ -19,6 +19,7 @@ fails there first. No import of rclpy or osqp here: the accessors take the objec
   signature at creation and exposes it only privately. tiltwing_common.drain needs it to call
   the callback the way rclpy's own executors would.
 """
+
 from __future__ import annotations
 
 from typing import Any
@@ -33,7 +34,8 @@ def _get(obj: Any, name: str, library: str) -> Any:
         return getattr(obj, name)
     except AttributeError:
         raise PrivateApiMissing(
-            f"{library}: {type(obj).__name__}.{name} is gone (see tiltwing_common.private_api)") from None
+            f"{library}: {type(obj).__name__}.{name} is gone (see tiltwing_common.private_api)"
+        ) from None
 
 
 def osqp_extension(solver: Any) -> Any:

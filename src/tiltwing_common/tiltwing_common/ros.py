@@ -36,12 +36,14 @@ dying launcher, so a repeated SIGTERM or SIGHUP is taken as the same stop; only 
 ``TILTWING_PROFILE_DIR=<dir>`` profiles every node process's callbacks with cProfile and writes
 ``<dir>/<node>-<pid>.prof`` when it stops (``tiltwing launch`` passes the environment on).
 """
+
 from __future__ import annotations
 
 import contextlib
 import os
 import sys
-from typing import Any, Callable, Sequence
+from collections.abc import Callable, Sequence
+from typing import Any
 
 from .params import ParamError, Schema, load_params_file
 
@@ -55,7 +57,7 @@ def apply_ros_env_defaults(environ: dict | None = None) -> None:
 
 
 LAUNCHER_ENV = "TILTWING_LAUNCHER_PID"
-PR_SET_PDEATHSIG = 1          # <linux/prctl.h>
+PR_SET_PDEATHSIG = 1  # <linux/prctl.h>
 
 
 def follow_launcher(environ: dict | None = None) -> bool:
@@ -74,7 +76,7 @@ def follow_launcher(environ: dict | None = None) -> bool:
     libc = ctypes.CDLL(None, use_errno=True)
     if libc.prctl(PR_SET_PDEATHSIG, int(signal.SIGTERM), 0, 0, 0) != 0:
         return False
-    if os.getppid() != int(want):        # reparented: the launcher died before the prctl
+    if os.getppid() != int(want):  # reparented: the launcher died before the prctl
         os.kill(os.getpid(), signal.SIGTERM)
     return True
 
@@ -92,8 +94,7 @@ LIVE_HINT = "set while the node runs"
 
 
 def _readonly_reason(name: str) -> str:
-    return (f"{name} is read-only: set at start-up; restart the node with -p {name}:=VALUE "
-            "(or a --params-file)")
+    return f"{name} is read-only: set at start-up; restart the node with -p {name}:=VALUE (or a --params-file)"
 
 
 def parameter_descriptor(p, live: bool):
@@ -103,11 +104,15 @@ def parameter_descriptor(p, live: bool):
     ``read_only`` unless the parameter is tuned live (``live``)."""
     from rcl_interfaces.msg import FloatingPointRange, IntegerRange, ParameterDescriptor, ParameterType
 
-    types = {"bool": ParameterType.PARAMETER_BOOL, "int": ParameterType.PARAMETER_INTEGER,
-             "float": ParameterType.PARAMETER_DOUBLE, "str": ParameterType.PARAMETER_STRING,
-             "list_int": ParameterType.PARAMETER_INTEGER_ARRAY,
-             "list_float": ParameterType.PARAMETER_DOUBLE_ARRAY,
-             "list_str": ParameterType.PARAMETER_STRING_ARRAY}
+    types = {
+        "bool": ParameterType.PARAMETER_BOOL,
+        "int": ParameterType.PARAMETER_INTEGER,
+        "float": ParameterType.PARAMETER_DOUBLE,
+        "str": ParameterType.PARAMETER_STRING,
+        "list_int": ParameterType.PARAMETER_INTEGER_ARRAY,
+        "list_float": ParameterType.PARAMETER_DOUBLE_ARRAY,
+        "list_str": ParameterType.PARAMETER_STRING_ARRAY,
+    }
     kind = p.kind
     text = p.doc or p.name
     if p.unit:
@@ -118,11 +123,21 @@ def parameter_descriptor(p, live: bool):
         d.additional_constraints = "one of: " + ", ".join(p.choices)
     if kind == "float" and (p.lo is not None or p.hi is not None):
         big = sys.float_info.max
-        d.floating_point_range = [FloatingPointRange(
-            from_value=float(-big if p.lo is None else p.lo), to_value=float(big if p.hi is None else p.hi), step=0.0)]
+        d.floating_point_range = [
+            FloatingPointRange(
+                from_value=float(-big if p.lo is None else p.lo),
+                to_value=float(big if p.hi is None else p.hi),
+                step=0.0,
+            )
+        ]
     elif kind == "int" and (p.lo is not None or p.hi is not None):
-        d.integer_range = [IntegerRange(from_value=int(-2**63 if p.lo is None else p.lo),
-                                        to_value=int(2**63 - 1 if p.hi is None else p.hi), step=0)]
+        d.integer_range = [
+            IntegerRange(
+                from_value=int(-(2**63) if p.lo is None else p.lo),
+                to_value=int(2**63 - 1 if p.hi is None else p.hi),
+                step=0,
+            )
+        ]
     elif kind.startswith("list") and (p.lo is not None or p.hi is not None):
         d.additional_constraints = f"each element in [{p.lo:g}, {p.hi:g}]" + (f" {p.unit}" if p.unit else "")
     return d
@@ -142,8 +157,11 @@ def _as_schema_type(p, value):
     kind = p.kind
     if kind == "float" and isinstance(value, int) and not isinstance(value, bool):
         return float(value)
-    if kind == "list_float" and isinstance(value, list) and all(
-            isinstance(v, (int, float)) and not isinstance(v, bool) for v in value):
+    if (
+        kind == "list_float"
+        and isinstance(value, list)
+        and all(isinstance(v, (int, float)) and not isinstance(v, bool) for v in value)
+    ):
         return [float(v) for v in value]
     return value
 
@@ -191,13 +209,14 @@ class LiveParameters:
                     return SetParametersResult(successful=False, reason=why)
                 fixed.append(param)
             return inner(fixed)
+
         node.set_parameters_atomically = set_parameters_atomically
 
     def _check(self, param):
         """(refusal reason or '', the parameter with its value in the schema's type)."""
         name = param.name
         if name not in self.schema.names():
-            return "", param                 # rclpy's own, or undeclared: rclpy answers
+            return "", param  # rclpy's own, or undeclared: rclpy answers
         if name not in self.live:
             return _readonly_reason(name), param
         p = self.schema.get(name)
@@ -206,7 +225,7 @@ class LiveParameters:
         except ParamError as exc:
             return str(exc), param
         if isinstance(value, list) and not value:
-            return "", param                 # an empty list has no ROS type of its own: as sent
+            return "", param  # an empty list has no ROS type of its own: as sent
         return "", self._Parameter(name, value=value)
 
     def _on_set(self, parameter_list):
@@ -229,8 +248,9 @@ class LiveParameters:
         return SetParametersResult(successful=True)
 
 
-def declare_and_validate(node, schema: Schema, argv: Sequence[str] | None = None,
-                         live: Sequence[str] = (), apply: Callable | None = None) -> dict[str, Any]:
+def declare_and_validate(
+    node, schema: Schema, argv: Sequence[str] | None = None, live: Sequence[str] = (), apply: Callable | None = None
+) -> dict[str, Any]:
     """Declare ``schema`` on ``node`` and return the validated values.
 
     Each ``--params-file`` in ``argv`` (default: sys.argv) is checked against the schema first, so
@@ -241,8 +261,7 @@ def declare_and_validate(node, schema: Schema, argv: Sequence[str] | None = None
     ``apply(changes)`` (:class:`LiveParameters`); all the others are read-only.
     Raises ParamError.
     """
-    from rclpy.exceptions import (InvalidParameterTypeException, InvalidParameterValueException,
-                                  ParameterException)
+    from rclpy.exceptions import InvalidParameterTypeException, InvalidParameterValueException, ParameterException
     from rclpy.parameter import Parameter
 
     argv = sys.argv if argv is None else argv
@@ -265,8 +284,7 @@ def declare_and_validate(node, schema: Schema, argv: Sequence[str] | None = None
                 raw = node.declare_parameter(p.name, default, ParameterDescriptor(dynamic_typing=True)).value
                 node.undeclare_parameter(p.name)
                 value = p.check(_as_schema_type(p, raw), where)
-                node.declare_parameter(p.name, value, parameter_descriptor(p, p.name in live),
-                                       ignore_override=True)
+                node.declare_parameter(p.name, value, parameter_descriptor(p, p.name in live), ignore_override=True)
         except ParameterException as exc:
             raise ParamError(f"node {node.get_name()!r} parameter {p.name}: {exc}") from None
     values = {}
@@ -323,13 +341,17 @@ def spin(executor, kind: str, stop: Sequence = ()) -> None:
     while rclpy.ok() and not stop:
         try:
             executor.spin_once(timeout_sec=0.1)
-        except Exception:       # noqa: BLE001 - a callback cut short by Ctrl-C/SIGTERM is a stop
+        except Exception:  # noqa: BLE001 - a callback cut short by Ctrl-C/SIGTERM is a stop
             if rclpy.ok():
                 raise
 
 
-def run_node(make_node: Callable[[], Any], argv: Sequence[str] | None = None,
-             executor_factory: Callable[[], Any] | None = None, executor: str = "single") -> int:
+def run_node(
+    make_node: Callable[[], Any],
+    argv: Sequence[str] | None = None,
+    executor_factory: Callable[[], Any] | None = None,
+    executor: str = "single",
+) -> int:
     """Init rclpy, build the node with ``make_node()``, spin until Ctrl-C/SIGTERM, shut down.
 
     ``executor``: 'single' (default) or 'events' for a node whose callbacks all take one
@@ -342,8 +364,12 @@ def run_node(make_node: Callable[[], Any], argv: Sequence[str] | None = None,
     return run_nodes([make_node], argv, executor_factory, executor)
 
 
-def run_nodes(makers: Sequence[Callable[[], Any]], argv: Sequence[str] | None = None,
-              executor_factory: Callable[[], Any] | None = None, executor: str = "single") -> int:
+def run_nodes(
+    makers: Sequence[Callable[[], Any]],
+    argv: Sequence[str] | None = None,
+    executor_factory: Callable[[], Any] | None = None,
+    executor: str = "single",
+) -> int:
     """:func:`run_node` for several nodes in one process, spun by one executor.
 
     Nodes are built in the order given and closed and destroyed in the reverse order. A node
@@ -363,16 +389,17 @@ def run_nodes(makers: Sequence[Callable[[], Any]], argv: Sequence[str] | None = 
         executor_factory = None
     stop: list[int] = []
     if kind in ("events", "drain"):
+
         def on_signal(signum, frame):
             if stop:
                 if signum != signal.SIGINT:
-                    return      # SIGTERM/SIGHUP again (the kernel's death signal comes repeatedly)
-                raise KeyboardInterrupt     # Ctrl-C twice: stop at once
+                    return  # SIGTERM/SIGHUP again (the kernel's death signal comes repeatedly)
+                raise KeyboardInterrupt  # Ctrl-C twice: stop at once
             stop.append(signum)
+
         for sig in (signal.SIGINT, signal.SIGTERM, signal.SIGHUP):
             signal.signal(sig, on_signal)
-        rclpy.init(args=list(sys.argv if argv is None else argv),
-                   signal_handler_options=SignalHandlerOptions.NO)
+        rclpy.init(args=list(sys.argv if argv is None else argv), signal_handler_options=SignalHandlerOptions.NO)
     else:
         rclpy.init(args=list(sys.argv if argv is None else argv))
         # rclpy handles SIGINT and SIGTERM; a hang-up becomes a SIGTERM (the Python handler runs
@@ -390,7 +417,7 @@ def run_nodes(makers: Sequence[Callable[[], Any]], argv: Sequence[str] | None = 
             spin(ex, kind, stop)
         drain = getattr(ex, "drain_pending", None)
         if drain is not None and rclpy.ok():
-            drain()                 # what arrived before the stop is still handed over
+            drain()  # what arrived before the stop is still handed over
     except (KeyboardInterrupt, ExternalShutdownException):
         pass
     except ParamError as exc:
@@ -408,11 +435,14 @@ def run_nodes(makers: Sequence[Callable[[], Any]], argv: Sequence[str] | None = 
                 try:
                     close()
                 except Exception as exc:  # noqa: BLE001 - the other nodes are still closed
-                    if _terminal_gone(exc):     # after a hang-up the terminal cannot be restored
+                    if _terminal_gone(exc):  # after a hang-up the terminal cannot be restored
                         print(f"{node.get_name()}: terminal gone at close ({exc})", file=sys.stderr, flush=True)
                     else:
-                        print(f"error: {node.get_name()}: close failed: {type(exc).__name__}: {exc}",
-                              file=sys.stderr, flush=True)
+                        print(
+                            f"error: {node.get_name()}: close failed: {type(exc).__name__}: {exc}",
+                            file=sys.stderr,
+                            flush=True,
+                        )
                         status = status or 1
             node.destroy_node()
         rclpy.try_shutdown()
@@ -486,6 +516,7 @@ def clock_from_stamps(node) -> Callable[[Any], None]:
 
     def set_time(stamp) -> None:
         clock.set_ros_time_override(Time.from_msg(stamp))
+
     return set_time
 
 
@@ -501,5 +532,4 @@ def publisher_qos():
     history costs memory only (1000 small messages)."""
     from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
 
-    return QoSProfile(depth=PUBLISH_DEPTH, reliability=ReliabilityPolicy.RELIABLE,
-                      durability=DurabilityPolicy.VOLATILE)
+    return QoSProfile(depth=PUBLISH_DEPTH, reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.VOLATILE)

@@ -12,9 +12,10 @@ classes only): the flight dynamics publishes what every other package decodes he
   everywhere else. AircraftState's frame_id is 'map_ned', the NED frame of the TF tree that
   tiltwing_description's state_publisher publishes (map -> map_ned, map -> odom -> base_link).
 """
+
 from __future__ import annotations
 
-from functools import lru_cache
+from functools import cache
 
 import numpy as np
 
@@ -58,8 +59,17 @@ def _arr(msg) -> np.ndarray:
 
 
 _STATE_VECTORS = ("r_n_m", "euler_rad", "v_b_mps", "omega_b_radps", "v_c_mps", "v_n_mps", "n_b")
-_STATE_SCALARS = ("v_cas_mps", "v_tas_mps", "v_gnd_mps", "gamma_rad", "chi_rad", "alpha_rad",
-                  "beta_rad", "altitude_m", "h_hat_m")
+_STATE_SCALARS = (
+    "v_cas_mps",
+    "v_tas_mps",
+    "v_gnd_mps",
+    "gamma_rad",
+    "chi_rad",
+    "alpha_rad",
+    "beta_rad",
+    "altitude_m",
+    "h_hat_m",
+)
 
 
 def outputs_to_state_msg(outputs: AircraftOutputs, stamp_t, msg=None):
@@ -86,7 +96,7 @@ def outputs_to_state_msg(outputs: AircraftOutputs, stamp_t, msg=None):
     a = m.actuators
     a.header.stamp = m.header.stamp
     u = np.asarray(o.actuators, dtype=float)
-    a.thrust_n, a.tilt_rad, a.elevon_rad = u[THRUST], u[TILT], u[ELEVON]   # copied by the setters
+    a.thrust_n, a.tilt_rad, a.elevon_rad = u[THRUST], u[TILT], u[ELEVON]  # copied by the setters
     a.airbrake_rad = float(u[AIRBRAKE])
     return m
 
@@ -97,22 +107,44 @@ def state_msg_to_outputs(msg) -> AircraftOutputs:
     euler = _arr(msg.euler_rad)
     n_b, v_b, omega_b = _arr(msg.n_b), _arr(msg.v_b_mps), _arr(msg.omega_b_radps)
     a = msg.actuators
-    u = np.concatenate([np.asarray(a.thrust_n, float), np.asarray(a.tilt_rad, float),
-                        np.asarray(a.elevon_rad, float), [float(a.airbrake_rad)]])
+    u = np.concatenate(
+        [
+            np.asarray(a.thrust_n, float),
+            np.asarray(a.tilt_rad, float),
+            np.asarray(a.elevon_rad, float),
+            [float(a.airbrake_rad)],
+        ]
+    )
     return AircraftOutputs(
-        t_s=stamp_to_s(msg.header.stamp), seq=int(msg.seq), r_n_m=_arr(msg.r_n_m), euler_rad=euler,
-        v_b_mps=v_b, omega_b_radps=omega_b, v_c_mps=_arr(msg.v_c_mps), v_n_mps=_arr(msg.v_n_mps),
-        v_b_dot_mps2=v_b_dot_from_load_factor(n_b, omega_b, v_b, euler), n_b=n_b,
-        v_cas_mps=msg.v_cas_mps, v_tas_mps=msg.v_tas_mps, v_gnd_mps=msg.v_gnd_mps,
-        gamma_rad=msg.gamma_rad, chi_rad=msg.chi_rad, alpha_rad=msg.alpha_rad, beta_rad=msg.beta_rad,
-        altitude_m=msg.altitude_m, h_hat_m=msg.h_hat_m, on_ground=bool(msg.on_ground),
-        phase=int(msg.phase), actuators=u)
+        t_s=stamp_to_s(msg.header.stamp),
+        seq=int(msg.seq),
+        r_n_m=_arr(msg.r_n_m),
+        euler_rad=euler,
+        v_b_mps=v_b,
+        omega_b_radps=omega_b,
+        v_c_mps=_arr(msg.v_c_mps),
+        v_n_mps=_arr(msg.v_n_mps),
+        v_b_dot_mps2=v_b_dot_from_load_factor(n_b, omega_b, v_b, euler),
+        n_b=n_b,
+        v_cas_mps=msg.v_cas_mps,
+        v_tas_mps=msg.v_tas_mps,
+        v_gnd_mps=msg.v_gnd_mps,
+        gamma_rad=msg.gamma_rad,
+        chi_rad=msg.chi_rad,
+        alpha_rad=msg.alpha_rad,
+        beta_rad=msg.beta_rad,
+        altitude_m=msg.altitude_m,
+        h_hat_m=msg.h_hat_m,
+        on_ground=bool(msg.on_ground),
+        phase=int(msg.phase),
+        actuators=u,
+    )
 
 
 _STATE_TYPE = "tiltwing_msgs/msg/AircraftState"
 
 
-@lru_cache(maxsize=None)
+@cache
 def _state_codec():
     """(codec, i_seq, i_vec, i_on_ground, i_u) of AircraftState: the codec (tiltwing_common.cdr)
     and the positions in its flat values of seq, of r_n_m.x (the 21 components of _STATE_VECTORS
@@ -122,10 +154,17 @@ def _state_codec():
     c = codec(_STATE_TYPE)
     fields = [f"{v}.{a}" for v in _STATE_VECTORS for a in "xyz"] + list(_STATE_SCALARS) + ["on_ground", "phase"]
     i_vec, i_u = c.index(fields[0]), c.index("actuators.thrust_n")
-    u_names = (["actuators.thrust_n[%d]" % k for k in range(8)] + ["actuators.tilt_rad[0]", "actuators.tilt_rad[1]"]
-               + ["actuators.elevon_rad[%d]" % k for k in range(4)] + ["actuators.airbrake_rad"])
-    if (c.names[:2] != ["header.stamp.sec", "header.stamp.nanosec"] or c.names[i_vec:i_vec + 32] != fields
-            or c.names[i_u:i_u + N_U] != u_names):
+    u_names = (
+        [f"actuators.thrust_n[{k}]" for k in range(8)]
+        + ["actuators.tilt_rad[0]", "actuators.tilt_rad[1]"]
+        + [f"actuators.elevon_rad[{k}]" for k in range(4)]
+        + ["actuators.airbrake_rad"]
+    )
+    if (
+        c.names[:2] != ["header.stamp.sec", "header.stamp.nanosec"]
+        or c.names[i_vec : i_vec + 32] != fields
+        or c.names[i_u : i_u + N_U] != u_names
+    ):
         raise TypeError(f"{_STATE_TYPE} does not have the field order state_cdr_to_outputs reads")
     return c, c.index("seq"), i_vec, i_vec + 30, i_u
 
@@ -137,16 +176,33 @@ def state_cdr_to_outputs(data) -> tuple[int, int, AircraftOutputs]:
     views into one array: read them, do not resize them. Raises tiltwing_common.cdr.CdrError."""
     c, i_seq, i_vec, i_gnd, i_u = _state_codec()
     v = c.decode(data)
-    a = np.array(v[i_vec:i_vec + 21])                         # the 7 vectors in _STATE_VECTORS order
+    a = np.array(v[i_vec : i_vec + 21])  # the 7 vectors in _STATE_VECTORS order
     r_n, euler, v_b, omega_b, v_c, v_n, n_b = a[0:3], a[3:6], a[6:9], a[9:12], a[12:15], a[15:18], a[18:21]
-    (v_cas, v_tas, v_gnd, gamma, chi, alpha, beta, altitude, h_hat) = v[i_vec + 21:i_vec + 30]
+    (v_cas, v_tas, v_gnd, gamma, chi, alpha, beta, altitude, h_hat) = v[i_vec + 21 : i_vec + 30]
     out = AircraftOutputs(
-        t_s=v[0] + 1e-9 * v[1], seq=v[i_seq], r_n_m=r_n, euler_rad=euler, v_b_mps=v_b,
-        omega_b_radps=omega_b, v_c_mps=v_c, v_n_mps=v_n,
-        v_b_dot_mps2=v_b_dot_from_load_factor(n_b, omega_b, v_b, euler), n_b=n_b,
-        v_cas_mps=v_cas, v_tas_mps=v_tas, v_gnd_mps=v_gnd, gamma_rad=gamma, chi_rad=chi,
-        alpha_rad=alpha, beta_rad=beta, altitude_m=altitude, h_hat_m=h_hat,
-        on_ground=bool(v[i_gnd]), phase=int(v[i_gnd + 1]), actuators=np.array(v[i_u:i_u + N_U]))
+        t_s=v[0] + 1e-9 * v[1],
+        seq=v[i_seq],
+        r_n_m=r_n,
+        euler_rad=euler,
+        v_b_mps=v_b,
+        omega_b_radps=omega_b,
+        v_c_mps=v_c,
+        v_n_mps=v_n,
+        v_b_dot_mps2=v_b_dot_from_load_factor(n_b, omega_b, v_b, euler),
+        n_b=n_b,
+        v_cas_mps=v_cas,
+        v_tas_mps=v_tas,
+        v_gnd_mps=v_gnd,
+        gamma_rad=gamma,
+        chi_rad=chi,
+        alpha_rad=alpha,
+        beta_rad=beta,
+        altitude_m=altitude,
+        h_hat_m=h_hat,
+        on_ground=bool(v[i_gnd]),
+        phase=int(v[i_gnd + 1]),
+        actuators=np.array(v[i_u : i_u + N_U]),
+    )
     return v[0], v[1], out
 
 
@@ -157,8 +213,21 @@ def outputs_to_state_cdr(o: AircraftOutputs, sec: int, nanosec: int) -> bytes:
     for name in _STATE_VECTORS:
         vec += np.asarray(getattr(o, name), dtype=float).tolist()
     return codec(_STATE_TYPE).encode(
-        (sec, nanosec, NED_FRAME, int(o.seq), *vec, *(float(getattr(o, n)) for n in _STATE_SCALARS),
-         bool(o.on_ground), int(o.phase), sec, nanosec, "", *np.asarray(o.actuators, dtype=float).tolist()))
+        (
+            sec,
+            nanosec,
+            NED_FRAME,
+            int(o.seq),
+            *vec,
+            *(float(getattr(o, n)) for n in _STATE_SCALARS),
+            bool(o.on_ground),
+            int(o.phase),
+            sec,
+            nanosec,
+            "",
+            *np.asarray(o.actuators, dtype=float).tolist(),
+        )
+    )
 
 
 def clock_cdr(sec: int, nanosec: int) -> bytes:
@@ -178,14 +247,19 @@ def u_to_actuator_cdr(u, sec: int, nanosec: int, state_seq: int) -> bytes:
     u = np.asarray(u, dtype=float)
     if u.shape != (N_U,):
         raise ValueError(f"u must have {N_U} entries (tiltwing_common.actuator_layout)")
-    return codec("tiltwing_msgs/msg/ActuatorCommand").encode(
-        (sec, nanosec, "", *u.tolist(), int(state_seq)))
+    return codec("tiltwing_msgs/msg/ActuatorCommand").encode((sec, nanosec, "", *u.tolist(), int(state_seq)))
 
 
 def actuator_msg_to_u(msg) -> np.ndarray:
     """u (15, tiltwing_common.actuator_layout) of a tiltwing_msgs/ActuatorCommand (values not checked)."""
-    return np.concatenate([np.asarray(msg.thrust_n, float), np.asarray(msg.tilt_rad, float),
-                           np.asarray(msg.elevon_rad, float), [float(msg.airbrake_rad)]])
+    return np.concatenate(
+        [
+            np.asarray(msg.thrust_n, float),
+            np.asarray(msg.tilt_rad, float),
+            np.asarray(msg.elevon_rad, float),
+            [float(msg.airbrake_rad)],
+        ]
+    )
 
 
 def u_to_actuator_msg(u, stamp_t, state_seq: int):
@@ -223,4 +297,3 @@ def outputs_to_odometry(outputs: AircraftOutputs, stamp_t):
     _vec(m.twist.twist.linear, FLU_FROM_FRD @ np.asarray(outputs.v_b_mps))
     _vec(m.twist.twist.angular, FLU_FROM_FRD @ np.asarray(outputs.omega_b_radps))
     return m
-

@@ -5,12 +5,20 @@ kinematics of tiltwing_description.robot_model.
 The AircraftState is read field by field (r_n_m, euler_rad, omega_b_radps, n_b, actuators): this
 package needs nothing of the flight dynamics but its message.
 """
+
 from __future__ import annotations
 
 import numpy as np
 
-from .frames import (BASE_FRAME, ODOM_FRAME, orientation_enu_flu, position_enu, specific_force_flu_mps2,
-                     static_world_transforms, vector_flu)
+from .frames import (
+    BASE_FRAME,
+    ODOM_FRAME,
+    orientation_enu_flu,
+    position_enu,
+    specific_force_flu_mps2,
+    static_world_transforms,
+    vector_flu,
+)
 from .robot_model import JOINT_NAMES, Joint, joint_positions, joint_transform
 
 

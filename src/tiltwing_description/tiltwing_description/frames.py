@@ -13,6 +13,7 @@ of REP 105. The tree published here:
 ENU/FLU. ``map -> odom`` is the identity: the simulation has no drift between the two. Every
 function here is pure numpy; quaternions are (x, y, z, w) as in geometry_msgs/Quaternion.
 """
+
 from __future__ import annotations
 
 import math
@@ -36,10 +37,12 @@ def quat_multiply(a, b) -> tuple[float, float, float, float]:
     """Hamilton product a * b of (x, y, z, w) quaternions (rotation b first, then a)."""
     ax, ay, az, aw = a
     bx, by, bz, bw = b
-    return (aw * bx + ax * bw + ay * bz - az * by,
-            aw * by - ax * bz + ay * bw + az * bx,
-            aw * bz + ax * by - ay * bx + az * bw,
-            aw * bw - ax * bx - ay * by - az * bz)
+    return (
+        aw * bx + ax * bw + ay * bz - az * by,
+        aw * by - ax * bz + ay * bw + az * bx,
+        aw * bz + ax * by - ay * bx + az * bw,
+        aw * bw - ax * bx - ay * by - az * bz,
+    )
 
 
 def quat_from_euler_zyx(roll_rad: float, pitch_rad: float, yaw_rad: float) -> tuple[float, float, float, float]:
@@ -48,10 +51,12 @@ def quat_from_euler_zyx(roll_rad: float, pitch_rad: float, yaw_rad: float) -> tu
     cr, sr = math.cos(0.5 * roll_rad), math.sin(0.5 * roll_rad)
     cp, sp = math.cos(0.5 * pitch_rad), math.sin(0.5 * pitch_rad)
     cy, sy = math.cos(0.5 * yaw_rad), math.sin(0.5 * yaw_rad)
-    return (sr * cp * cy - cr * sp * sy,
-            cr * sp * cy + sr * cp * sy,
-            cr * cp * sy - sr * sp * cy,
-            cr * cp * cy + sr * sp * sy)
+    return (
+        sr * cp * cy - cr * sp * sy,
+        cr * sp * cy + sr * cp * sy,
+        cr * cp * sy - sr * sp * cy,
+        cr * cp * cy + sr * sp * sy,
+    )
 
 
 def quat_from_axis_angle(axis, angle_rad: float) -> tuple[float, float, float, float]:
@@ -65,9 +70,13 @@ def quat_from_axis_angle(axis, angle_rad: float) -> tuple[float, float, float, f
 def quat_to_matrix(q) -> np.ndarray:
     """3x3 rotation matrix of a unit (x, y, z, w) quaternion (columns: child axes in the parent)."""
     x, y, z, w = q
-    return np.array([[1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w)],
-                     [2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w)],
-                     [2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y)]])
+    return np.array(
+        [
+            [1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w)],
+            [2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w)],
+            [2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y)],
+        ]
+    )
 
 
 def position_enu(r_n_m) -> np.ndarray:
@@ -81,7 +90,7 @@ def orientation_enu_flu(euler_rad) -> tuple[float, float, float, float]:
     is (phi, -theta, pi/2 - psi): heading north (psi 0) is ENU yaw 90 deg, east is 0 deg."""
     q_nb = quat_from_euler_zyx(*(float(a) for a in euler_rad))
     q = quat_multiply(quat_multiply(Q_MAP_NED, q_nb), Q_BASE_FRD)
-    return q if q[3] >= 0.0 else tuple(-c for c in q)     # one hemisphere: w >= 0
+    return q if q[3] >= 0.0 else tuple(-c for c in q)  # one hemisphere: w >= 0
 
 
 def vector_flu(v_b) -> np.ndarray:
@@ -100,5 +109,7 @@ def static_world_transforms() -> list[tuple[str, str, tuple, tuple]]:
     """The world frames' static transforms as (parent, child, translation (3), rotation (x, y, z,
     w)): map -> odom (identity) and map -> map_ned (ENU to NED, same origin). base_link ->
     base_link_frd is a fixed joint of the URDF (tiltwing_description.robot_model)."""
-    return [(MAP_FRAME, ODOM_FRAME, (0.0, 0.0, 0.0), (0.0, 0.0, 0.0, 1.0)),
-            (MAP_FRAME, MAP_NED_FRAME, (0.0, 0.0, 0.0), Q_MAP_NED)]
+    return [
+        (MAP_FRAME, ODOM_FRAME, (0.0, 0.0, 0.0), (0.0, 0.0, 0.0, 1.0)),
+        (MAP_FRAME, MAP_NED_FRAME, (0.0, 0.0, 0.0), Q_MAP_NED),
+    ]

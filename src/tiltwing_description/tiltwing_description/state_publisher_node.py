@@ -18,6 +18,7 @@ slot of ``publish_rate_hz`` in simulation time (0: every state), so the node cos
 fast a lockstep run goes. With ``use_sim_time`` its clock follows those states' stamps
 (tiltwing_common.ros.clock_from_stamps), not /clock. The frames and conversions are in tiltwing_description.frames/convert.
 """
+
 from __future__ import annotations
 
 import os
@@ -32,11 +33,20 @@ from tiltwing_common.ros import clock_from_stamps, declare_and_validate, publish
 from .convert import dynamic_tf_message, imu_message, joint_state_message, static_tf_message
 from .robot_model import JOINT_NAMES, moving_joints, parse_urdf
 
-SCHEMA = Schema("state_publisher", [
-    Param("publish_rate_hz", 25.0, 0.0, 1000.0, "Hz", "rate of /tf, joint_states and fdm/imu in "
-          "simulation time; 0 = every state of /fdm/state"),
-    Param("urdf_path", "", doc="URDF file; '' = share/tiltwing_description/urdf/tiltwing.urdf"),
-])
+SCHEMA = Schema(
+    "state_publisher",
+    [
+        Param(
+            "publish_rate_hz",
+            25.0,
+            0.0,
+            1000.0,
+            "Hz",
+            "rate of /tf, joint_states and fdm/imu in simulation time; 0 = every state of /fdm/state",
+        ),
+        Param("urdf_path", "", doc="URDF file; '' = share/tiltwing_description/urdf/tiltwing.urdf"),
+    ],
+)
 
 
 def installed_urdf() -> str:
@@ -59,6 +69,7 @@ class StatePublisherNode(Node):
         from sensor_msgs.msg import Imu, JointState
         from std_msgs.msg import String
         from tf2_msgs.msg import TFMessage
+
         from tiltwing_msgs.msg import AircraftState
 
         p = declare_and_validate(self, SCHEMA)
@@ -73,8 +84,9 @@ class StatePublisherNode(Node):
         self.period_s = 0.0 if p["publish_rate_hz"] <= 0 else 1.0 / p["publish_rate_hz"]
         self.next_s = None
         self._state_cls = AircraftState
-        latched = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE,
-                             durability=DurabilityPolicy.TRANSIENT_LOCAL)
+        latched = QoSProfile(
+            depth=1, reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.TRANSIENT_LOCAL
+        )
         self.pub_description = self.create_publisher(String, "robot_description", latched)
         self.pub_static = self.create_publisher(TFMessage, "/tf_static", latched)
         self.pub_tf = self.create_publisher(TFMessage, "/tf", publisher_qos())
@@ -82,20 +94,26 @@ class StatePublisherNode(Node):
         self.pub_imu = self.create_publisher(Imu, "fdm/imu", publisher_qos())
         self.pub_description.publish(String(data=self.urdf))
         self.pub_static.publish(static_tf_message(joints, self.get_clock().now().to_msg()))
-        self.create_subscription(AircraftState, "/fdm/state", self.on_state,
-                                 QoSProfile(depth=10, reliability=ReliabilityPolicy.RELIABLE), raw=True)
+        self.create_subscription(
+            AircraftState,
+            "/fdm/state",
+            self.on_state,
+            QoSProfile(depth=10, reliability=ReliabilityPolicy.RELIABLE),
+            raw=True,
+        )
         # with use_sim_time the clock follows the published states' stamps, not /clock (one
         # delivery per fdm step fewer)
         self._set_time = clock_from_stamps(self)
-        self.get_logger().info(f"publishing {len(joints)} URDF joints ({path}) at "
-                               f"{p['publish_rate_hz']:g} Hz of simulation time")
+        self.get_logger().info(
+            f"publishing {len(joints)} URDF joints ({path}) at {p['publish_rate_hz']:g} Hz of simulation time"
+        )
 
     def on_state(self, data: bytes) -> None:
         from rclpy.serialization import deserialize_message
 
         t = _stamp_s(data)
         if self.next_s is not None and t < self.next_s - 1e-9:
-            if t < self.next_s - 2 * self.period_s - 1.0:   # time went back (a new run, a replay)
+            if t < self.next_s - 2 * self.period_s - 1.0:  # time went back (a new run, a replay)
                 self.next_s = None
             else:
                 return

@@ -8,6 +8,7 @@ the flight's extreme (negative: outside), for the bounds of tiltwing_eval.envelo
 series carries: |phi| <= 45 deg, |theta| <= 15 deg, V_min <= v^C_x <= V_max, sink rate
 <= 10 m/s. Pure numpy.
 """
+
 from __future__ import annotations
 
 import math
@@ -18,8 +19,12 @@ import numpy as np
 
 from .envelope import PAPER_ENVELOPE, Envelope
 
-COMPARED = {"v_c_x": ("v^C_x", "m/s", 1.0), "h": ("h", "m", 1.0),
-            "phi": ("phi", "deg", 180.0 / math.pi), "psi": ("psi", "deg", 180.0 / math.pi)}
+COMPARED = {
+    "v_c_x": ("v^C_x", "m/s", 1.0),
+    "h": ("h", "m", 1.0),
+    "phi": ("phi", "deg", 180.0 / math.pi),
+    "psi": ("psi", "deg", 180.0 / math.pi),
+}
 
 
 @dataclass
@@ -88,8 +93,9 @@ def report_lines(a: dict, b: dict, name_a: str = "recorded", name_b: str = "re-f
     return lines
 
 
-def plot_overlay(a: dict, b: dict, png: str | Path, name_a: str = "recorded", name_b: str = "re-flown",
-                 title: str = "tiltwing refly") -> Path:
+def plot_overlay(
+    a: dict, b: dict, png: str | Path, name_a: str = "recorded", name_b: str = "re-flown", title: str = "tiltwing refly"
+) -> Path:
     """v^C_x, h, phi, psi of both flights over simulation time: a solid, b dashed (angles in deg)."""
     import matplotlib
 

@@ -17,12 +17,14 @@ centre of gravity measures, with n^B_y = 0 in a coordinated turn. A bound is vio
 value exceeds it by more than REL_TOL = 1e-9 of the bound (round-off at the bound is not a
 violation). Pure numpy, SI units, radians.
 """
+
 from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
 
 import numpy as np
+
 from tiltwing_common.frames import euler_rates_stack
 from tiltwing_common.load_factor import load_factor_b
 
@@ -33,16 +35,16 @@ D2R = math.pi / 180.0
 class Envelope:
     """Bounds (SI units, radians) of the module docstring; the defaults are the paper's numbers."""
 
-    phi_max_rad: float = 45 * D2R          # tab:Vars phi
-    theta_max_rad: float = 15 * D2R        # tab:Vars theta
-    omega_max_radps: tuple = (30 * D2R, 15 * D2R, 15 * D2R)      # tab:Vars omega^B_x,y,z
+    phi_max_rad: float = 45 * D2R  # tab:Vars phi
+    theta_max_rad: float = 15 * D2R  # tab:Vars theta
+    omega_max_radps: tuple = (30 * D2R, 15 * D2R, 15 * D2R)  # tab:Vars omega^B_x,y,z
     euler_rate_max_radps: tuple = (30 * D2R, 5 * D2R, 15 * D2R)  # tab:Vars RC of phi, theta, psi
-    v_down_max_mps: float = 10.0           # tab:Vars RC of r^E_z
-    tilt_lo_rad: float = 0.0               # tab:Vars delta_w
+    v_down_max_mps: float = 10.0  # tab:Vars RC of r^E_z
+    tilt_lo_rad: float = 0.0  # tab:Vars delta_w
     tilt_hi_rad: float = 90 * D2R
     tilt_rate_max_radps: float = 30 * D2R  # tab:Vars RC of delta_w
-    v_min_mps: float = -5.0                # sec:config V_min
-    v_max_mps: float = 70.0                # sec:config V_max
+    v_min_mps: float = -5.0  # sec:config V_min
+    v_max_mps: float = 70.0  # sec:config V_max
     touchdown_v_down_max_mps: float = 2.0  # landing gear: no ground contact faster than 2 m/s
 
 
@@ -53,9 +55,24 @@ PAPER_ENVELOPE = Envelope()
 REL_TOL = 1e-9
 
 # names of the checks of check_envelope (each violation text starts with one of them)
-CHECK_NAMES = ("non-finite", "|phi|", "|theta|", "|omega_x|", "|omega_y|", "|omega_z|", "|phi_dot|",
-               "|theta_dot|", "|psi_dot|", "|v_down|", "|tilt_rate|", "v_c_x above V_max", "v_c_x below V_min",
-               "tilt above 90 deg", "tilt below 0 deg", "ground contact")
+CHECK_NAMES = (
+    "non-finite",
+    "|phi|",
+    "|theta|",
+    "|omega_x|",
+    "|omega_y|",
+    "|omega_z|",
+    "|phi_dot|",
+    "|theta_dot|",
+    "|psi_dot|",
+    "|v_down|",
+    "|tilt_rate|",
+    "v_c_x above V_max",
+    "v_c_x below V_min",
+    "tilt above 90 deg",
+    "tilt below 0 deg",
+    "ground contact",
+)
 
 
 def specific_force_g(traj: dict) -> np.ndarray:
@@ -69,9 +86,9 @@ class EnvelopeReport:
     """Extremes over a trajectory (SI, radians) and the list of violated bounds (texts)."""
 
     max_abs: dict = field(default_factory=dict)
-    used: dict = field(default_factory=dict)          # max_abs / bound of each positive bound (1 = at it)
+    used: dict = field(default_factory=dict)  # max_abs / bound of each positive bound (1 = at it)
     violations: list = field(default_factory=list)
-    touchdowns: list = field(default_factory=list)   # (t_s, v_down_mps) at each ground contact
+    touchdowns: list = field(default_factory=list)  # (t_s, v_down_mps) at each ground contact
 
     @property
     def ok(self) -> bool:
@@ -81,7 +98,7 @@ class EnvelopeReport:
 def _touchdowns(traj: dict) -> list:
     on = np.asarray(traj["y.on_ground"], bool)
     t, vz = traj["t"], traj["y.v_n_mps"][:, 2]
-    k = np.nonzero(on[1:] & ~on[:-1])[0] + 1          # first sample on the ground after air
+    k = np.nonzero(on[1:] & ~on[:-1])[0] + 1  # first sample on the ground after air
     return [(float(t[i]), float(vz[i - 1])) for i in k]
 
 
@@ -93,8 +110,17 @@ def check_envelope(traj: dict, env: Envelope = PAPER_ENVELOPE, t_from_s: float |
     rep = EnvelopeReport()
     t = np.asarray(traj["t"], float)
     sel = np.ones(t.size, bool) if t_from_s is None else t >= t_from_s - 1e-9
-    for key in ("y.euler_rad", "y.omega_b_radps", "y.v_c_mps", "y.v_n_mps", "y.v_b_dot_mps2", "u_cmd",
-                "y.actuators", "cmd.v_c_d_mps", "cmd.euler_d_rad"):
+    for key in (
+        "y.euler_rad",
+        "y.omega_b_radps",
+        "y.v_c_mps",
+        "y.v_n_mps",
+        "y.v_b_dot_mps2",
+        "u_cmd",
+        "y.actuators",
+        "cmd.v_c_d_mps",
+        "cmd.euler_d_rad",
+    ):
         if key in traj and not np.all(np.isfinite(np.asarray(traj[key], float)[sel])):
             rep.violations.append(f"non-finite value in {key}")
     if rep.violations:
@@ -130,18 +156,22 @@ def check_envelope(traj: dict, env: Envelope = PAPER_ENVELOPE, t_from_s: float |
         if bound > 1e-6:
             rep.used[name] = float(values[i]) / bound
         if values[i] > bound + REL_TOL * abs(bound):
-            rep.violations.append(f"{name} = {values[i]:.4g} {unit} > {bound:.4g} {unit} at t = {ts[min(i, ts.size - 1)]:.2f} s")
+            rep.violations.append(
+                f"{name} = {values[i]:.4g} {unit} > {bound:.4g} {unit} at t = {ts[min(i, ts.size - 1)]:.2f} s"
+            )
     sub = {k: (v[sel] if isinstance(v, np.ndarray) and v.shape[:1] == t.shape else v) for k, v in traj.items()}
     rep.touchdowns = _touchdowns(sub)
     for t_td, vz in rep.touchdowns:
         if vz > env.touchdown_v_down_max_mps:
-            rep.violations.append(f"ground contact at t = {t_td:.2f} s with {vz:.3g} m/s down "
-                                  f"> {env.touchdown_v_down_max_mps} m/s")
+            rep.violations.append(
+                f"ground contact at t = {t_td:.2f} s with {vz:.3g} m/s down > {env.touchdown_v_down_max_mps} m/s"
+            )
     return rep
 
 
-def actuator_command_violations(traj: dict, lo: np.ndarray, hi: np.ndarray, rate: np.ndarray,
-                                rel_tol: float = 1e-6) -> list:
+def actuator_command_violations(
+    traj: dict, lo: np.ndarray, hi: np.ndarray, rate: np.ndarray, rel_tol: float = 1e-6
+) -> list:
     """Texts for every actuator whose commanded u (traj 'u_cmd', 15 per row) leaves [lo, hi] or
     moves faster than ``rate`` (per s) between two steps; tolerance rel_tol of each range."""
     u = np.asarray(traj["u_cmd"], float)

@@ -4,6 +4,7 @@ Panels: forward velocity v^C_x, altitude h, roll phi, heading psi, load factor n
 inceptors delta; commanded dashed, actual solid, flight phase shaded (hover, transition, cruise).
 Angles are shown in degrees (labelled); everything else in SI units.
 """
+
 from __future__ import annotations
 
 from pathlib import Path
@@ -40,12 +41,26 @@ def plot_series(s: dict[str, np.ndarray], png: str | Path, title: str = "tiltwin
         ("$v^C_x$ (m/s)", [(t, s["state.v_c_x"], "-", "actual"), (tc, s["cmd.v_c_x"], "--", "commanded")]),
         ("$h$ (m)", [(t, s["state.h"], "-", "actual"), (tc, s["cmd.h"], "--", "commanded")]),
         ("$\\phi$ (deg)", [(t, deg(s["state.phi"]), "-", "actual"), (tc, deg(s["cmd.phi"]), "--", "commanded")]),
-        ("$\\psi$ (deg)", [(t, deg(np.unwrap(s["state.psi"])), "-", "actual"),
-                           (tc, deg(np.unwrap(s["cmd.psi"])) if tc.size else tc, "--", "commanded")]),
-        ("$n^B$ (g, specific force)", [(t, s["state.n_x"], "-", "$n_x$"), (t, s["state.n_y"], "-", "$n_y$"),
-                       (t, s["state.n_z"], "-", "$n_z$")]),
-        ("$\\delta$ (-)", [(ts, s["stick.dx"], "-", "$\\delta_x$"), (ts, s["stick.dy"], "-", "$\\delta_y$"),
-                           (ts, s["stick.dz"], "-", "$\\delta_z$"), (ts, s["stick.dh"], "--", "$\\delta_h$")]),
+        (
+            "$\\psi$ (deg)",
+            [
+                (t, deg(np.unwrap(s["state.psi"])), "-", "actual"),
+                (tc, deg(np.unwrap(s["cmd.psi"])) if tc.size else tc, "--", "commanded"),
+            ],
+        ),
+        (
+            "$n^B$ (g, specific force)",
+            [(t, s["state.n_x"], "-", "$n_x$"), (t, s["state.n_y"], "-", "$n_y$"), (t, s["state.n_z"], "-", "$n_z$")],
+        ),
+        (
+            "$\\delta$ (-)",
+            [
+                (ts, s["stick.dx"], "-", "$\\delta_x$"),
+                (ts, s["stick.dy"], "-", "$\\delta_y$"),
+                (ts, s["stick.dz"], "-", "$\\delta_z$"),
+                (ts, s["stick.dh"], "--", "$\\delta_h$"),
+            ],
+        ),
     ]
     for ax, (label, lines) in zip(axes, panels):
         _shade_phases(ax, t, s["state.phase"])

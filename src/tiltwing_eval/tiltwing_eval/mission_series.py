@@ -7,6 +7,7 @@ coordinated turn; tiltwing_common.load_factor) and the inceptors, each actual (f
 The bag is decoded with mcap-ros2-support from the schemas it carries, so no message package has
 to be importable.
 """
+
 from __future__ import annotations
 
 import math
@@ -30,18 +31,68 @@ def series_from_bag(path: str | Path) -> dict[str, np.ndarray]:
     for m in read_ros2_messages(str(path), topics=["/fdm/state", "/fcs/command", "/pilot/stick"]):
         msg = m.ros_msg
         if m.channel.topic == "/fdm/state":
-            rows["state"].append((_stamp(msg), msg.v_c_mps.x, msg.v_c_mps.y, msg.v_c_mps.z, msg.altitude_m,
-                                  msg.euler_rad.x, msg.euler_rad.y, msg.euler_rad.z, msg.n_b.x, msg.n_b.y,
-                                  msg.n_b.z, msg.v_n_mps.z, msg.v_gnd_mps, float(msg.on_ground),
-                                  float(msg.phase), msg.beta_rad, msg.h_hat_m, float(msg.seq), msg.r_n_m.x, msg.r_n_m.y))
+            rows["state"].append(
+                (
+                    _stamp(msg),
+                    msg.v_c_mps.x,
+                    msg.v_c_mps.y,
+                    msg.v_c_mps.z,
+                    msg.altitude_m,
+                    msg.euler_rad.x,
+                    msg.euler_rad.y,
+                    msg.euler_rad.z,
+                    msg.n_b.x,
+                    msg.n_b.y,
+                    msg.n_b.z,
+                    msg.v_n_mps.z,
+                    msg.v_gnd_mps,
+                    float(msg.on_ground),
+                    float(msg.phase),
+                    msg.beta_rad,
+                    msg.h_hat_m,
+                    float(msg.seq),
+                    msg.r_n_m.x,
+                    msg.r_n_m.y,
+                )
+            )
         elif m.channel.topic == "/fcs/command":
-            rows["cmd"].append((_stamp(msg), msg.v_c_d_mps.x, msg.h_com_m, msg.euler_d_rad.x,
-                                msg.euler_d_rad.z, msg.v_c_d_mps.z, float(msg.phase), msg.psi_dot_c_radps))
+            rows["cmd"].append(
+                (
+                    _stamp(msg),
+                    msg.v_c_d_mps.x,
+                    msg.h_com_m,
+                    msg.euler_d_rad.x,
+                    msg.euler_d_rad.z,
+                    msg.v_c_d_mps.z,
+                    float(msg.phase),
+                    msg.psi_dot_c_radps,
+                )
+            )
         else:
             rows["stick"].append((_stamp(msg), msg.dx, msg.dy, msg.dz, msg.dh))
     names = {
-        "state": ["t_s", "v_c_x", "v_c_y", "v_c_z", "h", "phi", "theta", "psi", "n_x", "n_y", "n_z", "v_n_z",
-                  "v_gnd", "on_ground", "phase", "beta", "h_hat", "seq", "x_n", "y_n"],
+        "state": [
+            "t_s",
+            "v_c_x",
+            "v_c_y",
+            "v_c_z",
+            "h",
+            "phi",
+            "theta",
+            "psi",
+            "n_x",
+            "n_y",
+            "n_z",
+            "v_n_z",
+            "v_gnd",
+            "on_ground",
+            "phase",
+            "beta",
+            "h_hat",
+            "seq",
+            "x_n",
+            "y_n",
+        ],
         "cmd": ["t_s", "v_c_x", "h", "phi", "psi_d", "v_c_z", "phase", "psi_dot_c"],
         "stick": ["t_s", "dx", "dy", "dz", "dh"],
     }
@@ -54,7 +105,7 @@ def series_from_bag(path: str | Path) -> dict[str, np.ndarray]:
     return out
 
 
-RESET_JUMP_RAD = 0.0175   # 1 deg in one sample: far beyond the yaw filter's 15 deg/s at any step rate
+RESET_JUMP_RAD = 0.0175  # 1 deg in one sample: far beyond the yaw filter's 15 deg/s at any step rate
 
 
 def commanded_heading(t_s: np.ndarray, psi_d_rad: np.ndarray, psi_dot_c_radps: np.ndarray) -> np.ndarray:
@@ -81,7 +132,7 @@ class MissionSummary:
     max_abs_phi_rad: float = 0.0
     max_abs_theta_rad: float = 0.0
     max_abs_n_z: float = 0.0
-    max_abs_n_y_air: float = 0.0      # airborne: lateral specific force (0 when coordinated), g
+    max_abs_n_y_air: float = 0.0  # airborne: lateral specific force (0 when coordinated), g
     max_abs_beta_rad: float = 0.0
     max_altitude_m: float = 0.0
     heading_change_rad: float = 0.0
@@ -89,29 +140,33 @@ class MissionSummary:
     touchdown_t_s: float | None = None
     touchdown_v_down_mps: float | None = None
     touchdown_v_gnd_mps: float | None = None
-    ground_after_touchdown_s: float = 0.0          # time on the ground from the touchdown to the end, s
-    ground_max_v_gnd_mps: float = 0.0              # largest ground speed over that time, m/s
-    ground_drift_m: float = 0.0                    # largest horizontal distance from the touchdown point, m
-    segments: list = field(default_factory=list)     # (name, reached: bool, t_s or None)
+    ground_after_touchdown_s: float = 0.0  # time on the ground from the touchdown to the end, s
+    ground_max_v_gnd_mps: float = 0.0  # largest ground speed over that time, m/s
+    ground_drift_m: float = 0.0  # largest horizontal distance from the touchdown point, m
+    segments: list = field(default_factory=list)  # (name, reached: bool, t_s or None)
 
     def lines(self) -> list[str]:
         out = [f"simulated time        {self.duration_s:8.1f} s"]
         out += [f"  in {name:18s}{t:8.1f} s" for name, t in self.phase_time_s.items()]
-        out += [f"max altitude          {self.max_altitude_m:8.1f} m",
-                f"max |phi|             {math.degrees(self.max_abs_phi_rad):8.1f} deg",
-                f"max |theta|           {math.degrees(self.max_abs_theta_rad):8.1f} deg",
-                f"max |n_z|             {self.max_abs_n_z:8.2f} g",
-                f"max |n_y| airborne    {self.max_abs_n_y_air:8.3f} g",
-                f"max |beta| airborne   {math.degrees(self.max_abs_beta_rad):8.1f} deg",
-                f"heading change        {math.degrees(self.heading_change_rad):8.1f} deg"]
+        out += [
+            f"max altitude          {self.max_altitude_m:8.1f} m",
+            f"max |phi|             {math.degrees(self.max_abs_phi_rad):8.1f} deg",
+            f"max |theta|           {math.degrees(self.max_abs_theta_rad):8.1f} deg",
+            f"max |n_z|             {self.max_abs_n_z:8.2f} g",
+            f"max |n_y| airborne    {self.max_abs_n_y_air:8.3f} g",
+            f"max |beta| airborne   {math.degrees(self.max_abs_beta_rad):8.1f} deg",
+            f"heading change        {math.degrees(self.heading_change_rad):8.1f} deg",
+        ]
         if self.liftoff_t_s is not None:
             out.append(f"lift-off at           {self.liftoff_t_s:8.1f} s")
         if self.touchdown_t_s is not None:
-            out += [f"touchdown at          {self.touchdown_t_s:8.1f} s",
-                    f"touchdown sink rate   {self.touchdown_v_down_mps:8.2f} m/s",
-                    f"touchdown ground spd  {self.touchdown_v_gnd_mps:8.2f} m/s",
-                    f"on ground after it    {self.ground_after_touchdown_s:8.1f} s: max ground speed "
-                    f"{self.ground_max_v_gnd_mps:.2f} m/s, drift {self.ground_drift_m:.2f} m"]
+            out += [
+                f"touchdown at          {self.touchdown_t_s:8.1f} s",
+                f"touchdown sink rate   {self.touchdown_v_down_mps:8.2f} m/s",
+                f"touchdown ground spd  {self.touchdown_v_gnd_mps:8.2f} m/s",
+                f"on ground after it    {self.ground_after_touchdown_s:8.1f} s: max ground speed "
+                f"{self.ground_max_v_gnd_mps:.2f} m/s, drift {self.ground_drift_m:.2f} m",
+            ]
         else:
             out.append("touchdown             not reached")
         for name, reached, t in self.segments:
@@ -163,23 +218,49 @@ def series_from_trajectory(traj: dict) -> dict[str, np.ndarray]:
     (tiltwing_tools.sim_chain / tiltwing_tools.sim_chain), so plots and summaries treat both alike."""
     t = np.asarray(traj["t"], dtype=float)
     v, e, n = traj["y.v_c_mps"], traj["y.euler_rad"], traj["y.n_b"]
-    s = {"state.t_s": t, "state.v_c_x": v[:, 0], "state.v_c_y": v[:, 1], "state.v_c_z": v[:, 2],
-         "state.h": traj["y.altitude_m"], "state.phi": e[:, 0], "state.theta": e[:, 1], "state.psi": e[:, 2],
-         "state.n_x": n[:, 0], "state.n_y": n[:, 1], "state.n_z": n[:, 2], "state.v_n_z": traj["y.v_n_mps"][:, 2],
-         "state.v_gnd": traj["y.v_gnd_mps"], "state.on_ground": traj["y.on_ground"].astype(float),
-         "state.phase": traj["y.phase"].astype(float), "state.beta": traj["y.beta_rad"],
-         "state.h_hat": traj["y.h_hat_m"], "state.seq": traj["y.seq"].astype(float),
-         "state.x_n": traj["y.r_n_m"][:, 0], "state.y_n": traj["y.r_n_m"][:, 1],
-         "cmd.t_s": t, "cmd.v_c_x": traj["cmd.v_c_d_mps"][:, 0], "cmd.h": traj["cmd.h_com_m"],
-         "cmd.phi": traj["cmd.euler_d_rad"][:, 0], "cmd.psi_d": traj["cmd.euler_d_rad"][:, 2],
-         "cmd.psi_dot_c": traj["cmd.psi_dot_c_radps"],
-         "cmd.psi": commanded_heading(t, traj["cmd.euler_d_rad"][:, 2], traj["cmd.psi_dot_c_radps"]),
-         "cmd.v_c_z": traj["cmd.v_c_d_mps"][:, 2], "cmd.phase": traj["cmd.phase"].astype(float)}
+    s = {
+        "state.t_s": t,
+        "state.v_c_x": v[:, 0],
+        "state.v_c_y": v[:, 1],
+        "state.v_c_z": v[:, 2],
+        "state.h": traj["y.altitude_m"],
+        "state.phi": e[:, 0],
+        "state.theta": e[:, 1],
+        "state.psi": e[:, 2],
+        "state.n_x": n[:, 0],
+        "state.n_y": n[:, 1],
+        "state.n_z": n[:, 2],
+        "state.v_n_z": traj["y.v_n_mps"][:, 2],
+        "state.v_gnd": traj["y.v_gnd_mps"],
+        "state.on_ground": traj["y.on_ground"].astype(float),
+        "state.phase": traj["y.phase"].astype(float),
+        "state.beta": traj["y.beta_rad"],
+        "state.h_hat": traj["y.h_hat_m"],
+        "state.seq": traj["y.seq"].astype(float),
+        "state.x_n": traj["y.r_n_m"][:, 0],
+        "state.y_n": traj["y.r_n_m"][:, 1],
+        "cmd.t_s": t,
+        "cmd.v_c_x": traj["cmd.v_c_d_mps"][:, 0],
+        "cmd.h": traj["cmd.h_com_m"],
+        "cmd.phi": traj["cmd.euler_d_rad"][:, 0],
+        "cmd.psi_d": traj["cmd.euler_d_rad"][:, 2],
+        "cmd.psi_dot_c": traj["cmd.psi_dot_c_radps"],
+        "cmd.psi": commanded_heading(t, traj["cmd.euler_d_rad"][:, 2], traj["cmd.psi_dot_c_radps"]),
+        "cmd.v_c_z": traj["cmd.v_c_d_mps"][:, 2],
+        "cmd.phase": traj["cmd.phase"].astype(float),
+    }
     stick = traj.get("stick.stick")
     if stick is not None and len(stick):
         ts = np.asarray(traj["stick.t"], dtype=float)
-        s.update({"stick.t_s": ts, "stick.dx": stick[:, 0], "stick.dy": stick[:, 1], "stick.dz": stick[:, 2],
-                  "stick.dh": stick[:, 3]})
+        s.update(
+            {
+                "stick.t_s": ts,
+                "stick.dx": stick[:, 0],
+                "stick.dy": stick[:, 1],
+                "stick.dz": stick[:, 2],
+                "stick.dh": stick[:, 3],
+            }
+        )
     else:
         s.update({k: np.zeros(0) for k in ("stick.t_s", "stick.dx", "stick.dy", "stick.dz", "stick.dh")})
     return {k: np.asarray(val, dtype=float) for k, val in s.items()}

@@ -21,6 +21,7 @@ A release is "hand off the stick, heave switch centred" (no input at all): HandI
 ``settled_figures`` measures the final window of a release flight; the bands that judge them are
 the caller's (test/mission states them). SI units, radians.
 """
+
 from __future__ import annotations
 
 from dataclasses import dataclass
@@ -30,7 +31,6 @@ import numpy as np
 from force_feedback.hand import HandInput
 from tiltwing_common.frames import euler_rates_stack
 from tiltwing_fcs.interfaces import CMD_VELOCITY
-
 
 HOVER_EXPECTED, STEADY_EXPECTED = "stationary hover", "steady straight flight"
 CRUISE_EXPECTED = "steady straight cruise"
@@ -61,14 +61,14 @@ def expected_state(channel_mode_vx: int, zero_point_x: float = 0.0, dead_zone: f
 class SettledFigures:
     """Final-window figures of a release flight (window = last ``window_s`` seconds)."""
 
-    v_c_end_mps: np.ndarray          # v^C at the end, m/s
-    v_x_change_mps: float            # v^C_x change over the window, m/s
-    max_abs_v_yz_mps: float          # max |v^C_y|, |v^C_z| in the window, m/s
-    max_abs_phi_rad: float           # in the window
-    max_abs_theta_rad: float         # in the window
-    max_abs_psi_dot_radps: float     # in the window
-    max_abs_omega_radps: float       # in the window, any axis
-    altitude_change_m: float         # over the window, m
+    v_c_end_mps: np.ndarray  # v^C at the end, m/s
+    v_x_change_mps: float  # v^C_x change over the window, m/s
+    max_abs_v_yz_mps: float  # max |v^C_y|, |v^C_z| in the window, m/s
+    max_abs_phi_rad: float  # in the window
+    max_abs_theta_rad: float  # in the window
+    max_abs_psi_dot_radps: float  # in the window
+    max_abs_omega_radps: float  # in the window, any axis
+    altitude_change_m: float  # over the window, m
     on_ground_end: bool
 
 
@@ -80,9 +80,13 @@ def settled_figures(traj: dict, window_s: float = 5.0) -> SettledFigures:
     om = traj["y.omega_b_radps"][w]
     h = traj["y.altitude_m"][w]
     return SettledFigures(
-        v_c_end_mps=v[-1].copy(), v_x_change_mps=float(v[-1, 0] - v[0, 0]),
+        v_c_end_mps=v[-1].copy(),
+        v_x_change_mps=float(v[-1, 0] - v[0, 0]),
         max_abs_v_yz_mps=float(np.max(np.abs(v[:, 1:]))),
-        max_abs_phi_rad=float(np.max(np.abs(e[:, 0]))), max_abs_theta_rad=float(np.max(np.abs(e[:, 1]))),
+        max_abs_phi_rad=float(np.max(np.abs(e[:, 0]))),
+        max_abs_theta_rad=float(np.max(np.abs(e[:, 1]))),
         max_abs_psi_dot_radps=float(np.max(np.abs(euler_rates_stack(e, om)[:, 2]))),
-        max_abs_omega_radps=float(np.max(np.abs(om))), altitude_change_m=float(h[-1] - h[0]),
-        on_ground_end=bool(traj["y.on_ground"][-1]))
+        max_abs_omega_radps=float(np.max(np.abs(om))),
+        altitude_change_m=float(h[-1] - h[0]),
+        on_ground_end=bool(traj["y.on_ground"][-1]),
+    )

@@ -32,6 +32,7 @@ pattern), q, l and u, and warm-starts from the last solution. If OSQP does not r
 (for example max_iter reached), the fallback is the unconstrained minimiser of the same objective
 (regularised weighted pseudo-inverse) clipped to the bounds, flagged SOLVER_FALLBACK.
 """
+
 from __future__ import annotations
 
 import math
@@ -41,11 +42,12 @@ from dataclasses import dataclass
 import numpy as np
 import osqp
 import scipy.sparse as sp
+
 from tiltwing_common.private_api import osqp_extension
 
 from .allocation_kernels import finish, prepare, warm_up
 
-SOLVER_SOLVED, SOLVER_FALLBACK, SOLVER_ERROR = 0, 1, 2   # tiltwing_msgs/ControllerStatus
+SOLVER_SOLVED, SOLVER_FALLBACK, SOLVER_ERROR = 0, 1, 2  # tiltwing_msgs/ControllerStatus
 N_NU = 5
 
 
@@ -54,14 +56,14 @@ class AllocationResult:
     """Allocated actuator commands u (physical units, 13 entries) and solver diagnostics."""
 
     u: np.ndarray
-    dnu_achieved: np.ndarray       # B (u - u_lin), the change of nu the model predicts, N / N m
-    residual_norm: float           # || W (B (u - u_lin) - dnu) ||, dimensionless
-    status: int                    # SOLVER_*
+    dnu_achieved: np.ndarray  # B (u - u_lin), the change of nu the model predicts, N / N m
+    residual_norm: float  # || W (B (u - u_lin) - dnu) ||, dimensionless
+    status: int  # SOLVER_*
     status_text: str
     iterations: int
-    solve_time_s: float            # wall time of the solve (OSQP's own solve time, or fallback)
+    solve_time_s: float  # wall time of the solve (OSQP's own solve time, or fallback)
     at_position_limit: np.ndarray  # bool per variable
-    at_rate_limit: np.ndarray      # bool per variable
+    at_rate_limit: np.ndarray  # bool per variable
 
 
 @dataclass
@@ -70,10 +72,10 @@ class AllocatorConfig:
 
     lo: np.ndarray
     hi: np.ndarray
-    rate_max: np.ndarray           # per second
-    nu_scale: np.ndarray           # 5 row scales, N and N m
-    priority_weights: np.ndarray   # 5, dimensionless (see module docstring)
-    pref_weights: np.ndarray       # per variable, dimensionless
+    rate_max: np.ndarray  # per second
+    nu_scale: np.ndarray  # 5 row scales, N and N m
+    priority_weights: np.ndarray  # 5, dimensionless (see module docstring)
+    pref_weights: np.ndarray  # per variable, dimensionless
     eps_abs: float = 1e-5
     eps_rel: float = 1e-5
     max_iter: int = 4000
@@ -96,8 +98,8 @@ class Allocator:
         self.nu_scale = np.asarray(cfg.nu_scale, float)
         self._m_scale = self.range[None, :] / self.nu_scale[:, None]
         w = np.asarray(cfg.priority_weights, float)
-        self.w_nu = w / self.nu_scale                      # residual weight in physical units
-        self.w_r2 = (w / w.min()) ** 2                     # residual weight of the scaled residual
+        self.w_nu = w / self.nu_scale  # residual weight in physical units
+        self.w_r2 = (w / w.min()) ** 2  # residual weight of the scaled residual
         self.wp2 = (np.asarray(cfg.pref_weights, float) / w.min()) ** 2
         if np.any(self.wp2 <= 0.0):
             raise ValueError("allocation: preferred-setting weights must be > 0 (keeps P definite)")
@@ -105,7 +107,7 @@ class Allocator:
         # variables x = [s (n, scaled actuators), r (5, scaled residual)]; rows: M s - r = c, box on s
         self._p_diag = np.concatenate((self.wp2, self.w_r2))
         a_dense = np.zeros((m + n, n + m))
-        a_dense[:m, :n] = 1.0                              # pattern of M (dense, updated in place)
+        a_dense[:m, :n] = 1.0  # pattern of M (dense, updated in place)
         a_dense[:m, n:] = -np.eye(m)
         a_dense[m:, :n] = np.eye(n)
         A = sp.csc_matrix(a_dense)
@@ -113,7 +115,7 @@ class Allocator:
         self._m_idx = np.concatenate([A.indptr[j] + np.arange(m) for j in range(n)])
         self._a_data = A.data.copy()
         # column j of A holds M[:, j] then its box row: M^T is a strided view of the CSC data
-        self._a_mt = self._a_data[:n * (m + 1)].reshape(n, m + 1)[:, :m]
+        self._a_mt = self._a_data[: n * (m + 1)].reshape(n, m + 1)[:, :m]
         if not np.array_equal(self._m_idx, (np.arange(n)[:, None] * (m + 1) + np.arange(m)).ravel()):
             raise RuntimeError("allocation: unexpected CSC layout of the constraint matrix")
         self._l = np.zeros(m + n)
@@ -126,12 +128,22 @@ class Allocator:
         tol = 1e-6 * self.range
         self._lo_tol, self._hi_tol, self._tol = self.lo + tol, self.hi - tol, tol
         self._blo, self._bhi = np.empty(n), np.empty(n)
-        warm_up()                          # compiled data preparation (allocation_kernels.py)
+        warm_up()  # compiled data preparation (allocation_kernels.py)
         self.solver = osqp.OSQP()
-        self.solver.setup(P=sp.diags(self._p_diag, format="csc"), q=self._q, A=A, l=self._l,
-                          u=self._u + 1.0, eps_abs=cfg.eps_abs, eps_rel=cfg.eps_rel,
-                          max_iter=int(cfg.max_iter), rho=cfg.rho, polishing=False,
-                          warm_starting=True, verbose=False)
+        self.solver.setup(
+            P=sp.diags(self._p_diag, format="csc"),
+            q=self._q,
+            A=A,
+            l=self._l,
+            u=self._u + 1.0,
+            eps_abs=cfg.eps_abs,
+            eps_rel=cfg.eps_rel,
+            max_iter=int(cfg.max_iter),
+            rho=cfg.rho,
+            polishing=False,
+            warm_starting=True,
+            verbose=False,
+        )
 
     def pseudo_inverse(self, M: np.ndarray, c: np.ndarray, s_pref: np.ndarray) -> np.ndarray:
         """Unconstrained minimiser of the same objective in scaled variables (regularised weighted
@@ -147,15 +159,34 @@ class Allocator:
         hi = np.minimum(self.hi, u_prev + self.rate_step)
         return np.minimum(lo, hi), np.maximum(lo, hi)
 
-    def solve(self, B: np.ndarray, dnu: np.ndarray, u_lin: np.ndarray, u_prev: np.ndarray,
-              u_pref: np.ndarray) -> AllocationResult:
+    def solve(
+        self, B: np.ndarray, dnu: np.ndarray, u_lin: np.ndarray, u_prev: np.ndarray, u_pref: np.ndarray
+    ) -> AllocationResult:
         """Allocate dnu (5, N / N m) with effectiveness B (5 x n) around u_lin (n); see module.
         The QP data are written in place into the arrays OSQP was set up with (compiled,
         allocation_kernels.prepare); the solution is read out by allocation_kernels.finish."""
         lo, l_, u_ = self.lo, self._l, self._u
         blo, bhi = self._blo, self._bhi
-        prepare(B, dnu, u_lin, u_prev, u_pref, lo, self.hi, self._inv_range, self.rate_step, self.nu_scale,
-                self._m_scale_t, self._neg_wp2, self._a_mt, l_, u_, self._q, blo, bhi)
+        prepare(
+            B,
+            dnu,
+            u_lin,
+            u_prev,
+            u_pref,
+            lo,
+            self.hi,
+            self._inv_range,
+            self.rate_step,
+            self.nu_scale,
+            self._m_scale_t,
+            self._neg_wp2,
+            self._a_mt,
+            l_,
+            u_,
+            self._q,
+            blo,
+            bhi,
+        )
         t0 = time.perf_counter()
         s, ok, text, iters = self._osqp()
         t_solve = time.perf_counter() - t0
@@ -171,7 +202,8 @@ class Allocator:
                 s = np.clip((u_prev - lo) / self.range, sl, su)
                 status, text = SOLVER_ERROR, "no finite solution; last command held"
         u, dnu_ach, at_pos, at_rate, r_norm = finish(
-            s, self.range, lo, blo, bhi, B, u_lin, dnu, self.w_nu, self._lo_tol, self._hi_tol, self._tol)
+            s, self.range, lo, blo, bhi, B, u_lin, dnu, self.w_nu, self._lo_tol, self._hi_tol, self._tol
+        )
         return AllocationResult(u, dnu_ach, r_norm, status, text, iters, t_solve, at_pos, at_rate)
 
     def _osqp(self) -> tuple[np.ndarray, bool, str, int]:
@@ -184,5 +216,9 @@ class Allocator:
         ext.update_data_mat(P_x=None, P_i=None, A_x=self._a_data, A_i=None)
         ext.solve()
         info = ext.info
-        return (ext.solution.x[:self.n].copy(), info.status_val == osqp.SolverStatus.OSQP_SOLVED,
-                info.status, int(info.iter))
+        return (
+            ext.solution.x[: self.n].copy(),
+            info.status_val == osqp.SolverStatus.OSQP_SOLVED,
+            info.status,
+            int(info.iter),
+        )

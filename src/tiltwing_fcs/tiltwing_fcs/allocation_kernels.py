@@ -15,6 +15,7 @@ All in one file for numba's cache (cache=True, __pycache__ next to this file). N
 runs them as plain Python; ``prepare.py_func`` / ``finish.py_func`` are the interpreted reference
 the tests compare against.
 """
+
 from __future__ import annotations
 
 import math
@@ -26,8 +27,26 @@ _jit = numba.njit(cache=True)
 
 
 @_jit
-def prepare(B, dnu, u_lin, u_prev, u_pref, lo, hi, inv_range, rate_step, nu_scale, m_scale_t,
-            neg_wp2, a_mt, l_, u_, q_, blo, bhi):
+def prepare(
+    B,
+    dnu,
+    u_lin,
+    u_prev,
+    u_pref,
+    lo,
+    hi,
+    inv_range,
+    rate_step,
+    nu_scale,
+    m_scale_t,
+    neg_wp2,
+    a_mt,
+    l_,
+    u_,
+    q_,
+    blo,
+    bhi,
+):
     """Write the step's QP data in place: a_mt (n x 5 view of A's data) = M^T, l_/u_ rows 0..4 = c,
     rows 5.. = scaled box, q_[:n] = -W_p^2 s_pref (q_[n:], the residual part, stays 0); blo/bhi = the box in physical units."""
     n, m = lo.shape[0], dnu.shape[0]
@@ -83,9 +102,9 @@ def warm_up() -> None:
     n, m = 13, 5
     B, v5, vn = np.ones((m, n)), np.ones(m), np.ones(n)
     data = np.zeros(n * (m + 1) + m)
-    a_mt = data[:n * (m + 1)].reshape(n, m + 1)[:, :m]
+    a_mt = data[: n * (m + 1)].reshape(n, m + 1)[:, :m]
     l_, u_, q_ = np.zeros(m + n), np.zeros(m + n), np.zeros(n + m)
     blo, bhi = np.zeros(n), np.zeros(n)
-    for b in (B, np.asfortranarray(B)):    # the controller's B[:, ALLOC_IDX] is Fortran-ordered
+    for b in (B, np.asfortranarray(B)):  # the controller's B[:, ALLOC_IDX] is Fortran-ordered
         prepare(b, v5, vn, vn, vn, vn * 0.0, vn, vn, vn, v5, np.ones((n, m)), -vn, a_mt, l_, u_, q_, blo, bhi)
         finish(vn * 0.5, vn, vn * 0.0, blo, bhi, b, vn, v5, v5, vn * 1e-6, vn, vn * 1e-6)

@@ -15,32 +15,43 @@ says why). Parameters: params/command_filter.yaml (COMMAND_FILTER_SCHEMA) and st
 feedback gains of command_filter.filter.LIVE_GAINS may be set while the node runs, the rest is
 read-only.
 """
+
 from __future__ import annotations
 
 import time
 
+from builtin_interfaces.msg import Time
 from rclpy.clock import Clock, ClockType
 from rclpy.node import Node
 
+from tiltwing_common.cdr import CdrError
+from tiltwing_common.lockstep import MATCHED, StampPairing, stamp_ns
 from tiltwing_common.params import Param, Schema
 from tiltwing_common.ros import clock_from_stamps, declare_and_validate, publisher_qos, run_node
-from builtin_interfaces.msg import Time
 from tiltwing_common.state_convert import state_cdr_to_outputs
 from tiltwing_msgs.msg import AircraftState, FcsCommand, Inceptor
 
 from .command_filter import COMMAND_FILTER_SCHEMA, CommandFilter, InceptorGuard
-from tiltwing_common.cdr import CdrError
-from tiltwing_common.lockstep import MATCHED, StampPairing, stamp_ns
-
 from .command_filter.convert import filter_output_to_cdr, inceptor_from_cdr
 from .command_filter.filter import LIVE_GAINS
 from .command_filter.guard import NO_SAMPLE, NONFINITE, STALE
 
 WARN_PERIOD_S = 2.0
-NODE_SCHEMA = Schema("command_filter", COMMAND_FILTER_SCHEMA.params + [
-    Param("stick_wait_s", 0.0, 0.0, 10.0, "s", "lockstep: wall time a state waits for the stick "
-          "sample with its stamp before the latest sample is used; 0 = answer at once"),
-])
+NODE_SCHEMA = Schema(
+    "command_filter",
+    COMMAND_FILTER_SCHEMA.params
+    + [
+        Param(
+            "stick_wait_s",
+            0.0,
+            0.0,
+            10.0,
+            "s",
+            "lockstep: wall time a state waits for the stick "
+            "sample with its stamp before the latest sample is used; 0 = answer at once",
+        ),
+    ],
+)
 
 
 def _ns(stamp) -> int:
@@ -50,8 +61,9 @@ def _ns(stamp) -> int:
 class CommandFilterNode(Node):
     def __init__(self, **node_options):
         super().__init__("command_filter", **node_options)
-        p = declare_and_validate(self, NODE_SCHEMA, live=tuple(LIVE_GAINS),
-                                 apply=lambda changes: self.core.set_gains(changes))
+        p = declare_and_validate(
+            self, NODE_SCHEMA, live=tuple(LIVE_GAINS), apply=lambda changes: self.core.set_gains(changes)
+        )
         self.core = CommandFilter({k: p[k] for k in COMMAND_FILTER_SCHEMA.names()})
         self.guard = InceptorGuard(p["stick.timeout_s"])
         self.wait_s = p["stick_wait_s"]
@@ -77,7 +89,7 @@ class CommandFilterNode(Node):
             self.get_logger().warn(f"/pilot/stick ignored: {exc}", throttle_duration_sec=WARN_PERIOD_S)
             return
         kind, warning = self.guard.accept(deflection, hand_on, self._now_s())
-        if kind == NONFINITE:   # one call site per kind: each kind has its own throttle
+        if kind == NONFINITE:  # one call site per kind: each kind has its own throttle
             self.get_logger().warn(warning, throttle_duration_sec=WARN_PERIOD_S)
         elif kind:
             self.get_logger().warn(warning, throttle_duration_sec=WARN_PERIOD_S)
@@ -89,7 +101,7 @@ class CommandFilterNode(Node):
     def on_state(self, data: bytes) -> None:
         """A serialized AircraftState (raw subscription: decoded straight to AircraftOutputs)."""
         ready = self.pairing.ready(time.monotonic(), force=True)
-        if ready is not None:                 # a newer state: answer the waiting one now
+        if ready is not None:  # a newer state: answer the waiting one now
             self.answer(*ready[0])
         sec, nanosec, outputs = state_cdr_to_outputs(data)
         stamp = Time(sec=sec, nanosec=nanosec)
@@ -108,14 +120,17 @@ class CommandFilterNode(Node):
             return
         (stamp, outputs), _, how = ready
         if how != MATCHED:
-            self.get_logger().warn(f"no stick sample for the state at {_ns(stamp) * 1e-9:.2f} s "
-                                   f"within {self.wait_s:g} s: using the latest (the run is no longer "
-                                   "repeatable)", throttle_duration_sec=WARN_PERIOD_S)
+            self.get_logger().warn(
+                f"no stick sample for the state at {_ns(stamp) * 1e-9:.2f} s "
+                f"within {self.wait_s:g} s: using the latest (the run is no longer "
+                "repeatable)",
+                throttle_duration_sec=WARN_PERIOD_S,
+            )
         self.answer(stamp, outputs)
 
     def answer(self, stamp, outputs) -> None:
         g = self.guard.evaluate(self._now_s())
-        if g.kind == STALE:     # NONFINITE was reported on receipt
+        if g.kind == STALE:  # NONFINITE was reported on receipt
             self.get_logger().warn(f"{g.reason}: stick released", throttle_duration_sec=WARN_PERIOD_S)
         elif g.kind == NO_SAMPLE:
             self.get_logger().warn(f"{g.reason}: stick released", throttle_duration_sec=WARN_PERIOD_S)

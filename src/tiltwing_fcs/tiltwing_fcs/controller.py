@@ -31,6 +31,7 @@ the same on the ground and in the air (CONTROLLER.md "Ground handling").
 Parameters: CONTROLLER_SCHEMA (node 'controller', params/controller.yaml); what the controller knows
 of the aircraft is its OnboardModel (onboard_model.py, params/onboard_model.yaml). SI units, radians.
 """
+
 from __future__ import annotations
 
 import math
@@ -38,90 +39,246 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from tiltwing_common.actuator_layout import AIRBRAKE, ELEVON, N_U, NAMES, THRUST, TILT
 from tiltwing_common.frames import c_from_b, euler_rates, wrap_pi
 from tiltwing_common.params import Param, Schema
-from tiltwing_common.actuator_layout import AIRBRAKE, ELEVON, N_U, NAMES, THRUST, TILT
 
 from .allocation import SOLVER_SOLVED, Allocator, AllocatorConfig
 from .interfaces import FilterOutput
+from .ndi import desired_moment, euler_accel_deficit, gravity_b, required_specific_force_b, specific_force_measured
 from .onboard_model import OnboardModel
-from .ndi import (desired_moment, euler_accel_deficit, gravity_b,
-                  required_specific_force_b, specific_force_measured)
 from .reference_model import InnerReference
 from .tilt_control import TiltControl
 
 D2R = math.pi / 180.0
 P = Param
-CONTROLLER_SCHEMA = Schema("controller", [
-    # reference models (sec:refmodel, eq:pt2_filter); bounds after tab:Vars (reference-model rows)
-    P("ref.vel.omega_radps", [1.2, 1.5, 1.5], 0.05, 20.0, "rad/s", "omega_0 of v^C_x, v^C_y, v^C_z"),
-    P("ref.vel.zeta", [0.9, 0.9, 0.9], 0.1, 3.0, "", "zeta of v^C_x, v^C_y, v^C_z"),
-    P("ref.vel.lo_mps", [-5.0, -5.0, -5.0], -100.0, 0.0, "m/s", "lower bound of v^C_d (tab:Vars)"),
-    P("ref.vel.hi_mps", [70.0, 5.0, 5.0], 0.0, 100.0, "m/s", "upper bound of v^C_d (V_max 70, tab:Vars)"),
-    P("ref.vel.rate_lo_mps2", [-2.5, -2.5, -5.0], -50.0, 0.0, "m/s^2", "lower bound of d v^C_ref/dt (tab:Vars)"),
-    P("ref.vel.rate_hi_mps2", [5.0, 2.5, 5.0], 0.0, 50.0, "m/s^2", "upper bound of d v^C_ref/dt (tab:Vars)"),
-    P("ref.vel.acc_max_mps3", [5.0, 5.0, 5.0], 0.01, 100.0, "m/s^3", "bound of d^2 v^C_ref/dt^2 (tab:Vars RC of v_dot_d)"),
-    P("ref.att.omega_radps", [2.5, 2.0, 1.5], 0.05, 30.0, "rad/s", "omega_0 of phi, theta, psi"),
-    P("ref.att.zeta", [0.9, 0.9, 0.9], 0.1, 3.0, "", "zeta of phi, theta, psi"),
-    P("ref.att.max_rad", [45 * D2R, 15 * D2R], 0.0, 1.5, "rad", "bound of |phi_d|, |theta_d| (tab:Vars 45, 15 deg)", length=2),
-    P("ref.att.rate_max_radps", [30 * D2R, 5 * D2R, 15 * D2R], 0.001, 5.0, "rad/s", "bound of the Euler reference rates (tab:Vars 30, 5, 15 deg/s)"),
-    P("ref.att.acc_max_radps2", [10 * D2R, 10 * D2R, 10 * D2R], 0.001, 50.0, "rad/s^2", "bound of the Euler reference accelerations (tab:Vars 10 deg/s^2)"),
-    P("ref.coord_v_min_mps", 10.0, 0.1, 70.0, "m/s", "turn coordination off at and below this v^C_x,ref (V_h/t)"),
-    P("ref.coord_v_full_mps", 20.0, 0.1, 70.0, "m/s", "turn coordination fully on from this v^C_x,ref"),
-    # hybrid NDI gains
-    P("ndi.k_v_per_s", [1.2, 1.0, 1.5], 0.0, 20.0, "1/s", "velocity error gain K_v (x, y, z in C)"),
-    P("ndi.k_i_v_per_s2", [0.2, 0.0, 0.3], 0.0, 20.0, "1/s^2", "velocity error integral gain K_i (x, y, z)"),
-    P("ndi.int_max_mps", 3.0, 0.0, 50.0, "m/s", "bound of each velocity error integral"),
-    P("ndi.k_p_att_per_s2", [16.0, 16.0, 6.0], 0.0, 400.0, "1/s^2", "Euler angle error gain K_p"),
-    P("ndi.k_d_att_per_s", [7.0, 7.0, 4.5], 0.0, 50.0, "1/s", "Euler rate error gain K_d"),
-    P("ndi.k_vy_roll_per_s", 0.3, 0.0, 10.0, "1/s", "hover roll feedback per v^C_y error in atan((psi_dot v^C_x + k e_vy) / g), for the controller flown alone; 0 behind the command filter, whose TRC (eq:trc_filter) closes the v^C_y loop (params/controller.yaml)"),
-    P("ndi.roll_corr_max_rad", 10 * D2R, 0.0, 0.8, "rad", "bound of the hover roll correction (frame-rotation term plus any v^C_y feedback)"),
-    # tilt and pitch support (fig:pitch)
-    P("tilt.pitch_support_gain", 1.0, 0.0, 2.0, "", "pitch per radian of tilt deficit (0 disables pitch support)"),
-    P("tilt.pitch_support_max_rad", 10 * D2R, 0.0, 0.5, "rad", "bound of the pitch support"),
-    P("tilt.schedule_v_mps", [0.0, 10.0, 15.0, 20.0, 25.0, 30.0, 35.0, 35.5, 37.0, 40.0, 50.0, 60.0, 70.0], -10.0, 100.0, "m/s",
-      "speeds of the preferred-tilt schedule: the transition corridor (tiltwing_fdm.trim.trim_corridor, tiltwing trim)"),
-    P("tilt.schedule_rad", [1.5708, 1.2434, 1.0666, 0.8936, 0.7362, 0.6007, 0.4889, 0.4712, 0.2094, 0.1419, 0.0791, 0.0443, 0.0234], 0.0, 1.6, "rad",
-      "preferred tilt at those speeds (90, 71.2, 61.1, 51.2, 42.2, 34.4, 28.0, 27.0, 12.0, 8.1, 4.5, 2.5, 1.3 deg)"),
-    P("tilt.schedule_weight", 2.0, 0.0, 10.0, "", "weight of the pull towards the scheduled tilt (relative to the force error in units of m g), times min(1, (v^C_x / v_direction_full)^2)"),
-    P("tilt.v_direction_full_mps", 30.0, -10.0, 100.0, "m/s", "below this v^C_x the tilt follows the thrust-direction law alone"),
-    P("tilt.v_direction_off_mps", 45.0, -10.0, 100.0, "m/s", "above this v^C_x the tilt follows the Newton force step alone"),
-    P("tilt.newton_step_max_rad", 30 * D2R, 0.0, 1.6, "rad", "bound of the tilt demand relative to the actual tilt"),
-    # allocation (allocation.py)
-    P("alloc.priority_weights", [1.0, 10.0, 100.0, 100.0, 10.0], 1e-3, 1e4, "", "axis weights [f_x, f_z, m_x, m_y, m_z]; larger = kept longer (f_x gives first)", length=5),
-    P("alloc.nu_scale", [7355.0, 7355.0, 4000.0, 4000.0, 4000.0], 1.0, 1e6, "N, N m", "row scales of [f_x, f_z, m_x, m_y, m_z]", length=5),
-    P("alloc.pref_weight_thrust", 1e-2, 1e-6, 1.0, "", "weight of thrusts at their common mean; it alone holds the thrust combinations no pseudo-control sees"),
-    P("alloc.pref_weight_elevon", 1e-3, 1e-6, 1.0, "", "weight of elevons at 0"),
-    P("alloc.pref_weight_airbrake", 1e-2, 1e-6, 1.0, "", "weight of the air brake at 0"),
-    P("alloc.lag_credit", 1.0, 0.0, 1.0, "",
-      "share of the actuator lag the allocation counts: a commanded change c delivers (1 - k (1 - g)) c "
-      "within the step, g = 1 - exp(-dt/tau) (0: all of c, the old assumption; 1: the first-order lag's g)"),
-    P("alloc.eps_abs", 1e-5, 1e-9, 1e-1, "", "OSQP absolute tolerance (scaled variables)"),
-    P("alloc.eps_rel", 1e-5, 1e-9, 1e-1, "", "OSQP relative tolerance"),
-    P("alloc.max_iter", 4000, 1, 100000, "", "OSQP iteration limit; beyond it the fallback is used"),
-    P("alloc.rho", 0.1, 1e-6, 1e6, "", "OSQP ADMM step rho"),
-    # hedging
-    P("hedge.max", [3.0, 3.0, 3.0, 1.0, 1.0, 1.0], 0.0, 100.0, "m/s^2, rad/s^2", "bound of the hedge per channel [v_x, v_y, v_z, phi, theta, psi]", length=6),
-    # weight on wheels (CONTROLLER.md "Ground handling")
-    P("ground.liftoff_hdot_mps", 0.1, 0.0, 3.0, "m/s",
-      "on the ground (on_ground) the aircraft lifts off once the commanded climb rate h_dot_com exceeds this; "
-      "at or below it the ground hold applies (thrust to ground idle, tilt to hover, no feedback against the gear)"),
-    P("ground.idle_thrust_n", 0.0, 0.0, 200.0, "N", "thrust per propeller at ground idle (the on-ground idle of the start)"),
-    P("ground.thrust_down_rate_nps", 400.0, 10.0, 5000.0, "N/s",
-      "rate at which each thrust falls to ground idle in the ground hold: from hover thrust (~920 N) in 2.3 s, so the "
-      "weight and with it the skid friction pass onto the gear gradually (CONTROLLER.md \"Ground handling\")"),
-    # node
-    P("command_wait_s", 0.2, 0.0, 10.0, "s", "wall time to wait for the FcsCommand of a state before using the latest one"),
-])
+CONTROLLER_SCHEMA = Schema(
+    "controller",
+    [
+        # reference models (sec:refmodel, eq:pt2_filter); bounds after tab:Vars (reference-model rows)
+        P("ref.vel.omega_radps", [1.2, 1.5, 1.5], 0.05, 20.0, "rad/s", "omega_0 of v^C_x, v^C_y, v^C_z"),
+        P("ref.vel.zeta", [0.9, 0.9, 0.9], 0.1, 3.0, "", "zeta of v^C_x, v^C_y, v^C_z"),
+        P("ref.vel.lo_mps", [-5.0, -5.0, -5.0], -100.0, 0.0, "m/s", "lower bound of v^C_d (tab:Vars)"),
+        P("ref.vel.hi_mps", [70.0, 5.0, 5.0], 0.0, 100.0, "m/s", "upper bound of v^C_d (V_max 70, tab:Vars)"),
+        P("ref.vel.rate_lo_mps2", [-2.5, -2.5, -5.0], -50.0, 0.0, "m/s^2", "lower bound of d v^C_ref/dt (tab:Vars)"),
+        P("ref.vel.rate_hi_mps2", [5.0, 2.5, 5.0], 0.0, 50.0, "m/s^2", "upper bound of d v^C_ref/dt (tab:Vars)"),
+        P(
+            "ref.vel.acc_max_mps3",
+            [5.0, 5.0, 5.0],
+            0.01,
+            100.0,
+            "m/s^3",
+            "bound of d^2 v^C_ref/dt^2 (tab:Vars RC of v_dot_d)",
+        ),
+        P("ref.att.omega_radps", [2.5, 2.0, 1.5], 0.05, 30.0, "rad/s", "omega_0 of phi, theta, psi"),
+        P("ref.att.zeta", [0.9, 0.9, 0.9], 0.1, 3.0, "", "zeta of phi, theta, psi"),
+        P(
+            "ref.att.max_rad",
+            [45 * D2R, 15 * D2R],
+            0.0,
+            1.5,
+            "rad",
+            "bound of |phi_d|, |theta_d| (tab:Vars 45, 15 deg)",
+            length=2,
+        ),
+        P(
+            "ref.att.rate_max_radps",
+            [30 * D2R, 5 * D2R, 15 * D2R],
+            0.001,
+            5.0,
+            "rad/s",
+            "bound of the Euler reference rates (tab:Vars 30, 5, 15 deg/s)",
+        ),
+        P(
+            "ref.att.acc_max_radps2",
+            [10 * D2R, 10 * D2R, 10 * D2R],
+            0.001,
+            50.0,
+            "rad/s^2",
+            "bound of the Euler reference accelerations (tab:Vars 10 deg/s^2)",
+        ),
+        P("ref.coord_v_min_mps", 10.0, 0.1, 70.0, "m/s", "turn coordination off at and below this v^C_x,ref (V_h/t)"),
+        P("ref.coord_v_full_mps", 20.0, 0.1, 70.0, "m/s", "turn coordination fully on from this v^C_x,ref"),
+        # hybrid NDI gains
+        P("ndi.k_v_per_s", [1.2, 1.0, 1.5], 0.0, 20.0, "1/s", "velocity error gain K_v (x, y, z in C)"),
+        P("ndi.k_i_v_per_s2", [0.2, 0.0, 0.3], 0.0, 20.0, "1/s^2", "velocity error integral gain K_i (x, y, z)"),
+        P("ndi.int_max_mps", 3.0, 0.0, 50.0, "m/s", "bound of each velocity error integral"),
+        P("ndi.k_p_att_per_s2", [16.0, 16.0, 6.0], 0.0, 400.0, "1/s^2", "Euler angle error gain K_p"),
+        P("ndi.k_d_att_per_s", [7.0, 7.0, 4.5], 0.0, 50.0, "1/s", "Euler rate error gain K_d"),
+        P(
+            "ndi.k_vy_roll_per_s",
+            0.3,
+            0.0,
+            10.0,
+            "1/s",
+            "hover roll feedback per v^C_y error in atan((psi_dot v^C_x + k e_vy) / g), for the controller flown alone; 0 behind the command filter, whose TRC (eq:trc_filter) closes the v^C_y loop (params/controller.yaml)",
+        ),
+        P(
+            "ndi.roll_corr_max_rad",
+            10 * D2R,
+            0.0,
+            0.8,
+            "rad",
+            "bound of the hover roll correction (frame-rotation term plus any v^C_y feedback)",
+        ),
+        # tilt and pitch support (fig:pitch)
+        P("tilt.pitch_support_gain", 1.0, 0.0, 2.0, "", "pitch per radian of tilt deficit (0 disables pitch support)"),
+        P("tilt.pitch_support_max_rad", 10 * D2R, 0.0, 0.5, "rad", "bound of the pitch support"),
+        P(
+            "tilt.schedule_v_mps",
+            [0.0, 10.0, 15.0, 20.0, 25.0, 30.0, 35.0, 35.5, 37.0, 40.0, 50.0, 60.0, 70.0],
+            -10.0,
+            100.0,
+            "m/s",
+            "speeds of the preferred-tilt schedule: the transition corridor (tiltwing_fdm.trim.trim_corridor, tiltwing trim)",
+        ),
+        P(
+            "tilt.schedule_rad",
+            [1.5708, 1.2434, 1.0666, 0.8936, 0.7362, 0.6007, 0.4889, 0.4712, 0.2094, 0.1419, 0.0791, 0.0443, 0.0234],
+            0.0,
+            1.6,
+            "rad",
+            "preferred tilt at those speeds (90, 71.2, 61.1, 51.2, 42.2, 34.4, 28.0, 27.0, 12.0, 8.1, 4.5, 2.5, 1.3 deg)",
+        ),
+        P(
+            "tilt.schedule_weight",
+            2.0,
+            0.0,
+            10.0,
+            "",
+            "weight of the pull towards the scheduled tilt (relative to the force error in units of m g), times min(1, (v^C_x / v_direction_full)^2)",
+        ),
+        P(
+            "tilt.v_direction_full_mps",
+            30.0,
+            -10.0,
+            100.0,
+            "m/s",
+            "below this v^C_x the tilt follows the thrust-direction law alone",
+        ),
+        P(
+            "tilt.v_direction_off_mps",
+            45.0,
+            -10.0,
+            100.0,
+            "m/s",
+            "above this v^C_x the tilt follows the Newton force step alone",
+        ),
+        P(
+            "tilt.newton_step_max_rad",
+            30 * D2R,
+            0.0,
+            1.6,
+            "rad",
+            "bound of the tilt demand relative to the actual tilt",
+        ),
+        # allocation (allocation.py)
+        P(
+            "alloc.priority_weights",
+            [1.0, 10.0, 100.0, 100.0, 10.0],
+            1e-3,
+            1e4,
+            "",
+            "axis weights [f_x, f_z, m_x, m_y, m_z]; larger = kept longer (f_x gives first)",
+            length=5,
+        ),
+        P(
+            "alloc.nu_scale",
+            [7355.0, 7355.0, 4000.0, 4000.0, 4000.0],
+            1.0,
+            1e6,
+            "N, N m",
+            "row scales of [f_x, f_z, m_x, m_y, m_z]",
+            length=5,
+        ),
+        P(
+            "alloc.pref_weight_thrust",
+            1e-2,
+            1e-6,
+            1.0,
+            "",
+            "weight of thrusts at their common mean; it alone holds the thrust combinations no pseudo-control sees",
+        ),
+        P("alloc.pref_weight_elevon", 1e-3, 1e-6, 1.0, "", "weight of elevons at 0"),
+        P("alloc.pref_weight_airbrake", 1e-2, 1e-6, 1.0, "", "weight of the air brake at 0"),
+        P(
+            "alloc.lag_credit",
+            1.0,
+            0.0,
+            1.0,
+            "",
+            "share of the actuator lag the allocation counts: a commanded change c delivers (1 - k (1 - g)) c "
+            "within the step, g = 1 - exp(-dt/tau) (0: all of c, the old assumption; 1: the first-order lag's g)",
+        ),
+        P("alloc.eps_abs", 1e-5, 1e-9, 1e-1, "", "OSQP absolute tolerance (scaled variables)"),
+        P("alloc.eps_rel", 1e-5, 1e-9, 1e-1, "", "OSQP relative tolerance"),
+        P("alloc.max_iter", 4000, 1, 100000, "", "OSQP iteration limit; beyond it the fallback is used"),
+        P("alloc.rho", 0.1, 1e-6, 1e6, "", "OSQP ADMM step rho"),
+        # hedging
+        P(
+            "hedge.max",
+            [3.0, 3.0, 3.0, 1.0, 1.0, 1.0],
+            0.0,
+            100.0,
+            "m/s^2, rad/s^2",
+            "bound of the hedge per channel [v_x, v_y, v_z, phi, theta, psi]",
+            length=6,
+        ),
+        # weight on wheels (CONTROLLER.md "Ground handling")
+        P(
+            "ground.liftoff_hdot_mps",
+            0.1,
+            0.0,
+            3.0,
+            "m/s",
+            "on the ground (on_ground) the aircraft lifts off once the commanded climb rate h_dot_com exceeds this; "
+            "at or below it the ground hold applies (thrust to ground idle, tilt to hover, no feedback against the gear)",
+        ),
+        P(
+            "ground.idle_thrust_n",
+            0.0,
+            0.0,
+            200.0,
+            "N",
+            "thrust per propeller at ground idle (the on-ground idle of the start)",
+        ),
+        P(
+            "ground.thrust_down_rate_nps",
+            400.0,
+            10.0,
+            5000.0,
+            "N/s",
+            "rate at which each thrust falls to ground idle in the ground hold: from hover thrust (~920 N) in 2.3 s, so the "
+            "weight and with it the skid friction pass onto the gear gradually (CONTROLLER.md \"Ground handling\")",
+        ),
+        # node
+        P(
+            "command_wait_s",
+            0.2,
+            0.0,
+            10.0,
+            "s",
+            "wall time to wait for the FcsCommand of a state before using the latest one",
+        ),
+    ],
+)
 
 # gains that may change while the controller runs (read every step; set_gains): the NDI feedback
 # gains and bounds and the hedge bounds. Everything else (reference models, tilt schedule,
 # allocation set-up, ground hold) is built into the step's objects once and set at start-up.
-LIVE_GAINS = ("ndi.k_v_per_s", "ndi.k_i_v_per_s2", "ndi.int_max_mps", "ndi.k_p_att_per_s2",
-              "ndi.k_d_att_per_s", "ndi.k_vy_roll_per_s", "ndi.roll_corr_max_rad", "hedge.max")
+LIVE_GAINS = (
+    "ndi.k_v_per_s",
+    "ndi.k_i_v_per_s2",
+    "ndi.int_max_mps",
+    "ndi.k_p_att_per_s2",
+    "ndi.k_d_att_per_s",
+    "ndi.k_vy_roll_per_s",
+    "ndi.roll_corr_max_rad",
+    "hedge.max",
+)
 
-ALLOC_IDX = np.r_[np.arange(N_U)[THRUST], np.arange(N_U)[ELEVON], AIRBRAKE]   # thrusts, elevons, air brake in u
-TILT_FRONT, TILT_REAR = TILT.start, TILT.start + 1             # the two wing tilts in u
+ALLOC_IDX = np.r_[np.arange(N_U)[THRUST], np.arange(N_U)[ELEVON], AIRBRAKE]  # thrusts, elevons, air brake in u
+TILT_FRONT, TILT_REAR = TILT.start, TILT.start + 1  # the two wing tilts in u
 ALLOC_IDX_L, THRUST_L, ELEVON_L = ALLOC_IDX.tolist(), list(range(N_U))[THRUST], list(range(N_U))[ELEVON]
 
 
@@ -168,31 +325,77 @@ class Controller:
         self.u_lo, self.u_hi = lo, hi
         self._rate_step = (np.asarray(rate, float) * self.dt).tolist()
         self.t_sum_max = float(hi[THRUST].sum())
-        att_max, rate_att, acc_att = p["ref.att.max_rad"], _vec(p, "ref.att.rate_max_radps"), _vec(p, "ref.att.acc_max_radps2")
+        att_max, rate_att, acc_att = (
+            p["ref.att.max_rad"],
+            _vec(p, "ref.att.rate_max_radps"),
+            _vec(p, "ref.att.acc_max_radps2"),
+        )
         big = 1e9
         att_lim = np.array([att_max[0], att_max[1], big])
         self.ref = InnerReference(
             self.dt,
-            dict(omega_rad_s=p["ref.vel.omega_radps"], zeta=p["ref.vel.zeta"], lo=p["ref.vel.lo_mps"],
-                 hi=p["ref.vel.hi_mps"], rate_lo=p["ref.vel.rate_lo_mps2"], rate_hi=p["ref.vel.rate_hi_mps2"],
-                 acc_lo=-_vec(p, "ref.vel.acc_max_mps3"), acc_hi=_vec(p, "ref.vel.acc_max_mps3")),
-            dict(omega_rad_s=p["ref.att.omega_radps"], zeta=p["ref.att.zeta"], lo=-att_lim, hi=att_lim,
-                 rate_lo=-rate_att, rate_hi=rate_att, acc_lo=-acc_att, acc_hi=acc_att),
-            p["ref.coord_v_min_mps"], p["ref.coord_v_full_mps"])
+            dict(
+                omega_rad_s=p["ref.vel.omega_radps"],
+                zeta=p["ref.vel.zeta"],
+                lo=p["ref.vel.lo_mps"],
+                hi=p["ref.vel.hi_mps"],
+                rate_lo=p["ref.vel.rate_lo_mps2"],
+                rate_hi=p["ref.vel.rate_hi_mps2"],
+                acc_lo=-_vec(p, "ref.vel.acc_max_mps3"),
+                acc_hi=_vec(p, "ref.vel.acc_max_mps3"),
+            ),
+            dict(
+                omega_rad_s=p["ref.att.omega_radps"],
+                zeta=p["ref.att.zeta"],
+                lo=-att_lim,
+                hi=att_lim,
+                rate_lo=-rate_att,
+                rate_hi=rate_att,
+                acc_lo=-acc_att,
+                acc_hi=acc_att,
+            ),
+            p["ref.coord_v_min_mps"],
+            p["ref.coord_v_full_mps"],
+        )
         self.k_v, self.k_i = _vec(p, "ndi.k_v_per_s"), _vec(p, "ndi.k_i_v_per_s2")
         self.k_p, self.k_d = _vec(p, "ndi.k_p_att_per_s2"), _vec(p, "ndi.k_d_att_per_s")
         self.hedge_max = np.asarray(p["hedge.max"], float)
         w = self.m * self.g
-        self.tilt = TiltControl(lo[TILT_FRONT], hi[TILT_FRONT], rate[TILT_FRONT], self.dt, p["tilt.pitch_support_gain"],
-                                p["tilt.pitch_support_max_rad"], p["tilt.newton_step_max_rad"], w,
-                                p["tilt.schedule_v_mps"], p["tilt.schedule_rad"], p["tilt.schedule_weight"],
-                                p["tilt.v_direction_full_mps"], p["tilt.v_direction_off_mps"])
-        pref = np.r_[np.full(8, p["alloc.pref_weight_thrust"]), np.full(4, p["alloc.pref_weight_elevon"]),
-                     p["alloc.pref_weight_airbrake"]]
-        self.alloc = Allocator(AllocatorConfig(
-            lo=lo[ALLOC_IDX], hi=hi[ALLOC_IDX], rate_max=rate[ALLOC_IDX], nu_scale=p["alloc.nu_scale"],
-            priority_weights=p["alloc.priority_weights"], pref_weights=pref, eps_abs=p["alloc.eps_abs"],
-            eps_rel=p["alloc.eps_rel"], max_iter=p["alloc.max_iter"], rho=p["alloc.rho"]), self.dt)
+        self.tilt = TiltControl(
+            lo[TILT_FRONT],
+            hi[TILT_FRONT],
+            rate[TILT_FRONT],
+            self.dt,
+            p["tilt.pitch_support_gain"],
+            p["tilt.pitch_support_max_rad"],
+            p["tilt.newton_step_max_rad"],
+            w,
+            p["tilt.schedule_v_mps"],
+            p["tilt.schedule_rad"],
+            p["tilt.schedule_weight"],
+            p["tilt.v_direction_full_mps"],
+            p["tilt.v_direction_off_mps"],
+        )
+        pref = np.r_[
+            np.full(8, p["alloc.pref_weight_thrust"]),
+            np.full(4, p["alloc.pref_weight_elevon"]),
+            p["alloc.pref_weight_airbrake"],
+        ]
+        self.alloc = Allocator(
+            AllocatorConfig(
+                lo=lo[ALLOC_IDX],
+                hi=hi[ALLOC_IDX],
+                rate_max=rate[ALLOC_IDX],
+                nu_scale=p["alloc.nu_scale"],
+                priority_weights=p["alloc.priority_weights"],
+                pref_weights=pref,
+                eps_abs=p["alloc.eps_abs"],
+                eps_rel=p["alloc.eps_rel"],
+                max_iter=p["alloc.max_iter"],
+                rho=p["alloc.rho"],
+            ),
+            self.dt,
+        )
         # what of a commanded change arrives within one step (first-order actuators, as the onboard model has them)
         credit = 1.0 - float(p["alloc.lag_credit"]) * (1.0 - model.step_gains(self.dt))
         self._credit_alloc, self._credit_tilt = credit[ALLOC_IDX], float(credit[TILT][0])
@@ -243,7 +446,9 @@ class Controller:
         3-vectors are plain float tuples here (a numpy call on a 3-vector costs more than its arithmetic); numpy
         only where the effectiveness matrix and the allocation need it."""
         (v_d, v_dot_d, eul_d, eul_dot_d), (euler, v_c, v_b, omega, v_b_dot, r_n), u_act = _inputs(cmd, outputs)
-        self.ground_hold = bool(getattr(outputs, "on_ground", False)) and not float(cmd.h_dot_com_mps) > self._liftoff_hdot
+        self.ground_hold = (
+            bool(getattr(outputs, "on_ground", False)) and not float(cmd.h_dot_com_mps) > self._liftoff_hdot
+        )
         if self.ground_hold:
             return self._ground_step(outputs, euler, v_c, v_b, omega, v_b_dot)
         p, m, g, dt = self.p, self.m, self.g, self.dt
@@ -263,8 +468,14 @@ class Controller:
         # tab:Vars) carries no outward feed-forward: the reference settles on its bound instead of
         # being pushed through it by the filter's rate
         lo_v, hi_v = self.ref.vel.lo, self.ref.vel.hi
-        v_dot_d = np.array([0.0 if (v_d[i] <= lo_v[i] and v_dot_d[i] < 0.0) or (v_d[i] >= hi_v[i] and v_dot_d[i] > 0.0)
-                            else v_dot_d[i] for i in range(3)])
+        v_dot_d = np.array(
+            [
+                0.0
+                if (v_d[i] <= lo_v[i] and v_dot_d[i] < 0.0) or (v_d[i] >= hi_v[i] and v_dot_d[i] > 0.0)
+                else v_dot_d[i]
+                for i in range(3)
+            ]
+        )
         vref, aref = self.ref.step(np.array(v_d), v_dot_d, euler_d, np.array(eul_dot_d), self.hedge)
 
         # 2a. velocity loop (incremental): required and measured specific force in B
@@ -292,9 +503,20 @@ class Controller:
         e_tilt_x = nu_des[0] - nu_now[0] + sum(b_fx[j] * u_l[j] for j in ELEVON_L)
         e_tilt_z = nu_des[1] - nu_now[1] + sum(b_fz[j] * u_l[j] for j in ELEVON_L)
         t_sum = sum(u_l[j] for j in THRUST_L)
-        t_out = self.tilt.step(e_tilt_x, e_tilt_z, sum(b_fx[j] for j in THRUST_L) / 8.0,
-                               sum(b_fz[j] for j in THRUST_L) / 8.0, b_fx[TILT_FRONT] + b_fx[TILT_REAR], b_fz[TILT_FRONT] + b_fz[TILT_REAR],
-                               t_sum, self.t_sum_max, 0.5 * (u_l[TILT_FRONT] + u_l[TILT_REAR]), th, eul_d[1], v_c[0])
+        t_out = self.tilt.step(
+            e_tilt_x,
+            e_tilt_z,
+            sum(b_fx[j] for j in THRUST_L) / 8.0,
+            sum(b_fz[j] for j in THRUST_L) / 8.0,
+            b_fx[TILT_FRONT] + b_fx[TILT_REAR],
+            b_fz[TILT_FRONT] + b_fz[TILT_REAR],
+            t_sum,
+            self.t_sum_max,
+            0.5 * (u_l[TILT_FRONT] + u_l[TILT_REAR]),
+            th,
+            eul_d[1],
+            v_c[0],
+        )
         self.theta_support = t_out.theta_support_rad
 
         # 4. allocation of the remaining change, each actuator credited with what of its commanded
@@ -306,7 +528,9 @@ class Controller:
         dnu = np.array([nu_des[i] - nu_now[i] - nu_tilt[i] for i in range(5)])
         u_pref = np.zeros(13)
         u_pref[:8] = t_sum / 8.0
-        res = self.alloc.solve(B[:, ALLOC_IDX] * self._credit_alloc, dnu, u_act[ALLOC_IDX], self.u_prev[ALLOC_IDX], u_pref)
+        res = self.alloc.solve(
+            B[:, ALLOC_IDX] * self._credit_alloc, dnu, u_act[ALLOC_IDX], self.u_prev[ALLOC_IDX], u_pref
+        )
         u_cmd = self.u_prev.copy()
         u_cmd[ALLOC_IDX] = res.u
         u_cmd[TILT] = t_out.delta_cmd_rad
@@ -321,17 +545,30 @@ class Controller:
 
         flags = (res.at_position_limit | res.at_rate_limit).tolist()
         sat = [NAMES[i] for i, s in zip(ALLOC_IDX_L, flags) if s]
-        if t_out.delta_cmd_rad <= self._tilt_lo_tol or t_out.delta_cmd_rad >= self._tilt_hi_tol \
-                or abs(t_out.iota_desired_rad - t_out.delta_cmd_rad) > 1e-6:
+        if (
+            t_out.delta_cmd_rad <= self._tilt_lo_tol
+            or t_out.delta_cmd_rad >= self._tilt_hi_tol
+            or abs(t_out.iota_desired_rad - t_out.delta_cmd_rad) > 1e-6
+        ):
             sat += ["tilt_1", "tilt_2"]
         ach = res.dnu_achieved.tolist()
         status = ControllerStatusData(
-            t_s=float(outputs.t_s), state_seq=int(outputs.seq), nu_desired=np.array(nu_des),
+            t_s=float(outputs.t_s),
+            state_seq=int(outputs.seq),
+            nu_desired=np.array(nu_des),
             nu_achieved=np.array([nu_now[i] + nu_tilt[i] + ach[i] for i in range(5)]),
-            residual_norm=res.residual_norm, solver_status=res.status, solver_status_text=res.status_text,
-            iterations=res.iterations, solve_time_s=res.solve_time_s, hedge=self.hedge.copy(),
-            tilt_desired_rad=t_out.iota_desired_rad, pitch_support_rad=t_out.theta_support_rad,
-            saturated=sat, v_c_ref_mps=np.array(sv), euler_ref_rad=np.array(sa))
+            residual_norm=res.residual_norm,
+            solver_status=res.status,
+            solver_status_text=res.status_text,
+            iterations=res.iterations,
+            solve_time_s=res.solve_time_s,
+            hedge=self.hedge.copy(),
+            tilt_desired_rad=t_out.iota_desired_rad,
+            pitch_support_rad=t_out.theta_support_rad,
+            saturated=sat,
+            v_c_ref_mps=np.array(sv),
+            euler_ref_rad=np.array(sa),
+        )
         return u_cmd, status
 
     def _ground_step(self, outputs, euler, v_c, v_b, omega, v_b_dot) -> tuple[np.ndarray, ControllerStatusData]:
@@ -361,9 +598,16 @@ class Controller:
         s_meas = specific_force_measured(v_b_dot, omega, v_b, gravity_b(euler[0], euler[1], self.g))
         nu = np.array([m * s_meas[0], m * s_meas[2], 0.0, 0.0, 0.0])
         status = ControllerStatusData(
-            t_s=float(outputs.t_s), state_seq=int(outputs.seq), nu_desired=nu, nu_achieved=nu.copy(),
-            solver_status=SOLVER_SOLVED, solver_status_text="ground hold (weight on wheels)",
-            tilt_desired_rad=self.tilt.delta_cmd, v_c_ref_mps=np.array(v_c), euler_ref_rad=np.array(euler))
+            t_s=float(outputs.t_s),
+            state_seq=int(outputs.seq),
+            nu_desired=nu,
+            nu_achieved=nu.copy(),
+            solver_status=SOLVER_SOLVED,
+            solver_status_text="ground hold (weight on wheels)",
+            tilt_desired_rad=self.tilt.delta_cmd,
+            v_c_ref_mps=np.array(v_c),
+            euler_ref_rad=np.array(euler),
+        )
         return u_cmd, status
 
 
@@ -388,9 +632,13 @@ def _three(obj, name: str, where: str) -> tuple:
 def _inputs(cmd: FilterOutput, outputs) -> tuple:
     """The controller's inputs, checked: command 3-vectors, state 3-vectors (float tuples) and the
     actual actuators (numpy, 15); ValueError naming the first one that is not finite."""
-    c = tuple(_three(cmd, n, "FilterOutput") for n in ("v_c_d_mps", "v_c_dot_d_mps2", "euler_d_rad", "euler_dot_d_radps"))
-    y = tuple(_three(outputs, n, "AircraftOutputs")
-              for n in ("euler_rad", "v_c_mps", "v_b_mps", "omega_b_radps", "v_b_dot_mps2", "r_n_m"))
+    c = tuple(
+        _three(cmd, n, "FilterOutput") for n in ("v_c_d_mps", "v_c_dot_d_mps2", "euler_d_rad", "euler_dot_d_radps")
+    )
+    y = tuple(
+        _three(outputs, n, "AircraftOutputs")
+        for n in ("euler_rad", "v_c_mps", "v_b_mps", "omega_b_radps", "v_b_dot_mps2", "r_n_m")
+    )
     u = np.asarray(outputs.actuators, float)
     if u.shape != (N_U,) or not np.isfinite(u).all():
         raise ValueError(f"AircraftOutputs.actuators is not {N_U} finite numbers")

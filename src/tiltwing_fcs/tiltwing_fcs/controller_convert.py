@@ -1,5 +1,6 @@
 """ControllerStatusData -> tiltwing_msgs/ControllerStatus (field for field), as a message object or
 serialized (status_to_cdr: the lockstep chain publishes bytes, tiltwing_common.cdr). No rclpy import."""
+
 from __future__ import annotations
 
 
@@ -29,12 +30,25 @@ def status_to_cdr(st, sec: int, nanosec: int) -> bytes:
     """Serialized ControllerStatus holding ``st``, stamped (sec, nanosec); as status_to_msg."""
     from tiltwing_common.cdr import codec
 
-    return codec("tiltwing_msgs/msg/ControllerStatus").encode((
-        sec, nanosec, "", int(st.state_seq), *(float(v) for v in st.nu_desired),
-        *(float(v) for v in st.nu_achieved), float(st.residual_norm), int(st.solver_status),
-        str(st.solver_status_text), int(st.iterations), float(st.solve_time_s),
-        *(float(v) for v in st.hedge), float(st.tilt_desired_rad), float(st.pitch_support_rad),
-        tuple(str(s) for s in st.saturated)))
+    return codec("tiltwing_msgs/msg/ControllerStatus").encode(
+        (
+            sec,
+            nanosec,
+            "",
+            int(st.state_seq),
+            *(float(v) for v in st.nu_desired),
+            *(float(v) for v in st.nu_achieved),
+            float(st.residual_norm),
+            int(st.solver_status),
+            str(st.solver_status_text),
+            int(st.iterations),
+            float(st.solve_time_s),
+            *(float(v) for v in st.hedge),
+            float(st.tilt_desired_rad),
+            float(st.pitch_support_rad),
+            tuple(str(s) for s in st.saturated),
+        )
+    )
 
 
 def stamp_ns(stamp) -> int:

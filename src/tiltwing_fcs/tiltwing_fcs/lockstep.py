@@ -7,6 +7,7 @@ level (the aircraft holds its flight state). Each state is answered once; a stat
 the same seq (the fdm republishes its first state until a command comes) gets the cached answer
 again. Stamps are integer nanoseconds.
 """
+
 from __future__ import annotations
 
 import numpy as np
@@ -20,8 +21,11 @@ __all__ = ["HOLD", "LATEST", "MATCHED", "LockstepPairing", "hold_command"]
 
 def hold_command(outputs) -> FilterOutput:
     """Hold the current flight state: v^C as it is, wings level, pitch 0, current heading."""
-    return FilterOutput(t_s=float(outputs.t_s), v_c_d_mps=np.array(outputs.v_c_mps, float),
-                        euler_d_rad=np.array([0.0, 0.0, float(outputs.euler_rad[2])]))
+    return FilterOutput(
+        t_s=float(outputs.t_s),
+        v_c_d_mps=np.array(outputs.v_c_mps, float),
+        euler_d_rad=np.array([0.0, 0.0, float(outputs.euler_rad[2])]),
+    )
 
 
 class LockstepPairing(StampPairing):

@@ -18,6 +18,7 @@ measured angular acceleration in AircraftOutputs):
     m_d = J omega_dot_d + omega^B x J omega^B,   delta m = m_d - m_model(x, u_actual)
 SI units, radians; Euler angles 3-2-1 (phi, theta, psi).
 """
+
 from __future__ import annotations
 
 import math
@@ -44,8 +45,7 @@ def euler_rate_matrix_dot(phi: float, theta: float, phi_dot: float, theta_dot: f
     cf, sf, ct, tt = math.cos(phi), math.sin(phi), math.cos(theta), math.tan(theta)
     sec2 = 1.0 / (ct * ct)
     d_phi = np.array([[0.0, cf * tt, -sf * tt], [0.0, -sf, -cf], [0.0, cf / ct, -sf / ct]])
-    d_th = np.array([[0.0, sf * sec2, cf * sec2], [0.0, 0.0, 0.0],
-                     [0.0, sf * tt / ct, cf * tt / ct]])
+    d_th = np.array([[0.0, sf * sec2, cf * sec2], [0.0, 0.0, 0.0], [0.0, sf * tt / ct, cf * tt / ct]])
     return d_phi * phi_dot + d_th * theta_dot
 
 
@@ -91,13 +91,13 @@ def desired_moment(theta_ddot_d, euler, omega_b, J) -> tuple:
     cf, sf, ct, st = math.cos(phi), math.sin(phi), math.cos(th), math.sin(th)
     tt, sec2 = st / ct, 1.0 / (ct * ct)
     p, q, r = omega_b
-    e_dot0, e_dot1 = p + (sf * q + cf * r) * tt, cf * q - sf * r        # phi_dot, theta_dot
+    e_dot0, e_dot1 = p + (sf * q + cf * r) * tt, cf * q - sf * r  # phi_dot, theta_dot
     # R_PhiB_dot omega^B, R_PhiB_dot = d/dphi R_PhiB phi_dot + d/dtheta R_PhiB theta_dot
     w0 = (cf * q - sf * r) * tt * e_dot0 + (sf * q + cf * r) * sec2 * e_dot1
     w1 = (-sf * q - cf * r) * e_dot0
     w2 = (cf * q - sf * r) / ct * e_dot0 + (sf * q + cf * r) * tt / ct * e_dot1
     a0, a1, a2 = theta_ddot_d[0] - w0, theta_ddot_d[1] - w1, theta_ddot_d[2] - w2
-    omega_dot_d = (a0 - st * a2, cf * a1 + sf * ct * a2, -sf * a1 + cf * ct * a2)   # R_PhiB^-1 (...)
+    omega_dot_d = (a0 - st * a2, cf * a1 + sf * ct * a2, -sf * a1 + cf * ct * a2)  # R_PhiB^-1 (...)
     J = _rows(J)
     jw, jwd = _mat_vec(J, omega_b), _mat_vec(J, omega_dot_d)
     c = cross(omega_b, jw)
@@ -107,4 +107,3 @@ def desired_moment(theta_ddot_d, euler, omega_b, J) -> tuple:
 def euler_accel_deficit(dm_b, euler, J_inv) -> tuple:
     """Euler-angle acceleration (rad/s^2) a moment shortfall dm_b (N m) costs: R_PhiB J^-1 dm."""
     return euler_rates(float(euler[0]), float(euler[1]), _mat_vec(_rows(J_inv), dm_b))
-

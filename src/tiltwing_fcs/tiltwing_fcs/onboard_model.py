@@ -11,17 +11,19 @@ equal), so onboard model and plant differ only where the file makes them differ 
 Frames and units: state x = [r^N, (phi, theta, psi), v^B, omega^B] (SI, rad); nu = [f_x, f_z, m_x,
 m_y, m_z] in body axes (N, N m); u in the layout of tiltwing_common.actuator_layout.
 """
+
 from __future__ import annotations
 
 import os
-from typing import Any, Mapping
+from collections.abc import Mapping
+from typing import Any
 
 import numpy as np
-
-from tiltwing_common.params import Schema, find_params_dir, load_params_file
 from tiltwing_model.forces import ForceModel
 from tiltwing_model.limits import actuator_limits, actuator_step_gains
 from tiltwing_model.vehicle import Vehicle, vehicle_from_params, vehicle_schema
+
+from tiltwing_common.params import Schema, find_params_dir, load_params_file
 
 PREFIX = "model."
 # the vehicle numbers of the onboard model, as parameters of the controller node
@@ -47,13 +49,13 @@ class OnboardModel:
         self._limits = actuator_limits(vehicle)
 
     @classmethod
-    def from_params(cls, values: Mapping[str, Any]) -> "OnboardModel":
+    def from_params(cls, values: Mapping[str, Any]) -> OnboardModel:
         """From a flat mapping holding every ONBOARD_MODEL_SCHEMA key (``model.`` prefix), e.g. the
         controller node's validated parameters; other keys are ignored."""
         return cls(vehicle_from_params(values, PREFIX))
 
     @classmethod
-    def from_file(cls, path: str | os.PathLike | None = None) -> "OnboardModel":
+    def from_file(cls, path: str | os.PathLike | None = None) -> OnboardModel:
         """From the ``controller`` section of a ROS parameter file (default params/onboard_model.yaml),
         validated against ONBOARD_MODEL_SCHEMA (ParamError names file, key and allowed range)."""
         values = load_params_file(default_onboard_model_path() if path is None else path, ONBOARD_MODEL_SCHEMA)

@@ -38,6 +38,7 @@ divided by max(v^C_x,ref, coord_v_min), so it stays bounded at low speed.
 All channels are vectors of equal length (outputs numpy arrays, state lists of floats); SI units
 and radians.
 """
+
 from __future__ import annotations
 
 import math
@@ -45,7 +46,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from tiltwing_common.frames import G_MPS2, wrap_pi   # g of tab:nomenclature, the same as the fdm's
+from tiltwing_common.frames import G_MPS2, wrap_pi  # g of tab:nomenclature, the same as the fdm's
 
 
 @dataclass
@@ -98,10 +99,13 @@ class LimitedSecondOrder:
         self.omega, self.zeta = omega.tolist(), np.broadcast_to(zeta_, (n,)).tolist()
         self.dt = float(dt_s)
         self.lo, self.hi, self.rate_lo, self.rate_hi, self.acc_lo, self.acc_hi = (
-            np.broadcast_to(np.asarray(b, float), (n,)).tolist()
-            for b in (lo, hi, rate_lo, rate_hi, acc_lo, acc_hi))
-        for a, b, what in ((self.lo, self.hi, "value"), (self.rate_lo, self.rate_hi, "rate"),
-                           (self.acc_lo, self.acc_hi, "acceleration")):
+            np.broadcast_to(np.asarray(b, float), (n,)).tolist() for b in (lo, hi, rate_lo, rate_hi, acc_lo, acc_hi)
+        )
+        for a, b, what in (
+            (self.lo, self.hi, "value"),
+            (self.rate_lo, self.rate_hi, "rate"),
+            (self.acc_lo, self.acc_hi, "acceleration"),
+        ):
             if any(x > y for x, y in zip(a, b)):
                 raise ValueError(f"reference model {what} bounds: lower above upper")
         self._k_rate = [w / (2.0 * z) for w, z in zip(self.omega, self.zeta)]
@@ -141,8 +145,21 @@ class LimitedSecondOrder:
         sqrt = math.sqrt
         # per channel; clip(x, a, b) written as two comparisons (cheaper than builtin min/max calls)
         for s, sd, sdi, sddi, hi_, hri, lo, hi, r_lo, r_hi, a_lo, a_hi, kr, ka in zip(
-                self.sigma, self.sigma_dot, s_d, sd_d, h, hr, self.lo, self.hi, self.rate_lo,
-                self.rate_hi, self.acc_lo, self.acc_hi, self._k_rate, self._k_acc):
+            self.sigma,
+            self.sigma_dot,
+            s_d,
+            sd_d,
+            h,
+            hr,
+            self.lo,
+            self.hi,
+            self.rate_lo,
+            self.rate_hi,
+            self.acc_lo,
+            self.acc_hi,
+            self._k_rate,
+            self._k_acc,
+        ):
             x = lo if sdi < lo else sdi
             e = (hi if x > hi else x) - s
             x = kr * e + sddi
@@ -185,8 +202,7 @@ class LimitedSecondOrder:
         return s_out, sd_out, acc_out
 
 
-def coordination_rate(phi_ref_rad: float, v_x_ref_mps: float, v_min_mps: float,
-                      v_full_mps: float) -> float:
+def coordination_rate(phi_ref_rad: float, v_x_ref_mps: float, v_min_mps: float, v_full_mps: float) -> float:
     """d/dt psi_coord = g tan(phi_ref) / v^C_x,ref (sec:refmodel), rad/s.
 
     Faded linearly from 0 at v_min to 1 at v_full (hover: roll commands sideward motion, not a
@@ -210,15 +226,14 @@ class InnerReference:
     change after the roll returns to zero. Compare psi_ref with the measured psi modulo 2 pi.
     """
 
-    def __init__(self, dt_s: float, vel: dict, ang: dict, coord_v_min_mps: float,
-                 coord_v_full_mps: float):
+    def __init__(self, dt_s: float, vel: dict, ang: dict, coord_v_min_mps: float, coord_v_full_mps: float):
         self.dt = float(dt_s)
         self.vel = LimitedSecondOrder(dt_s=dt_s, **vel)
         self.ang = LimitedSecondOrder(dt_s=dt_s, **ang)
         self.coord_v_min = coord_v_min_mps
         self.coord_v_full = coord_v_full_mps
         self.psi_coord = 0.0
-        self.phi_lo, self.phi_hi = self.ang.lo[0], self.ang.hi[0]   # configured roll bounds
+        self.phi_lo, self.phi_hi = self.ang.lo[0], self.ang.hi[0]  # configured roll bounds
 
     def coordinated_roll_bound(self, v_x_ref_mps: float) -> float:
         """Largest |phi_ref| (rad) whose coordinated turn rate (coordination_rate) stays within the
@@ -255,5 +270,7 @@ class InnerReference:
         a_s[2] += self.psi_coord
         a_sd[2] += rate
         self.psi_coord += rate * self.dt
-        return (RefOutput(np.array(v_s), np.array(v_sd), np.array(v_sdd)),
-                RefOutput(np.array(a_s), np.array(a_sd), np.array(a_sdd)))
+        return (
+            RefOutput(np.array(v_s), np.array(v_sd), np.array(v_sdd)),
+            RefOutput(np.array(a_s), np.array(a_sd), np.array(a_sdd)),
+        )

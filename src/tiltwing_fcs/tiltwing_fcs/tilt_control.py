@@ -39,6 +39,7 @@ nose up) and in cruise (fig:pitch_cruise: less incidence, nose down). What pitch
 shows as an allocation residual and is fed back to the reference models as hedging.
 Units: N, rad, s.
 """
+
 from __future__ import annotations
 
 import math
@@ -58,10 +59,22 @@ class TiltOutput:
 class TiltControl:
     """Force-direction tilt feedback and pitch support (module docstring)."""
 
-    def __init__(self, lo_rad: float, hi_rad: float, rate_radps: float, dt_s: float,
-                 pitch_support_gain: float, pitch_support_max_rad: float, step_max_rad: float,
-                 f_ref_n: float, schedule_v_mps, schedule_rad, schedule_weight: float,
-                 v_direction_full_mps: float, v_direction_off_mps: float):
+    def __init__(
+        self,
+        lo_rad: float,
+        hi_rad: float,
+        rate_radps: float,
+        dt_s: float,
+        pitch_support_gain: float,
+        pitch_support_max_rad: float,
+        step_max_rad: float,
+        f_ref_n: float,
+        schedule_v_mps,
+        schedule_rad,
+        schedule_weight: float,
+        v_direction_full_mps: float,
+        v_direction_off_mps: float,
+    ):
         self.lo, self.hi = float(lo_rad), float(hi_rad)
         self.rate_step = float(rate_radps) * float(dt_s)
         self.k_ps = float(pitch_support_gain)
@@ -70,8 +83,7 @@ class TiltControl:
         self.f_ref = float(f_ref_n)
         self.sched_v = [float(v) for v in schedule_v_mps]
         self.sched_d = [float(d) for d in schedule_rad]
-        if len(self.sched_v) != len(self.sched_d) or any(
-                b <= a for a, b in zip(self.sched_v, self.sched_v[1:])):
+        if len(self.sched_v) != len(self.sched_d) or any(b <= a for a, b in zip(self.sched_v, self.sched_v[1:])):
             raise ValueError("tilt schedule: speeds must increase and match the tilts in number")
         self.w_sched = float(schedule_weight)
         self.v_dir_full, self.v_dir_off = float(v_direction_full_mps), float(v_direction_off_mps)
@@ -87,15 +99,25 @@ class TiltControl:
         v, d = self.sched_v, self.sched_d
         if v_x_mps <= v[0]:
             return d[0]
-        i = bisect_left(v, v_x_mps)          # first i with v_x <= v[i]
+        i = bisect_left(v, v_x_mps)  # first i with v_x <= v[i]
         if i == len(v):
             return d[-1]
         f = (v_x_mps - v[i - 1]) / (v[i] - v[i - 1])
         return d[i - 1] + f * (d[i] - d[i - 1])
 
-    def newton_tilt_step(self, e_x: float, e_z: float, bT_x: float, bT_z: float,
-                         bd_x: float, bd_z: float, t_sum: float, t_sum_max: float,
-                         d_pref: float, w_pref: float) -> float:
+    def newton_tilt_step(
+        self,
+        e_x: float,
+        e_z: float,
+        bT_x: float,
+        bT_z: float,
+        bd_x: float,
+        bd_z: float,
+        t_sum: float,
+        t_sum_max: float,
+        d_pref: float,
+        w_pref: float,
+    ) -> float:
         """d_delta (rad) of the damped least-squares split of the force error (module docstring);
         the total thrust stays in [0, t_sum_max]: if the split asks for more or less, the thrust
         change is fixed at that bound and the tilt takes the remaining error alone. d_pref (rad) is
@@ -109,7 +131,7 @@ class TiltControl:
         r1 = bT_x * e_x + bT_z * e_z
         r2 = (bd_x * e_x + bd_z * e_z) / fr + w * fr * d_pref
         det = a11 * a22 - a12 * a12
-        if not det > 0.0:               # no thrust and no schedule pull (on the gear): no step
+        if not det > 0.0:  # no thrust and no schedule pull (on the gear): no step
             return 0.0
         d_t = (a22 * r1 - a12 * r2) / det
         d_scaled = (a11 * r2 - a12 * r1) / det
@@ -133,9 +155,21 @@ class TiltControl:
         sin_a = (-fz * math.cos(delta) - fx * math.sin(delta)) / n
         return math.asin(max(-1.0, min(1.0, sin_a))) * min(1.0, n / (0.1 * self.f_ref))
 
-    def step(self, e_x: float, e_z: float, bT_x: float, bT_z: float, bd_x: float, bd_z: float,
-             t_sum: float, t_sum_max: float, delta_actual_rad: float, theta_rad: float,
-             theta_d_rad: float, v_x_mps: float) -> TiltOutput:
+    def step(
+        self,
+        e_x: float,
+        e_z: float,
+        bT_x: float,
+        bT_z: float,
+        bd_x: float,
+        bd_z: float,
+        t_sum: float,
+        t_sum_max: float,
+        delta_actual_rad: float,
+        theta_rad: float,
+        theta_d_rad: float,
+        v_x_mps: float,
+    ) -> TiltOutput:
         """Tilt command and pitch support for the x-z force error (e_x, e_z) in B (N), with the
         current total thrust t_sum and its maximum (N) and the forward speed v^C_x (m/s)."""
         d_pref = self.scheduled(v_x_mps) - delta_actual_rad

@@ -6,12 +6,13 @@ Per step of dt: target = clip(u_cmd, lo, hi); du = (target - u)(1 - exp(-dt / ta
 their mean (the paper's aligned-tilt assumption). The step is compiled in
 tiltwing_fdm.kernels.actuator_step.
 """
+
 from __future__ import annotations
 
 import numpy as np
+from tiltwing_model.limits import actuator_limits, actuator_step_gains
 
 from tiltwing_common.actuator_layout import N_U
-from tiltwing_model.limits import actuator_limits, actuator_step_gains
 
 from . import kernels as K
 
@@ -26,7 +27,7 @@ class Actuators:
         self.dmax = rate * dt_s
         self.aligned = bool(vehicle["wing.tilt_aligned"])
         self.u = np.zeros(N_U)
-        self.k = np.vstack([self.lo, self.hi, self.gain, self.dmax])   # packed for the kernels
+        self.k = np.vstack([self.lo, self.hi, self.gain, self.dmax])  # packed for the kernels
 
     def reset(self, u: np.ndarray) -> None:
         self.u = np.clip(np.asarray(u, dtype=float), self.lo, self.hi)

@@ -10,17 +10,19 @@ FdmCore owns a TiltwingModel and the last valid actuator command. The node feeds
 * a state that becomes non-finite stops the core (stopped holds the error); nothing is stepped
   or reported afterwards.
 """
+
 from __future__ import annotations
 
 import math
-from typing import Any, Mapping
+from collections.abc import Mapping
+from typing import Any
 
 import numpy as np
+from tiltwing_model.limits import actuator_limits, idle_actuators
 
 from tiltwing_common.actuator_layout import N_U
 from tiltwing_common.aircraft_state import AircraftOutputs
 from tiltwing_common.lockstep import StepGate
-from tiltwing_model.limits import actuator_limits, idle_actuators
 
 from .model import NonFiniteStateError, TiltwingModel, ground_rest_height
 from .trim import trim_hover
@@ -42,8 +44,13 @@ class FdmCore:
         r = list(params["init.r_n_m"])
         if params["init.on_ground"]:
             r[2] = -ground_rest_height(vehicle)
-        self.model.reset(r_n_m=r, euler_rad=params["init.euler_rad"], v_b_mps=params["init.v_b_mps"],
-                         omega_b_radps=params["init.omega_b_radps"], u=u0)
+        self.model.reset(
+            r_n_m=r,
+            euler_rad=params["init.euler_rad"],
+            v_b_mps=params["init.v_b_mps"],
+            omega_b_radps=params["init.omega_b_radps"],
+            u=u0,
+        )
         self.last_cmd = u0.copy()
         self.gate = StepGate(params["lockstep_timeout_s"], params["lockstep_wait_for"].split(","))
         self.stopped: str | None = None
@@ -69,8 +76,7 @@ class FdmCore:
         if u.shape != (N_U,):
             return f"command has {u.size} values, expected {N_U}"
         if not np.all(np.isfinite(u)):
-            return "command holds NaN or inf at index " + ", ".join(
-                str(i) for i in np.flatnonzero(~np.isfinite(u)))
+            return "command holds NaN or inf at index " + ", ".join(str(i) for i in np.flatnonzero(~np.isfinite(u)))
         bad = np.flatnonzero((u < self.lo - self.tol) | (u > self.hi + self.tol))
         if bad.size:
             i = int(bad[0])
@@ -104,10 +110,8 @@ class FdmCore:
         if self.stopped:
             return None
         o = self.model.outputs()
-        vals = [o.t_s, o.v_cas_mps, o.v_tas_mps, o.gamma_rad, o.chi_rad, o.alpha_rad, o.beta_rad,
-                o.h_hat_m]
-        arrays = [o.r_n_m, o.euler_rad, o.v_b_mps, o.omega_b_radps, o.v_c_mps, o.v_n_mps, o.n_b,
-                  o.actuators]
+        vals = [o.t_s, o.v_cas_mps, o.v_tas_mps, o.gamma_rad, o.chi_rad, o.alpha_rad, o.beta_rad, o.h_hat_m]
+        arrays = [o.r_n_m, o.euler_rad, o.v_b_mps, o.omega_b_radps, o.v_c_mps, o.v_n_mps, o.n_b, o.actuators]
         if not (all(math.isfinite(v) for v in vals) and all(np.all(np.isfinite(a)) for a in arrays)):
             self.stopped = f"non-finite output at t = {o.t_s:.3f} s"
             return None

@@ -16,6 +16,7 @@ last valid command; until the first command, state 0 is republished every REPUBL
 With lockstep_wait_for, the first step also waits until the named nodes (a recorder, say)
 subscribe /fdm/state. Timers run on the steady clock (the fdm is the source of simulation time).
 """
+
 from __future__ import annotations
 
 import time
@@ -24,33 +25,47 @@ from builtin_interfaces.msg import Time
 from rclpy.clock import Clock, ClockType
 from rclpy.node import Node
 from rclpy.qos import QoSProfile, ReliabilityPolicy
-
-from tiltwing_common.cdr import CdrError
-from tiltwing_common.params import Param, Schema
-from tiltwing_common.ros import declare_and_validate, publisher_qos, run_node
-from tiltwing_common.state_convert import (actuator_cdr_to_u, clock_cdr, outputs_to_odometry,
-                                           outputs_to_state_cdr, stamp_parts)
-from tiltwing_common.lockstep import FDM_STEP_ORDER, REPUBLISH_PERIOD_S, watchdog_period_s
-
-from .fdm_core import FdmCore
 from tiltwing_model.vehicle import vehicle_from_params
 
+from tiltwing_common.cdr import CdrError
+from tiltwing_common.lockstep import FDM_STEP_ORDER, REPUBLISH_PERIOD_S, watchdog_period_s
+from tiltwing_common.params import Param, Schema
+from tiltwing_common.ros import declare_and_validate, publisher_qos, run_node
+from tiltwing_common.state_convert import (
+    actuator_cdr_to_u,
+    clock_cdr,
+    outputs_to_odometry,
+    outputs_to_state_cdr,
+    stamp_parts,
+)
+
+from .fdm_core import FdmCore
 from .vehicle import FDM_SCHEMA, RUN_SCHEMA
 
-
-NODE_SCHEMA = Schema("fdm", FDM_SCHEMA.params + [
-    Param("odom_rate_hz", 20.0, 0.0, 1000.0, "Hz",
-          "rate of /fdm/odom in simulation time (for visualisation); 0 = every step"),
-])
-MAX_CATCH_UP_S = 0.25    # realtime: most simulation time stepped in one tick after a stall
-REANCHOR_S = 1.0         # realtime: further behind than this, pacing restarts from now
+NODE_SCHEMA = Schema(
+    "fdm",
+    FDM_SCHEMA.params
+    + [
+        Param(
+            "odom_rate_hz",
+            20.0,
+            0.0,
+            1000.0,
+            "Hz",
+            "rate of /fdm/odom in simulation time (for visualisation); 0 = every step",
+        ),
+    ],
+)
+MAX_CATCH_UP_S = 0.25  # realtime: most simulation time stepped in one tick after a stall
+REANCHOR_S = 1.0  # realtime: further behind than this, pacing restarts from now
 
 
 class FdmNode(Node):
     def __init__(self, **node_options) -> None:
         super().__init__("fdm", **node_options)
-        from rosgraph_msgs.msg import Clock as ClockMsg
         from nav_msgs.msg import Odometry
+        from rosgraph_msgs.msg import Clock as ClockMsg
+
         from tiltwing_msgs.msg import ActuatorCommand, AircraftState
 
         p = declare_and_validate(self, NODE_SCHEMA)
@@ -59,7 +74,7 @@ class FdmNode(Node):
         self.lockstep = p["mode"] == "lockstep"
         self.gate = self.core.gate
         qos = QoSProfile(depth=10, reliability=ReliabilityPolicy.RELIABLE)
-        pub_qos = publisher_qos()   # deep: the recorder may lag behind
+        pub_qos = publisher_qos()  # deep: the recorder may lag behind
         self.pub_state = self.create_publisher(AircraftState, "/fdm/state", pub_qos)
         self.pub_clock = self.create_publisher(ClockMsg, "/clock", pub_qos)
         self.pub_odom = self.create_publisher(Odometry, "/fdm/odom", pub_qos)
@@ -72,7 +87,7 @@ class FdmNode(Node):
             self.create_timer(REPUBLISH_PERIOD_S, self.on_republish, clock=steady)
             self.create_timer(watchdog_period_s(self.gate.timeout_s), self.on_watchdog, clock=steady)
         else:
-            self._t0_wall = None      # wall time of simulation time 0 (realtime pacing)
+            self._t0_wall = None  # wall time of simulation time 0 (realtime pacing)
             self.create_timer(self.core.dt_s, self.on_tick, clock=steady)
         self.publish(self.core.outputs())
         self.get_logger().info(f"fdm running in {p['mode']} mode at {p['rate_hz']:g} Hz")
@@ -81,13 +96,15 @@ class FdmNode(Node):
         try:
             _, _, u, state_seq = actuator_cdr_to_u(data)
         except CdrError as exc:
-            self.get_logger().warn(f"rejected actuator command ({exc}); holding the last valid one",
-                                   throttle_duration_sec=2.0)
+            self.get_logger().warn(
+                f"rejected actuator command ({exc}); holding the last valid one", throttle_duration_sec=2.0
+            )
             return
         why = self.core.on_command(u, state_seq)
         if why is not None:
-            self.get_logger().warn(f"rejected actuator command ({why}); holding the last valid one",
-                                   throttle_duration_sec=2.0)
+            self.get_logger().warn(
+                f"rejected actuator command ({why}); holding the last valid one", throttle_duration_sec=2.0
+            )
         elif self.lockstep and self.gate.step_now():
             self.do_step()
 
@@ -99,15 +116,20 @@ class FdmNode(Node):
                 self.get_logger().info("every awaited node subscribed /fdm/state: stepping")
                 self.publish(self.core.outputs())
                 return
-            self.get_logger().info(f"waiting for {', '.join(sorted(self.gate.waiting_for))} to subscribe "
-                                   "/fdm/state", throttle_duration_sec=5.0)
+            self.get_logger().info(
+                f"waiting for {', '.join(sorted(self.gate.waiting_for))} to subscribe /fdm/state",
+                throttle_duration_sec=5.0,
+            )
         if self.gate.republish() and not self.core.stopped:
             self.publish(self.core.outputs())
 
     def on_watchdog(self) -> None:
         if self.gate.timed_out(time.monotonic() - self._last_pub_wall):
-            self.get_logger().warn(f"no command for state {self.core.seq} within {self.gate.timeout_s:g} s; "
-                                   "stepping with the last valid command", throttle_duration_sec=5.0)
+            self.get_logger().warn(
+                f"no command for state {self.core.seq} within {self.gate.timeout_s:g} s; "
+                "stepping with the last valid command",
+                throttle_duration_sec=5.0,
+            )
             self.do_step()
 
     def on_tick(self) -> None:
@@ -120,8 +142,10 @@ class FdmNode(Node):
             self._t0_wall = now - (self.core.seq + 0.5) * dt
         behind = int((now - self._t0_wall) / dt) - self.core.seq
         if behind * dt > REANCHOR_S:
-            self.get_logger().warn(f"simulation time {behind * dt:.2f} s behind wall time: "
-                                   "pacing restarts from now", throttle_duration_sec=5.0)
+            self.get_logger().warn(
+                f"simulation time {behind * dt:.2f} s behind wall time: pacing restarts from now",
+                throttle_duration_sec=5.0,
+            )
             self._t0_wall, behind = now - (self.core.seq + 0.5) * dt, 1
         for _ in range(min(behind, max(1, int(MAX_CATCH_UP_S / dt)))):
             self.do_step()
@@ -143,7 +167,7 @@ class FdmNode(Node):
         if out.seq % self.odom_every == 0:
             t = Time(sec=sec, nanosec=nanosec)
             messages["/fdm/odom"] = outputs_to_odometry(out, t)
-        for topic in FDM_STEP_ORDER:           # /clock first (tiltwing_common.lockstep, rule 1)
+        for topic in FDM_STEP_ORDER:  # /clock first (tiltwing_common.lockstep, rule 1)
             if topic in messages:
                 self._pubs[topic].publish(messages[topic])
         self._last_pub_wall = time.monotonic()

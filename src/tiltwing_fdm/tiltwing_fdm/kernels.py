@@ -21,6 +21,7 @@ NUMBA_DISABLE_JIT=1 runs every kernel as plain Python (slow; for debugging); pur
 the same within one process, the model's kernels included. warm_up() compiles (or loads from the
 cache) every kernel the Python wrappers call, once per process.
 """
+
 from __future__ import annotations
 
 import contextlib
@@ -31,17 +32,26 @@ from pathlib import Path
 
 import numba
 import numpy as np
+from tiltwing_model.kernels import (
+    N_PRM,
+    N_U,
+    U_TILT_FRONT,
+    U_TILT_REAR,
+    calibrated_airspeed,
+    loads,
+    loads_set,
+    rotation_nb,
+    setup,
+)
 
 from tiltwing_model import kernels as MK
-from tiltwing_model.kernels import (N_PRM, N_U, U_TILT_FRONT, U_TILT_REAR, calibrated_airspeed, loads,
-                                    loads_set, rotation_nb, setup)
 
 
 def _drop_stale_cache() -> None:
     """Remove this file's numba cache when tiltwing_model/kernels.py is not the file it was built
     against (a stamp of that file's SHA-256 beside the cache). Cheap: one hash per process."""
     if os.environ.get("NUMBA_CACHE_DIR") or os.environ.get("NUMBA_DISABLE_JIT") == "1":
-        return                  # a cache elsewhere (tests use their own, empty one) or none at all
+        return  # a cache elsewhere (tests use their own, empty one) or none at all
     cache = Path(__file__).resolve().parent / "__pycache__"
     digest = hashlib.sha256(Path(MK.__file__).read_bytes()).hexdigest()
     stamp = cache / (Path(__file__).stem + ".model-kernels.sha256")
@@ -55,7 +65,7 @@ def _drop_stale_cache() -> None:
             f.unlink(missing_ok=True)
         cache.mkdir(exist_ok=True)
         stamp.write_text(digest)
-    except OSError:             # a read-only install: numba then caches elsewhere or not at all
+    except OSError:  # a read-only install: numba then caches elsewhere or not at all
         pass
 
 
@@ -64,7 +74,7 @@ _jit = numba.njit(cache=True)
 
 # ---- layout of the outputs vector (outputs_vector) -------------------------------------------------
 OUT_X, OUT_V_C, OUT_V_N, OUT_V_B_DOT, OUT_N_B = slice(0, 12), slice(12, 15), slice(15, 18), slice(18, 21), slice(21, 24)
-OUT_SCALARS = slice(24, 34)   # v_cas, v_tas, v_gnd, gamma, chi, alpha, beta, altitude, h_hat, on_ground
+OUT_SCALARS = slice(24, 34)  # v_cas, v_tas, v_gnd, gamma, chi, alpha, beta, altitude, h_hat, on_ground
 OUT_U = slice(34, 49)
 N_OUT = 49
 
@@ -222,7 +232,7 @@ def outputs_vector(x, u_act, st, prm, gp, rbp):
     out[30] = math.asin(max(-1.0, min(1.0, vy / vt))) if vt > 1e-6 else 0.0
     out[31] = -x[2]
     deepest = -math.inf
-    for j in range(gp.shape[0]):                                # ground.Gear.point_depths
+    for j in range(gp.shape[0]):  # ground.Gear.point_depths
         deepest = max(deepest, x[2] + R[6] * gp[j, 0] + R[7] * gp[j, 1] + R[8] * gp[j, 2])
     out[32] = max(0.0, -deepest)
     out[33] = 1.0 if on_ground else 0.0
@@ -257,7 +267,7 @@ def warm_up() -> None:
     st[4:, MK.ST_WING] = 1.0
     st[:, MK.ST_ELEVON] = [0, 0, 1, 1, 2, 2, 3, 3]
     prm = np.full(N_PRM, 0.5)
-    prm[MK.ISA_T0] = 2.0                    # a temperature above the lapse over 1 m
+    prm[MK.ISA_T0] = 2.0  # a temperature above the lapse over 1 m
     gp, rbp, act = np.ones((4, 3)), np.ones(20), np.ones((4, N_U))
     x, u_act = np.zeros(12), np.zeros(N_U)
     x[6] = 1.0

@@ -8,18 +8,19 @@ outputs() gives tiltwing_common.aircraft_state.AircraftOutputs with n^B (eq:load
 State x = [r^N, (phi, theta, psi), v^B, omega^B]; N = North-East-Down, B = body; SI units, rad.
 The step and the outputs are compiled kernels (tiltwing_fdm.kernels.model_step, outputs_vector).
 """
+
 from __future__ import annotations
 
 import math
 
 import numpy as np
+from tiltwing_model.forces import force_model
+from tiltwing_model.kernels import U_TILT_FRONT, U_TILT_REAR
+from tiltwing_model.limits import idle_actuators
 
 from tiltwing_common.actuator_layout import N_U
 from tiltwing_common.aircraft_state import AircraftOutputs
 from tiltwing_common.phases import flight_phase
-from tiltwing_model.forces import force_model
-from tiltwing_model.kernels import U_TILT_FRONT, U_TILT_REAR
-from tiltwing_model.limits import idle_actuators
 
 from . import kernels as K
 from .actuators import Actuators
@@ -54,12 +55,19 @@ class TiltwingModel:
         self.fm = force_model(vehicle)
         self.rb = RigidBody(vehicle.mass_kg, vehicle.inertia_kgm2, vehicle.g_mps2)
         self.act = Actuators(vehicle, self.dt)
-        self._k = (self.fm.st, self.fm.prm, self.fm.gp, self.rb.rbp)    # kernel constants
+        self._k = (self.fm.st, self.fm.prm, self.fm.gp, self.rb.rbp)  # kernel constants
         self.reset()
 
     # ---- state -------------------------------------------------------------------------------
-    def reset(self, r_n_m=None, euler_rad=(0.0, 0.0, 0.0), v_b_mps=(0.0, 0.0, 0.0),
-              omega_b_radps=(0.0, 0.0, 0.0), u=None, t_s: float = 0.0) -> None:
+    def reset(
+        self,
+        r_n_m=None,
+        euler_rad=(0.0, 0.0, 0.0),
+        v_b_mps=(0.0, 0.0, 0.0),
+        omega_b_radps=(0.0, 0.0, 0.0),
+        u=None,
+        t_s: float = 0.0,
+    ) -> None:
         """Set the state. r_n_m None: resting on the ground at the origin (gear static deflection);
         u None: on-ground idle actuators (zero thrust, wings at hover tilt, surfaces neutral)."""
         if r_n_m is None:
@@ -71,8 +79,8 @@ class TiltwingModel:
         if ua.shape != (N_U,) or not np.all(np.isfinite(ua)):
             raise ValueError(f"u must be {N_U} finite values (tiltwing_common.actuator_layout)")
         self.act.reset(ua)
-        self._x = np.array(x)          # float64 (12), replaced (never changed in place) by step()
-        self._u = self.act.u           # actual actuators (15), likewise
+        self._x = np.array(x)  # float64 (12), replaced (never changed in place) by step()
+        self._u = self.act.u  # actual actuators (15), likewise
         self.t_s = float(t_s)
         self.seq = 0
         self._out = None
@@ -122,11 +130,29 @@ class TiltwingModel:
         o = K.outputs_vector(self._x, self._u, *self._k)
         v_cas, v_tas, v_gnd, gamma, chi, alpha, beta, alt, h_hat, on_ground = o[K.OUT_SCALARS].tolist()
         self._out = AircraftOutputs(
-            t_s=self.t_s, seq=self.seq, r_n_m=o[0:3], euler_rad=o[3:6], v_b_mps=o[6:9],
-            omega_b_radps=o[9:12], v_c_mps=o[K.OUT_V_C], v_n_mps=o[K.OUT_V_N],
-            v_b_dot_mps2=o[K.OUT_V_B_DOT], n_b=o[K.OUT_N_B], v_cas_mps=v_cas, v_tas_mps=v_tas,
-            v_gnd_mps=v_gnd, gamma_rad=gamma, chi_rad=chi, alpha_rad=alpha, beta_rad=beta,
-            altitude_m=alt, h_hat_m=h_hat, on_ground=on_ground != 0.0,
-            phase=flight_phase(float(o[K.OUT_V_C.start]), 0.5 * (float(self._u[U_TILT_FRONT]) + float(self._u[U_TILT_REAR]))),
-            actuators=o[K.OUT_U])
+            t_s=self.t_s,
+            seq=self.seq,
+            r_n_m=o[0:3],
+            euler_rad=o[3:6],
+            v_b_mps=o[6:9],
+            omega_b_radps=o[9:12],
+            v_c_mps=o[K.OUT_V_C],
+            v_n_mps=o[K.OUT_V_N],
+            v_b_dot_mps2=o[K.OUT_V_B_DOT],
+            n_b=o[K.OUT_N_B],
+            v_cas_mps=v_cas,
+            v_tas_mps=v_tas,
+            v_gnd_mps=v_gnd,
+            gamma_rad=gamma,
+            chi_rad=chi,
+            alpha_rad=alpha,
+            beta_rad=beta,
+            altitude_m=alt,
+            h_hat_m=h_hat,
+            on_ground=on_ground != 0.0,
+            phase=flight_phase(
+                float(o[K.OUT_V_C.start]), 0.5 * (float(self._u[U_TILT_FRONT]) + float(self._u[U_TILT_REAR]))
+            ),
+            actuators=o[K.OUT_U],
+        )
         return self._out

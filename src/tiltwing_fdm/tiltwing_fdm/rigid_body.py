@@ -7,9 +7,10 @@ RigidBody.derivative runs tiltwing_fdm.kernels.rigid_body_derivative (numba); R_
 tiltwing_common.frames.rotation_nb, the reference statement the kernels' compiled copy is tested
 against.
 """
+
 from __future__ import annotations
 
-from typing import Sequence
+from collections.abc import Sequence
 
 import numpy as np
 
@@ -26,14 +27,16 @@ class RigidBody:
         self.g = float(g_mps2)
         self.j = tuple(float(v) for v in np.asarray(inertia_kgm2).ravel())
         self.ji = tuple(float(v) for v in np.linalg.inv(inertia_kgm2).ravel())
-        self.rbp = np.array((self.m, self.g) + self.j + self.ji)   # packed for the kernels
+        self.rbp = np.array((self.m, self.g) + self.j + self.ji)  # packed for the kernels
         K.warm_up()
 
-    def derivative(self, x: Sequence[float], f_b: Sequence[float], m_b: Sequence[float],
-                   R: tuple | None = None) -> list:
+    def derivative(
+        self, x: Sequence[float], f_b: Sequence[float], m_b: Sequence[float], R: tuple | None = None
+    ) -> list:
         """dx/dt of eq:sys6dof at state x (12) under body force f_b (N) and moment m_b (N m);
         R is R_NB of x if the caller has it already."""
         x = np.ascontiguousarray(x, dtype=float)
         R = rotation_nb(x[3], x[4], x[5]) if R is None else tuple(float(a) for a in R)
-        return K.rigid_body_derivative(self.rbp, x, float(f_b[0]), float(f_b[1]), float(f_b[2]),
-                                       float(m_b[0]), float(m_b[1]), float(m_b[2]), R).tolist()
+        return K.rigid_body_derivative(
+            self.rbp, x, float(f_b[0]), float(f_b[1]), float(f_b[2]), float(m_b[0]), float(m_b[1]), float(m_b[2]), R
+        ).tolist()

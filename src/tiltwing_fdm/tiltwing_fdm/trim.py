@@ -8,6 +8,7 @@ f_x = f_z = m_y = 0 (body, gravity included) with these five unknowns inside the
 choosing among the solutions the one with the least total thrust, elevon deflection and
 front/rear thrust split (SLSQP from scipy). Hover fixes the tilt at its upper limit (90 deg).
 """
+
 from __future__ import annotations
 
 import math
@@ -15,13 +16,12 @@ from dataclasses import dataclass
 
 import numpy as np
 from scipy.optimize import minimize
+from tiltwing_model.forces import force_model
+from tiltwing_model.limits import actuator_limits
 
 from tiltwing_common.actuator_layout import ELEVON, N_U, THRUST, TILT
 from tiltwing_common.frames import rotation_nb
 from tiltwing_common.phases import PhaseBoundaries
-from tiltwing_model.forces import force_model
-from tiltwing_model.limits import actuator_limits
-
 
 
 @dataclass
@@ -40,8 +40,22 @@ class TrimResult:
     def state(self) -> np.ndarray:
         """12-state of this trim at north = east = 0 (for TiltwingModel.reset)."""
         th = self.theta_rad
-        return np.array([0.0, 0.0, -self.altitude_m, 0.0, th, 0.0,
-                         self.v_mps * math.cos(th), 0.0, self.v_mps * math.sin(th), 0.0, 0.0, 0.0])
+        return np.array(
+            [
+                0.0,
+                0.0,
+                -self.altitude_m,
+                0.0,
+                th,
+                0.0,
+                self.v_mps * math.cos(th),
+                0.0,
+                self.v_mps * math.sin(th),
+                0.0,
+                0.0,
+                0.0,
+            ]
+        )
 
 
 # largest tilt change per m/s of the corridor (trim_corridor): at 10 deg per m/s the tilt's 30 deg/s
@@ -67,29 +81,52 @@ def _loads_with_gravity(vehicle, x: list, u: np.ndarray) -> np.ndarray:
     return np.array([f[0] + w * R[6], f[1] + w * R[7], f[2] + w * R[8], m[0], m[1], m[2]])
 
 
-def _solve(vehicle, v_mps: float, theta_rad: float, altitude_m: float, tilt_fixed: float | None,
-           z0: np.ndarray | None = None, tilt_range: tuple[float, float] | None = None,
-           only_z0: bool = False) -> TrimResult:
+def _solve(
+    vehicle,
+    v_mps: float,
+    theta_rad: float,
+    altitude_m: float,
+    tilt_fixed: float | None,
+    z0: np.ndarray | None = None,
+    tilt_range: tuple[float, float] | None = None,
+    only_z0: bool = False,
+) -> TrimResult:
     """Least-effort trim (module docstring). tilt_fixed pins the tilt; tilt_range (rad) narrows
     its bounds; z0 is tried first, and with only_z0 the generic starts are replaced by z0 with its
     tilt moved to either end and the middle of tilt_range (continuation, trim_corridor)."""
     lo, hi, _ = actuator_limits(vehicle)
-    x = [0.0, 0.0, -altitude_m, 0.0, theta_rad, 0.0,
-         v_mps * math.cos(theta_rad), 0.0, v_mps * math.sin(theta_rad), 0.0, 0.0, 0.0]
+    x = [
+        0.0,
+        0.0,
+        -altitude_m,
+        0.0,
+        theta_rad,
+        0.0,
+        v_mps * math.cos(theta_rad),
+        0.0,
+        v_mps * math.sin(theta_rad),
+        0.0,
+        0.0,
+        0.0,
+    ]
     w = vehicle.mass_kg * vehicle.g_mps2
     tmax, emax = hi[THRUST][0], hi[ELEVON][0]
     scale = np.array([w, w, w * 1.0])
     t_lo, t_hi = (lo[8], hi[8]) if tilt_range is None else (max(lo[8], tilt_range[0]), min(hi[8], tilt_range[1]))
-    bounds = [(t_lo, t_hi) if tilt_fixed is None else (tilt_fixed, tilt_fixed),
-              (lo[0], hi[0]), (lo[4], hi[4]), (lo[10], hi[10]), (lo[12], hi[12])]
+    bounds = [
+        (t_lo, t_hi) if tilt_fixed is None else (tilt_fixed, tilt_fixed),
+        (lo[0], hi[0]),
+        (lo[4], hi[4]),
+        (lo[10], hi[10]),
+        (lo[12], hi[12]),
+    ]
 
     def eqs(z):
         r = _loads_with_gravity(vehicle, x, _u_from(z))
         return r[[0, 2, 4]] / scale
 
     def cost(z):
-        return (((z[1] + z[2]) * 4.0 / w) ** 2 + (z[3] / emax) ** 2 + (z[4] / emax) ** 2
-                + ((z[1] - z[2]) / tmax) ** 2)
+        return ((z[1] + z[2]) * 4.0 / w) ** 2 + (z[3] / emax) ** 2 + (z[4] / emax) ** 2 + ((z[1] - z[2]) / tmax) ** 2
 
     starts = [] if z0 is None else [np.asarray(z0, dtype=float)]
     if only_z0 and z0 is not None:
@@ -101,11 +138,16 @@ def _solve(vehicle, v_mps: float, theta_rad: float, altitude_m: float, tilt_fixe
     else:
         tilts = [tilt_fixed] if tilt_fixed is not None else [hi[8], 0.7, 0.15]
         starts += [np.array([t, f * w / 8, f * w / 8, 0.0, 0.0]) for t in tilts for f in (1.0, 0.15)]
-    best = None   # (infeasible?, cost, z, residual norm)
+    best = None  # (infeasible?, cost, z, residual norm)
     for start in starts:
-        res = minimize(cost, start, method="SLSQP", bounds=bounds,
-                       constraints=[{"type": "eq", "fun": eqs}],
-                       options={"maxiter": 200, "ftol": 1e-12})
+        res = minimize(
+            cost,
+            start,
+            method="SLSQP",
+            bounds=bounds,
+            constraints=[{"type": "eq", "fun": eqs}],
+            options={"maxiter": 200, "ftol": 1e-12},
+        )
         z = np.clip(res.x, [b[0] for b in bounds], [b[1] for b in bounds])
         rn = float(np.linalg.norm(_loads_with_gravity(vehicle, x, _u_from(z))))
         cand = (rn >= 1e-3 * w, cost(z) if rn < 1e-3 * w else rn, z, rn)
@@ -114,8 +156,9 @@ def _solve(vehicle, v_mps: float, theta_rad: float, altitude_m: float, tilt_fixe
     _, _, z, rn = best
     u = _u_from(z)
     ok = bool(rn < 1e-3 * w and np.all(u >= lo - 1e-9) and np.all(u <= hi + 1e-9))
-    return TrimResult(u=u, theta_rad=theta_rad, alpha_rad=theta_rad, residual=rn, ok=ok,
-                      v_mps=v_mps, altitude_m=altitude_m)
+    return TrimResult(
+        u=u, theta_rad=theta_rad, alpha_rad=theta_rad, residual=rn, ok=ok, v_mps=v_mps, altitude_m=altitude_m
+    )
 
 
 def trim_hover(vehicle, altitude_m: float = 100.0) -> TrimResult:
@@ -125,8 +168,9 @@ def trim_hover(vehicle, altitude_m: float = 100.0) -> TrimResult:
     return _solve(vehicle, 0.0, 0.0, altitude_m, tilt_fixed=float(hi[8]))
 
 
-def trim_cruise(vehicle, v_mps: float, theta_rad: float = 0.0, altitude_m: float = 100.0,
-                z0: np.ndarray | None = None) -> TrimResult:
+def trim_cruise(
+    vehicle, v_mps: float, theta_rad: float = 0.0, altitude_m: float = 100.0, z0: np.ndarray | None = None
+) -> TrimResult:
     """Level-flight trim at airspeed v_mps (m/s) and fuselage pitch theta_rad: tilt (both wings),
     thrust front/rear and elevons front/rear from f_x = f_z = m_y = 0 within the actuator limits."""
     if not math.isfinite(v_mps) or v_mps < 0.0:
@@ -134,9 +178,14 @@ def trim_cruise(vehicle, v_mps: float, theta_rad: float = 0.0, altitude_m: float
     return _solve(vehicle, float(v_mps), float(theta_rad), altitude_m, None, z0)
 
 
-def trim_corridor(vehicle, v_max_mps: float = 70.0, dv_mps: float = 0.5,
-                  tilt_slope_max_radpmps: float = TILT_SLOPE_MAX_RADPMPS,
-                  phases: PhaseBoundaries = PhaseBoundaries(), altitude_m: float = 100.0) -> list[TrimResult]:
+def trim_corridor(
+    vehicle,
+    v_max_mps: float = 70.0,
+    dv_mps: float = 0.5,
+    tilt_slope_max_radpmps: float = TILT_SLOPE_MAX_RADPMPS,
+    phases: PhaseBoundaries = PhaseBoundaries(),  # noqa: B008 - frozen: a shared default stays as it is
+    altitude_m: float = 100.0,
+) -> list[TrimResult]:
     """The transition corridor: level-flight trims at fuselage pitch 0 from hover (0 m/s) to
     v_max_mps in steps of dv_mps (m/s), by continuation in speed. Each trim starts from the one
     before, and its tilt stays within s dv of it (s = tilt_slope_max_radpmps, rad per m/s) and
@@ -164,7 +213,7 @@ def trim_corridor(vehicle, v_max_mps: float = 70.0, dv_mps: float = 0.5,
         cruise_line = phases.tilt_cruise_max_rad + s * max(0.0, phases.v_tc_mps - v)
         t_range = (z0[0] - step, min(z0[0] + step, cruise_line))
         if t_range[1] < t_range[0]:
-            break                      # above the cruise line by more than one step
+            break  # above the cruise line by more than one step
         r = _solve(vehicle, v, 0.0, altitude_m, None, z0, t_range, only_z0=True)
         if not r.ok:
             break

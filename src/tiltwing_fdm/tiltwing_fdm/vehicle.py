@@ -5,28 +5,59 @@ run parameters (mode, rate, initial condition). Both live in the ``fdm`` section
 ``params/aircraft.yaml``; FDM_SCHEMA is their union, the node's full parameter set.
 :func:`load_vehicle` reads and validates that file and returns the plant's Vehicle.
 """
+
 from __future__ import annotations
 
 import math
 import os
 
-from tiltwing_common.params import Param, Schema, find_params_dir, load_params_file
 from tiltwing_model.vehicle import Vehicle, vehicle_from_params, vehicle_schema
+
+from tiltwing_common.params import Param, Schema, find_params_dir, load_params_file
 
 P = Param
 _RUN_PARAMS = [
-    P("mode", "realtime", unit="", doc="'realtime' (wall-clock paced) or 'lockstep' (step on the command for the last state)",
-      choices=("realtime", "lockstep")),
+    P(
+        "mode",
+        "realtime",
+        unit="",
+        doc="'realtime' (wall-clock paced) or 'lockstep' (step on the command for the last state)",
+        choices=("realtime", "lockstep"),
+    ),
     P("rate_hz", 100.0, 10.0, 1000.0, "Hz", "integration and publication rate"),
-    P("lockstep_timeout_s", 1.0, 0.01, 60.0, "s", "wall time to wait for the matching command before stepping with the last one"),
-    P("lockstep_wait_for", "", doc="lockstep: comma-separated node names (e.g. 'recorder') that must subscribe "
-      "/fdm/state before the first step, so that they miss nothing; '' = start at the first command"),
-    P("init.r_n_m", [0.0, 0.0, 0.0], -1e5, 1e5, "m", "initial position in N; z is ignored when init.on_ground", length=3),
+    P(
+        "lockstep_timeout_s",
+        1.0,
+        0.01,
+        60.0,
+        "s",
+        "wall time to wait for the matching command before stepping with the last one",
+    ),
+    P(
+        "lockstep_wait_for",
+        "",
+        doc="lockstep: comma-separated node names (e.g. 'recorder') that must subscribe "
+        "/fdm/state before the first step, so that they miss nothing; '' = start at the first command",
+    ),
+    P(
+        "init.r_n_m",
+        [0.0, 0.0, 0.0],
+        -1e5,
+        1e5,
+        "m",
+        "initial position in N; z is ignored when init.on_ground",
+        length=3,
+    ),
     P("init.euler_rad", [0.0, 0.0, 0.0], -math.pi, math.pi, "rad", "initial roll, pitch, yaw", length=3),
     P("init.v_b_mps", [0.0, 0.0, 0.0], -100.0, 100.0, "m/s", "initial body velocity", length=3),
     P("init.omega_b_radps", [0.0, 0.0, 0.0], -5.0, 5.0, "rad/s", "initial body rate", length=3),
     P("init.on_ground", True, doc="start resting on the gear (height from the static gear deflection)"),
-    P("init.u", "idle", doc="initial actuators: 'idle' (on-ground idle) or 'hover_trim'", choices=("idle", "hover_trim")),
+    P(
+        "init.u",
+        "idle",
+        doc="initial actuators: 'idle' (on-ground idle) or 'hover_trim'",
+        choices=("idle", "hover_trim"),
+    ),
 ]
 RUN_SCHEMA = Schema("fdm", _RUN_PARAMS)
 FDM_SCHEMA = Schema("fdm", vehicle_schema("fdm").params + _RUN_PARAMS)

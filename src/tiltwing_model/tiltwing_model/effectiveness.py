@@ -12,6 +12,7 @@ in one analytic pass (ForceModel.station_jacobian); the air-brake column is anal
 (ForceModel.airbrake_column). 8 station passes per call, no finite differences, compiled as
 tiltwing_model.kernels.effectiveness.
 """
+
 from __future__ import annotations
 
 import numpy as np

@@ -5,6 +5,7 @@ N = max(0, k d + c d_dot) in -z^N, friction F = -mu N v_h / sqrt(|v_h|^2 + v_eps
 point's horizontal velocity v_h in N (smooth: no stick-slip chatter at rest). Loads are returned
 in body axes about the CG. The loads are compiled in tiltwing_model.kernels.gear_loads.
 """
+
 from __future__ import annotations
 
 import numpy as np
@@ -26,7 +27,12 @@ class Gear:
         self.gp = np.array(self.points, dtype=float)
         self.prm = np.zeros(K.N_PRM)
         self.prm[[K.GEAR_K, K.GEAR_C, K.GEAR_MU, K.GEAR_EPS2, K.GEAR_REACH]] = (
-            self.k, self.c, self.mu, self.eps2, self.reach)
+            self.k,
+            self.c,
+            self.mu,
+            self.eps2,
+            self.reach,
+        )
 
     def static_height(self, mass_kg: float, g: float) -> float:
         """Height of the CG above ground at rest, level: gear length minus static deflection, m."""
@@ -36,9 +42,20 @@ class Gear:
         """z^N of every contact point (m, + below the ground) for CG depth r_z and R_NB."""
         return [r_z + R[6] * x + R[7] * y + R[8] * z for x, y, z in self.points]
 
-    def loads(self, r_z: float, R: tuple, vx: float, vy: float, vz: float, p: float, q: float,
-              r: float) -> tuple[float, float, float, float, float, float, bool]:
+    def loads(
+        self, r_z: float, R: tuple, vx: float, vy: float, vz: float, p: float, q: float, r: float
+    ) -> tuple[float, float, float, float, float, float, bool]:
         """(f_x, f_y, f_z, m_x, m_y, m_z) in body axes (N, N m) and the on-ground flag, for CG
         depth r_z (m), R = R_NB (9-tuple), body velocity vx, vy, vz (m/s) and rate p, q, r (rad/s)."""
-        return K.gear_loads(self.gp, self.prm, float(r_z), tuple(float(a) for a in R), float(vx),
-                            float(vy), float(vz), float(p), float(q), float(r))
+        return K.gear_loads(
+            self.gp,
+            self.prm,
+            float(r_z),
+            tuple(float(a) for a in R),
+            float(vx),
+            float(vy),
+            float(vz),
+            float(p),
+            float(q),
+            float(r),
+        )

@@ -25,6 +25,7 @@ content changes (numba would not notice). NUMBA_DISABLE_JIT=1 runs every kernel 
 (slow; for debugging); pure_python() does the same within one process for tests and benchmarks.
 warm_up() compiles (or loads from the cache) every kernel the Python wrappers call, once per process.
 """
+
 from __future__ import annotations
 
 import contextlib
@@ -36,24 +37,58 @@ import numpy as np
 _jit = numba.njit(cache=True)
 
 # ---- indices of prm (load-model constants, packed by forces.ForceModel) -------------------------
-(K_SS, ETA, S_STRIP, CHORD,                       # slipstream factor, immersed fraction, strip S, c
- CL_A, ALPHA0, ALPHA_S, BLEND, CD0, K_I, CD90, CM0, TAU_E, CM_E, TAU_ES,   # section data, aero.AeroCoeffs
- L_HUB, DISC, K_Q, DTK_STEP,                      # hub offset, disc area, Q/T, 0.5 N as T/(2A)
- CDA, FIN_SA, FIN_X, FIN_Z, AB_SCW, AB_X, AB_Z,   # fuselage C_D S, fin S a and centre, brake S C_W
- GEAR_K, GEAR_C, GEAR_MU, GEAR_EPS2, GEAR_REACH,  # gear spring, damper, mu, v_eps^2, reach
- ISA_T0, ISA_P0, ISA_LAPSE, ISA_R, ISA_GAMMA,     # ISA constants of atmosphere.py (passed in, not
- ISA_RHO0, ISA_A0, ISA_EXP,                       # imported, so no other file is frozen in the cache)
- N_PRM) = range(40)
+(
+    K_SS,
+    ETA,
+    S_STRIP,
+    CHORD,  # slipstream factor, immersed fraction, strip S, c
+    CL_A,
+    ALPHA0,
+    ALPHA_S,
+    BLEND,
+    CD0,
+    K_I,
+    CD90,
+    CM0,
+    TAU_E,
+    CM_E,
+    TAU_ES,  # section data, aero.AeroCoeffs
+    L_HUB,
+    DISC,
+    K_Q,
+    DTK_STEP,  # hub offset, disc area, Q/T, 0.5 N as T/(2A)
+    CDA,
+    FIN_SA,
+    FIN_X,
+    FIN_Z,
+    AB_SCW,
+    AB_X,
+    AB_Z,  # fuselage C_D S, fin S a and centre, brake S C_W
+    GEAR_K,
+    GEAR_C,
+    GEAR_MU,
+    GEAR_EPS2,
+    GEAR_REACH,  # gear spring, damper, mu, v_eps^2, reach
+    ISA_T0,
+    ISA_P0,
+    ISA_LAPSE,
+    ISA_R,
+    ISA_GAMMA,  # ISA constants of atmosphere.py (passed in, not
+    ISA_RHO0,
+    ISA_A0,
+    ISA_EXP,  # imported, so no other file is frozen in the cache)
+    N_PRM,
+) = range(40)
 
 # ---- columns of st (one row per station, packed by forces.ForceModel) ---------------------------
 ST_X, ST_Y, ST_Z, ST_SPIN, ST_WING, ST_ELEVON, N_ST = range(7)
 
 # ---- the actuator vector u_act (tiltwing_common.actuator_layout)--------------------------------------
-U_THRUST = 0            # T_1..8 at U_THRUST + station index, N
-U_TILT_FRONT = 8        # delta_w of the front wing, rad; the rear wing's follows (U_TILT_FRONT + wing)
+U_THRUST = 0  # T_1..8 at U_THRUST + station index, N
+U_TILT_FRONT = 8  # delta_w of the front wing, rad; the rear wing's follows (U_TILT_FRONT + wing)
 U_TILT_REAR = 9
-U_ELEVON = 10           # delta_e,1..4 at U_ELEVON + elevon index, rad
-U_AIRBRAKE = 14         # delta_ab, rad
+U_ELEVON = 10  # delta_e,1..4 at U_ELEVON + elevon index, rad
+U_AIRBRAKE = 14  # delta_ab, rad
 N_U = 15
 
 
@@ -86,9 +121,17 @@ def rotation_nb(phi, theta, psi):
     cf, sf = math.cos(phi), math.sin(phi)
     ct, st = math.cos(theta), math.sin(theta)
     cp, sp = math.cos(psi), math.sin(psi)
-    return (ct * cp, sf * st * cp - cf * sp, cf * st * cp + sf * sp,
-            ct * sp, sf * st * sp + cf * cp, cf * st * sp - sf * cp,
-            -st, sf * ct, cf * ct)
+    return (
+        ct * cp,
+        sf * st * cp - cf * sp,
+        cf * st * cp + sf * sp,
+        ct * sp,
+        sf * st * sp + cf * cp,
+        cf * st * sp - sf * cp,
+        -st,
+        sf * ct,
+        cf * ct,
+    )
 
 
 # ---- loads (forces.ForceModel, ground.Gear) ---------------------------------------------------------
@@ -102,9 +145,11 @@ def station_setup(st, prm, i, thrust, cd, sd, de):
     l_hub = prm[L_HUB]
     hx, hz = x + l_hub * cd, z - l_hub * sd
     fx, fz = thrust * cd, -thrust * sd
-    tq = -spin * prm[K_Q] * thrust                           # reaction torque along x_W
-    return ((x, y, z, cd, sd, hx, hz, max(thrust, 0.0) / (2.0 * prm[DISC]), de),
-            (fx, fz, y * fz + tq * cd, hz * fx - hx * fz, -y * fx - tq * sd))
+    tq = -spin * prm[K_Q] * thrust  # reaction torque along x_W
+    return (
+        (x, y, z, cd, sd, hx, hz, max(thrust, 0.0) / (2.0 * prm[DISC]), de),
+        (fx, fz, y * fz + tq * cd, hz * fx - hx * fz, -y * fx - tq * sd),
+    )
 
 
 @_jit
@@ -148,12 +193,12 @@ def strip_loads(sp, prm, vx, vy, vz, p, q, r, rho):
     k_ss, eta, area, chord = prm[K_SS], prm[ETA], prm[S_STRIP], prm[CHORD]
     cla, a0, als, blend, cd0, ki = prm[CL_A], prm[ALPHA0], prm[ALPHA_S], prm[BLEND], prm[CD0], prm[K_I]
     cd90, cm0, tau, cme, tau_s = prm[CD90], prm[CM0], prm[TAU_E], prm[CM_E], prm[TAU_ES]
-    h = 0.5 * ((vx + q * hz - r * y) * cd - (vz + p * y - q * hx) * sd)   # half the axial inflow
+    h = 0.5 * ((vx + q * hz - r * y) * cd - (vz + p * y - q * hx) * sd)  # half the axial inflow
     if h < 0.0:
-        h = 0.0                                             # descent: hover value (docstring)
-    u_slip = k_ss * (math.sqrt(h * h + tk / rho) - h)       # k * induced_velocity(T, 2 h, rho, A)
+        h = 0.0  # descent: hover value (docstring)
+    u_slip = k_ss * (math.sqrt(h * h + tk / rho) - h)  # k * induced_velocity(T, 2 h, rho, A)
     sx, sz = vx + q * z - r * y, vz + p * y - q * x
-    u_f, w_f = sx * cd - sz * sd, sx * sd + sz * cd         # strip velocity in W
+    u_f, w_f = sx * cd - sz * sd, sx * sd + sz * cd  # strip velocity in W
     # strip_force_w: area-weighted alpha and dynamic pressure over the immersed fraction eta
     u_e = u_f + eta * u_slip
     ve2 = u_e * u_e + w_f * w_f
@@ -175,7 +220,7 @@ def strip_loads(sp, prm, vx, vy, vz, p, q, r, rho):
     cm = cm0 + t * cme * de - s * 0.25 * cd90 * sa
     k = qs / math.sqrt(ve2)
     X, Z = k * (cl * w_f - cdr * u_e), -k * (cl * u_e + cdr * w_f)
-    bx, bz = X * cd + Z * sd, Z * cd - X * sd               # W -> B
+    bx, bz = X * cd + Z * sd, Z * cd - X * sd  # W -> B
     return bx, bz, y * bz, z * bx - x * bz + qs * chord * cm, -y * bx
 
 
@@ -319,15 +364,18 @@ def station_jacobian(st, prm, i, vx, vy, vz, p, q, r, rho, thrust, tilt, de):
     g_t = k_ss / (rho * (root + math.sqrt(root * root + prm[DTK_STEP] / rho)) * 2.0 * prm[DISC])
     if thrust < 0.0:
         g_t = 0.0
-    us_d = k_ss * (h / root - 1.0) * h_d if root > 0.0 else 0.0   # d u_slip / d tilt
+    us_d = k_ss * (h / root - 1.0) * h_d if root > 0.0 else 0.0  # d u_slip / d tilt
     sx, sz = vx + q * z - r * y, vz + p * y - q * x
     u_f, w_f = sx * cd - sz * sd, sx * sd + sz * cd
     u_e = u_f + eta * u_slip
     ve2 = u_e * u_e + w_f * w_f
-    if ve2 < 1e-12:                                         # no strip load: thrust line only
-        return (tl, (cd, -sd, -y * sd + t1 * cd, hz * cd + hx * sd, -y * cd - t1 * sd),
-                (fxd, fzd, y * fzd - tq * sd, thrust * (hx * cd - hz * sd - l_hub), -y * fxd - tq * cd),
-                (0.0, 0.0, 0.0, 0.0, 0.0))
+    if ve2 < 1e-12:  # no strip load: thrust line only
+        return (
+            tl,
+            (cd, -sd, -y * sd + t1 * cd, hz * cd + hx * sd, -y * cd - t1 * sd),
+            (fxd, fzd, y * fzd - tq * sd, thrust * (hx * cd - hz * sd - l_hub), -y * fxd - tq * cd),
+            (0.0, 0.0, 0.0, 0.0, 0.0),
+        )
     us = u_f + u_slip
     w2 = w_f * w_f
     c0 = 0.5 * rho * area
@@ -377,21 +425,35 @@ def station_jacobian(st, prm, i, vx, vy, vz, p, q, r, rho, thrust, tilt, de):
     dx, dz = x_q * qs_t + x_a * al_t, z_q * qs_t + z_a * al_t
     dm = m_q * qs_t + m_a * al_t
     bxd, bzd = dx * cd + dz * sd, dz * cd - dx * sd
-    col_t = (cd + bxd, bzd - sd, (bzd - sd) * y + t1 * cd, hz * cd + hx * sd + z * bxd - x * bzd + dm,
-             -y * (cd + bxd) - t1 * sd)
+    col_t = (
+        cd + bxd,
+        bzd - sd,
+        (bzd - sd) * y + t1 * cd,
+        hz * cd + hx * sd + z * bxd - x * bzd + dm,
+        -y * (cd + bxd) - t1 * sd,
+    )
     # tilt column: thrust line + strip, including the turn of the W -> B rotation itself
     dx, dz = x_q * qs_dd + x_a * al_dd, z_q * qs_dd + z_a * al_dd
     dm = m_q * qs_dd + m_a * al_dd
     bxd, bzd = dx * cd + dz * sd + bz, dz * cd - dx * sd - bx
     fxd, fzd = fxd + bxd, fzd + bzd
-    col_d = (fxd, fzd, y * fzd - tq * sd, thrust * (hx * cd - hz * sd - l_hub) + z * bxd - x * bzd + dm,
-             -y * fxd - tq * cd)
+    col_d = (
+        fxd,
+        fzd,
+        y * fzd - tq * sd,
+        thrust * (hx * cd - hz * sd - l_hub) + z * bxd - x * bzd + dm,
+        -y * fxd - tq * cd,
+    )
     # elevon column: strip coefficients only
     dx, dz = qs * (cl_de * sn - cd_de * cs), -qs * (cl_de * cs + cd_de * sn)
     bxd, bzd = dx * cd + dz * sd, dz * cd - dx * sd
     col_e = (bxd, bzd, y * bzd, z * bxd - x * bzd + mqs * cm_de, -y * bxd)
-    return ((tl[0] + bx, tl[1] + bz, tl[2] + y * bz, tl[3] + z * bx - x * bz + mqs * cm, tl[4] - y * bx),
-            col_t, col_d, col_e)
+    return (
+        (tl[0] + bx, tl[1] + bz, tl[2] + y * bz, tl[3] + z * bx - x * bz + mqs * cm, tl[4] - y * bx),
+        col_t,
+        col_d,
+        col_e,
+    )
 
 
 @_jit
@@ -405,7 +467,7 @@ def effectiveness(x, u_act, st, prm):
     rho = density(prm, -x[2])
     af = airframe(prm, vx, vy, vz, p, q, r, rho, u_act[U_AIRBRAKE])
     fx, fz, mx, my, mz = af[0], af[2], af[3], af[4], af[5]
-    bt = np.zeros((N_U, 5))                  # B transposed: row j is the column of u_j
+    bt = np.zeros((N_U, 5))  # B transposed: row j is the column of u_j
     for i in range(st.shape[0]):
         j_t, j_d, j_e = U_THRUST + i, U_TILT_FRONT + int(st[i, ST_WING]), U_ELEVON + int(st[i, ST_ELEVON])
         ld, dt, dd, de = station_jacobian(st, prm, i, vx, vy, vz, p, q, r, rho, u_act[j_t], u_act[j_d], u_act[j_e])
@@ -437,7 +499,7 @@ def warm_up() -> None:
     st[4:, ST_WING] = 1.0
     st[:, ST_ELEVON] = [0, 0, 1, 1, 2, 2, 3, 3]
     prm = np.full(N_PRM, 0.5)
-    prm[ISA_T0] = 2.0                       # a temperature above the lapse over 1 m
+    prm[ISA_T0] = 2.0  # a temperature above the lapse over 1 m
     gp = np.ones((4, 3))
     x, u_act = np.zeros(12), np.zeros(N_U)
     x[6] = 1.0

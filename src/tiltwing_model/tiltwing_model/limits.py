@@ -3,6 +3,7 @@
 u = [T_1..8 (N), delta_w,1..2 (rad), delta_e,1..4 (rad), delta_ab (rad)], the layout of
 tiltwing_common.actuator_layout (the kernels' U_* name the same entries; test_fdm_kernels checks it).
 """
+
 from __future__ import annotations
 
 import numpy as np

@@ -9,12 +9,14 @@ derived quantities the model needs (inertia matrix and inverse, strip areas, lif
 
 Body frame B: origin at the centre of gravity, x forward, y right, z down. SI units, radians.
 """
+
 from __future__ import annotations
 
 import dataclasses
 import math
+from collections.abc import Mapping
 from dataclasses import dataclass, field
-from typing import Any, Mapping
+from typing import Any
 
 import numpy as np
 
@@ -28,7 +30,14 @@ VEHICLE_PARAMS = [
     P("inertia.jxx_kgm2", 1400.0, 10.0, 1e5, "kg m^2", "roll inertia about the CG, body axes"),
     P("inertia.jyy_kgm2", 1100.0, 10.0, 1e5, "kg m^2", "pitch inertia about the CG, body axes"),
     P("inertia.jzz_kgm2", 2300.0, 10.0, 1e5, "kg m^2", "yaw inertia about the CG, body axes"),
-    P("inertia.jxz_kgm2", 0.0, -1e4, 1e4, "kg m^2", "product of inertia J_xz (J = [[Jxx,0,-Jxz],[0,Jyy,0],[-Jxz,0,Jzz]])"),
+    P(
+        "inertia.jxz_kgm2",
+        0.0,
+        -1e4,
+        1e4,
+        "kg m^2",
+        "product of inertia J_xz (J = [[Jxx,0,-Jxz],[0,Jyy,0],[-Jxz,0,Jzz]])",
+    ),
     # wings
     P("wing.span_m", 6.2, 1.0, 20.0, "m", "span of each tilt wing"),
     P("wing.chord_m", 0.65, 0.1, 3.0, "m", "chord of each tilt wing (rectangular planform)"),
@@ -48,12 +57,35 @@ VEHICLE_PARAMS = [
     P("aero.cm0", -0.02, -0.2, 0.2, "1", "section pitching moment about the quarter chord"),
     P("aero.elevon_tau", 0.45, 0.0, 1.0, "1", "elevon effectiveness: d alpha_eff / d delta_e"),
     P("aero.elevon_cm_per_rad", -0.35, -2.0, 0.0, "1/rad", "d C_m / d delta_e of the section"),
-    P("aero.elevon_tau_stalled", 0.2, 0.0, 1.0, "1", "elevon effectiveness d alpha_eff / d delta_e on the stalled (flat-plate) part"),
+    P(
+        "aero.elevon_tau_stalled",
+        0.2,
+        0.0,
+        1.0,
+        "1",
+        "elevon effectiveness d alpha_eff / d delta_e on the stalled (flat-plate) part",
+    ),
     # propellers
-    P("prop.y_m", [-2.325, -0.775, 0.775, 2.325], -10.0, 10.0, "m", "spanwise hub positions on each wing, left tip to right tip", length=4),
+    P(
+        "prop.y_m",
+        [-2.325, -0.775, 0.775, 2.325],
+        -10.0,
+        10.0,
+        "m",
+        "spanwise hub positions on each wing, left tip to right tip",
+        length=4,
+    ),
     P("prop.radius_m", 0.7, 0.1, 3.0, "m", "propeller radius"),
     P("prop.hub_offset_m", 0.5, 0.0, 3.0, "m", "hub ahead of the wing pivot along the chord line"),
-    P("prop.spin", [1, -1, 1, -1, -1, 1, -1, 1], -1, 1, "1", "rotation sense per propeller about its thrust axis (+1 right-handed)", length=8),
+    P(
+        "prop.spin",
+        [1, -1, 1, -1, -1, 1, -1, 1],
+        -1,
+        1,
+        "1",
+        "rotation sense per propeller about its thrust axis (+1 right-handed)",
+        length=8,
+    ),
     P("prop.torque_per_thrust_m", 0.06, 0.0, 0.5, "m", "reaction torque / thrust, Q = k T"),
     P("prop.slipstream_factor", 1.5, 0.0, 2.0, "1", "slipstream speed at the wing = V0 + k w_i (k=2 fully developed)"),
     P("prop.immersed_fraction", 0.9, 0.0, 1.0, "1", "fraction of each strip's area inside its slipstream"),
@@ -71,8 +103,22 @@ VEHICLE_PARAMS = [
     P("gear.x_m", [1.2, 1.2, -1.2, -1.2], -10.0, 10.0, "m", "contact points (skid ends), body x", length=4),
     P("gear.y_m", [-0.9, 0.9, -0.9, 0.9], -10.0, 10.0, "m", "contact points, body y", length=4),
     P("gear.z_m", 1.0, 0.1, 5.0, "m", "contact points below the CG, body z"),
-    P("gear.stiffness_npm", 17500.0, 1e3, 1e7, "N/m", "spring stiffness per contact point (tiltwing_fdm README \"Gear\": leaf-spring gear, load factor 3 at 3.05 m/s sink)"),
-    P("gear.damping_nspm", 1100.0, 0.0, 1e6, "N s/m", "damper per contact point (heave damping ratio 0.5, tiltwing_fdm README \"Gear\")"),
+    P(
+        "gear.stiffness_npm",
+        17500.0,
+        1e3,
+        1e7,
+        "N/m",
+        "spring stiffness per contact point (tiltwing_fdm README \"Gear\": leaf-spring gear, load factor 3 at 3.05 m/s sink)",
+    ),
+    P(
+        "gear.damping_nspm",
+        1100.0,
+        0.0,
+        1e6,
+        "N s/m",
+        "damper per contact point (heave damping ratio 0.5, tiltwing_fdm README \"Gear\")",
+    ),
     P("gear.friction_mu", 0.5, 0.0, 2.0, "1", "Coulomb friction coefficient"),
     P("gear.friction_v_eps_mps", 0.3, 0.01, 5.0, "m/s", "slip speed below which friction is regularised (viscous)"),
     # actuators (limits and first-order bandwidth)
@@ -99,17 +145,18 @@ def vehicle_schema(node: str, prefix: str = "") -> Schema:
 
 VEHICLE_SCHEMA = vehicle_schema("vehicle")
 
+
 @dataclass
 class Station:
     """One propeller with the wing strip in its slipstream (minimal strip model, sec:config)."""
 
-    index: int          # propeller number - 1 (its thrust is entry `index` of the actuator vector)
-    wing: int           # 0 front, 1 rear
-    elevon: int         # elevon index 0..3 (front-left, front-right, rear-left, rear-right)
-    x_m: float          # pivot x of its wing, body
-    y_m: float          # spanwise position, body
-    z_m: float          # pivot z of its wing, body
-    spin: float         # +1 / -1 rotation sense about the thrust axis
+    index: int  # propeller number - 1 (its thrust is entry `index` of the actuator vector)
+    wing: int  # 0 front, 1 rear
+    elevon: int  # elevon index 0..3 (front-left, front-right, rear-left, rear-right)
+    x_m: float  # pivot x of its wing, body
+    y_m: float  # spanwise position, body
+    z_m: float  # pivot z of its wing, body
+    spin: float  # +1 / -1 rotation sense about the thrust axis
 
 
 @dataclass
@@ -123,7 +170,7 @@ class Vehicle:
     inertia_kgm2: np.ndarray = field(default_factory=lambda: np.eye(3))
     inertia_inv: np.ndarray = field(default_factory=lambda: np.eye(3))
     aspect_ratio: float = 0.0
-    cl_alpha_per_rad: float = 0.0     # 3D lift slope of every strip (lifting-line correction)
+    cl_alpha_per_rad: float = 0.0  # 3D lift slope of every strip (lifting-line correction)
     strip_area_m2: float = 0.0
     disc_area_m2: float = 0.0
     stations: list[Station] = field(default_factory=list)
@@ -131,11 +178,15 @@ class Vehicle:
     def __post_init__(self) -> None:
         val = self.values
         self.mass_kg = val["mass_kg"]
-        self.g_mps2 = G_MPS2          # the one g of the project (tiltwing_common.frames)
+        self.g_mps2 = G_MPS2  # the one g of the project (tiltwing_common.frames)
         jxz = val["inertia.jxz_kgm2"]
-        self.inertia_kgm2 = np.array([[val["inertia.jxx_kgm2"], 0.0, -jxz],
-                                      [0.0, val["inertia.jyy_kgm2"], 0.0],
-                                      [-jxz, 0.0, val["inertia.jzz_kgm2"]]])
+        self.inertia_kgm2 = np.array(
+            [
+                [val["inertia.jxx_kgm2"], 0.0, -jxz],
+                [0.0, val["inertia.jyy_kgm2"], 0.0],
+                [-jxz, 0.0, val["inertia.jzz_kgm2"]],
+            ]
+        )
         if np.linalg.det(self.inertia_kgm2) <= 0.0 or np.any(np.linalg.eigvalsh(self.inertia_kgm2) <= 0):
             raise ValueError("inertia matrix is not positive definite (check inertia.jxz_kgm2)")
         self.inertia_inv = np.linalg.inv(self.inertia_kgm2)
@@ -149,17 +200,24 @@ class Vehicle:
         for i in range(8):
             w = i // 4
             y = val["prop.y_m"][i % 4]
-            self.stations.append(Station(
-                index=i, wing=w, elevon=2 * w + (0 if y < 0.0 else 1),
-                x_m=val["wing.front_x_m"] if w == 0 else val["wing.rear_x_m"], y_m=y,
-                z_m=val["wing.front_z_m"] if w == 0 else val["wing.rear_z_m"], spin=float(val["prop.spin"][i])))
+            self.stations.append(
+                Station(
+                    index=i,
+                    wing=w,
+                    elevon=2 * w + (0 if y < 0.0 else 1),
+                    x_m=val["wing.front_x_m"] if w == 0 else val["wing.rear_x_m"],
+                    y_m=y,
+                    z_m=val["wing.front_z_m"] if w == 0 else val["wing.rear_z_m"],
+                    spin=float(val["prop.spin"][i]),
+                )
+            )
         if any(abs(y) > span / 2 for y in val["prop.y_m"]):
             raise ValueError("prop.y_m places a propeller outside the wing span")
 
     def __getitem__(self, key: str) -> Any:
         return self.values[key]
 
-    def replace(self, **overrides: Any) -> "Vehicle":
+    def replace(self, **overrides: Any) -> Vehicle:
         """A copy with some dotted parameters changed (validated), e.g. v.replace(**{'mass_kg': 800.})."""
         return Vehicle(VEHICLE_SCHEMA.resolve({**self.values, **overrides}, where="Vehicle.replace"))
 

@@ -11,6 +11,7 @@ so on. Tilts, elevons and air brake are the simulation's actuators: tab:Vars has
 delta_w and no elevons; this airframe has two tilts and four elevons (params/aircraft.yaml),
 bounded by the simulation's own limits where tab:Vars has none.
 """
+
 from __future__ import annotations
 
 import math
@@ -21,7 +22,7 @@ import numpy as np
 from . import sim
 
 D = math.radians
-M_BIG = 1e4               # tab:Vars' "M", a large value standing for infinity
+M_BIG = 1e4  # tab:Vars' "M", a large value standing for infinity
 
 
 @dataclass
@@ -74,7 +75,7 @@ def state_bounds() -> list[Bound]:
     ]
 
 
-R_Z_MAX_M = -5.0          # lowest flight: CG 5 m above ground, clear of the gear's reach
+R_Z_MAX_M = -5.0  # lowest flight: CG 5 m above ground, clear of the gear's reach
 
 
 def control_bounds_case0(vehicle) -> list[Bound]:
@@ -82,13 +83,23 @@ def control_bounds_case0(vehicle) -> list[Bound]:
     elevons (simulation limits) and the air brake (tab:Vars)."""
     lo, hi, rate = sim.actuator_limits(vehicle)
     B = Bound
-    out = [B("T_sum_n", "N", 0.0, 10e3, -1e3, 1e3),
-           B("T_dx_n", "N", -5e2, 5e2, -1e2, 1e2),
-           B("T_dy_n", "N", -5e2, 5e2, -1e2, 1e2),
-           B("T_dz_n", "N", -5e2, 5e2, -1e2, 1e2)]
+    out = [
+        B("T_sum_n", "N", 0.0, 10e3, -1e3, 1e3),
+        B("T_dx_n", "N", -5e2, 5e2, -1e2, 1e2),
+        B("T_dy_n", "N", -5e2, 5e2, -1e2, 1e2),
+        B("T_dz_n", "N", -5e2, 5e2, -1e2, 1e2),
+    ]
     for j in (8, 9):
-        out.append(B(sim.ACTUATOR_NAMES[j] + "_rad", "rad", max(lo[j], 0.0), min(hi[j], D(90)),
-                     -min(rate[j], D(30)), min(rate[j], D(30))))
+        out.append(
+            B(
+                sim.ACTUATOR_NAMES[j] + "_rad",
+                "rad",
+                max(lo[j], 0.0),
+                min(hi[j], D(90)),
+                -min(rate[j], D(30)),
+                min(rate[j], D(30)),
+            )
+        )
     for j in range(10, 14):
         out.append(B(sim.ACTUATOR_NAMES[j] + "_rad", "rad", lo[j], hi[j], -rate[j], rate[j]))
     out.append(B("airbrake_rad", "rad", 0.0, min(hi[14], D(90)), -D(30), D(30)))
@@ -110,9 +121,18 @@ def boundary_conditions() -> list[dict]:
     origin; the paper leaves them free, any value is a translation) and, as the paper's x_0, leaves
     phi and psi free."""
     return [
-        {"r_n_x_m": 0.0, "r_n_y_m": 0.0, "r_n_z_m": -30.0, "theta_rad": 0.0,
-         "v_b_x_mps": 0.0, "v_b_y_mps": 0.0, "v_b_z_mps": 0.0,
-         "omega_b_x_radps": 0.0, "omega_b_y_radps": 0.0, "omega_b_z_radps": 0.0},
+        {
+            "r_n_x_m": 0.0,
+            "r_n_y_m": 0.0,
+            "r_n_z_m": -30.0,
+            "theta_rad": 0.0,
+            "v_b_x_mps": 0.0,
+            "v_b_y_mps": 0.0,
+            "v_b_z_mps": 0.0,
+            "omega_b_x_radps": 0.0,
+            "omega_b_y_radps": 0.0,
+            "omega_b_z_radps": 0.0,
+        },
         {"r_n_z_m": -200.0, "v_c_mps": (50.0, 0.0, 0.0), "phi_rad": 0.0, "psi_rad": 0.0},
         {"r_n_z_m": -200.0, "v_c_mps": (50.0, 0.0, 0.0), "phi_rad": 0.0, "psi_rad": D(90)},
         {"r_n_z_m": -30.0, "v_c_mps": (0.0, 0.0, 0.0), "phi_rad": 0.0, "psi_rad": D(90)},
@@ -121,8 +141,12 @@ def boundary_conditions() -> list[dict]:
 
 def case0_spec(vehicle) -> ProblemSpec:
     lo, hi, _ = sim.actuator_limits(vehicle)
-    return ProblemSpec(states=state_bounds(), controls=control_bounds_case0(vehicle),
-                       thrust_max_n=float(hi[0]), boundary=boundary_conditions())
+    return ProblemSpec(
+        states=state_bounds(),
+        controls=control_bounds_case0(vehicle),
+        thrust_max_n=float(hi[0]),
+        boundary=boundary_conditions(),
+    )
 
 
 class InfeasibleBounds(ValueError):
@@ -141,29 +165,33 @@ def check_feasible(spec: ProblemSpec, n_phases: int = 3) -> None:
             if not b.rate_lo <= b.rate_hi:
                 errors.append(f"{kind} {b.name}: lower rate {b.rate_lo:g} > upper rate {b.rate_hi:g} {b.unit}/s")
             if b.rate_lo > 0.0 or b.rate_hi < 0.0:
-                errors.append(f"{kind} {b.name}: rate bounds [{b.rate_lo:g}, {b.rate_hi:g}] exclude 0 "
-                              f"(no steady value possible)")
+                errors.append(
+                    f"{kind} {b.name}: rate bounds [{b.rate_lo:g}, {b.rate_hi:g}] exclude 0 (no steady value possible)"
+                )
     if not 0.0 < spec.tf_lo <= spec.tf_hi:
         errors.append(f"t_f: lower bound {spec.tf_lo:g} s > upper bound {spec.tf_hi:g} s (or <= 0)")
     if n_phases * spec.phase_lo_s > spec.tf_hi:
-        errors.append(f"t_f: upper bound {spec.tf_hi:g} s < {n_phases} phases x minimum phase "
-                      f"duration {spec.phase_lo_s:g} s")
+        errors.append(
+            f"t_f: upper bound {spec.tf_hi:g} s < {n_phases} phases x minimum phase duration {spec.phase_lo_s:g} s"
+        )
     by_name = {b.name: b for b in spec.states}
     vb = [by_name[n] for n in ("v_b_x_mps", "v_b_y_mps", "v_b_z_mps")]
-    v_reach = math.sqrt(sum(max(b.lo ** 2, b.hi ** 2) for b in vb))
+    v_reach = math.sqrt(sum(max(b.lo**2, b.hi**2) for b in vb))
     for k, bc in enumerate(spec.boundary):
         for name, val in bc.items():
             if name == "v_c_mps":
                 speed = math.sqrt(sum(v * v for v in val))
                 if speed > v_reach:
-                    errors.append(f"boundary x_{k} |v^C| = {speed:g} m/s: beyond the v^B bounds "
-                                  f"(at most {v_reach:g} m/s)")
+                    errors.append(
+                        f"boundary x_{k} |v^C| = {speed:g} m/s: beyond the v^B bounds (at most {v_reach:g} m/s)"
+                    )
                 continue
             b = by_name.get(name)
             if b is None:
                 errors.append(f"boundary x_{k}: unknown variable {name}")
             elif not b.lo <= val <= b.hi:
-                errors.append(f"boundary x_{k} {name} = {val:g} {b.unit}: outside the bounds of "
-                              f"state {name} [{b.lo:g}, {b.hi:g}]")
+                errors.append(
+                    f"boundary x_{k} {name} = {val:g} {b.unit}: outside the bounds of state {name} [{b.lo:g}, {b.hi:g}]"
+                )
     if errors:
         raise InfeasibleBounds("contradicting bounds:\n  " + "\n  ".join(errors))

@@ -8,6 +8,7 @@ DIR/ocp_<case>.json and DIR/ocp.png (every case in DIR), and the table beside th
 failed solve prints IPOPT's status and the most violated constraint, writes no result file and
 exits 1. Cases not built yet exit 2 with a note.
 """
+
 from __future__ import annotations
 
 import argparse
@@ -34,44 +35,66 @@ def build(case: str, nodes: int, model):
     raise NotImplementedError(f"case {case} is not built yet (docs/ocp.md says which cases are done)")
 
 
-def solve_and_write(tr, out_dir: str, command: str, max_iter: int = 3000, print_every: int = 25,
-                    verbose: bool = True, refly: bool = False, coarse: int = 0) -> int:
+def solve_and_write(
+    tr,
+    out_dir: str,
+    command: str,
+    max_iter: int = 3000,
+    print_every: int = 25,
+    verbose: bool = True,
+    refly: bool = False,
+    coarse: int = 0,
+) -> int:
     """Solve one Transcription; on success write DIR/ocp_<case>.json and return 0, on failure
     print IPOPT's status and the most violated constraint to stderr, write nothing, return 1."""
     from .report import write_result
 
     case = tr.case
-    print(f"case {case}: {tr.N} nodes per phase, {tr.w.shape[0]} variables, "
-          f"{tr.g.shape[0]} constraints", flush=True)
+    print(f"case {case}: {tr.N} nodes per phase, {tr.w.shape[0]} variables, {tr.g.shape[0]} constraints", flush=True)
     w0, pre = None, None
     if coarse and coarse < tr.N:
         from .collocation import Transcription
 
         tc = Transcription(tr.model, tr.spec, coarse, case=case, ext=tr.ext)
         pre = tc.solve(max_iter=max_iter, print_every=print_every, verbose=False)
-        print(f"case {case}: warm start from {coarse} nodes per phase: IPOPT {pre.status}, "
-              f"{pre.iterations} iterations, {pre.solve_s:.1f} s, t_f = {pre.t_f:.2f} s", flush=True)
+        print(
+            f"case {case}: warm start from {coarse} nodes per phase: IPOPT {pre.status}, "
+            f"{pre.iterations} iterations, {pre.solve_s:.1f} s, t_f = {pre.t_f:.2f} s",
+            flush=True,
+        )
         if pre.success:
             w0 = tr.guess_from(pre)
     sol = tr.solve(w0=w0, max_iter=max_iter, print_every=print_every, verbose=verbose)
     if pre is not None and pre.success:
-        sol.extra["warm_start"] = {"nodes_per_phase": coarse, "iterations": pre.iterations,
-                                   "solve_s": pre.solve_s, "t_f_s": pre.t_f}
-    print(f"case {case}: IPOPT {sol.status} after {sol.iterations} iterations, {sol.solve_s:.1f} s "
-          f"({sol.extra['solve_cpu_s']:.1f} s CPU)", flush=True)
+        sol.extra["warm_start"] = {
+            "nodes_per_phase": coarse,
+            "iterations": pre.iterations,
+            "solve_s": pre.solve_s,
+            "t_f_s": pre.t_f,
+        }
+    print(
+        f"case {case}: IPOPT {sol.status} after {sol.iterations} iterations, {sol.solve_s:.1f} s "
+        f"({sol.extra['solve_cpu_s']:.1f} s CPU)",
+        flush=True,
+    )
     if not sol.success:
         stale = os.path.join(out_dir, f"ocp_{case}.json")
         if os.path.exists(stale):
-            os.remove(stale)          # an older result would look like this run's
-        print(f"case {case}: FAILED, IPOPT status {sol.status}; most violated: {sol.worst}; "
-              f"no result file written", file=sys.stderr)
+            os.remove(stale)  # an older result would look like this run's
+        print(
+            f"case {case}: FAILED, IPOPT status {sol.status}; most violated: {sol.worst}; no result file written",
+            file=sys.stderr,
+        )
         return 1
     from .dynamics import difference_along
 
     sol.extra["smoothing_along_optimum"] = difference_along(tr.model, sol.x, sol.u15)
-    print(f"case {case}: smooth stand-ins along the optimum: largest relative difference from the "
-          f"simulation's derivative {sol.extra['smoothing_along_optimum']['smooth_rel']:.2e} "
-          f"({sol.extra['smoothing_along_optimum']['worst_component']})", flush=True)
+    print(
+        f"case {case}: smooth stand-ins along the optimum: largest relative difference from the "
+        f"simulation's derivative {sol.extra['smoothing_along_optimum']['smooth_rel']:.2e} "
+        f"({sol.extra['smoothing_along_optimum']['worst_component']})",
+        flush=True,
+    )
     if refly:
         from .refly import refly as fly
 
@@ -79,8 +102,12 @@ def solve_and_write(tr, out_dir: str, command: str, max_iter: int = 3000, print_
         sol.extra["refly"] = r
         _print_refly(case, r)
     path = write_result(sol, out_dir, command)
-    print(f"case {case}: t_f = {sol.t_f:.2f} s, J = {sol.J:.2f}, phases "
-          + " / ".join(f"{v:.1f}" for v in sol.phase_s) + f" s -> {path}", flush=True)
+    print(
+        f"case {case}: t_f = {sol.t_f:.2f} s, J = {sol.J:.2f}, phases "
+        + " / ".join(f"{v:.1f}" for v in sol.phase_s)
+        + f" s -> {path}",
+        flush=True,
+    )
     return 0
 
 
@@ -92,13 +119,18 @@ def _print_refly(case: str, r: dict) -> None:
     if not r.get("done"):
         print(f"case {case}: {r.get('note', 'not re-flown')}", flush=True)
         return
-    print(f"case {case}: re-flown in the simulation: "
-          + ("reproduced" if r.get("reproduced") else "NOT REPRODUCED (flagged)")
-          + "".join(f"; at x_{k + 1}: dz {a['r_n_z_m']:+.1f} m, |dv^C| {a['v_c_mps']:.1f} m/s, "
-                    f"dphi {math.degrees(a['phi_rad']):+.1f} deg, dpsi {math.degrees(a['psi_rad']):+.1f} deg"
-                    for k, a in enumerate(r.get("at_boundaries", [])))
-          + (f"; follows the optimum for {r['max_deviation']['follows_until_s']:.1f} s" if "max_deviation" in r else "")
-          + (f"; {r['note']}" if r.get("note") else ""), flush=True)
+    print(
+        f"case {case}: re-flown in the simulation: "
+        + ("reproduced" if r.get("reproduced") else "NOT REPRODUCED (flagged)")
+        + "".join(
+            f"; at x_{k + 1}: dz {a['r_n_z_m']:+.1f} m, |dv^C| {a['v_c_mps']:.1f} m/s, "
+            f"dphi {math.degrees(a['phi_rad']):+.1f} deg, dpsi {math.degrees(a['psi_rad']):+.1f} deg"
+            for k, a in enumerate(r.get("at_boundaries", []))
+        )
+        + (f"; follows the optimum for {r['max_deviation']['follows_until_s']:.1f} s" if "max_deviation" in r else "")
+        + (f"; {r['note']}" if r.get("note") else ""),
+        flush=True,
+    )
 
 
 def _refly_only(cases, out_dir: str) -> int:
@@ -135,10 +167,18 @@ def main(argv=None) -> int:
     ap.add_argument("--print-every", type=int, default=25, help="IPOPT progress line every N iterations")
     ap.add_argument("--quiet", action="store_true", help="no IPOPT output")
     ap.add_argument("--no-refly", action="store_true", help="do not re-fly the optimum in the simulation")
-    ap.add_argument("--refly-only", action="store_true",
-                    help="no solve: re-fly DIR/ocp_<case>.json in the simulation and update its re-flight")
-    ap.add_argument("--coarse-start", type=int, default=0, metavar="N0",
-                    help="warm start from the same case solved on N0 nodes per phase (0: from the trim guess)")
+    ap.add_argument(
+        "--refly-only",
+        action="store_true",
+        help="no solve: re-fly DIR/ocp_<case>.json in the simulation and update its re-flight",
+    )
+    ap.add_argument(
+        "--coarse-start",
+        type=int,
+        default=0,
+        metavar="N0",
+        help="warm start from the same case solved on N0 nodes per phase (0: from the trim guess)",
+    )
     args = ap.parse_args(argv)
 
     if args.refly_only:
@@ -150,8 +190,10 @@ def main(argv=None) -> int:
 
     cases = BUILT if args.case == "all" else (args.case,)
     if any(c not in BUILT for c in cases):
-        print(f"case {args.case}: not built yet (built: {', '.join(BUILT)}; docs/ocp.md says what is left)",
-              file=sys.stderr)
+        print(
+            f"case {args.case}: not built yet (built: {', '.join(BUILT)}; docs/ocp.md says what is left)",
+            file=sys.stderr,
+        )
         return 2
     command = "tiltwing ocp " + " ".join(argv if argv is not None else sys.argv[1:])
     model = SymbolicModel()
@@ -165,9 +207,19 @@ def main(argv=None) -> int:
         except NotImplementedError as exc:
             print(f"case {case}: {exc}", file=sys.stderr)
             return 2
-        rc = max(rc, solve_and_write(tr, args.out, command, max_iter=args.max_iter,
-                                     print_every=args.print_every, verbose=not args.quiet,
-                                     refly=not args.no_refly, coarse=args.coarse_start))
+        rc = max(
+            rc,
+            solve_and_write(
+                tr,
+                args.out,
+                command,
+                max_iter=args.max_iter,
+                print_every=args.print_every,
+                verbose=not args.quiet,
+                refly=not args.no_refly,
+                coarse=args.coarse_start,
+            ),
+        )
     results = load_results(args.out) if os.path.isdir(args.out) else []
     if results:
         print(table(results))

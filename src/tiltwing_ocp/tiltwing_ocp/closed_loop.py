@@ -27,6 +27,7 @@ collocation, as a continuous-time closed loop with these stand-ins (docs/ocp.md 
   of the closed loop with its allocation: any allocation the QP could pick is allowed, and some
   it would not pick are too.
 """
+
 from __future__ import annotations
 
 import math
@@ -53,16 +54,56 @@ def reference_limits(params: dict) -> dict:
     aw, az = p["ref.att.omega_radps"], p["ref.att.zeta"]
     big = 1e4
     return {
-        "vx": (max(vlo[0], -5.0), min(vhi[0], 55.0), max(vrlo[0], -2.5), min(vrhi[0], 5.0),
-               -min(vacc[0], 5.0), min(vacc[0], 5.0), vw[0], vz_[0]),
-        "vz": (max(vlo[2], -5.0), min(vhi[2], 5.0), max(vrlo[2], -5.0), min(vrhi[2], 5.0),
-               -min(vacc[2], 5.0), min(vacc[2], 5.0), vw[2], vz_[2]),
-        "phi": (-min(amax[0], D(45)), min(amax[0], D(45)), -min(arate[0], D(30)), min(arate[0], D(30)),
-                -min(aacc[0], D(10)), min(aacc[0], D(10)), aw[0], az[0]),
-        "theta": (-min(amax[1], D(15)), min(amax[1], D(15)), -min(arate[1], D(5)), min(arate[1], D(5)),
-                  -min(aacc[1], D(10)), min(aacc[1], D(10)), aw[1], az[1]),
-        "psi": (-big, big, -min(arate[2], D(15)), min(arate[2], D(15)),
-                -min(aacc[2], D(10)), min(aacc[2], D(10)), aw[2], az[2]),
+        "vx": (
+            max(vlo[0], -5.0),
+            min(vhi[0], 55.0),
+            max(vrlo[0], -2.5),
+            min(vrhi[0], 5.0),
+            -min(vacc[0], 5.0),
+            min(vacc[0], 5.0),
+            vw[0],
+            vz_[0],
+        ),
+        "vz": (
+            max(vlo[2], -5.0),
+            min(vhi[2], 5.0),
+            max(vrlo[2], -5.0),
+            min(vrhi[2], 5.0),
+            -min(vacc[2], 5.0),
+            min(vacc[2], 5.0),
+            vw[2],
+            vz_[2],
+        ),
+        "phi": (
+            -min(amax[0], D(45)),
+            min(amax[0], D(45)),
+            -min(arate[0], D(30)),
+            min(arate[0], D(30)),
+            -min(aacc[0], D(10)),
+            min(aacc[0], D(10)),
+            aw[0],
+            az[0],
+        ),
+        "theta": (
+            -min(amax[1], D(15)),
+            min(amax[1], D(15)),
+            -min(arate[1], D(5)),
+            min(arate[1], D(5)),
+            -min(aacc[1], D(10)),
+            min(aacc[1], D(10)),
+            aw[1],
+            az[1],
+        ),
+        "psi": (
+            -big,
+            big,
+            -min(arate[2], D(15)),
+            min(arate[2], D(15)),
+            -min(aacc[2], D(10)),
+            min(aacc[2], D(10)),
+            aw[2],
+            az[2],
+        ),
     }
 
 

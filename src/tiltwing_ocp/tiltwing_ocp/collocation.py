@@ -15,6 +15,7 @@ name the most violated one):
   t_f         1 s <= t_f <= 300 s
 Simple bounds (tab:Vars values and the other boundary conditions) are IPOPT variable bounds.
 """
+
 from __future__ import annotations
 
 import math
@@ -46,14 +47,14 @@ class Solution:
     J: float
     phase_s: list
     t_s: np.ndarray
-    x: np.ndarray                 # (n, 12) aircraft states
-    u: np.ndarray                 # (n, n_controls)
-    u15: np.ndarray               # (n, 15) the simulation's actuators
+    x: np.ndarray  # (n, 12) aircraft states
+    u: np.ndarray  # (n, n_controls)
+    u15: np.ndarray  # (n, 15) the simulation's actuators
     control_names: list
     nodes: int
     worst: str = ""
     extra: dict = field(default_factory=dict)
-    x_ext: np.ndarray | None = None   # (n, nx - 12) the case extension's states
+    x_ext: np.ndarray | None = None  # (n, nx - 12) the case extension's states
     ext_names: list = field(default_factory=list)
 
     @property
@@ -68,8 +69,7 @@ class Transcription:
     control vectors; a case extension ``ext`` (case 1: closed_loop.ClosedLoop) appends its own
     states and controls and supplies their dynamics, path constraints and initial conditions."""
 
-    def __init__(self, model: SymbolicModel, spec: ProblemSpec, nodes: int, case: str = "0",
-                 ext=None) -> None:
+    def __init__(self, model: SymbolicModel, spec: ProblemSpec, nodes: int, case: str = "0", ext=None) -> None:
         if nodes < 3:
             raise ValueError("nodes per phase must be >= 3")
         check_feasible(spec, N_PHASES)
@@ -104,11 +104,11 @@ class Transcription:
         rs = np.maximum(np.abs(rlo[idx]), np.abs(rhi[idx]))
         path.insert(0, ("state_rate", f[idx] / rs, rlo[idx] / rs, rhi[idx] / rs))
         names, exprs, lo, hi = [], [], [], []
-        for name, e, l, h in path:
+        for name, e, lo_e, h in path:
             n = e.shape[0]
             names += [f"{name}[{i}]" for i in range(n)]
             exprs.append(e)
-            lo.append(np.broadcast_to(np.asarray(l, float), (n,)))
+            lo.append(np.broadcast_to(np.asarray(lo_e, float), (n,)))
             hi.append(np.broadcast_to(np.asarray(h, float), (n,)))
         F = ca.Function("F", [x, u], [f])
         P = ca.Function("P", [x, u], [ca.vertcat(*exprs)])
@@ -121,9 +121,11 @@ class Transcription:
         Zu = [ca.MX.sym(f"zu{p}", nu, N) for p in range(N_PHASES)]
         self.w = ca.vertcat(T, *[ca.vec(z) for z in Zx], *[ca.vec(z) for z in Zu])
         cn = [b.name for b in spec.controls]
-        self.w_names = ([f"T phase {p + 1}" for p in range(N_PHASES)]
-                        + [f"{b.name} phase {p + 1} node {k}" for p in range(N_PHASES) for k in range(N) for b in spec.states]
-                        + [f"{c} phase {p + 1} node {k}" for p in range(N_PHASES) for k in range(N) for c in cn])
+        self.w_names = (
+            [f"T phase {p + 1}" for p in range(N_PHASES)]
+            + [f"{b.name} phase {p + 1} node {k}" for p in range(N_PHASES) for k in range(N) for b in spec.states]
+            + [f"{c} phase {p + 1} node {k}" for p in range(N_PHASES) for k in range(N) for c in cn]
+        )
         sx, su = ca.DM(self.x_scale), ca.DM(self.u_scale)
         # variable bounds (scaled)
         lbx_s = np.array([b.lo for b in spec.states]) / self.x_scale
@@ -141,12 +143,20 @@ class Transcription:
                     continue
                 i = names.index(name)
                 LX[p][i, j] = UX[p][i, j] = val / self.x_scale[i]
-        self.lbw = np.concatenate([np.full(N_PHASES, spec.phase_lo_s / T_SCALE_S),
-                                   *[l.ravel(order="F") for l in LX],
-                                   *[np.tile(lbu_s[:, None], (1, N)).ravel(order="F") for _ in range(N_PHASES)]])
-        self.ubw = np.concatenate([np.full(N_PHASES, spec.tf_hi / T_SCALE_S),
-                                   *[u.ravel(order="F") for u in UX],
-                                   *[np.tile(ubu_s[:, None], (1, N)).ravel(order="F") for _ in range(N_PHASES)]])
+        self.lbw = np.concatenate(
+            [
+                np.full(N_PHASES, spec.phase_lo_s / T_SCALE_S),
+                *[m.ravel(order="F") for m in LX],
+                *[np.tile(lbu_s[:, None], (1, N)).ravel(order="F") for _ in range(N_PHASES)],
+            ]
+        )
+        self.ubw = np.concatenate(
+            [
+                np.full(N_PHASES, spec.tf_hi / T_SCALE_S),
+                *[u.ravel(order="F") for u in UX],
+                *[np.tile(ubu_s[:, None], (1, N)).ravel(order="F") for _ in range(N_PHASES)],
+            ]
+        )
         # constraints
         g, lbg, ubg, self.g_names = [], [], [], []
 
@@ -174,18 +184,37 @@ class Transcription:
             Fx = f_map(X, U)
             h = T[p] * T_SCALE_S / (N - 1)
             defect = X[:, 1:] - X[:, :-1] - 0.5 * h * (Fx[:, 1:] + Fx[:, :-1])
-            add(f"defect phase {p + 1}", defect / ca.repmat(sx, 1, N - 1), 0.0, 0.0,
-                [f"{names[i % nx]} node {i // nx}" for i in range(nx * (N - 1))])
-            add(f"path phase {p + 1}", p_map(X, U), np.tile(p_lo[:, None], (1, N)), np.tile(p_hi[:, None], (1, N)),
-                [f"{p_names[i % len(p_names)]} node {i // len(p_names)}" for i in range(len(p_names) * N)])
+            add(
+                f"defect phase {p + 1}",
+                defect / ca.repmat(sx, 1, N - 1),
+                0.0,
+                0.0,
+                [f"{names[i % nx]} node {i // nx}" for i in range(nx * (N - 1))],
+            )
+            add(
+                f"path phase {p + 1}",
+                p_map(X, U),
+                np.tile(p_lo[:, None], (1, N)),
+                np.tile(p_hi[:, None], (1, N)),
+                [f"{p_names[i % len(p_names)]} node {i // len(p_names)}" for i in range(len(p_names) * N)],
+            )
             du = (U[ur, 1:] - U[ur, :-1]) / h
-            add(f"ctrl_rate phase {p + 1}", du / ca.repmat(ca.DM(rate_u_s), 1, N - 1),
-                np.tile((rate_u_lo / rate_u_s)[:, None], (1, N - 1)), np.tile((rate_u_hi / rate_u_s)[:, None], (1, N - 1)),
-                [f"{spec.controls[ur[i % nur]].name} interval {i // nur}" for i in range(nur * (N - 1))])
+            add(
+                f"ctrl_rate phase {p + 1}",
+                du / ca.repmat(ca.DM(rate_u_s), 1, N - 1),
+                np.tile((rate_u_lo / rate_u_s)[:, None], (1, N - 1)),
+                np.tile((rate_u_hi / rate_u_s)[:, None], (1, N - 1)),
+                [f"{spec.controls[ur[i % nur]].name} interval {i // nur}" for i in range(nur * (N - 1))],
+            )
         for p in range(N_PHASES - 1):
             add(f"link x phase {p + 1}-{p + 2}", Zx[p][:, -1] - Zx[p + 1][:, 0], 0.0, 0.0, names)
-            add(f"link u phase {p + 1}-{p + 2}", Zu[p][:, -1] - Zu[p + 1][:, 0], 0.0, 0.0,
-                [b.name for b in spec.controls])
+            add(
+                f"link u phase {p + 1}-{p + 2}",
+                Zu[p][:, -1] - Zu[p + 1][:, 0],
+                0.0,
+                0.0,
+                [b.name for b in spec.controls],
+            )
         node_x = [Xp[0][:, 0], Xp[0][:, -1], Xp[1][:, -1], Xp[2][:, -1]]
         for k, bc in enumerate(spec.boundary):
             if "v_c_mps" in bc:
@@ -247,7 +276,7 @@ class Transcription:
         for p, vv in enumerate((v, np.full(N, 50.0), v3)):
             for k in range(N):
                 U[p, :11, k], X[p, 4, k] = ctrl(vv[k])
-        X[:, 4] = 0.0          # the boundary conditions fix theta = 0 at x_0; trims are at 0
+        X[:, 4] = 0.0  # the boundary conditions fix theta = 0 at x_0; trims are at 0
         if self.ext is not None:
             self.ext.guess(X, U)
         return self.pack(guess_T, X, U)
@@ -260,7 +289,7 @@ class Transcription:
         w0 = np.concatenate([np.asarray(T, float) / T_SCALE_S, *zx, *zu])
         return np.clip(w0, self.lbw, self.ubw)
 
-    def guess_from(self, sol: "Solution") -> np.ndarray:
+    def guess_from(self, sol: Solution) -> np.ndarray:
         """Warm start from another solution of the same case (any grid): its states and controls
         interpolated linearly in each phase's normalised time, its phase durations."""
         n_old = sol.nodes
@@ -279,9 +308,16 @@ class Transcription:
     def solve(self, w0=None, max_iter: int = 3000, print_every: int = 25, verbose: bool = True) -> Solution:
         """IPOPT (MUMPS) from w0 (default: guess()); one progress line every print_every iterations."""
         nlp = {"x": self.w, "f": self.J / T_SCALE_S, "g": self.g}
-        opts = {"ipopt.max_iter": int(max_iter), "ipopt.tol": 1e-6, "ipopt.acceptable_tol": 1e-4,
-                "ipopt.print_level": 5 if verbose else 0, "ipopt.print_frequency_iter": int(print_every),
-                "ipopt.mu_strategy": "adaptive", "ipopt.sb": "yes", "print_time": False}
+        opts = {
+            "ipopt.max_iter": int(max_iter),
+            "ipopt.tol": 1e-6,
+            "ipopt.acceptable_tol": 1e-4,
+            "ipopt.print_level": 5 if verbose else 0,
+            "ipopt.print_frequency_iter": int(print_every),
+            "ipopt.mu_strategy": "adaptive",
+            "ipopt.sb": "yes",
+            "print_time": False,
+        }
         solver = ca.nlpsol("ocp", "ipopt", nlp, opts)
         w0 = self.guess() if w0 is None else w0
         t0, c0 = time.perf_counter(), time.process_time()
@@ -293,7 +329,7 @@ class Transcription:
         w = np.asarray(res["x"]).ravel()
         self.w_opt = w
         sol = self._solution(w, status, success, int(st.get("iter_count", -1)), solve_s)
-        sol.extra["solve_cpu_s"] = cpu_s      # this process's CPU time: comparable on a shared machine
+        sol.extra["solve_cpu_s"] = cpu_s  # this process's CPU time: comparable on a shared machine
         return sol
 
     def most_violated(self, w) -> str:
@@ -315,9 +351,21 @@ class Transcription:
         u = U.T
         u15 = np.array([self.u15(row) for row in u])
         xt = X.T
-        return Solution(case=self.case, success=success, status=status, iterations=iters,
-                        solve_s=solve_s, J=float(T.sum()), phase_s=[float(v) for v in T], t_s=t, x=xt[:, :12],
-                        x_ext=xt[:, 12:] if self.nx > 12 else None,
-                        ext_names=[b.name for b in self.spec.states[12:]],
-                        u=u, u15=u15, control_names=[b.name for b in self.spec.controls], nodes=N,
-                        worst="" if success else self.most_violated(w))
+        return Solution(
+            case=self.case,
+            success=success,
+            status=status,
+            iterations=iters,
+            solve_s=solve_s,
+            J=float(T.sum()),
+            phase_s=[float(v) for v in T],
+            t_s=t,
+            x=xt[:, :12],
+            x_ext=xt[:, 12:] if self.nx > 12 else None,
+            ext_names=[b.name for b in self.spec.states[12:]],
+            u=u,
+            u15=u15,
+            control_names=[b.name for b in self.spec.controls],
+            nodes=N,
+            worst="" if success else self.most_violated(w),
+        )

@@ -26,6 +26,7 @@ its reach, GEAR_REACH below the CG; the problem keeps r_z <= R_Z_MAX_M), the den
 -500..11000 m (the problem flies 0..220 m) and the simulation's zero strip load at a local speed
 below 1e-6 m/s (a strip never sees still air in flight with a propeller in front of it).
 """
+
 from __future__ import annotations
 
 import casadi as ca
@@ -33,12 +34,23 @@ import numpy as np
 
 from . import sim
 
-EPS_INFLOW_MPS = 0.1      # smoothing width of max(h, 0) on the half axial inflow, m/s
-EPS_FIN_MPS = 0.5         # smoothing width of |u_f| of the fin's side force, m/s
-EPS_SPEED_MPS = 0.1       # smoothing of the airspeed |v^B| in the fuselage and air-brake drag, m/s
-STATE_NAMES = ["r_n_x_m", "r_n_y_m", "r_n_z_m", "phi_rad", "theta_rad", "psi_rad",
-               "v_b_x_mps", "v_b_y_mps", "v_b_z_mps", "omega_b_x_radps", "omega_b_y_radps",
-               "omega_b_z_radps"]
+EPS_INFLOW_MPS = 0.1  # smoothing width of max(h, 0) on the half axial inflow, m/s
+EPS_FIN_MPS = 0.5  # smoothing width of |u_f| of the fin's side force, m/s
+EPS_SPEED_MPS = 0.1  # smoothing of the airspeed |v^B| in the fuselage and air-brake drag, m/s
+STATE_NAMES = [
+    "r_n_x_m",
+    "r_n_y_m",
+    "r_n_z_m",
+    "phi_rad",
+    "theta_rad",
+    "psi_rad",
+    "v_b_x_mps",
+    "v_b_y_mps",
+    "v_b_z_mps",
+    "omega_b_x_radps",
+    "omega_b_y_radps",
+    "omega_b_z_radps",
+]
 
 
 class SymbolicModel:
@@ -91,7 +103,7 @@ class SymbolicModel:
             # strip_loads
             h = 0.5 * ((ub + qr * hz - rr * ys) * cd - (wb + pr * ys - qr * hx) * sd)
             if smooth:
-                h = 0.5 * (h + ca.sqrt(h * h + EPS_INFLOW_MPS ** 2))
+                h = 0.5 * (h + ca.sqrt(h * h + EPS_INFLOW_MPS**2))
             else:
                 h = ca.fmax(h, 0.0)
             u_slip = k_ss * (ca.sqrt(h * h + tk / rho) - h)
@@ -104,7 +116,7 @@ class SymbolicModel:
             qs = 0.5 * rho * area * (eta * (us * us + w2) + (1.0 - eta) * (u_f * u_f + w2))
             alpha = ca.atan2(w_f, u_e)
             xb = (alpha * alpha - als * als) / (2.0 * als * blend)
-            s = 0.5 * (1.0 + ca.tanh(xb))        # kernels: 1.0 for xb >= 40, where tanh is 1.0 too
+            s = 0.5 * (1.0 + ca.tanh(xb))  # kernels: 1.0 for xb >= 40, where tanh is 1.0 too
             t = 1.0 - s
             af = alpha + tau_s * de
             sa = ca.sin(af)
@@ -120,17 +132,16 @@ class SymbolicModel:
         # airframe: fuselage drag, air brake, fin
         dab = u[14]
         vel2 = ub * ub + vb * vb + wb * wb
-        vel = ca.sqrt(vel2 + EPS_SPEED_MPS ** 2) if smooth else ca.sqrt(vel2)
+        vel = ca.sqrt(vel2 + EPS_SPEED_MPS**2) if smooth else ca.sqrt(vel2)
         kf = -0.5 * rho * vel * (p("CDA") + p("AB_SCW") * ca.sin(dab))
         kab = -0.5 * rho * vel * p("AB_SCW") * ca.sin(dab)
         ax, az = p("AB_X"), p("AB_Z")
         sa_f, fxm, fzm = p("FIN_SA"), p("FIN_X"), p("FIN_Z")
         vf, uf = vb + rr * fxm - pr * fzm, ub + qr * fzm
-        auf = ca.sqrt(uf * uf + EPS_FIN_MPS ** 2) if smooth else ca.fabs(uf)
+        auf = ca.sqrt(uf * uf + EPS_FIN_MPS**2) if smooth else ca.fabs(uf)
         yf = -0.5 * rho * sa_f * auf * vf
         f = ca.vertcat(fx + kf * ub, kf * vb + yf, fz + kf * wb)
-        m = ca.vertcat(mx - az * kab * vb - fzm * yf, my + az * kab * ub - ax * kab * wb,
-                       mz + ax * kab * vb + fxm * yf)
+        m = ca.vertcat(mx - az * kab * vb - fzm * yf, my + az * kab * ub - ax * kab * wb, mz + ax * kab * vb + fxm * yf)
         return f, m
 
     # ---- eq:sys6dof (kernels.rigid_body_derivative) -------------------------------------------
@@ -150,26 +161,29 @@ class SymbolicModel:
         rot = ca.mtimes(ca.DM(Ji), m - ca.cross(w, hvec))
         return ca.vertcat(
             ca.mtimes(R, v_b),
-            pr + (qr * sf + rr * cf) * tt, qr * cf - rr * sf, (qr * sf + rr * cf) / ct,
-            ca.vertcat(rr * vb - qr * wb, pr * wb - rr * ub, qr * ub - pr * vb)
-            + g * R[2, :].T + f / mass,
-            rot)
+            pr + (qr * sf + rr * cf) * tt,
+            qr * cf - rr * sf,
+            (qr * sf + rr * cf) / ct,
+            ca.vertcat(rr * vb - qr * wb, pr * wb - rr * ub, qr * ub - pr * vb) + g * R[2, :].T + f / mass,
+            rot,
+        )
 
 
 def rotation_nb(phi, theta, psi):
     """R_NB (body to N) of the 3-2-1 Euler angles (rigid_body.rotation_nb), CasADi 3 x 3."""
     cf, sf, ct, st, cp, sp = ca.cos(phi), ca.sin(phi), ca.cos(theta), ca.sin(theta), ca.cos(psi), ca.sin(psi)
-    return ca.vertcat(ca.horzcat(ct * cp, sf * st * cp - cf * sp, cf * st * cp + sf * sp),
-                      ca.horzcat(ct * sp, sf * st * sp + cf * cp, cf * st * sp - sf * cp),
-                      ca.horzcat(-st, sf * ct, cf * ct))
+    return ca.vertcat(
+        ca.horzcat(ct * cp, sf * st * cp - cf * sp, cf * st * cp + sf * sp),
+        ca.horzcat(ct * sp, sf * st * sp + cf * cp, cf * st * sp - sf * cp),
+        ca.horzcat(-st, sf * ct, cf * ct),
+    )
 
 
 def v_control_frame(x):
     """v^C of eq:vc (m/s): v^B rotated by roll and pitch (heading-aligned, z down)."""
     phi, th, u, v, w = x[3], x[4], x[6], x[7], x[8]
     cf, sf, ct, st = ca.cos(phi), ca.sin(phi), ca.cos(th), ca.sin(th)
-    return ca.vertcat(ct * u + sf * st * v + cf * st * w, cf * v - sf * w,
-                      -st * u + sf * ct * v + cf * ct * w)
+    return ca.vertcat(ct * u + sf * st * v + cf * st * w, cf * v - sf * w, -st * u + sf * ct * v + cf * ct * w)
 
 
 def random_flight_points(n: int, seed: int, model: SymbolicModel) -> tuple[np.ndarray, np.ndarray]:

@@ -12,6 +12,7 @@ The report gives, at the optimum's phase ends, the simulated state against x_1, 
 when a re-flight counts as reproducing the optimum; one that does not is flagged, and its t_f
 is not a result of the simulation.
 """
+
 from __future__ import annotations
 
 import math
@@ -37,8 +38,13 @@ def refly(sol: Solution, boundary: list[dict], dt_s: float = 0.01) -> dict:
     vehicle = sim.load_vehicle()
     t_nodes = _unique_times(sol.t_s)
     x0 = sol.x[0]
-    reset = dict(r_n_m=tuple(x0[0:3]), euler_rad=tuple(x0[3:6]), v_b_mps=tuple(x0[6:9]),
-                 omega_b_radps=tuple(x0[9:12]), u=np.clip(sol.u15[0], *sim.actuator_limits(vehicle)[:2]))
+    reset = dict(
+        r_n_m=tuple(x0[0:3]),
+        euler_rad=tuple(x0[3:6]),
+        v_b_mps=tuple(x0[6:9]),
+        omega_b_radps=tuple(x0[9:12]),
+        u=np.clip(sol.u15[0], *sim.actuator_limits(vehicle)[:2]),
+    )
     t_f = sol.t_f
     note = ""
     try:
@@ -57,11 +63,13 @@ def refly(sol: Solution, boundary: list[dict], dt_s: float = 0.01) -> dict:
     for k, te in enumerate(ends, start=1):
         i = min(int(round(te / dt_s)), len(t) - 1)
         bc = boundary[k]
-        d = {"t_s": float(t[i]),
-             "r_n_z_m": float(X[i, 2] - bc["r_n_z_m"]),
-             "v_c_mps": float(np.linalg.norm(vc[i] - np.asarray(bc["v_c_mps"]))),
-             "phi_rad": float(X[i, 3] - bc["phi_rad"]),
-             "psi_rad": float(_wrap(X[i, 5] - bc["psi_rad"]))}
+        d = {
+            "t_s": float(t[i]),
+            "r_n_z_m": float(X[i, 2] - bc["r_n_z_m"]),
+            "v_c_mps": float(np.linalg.norm(vc[i] - np.asarray(bc["v_c_mps"]))),
+            "phi_rad": float(X[i, 3] - bc["phi_rad"]),
+            "psi_rad": float(_wrap(X[i, 5] - bc["psi_rad"])),
+        }
         ok = all(abs(d[n]) <= tol for n, tol in REPRODUCED_TOL.items())
         d["within_tol"] = ok
         reproduced &= ok
@@ -69,22 +77,37 @@ def refly(sol: Solution, boundary: list[dict], dt_s: float = 0.01) -> dict:
     # deviation from the optimal trajectory over time
     x_opt = _interp_rows(t, t_nodes, _unique_rows(sol.t_s, sol.x))
     vc_opt = v_control_frame_np(x_opt)
-    dev = {"position_m": float(np.max(np.linalg.norm(X[:, :3] - x_opt[:, :3], axis=1))),
-           "v_c_mps": float(np.max(np.linalg.norm(vc - vc_opt, axis=1))),
-           "phi_rad": float(np.max(np.abs(X[:, 3] - x_opt[:, 3]))),
-           "psi_rad": float(np.max(np.abs(_wrap(X[:, 5] - x_opt[:, 5]))))}
+    dev = {
+        "position_m": float(np.max(np.linalg.norm(X[:, :3] - x_opt[:, :3], axis=1))),
+        "v_c_mps": float(np.max(np.linalg.norm(vc - vc_opt, axis=1))),
+        "phi_rad": float(np.max(np.abs(X[:, 3] - x_opt[:, 3]))),
+        "psi_rad": float(np.max(np.abs(_wrap(X[:, 5] - x_opt[:, 5])))),
+    }
     # how long the re-flight stays with the optimum: the first time it leaves the tolerances
-    off = ((np.abs(X[:, 2] - x_opt[:, 2]) > REPRODUCED_TOL["r_n_z_m"])
-           | (np.linalg.norm(vc - vc_opt, axis=1) > REPRODUCED_TOL["v_c_mps"])
-           | (np.abs(X[:, 3] - x_opt[:, 3]) > REPRODUCED_TOL["phi_rad"])
-           | (np.abs(_wrap(X[:, 5] - x_opt[:, 5])) > REPRODUCED_TOL["psi_rad"]))
+    off = (
+        (np.abs(X[:, 2] - x_opt[:, 2]) > REPRODUCED_TOL["r_n_z_m"])
+        | (np.linalg.norm(vc - vc_opt, axis=1) > REPRODUCED_TOL["v_c_mps"])
+        | (np.abs(X[:, 3] - x_opt[:, 3]) > REPRODUCED_TOL["phi_rad"])
+        | (np.abs(_wrap(X[:, 5] - x_opt[:, 5])) > REPRODUCED_TOL["psi_rad"])
+    )
     dev["follows_until_s"] = float(t[int(np.argmax(off))]) if off.any() else float(t[-1])
     if not reproduced:
         note = "NOT reproduced by the simulation: its t_f is the optimum's only, not a simulated result"
-    return {"done": True, "reproduced": bool(reproduced), "tolerance": REPRODUCED_TOL, "t_f_s": t_f,
-            "at_boundaries": at, "max_deviation": dev, "note": note,
-            "series": {"t_s": t[::10].tolist(), "r_n_z_m": X[::10, 2].tolist(), "v_c_x_mps": vc[::10, 0].tolist(),
-                       "phi_rad": X[::10, 3].tolist()}}
+    return {
+        "done": True,
+        "reproduced": bool(reproduced),
+        "tolerance": REPRODUCED_TOL,
+        "t_f_s": t_f,
+        "at_boundaries": at,
+        "max_deviation": dev,
+        "note": note,
+        "series": {
+            "t_s": t[::10].tolist(),
+            "r_n_z_m": X[::10, 2].tolist(),
+            "v_c_x_mps": vc[::10, 0].tolist(),
+            "phi_rad": X[::10, 3].tolist(),
+        },
+    }
 
 
 def solution_from_file(path: str) -> tuple[Solution, list]:
@@ -98,11 +121,21 @@ def solution_from_file(path: str) -> tuple[Solution, list]:
         r = json.load(fh)
     s = r["series"]
     names = list(s["controls"])
-    sol = Solution(case=r["case"], success=True, status=r["ipopt_status"], iterations=r["iterations"],
-                   solve_s=r["solve_s"], J=r["J"], phase_s=r["phase_s"], t_s=np.asarray(s["t_s"]),
-                   x=np.column_stack([s["x"][n] for n in STATE_NAMES]),
-                   u=np.column_stack([s["controls"][n] for n in names]),
-                   u15=np.asarray(s["actuators_15"]), control_names=names, nodes=r["nodes_per_phase"])
+    sol = Solution(
+        case=r["case"],
+        success=True,
+        status=r["ipopt_status"],
+        iterations=r["iterations"],
+        solve_s=r["solve_s"],
+        J=r["J"],
+        phase_s=r["phase_s"],
+        t_s=np.asarray(s["t_s"]),
+        x=np.column_stack([s["x"][n] for n in STATE_NAMES]),
+        u=np.column_stack([s["controls"][n] for n in names]),
+        u15=np.asarray(s["actuators_15"]),
+        control_names=names,
+        nodes=r["nodes_per_phase"],
+    )
     return sol, boundary_conditions()
 
 
@@ -127,8 +160,9 @@ def _fly_closed_loop(vehicle, sol, reset, t_nodes, dt_s):
 
     def commander(t_s, y):
         vx, vz, phi, th, psi = _interp_rows(t_s, t_nodes, d_rows)
-        return sim.FilterOutput(t_s=t_s, v_c_d_mps=np.array([vx, 0.0, vz]),
-                                euler_d_rad=np.array([phi, th, psi - ctrl.ref.psi_coord]))
+        return sim.FilterOutput(
+            t_s=t_s, v_c_d_mps=np.array([vx, 0.0, vz]), euler_d_rad=np.array([phi, th, psi - ctrl.ref.psi_coord])
+        )
 
     log = sim.run_closed_loop(commander, sol.t_f, controller=ctrl, vehicle=vehicle, dt_s=dt_s, reset=reset)
     X = np.column_stack([log["y.r_n_m"], log["y.euler_rad"], log["y.v_b_mps"], log["y.omega_b_radps"]])

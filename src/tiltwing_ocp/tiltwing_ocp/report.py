@@ -5,6 +5,7 @@ the time series of states, controls and the simulation's 15 actuators; it is wri
 successful solve. DIR/ocp.png draws every case found in DIR over normalised time: v^C_x, h, phi
 (commanded dashed where the case has a command) and the inputs, one colour per case.
 """
+
 from __future__ import annotations
 
 import glob
@@ -31,22 +32,30 @@ def v_control_frame_np(x: np.ndarray) -> np.ndarray:
     """v^C (eq:vc) of states x (n x 12), m/s."""
     phi, th, u, v, w = x[:, 3], x[:, 4], x[:, 6], x[:, 7], x[:, 8]
     cf, sf, ct, st = np.cos(phi), np.sin(phi), np.cos(th), np.sin(th)
-    return np.column_stack([ct * u + sf * st * v + cf * st * w, cf * v - sf * w,
-                            -st * u + sf * ct * v + cf * ct * w])
+    return np.column_stack([ct * u + sf * st * v + cf * st * w, cf * v - sf * w, -st * u + sf * ct * v + cf * ct * w])
 
 
 def to_dict(sol: Solution, command: str) -> dict:
     vc = v_control_frame_np(sol.x)
     return {
-        "case": sol.case, "nodes_per_phase": sol.nodes, "command": command,
-        "t_f_s": sol.t_f, "J": sol.J, "phase_s": sol.phase_s, "phase_names": PHASE_NAMES,
-        "ipopt_status": sol.status, "iterations": sol.iterations, "solve_s": sol.solve_s,
+        "case": sol.case,
+        "nodes_per_phase": sol.nodes,
+        "command": command,
+        "t_f_s": sol.t_f,
+        "J": sol.J,
+        "phase_s": sol.phase_s,
+        "phase_names": PHASE_NAMES,
+        "ipopt_status": sol.status,
+        "iterations": sol.iterations,
+        "solve_s": sol.solve_s,
         "paper": PAPER.get(sol.case),
-        "series": {"t_s": sol.t_s.tolist(),
-                   "x": {n: sol.x[:, i].tolist() for i, n in enumerate(STATE_NAMES)},
-                   "v_c_mps": vc.tolist(),
-                   "controls": {n: sol.u[:, i].tolist() for i, n in enumerate(sol.control_names)},
-                   "actuators_15": sol.u15.tolist()},
+        "series": {
+            "t_s": sol.t_s.tolist(),
+            "x": {n: sol.x[:, i].tolist() for i, n in enumerate(STATE_NAMES)},
+            "v_c_mps": vc.tolist(),
+            "controls": {n: sol.u[:, i].tolist() for i, n in enumerate(sol.control_names)},
+            "actuators_15": sol.u15.tolist(),
+        },
         **sol.extra,
     }
 
@@ -75,14 +84,18 @@ def load_results(out_dir: str) -> list[dict]:
 
 def table(results: list[dict]) -> str:
     """Markdown table: each case's t_f, J, phase durations beside the paper's, solve time, iterations."""
-    lines = ["| case | t_f (s) | paper t_f (s) | J | paper J | phases (s) | paper phases (s) | iterations | solve (s) | IPOPT |",
-             "|---|---|---|---|---|---|---|---|---|---|"]
+    lines = [
+        "| case | t_f (s) | paper t_f (s) | J | paper J | phases (s) | paper phases (s) | iterations | solve (s) | IPOPT |",
+        "|---|---|---|---|---|---|---|---|---|---|",
+    ]
     for r in results:
         p = r.get("paper") or {}
         ph = " / ".join(f"{v:.1f}" for v in r["phase_s"])
         pph = " / ".join(f"{v:.1f}" for v in p["phase_s"]) if p.get("phase_s") else "-"
-        lines.append(f"| {r['case']} | {r['t_f_s']:.1f} | {p.get('t_f', '-')} | {r['J']:.1f} | {p.get('J', '-')} "
-                     f"| {ph} | {pph} | {r['iterations']} | {r['solve_s']:.1f} | {r['ipopt_status']} |")
+        lines.append(
+            f"| {r['case']} | {r['t_f_s']:.1f} | {p.get('t_f', '-')} | {r['J']:.1f} | {p.get('J', '-')} "
+            f"| {ph} | {pph} | {r['iterations']} | {r['solve_s']:.1f} | {r['ipopt_status']} |"
+        )
     return "\n".join(lines)
 
 
@@ -91,6 +104,7 @@ def figure(results: list[dict], path: str) -> str:
     reference-model input) and
     the inputs (inceptors where the case has them, else tilt and T_sum / (m g))."""
     import matplotlib
+
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
@@ -106,7 +120,7 @@ def figure(results: list[dict], path: str) -> str:
         ax[1].plot(t, -np.asarray(x["r_n_z_m"]), color=c)
         ax[2].plot(t, np.degrees(x["phi_rad"]), color=c)
         ctrl = s["controls"]
-        if "vx_d" in ctrl:            # case 1: the reference model's input, commanded (dashed)
+        if "vx_d" in ctrl:  # case 1: the reference model's input, commanded (dashed)
             ax[0].plot(t, ctrl["vx_d"], color=c, ls="--", lw=0.8)
             ax[2].plot(t, np.degrees(ctrl["phi_d"]), color=c, ls="--", lw=0.8)
         if "delta_x" in ctrl:
@@ -123,8 +137,11 @@ def figure(results: list[dict], path: str) -> str:
     ax[2].set_ylabel("phi (deg)")
     ax[3].set_ylabel("inputs (1)")
     ax[3].set_xlabel("t / t_f (1)")
-    ax[3].set_title("cases without inceptors (0, 1): front tilt / 90 deg (solid), T_sum / (m g) (dashed); "
-                    "with inceptors (2a-c): delta_x, delta_y (solid), delta_h, delta_z (dashed)", fontsize=7)
+    ax[3].set_title(
+        "cases without inceptors (0, 1): front tilt / 90 deg (solid), T_sum / (m g) (dashed); "
+        "with inceptors (2a-c): delta_x, delta_y (solid), delta_h, delta_z (dashed)",
+        fontsize=7,
+    )
     ax[0].legend(fontsize=8)
     for a in ax:
         a.grid(alpha=0.3)
@@ -133,4 +150,3 @@ def figure(results: list[dict], path: str) -> str:
     fig.savefig(path, dpi=110)
     plt.close(fig)
     return path
-

@@ -7,32 +7,77 @@ model (st, prm, gp of tiltwing_model.kernels, rbp of tiltwing_fdm.kernels), the 
 actuator layout and limits, the trim corridor (initial guess) and the in-process model (re-fly).
 When the model packages move their modules, this file is the one to edit.
 """
+
 from __future__ import annotations
 
 import numpy as np
+from tiltwing_model.forces import force_model
+from tiltwing_model.limits import actuator_limits as _actuator_limits
 
 from tiltwing_common import actuator_layout as _layout
+from tiltwing_fcs.interfaces import FilterOutput
 from tiltwing_fdm import kernels as _FK
 from tiltwing_fdm.model import NonFiniteStateError, TiltwingModel
 from tiltwing_fdm.trim import trim_corridor as _trim_corridor
 from tiltwing_fdm.vehicle import load_vehicle
-from tiltwing_fcs.interfaces import FilterOutput
 from tiltwing_model import kernels as _K
-from tiltwing_model.forces import force_model
-from tiltwing_model.limits import actuator_limits as _actuator_limits
 
 N_U = _layout.N_U
 ACTUATOR_NAMES = list(_layout.NAMES)
 
 # indices of the packed load-model constants prm (tiltwing_model.kernels)
-PRM = {name: getattr(_K, name) for name in (
-    "K_SS", "ETA", "S_STRIP", "CHORD", "CL_A", "ALPHA0", "ALPHA_S", "BLEND", "CD0", "K_I", "CD90",
-    "CM0", "TAU_E", "CM_E", "TAU_ES", "L_HUB", "DISC", "K_Q", "CDA", "FIN_SA", "FIN_X", "FIN_Z",
-    "AB_SCW", "AB_X", "AB_Z", "GEAR_REACH", "ISA_T0", "ISA_LAPSE", "ISA_RHO0", "ISA_EXP")}
+PRM = {
+    name: getattr(_K, name)
+    for name in (
+        "K_SS",
+        "ETA",
+        "S_STRIP",
+        "CHORD",
+        "CL_A",
+        "ALPHA0",
+        "ALPHA_S",
+        "BLEND",
+        "CD0",
+        "K_I",
+        "CD90",
+        "CM0",
+        "TAU_E",
+        "CM_E",
+        "TAU_ES",
+        "L_HUB",
+        "DISC",
+        "K_Q",
+        "CDA",
+        "FIN_SA",
+        "FIN_X",
+        "FIN_Z",
+        "AB_SCW",
+        "AB_X",
+        "AB_Z",
+        "GEAR_REACH",
+        "ISA_T0",
+        "ISA_LAPSE",
+        "ISA_RHO0",
+        "ISA_EXP",
+    )
+}
 
-__all__ = ["load_vehicle", "TiltwingModel", "NonFiniteStateError", "constants", "sim_derivative",
-           "actuator_limits", "trim_corridor", "controller_params", "make_controller", "run_closed_loop",
-           "FilterOutput", "N_U", "ACTUATOR_NAMES", "PRM"]
+__all__ = [
+    "load_vehicle",
+    "TiltwingModel",
+    "NonFiniteStateError",
+    "constants",
+    "sim_derivative",
+    "actuator_limits",
+    "trim_corridor",
+    "controller_params",
+    "make_controller",
+    "run_closed_loop",
+    "FilterOutput",
+    "N_U",
+    "ACTUATOR_NAMES",
+    "PRM",
+]
 
 
 def constants(vehicle) -> dict:
@@ -41,8 +86,7 @@ def constants(vehicle) -> dict:
     fm = force_model(vehicle)
     model = TiltwingModel(vehicle)
     st, prm, gp, rbp = model._k
-    return {"st": np.array(st), "prm": np.array(prm), "gp": np.array(gp), "rbp": np.array(rbp),
-            "fm": fm}
+    return {"st": np.array(st), "prm": np.array(prm), "gp": np.array(gp), "rbp": np.array(rbp), "fm": fm}
 
 
 def sim_derivative(vehicle, x12, u15) -> np.ndarray:
@@ -50,10 +94,17 @@ def sim_derivative(vehicle, x12, u15) -> np.ndarray:
     x12 = [r^N, euler, v^B, omega^B] and actual actuators u15 (tiltwing_common.actuator_layout)."""
     c = vehicle.__dict__.get("_ocp_constants")
     if c is None:
-        c = vehicle.__dict__["_ocp_constants"] = constants(vehicle)     # built once per vehicle
-    return np.asarray(_FK.derivative(np.ascontiguousarray(x12, dtype=float),
-                                    np.ascontiguousarray(u15, dtype=float),
-                                    c["st"], c["prm"], c["gp"], c["rbp"]))
+        c = vehicle.__dict__["_ocp_constants"] = constants(vehicle)  # built once per vehicle
+    return np.asarray(
+        _FK.derivative(
+            np.ascontiguousarray(x12, dtype=float),
+            np.ascontiguousarray(u15, dtype=float),
+            c["st"],
+            c["prm"],
+            c["gp"],
+            c["rbp"],
+        )
+    )
 
 
 def actuator_limits(vehicle) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
@@ -92,4 +143,3 @@ def run_closed_loop(commander, t_end_s: float, **kwargs) -> dict:
     from tiltwing_tools.sim_chain import run_closed_loop as _run
 
     return _run(commander, t_end_s, **kwargs)
-

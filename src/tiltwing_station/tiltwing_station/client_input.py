@@ -17,6 +17,7 @@ are. A message is dropped and counted under one reason of :data:`REASONS`:
 hand off (the stick returns to its zero point, sec:req requirement 2) once it has been silent for
 the timeout. Thread-safe (the WebSocket server calls from its own thread). No rclpy here.
 """
+
 from __future__ import annotations
 
 import json
@@ -27,8 +28,15 @@ from dataclasses import dataclass
 
 from force_feedback.hand import MODE_FORCE, MODE_POSITION, HandInput, validate_hand
 
-__all__ = ["PILOT_INPUTS", "REASONS", "ClientInputGuard", "HandWatch", "hand_from_json",
-           "joy_from_json", "ClientMessageError"]
+__all__ = [
+    "PILOT_INPUTS",
+    "REASONS",
+    "ClientInputGuard",
+    "HandWatch",
+    "hand_from_json",
+    "joy_from_json",
+    "ClientMessageError",
+]
 
 HAND_TOPIC, JOY_TOPIC = "/pilot/hand", "/joy"
 PILOT_INPUTS = {HAND_TOPIC: "tiltwing_msgs/msg/PilotHand", JOY_TOPIC: "sensor_msgs/msg/Joy"}
@@ -76,16 +84,20 @@ def hand_from_json(data: bytes) -> HandInput:
     if not isinstance(obj.get("hand_on"), bool):
         raise ClientMessageError("hand_on: expected true or false")
     mode = obj.get("mode", [MODE_POSITION] * 3)
-    if (not isinstance(mode, list) or len(mode) != 3
-            or any(isinstance(m, bool) or m not in (MODE_FORCE, MODE_POSITION) for m in mode)):
+    if (
+        not isinstance(mode, list)
+        or len(mode) != 3
+        or any(isinstance(m, bool) or m not in (MODE_FORCE, MODE_POSITION) for m in mode)
+    ):
         raise ClientMessageError("mode: expected 3 values, each 0 (force) or 1 (position)")
     position = _finite_list(obj, "position", 3, -1.0, 1.0) if "position" in obj else [0.0] * 3
     force = _finite_list(obj, "force_n", 3) if "force_n" in obj else [0.0] * 3
     dh = obj.get("dh", 0)
     if isinstance(dh, bool) or dh not in (-1, 0, 1):
         raise ClientMessageError(f"dh = {dh!r}: the heave switch is -1, 0 or +1")
-    return HandInput(hand_on=obj["hand_on"], mode=[int(m) for m in mode], force_n=force,
-                     position=position, dh=float(dh))
+    return HandInput(
+        hand_on=obj["hand_on"], mode=[int(m) for m in mode], force_n=force, position=position, dh=float(dh)
+    )
 
 
 def hand_from_cdr(data: bytes) -> HandInput:
@@ -96,11 +108,16 @@ def hand_from_cdr(data: bytes) -> HandInput:
     c = codec(PilotHand)
     try:
         v = c.decode(bytes(data))
-    except (CdrError, Exception) as exc:       # noqa: BLE001 - any decode failure is a bad message
+    except (CdrError, Exception) as exc:  # noqa: BLE001 - any decode failure is a bad message
         raise ClientMessageError(f"not a PilotHand in CDR: {exc}") from None
     i = c.index("hand_on")
-    hand = HandInput(hand_on=bool(v[i]), mode=list(v[i + 1:i + 4]), force_n=list(v[i + 4:i + 7]),
-                     position=list(v[i + 7:i + 10]), dh=float(v[i + 10]))
+    hand = HandInput(
+        hand_on=bool(v[i]),
+        mode=list(v[i + 1 : i + 4]),
+        force_n=list(v[i + 4 : i + 7]),
+        position=list(v[i + 7 : i + 10]),
+        dh=float(v[i + 10]),
+    )
     try:
         validate_hand(hand)
     except ValueError as exc:
@@ -116,8 +133,12 @@ def joy_from_json(data: bytes) -> tuple[list[float], list[int]]:
     obj = _object(data, {"header", "axes", "buttons"})
     axes = _finite_list(obj, "axes", None, -1.0, 1.0)
     buttons = obj.get("buttons", [])
-    if (not isinstance(buttons, list) or len(axes) > 64 or len(buttons) > 128
-            or any(isinstance(b, bool) or b not in (0, 1) for b in buttons)):
+    if (
+        not isinstance(buttons, list)
+        or len(axes) > 64
+        or len(buttons) > 128
+        or any(isinstance(b, bool) or b not in (0, 1) for b in buttons)
+    ):
         raise ClientMessageError("buttons: expected a list of 0/1 (at most 128), axes at most 64")
     return axes, [int(b) for b in buttons]
 
@@ -125,19 +146,24 @@ def joy_from_json(data: bytes) -> tuple[list[float], list[int]]:
 def joy_from_cdr(data: bytes) -> tuple[list[float], list[int]]:
     """A serialized sensor_msgs/Joy -> (axes, buttons), checked as :func:`joy_from_json`."""
     from sensor_msgs.msg import Joy
+
     from tiltwing_common.cdr import codec
 
     c = codec(Joy)
     try:
         v = c.decode(bytes(data))
-    except Exception as exc:       # noqa: BLE001 - any decode failure is a bad message
+    except Exception as exc:  # noqa: BLE001 - any decode failure is a bad message
         raise ClientMessageError(f"not a Joy in CDR: {exc}") from None
     axes, buttons = list(v[c.index("axes")]), list(v[c.index("buttons")])
     return joy_from_json(json.dumps({"axes": axes, "buttons": buttons}).encode())
 
 
-PARSERS = {(HAND_TOPIC, "json"): hand_from_json, (HAND_TOPIC, "cdr"): hand_from_cdr,
-           (JOY_TOPIC, "json"): joy_from_json, (JOY_TOPIC, "cdr"): joy_from_cdr}
+PARSERS = {
+    (HAND_TOPIC, "json"): hand_from_json,
+    (HAND_TOPIC, "cdr"): hand_from_cdr,
+    (JOY_TOPIC, "json"): joy_from_json,
+    (JOY_TOPIC, "cdr"): joy_from_cdr,
+}
 
 
 @dataclass
@@ -151,8 +177,7 @@ class _Channel:
 class ClientInputGuard:
     """Client channels, their token buckets and the drop counts (module docstring)."""
 
-    def __init__(self, rate_max_hz: float = 250.0, burst: int = 25, max_bytes: int = 4096,
-                 clock=time.monotonic):
+    def __init__(self, rate_max_hz: float = 250.0, burst: int = 25, max_bytes: int = 4096, clock=time.monotonic):
         self.rate_max_hz, self.burst, self.max_bytes, self.clock = rate_max_hz, burst, max_bytes, clock
         self._channels: dict[tuple, _Channel] = {}
         self._lock = threading.Lock()

@@ -23,6 +23,7 @@ at its edge):
 :func:`pfd_config` reads the phase speeds V_min, V_h/t, V_t/c, V_max (sec:config) from the
 command filter's parameter file for the speed tape's marks.
 """
+
 from __future__ import annotations
 
 from pathlib import Path
@@ -42,9 +43,24 @@ class PfdView:
 
         self.state, self.cue, self.stick = codec(AircraftState), codec(ForceFeedbackCue), codec(Inceptor)
         s = self.state
-        self._i = {k: s.index(k) for k in (
-            "header.stamp.sec", "seq", "euler_rad.x", "euler_rad.y", "euler_rad.z", "v_c_mps.x",
-            "v_n_mps.z", "n_b.z", "v_cas_mps", "altitude_m", "on_ground", "phase", "actuators.tilt_rad")}
+        self._i = {
+            k: s.index(k)
+            for k in (
+                "header.stamp.sec",
+                "seq",
+                "euler_rad.x",
+                "euler_rad.y",
+                "euler_rad.z",
+                "v_c_mps.x",
+                "v_n_mps.z",
+                "n_b.z",
+                "v_cas_mps",
+                "altitude_m",
+                "on_ground",
+                "phase",
+                "actuators.tilt_rad",
+            )
+        }
         self._cue = {k: self.cue.index(k) for k in ("zero_point", "resistance", "base_resistance")}
         self._stick = {k: self.stick.index(k) for k in ("dx", "dy", "dz", "dh", "hand_on")}
 
@@ -52,22 +68,34 @@ class PfdView:
         v, i = self.state.decode(state), self._i
         t = v[i["header.stamp.sec"]] + 1e-9 * v[i["header.stamp.sec"] + 1]
         out = {
-            "t_s": t, "seq": v[i["seq"]], "wall_ns": wall_ns,
-            "phi_rad": v[i["euler_rad.x"]], "theta_rad": v[i["euler_rad.y"]], "psi_rad": v[i["euler_rad.z"]],
-            "v_cx_mps": v[i["v_c_mps.x"]], "v_cas_mps": v[i["v_cas_mps"]], "h_m": v[i["altitude_m"]],
-            "vs_mps": -v[i["v_n_mps.z"]], "n_z_g": v[i["n_b.z"]], "on_ground": bool(v[i["on_ground"]]),
-            "phase": int(v[i["phase"]]), "phase_name": PHASE_NAMES.get(int(v[i["phase"]]), "?"),
+            "t_s": t,
+            "seq": v[i["seq"]],
+            "wall_ns": wall_ns,
+            "phi_rad": v[i["euler_rad.x"]],
+            "theta_rad": v[i["euler_rad.y"]],
+            "psi_rad": v[i["euler_rad.z"]],
+            "v_cx_mps": v[i["v_c_mps.x"]],
+            "v_cas_mps": v[i["v_cas_mps"]],
+            "h_m": v[i["altitude_m"]],
+            "vs_mps": -v[i["v_n_mps.z"]],
+            "n_z_g": v[i["n_b.z"]],
+            "on_ground": bool(v[i["on_ground"]]),
+            "phase": int(v[i["phase"]]),
+            "phase_name": PHASE_NAMES.get(int(v[i["phase"]]), "?"),
             "tilt_rad": [v[i["actuators.tilt_rad"]], v[i["actuators.tilt_rad"] + 1]],
-            "stick": None, "cue": None,
+            "stick": None,
+            "cue": None,
         }
         if stick is not None:
             s, j = self.stick.decode(stick), self._stick
             out["stick"] = {k: (bool(s[j[k]]) if k == "hand_on" else s[j[k]]) for k in j}
         if cue is not None:
             c, j = self.cue.decode(cue), self._cue
-            out["cue"] = {"zero_point": list(c[j["zero_point"]:j["zero_point"] + 3]),
-                          "resistance": list(c[j["resistance"]:j["resistance"] + 3]),
-                          "base_resistance": c[j["base_resistance"]]}
+            out["cue"] = {
+                "zero_point": list(c[j["zero_point"] : j["zero_point"] + 3]),
+                "resistance": list(c[j["resistance"] : j["resistance"] + 3]),
+                "base_resistance": c[j["base_resistance"]],
+            }
         return out
 
 
@@ -82,8 +110,24 @@ def pfd_config(speeds_file: str | Path, **extra) -> dict:
 
 
 PFD_JSON_SCHEMA = {
-    "type": "object", "title": "tiltwing_station/PfdFrame",
-    "properties": {k: {"type": "number"} for k in (
-        "t_s", "seq", "wall_ns", "phi_rad", "theta_rad", "psi_rad", "v_cx_mps", "v_cas_mps", "h_m",
-        "vs_mps", "n_z_g", "phase")} | {"on_ground": {"type": "boolean"}, "phase_name": {"type": "string"}},
+    "type": "object",
+    "title": "tiltwing_station/PfdFrame",
+    "properties": {
+        k: {"type": "number"}
+        for k in (
+            "t_s",
+            "seq",
+            "wall_ns",
+            "phi_rad",
+            "theta_rad",
+            "psi_rad",
+            "v_cx_mps",
+            "v_cas_mps",
+            "h_m",
+            "vs_mps",
+            "n_z_g",
+            "phase",
+        )
+    }
+    | {"on_ground": {"type": "boolean"}, "phase_name": {"type": "string"}},
 }

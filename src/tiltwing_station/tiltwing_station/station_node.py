@@ -17,29 +17,29 @@
 
 Listens on 127.0.0.1 (ws_port 8765, http_port 8080) unless ws_host / http_host say otherwise.
 """
+
 from __future__ import annotations
 
 import fnmatch
 import ipaddress
-import json
 import sys
 import threading
 import time
 from pathlib import Path
 
-import foxglove
 from foxglove.websocket import Capability
 from rclpy.clock import Clock, ClockType
 from rclpy.node import Node
 from rclpy.qos import DurabilityPolicy
 from sensor_msgs.msg import Joy
-from tiltwing_common.params import find_params_dir
-from tiltwing_common.ros import declare_and_validate, publisher_qos, run_node
-from tiltwing_msgs.msg import PilotHand
 
+import foxglove
 from pilot_interface.joy_mapping import joy_to_hand
 from pilot_interface.messages import hand_to_msg
 from pilot_interface.pilot_schema import JOY_SCHEMA
+from tiltwing_common.params import find_params_dir
+from tiltwing_common.ros import declare_and_validate, publisher_qos, run_node
+from tiltwing_msgs.msg import PilotHand
 from tiltwing_tools.msg_definitions import DefinitionError, full_definition
 from tiltwing_tools.topic_tools import adapted_qos, import_message_class
 
@@ -59,7 +59,7 @@ def _loopback(host: str) -> bool:
 
 
 class _Listener(foxglove.websocket.ServerListener):
-    def __init__(self, node: "StationNode"):
+    def __init__(self, node: StationNode):
         self.node = node
 
     def on_subscribe(self, client, channel) -> None:
@@ -71,8 +71,9 @@ class _Listener(foxglove.websocket.ServerListener):
     def on_client_advertise(self, client, channel) -> None:
         why = self.node.guard.advertise(client.id, channel.id, channel.topic, channel.encoding)
         if why:
-            self.node.get_logger().warning(f"client {client.id} advertised {channel.topic} "
-                                           f"({channel.encoding}): its messages are dropped: {why}")
+            self.node.get_logger().warning(
+                f"client {client.id} advertised {channel.topic} ({channel.encoding}): its messages are dropped: {why}"
+            )
 
     def on_client_unadvertise(self, client, client_channel_id) -> None:
         self.node.guard.unadvertise(client.id, client_channel_id)
@@ -88,7 +89,7 @@ class StationNode(Node):
         wall = Clock(clock_type=ClockType.STEADY_TIME)
         self.guard = ClientInputGuard(p["client_rate_max_hz"], p["client_burst"], p["client_max_bytes"])
         self.watch = HandWatch(p["hand_timeout_s"])
-        self.joy_params = JOY_SCHEMA.resolve({})    # the joy pilot's default mapping (pilot mode)
+        self.joy_params = JOY_SCHEMA.resolve({})  # the joy pilot's default mapping (pilot mode)
         self.hand_pub = self.create_publisher(PilotHand, HAND_TOPIC, publisher_qos())
         self.joy_pub = self.create_publisher(Joy, JOY_TOPIC, 10)
         self.view = PfdView()
@@ -100,27 +101,39 @@ class StationNode(Node):
         self._channels: dict[str, foxglove.Channel] = {}
         self._subs: dict[str, object] = {}
         self._types: dict[str, str] = {}
-        self._latched: set[str] = set()     # subscribed transient-local (/tf_static, /robot_description)
-        self._joined: set[str] = set()      # topics a client subscribed to since the last reconcile
+        self._latched: set[str] = set()  # subscribed transient-local (/tf_static, /robot_description)
+        self._joined: set[str] = set()  # topics a client subscribed to since the last reconcile
         self._skipped: set[str] = set()
         self._last_counts = None
         for host in (p["ws_host"], p["http_host"]):
             if not _loopback(host):
-                self.get_logger().warning(f"listening on {host}: the graph and its pilot input are "
-                                          "open to that network")
+                self.get_logger().warning(
+                    f"listening on {host}: the graph and its pilot input are open to that network"
+                )
         self.pfd_channel = foxglove.Channel("/station/pfd", message_encoding="json", schema=PFD_JSON_SCHEMA)
-        self.status_channel = foxglove.Channel("/station/status", message_encoding="json",
-                                               schema={"type": "object"})
+        self.status_channel = foxglove.Channel("/station/status", message_encoding="json", schema={"type": "object"})
         self.server = foxglove.start_server(
-            name="tiltwing station", host=p["ws_host"], port=p["ws_port"],
-            capabilities=[Capability.ClientPublish], supported_encodings=["json", "cdr"],
-            server_listener=_Listener(self))
+            name="tiltwing station",
+            host=p["ws_host"],
+            port=p["ws_port"],
+            capabilities=[Capability.ClientPublish],
+            supported_encodings=["json", "cdr"],
+            server_listener=_Listener(self),
+        )
         self.page = None
         if p["http_port"]:
             speeds = p["speeds_file"] or str(Path(find_params_dir()) / "command_filter.yaml")
-            self.page = PageServer(p["http_host"], p["http_port"], pfd_config(
-                speeds, ws_port=self.server.port, pilot=p["pilot"], hand_timeout_s=p["hand_timeout_s"],
-                send_rate_hz=p["rate_hz"]))
+            self.page = PageServer(
+                p["http_host"],
+                p["http_port"],
+                pfd_config(
+                    speeds,
+                    ws_port=self.server.port,
+                    pilot=p["pilot"],
+                    hand_timeout_s=p["hand_timeout_s"],
+                    send_rate_hz=p["rate_hz"],
+                ),
+            )
         self._discover()
         self.create_timer(p["discovery_period_s"], self._discover, clock=wall)
         self.create_timer(0.1, self._reconcile, clock=wall)
@@ -130,18 +143,21 @@ class StationNode(Node):
         self.get_logger().info(
             f"Foxglove WebSocket ws://{p['ws_host']}:{self.server.port}"
             + (f", PFD http://{p['http_host']}:{self.page.port}/" if self.page else "")
-            + (" (pilot source: /pilot/hand from the client)" if p["pilot"] else ""))
+            + (" (pilot source: /pilot/hand from the client)" if p["pilot"] else "")
+        )
 
     # graph -> clients
     def _discover(self) -> None:
         for topic, types in self.get_topic_names_and_types():
-            if topic in self._channels or topic in self._skipped or any(
-                    fnmatch.fnmatchcase(topic, pat) for pat in self.p["exclude"] if pat):
+            if (
+                topic in self._channels
+                or topic in self._skipped
+                or any(fnmatch.fnmatchcase(topic, pat) for pat in self.p["exclude"] if pat)
+            ):
                 continue
             try:
                 import_message_class(types[0])
-                schema = foxglove.Schema(name=types[0], encoding="ros2msg",
-                                         data=full_definition(types[0]).encode())
+                schema = foxglove.Schema(name=types[0], encoding="ros2msg", data=full_definition(types[0]).encode())
             except (LookupError, DefinitionError) as exc:
                 self.get_logger().warning(f"not serving {topic}: {exc}")
                 self._skipped.add(topic)
@@ -191,8 +207,11 @@ class StationNode(Node):
                 latest[topic] = data
             if is_state and now >= self._pfd_next_ns:
                 self._pfd_next_ns = now + self._pfd_period_ns
-                self.pfd_channel.log(self.view.frame(data, latest.get("/force_feedback/cue"),
-                                                     latest.get("/pilot/stick"), now), log_time=now)
+                self.pfd_channel.log(
+                    self.view.frame(data, latest.get("/force_feedback/cue"), latest.get("/pilot/stick"), now),
+                    log_time=now,
+                )
+
         return on_message
 
     # clients -> graph
@@ -227,15 +246,19 @@ class StationNode(Node):
         self.status_channel.log(counts)
         key = (counts["accepted"], tuple(counts["dropped"].values()))
         if key != self._last_counts and any(counts["dropped"].values()):
-            self.get_logger().warning(f"client messages: {counts['accepted']} forwarded, dropped "
-                                      + ", ".join(f"{k} {v}" for k, v in counts["dropped"].items())
-                                      + f" (last: {counts['last_error']})")
+            self.get_logger().warning(
+                f"client messages: {counts['accepted']} forwarded, dropped "
+                + ", ".join(f"{k} {v}" for k, v in counts["dropped"].items())
+                + f" (last: {counts['last_error']})"
+            )
         self._last_counts = key
 
     def close(self) -> None:
         counts = self.guard.counts()
-        self.get_logger().info(f"client messages: {counts['accepted']} forwarded, dropped "
-                               + ", ".join(f"{k} {v}" for k, v in counts["dropped"].items()))
+        self.get_logger().info(
+            f"client messages: {counts['accepted']} forwarded, dropped "
+            + ", ".join(f"{k} {v}" for k, v in counts["dropped"].items())
+        )
         self.server.stop()
         if self.page is not None:
             self.page.close()

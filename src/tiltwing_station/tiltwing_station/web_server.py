@@ -1,6 +1,7 @@
 """The PFD page over HTTP: the files of ``web/`` (shipped in the package, no build step, no
 CDN) and ``/config.json`` (the station's configuration for the page). A thread of the station
 process; read-only, GET only, nothing outside ``web/`` is served. No rclpy here."""
+
 from __future__ import annotations
 
 import json
@@ -12,9 +13,14 @@ from pathlib import Path
 __all__ = ["WEB_DIR", "PageServer"]
 
 WEB_DIR = Path(__file__).resolve().parent / "web"
-TYPES = {".html": "text/html; charset=utf-8", ".js": "text/javascript; charset=utf-8",
-         ".css": "text/css; charset=utf-8", ".json": "application/json", ".png": "image/png",
-         ".svg": "image/svg+xml"}
+TYPES = {
+    ".html": "text/html; charset=utf-8",
+    ".js": "text/javascript; charset=utf-8",
+    ".css": "text/css; charset=utf-8",
+    ".json": "application/json",
+    ".png": "image/png",
+    ".svg": "image/svg+xml",
+}
 
 
 class PageServer:
@@ -26,7 +32,7 @@ class PageServer:
         body = json.dumps(config).encode()
 
         class Handler(BaseHTTPRequestHandler):
-            def do_GET(self):     # noqa: N802 - http.server's name
+            def do_GET(self):  # noqa: N802 - http.server's name
                 path = self.path.split("?", 1)[0]
                 if path == "/config.json":
                     data, ctype = body, TYPES[".json"]
@@ -42,7 +48,7 @@ class PageServer:
                 self.end_headers()
                 self.wfile.write(data)
 
-            def log_message(self, fmt, *args):   # no line per request in the node's log
+            def log_message(self, fmt, *args):  # no line per request in the node's log
                 pass
 
         self.httpd = ThreadingHTTPServer((host, port), Handler)

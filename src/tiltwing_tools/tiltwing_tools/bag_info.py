@@ -8,6 +8,7 @@ Reads only the file's summary section through mcap's seeking reader (fast for la
 file that is missing, not MCAP, truncated (e.g. after SIGKILL) or corrupt raises :class:`BagError`
 with a one-line message that suggests ``tiltwing bag repair``. No rclpy import here.
 """
+
 from __future__ import annotations
 
 import argparse
@@ -46,8 +47,7 @@ def mcap_path(path: str | os.PathLike) -> str:
             raise BagError(f"{meta}: not a rosbag2 metadata file ({type(exc).__name__}: {exc})") from None
         mcaps = [f for f in files if f.endswith(".mcap")]
         if not mcaps:
-            raise BagError(f"{path}: metadata.yaml names no MCAP file "
-                           f"(storage {info.get('storage_identifier', '?')})")
+            raise BagError(f"{path}: metadata.yaml names no MCAP file (storage {info.get('storage_identifier', '?')})")
         if not os.path.isfile(mcaps[0]):
             raise BagError(f"{path}: metadata.yaml names {os.path.basename(mcaps[0])}, which is missing")
         return mcaps[0]
@@ -55,8 +55,7 @@ def mcap_path(path: str | os.PathLike) -> str:
     if not cands:
         raise BagError(f"{path}: folder holds no .mcap file (not a bag)")
     if len(cands) > 1:
-        raise BagError(f"{path}: no metadata.yaml and several .mcap files ({', '.join(cands)}); "
-                       "give the file")
+        raise BagError(f"{path}: no metadata.yaml and several .mcap files ({', '.join(cands)}); give the file")
     return os.path.join(path, cands[0])
 
 
@@ -84,7 +83,7 @@ class BagSummary:
     end_ns: int
     topics: list
     metadata: dict
-    metadata_file: str = ""      # the bag folder's metadata.yaml ('' if none)
+    metadata_file: str = ""  # the bag folder's metadata.yaml ('' if none)
 
     @property
     def duration_s(self) -> float:
@@ -93,8 +92,9 @@ class BagSummary:
 
 def _open_error(path: str, exc: BaseException, hint_path: str | None = None) -> BagError:
     detail = str(exc).splitlines()[0] if str(exc) else type(exc).__name__
-    return BagError(f"{path}: not a complete MCAP file (truncated or corrupt: {detail}); "
-                    + repair_hint(hint_path or path))
+    return BagError(
+        f"{path}: not a complete MCAP file (truncated or corrupt: {detail}); " + repair_hint(hint_path or path)
+    )
 
 
 def read_summary(path: str | os.PathLike, with_metadata: bool = True) -> BagSummary:
@@ -133,15 +133,26 @@ def read_summary(path: str | os.PathLike, with_metadata: bool = True) -> BagSumm
     topics = []
     for cid, ch in sorted(summary.channels.items()):
         schema = summary.schemas.get(ch.schema_id)
-        topics.append(TopicInfo(ch.topic, schema.name if schema else "?", counts.get(cid, 0),
-                                ch.message_encoding, dict(ch.metadata)))
+        topics.append(
+            TopicInfo(
+                ch.topic, schema.name if schema else "?", counts.get(cid, 0), ch.message_encoding, dict(ch.metadata)
+            )
+        )
     compression = sorted({ci.compression or "none" for ci in summary.chunk_indexes})
-    return BagSummary(path=path, size_bytes=size, profile=header.profile, library=header.library,
-                      compression=compression or ["none"], chunk_count=len(summary.chunk_indexes),
-                      message_count=stats.message_count if stats else sum(counts.values()),
-                      start_ns=stats.message_start_time if stats else 0,
-                      end_ns=stats.message_end_time if stats else 0,
-                      topics=topics, metadata=metadata, metadata_file=_metadata_file(path))
+    return BagSummary(
+        path=path,
+        size_bytes=size,
+        profile=header.profile,
+        library=header.library,
+        compression=compression or ["none"],
+        chunk_count=len(summary.chunk_indexes),
+        message_count=stats.message_count if stats else sum(counts.values()),
+        start_ns=stats.message_start_time if stats else 0,
+        end_ns=stats.message_end_time if stats else 0,
+        topics=topics,
+        metadata=metadata,
+        metadata_file=_metadata_file(path),
+    )
 
 
 def _metadata_file(mcap: str) -> str:
@@ -150,7 +161,7 @@ def _metadata_file(mcap: str) -> str:
 
 
 def _stamp(ns: int) -> str:
-    t = _dt.datetime.fromtimestamp(ns * 1e-9, tz=_dt.timezone.utc)
+    t = _dt.datetime.fromtimestamp(ns * 1e-9, tz=_dt.UTC)
     return f"{t.strftime('%Y-%m-%d %H:%M:%S.%f')[:-3]} UTC ({ns * 1e-9:.9f})"
 
 
@@ -182,12 +193,12 @@ def format_summary(s: BagSummary, verbose: bool = False) -> str:
         wy = max(len(t.type_name) for t in s.topics)
         for t in s.topics:
             rate = t.count / s.duration_s if s.duration_s > 0 else 0.0
-            lines.append(f"  {t.topic:<{wt}}  {t.type_name:<{wy}}  {t.count:>8} msgs  "
-                         f"{rate:8.1f} Hz  {t.message_encoding}")
+            lines.append(
+                f"  {t.topic:<{wt}}  {t.type_name:<{wy}}  {t.count:>8} msgs  {rate:8.1f} Hz  {t.message_encoding}"
+            )
             if verbose:
                 qos = _qos_brief(t.metadata.get("offered_qos_profiles", ""))
-                lines.append(f"      offered QoS: {qos}; type hash: "
-                             f"{t.metadata.get('topic_type_hash') or '?'}")
+                lines.append(f"      offered QoS: {qos}; type hash: {t.metadata.get('topic_type_hash') or '?'}")
     if s.metadata:
         lines.append(f"Metadata:          {', '.join(sorted(s.metadata))}")
         ver = s.metadata.get("tiltwing_version", {})
@@ -195,8 +206,10 @@ def format_summary(s: BagSummary, verbose: bool = False) -> str:
             lines.append(f"Software version:  {ver['git_describe']}")
         if verbose:
             for name, rec in sorted(s.metadata.items()):
-                lines.append(f"  {name}: " + ", ".join(f"{k} ({len(v)} chars)" if len(v) > 60
-                                                       else f"{k}={v}" for k, v in rec.items()))
+                lines.append(
+                    f"  {name}: "
+                    + ", ".join(f"{k} ({len(v)} chars)" if len(v) > 60 else f"{k}={v}" for k, v in rec.items())
+                )
     return "\n".join(lines)
 
 
@@ -209,16 +222,19 @@ def _qos_brief(text: str) -> str:
         return "unreadable"
     if not isinstance(profiles, list) or not profiles:
         return "unknown"
-    return "; ".join(f"{p.get('reliability', '?')}, {p.get('durability', '?')}"
-                     for p in profiles if isinstance(p, dict))
+    return "; ".join(
+        f"{p.get('reliability', '?')}, {p.get('durability', '?')}" for p in profiles if isinstance(p, dict)
+    )
 
 
 def build_parser(parser: argparse.ArgumentParser | None = None) -> argparse.ArgumentParser:
-    p = parser or argparse.ArgumentParser(prog="tiltwing bag info",
-                                          description="Summarise a bag (folder or MCAP file).")
+    p = parser or argparse.ArgumentParser(
+        prog="tiltwing bag info", description="Summarise a bag (folder or MCAP file)."
+    )
     p.add_argument("bag", help="bag folder (metadata.yaml + MCAP file) or MCAP file")
-    p.add_argument("-v", "--verbose", action="store_true",
-                   help="also each topic's QoS and type hash, and the metadata records")
+    p.add_argument(
+        "-v", "--verbose", action="store_true", help="also each topic's QoS and type hash, and the metadata records"
+    )
     return p
 
 

@@ -9,6 +9,7 @@ record and ``metadata.yaml`` that describe the copy. The source (a bag folder or
 never modified. The copy of ``runs/x/bag`` is ``runs/x/bag_repaired`` (``-o NAME`` names it,
 laid out as the recorder's ``-o``: ``NAME/NAME_0.mcap``). No rclpy import here.
 """
+
 from __future__ import annotations
 
 import argparse
@@ -31,13 +32,13 @@ __all__ = ["RepairResult", "repair", "default_output", "main"]
 class RepairResult:
     """What a repair recovered."""
 
-    output: str                                   # the repaired bag folder
+    output: str  # the repaired bag folder
     messages: int = 0
-    counts: dict = field(default_factory=dict)   # topic -> messages recovered
-    complete: bool = False                        # the source already ended with a footer
-    stop_reason: str = ""                         # why reading stopped early ('' if it did not)
+    counts: dict = field(default_factory=dict)  # topic -> messages recovered
+    complete: bool = False  # the source already ended with a footer
+    stop_reason: str = ""  # why reading stopped early ('' if it did not)
     last_log_time_ns: int = 0
-    mcap: str = ""                                # its MCAP file
+    mcap: str = ""  # its MCAP file
 
 
 def default_output(path: str) -> str:
@@ -45,15 +46,18 @@ def default_output(path: str) -> str:
     ``runs/x/bag/bag_0.mcap`` and a lone ``runs/x/bag.mcap`` all give ``runs/x/bag_repaired``."""
     stem = os.fspath(path).rstrip(os.sep)
     parent = os.path.dirname(os.path.abspath(stem))
-    if os.path.isfile(stem) and (os.path.basename(stem).startswith(os.path.basename(parent) + "_")
-                                 or os.path.isfile(os.path.join(parent, "metadata.yaml"))):
-        stem = os.path.dirname(stem) or parent          # the file of a bag folder: the folder
+    if os.path.isfile(stem) and (
+        os.path.basename(stem).startswith(os.path.basename(parent) + "_")
+        or os.path.isfile(os.path.join(parent, "metadata.yaml"))
+    ):
+        stem = os.path.dirname(stem) or parent  # the file of a bag folder: the folder
     stem = stem[:-5] if stem.endswith(".mcap") else stem
     return stem + "_repaired"
 
 
-def repair(src: str | os.PathLike, dst: str | os.PathLike | None = None,
-           compression: str = "zstd", overwrite: bool = False) -> RepairResult:
+def repair(
+    src: str | os.PathLike, dst: str | os.PathLike | None = None, compression: str = "zstd", overwrite: bool = False
+) -> RepairResult:
     """Copy every intact record of the bag ``src`` (folder or MCAP file) into a complete,
     indexed bag folder ``dst`` (default :func:`default_output`) with its metadata.yaml.
 
@@ -100,10 +104,8 @@ def repair(src: str | os.PathLike, dst: str | os.PathLike | None = None,
                 elif isinstance(rec, Channel):
                     if rec.id not in channels:
                         new_schema = schema_ids.get(rec.schema_id, 0)
-                        cid = writer.register_channel(rec.topic, rec.message_encoding, new_schema,
-                                                      dict(rec.metadata))
-                        channels[rec.id] = (cid, _topic_stats(rec, cid,
-                                                              schema_names.get(rec.schema_id, "")))
+                        cid = writer.register_channel(rec.topic, rec.message_encoding, new_schema, dict(rec.metadata))
+                        channels[rec.id] = (cid, _topic_stats(rec, cid, schema_names.get(rec.schema_id, "")))
                 elif isinstance(rec, Message):
                     entry = channels.get(rec.channel_id)
                     if entry is None:
@@ -115,11 +117,10 @@ def repair(src: str | os.PathLike, dst: str | os.PathLike | None = None,
                     start_ns = rec.log_time if start_ns is None else min(start_ns, rec.log_time)
                     end_ns = rec.log_time if end_ns is None else max(end_ns, rec.log_time)
                 elif isinstance(rec, Metadata):
-                    if rec.name != "rosbag2":      # the source's describes the source: a new one below
+                    if rec.name != "rosbag2":  # the source's describes the source: a new one below
                         writer.add_metadata(rec.name, dict(rec.metadata))
                 elif isinstance(rec, Attachment):
-                    writer.add_attachment(rec.create_time, rec.log_time, rec.name, rec.media_type,
-                                          rec.data)
+                    writer.add_attachment(rec.create_time, rec.log_time, rec.name, rec.media_type, rec.data)
                 elif isinstance(rec, Footer):
                     result.complete = True
         except BagError:
@@ -127,12 +128,15 @@ def repair(src: str | os.PathLike, dst: str | os.PathLike | None = None,
         except Exception as exc:  # noqa: BLE001 - the cut: stop at the first damaged record
             result.stop_reason = str(exc).splitlines()[0] if str(exc) else type(exc).__name__
         if not started:
-            raise BagError(f"{src}: not an MCAP file or empty (nothing to recover"
-                           + (f": {result.stop_reason})" if result.stop_reason else ")"))
+            raise BagError(
+                f"{src}: not an MCAP file or empty (nothing to recover"
+                + (f": {result.stop_reason})" if result.stop_reason else ")")
+            )
         stats = [s for _, s in channels.values()]
         meta = rosbag2_metadata_yaml(stats, start_ns or 0, end_ns or 0, os.path.basename(dst))
-        writer.add_metadata("rosbag2", {"serialized_metadata": meta,
-                                        "ROS_DISTRO": os.environ.get("ROS_DISTRO", "jazzy")})
+        writer.add_metadata(
+            "rosbag2", {"serialized_metadata": meta, "ROS_DISTRO": os.environ.get("ROS_DISTRO", "jazzy")}
+        )
         writer.finish()
         fout.flush()
         os.fsync(fout.fileno())
@@ -157,18 +161,25 @@ def _topic_stats(ch: Channel, cid: int, type_name: str) -> TopicStats:
         profiles = yaml.safe_load(qos) if qos else []
     except yaml.YAMLError:
         profiles = []
-    return TopicStats(ch.topic, type_name, cid, profiles if isinstance(profiles, list) else [],
-                      ch.metadata.get("topic_type_hash", ""))
+    return TopicStats(
+        ch.topic, type_name, cid, profiles if isinstance(profiles, list) else [], ch.metadata.get("topic_type_hash", "")
+    )
 
 
 def build_parser(parser: argparse.ArgumentParser | None = None) -> argparse.ArgumentParser:
     p = parser or argparse.ArgumentParser(prog="tiltwing bag repair")
-    p.description = ("Rewrite a truncated bag (e.g. from a killed recorder) into a complete, indexed "
-                     "bag folder (metadata.yaml + MCAP file) holding every intact message. The "
-                     "original is left untouched.")
+    p.description = (
+        "Rewrite a truncated bag (e.g. from a killed recorder) into a complete, indexed "
+        "bag folder (metadata.yaml + MCAP file) holding every intact message. The "
+        "original is left untouched."
+    )
     p.add_argument("bag", help="damaged bag: its folder or its MCAP file")
-    p.add_argument("-o", "--output", help="repaired bag folder NAME, written as NAME/NAME_0.mcap and "
-                   "NAME/metadata.yaml (default: <bag>_repaired beside the original)")
+    p.add_argument(
+        "-o",
+        "--output",
+        help="repaired bag folder NAME, written as NAME/NAME_0.mcap and "
+        "NAME/metadata.yaml (default: <bag>_repaired beside the original)",
+    )
     p.add_argument("--compression", choices=sorted(COMPRESSIONS), default="zstd")
     p.add_argument("--force", action="store_true", help="overwrite the output if it exists")
     return p
@@ -180,9 +191,14 @@ def run(args: argparse.Namespace) -> int:
     except BagError as exc:
         print(f"error: {exc}", file=sys.stderr)
         return 1
-    state = ("the source was complete" if res.complete else
-             f"reading stopped at the damaged end ({res.stop_reason or 'end of file'})")
-    print(f"wrote bag {res.output} ({os.path.basename(res.mcap)}, metadata.yaml): {res.messages} messages on {len(res.counts)} topics; {state}")
+    state = (
+        "the source was complete"
+        if res.complete
+        else f"reading stopped at the damaged end ({res.stop_reason or 'end of file'})"
+    )
+    print(
+        f"wrote bag {res.output} ({os.path.basename(res.mcap)}, metadata.yaml): {res.messages} messages on {len(res.counts)} topics; {state}"
+    )
     for topic, n in sorted(res.counts.items()):
         print(f"  {topic}: {n}")
     return 0

@@ -23,6 +23,7 @@ Every run is deterministic per seed wherever it runs. At the end: ``OUT/summary.
 status, the worst margins with their inputs) and ``OUT/summary.png`` (a histogram per envelope
 margin, runs that failed in red).
 """
+
 from __future__ import annotations
 
 import argparse
@@ -61,7 +62,7 @@ class Table:
     def __init__(self, path: Path, cols: list[str]):
         self.path, self.cols = path, cols
         kept = read_rows(path)
-        with open(path, "w", newline="") as f:      # rewritten: a cut-off last line goes
+        with open(path, "w", newline="") as f:  # rewritten: a cut-off last line goes
             w = csv.DictWriter(f, fieldnames=cols, extrasaction="ignore")
             w.writeheader()
             w.writerows(kept)
@@ -120,22 +121,33 @@ class Engine:
             self._client.close()
 
 
-def run_campaign(spec: CampaignSpec, out: Path, workers: int = 1, scheduler: str | None = None,
-                 params_dir: str | None = None, limit: int | None = None, progress=print) -> list[dict]:
+def run_campaign(
+    spec: CampaignSpec,
+    out: Path,
+    workers: int = 1,
+    scheduler: str | None = None,
+    params_dir: str | None = None,
+    limit: int | None = None,
+    progress=print,
+) -> list[dict]:
     """Fly every case not yet in OUT/results.csv; returns all rows of the table."""
     out.mkdir(parents=True, exist_ok=True)
     meta = out / "spec.json"
     if meta.is_file():
         old = json.loads(meta.read_text())
         if old.get("digest") != spec.digest():
-            raise SpecError(f"{out} holds results of another spec ({old.get('source')}, digest {old.get('digest')}); "
-                            "choose another --out or remove the folder")
+            raise SpecError(
+                f"{out} holds results of another spec ({old.get('source')}, digest {old.get('digest')}); "
+                "choose another --out or remove the folder"
+            )
     meta.write_text(json.dumps({"digest": spec.digest(), "source": spec.source, "name": spec.name}, indent=1))
     all_cases = cases(spec)
     table = Table(out / "results.csv", columns(all_cases))
     todo = [c for c in all_cases if c["run_id"] not in table.done][:limit]
-    progress(f"[campaign] {spec.name}: {len(all_cases)} runs, {len(table.done)} already in {out / 'results.csv'}, "
-             f"{len(todo)} to fly on {'scheduler ' + scheduler if scheduler else f'{workers} local worker(s)'}")
+    progress(
+        f"[campaign] {spec.name}: {len(all_cases)} runs, {len(table.done)} already in {out / 'results.csv'}, "
+        f"{len(todo)} to fly on {'scheduler ' + scheduler if scheduler else f'{workers} local worker(s)'}"
+    )
     engine = Engine(spec, params_dir, workers, scheduler)
     t0, n, cancel = time.monotonic(), 0, False
     try:
@@ -146,12 +158,16 @@ def run_campaign(spec: CampaignSpec, out: Path, workers: int = 1, scheduler: str
             table.add(row)
             n += 1
             eta = (time.monotonic() - t0) / n * (len(todo) - n)
-            progress(f"[campaign] {n}/{len(todo)} {row['run_id']} {row['status']}"
-                     f"{' (' + row['error'] + ')' if row['error'] else ''} in {row['wall_s']:.1f} s; eta {eta:.0f} s")
+            progress(
+                f"[campaign] {n}/{len(todo)} {row['run_id']} {row['status']}"
+                f"{' (' + row['error'] + ')' if row['error'] else ''} in {row['wall_s']:.1f} s; eta {eta:.0f} s"
+            )
     except KeyboardInterrupt:
         cancel = True
-        progress(f"[campaign] interrupted: {n} runs finished in this session are in the table; run the same "
-                 "command again to go on")
+        progress(
+            f"[campaign] interrupted: {n} runs finished in this session are in the table; run the same "
+            "command again to go on"
+        )
         raise
     finally:
         engine.close(cancel)
@@ -201,12 +217,15 @@ def plot_summary(rows: list[dict], png: Path) -> Path:
 
 
 def main(argv=None) -> int:
-    p = argparse.ArgumentParser(prog="tiltwing campaign", description=__doc__,
-                                formatter_class=argparse.RawDescriptionHelpFormatter)
+    p = argparse.ArgumentParser(
+        prog="tiltwing campaign", description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter
+    )
     p.add_argument("spec", type=Path, help="campaign spec (YAML, see tiltwing_tools.campaign_spec)")
     p.add_argument("--out", type=Path, default=None, help="output folder (default: runs/campaign-<name>-<date-time>)")
     p.add_argument("--workers", type=int, default=os.cpu_count() or 1, help="local worker processes (default: cores)")
-    p.add_argument("--scheduler", default=None, metavar="ADDRESS", help="Dask scheduler address, e.g. tcp://127.0.0.1:8786")
+    p.add_argument(
+        "--scheduler", default=None, metavar="ADDRESS", help="Dask scheduler address, e.g. tcp://127.0.0.1:8786"
+    )
     p.add_argument("--params-dir", type=Path, default=None, help="parameter files (default: the workspace params/)")
     p.add_argument("--limit", type=int, default=None, help="fly at most this many of the remaining runs")
     opts = p.parse_args(argv)
@@ -219,10 +238,11 @@ def main(argv=None) -> int:
         return 2
     root = Path(os.environ.get("TILTWING_ROOT", Path.cwd()))
     out = opts.out or root / "runs" / f"campaign-{spec.name}-{_dt.datetime.now().strftime('%Y%m%d-%H%M%S')}"
-    signal.signal(signal.SIGTERM, signal.default_int_handler)      # SIGTERM ends it like Ctrl-C
+    signal.signal(signal.SIGTERM, signal.default_int_handler)  # SIGTERM ends it like Ctrl-C
     try:
-        rows = run_campaign(spec, out, opts.workers, opts.scheduler, str(opts.params_dir) if opts.params_dir else None,
-                            opts.limit)
+        rows = run_campaign(
+            spec, out, opts.workers, opts.scheduler, str(opts.params_dir) if opts.params_dir else None, opts.limit
+        )
     except SpecError as exc:
         print(f"error: {exc}", file=sys.stderr)
         return 2

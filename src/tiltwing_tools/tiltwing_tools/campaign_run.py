@@ -9,6 +9,7 @@ error: the run could not be flown), the envelope's violations and the margins of
 tiltwing_eval.compare.envelope_margins (deg, m/s; negative: outside), the mission time (s), the
 simulated and the wall time (s). No rclpy here.
 """
+
 from __future__ import annotations
 
 import math
@@ -20,12 +21,30 @@ import numpy as np
 
 from .campaign_spec import CampaignSpec
 
-RESULT_COLUMNS = ("status", "error", "t_end_s", "mission_time_s", "segments_reached", "segments_missing",
-                  "violations", "first_violation", "margin_phi_deg", "margin_theta_deg", "margin_v_max_mps",
-                  "margin_v_min_mps", "margin_sink_mps", "released_at_s", "wall_s")
-_MARGIN_KEYS = {"max abs phi (deg)": "margin_phi_deg", "max abs theta (deg)": "margin_theta_deg",
-                "v^C_x to V_max (m/s)": "margin_v_max_mps", "v^C_x to V_min (m/s)": "margin_v_min_mps",
-                "sink rate (m/s)": "margin_sink_mps"}
+RESULT_COLUMNS = (
+    "status",
+    "error",
+    "t_end_s",
+    "mission_time_s",
+    "segments_reached",
+    "segments_missing",
+    "violations",
+    "first_violation",
+    "margin_phi_deg",
+    "margin_theta_deg",
+    "margin_v_max_mps",
+    "margin_v_min_mps",
+    "margin_sink_mps",
+    "released_at_s",
+    "wall_s",
+)
+_MARGIN_KEYS = {
+    "max abs phi (deg)": "margin_phi_deg",
+    "max abs theta (deg)": "margin_theta_deg",
+    "v^C_x to V_max (m/s)": "margin_v_max_mps",
+    "v^C_x to V_min (m/s)": "margin_v_min_mps",
+    "sink rate (m/s)": "margin_sink_mps",
+}
 
 
 class ReleasingPilot:
@@ -43,8 +62,11 @@ class ReleasingPilot:
         from force_feedback.hand import HandInput
 
         v = float(y.v_c_mps[0])
-        if self.t_release is None and self.prev is not None \
-                and self.sign * (self.prev - self.at) < 0.0 <= self.sign * (v - self.at):
+        if (
+            self.t_release is None
+            and self.prev is not None
+            and self.sign * (self.prev - self.at) < 0.0 <= self.sign * (v - self.at)
+        ):
             self.t_release = t_s
         self.prev = v
         return HandInput.off(0.0) if self.t_release is not None else self.pilot.step(t_s, y)
@@ -59,9 +81,15 @@ def random_stick_pilot(seed: int, pieces: list, piece_s: list, climb_s: float):
     rng = np.random.default_rng(seed)
     seq = [Piece("step", float(climb_s), (0.0, 0.0, 0.0), heave=1)]
     for _ in range(int(rng.integers(pieces[0], pieces[1] + 1))):
-        seq.append(Piece(KINDS[int(rng.integers(len(KINDS)))], float(rng.uniform(*piece_s)),
-                         tuple(float(v) for v in rng.uniform(-1.0, 1.0, 3)), heave=int(rng.integers(-1, 2)),
-                         period_s=float(rng.uniform(0.5, 2.0))))
+        seq.append(
+            Piece(
+                KINDS[int(rng.integers(len(KINDS)))],
+                float(rng.uniform(*piece_s)),
+                tuple(float(v) for v in rng.uniform(-1.0, 1.0, 3)),
+                heave=int(rng.integers(-1, 2)),
+                period_s=float(rng.uniform(0.5, 2.0)),
+            )
+        )
     return SequencePilot(seq)
 
 
@@ -72,13 +100,14 @@ def chain_params(inputs: dict, params_dir: str | None):
     ``param.aircraft.<key>`` is a changed design: the plant (aircraft.yaml) and the controller's
     onboard model (onboard_model.yaml, ``model.<key>``) both get the value. ``plant.<key>`` scales
     the plant's value only, so the onboard model no longer matches the aircraft it flies."""
+    from tiltwing_model.vehicle import vehicle_from_params
+
     from force_feedback.active_stick import ACTIVE_STICK_SCHEMA
     from tiltwing_common.params import find_params_dir, load_params_file
     from tiltwing_fcs.command_filter import COMMAND_FILTER_SCHEMA
     from tiltwing_fcs.controller import CONTROLLER_SCHEMA
     from tiltwing_fcs.onboard_model import ONBOARD_MODEL_SCHEMA, PREFIX, OnboardModel
     from tiltwing_fdm.vehicle import FDM_SCHEMA
-    from tiltwing_model.vehicle import vehicle_from_params
 
     from .sim_chain import ChainParams
 
@@ -86,10 +115,18 @@ def chain_params(inputs: dict, params_dir: str | None):
     P = ChainParams.from_dir(d)
     aircraft = load_params_file(d / "aircraft.yaml", FDM_SCHEMA)
     onboard = load_params_file(d / "onboard_model.yaml", ONBOARD_MODEL_SCHEMA)
-    values = {"aircraft": aircraft, "controller": P.controller, "command_filter": P.command_filter,
-              "force_feedback": P.active_stick}
-    schemas = {"aircraft": FDM_SCHEMA, "controller": CONTROLLER_SCHEMA, "command_filter": COMMAND_FILTER_SCHEMA,
-               "force_feedback": ACTIVE_STICK_SCHEMA}
+    values = {
+        "aircraft": aircraft,
+        "controller": P.controller,
+        "command_filter": P.command_filter,
+        "force_feedback": P.active_stick,
+    }
+    schemas = {
+        "aircraft": FDM_SCHEMA,
+        "controller": CONTROLLER_SCHEMA,
+        "command_filter": COMMAND_FILTER_SCHEMA,
+        "force_feedback": ACTIVE_STICK_SCHEMA,
+    }
     for key, value in inputs.items():
         head, _, rest = key.partition(".")
         if head == "param":
@@ -143,24 +180,27 @@ def _fly_and_judge(spec: CampaignSpec, inputs: dict, params_dir: str | None) -> 
     from tiltwing_eval.compare import envelope_margins
     from tiltwing_eval.envelope import check_envelope
     from tiltwing_eval.mission_series import series_from_trajectory
-    from .sim_chain import run_closed_loop
 
-    from .sim_chain import build_chain
+    from .sim_chain import build_chain, run_closed_loop
 
     P, plant = chain_params(inputs, params_dir)
     dt = 1.0 / spec.rate_hz
     script = None
     if spec.pilot == "mission":
-        script = ScriptedPilot(load_mission(spec.mission or Path(find_params_dir()) / "missions" / "paper_mission.yaml"))
+        script = ScriptedPilot(
+            load_mission(spec.mission or Path(find_params_dir()) / "missions" / "paper_mission.yaml")
+        )
         pilot = script
     else:
         f = spec.fixed
-        pilot = random_stick_pilot(int(inputs["sticks.seed"]), f["sticks.pieces"], f["sticks.piece_s"],
-                                   float(f["sticks.climb_s"]))
+        pilot = random_stick_pilot(
+            int(inputs["sticks.seed"]), f["sticks.pieces"], f["sticks.piece_s"], float(f["sticks.climb_s"])
+        )
     release = None
     if "release.at_v_c_x_mps" in inputs:
-        release = pilot = ReleasingPilot(pilot, float(inputs["release.at_v_c_x_mps"]),
-                                         str(inputs.get("release.direction", "accelerating")))
+        release = pilot = ReleasingPilot(
+            pilot, float(inputs["release.at_v_c_x_mps"]), str(inputs.get("release.direction", "accelerating"))
+        )
     settle_s = float(inputs.get("release.settle_s", 30.0))
     # a random stick sequence ends 5 s after its last piece; a mission or a release ends by stop()
     t_end = spec.t_max_s if script is not None or release is not None else min(spec.t_max_s, pilot.total_s + 5.0)
@@ -174,10 +214,13 @@ def _fly_and_judge(spec: CampaignSpec, inputs: dict, params_dir: str | None) -> 
     traj = run_closed_loop(commander, t_end, controller=controller, model=model, dt_s=dt, stop=stop)
     rep = check_envelope(traj)
     margins = envelope_margins(series_from_trajectory(traj))
-    out = {"t_end_s": round(float(traj["t"][-1]), 4), "violations": len(rep.violations),
-           "first_violation": rep.violations[0] if rep.violations else "",
-           **{_MARGIN_KEYS[k]: round(v, 6) for k, v in margins.items()},
-           "released_at_s": "" if release is None or release.t_release is None else round(release.t_release, 4)}
+    out = {
+        "t_end_s": round(float(traj["t"][-1]), 4),
+        "violations": len(rep.violations),
+        "first_violation": rep.violations[0] if rep.violations else "",
+        **{_MARGIN_KEYS[k]: round(v, 6) for k, v in margins.items()},
+        "released_at_s": "" if release is None or release.t_release is None else round(release.t_release, 4),
+    }
     complete = True
     if script is not None:
         names = [s.name for s in script.script.segments]
@@ -189,7 +232,9 @@ def _fly_and_judge(spec: CampaignSpec, inputs: dict, params_dir: str | None) -> 
             out["mission_time_s"] = round(script.progress.reached[-1][1], 4) if complete and reached else ""
     if release is not None and release.t_release is None:
         complete = False
-        out["error"] = f"v^C_x never passed {inputs['release.at_v_c_x_mps']} m/s {inputs.get('release.direction', 'accelerating')}"
+        out["error"] = (
+            f"v^C_x never passed {inputs['release.at_v_c_x_mps']} m/s {inputs.get('release.direction', 'accelerating')}"
+        )
     out["status"] = "envelope" if rep.violations else ("ok" if complete else "incomplete")
     if not all(math.isfinite(float(v)) for k, v in out.items() if k.startswith("margin_")):
         out["status"] = "envelope"

@@ -33,6 +33,7 @@ Factors (each a value per case; grid values or a distribution {uniform: [a, b]},
 Every case is a plain dict (picklable: it crosses process and cluster boundaries) and carries
 its seed, so a run repeats wherever it runs. No rclpy here.
 """
+
 from __future__ import annotations
 
 import hashlib
@@ -66,13 +67,15 @@ class CampaignSpec:
     grid: dict = field(default_factory=dict)
     n_random: int = 0
     random: dict = field(default_factory=dict)
-    fixed: dict = field(default_factory=dict)       # sticks.* settings (not varied)
+    fixed: dict = field(default_factory=dict)  # sticks.* settings (not varied)
     source: str = ""
 
     def digest(self) -> str:
         """Hash of everything that decides the cases and their runs (resume checks it)."""
-        d = {k: getattr(self, k) for k in ("name", "seed", "pilot", "mission", "t_max_s", "rate_hz", "grid",
-                                           "n_random", "random", "fixed")}
+        d = {
+            k: getattr(self, k)
+            for k in ("name", "seed", "pilot", "mission", "t_max_s", "rate_hz", "grid", "n_random", "random", "fixed")
+        }
         return hashlib.sha256(json.dumps(d, sort_keys=True, default=str).encode()).hexdigest()[:16]
 
 
@@ -87,8 +90,10 @@ def _check_factor(where: str, key: str) -> None:
         if file in PARAM_FILES and k:
             return
         raise SpecError(f"{where}: factor {key!r}: param.<file>.<key> with <file> one of {', '.join(PARAM_FILES)}")
-    raise SpecError(f"{where}: unknown factor {key!r}; factors are {', '.join(RELEASE_KEYS)}, plant.<key>, "
-                    "param.<file>.<key>, sticks.seed")
+    raise SpecError(
+        f"{where}: unknown factor {key!r}; factors are {', '.join(RELEASE_KEYS)}, plant.<key>, "
+        "param.<file>.<key>, sticks.seed"
+    )
 
 
 def load_spec(path: str | Path) -> CampaignSpec:
@@ -119,9 +124,15 @@ def load_spec(path: str | Path) -> CampaignSpec:
         mission = str((path.parent / mission).resolve()) if not Path(mission).is_absolute() else mission
         if not Path(mission).is_file():
             raise SpecError(f"{path}: mission = {doc['mission']!r}: no such file")
-    spec = CampaignSpec(name=str(doc["name"]), seed=int(doc["seed"]), pilot=pilot, mission=mission,
-                        t_max_s=_positive(path, doc, "t_max_s", 400.0), rate_hz=_positive(path, doc, "rate_hz", 100.0),
-                        source=str(path))
+    spec = CampaignSpec(
+        name=str(doc["name"]),
+        seed=int(doc["seed"]),
+        pilot=pilot,
+        mission=mission,
+        t_max_s=_positive(path, doc, "t_max_s", 400.0),
+        rate_hz=_positive(path, doc, "rate_hz", 100.0),
+        source=str(path),
+    )
     grid = doc.get("grid") or {}
     if not isinstance(grid, dict):
         raise SpecError(f"{path}: grid must map factor names to lists of values")
@@ -138,11 +149,14 @@ def load_spec(path: str | Path) -> CampaignSpec:
         for key, dist in (rnd.get("factors") or {}).items():
             _check_factor(f"{path}: random.factors", key)
             if not (isinstance(dist, dict) and len(dist) == 1 and next(iter(dist)) in DISTRIBUTIONS):
-                raise SpecError(f"{path}: random.factors.{key} must be one of "
-                                "{uniform: [a, b]}, {normal: [mean, sd]}, {choice: [...]}")
+                raise SpecError(
+                    f"{path}: random.factors.{key} must be one of "
+                    "{uniform: [a, b]}, {normal: [mean, sd]}, {choice: [...]}"
+                )
             kind, args = next(iter(dist.items()))
-            if kind in ("uniform", "normal") and not (isinstance(args, list) and len(args) == 2
-                                                      and all(isinstance(a, (int, float)) for a in args)):
+            if kind in ("uniform", "normal") and not (
+                isinstance(args, list) and len(args) == 2 and all(isinstance(a, (int, float)) for a in args)
+            ):
                 raise SpecError(f"{path}: random.factors.{key}.{kind} needs two numbers")
             if kind == "choice" and not (isinstance(args, list) and args):
                 raise SpecError(f"{path}: random.factors.{key}.choice needs a non-empty list")

@@ -10,6 +10,7 @@ gets a fresh, identically configured solver (cold start, same tolerances), the r
 fly_from() logs the trajectory format of sim_chain.run_closed_loop ('t', 'y.*', 'u_cmd', 'u_actual',
 'status.*', 'cmd.*') plus 'stick.*' like sim_chain.fly. Pure Python, SI units.
 """
+
 from __future__ import annotations
 
 import copy
@@ -64,12 +65,27 @@ def copy_controller(ctl):
 
 def snapshot(commander: PilotedCommander, controller, model) -> ChainState:
     """Deep copy of the running chain (its originals keep running unchanged)."""
-    return ChainState(float(model.t_s), copy.deepcopy(commander.stick), copy.deepcopy(commander.command_filter),
-                      copy_controller(controller), copy.deepcopy(model), float(commander._vdot_x_cmd))
+    return ChainState(
+        float(model.t_s),
+        copy.deepcopy(commander.stick),
+        copy.deepcopy(commander.command_filter),
+        copy_controller(controller),
+        copy.deepcopy(model),
+        float(commander._vdot_x_cmd),
+    )
 
 
-def fly_recording(pilot, t_end_s: float, save_at_s=(), params: ChainParams | None = None, dt_s: float = 0.01,
-                  stop=None, save_when=None, plant_vehicle=None, reset: dict | None = None) -> tuple[dict, list]:
+def fly_recording(
+    pilot,
+    t_end_s: float,
+    save_at_s=(),
+    params: ChainParams | None = None,
+    dt_s: float = 0.01,
+    stop=None,
+    save_when=None,
+    plant_vehicle=None,
+    reset: dict | None = None,
+) -> tuple[dict, list]:
     """sim_chain.fly, saving a ChainState at the first step at or after each time in save_at_s.
 
     ``save_when(t_s, outputs) -> int`` (optional) picks instants by flight state instead: after
@@ -92,8 +108,7 @@ def fly_recording(pilot, t_end_s: float, save_at_s=(), params: ChainParams | Non
                 states.extend([state] * n)
         return bool(stop(t_s, y)) if stop is not None else False
 
-    traj = run_closed_loop(commander, t_end_s, controller=controller, model=model, dt_s=dt_s, stop=on_step,
-                           reset=reset)
+    traj = run_closed_loop(commander, t_end_s, controller=controller, model=model, dt_s=dt_s, stop=on_step, reset=reset)
     for key, rows in commander.log.items():
         traj[f"stick.{key}"] = np.array(rows)
     return traj, states
@@ -106,8 +121,9 @@ def fly_from(state: ChainState, pilot, duration_s: float, stop=None) -> dict:
     stick, cf = copy.deepcopy(state.stick), copy.deepcopy(state.command_filter)
     controller, model = copy_controller(state.controller), copy.deepcopy(state.model)
     commander = PilotedCommander(pilot, stick, cf, _vdot_x_cmd=state.vdot_x_cmd_mps2)
-    traj = run_closed_loop(commander, duration_s, controller=controller, model=model, dt_s=model.dt,
-                           stop=stop, reset_controller=False)
+    traj = run_closed_loop(
+        commander, duration_s, controller=controller, model=model, dt_s=model.dt, stop=stop, reset_controller=False
+    )
     for key, vals in commander.log.items():
         traj[f"stick.{key}"] = np.array(vals)
     return traj

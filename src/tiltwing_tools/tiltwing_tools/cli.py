@@ -15,6 +15,7 @@
 Every command that starts ROS keeps DDS on this machine unless ROS_AUTOMATIC_DISCOVERY_RANGE is
 set (tiltwing_common.ros.apply_ros_env_defaults). ``tiltwing <command> --help`` tells more.
 """
+
 from __future__ import annotations
 
 import argparse
@@ -31,8 +32,10 @@ DELEGATED = {
     "refly": ("tiltwing_tools.refly", "fly the recorded pilot of a bag again (graph or in process), compare"),
     "sim": ("tiltwing_tools.sim_chain", "fly a mission in one process without DDS, print its summary"),
     "params": ("tiltwing_tools.param_check", "params check [FILE...]: validate parameter files"),
-    "param": ("tiltwing_tools.param_tool", "param list|get|set|describe|dump NODE: a running node's "
-              "parameters (like ros2 param)"),
+    "param": (
+        "tiltwing_tools.param_tool",
+        "param list|get|set|describe|dump NODE: a running node's parameters (like ros2 param)",
+    ),
     "trim": ("tiltwing_fdm.trim_table", "print the trim table from hover to 70 m/s"),
     "ocp": ("tiltwing_ocp.cli", "optimal-control study of sec:res:ocp: solve, write results and figure"),
 }
@@ -49,11 +52,12 @@ def _delegate(module_name: str, argv: list[str], prog: str) -> int:
     except ModuleNotFoundError as exc:
         if exc.name != module_name:
             raise
-        print(f"error: `{prog}` is not available in this installation "
-              f"(module {module_name} is missing)", file=sys.stderr)
+        print(
+            f"error: `{prog}` is not available in this installation (module {module_name} is missing)", file=sys.stderr
+        )
         return 2
     if module_name in ("tiltwing_tools.recorder_node", "tiltwing_tools.replay"):
-        return int(module.main([prog, *argv]) or 0)   # these take a full argv (ROS style)
+        return int(module.main([prog, *argv]) or 0)  # these take a full argv (ROS style)
     return int(module.main(argv) or 0)
 
 
@@ -61,8 +65,11 @@ def _executables(prefix: str, pkg: str) -> list[str]:
     libdir = os.path.join(prefix, "lib", pkg)
     if not os.path.isdir(libdir):
         return []
-    return sorted(f for f in os.listdir(libdir)
-                  if os.path.isfile(os.path.join(libdir, f)) and os.access(os.path.join(libdir, f), os.X_OK))
+    return sorted(
+        f
+        for f in os.listdir(libdir)
+        if os.path.isfile(os.path.join(libdir, f)) and os.access(os.path.join(libdir, f), os.X_OK)
+    )
 
 
 def cmd_run(args: argparse.Namespace) -> int:
@@ -76,14 +83,19 @@ def cmd_run(args: argparse.Namespace) -> int:
         own = sorted(p for p, prefix in packages.items() if _executables(prefix, p))
         ws = [p for p in own if os.sep + "install" + os.sep in packages[p] + os.sep]
         own = ws or own
-        print(f"error: package {args.package!r} not found; packages with executables: "
-              f"{', '.join(own) or 'none (run scripts/setup.sh and source scripts/env.sh)'}",
-              file=sys.stderr)
+        print(
+            f"error: package {args.package!r} not found; packages with executables: "
+            f"{', '.join(own) or 'none (run scripts/setup.sh and source scripts/env.sh)'}",
+            file=sys.stderr,
+        )
         return 2
     exes = _executables(packages[args.package], args.package)
     if args.executable not in exes:
-        print(f"error: package {args.package!r} has no executable {args.executable!r}; "
-              f"it has: {', '.join(exes) or 'none'}", file=sys.stderr)
+        print(
+            f"error: package {args.package!r} has no executable {args.executable!r}; "
+            f"it has: {', '.join(exes) or 'none'}",
+            file=sys.stderr,
+        )
         return 2
     path = os.path.join(packages[args.package], "lib", args.package, args.executable)
     apply_ros_env_defaults()
@@ -95,8 +107,9 @@ def cmd_run(args: argparse.Namespace) -> int:
 def build_parser() -> argparse.ArgumentParser:
     from . import bag_info, bag_repair, topic_tools
 
-    parser = argparse.ArgumentParser(prog="tiltwing", description=__doc__,
-                                     formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser = argparse.ArgumentParser(
+        prog="tiltwing", description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter
+    )
     sub = parser.add_subparsers(dest="command", metavar="COMMAND", required=True)
 
     p = sub.add_parser("run", help="run a node executable of a package (like ros2 run)")
@@ -109,8 +122,7 @@ def build_parser() -> argparse.ArgumentParser:
         sub.add_parser(name, help=text, add_help=False)
 
     p = sub.add_parser("topic", help="inspect live topics: list, echo, hz, info")
-    topic_tools.add_subcommands(p.add_subparsers(dest="topic_command", metavar="COMMAND",
-                                                 required=True))
+    topic_tools.add_subcommands(p.add_subparsers(dest="topic_command", metavar="COMMAND", required=True))
 
     p = sub.add_parser("bag", help="MCAP bags: record, play, info, repair")
     bag = p.add_subparsers(dest="bag_command", metavar="COMMAND", required=True)

@@ -11,6 +11,7 @@ intra-process transport), but deliveries between nodes of one process are much c
 EventsExecutor serves them all. Ctrl-C/SIGTERM stop every node; a node that ends the run (the
 scripted pilot with exit_when_done) ends the process with its exit status.
 """
+
 from __future__ import annotations
 
 import functools

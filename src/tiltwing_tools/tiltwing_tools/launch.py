@@ -23,6 +23,7 @@ The message names them and says how to run beside them (another ``ROS_DOMAIN_ID`
 does not move to a free domain by itself: the user's ``tiltwing topic`` and ``bag`` commands in
 other terminals would then look at a different graph than the one they think of.
 """
+
 from __future__ import annotations
 
 import argparse
@@ -42,65 +43,138 @@ from tiltwing_common.ros import apply_ros_env_defaults
 
 from .processes import ManagedProcess, NodeSpec
 
-PILOTS = {"scripted": "scripted_pilot", "recorded": "recorded_pilot", "joy": "joy_pilot",
-          "joystick": "joystick_pilot", "keyboard": "keyboard_pilot", "browser": "station"}
+PILOTS = {
+    "scripted": "scripted_pilot",
+    "recorded": "recorded_pilot",
+    "joy": "joy_pilot",
+    "joystick": "joystick_pilot",
+    "keyboard": "keyboard_pilot",
+    "browser": "station",
+}
 # a pilot that is not of pilot_interface: the pilot station (the hand from the PFD page in the browser)
 PILOT_PACKAGES = {"browser": "tiltwing_station"}
-GRAPH_TOPICS = ["/fdm/state", "/fcs/command", "/fcs/actuator_command", "/pilot/stick",
-                "/pilot/hand", "/force_feedback/cue", "/fcs/status", "/clock"]
+GRAPH_TOPICS = [
+    "/fdm/state",
+    "/fcs/command",
+    "/fcs/actuator_command",
+    "/pilot/stick",
+    "/pilot/hand",
+    "/force_feedback/cue",
+    "/fcs/status",
+    "/clock",
+]
 # the node names of a graph (a node of another graph with one of these names is cross-talk)
-GRAPH_NODE_NAMES = {*PILOTS.values(), "active_stick", "command_filter", "controller", "fdm",
-                    "state_publisher", "recorder", "tiltwing_launch"}
+GRAPH_NODE_NAMES = {
+    *PILOTS.values(),
+    "active_stick",
+    "command_filter",
+    "controller",
+    "fdm",
+    "state_publisher",
+    "recorder",
+    "tiltwing_launch",
+}
 # s: how long the launcher listens to its domain before it starts anything; DDS participants on
 # one machine announce themselves at once, so an existing graph is seen within a fraction of this
 DISCOVERY_WAIT_S = 1.5
 DISCOVERY_SETTLE_S = 0.5
-REFUSED = 3      # exit status: another graph on the domain
+REFUSED = 3  # exit status: another graph on the domain
 # stop order: the source of inputs first, the recorder last
-STOP_ORDER = ["pilot", "station", "active_stick", "command_filter", "controller", "fdm", "state_publisher", "graph",
-              "recorder"]
+STOP_ORDER = [
+    "pilot",
+    "station",
+    "active_stick",
+    "command_filter",
+    "controller",
+    "fdm",
+    "state_publisher",
+    "graph",
+    "recorder",
+]
 
 
 def add_arguments(p: argparse.ArgumentParser) -> None:
-    p.add_argument("--pilot", choices=sorted(PILOTS), default="scripted",
-                   help="pilot source (default: scripted, the paper mission; recorded: the hand "
-                        "recording given with --hand, see tiltwing refly)")
-    p.add_argument("--hand", type=Path, default=None, metavar="CSV",
-                   help="hand recording for --pilot recorded (pilot_interface.recorded_pilot; the run "
-                        "ends when it has been flown to its end)")
-    p.add_argument("--mission", type=Path, default=None,
-                   help="mission script for the scripted pilot (default: params/missions/paper_mission.yaml)")
-    p.add_argument("--stick", choices=["virtual", "evdev"], default="virtual",
-                   help="active-stick backend (default: virtual stick model)")
-    p.add_argument("--mode", choices=["lockstep", "realtime"], default="lockstep",
-                   help="lockstep: as fast as the graph allows, deterministic; realtime: wall-clock paced")
+    p.add_argument(
+        "--pilot",
+        choices=sorted(PILOTS),
+        default="scripted",
+        help="pilot source (default: scripted, the paper mission; recorded: the hand "
+        "recording given with --hand, see tiltwing refly)",
+    )
+    p.add_argument(
+        "--hand",
+        type=Path,
+        default=None,
+        metavar="CSV",
+        help="hand recording for --pilot recorded (pilot_interface.recorded_pilot; the run "
+        "ends when it has been flown to its end)",
+    )
+    p.add_argument(
+        "--mission",
+        type=Path,
+        default=None,
+        help="mission script for the scripted pilot (default: params/missions/paper_mission.yaml)",
+    )
+    p.add_argument(
+        "--stick",
+        choices=["virtual", "evdev"],
+        default="virtual",
+        help="active-stick backend (default: virtual stick model)",
+    )
+    p.add_argument(
+        "--mode",
+        choices=["lockstep", "realtime"],
+        default="lockstep",
+        help="lockstep: as fast as the graph allows, deterministic; realtime: wall-clock paced",
+    )
     p.add_argument("--rate-hz", type=float, default=100.0, help="integration and control rate, Hz (default 100)")
-    p.add_argument("--keep-running", action="store_true",
-                   help="scripted pilot: after the last segment keep the graph running, the pilot holding "
-                        "that segment's input (the paper mission: landed), until --duration or Ctrl-C, "
-                        "instead of ending the run")
-    p.add_argument("--duration", type=float, default=None, metavar="S",
-                   help="stop after S seconds of simulation time (default: until the mission ends or Ctrl-C)")
-    p.add_argument("--out", type=Path, default=None,
-                   help="run folder for logs and bag (default: runs/<date-time>)")
+    p.add_argument(
+        "--keep-running",
+        action="store_true",
+        help="scripted pilot: after the last segment keep the graph running, the pilot holding "
+        "that segment's input (the paper mission: landed), until --duration or Ctrl-C, "
+        "instead of ending the run",
+    )
+    p.add_argument(
+        "--duration",
+        type=float,
+        default=None,
+        metavar="S",
+        help="stop after S seconds of simulation time (default: until the mission ends or Ctrl-C)",
+    )
+    p.add_argument("--out", type=Path, default=None, help="run folder for logs and bag (default: runs/<date-time>)")
     p.add_argument("--no-record", action="store_true", help="do not start the recorder")
     p.add_argument("--params-dir", type=Path, default=None, help="folder of the parameter files (default: params/)")
-    p.add_argument("--startup-timeout", type=float, default=60.0, metavar="S",
-                   help="wall seconds to wait for every node's topics (default 60)")
-    p.add_argument("--single-process", action="store_true",
-                   help="run pilot, active_stick, command_filter, controller and fdm in one process "
-                        "with one executor (faster); the recorder keeps its own process")
-    p.add_argument("--live", action="store_true",
-                   help="also start the pilot station (tiltwing_station): the graph over the Foxglove "
-                        "WebSocket protocol on ws://127.0.0.1:8765 and the PFD on http://127.0.0.1:8080 "
-                        "(params/station.yaml); --pilot browser starts it anyway, as the pilot")
-    p.add_argument("--quiet", action="store_true",
-                   help="no progress lines (with --pilot keyboard the pilot's own status line replaces them)")
+    p.add_argument(
+        "--startup-timeout",
+        type=float,
+        default=60.0,
+        metavar="S",
+        help="wall seconds to wait for every node's topics (default 60)",
+    )
+    p.add_argument(
+        "--single-process",
+        action="store_true",
+        help="run pilot, active_stick, command_filter, controller and fdm in one process "
+        "with one executor (faster); the recorder keeps its own process",
+    )
+    p.add_argument(
+        "--live",
+        action="store_true",
+        help="also start the pilot station (tiltwing_station): the graph over the Foxglove "
+        "WebSocket protocol on ws://127.0.0.1:8765 and the PFD on http://127.0.0.1:8080 "
+        "(params/station.yaml); --pilot browser starts it anyway, as the pilot",
+    )
+    p.add_argument(
+        "--quiet",
+        action="store_true",
+        help="no progress lines (with --pilot keyboard the pilot's own status line replaces them)",
+    )
 
 
 @dataclass
 class LaunchResult:
-    status: int                 # 0 on success
+    status: int  # 0 on success
     run_dir: Path
     bag: Path | None
     reason: str
@@ -117,7 +191,7 @@ def _ros_value(value) -> str:
     """A parameter value as rcl reads it after ``-p name:=``."""
     if isinstance(value, (list, tuple)):
         return "[" + ", ".join(str(v) for v in value) + "]"
-    return repr(value) if isinstance(value, float) else str(value)   # repr keeps a float a float
+    return repr(value) if isinstance(value, float) else str(value)  # repr keeps a float a float
 
 
 def graph_specs(opts, params_dir: Path, run_dir: Path) -> list[NodeSpec]:
@@ -132,13 +206,24 @@ def graph_specs(opts, params_dir: Path, run_dir: Path) -> list[NodeSpec]:
 
     specs = []
     if not opts.no_record:
-        rec_args = ["--output", str(run_dir / "bag"),
-                    "--params-files", *[str(p) for p in sorted(params_dir.glob("*.yaml"))]]
+        rec_args = [
+            "--output",
+            str(run_dir / "bag"),
+            "--params-files",
+            *[str(p) for p in sorted(params_dir.glob("*.yaml"))],
+        ]
         if opts.mode == "lockstep":
-            rec_args.append("--use-sim-time")   # log times are simulation time (the bag's timeline)
-        specs.append(NodeSpec("recorder", "tiltwing_tools", "recorder", args=rec_args,
-                              ros_args=["-p", "nice:=10"]   # the nodes of the loop get the CPU first
-                              + proto("recorder")))
+            rec_args.append("--use-sim-time")  # log times are simulation time (the bag's timeline)
+        specs.append(
+            NodeSpec(
+                "recorder",
+                "tiltwing_tools",
+                "recorder",
+                args=rec_args,
+                ros_args=["-p", "nice:=10"]  # the nodes of the loop get the CPU first
+                + proto("recorder"),
+            )
+        )
     pilot_args = sim + ["-p", f"rate_hz:={rate}"]
     keep_running = getattr(opts, "keep_running", False)
     # the stick steps once per state, as in the in-process chain
@@ -146,14 +231,22 @@ def graph_specs(opts, params_dir: Path, run_dir: Path) -> list[NodeSpec]:
     controller_args = sim + ["-p", f"rate_hz:={rate}"] + proto("controller")
     if opts.pilot == "scripted":
         mission = opts.mission or params_dir / "missions" / "paper_mission.yaml"
-        pilot_args += ["-p", f"script_path:={Path(mission).resolve()}",
-                       "-p", f"exit_when_done:={'false' if keep_running else 'true'}"]
+        pilot_args += [
+            "-p",
+            f"script_path:={Path(mission).resolve()}",
+            "-p",
+            f"exit_when_done:={'false' if keep_running else 'true'}",
+        ]
     if opts.pilot == "recorded":
         hand = getattr(opts, "hand", None)
         if hand is None:
             raise SystemExit("error: --pilot recorded needs --hand CSV (a hand recording; tiltwing refly writes one)")
-        pilot_args += ["-p", f"hand_path:={Path(hand).resolve()}",
-                       "-p", f"exit_when_done:={'false' if keep_running else 'true'}"]
+        pilot_args += [
+            "-p",
+            f"hand_path:={Path(hand).resolve()}",
+            "-p",
+            f"exit_when_done:={'false' if keep_running else 'true'}",
+        ]
     if opts.pilot == "browser":
         pilot_args += ["-p", "pilot:=true"]
     fdm_args = ["-p", f"mode:={opts.mode}", "-p", f"rate_hz:={rate}"] + proto("fdm")
@@ -162,18 +255,31 @@ def graph_specs(opts, params_dir: Path, run_dir: Path) -> list[NodeSpec]:
     if getattr(opts, "live", False) and opts.pilot != "browser":
         specs.append(NodeSpec("station", "tiltwing_station", "station", [params_dir / "station.yaml"], sim))
     specs += [
-        NodeSpec(PILOTS[opts.pilot], pilot_pkg, PILOTS[opts.pilot],
-                 [params_dir / ("station.yaml" if opts.pilot == "browser" else "pilot.yaml")], pilot_args,
-                 ends_run=opts.pilot in ("scripted", "recorded") and not keep_running),
-        NodeSpec("active_stick", "force_feedback", "active_stick", [params_dir / "force_feedback.yaml"],
-                 stick_args),
-        NodeSpec("command_filter", "tiltwing_fcs", "command_filter", [params_dir / "command_filter.yaml"],
-                 sim + proto("command_filter")),
-        NodeSpec("controller", "tiltwing_fcs", "controller",
-                 [params_dir / "controller.yaml", params_dir / "onboard_model.yaml"], controller_args),
+        NodeSpec(
+            PILOTS[opts.pilot],
+            pilot_pkg,
+            PILOTS[opts.pilot],
+            [params_dir / ("station.yaml" if opts.pilot == "browser" else "pilot.yaml")],
+            pilot_args,
+            ends_run=opts.pilot in ("scripted", "recorded") and not keep_running,
+        ),
+        NodeSpec("active_stick", "force_feedback", "active_stick", [params_dir / "force_feedback.yaml"], stick_args),
+        NodeSpec(
+            "command_filter",
+            "tiltwing_fcs",
+            "command_filter",
+            [params_dir / "command_filter.yaml"],
+            sim + proto("command_filter"),
+        ),
+        NodeSpec(
+            "controller",
+            "tiltwing_fcs",
+            "controller",
+            [params_dir / "controller.yaml", params_dir / "onboard_model.yaml"],
+            controller_args,
+        ),
         # the aircraft for rviz/Foxglove: /tf, /tf_static, robot_description, joint_states, fdm/imu
-        NodeSpec("state_publisher", "tiltwing_description", "state_publisher",
-                 [params_dir / "description.yaml"], sim),
+        NodeSpec("state_publisher", "tiltwing_description", "state_publisher", [params_dir / "description.yaml"], sim),
         NodeSpec("fdm", "tiltwing_fdm", "fdm", [params_dir / "aircraft.yaml"], fdm_args),
     ]
     return specs
@@ -220,8 +326,11 @@ def single_process_specs(specs: list[NodeSpec]) -> list[NodeSpec]:
     """The recorder and the station (if any) as they are, every other node in one graph process."""
     rec = [s for s in specs if s.name in ("recorder", "station")]
     nodes = [s for s in specs if s.name not in ("recorder", "station")]
-    return rec + [GraphProcessSpec("graph", "tiltwing_tools", "graph_process", nodes=nodes,
-                                   ends_run=any(n.ends_run for n in nodes))]
+    return rec + [
+        GraphProcessSpec(
+            "graph", "tiltwing_tools", "graph_process", nodes=nodes, ends_run=any(n.ends_run for n in nodes)
+        )
+    ]
 
 
 class _Stop(Exception):
@@ -250,9 +359,11 @@ def other_graph_nodes(node, wait_s: float = DISCOVERY_WAIT_S) -> list[str]:
         for topic in GRAPH_TOPICS:
             for info in node.get_publishers_info_by_topic(topic):
                 if (info.node_name, info.node_namespace) != own:
-                    key = (info.node_namespace.rstrip("/") + "/" + info.node_name
-                           if info.node_name != "_NODE_NAME_UNKNOWN_"      # its name not yet known
-                           else "a node DDS has not named yet")
+                    key = (
+                        info.node_namespace.rstrip("/") + "/" + info.node_name
+                        if info.node_name != "_NODE_NAME_UNKNOWN_"  # its name not yet known
+                        else "a node DDS has not named yet"
+                    )
                     found.setdefault(key, []).append(f"publishes {topic}")
         return found
 
@@ -265,8 +376,7 @@ def other_graph_nodes(node, wait_s: float = DISCOVERY_WAIT_S) -> list[str]:
         latest = look()
         if len(latest) > len(found):
             found, grew_at = latest, now
-        if now - t0 >= wait_s and (not found or now - grew_at >= DISCOVERY_SETTLE_S
-                                   or now - t0 >= 2 * wait_s):
+        if now - t0 >= wait_s and (not found or now - grew_at >= DISCOVERY_SETTLE_S or now - t0 >= 2 * wait_s):
             break
     return [f"{k} ({', '.join(v)})" for k, v in sorted(found.items())]
 
@@ -283,8 +393,11 @@ def _hang_up_output(log_path: Path) -> None:
 
 
 def _role(spec: NodeSpec) -> str:
-    return ("pilot" if spec.pkg == "pilot_interface" or (spec.exe == "station" and "pilot:=true" in spec.ros_args)
-            else spec.name)
+    return (
+        "pilot"
+        if spec.pkg == "pilot_interface" or (spec.exe == "station" and "pilot:=true" in spec.ros_args)
+        else spec.name
+    )
 
 
 def run(opts, progress=None) -> LaunchResult:
@@ -306,6 +419,7 @@ def run(opts, progress=None) -> LaunchResult:
     import rclpy
     from rclpy.qos import QoSProfile, ReliabilityPolicy
     from rclpy.serialization import deserialize_message
+
     from tiltwing_msgs.msg import AircraftState
 
     def on_signal(signum, frame):
@@ -323,39 +437,56 @@ def run(opts, progress=None) -> LaunchResult:
         # raw CDR: only the stamp is read here; the message is decoded for a progress line
         last["t"], last["raw"] = cdr_header_stamp_s(data), data
 
-    node.create_subscription(AircraftState, "/fdm/state", on_state,
-                             QoSProfile(depth=1, reliability=ReliabilityPolicy.BEST_EFFORT), raw=True)
+    node.create_subscription(
+        AircraftState, "/fdm/state", on_state, QoSProfile(depth=1, reliability=ReliabilityPolicy.BEST_EFFORT), raw=True
+    )
     t_wall0 = time.monotonic()
     status, reason = 0, "stopped"
     try:
         others = other_graph_nodes(node)
         if others:
             domain = os.environ.get("ROS_DOMAIN_ID", "") or "0"
-            raise _Refused(f"ROS_DOMAIN_ID {domain} already holds another graph: {'; '.join(others)}. "
-                           "Stop that graph first, or run this one beside it in another domain "
-                           "(ROS_DOMAIN_ID=<n> tiltwing launch ...)")
+            raise _Refused(
+                f"ROS_DOMAIN_ID {domain} already holds another graph: {'; '.join(others)}. "
+                "Stop that graph first, or run this one beside it in another domain "
+                "(ROS_DOMAIN_ID=<n> tiltwing launch ...)"
+            )
         (run_dir / "logs").mkdir(parents=True, exist_ok=True)
-        print(f"[launch] run folder {run_dir}\n[launch] logs in {run_dir / 'logs'}"
-              + (f"\n[launch] bag {bag}/ (rosbag2 bag folder: metadata.yaml, bag_0.mcap)" if bag else ""),
-              flush=True)
+        print(
+            f"[launch] run folder {run_dir}\n[launch] logs in {run_dir / 'logs'}"
+            + (f"\n[launch] bag {bag}/ (rosbag2 bag folder: metadata.yaml, bag_0.mcap)" if bag else ""),
+            flush=True,
+        )
         child_env = dict(os.environ, TILTWING_LAUNCHER_PID=str(os.getpid()))
         for spec in specs:
             keyboard = (spec.pkg == "pilot_interface" or spec.name == "graph") and opts.pilot == "keyboard"
-            procs[_role(spec)] = ManagedProcess(spec, run_dir / "logs" / f"{spec.name}.log",
-                                                env=child_env, stdin_tty=keyboard)
+            procs[_role(spec)] = ManagedProcess(
+                spec, run_dir / "logs" / f"{spec.name}.log", env=child_env, stdin_tty=keyboard
+            )
             if spec.name == "recorder":
                 time.sleep(0.5)
         _wait_up(node, procs, specs, opts.startup_timeout)
         if any(s.exe == "station" for s in specs):
             from tiltwing_common.params import read_params_section
 
-            st = {"ws_host": "127.0.0.1", "ws_port": 8765, "http_host": "127.0.0.1", "http_port": 8080,
-                  **read_params_section(params_dir / "station.yaml", "station")}
-            print(f"[launch] pilot station: PFD http://{st['http_host']}:{st['http_port']}/ (open it in a "
-                  f"browser), Foxglove ws://{st['ws_host']}:{st['ws_port']}", flush=True)
-        os.nice(10)      # this process only watches progress: the loop's nodes get the CPU first
-        print(f"[launch] graph up after {time.monotonic() - t_wall0:.1f} s: "
-              + ", ".join(f"{s.name} (pid {procs[_role(s)].proc.pid})" for s in specs), flush=True)
+            st = {
+                "ws_host": "127.0.0.1",
+                "ws_port": 8765,
+                "http_host": "127.0.0.1",
+                "http_port": 8080,
+                **read_params_section(params_dir / "station.yaml", "station"),
+            }
+            print(
+                f"[launch] pilot station: PFD http://{st['http_host']}:{st['http_port']}/ (open it in a "
+                f"browser), Foxglove ws://{st['ws_host']}:{st['ws_port']}",
+                flush=True,
+            )
+        os.nice(10)  # this process only watches progress: the loop's nodes get the CPU first
+        print(
+            f"[launch] graph up after {time.monotonic() - t_wall0:.1f} s: "
+            + ", ".join(f"{s.name} (pid {procs[_role(s)].proc.pid})" for s in specs),
+            flush=True,
+        )
         next_report = 0.0
         while True:
             # sample the newest state 20 times a second (depth 1 keeps only the newest), rather
@@ -368,8 +499,7 @@ def run(opts, progress=None) -> LaunchResult:
                     continue
                 if spec.ends_run and rc == 0:
                     raise _Stop(f"{spec.name} finished")
-                raise _Stop(f"node {spec.name} died with exit status {rc}:\n"
-                            + procs[_role(spec)].tail())
+                raise _Stop(f"node {spec.name} died with exit status {rc}:\n" + procs[_role(spec)].tail())
             if opts.duration is not None and last["t"] >= opts.duration:
                 raise _Stop(f"reached {opts.duration:g} s of simulation time")
             if last["raw"] is not None and last["t"] >= next_report:
@@ -381,9 +511,9 @@ def run(opts, progress=None) -> LaunchResult:
     except _Stop as stop:
         reason = str(stop)
         if reason.startswith("node "):
-            status = 1     # Ctrl-C and SIGTERM are the normal way to end a run: status 0
+            status = 1  # Ctrl-C and SIGTERM are the normal way to end a run: status 0
     finally:
-        for s, h in old.items():
+        for s in old:
             signal.signal(s, signal.SIG_IGN)
         if procs:
             # a new line first: the keyboard pilot's status line may stand unfinished on the terminal
@@ -422,8 +552,9 @@ def _wait_up(node, procs, specs, timeout_s: float) -> None:
         for spec in specs:
             rc = procs[_role(spec)].returncode
             if rc is not None:
-                raise _Stop(f"node {spec.name} died with exit status {rc} during start-up:\n"
-                            + procs[_role(spec)].tail())
+                raise _Stop(
+                    f"node {spec.name} died with exit status {rc} during start-up:\n" + procs[_role(spec)].tail()
+                )
         if all(node.count_publishers(t) > 0 for t in needed):
             return
     missing = [t for t in needed if node.count_publishers(t) == 0]
@@ -435,13 +566,17 @@ def print_progress(msg) -> None:
     phase = {0: "hover", 1: "transition", 2: "cruise"}.get(msg.phase, "?")
     import math
 
-    print(f"[sim {t:7.1f} s] {phase:10s} h {msg.altitude_m:7.1f} m  v_x {msg.v_c_mps.x:6.1f} m/s  "
-          f"phi {math.degrees(msg.euler_rad.x):6.1f} deg  psi {math.degrees(msg.euler_rad.z):7.1f} deg", flush=True)
+    print(
+        f"[sim {t:7.1f} s] {phase:10s} h {msg.altitude_m:7.1f} m  v_x {msg.v_c_mps.x:6.1f} m/s  "
+        f"phi {math.degrees(msg.euler_rad.x):6.1f} deg  psi {math.degrees(msg.euler_rad.z):7.1f} deg",
+        flush=True,
+    )
 
 
 def main(argv=None) -> int:
-    p = argparse.ArgumentParser(prog="tiltwing launch", description=__doc__,
-                                formatter_class=argparse.RawDescriptionHelpFormatter)
+    p = argparse.ArgumentParser(
+        prog="tiltwing launch", description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter
+    )
     add_arguments(p)
     opts = p.parse_args(argv)
     # the keyboard pilot draws its own status line (with the flight state) on this terminal:
@@ -450,8 +585,10 @@ def main(argv=None) -> int:
     result = run(opts, progress=None if quiet else print_progress)
     if result.status == REFUSED:
         return result.status
-    _say(f"[launch] {result.sim_time_s:.1f} s simulated in {result.wall_time_s:.1f} s wall"
-         + (f"; bag {result.bag}" if result.bag else ""))
+    _say(
+        f"[launch] {result.sim_time_s:.1f} s simulated in {result.wall_time_s:.1f} s wall"
+        + (f"; bag {result.bag}" if result.bag else "")
+    )
     return result.status
 
 

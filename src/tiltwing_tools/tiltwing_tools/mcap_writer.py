@@ -19,20 +19,30 @@ Crash safety: :meth:`BagWriter.maybe_flush` closes the chunk in progress, flushe
 ``flush_period_s`` (default 0.2 s), so after SIGKILL everything up to the last flush is on disk and
 ``tiltwing bag repair`` (:mod:`tiltwing_tools.bag_repair`) can rewrite it into a complete file.
 """
+
 from __future__ import annotations
 
 import os
 import time
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
-from typing import Any, Mapping, Sequence
+from typing import Any
 
 import yaml
 from mcap.writer import CompressionType, Writer
 
 from .msg_definitions import full_definition
 
-__all__ = ["BagWriter", "TopicStats", "COMPRESSIONS", "rosbag2_metadata_yaml", "LIBRARY",
-           "bag_folder", "METADATA_FILE", "write_metadata_file"]
+__all__ = [
+    "BagWriter",
+    "TopicStats",
+    "COMPRESSIONS",
+    "rosbag2_metadata_yaml",
+    "LIBRARY",
+    "bag_folder",
+    "METADATA_FILE",
+    "write_metadata_file",
+]
 
 COMPRESSIONS = {"zstd": CompressionType.ZSTD, "lz4": CompressionType.LZ4, "none": CompressionType.NONE}
 ROSBAG2_METADATA_VERSION = 9
@@ -86,8 +96,7 @@ class TopicStats:
     count: int = 0
 
 
-def rosbag2_metadata_yaml(topics: Sequence[TopicStats], start_ns: int, end_ns: int,
-                          file_name: str) -> str:
+def rosbag2_metadata_yaml(topics: Sequence[TopicStats], start_ns: int, end_ns: int, file_name: str) -> str:
     """rosbag2's ``metadata.yaml`` content (BagMetadata, version 9) for one MCAP file."""
     total = sum(t.count for t in topics)
     duration = max(0, end_ns - start_ns) if total else 0
@@ -99,17 +108,29 @@ def rosbag2_metadata_yaml(topics: Sequence[TopicStats], start_ns: int, end_ns: i
         "starting_time": {"nanoseconds_since_epoch": start},
         "message_count": total,
         "topics_with_message_count": [
-            {"topic_metadata": {"name": t.topic, "type": t.type_name,
-                                "serialization_format": "cdr",
-                                "offered_qos_profiles": t.qos_profiles,
-                                "type_description_hash": t.type_hash},
-             "message_count": t.count}
-            for t in topics],
+            {
+                "topic_metadata": {
+                    "name": t.topic,
+                    "type": t.type_name,
+                    "serialization_format": "cdr",
+                    "offered_qos_profiles": t.qos_profiles,
+                    "type_description_hash": t.type_hash,
+                },
+                "message_count": t.count,
+            }
+            for t in topics
+        ],
         "compression_format": "",
         "compression_mode": "",
         "relative_file_paths": [file_name],
-        "files": [{"path": file_name, "starting_time": {"nanoseconds_since_epoch": start},
-                   "duration": {"nanoseconds": duration}, "message_count": total}],
+        "files": [
+            {
+                "path": file_name,
+                "starting_time": {"nanoseconds_since_epoch": start},
+                "duration": {"nanoseconds": duration},
+                "message_count": total,
+            }
+        ],
         "custom_data": {},
         "ros_distro": os.environ.get("ROS_DISTRO", "jazzy"),
     }
@@ -126,7 +147,7 @@ class BagWriter:
     """
 
     @classmethod
-    def folder(cls, output: str | os.PathLike, **kwargs) -> "BagWriter":
+    def folder(cls, output: str | os.PathLike, **kwargs) -> BagWriter:
         """A writer of the bag folder ``output`` (:func:`bag_folder`); the folder must not exist
         or be empty."""
         folder, path = bag_folder(output)
@@ -134,9 +155,15 @@ class BagWriter:
             raise FileExistsError(f"{folder}: the bag folder exists and is not empty")
         return cls(path, metadata_dir=folder, **kwargs)
 
-    def __init__(self, path: str | os.PathLike, compression: str = "zstd",
-                 chunk_size: int = 1 << 20, flush_period_s: float = 0.2, overwrite: bool = False,
-                 metadata_dir: str | os.PathLike | None = None):
+    def __init__(
+        self,
+        path: str | os.PathLike,
+        compression: str = "zstd",
+        chunk_size: int = 1 << 20,
+        flush_period_s: float = 0.2,
+        overwrite: bool = False,
+        metadata_dir: str | os.PathLike | None = None,
+    ):
         if compression not in COMPRESSIONS:
             raise ValueError(f"compression {compression!r}: allowed {', '.join(COMPRESSIONS)}")
         self.path = os.fspath(path)
@@ -159,8 +186,14 @@ class BagWriter:
         self.flush()
 
     # ---------------------------------------------------------------- structure
-    def add_topic(self, topic: str, type_name: str, qos_profiles: Sequence[Mapping[str, Any]] = (),
-                  type_hash: str = "", definition: str | None = None) -> int:
+    def add_topic(
+        self,
+        topic: str,
+        type_name: str,
+        qos_profiles: Sequence[Mapping[str, Any]] = (),
+        type_hash: str = "",
+        definition: str | None = None,
+    ) -> int:
         """Register ``topic`` of ``type_name`` (``pkg/msg/Name``); returns its channel id.
 
         ``definition`` defaults to the installed full ros2msg definition of the type.
@@ -172,8 +205,7 @@ class BagWriter:
             text = full_definition(type_name) if definition is None else definition
             schema_id = self._writer.register_schema(type_name, "ros2msg", text.encode("utf-8"))
             self._schemas[type_name] = schema_id
-        metadata = {"offered_qos_profiles": yaml.safe_dump(list(qos_profiles), sort_keys=False)
-                    if qos_profiles else ""}
+        metadata = {"offered_qos_profiles": yaml.safe_dump(list(qos_profiles), sort_keys=False) if qos_profiles else ""}
         if type_hash:
             metadata["topic_type_hash"] = type_hash
         channel_id = self._writer.register_channel(topic, "cdr", schema_id, metadata)
@@ -189,15 +221,21 @@ class BagWriter:
         self._dirty = True
 
     # ---------------------------------------------------------------- data
-    def write(self, channel_id: int, data: bytes, log_time_ns: int, publish_time_ns: int | None = None,
-              sequence: int | None = None) -> None:
+    def write(
+        self,
+        channel_id: int,
+        data: bytes,
+        log_time_ns: int,
+        publish_time_ns: int | None = None,
+        sequence: int | None = None,
+    ) -> None:
         """One serialized (CDR) message; times in ns since the epoch."""
         stats = self._by_channel[channel_id]
         stats.count += 1
         seq = stats.count if sequence is None else sequence
-        self._writer.add_message(channel_id, log_time_ns, data,
-                                 log_time_ns if publish_time_ns is None else publish_time_ns,
-                                 seq & 0xFFFFFFFF)
+        self._writer.add_message(
+            channel_id, log_time_ns, data, log_time_ns if publish_time_ns is None else publish_time_ns, seq & 0xFFFFFFFF
+        )
         if self.start_ns is None or log_time_ns < self.start_ns:
             self.start_ns = log_time_ns
         if self.end_ns is None or log_time_ns > self.end_ns:
@@ -229,10 +267,12 @@ class BagWriter:
         if self.closed:
             return
         self.closed = True
-        meta = rosbag2_metadata_yaml(list(self.topics.values()), self.start_ns or 0,
-                                     self.end_ns or 0, os.path.basename(self.path))
-        self._writer.add_metadata("rosbag2", {"serialized_metadata": meta,
-                                              "ROS_DISTRO": os.environ.get("ROS_DISTRO", "jazzy")})
+        meta = rosbag2_metadata_yaml(
+            list(self.topics.values()), self.start_ns or 0, self.end_ns or 0, os.path.basename(self.path)
+        )
+        self._writer.add_metadata(
+            "rosbag2", {"serialized_metadata": meta, "ROS_DISTRO": os.environ.get("ROS_DISTRO", "jazzy")}
+        )
         self._writer.finish()
         self._fh.flush()
         os.fsync(self._fh.fileno())
@@ -240,7 +280,7 @@ class BagWriter:
         if self.metadata_dir is not None:
             write_metadata_file(self.metadata_dir, meta)
 
-    def __enter__(self) -> "BagWriter":
+    def __enter__(self) -> BagWriter:
         return self
 
     def __exit__(self, *exc) -> None:
@@ -257,8 +297,13 @@ def software_version(root: str | None = None) -> dict[str, str]:
     root = root or os.environ.get("TILTWING_ROOT") or os.path.dirname(os.path.abspath(__file__))
     out = {"python": sys.version.split()[0], "ros_distro": os.environ.get("ROS_DISTRO", "jazzy")}
     try:
-        res = subprocess.run(["git", "-C", root, "describe", "--always", "--dirty", "--tags"],
-                             capture_output=True, text=True, timeout=5, check=False)
+        res = subprocess.run(
+            ["git", "-C", root, "describe", "--always", "--dirty", "--tags"],
+            capture_output=True,
+            text=True,
+            timeout=5,
+            check=False,
+        )
         if res.returncode == 0:
             out["git_describe"] = res.stdout.strip()
     except (OSError, subprocess.SubprocessError):

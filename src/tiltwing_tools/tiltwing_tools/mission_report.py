@@ -10,6 +10,7 @@ holds (overshoot over the held altitude). With --ground-hold S, the chain saved 
 the stick centred, and the ground speed and drift over them are printed (CONTROLLER.md "Ground
 handling"). Degrees only in the printed text.
 """
+
 from __future__ import annotations
 
 import argparse
@@ -20,16 +21,26 @@ from pathlib import Path
 import numpy as np
 
 from pilot_interface.mission_script import ScriptedPilot, load_mission
+from pilot_interface.random_pilot import Piece, SequencePilot
 from tiltwing_common.params import find_params_dir
-
-from .chain_state import FirstTouchdown, fly_from, fly_recording
 from tiltwing_eval.envelope import check_envelope
 from tiltwing_eval.mission_series import series_from_trajectory, summarize
-from pilot_interface.random_pilot import Piece, SequencePilot
 
-_DEG = {"|phi|": "deg", "|theta|": "deg", "tilt above 90 deg": "deg", "tilt below 0 deg": "deg",
-        "|omega_x|": "deg/s", "|omega_y|": "deg/s", "|omega_z|": "deg/s", "|phi_dot|": "deg/s",
-        "|theta_dot|": "deg/s", "|psi_dot|": "deg/s", "|tilt_rate|": "deg/s"}
+from .chain_state import FirstTouchdown, fly_from, fly_recording
+
+_DEG = {
+    "|phi|": "deg",
+    "|theta|": "deg",
+    "tilt above 90 deg": "deg",
+    "tilt below 0 deg": "deg",
+    "|omega_x|": "deg/s",
+    "|omega_y|": "deg/s",
+    "|omega_z|": "deg/s",
+    "|phi_dot|": "deg/s",
+    "|theta_dot|": "deg/s",
+    "|psi_dot|": "deg/s",
+    "|tilt_rate|": "deg/s",
+}
 
 
 def _steady_bank_n_z(traj: dict, turn: np.ndarray) -> str:
@@ -56,24 +67,32 @@ def report_lines(traj: dict, reached: list) -> list[str]:
     seg = dict(reached)
     if "cruise" in seg and "roll_out" in seg:
         turn = (t >= seg["cruise"]) & (t <= seg["roll_out"])
-        out.append(f"turn: max |beta| {math.degrees(np.abs(traj['y.beta_rad'][turn]).max()):.2f} deg, max |n^B_y| "
-                   f"(eq:loadfactor, specific force) {np.abs(traj['y.n_b'][turn, 1]).max():.4f} g, "
-                   f"n^B_z in the steady bank {_steady_bank_n_z(traj, turn)}")
+        out.append(
+            f"turn: max |beta| {math.degrees(np.abs(traj['y.beta_rad'][turn]).max()):.2f} deg, max |n^B_y| "
+            f"(eq:loadfactor, specific force) {np.abs(traj['y.n_b'][turn, 1]).max():.4f} g, "
+            f"n^B_z in the steady bank {_steady_bank_n_z(traj, turn)}"
+        )
     air = ~np.asarray(traj["y.on_ground"], bool)
-    out.append(f"max |n^B_z| airborne {np.abs(traj['y.n_b'][air, 2]).max():.3f} g, incl. touchdown "
-               f"{np.abs(traj['y.n_b'][:, 2]).max():.3f} g")
+    out.append(
+        f"max |n^B_z| airborne {np.abs(traj['y.n_b'][air, 2]).max():.3f} g, incl. touchdown "
+        f"{np.abs(traj['y.n_b'][:, 2]).max():.3f} g"
+    )
     dh, h, h_com = traj["stick.stick"][:, 3], traj["y.altitude_m"], traj["cmd.h_com_m"]
     change = list(np.nonzero(np.diff(dh) != 0)[0] + 1) + [len(dh)]
     for a, b in zip(change[:-1], change[1:]):
         if dh[a] == 0 and dh[a - 1] != 0:
             over = np.sign(dh[a - 1]) * (h[a:b] - h_com[b - 1])
-            out.append(f"altitude hold from {t[a]:.1f} s: overshoot {max(over.max(), 0.0):.3f} m over the held "
-                       f"{h_com[b - 1]:.2f} m, error at end {h[b - 1] - h_com[b - 1]:+.3f} m")
+            out.append(
+                f"altitude hold from {t[a]:.1f} s: overshoot {max(over.max(), 0.0):.3f} m over the held "
+                f"{h_com[b - 1]:.2f} m, error at end {h[b - 1] - h_com[b - 1]:+.3f} m"
+            )
     above = np.nonzero(h > 30.0)[0]
     if above.size:
         a, b = above[0], above[-1]
-        out.append(f"span comparable to the 3-phase OCP scenario of sec:res:ocp (first above 30 m climbing to last "
-                   f"above 30 m descending): {t[b] - t[a]:.1f} s ({t[a]:.1f} s to {t[b]:.1f} s)")
+        out.append(
+            f"span comparable to the 3-phase OCP scenario of sec:res:ocp (first above 30 m climbing to last "
+            f"above 30 m descending): {t[b] - t[a]:.1f} s ({t[a]:.1f} s to {t[b]:.1f} s)"
+        )
     prev = 0.0
     for name, t_end in reached:
         out.append(f"  segment {name:26s}{t_end - prev:7.1f} s")
@@ -90,20 +109,27 @@ def ground_hold_lines(touchdown, hold_s: float) -> list[str]:
     r = tr["y.r_n_m"][:, :2]
     u = tr["u_actual"][-1]
     rep = check_envelope(tr)
-    return [f"ground hold {tr['t'][-1] - tr['t'][0]:.1f} s with sink held after the touchdown at {touchdown.t_s:.1f} s: "
-            f"max ground speed {tr['y.v_gnd_mps'].max():.3f} m/s, final {tr['y.v_gnd_mps'][-1]:.3f} m/s, "
-            f"drift {np.hypot(*(r - r[0]).T).max():.3f} m, on the ground throughout: {bool(tr['y.on_ground'].all())}",
-            f"  at the end: thrust {u[:8].min():.0f}..{u[:8].max():.0f} N, tilt {math.degrees(u[8]):.1f} / "
-            f"{math.degrees(u[9]):.1f} deg; envelope violations: " + ("; ".join(rep.violations) or "none")]
+    return [
+        f"ground hold {tr['t'][-1] - tr['t'][0]:.1f} s with sink held after the touchdown at {touchdown.t_s:.1f} s: "
+        f"max ground speed {tr['y.v_gnd_mps'].max():.3f} m/s, final {tr['y.v_gnd_mps'][-1]:.3f} m/s, "
+        f"drift {np.hypot(*(r - r[0]).T).max():.3f} m, on the ground throughout: {bool(tr['y.on_ground'].all())}",
+        f"  at the end: thrust {u[:8].min():.0f}..{u[:8].max():.0f} N, tilt {math.degrees(u[8]):.1f} / "
+        f"{math.degrees(u[9]):.1f} deg; envelope violations: " + ("; ".join(rep.violations) or "none"),
+    ]
 
 
 def main(argv=None) -> int:
     p = argparse.ArgumentParser(prog="python -m tiltwing_tools.mission_report", description=__doc__.splitlines()[0])
     p.add_argument("--mission", type=Path, default=None, help="mission script (default: the paper mission)")
     p.add_argument("--plot", type=Path, default=None, help="also write the fig:results_sim panels to this PNG")
-    p.add_argument("--ground-hold", type=float, default=0.0, metavar="S",
-                   help="after the touchdown, hold the heave switch at sink for S more seconds and report the "
-                        "ground speed and drift (default 0: not flown)")
+    p.add_argument(
+        "--ground-hold",
+        type=float,
+        default=0.0,
+        metavar="S",
+        help="after the touchdown, hold the heave switch at sink for S more seconds and report the "
+        "ground speed and drift (default 0: not flown)",
+    )
     opts = p.parse_args(argv)
     path = opts.mission or Path(find_params_dir()) / "missions" / "paper_mission.yaml"
     pilot = ScriptedPilot(load_mission(path))

@@ -8,22 +8,38 @@ order, each preceded by a newline, a line of 80 ``=`` and ``MSG: <pkg>/<Name>``.
 The ``.msg`` files are found through the ament index (``<prefix>/share/<pkg>/msg/<Name>.msg``);
 the venv prefix is added to ``AMENT_PREFIX_PATH`` by ``scripts/env.sh``. No rclpy import here.
 """
+
 from __future__ import annotations
 
 import os
 import re
-from functools import lru_cache
+from functools import cache
 
-__all__ = ["DefinitionError", "normalize_type", "msg_text", "dependencies", "full_definition",
-           "PRIMITIVES"]
+__all__ = ["DefinitionError", "normalize_type", "msg_text", "dependencies", "full_definition", "PRIMITIVES"]
 
 SEPARATOR = "=" * 80
 
-PRIMITIVES = frozenset({
-    "bool", "byte", "char", "float32", "float64", "int8", "uint8", "int16", "uint16", "int32",
-    "uint32", "int64", "uint64", "string", "wstring",
-    "time", "duration",  # ROS 1 built-ins, still accepted by parsers
-})
+PRIMITIVES = frozenset(
+    {
+        "bool",
+        "byte",
+        "char",
+        "float32",
+        "float64",
+        "int8",
+        "uint8",
+        "int16",
+        "uint16",
+        "int32",
+        "uint32",
+        "int64",
+        "uint64",
+        "string",
+        "wstring",
+        "time",
+        "duration",  # ROS 1 built-ins, still accepted by parsers
+    }
+)
 
 
 class DefinitionError(LookupError):
@@ -40,18 +56,20 @@ def normalize_type(type_name: str) -> tuple[str, str]:
     raise DefinitionError(f"not a message type name: {type_name!r} (expected pkg/msg/Name)")
 
 
-@lru_cache(maxsize=None)
+@cache
 def _share_dir(pkg: str) -> str:
     from ament_index_python.packages import PackageNotFoundError, get_package_share_directory
 
     try:
         return get_package_share_directory(pkg)
     except (PackageNotFoundError, ValueError, LookupError) as exc:
-        raise DefinitionError(f"message package {pkg!r} not found in the ament index "
-                              f"(AMENT_PREFIX_PATH={os.environ.get('AMENT_PREFIX_PATH', '')!r})") from exc
+        raise DefinitionError(
+            f"message package {pkg!r} not found in the ament index "
+            f"(AMENT_PREFIX_PATH={os.environ.get('AMENT_PREFIX_PATH', '')!r})"
+        ) from exc
 
 
-@lru_cache(maxsize=None)
+@cache
 def msg_text(type_name: str) -> str:
     """The text of one type's installed ``.msg`` file, unchanged."""
     pkg, name = normalize_type(type_name)
@@ -60,8 +78,7 @@ def msg_text(type_name: str) -> str:
         with open(path, encoding="utf-8") as fh:
             return fh.read()
     except OSError as exc:
-        raise DefinitionError(f"cannot read the definition of {pkg}/msg/{name}: {path}: "
-                              f"{exc.strerror}") from exc
+        raise DefinitionError(f"cannot read the definition of {pkg}/msg/{name}: {path}: {exc.strerror}") from exc
 
 
 _ARRAY = re.compile(r"\[[^\]]*\]$")
@@ -94,7 +111,7 @@ def dependencies(type_name: str) -> list[str]:
     return sorted(deps)
 
 
-@lru_cache(maxsize=None)
+@cache
 def full_definition(type_name: str) -> str:
     """The concatenated ``ros2msg`` definition of ``type_name`` (rosbag2's MCAP schema data)."""
     pkg, name = normalize_type(type_name)

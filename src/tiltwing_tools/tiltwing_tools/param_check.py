@@ -8,6 +8,7 @@ node (``__node:=controller_b``) against a known node's schema. rclpy's own param
 (use_sim_time, start_type_description_service, qos_overrides.*) are allowed everywhere.
 Errors name the file, the key and the allowed range (tiltwing_common.params).
 """
+
 from __future__ import annotations
 
 import argparse
@@ -15,8 +16,7 @@ import importlib
 import sys
 from pathlib import Path
 
-from tiltwing_common.params import (ParamError, find_params_file, load_params_file, read_params_section,
-                                    section_nodes)
+from tiltwing_common.params import ParamError, find_params_file, load_params_file, read_params_section, section_nodes
 
 # node name -> "module:SCHEMA", the schema the node itself validates against (core + node options)
 NODE_SCHEMAS = {
@@ -65,8 +65,10 @@ def check_file(path: Path, nodes=None, as_schema: str | None = None) -> list[str
     for node in nodes:
         kind = as_schema or node
         if kind not in NODE_SCHEMAS:
-            raise ParamError(f"{path}: no schema for node {node!r} (known: {', '.join(NODE_SCHEMAS)}); "
-                             "for a renamed node give --as SCHEMA")
+            raise ParamError(
+                f"{path}: no schema for node {node!r} (known: {', '.join(NODE_SCHEMAS)}); "
+                "for a renamed node give --as SCHEMA"
+            )
         if not read_params_section(path, node):
             raise ParamError(f"{path}: has no section '{node}: ros__parameters:'")
         load_params_file(path, schema_of(kind), node=node)
@@ -74,13 +76,18 @@ def check_file(path: Path, nodes=None, as_schema: str | None = None) -> list[str
 
 
 def main(argv=None) -> int:
-    p = argparse.ArgumentParser(prog="tiltwing params check", description=__doc__,
-                                formatter_class=argparse.RawDescriptionHelpFormatter)
+    p = argparse.ArgumentParser(
+        prog="tiltwing params check", description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter
+    )
     p.add_argument("files", nargs="*", type=Path, help="parameter files (default: every shipped file in params/)")
-    p.add_argument("--as", dest="as_schema", metavar="SCHEMA",
-                   help=f"check every section against this node's schema ({', '.join(NODE_SCHEMAS)})")
+    p.add_argument(
+        "--as",
+        dest="as_schema",
+        metavar="SCHEMA",
+        help=f"check every section against this node's schema ({', '.join(NODE_SCHEMAS)})",
+    )
     argv = list(sys.argv[1:] if argv is None else argv)
-    if argv[:1] == ["check"]:          # `tiltwing params check ...`
+    if argv[:1] == ["check"]:  # `tiltwing params check ...`
         argv = argv[1:]
     opts = p.parse_args(argv)
     if opts.files:

@@ -22,6 +22,7 @@ written without a dot (``1e9``), which YAML 1.1 and so ros2 read as a string, is
 ``load`` and ``delete`` are not there (restart the node with ``--params-file``; the project's
 nodes declare every parameter at start-up). The recorder offers no parameter services.
 """
+
 from __future__ import annotations
 
 import argparse
@@ -29,8 +30,17 @@ import sys
 
 import yaml
 
-TYPE_NAMES = {1: "Boolean", 2: "Integer", 3: "Double", 4: "String", 5: "Byte",
-              6: "Boolean", 7: "Integer", 8: "Double", 9: "String"}
+TYPE_NAMES = {
+    1: "Boolean",
+    2: "Integer",
+    3: "Double",
+    4: "String",
+    5: "Byte",
+    6: "Boolean",
+    7: "Integer",
+    8: "Double",
+    9: "String",
+}
 
 
 def fqn(node: str) -> str:
@@ -50,15 +60,17 @@ def parse_value(text: str):
     except yaml.YAMLError:
         value = None
     if isinstance(value, str):
-        try:                    # YAML 1.1 reads 1e9 (no dot) as a string; a number is meant
+        try:  # YAML 1.1 reads 1e9 (no dot) as a string; a number is meant
             return ParameterValue(type=ParameterType.PARAMETER_DOUBLE, double_value=float(text))
         except ValueError:
             pass
-    if isinstance(value, list) and value and all(
-            isinstance(v, (int, float)) and not isinstance(v, bool) for v in value) \
-            and any(isinstance(v, float) for v in value):
-        return ParameterValue(type=ParameterType.PARAMETER_DOUBLE_ARRAY,
-                              double_array_value=[float(v) for v in value])
+    if (
+        isinstance(value, list)
+        and value
+        and all(isinstance(v, (int, float)) and not isinstance(v, bool) for v in value)
+        and any(isinstance(v, float) for v in value)
+    ):
+        return ParameterValue(type=ParameterType.PARAMETER_DOUBLE_ARRAY, double_array_value=[float(v) for v in value])
     return get_parameter_value(text)
 
 
@@ -98,8 +110,10 @@ class ParamClient:
         self.node = rclpy.create_node("tiltwing_param_client", start_parameter_services=False)
         self.client = AsyncParameterClient(self.node, self.target)
         if not self.client.wait_for_services(timeout_sec=timeout_s):
-            raise LookupError(f"node {self.target} not found (no parameter services answered within "
-                              f"{timeout_s:g} s; is it running, in this ROS_DOMAIN_ID?)")
+            raise LookupError(
+                f"node {self.target} not found (no parameter services answered within "
+                f"{timeout_s:g} s; is it running, in this ROS_DOMAIN_ID?)"
+            )
 
     def call(self, future):
         self.rclpy.spin_until_future_complete(self.node, future, timeout_sec=self.timeout_s)
@@ -145,14 +159,18 @@ class _DumpStyle(yaml.SafeDumper):
     """Mappings as blocks, lists inline (``k_v_per_s: [1.2, 1.0, 1.5]``), as the params/ files."""
 
 
-_DumpStyle.add_representer(list, lambda dumper, data: dumper.represent_sequence(
-    "tag:yaml.org,2002:seq", data, flow_style=True))
+_DumpStyle.add_representer(
+    list, lambda dumper, data: dumper.represent_sequence("tag:yaml.org,2002:seq", data, flow_style=True)
+)
 
 
 def describe_text(d) -> str:
-    lines = [f"Parameter name: {d.name}", f"  Type: {TYPE_NAMES.get(d.type, 'not set')}"
-             + (" array" if d.type >= 5 else ""),
-             f"  Description: {d.description}", "  Constraints:"]
+    lines = [
+        f"Parameter name: {d.name}",
+        f"  Type: {TYPE_NAMES.get(d.type, 'not set')}" + (" array" if d.type >= 5 else ""),
+        f"  Description: {d.description}",
+        "  Constraints:",
+    ]
     if d.read_only:
         lines.append("    Read only: true")
     for r in d.floating_point_range:
@@ -165,8 +183,9 @@ def describe_text(d) -> str:
 
 
 def build_parser() -> argparse.ArgumentParser:
-    p = argparse.ArgumentParser(prog="tiltwing param", description=__doc__,
-                                formatter_class=argparse.RawDescriptionHelpFormatter)
+    p = argparse.ArgumentParser(
+        prog="tiltwing param", description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter
+    )
     p.add_argument("--timeout", type=float, default=10.0, help="seconds to wait for the node (default 10)")
     sub = p.add_subparsers(dest="verb", metavar="VERB", required=True)
     q = sub.add_parser("list", help="names of the node's parameters")
@@ -202,7 +221,7 @@ def run(opts) -> int:
         if opts.verb == "get":
             pv = client.values([opts.name])
             if not pv or pv[0].type == 0:
-                print(f"Parameter not set.", file=sys.stderr)
+                print("Parameter not set.", file=sys.stderr)
                 return 1
             print(format_get(pv[0]))
             return 0
@@ -236,7 +255,7 @@ def run(opts) -> int:
 def main(argv=None) -> int:
     import signal
 
-    signal.signal(signal.SIGPIPE, signal.SIG_DFL)      # `tiltwing param list x | head` ends quietly
+    signal.signal(signal.SIGPIPE, signal.SIG_DFL)  # `tiltwing param list x | head` ends quietly
     opts = build_parser().parse_args(list(sys.argv[1:] if argv is None else argv))
     import rclpy
 

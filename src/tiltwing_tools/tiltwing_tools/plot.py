@@ -5,6 +5,7 @@ Panels: forward velocity v^C_x, altitude h, roll phi, heading psi, load factor n
 inceptors delta; commanded dashed, actual solid, flight phase shaded (hover, transition, cruise).
 Angles are shown in degrees (labelled); everything else in SI units.
 """
+
 from __future__ import annotations
 
 import argparse
@@ -29,12 +30,19 @@ def default_png(bag: Path) -> Path:
 
 
 def main(argv=None) -> int:
-    p = argparse.ArgumentParser(prog="tiltwing plot", description=__doc__,
-                                formatter_class=argparse.RawDescriptionHelpFormatter)
-    p.add_argument("bag", type=Path, help="bag of a run, folder or MCAP file (the /fdm/state, /fcs/command, "
-                   "/pilot/stick topics)")
-    p.add_argument("-o", "--output", type=Path, default=None,
-                   help="PNG path (default: mission.png in the run folder, beside the bag)")
+    p = argparse.ArgumentParser(
+        prog="tiltwing plot", description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter
+    )
+    p.add_argument(
+        "bag", type=Path, help="bag of a run, folder or MCAP file (the /fdm/state, /fcs/command, /pilot/stick topics)"
+    )
+    p.add_argument(
+        "-o",
+        "--output",
+        type=Path,
+        default=None,
+        help="PNG path (default: mission.png in the run folder, beside the bag)",
+    )
     p.add_argument("--summary", action="store_true", help="also print the mission summary")
     opts = p.parse_args(argv)
     if not opts.bag.exists():
@@ -48,8 +56,11 @@ def main(argv=None) -> int:
     try:
         s = series_from_bag(mcap)
     except Exception as exc:  # noqa: BLE001 - any reader failure is reported as one line
-        print(f"error: {opts.bag}: cannot read the bag ({type(exc).__name__}: {exc}); "
-              "a truncated file can be fixed with `tiltwing bag repair`", file=sys.stderr)
+        print(
+            f"error: {opts.bag}: cannot read the bag ({type(exc).__name__}: {exc}); "
+            "a truncated file can be fixed with `tiltwing bag repair`",
+            file=sys.stderr,
+        )
         return 2
     if s["state.t_s"].size == 0:
         print(f"error: {opts.bag}: no /fdm/state messages to plot", file=sys.stderr)

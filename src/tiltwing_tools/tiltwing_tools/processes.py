@@ -8,6 +8,7 @@ A launcher passes ``env`` with ``TILTWING_LAUNCHER_PID`` (its pid): the node pro
 its death signal against the launcher (tiltwing_common.ros.follow_launcher), which is why the
 process is started directly (no shell in between: the launcher must be its parent).
 """
+
 from __future__ import annotations
 
 import os
@@ -34,8 +35,9 @@ def find_executable(pkg: str, exe: str) -> Path:
             known += sorted(p.name for p in libdir.iterdir() if p.is_file() and os.access(p, os.X_OK))
     if known:
         raise FileNotFoundError(f"package {pkg!r} has no executable {exe!r}; it has: {', '.join(known)}")
-    raise FileNotFoundError(f"package {pkg!r} not found in AMENT_PREFIX_PATH "
-                            "(run scripts/setup.sh, then source scripts/env.sh)")
+    raise FileNotFoundError(
+        f"package {pkg!r} not found in AMENT_PREFIX_PATH (run scripts/setup.sh, then source scripts/env.sh)"
+    )
 
 
 @dataclass
@@ -48,12 +50,11 @@ class NodeSpec:
     params: list[Path] = field(default_factory=list)
     ros_args: list[str] = field(default_factory=list)
     args: list[str] = field(default_factory=list)
-    required: bool = True          # the graph fails when a required node dies
-    ends_run: bool = False         # when this node exits 0, the run is complete
+    required: bool = True  # the graph fails when a required node dies
+    ends_run: bool = False  # when this node exits 0, the run is complete
 
     def argv(self) -> list[str]:
-        argv = [str(find_executable(self.pkg, self.exe)), *self.args, "--ros-args",
-                "-r", f"__node:={self.name}"]
+        argv = [str(find_executable(self.pkg, self.exe)), *self.args, "--ros-args", "-r", f"__node:={self.name}"]
         for p in self.params:
             argv += ["--params-file", str(p)]
         return argv + list(self.ros_args)
@@ -91,14 +92,18 @@ def stop_process_group(proc: subprocess.Popen, grace_s: float = 5.0) -> int | No
 class ManagedProcess:
     """A running node: own process group, output to ``log_path``."""
 
-    def __init__(self, spec: NodeSpec, log_path: Path, env: dict | None = None,
-                 stdin_tty: bool = False):
+    def __init__(self, spec: NodeSpec, log_path: Path, env: dict | None = None, stdin_tty: bool = False):
         self.spec = spec
         self.log_path = log_path
         self._log = open(log_path, "wb")
-        self.proc = subprocess.Popen(spec.argv(), stdout=self._log, stderr=subprocess.STDOUT,
-                                     stdin=None if stdin_tty else subprocess.DEVNULL,
-                                     env=env, start_new_session=not stdin_tty)
+        self.proc = subprocess.Popen(
+            spec.argv(),
+            stdout=self._log,
+            stderr=subprocess.STDOUT,
+            stdin=None if stdin_tty else subprocess.DEVNULL,
+            env=env,
+            start_new_session=not stdin_tty,
+        )
         self.started_at = time.monotonic()
 
     @property

@@ -14,6 +14,7 @@ loaded, and OSQP's warm starts carry history (test/graph/test_refly.py derives t
 changed gain (``--params-dir D``, a copy of params/ with the change) shows as differences far
 beyond that band.
 """
+
 from __future__ import annotations
 
 import argparse
@@ -29,12 +30,15 @@ from .bag_info import BagError, mcap_path
 
 def read_hand_recording(bag: Path):
     """The HandRecording of a bag's /pilot/hand (stamps: the messages' header stamps, sim time)."""
-    from force_feedback.messages import hand_from_msg
     from mcap_ros2.reader import read_ros2_messages
+
+    from force_feedback.messages import hand_from_msg
     from pilot_interface.recorded_pilot import HandRecording
 
-    stamped = [(m.ros_msg.header.stamp.sec + 1e-9 * m.ros_msg.header.stamp.nanosec, hand_from_msg(m.ros_msg))
-               for m in read_ros2_messages(str(bag), topics=["/pilot/hand"])]
+    stamped = [
+        (m.ros_msg.header.stamp.sec + 1e-9 * m.ros_msg.header.stamp.nanosec, hand_from_msg(m.ros_msg))
+        for m in read_ros2_messages(str(bag), topics=["/pilot/hand"])
+    ]
     if not stamped:
         raise BagError(f"{bag}: no /pilot/hand messages: nothing to fly again")
     return HandRecording.from_hands(stamped)
@@ -48,8 +52,9 @@ def state_rate_hz(series: dict) -> float:
     return float(round(1.0 / float(np.median(np.diff(t))), 6))
 
 
-def fly_graph(hand_csv: Path, out: Path, rate_hz: float, params_dir: Path | None, single_process: bool,
-              duration_s: float) -> dict:
+def fly_graph(
+    hand_csv: Path, out: Path, rate_hz: float, params_dir: Path | None, single_process: bool, duration_s: float
+) -> dict:
     """The recording flown by the lockstep graph; the series of its bag."""
     from tiltwing_eval.mission_series import series_from_bag
 
@@ -57,8 +62,21 @@ def fly_graph(hand_csv: Path, out: Path, rate_hz: float, params_dir: Path | None
 
     p = argparse.ArgumentParser()
     launch.add_arguments(p)
-    argv = ["--pilot", "recorded", "--hand", str(hand_csv), "--mode", "lockstep", "--rate-hz", f"{rate_hz:g}",
-            "--out", str(out), "--duration", f"{duration_s:g}", "--quiet"]
+    argv = [
+        "--pilot",
+        "recorded",
+        "--hand",
+        str(hand_csv),
+        "--mode",
+        "lockstep",
+        "--rate-hz",
+        f"{rate_hz:g}",
+        "--out",
+        str(out),
+        "--duration",
+        f"{duration_s:g}",
+        "--quiet",
+    ]
     if params_dir is not None:
         argv += ["--params-dir", str(params_dir)]
     if single_process:
@@ -83,14 +101,23 @@ def fly_in_process(hand_csv: Path, rate_hz: float, params_dir: Path | None, dura
 
 
 def main(argv=None) -> int:
-    p = argparse.ArgumentParser(prog="tiltwing refly", description=__doc__,
-                                formatter_class=argparse.RawDescriptionHelpFormatter)
-    p.add_argument("bag", type=Path, help="bag of the run to fly again (folder or MCAP file with /pilot/hand, /fdm/state)")
-    p.add_argument("--params-dir", type=Path, default=None,
-                   help="parameter files for the re-flight (default: the workspace params/)")
+    p = argparse.ArgumentParser(
+        prog="tiltwing refly", description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter
+    )
+    p.add_argument(
+        "bag", type=Path, help="bag of the run to fly again (folder or MCAP file with /pilot/hand, /fdm/state)"
+    )
+    p.add_argument(
+        "--params-dir",
+        type=Path,
+        default=None,
+        help="parameter files for the re-flight (default: the workspace params/)",
+    )
     p.add_argument("--out", type=Path, default=None, help="output folder (default: runs/<date-time>-refly)")
     p.add_argument("--in-process", action="store_true", help="fly in the in-process chain (no DDS, no bag; fast)")
-    p.add_argument("--single-process", action="store_true", help="graph nodes in one process (tiltwing launch --single-process)")
+    p.add_argument(
+        "--single-process", action="store_true", help="graph nodes in one process (tiltwing launch --single-process)"
+    )
     opts = p.parse_args(argv)
     from tiltwing_eval.compare import plot_overlay, report_lines
     from tiltwing_eval.mission_series import series_from_bag
@@ -104,8 +131,11 @@ def main(argv=None) -> int:
         print(f"error: {exc}", file=sys.stderr)
         return 2
     except Exception as exc:  # noqa: BLE001 - any reader failure is reported as one line
-        print(f"error: {opts.bag}: cannot read the bag ({type(exc).__name__}: {exc}); "
-              "a truncated file can be fixed with `tiltwing bag repair`", file=sys.stderr)
+        print(
+            f"error: {opts.bag}: cannot read the bag ({type(exc).__name__}: {exc}); "
+            "a truncated file can be fixed with `tiltwing bag repair`",
+            file=sys.stderr,
+        )
         return 2
     if opts.params_dir is not None and not opts.params_dir.is_dir():
         print(f"error: --params-dir {opts.params_dir}: no such folder", file=sys.stderr)
@@ -115,8 +145,10 @@ def main(argv=None) -> int:
     out.mkdir(parents=True, exist_ok=True)
     hand_csv = hands.save_csv(out / "hand.csv")
     t_end = float(recorded["state.t_s"][-1])
-    print(f"[refly] {len(hands)} hand samples to {hands.t_s[-1]:.2f} s from {opts.bag}; flying {t_end:.2f} s at "
-          f"{rate_hz:g} Hz {'in process' if opts.in_process else 'through the lockstep graph'}; output in {out}")
+    print(
+        f"[refly] {len(hands)} hand samples to {hands.t_s[-1]:.2f} s from {opts.bag}; flying {t_end:.2f} s at "
+        f"{rate_hz:g} Hz {'in process' if opts.in_process else 'through the lockstep graph'}; output in {out}"
+    )
     if opts.in_process:
         reflown = fly_in_process(hand_csv, rate_hz, opts.params_dir, t_end)
     else:

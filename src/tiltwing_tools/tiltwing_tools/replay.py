@@ -15,6 +15,7 @@ Each topic is published with the reliability and durability it was recorded with
 ``--qos-depth``. A missing, truncated or corrupt bag gives a one-line error (exit 1) that
 suggests ``tiltwing bag repair``.
 """
+
 from __future__ import annotations
 
 import argparse
@@ -30,7 +31,7 @@ from .bag_info import BagError, read_summary, repair_hint
 
 __all__ = ["build_parser", "main", "bag_time_at", "Pacer", "parse_remaps", "select_topics"]
 
-CLOCK_HZ = 40.0   # --clock without a value: rosbag2's default
+CLOCK_HZ = 40.0  # --clock without a value: rosbag2's default
 
 
 def bag_time_at(wall_s: float, wall0_s: float, start_ns: int, rate: float) -> int:
@@ -84,30 +85,58 @@ def parse_remaps(items) -> dict[str, str]:
 
 def build_parser(parser: argparse.ArgumentParser | None = None) -> argparse.ArgumentParser:
     p = parser or argparse.ArgumentParser(prog="replay")
-    p.description = ("Republish the messages of a bag at their recorded timing "
-                     "(the options of ros2 bag play, then the project's own).")
+    p.description = (
+        "Republish the messages of a bag at their recorded timing "
+        "(the options of ros2 bag play, then the project's own)."
+    )
     p.add_argument("bag", help="bag folder (metadata.yaml + MCAP file) or MCAP file")
     p.add_argument("--topics", nargs="+", metavar="TOPIC", help="replay only these topics")
-    p.add_argument("-e", "--regex", metavar="REGEX",
-                   help="also replay every topic whose name this regular expression matches (anywhere)")
+    p.add_argument(
+        "-e",
+        "--regex",
+        metavar="REGEX",
+        help="also replay every topic whose name this regular expression matches (anywhere)",
+    )
     p.add_argument("--exclude-topics", nargs="+", metavar="TOPIC", help="do not replay these topics")
-    p.add_argument("-x", "--exclude-regex", metavar="REGEX",
-                   help="do not replay topics whose name this regular expression matches (anywhere)")
+    p.add_argument(
+        "-x",
+        "--exclude-regex",
+        metavar="REGEX",
+        help="do not replay topics whose name this regular expression matches (anywhere)",
+    )
     p.add_argument("-r", "--rate", type=float, default=1.0, help="rate factor (2 = twice as fast)")
     p.add_argument("-l", "--loop", action="store_true", help="start again at the end")
-    p.add_argument("-p", "--start-paused", action="store_true",
-                   help="start paused; the service /replay/resume (std_srvs/Trigger) starts playing")
-    p.add_argument("--clock", type=float, nargs="?", const=CLOCK_HZ, default=0.0, metavar="HZ",
-                   help=f"publish /clock from the bag's log time at HZ (default {CLOCK_HZ:g} Hz when given "
-                   "without a value)")
-    p.add_argument("-m", "--remap", nargs="+", default=[], metavar="FROM:=TO",
-                   help="publish topic FROM of the bag on TO")
-    p.add_argument("--start-offset", type=float, default=0.0, metavar="S",
-                   help="skip the first S seconds of the bag")
-    p.add_argument("--delay", type=float, default=0.0, metavar="S",
-                   help="wait S seconds after creating the publishers (discovery)")
-    p.add_argument("--wait-for-subscribers", type=float, nargs="?", const=15.0, default=0.0,
-                   metavar="TIMEOUT", help="wait until every topic has a subscriber (up to TIMEOUT s)")
+    p.add_argument(
+        "-p",
+        "--start-paused",
+        action="store_true",
+        help="start paused; the service /replay/resume (std_srvs/Trigger) starts playing",
+    )
+    p.add_argument(
+        "--clock",
+        type=float,
+        nargs="?",
+        const=CLOCK_HZ,
+        default=0.0,
+        metavar="HZ",
+        help=f"publish /clock from the bag's log time at HZ (default {CLOCK_HZ:g} Hz when given without a value)",
+    )
+    p.add_argument(
+        "-m", "--remap", nargs="+", default=[], metavar="FROM:=TO", help="publish topic FROM of the bag on TO"
+    )
+    p.add_argument("--start-offset", type=float, default=0.0, metavar="S", help="skip the first S seconds of the bag")
+    p.add_argument(
+        "--delay", type=float, default=0.0, metavar="S", help="wait S seconds after creating the publishers (discovery)"
+    )
+    p.add_argument(
+        "--wait-for-subscribers",
+        type=float,
+        nargs="?",
+        const=15.0,
+        default=0.0,
+        metavar="TIMEOUT",
+        help="wait until every topic has a subscriber (up to TIMEOUT s)",
+    )
     p.add_argument("--qos-depth", type=int, default=1000, help="keep-last depth of the publishers")
     return p
 
@@ -198,7 +227,8 @@ def _play(opts, summary, node, pubs, clock_pub, clock_cls, pacer_ref, paused: bo
         next_tick = time.monotonic()
         try:
             for _schema, channel, message in reader.iter_messages(
-                    topics=list(pubs), start_time=start_ns, log_time_order=True):
+                topics=list(pubs), start_time=start_ns, log_time_order=True
+            ):
                 while True:
                     now = time.monotonic()
                     if clock_period and now >= next_tick:
@@ -218,8 +248,9 @@ def _play(opts, summary, node, pubs, clock_pub, clock_cls, pacer_ref, paused: bo
             raise
         except Exception as exc:  # noqa: BLE001 - damaged data inside the file
             detail = str(exc).splitlines()[0] if str(exc) else type(exc).__name__
-            raise BagError(f"{summary.path}: damaged data after {sent} messages ({detail}); "
-                           + repair_hint(summary.path)) from None
+            raise BagError(
+                f"{summary.path}: damaged data after {sent} messages ({detail}); " + repair_hint(summary.path)
+            ) from None
     return sent
 
 
@@ -235,8 +266,7 @@ def _wait_before_start(opts, summary, node, pubs, clock_pub, clock_cls) -> None:
     start_ns = summary.start_ns + int(opts.start_offset * 1e9)
     period = 1.0 / opts.clock if opts.clock else 0.05
     waiting_until = time.monotonic() + opts.wait_for_subscribers
-    while (time.monotonic() < waiting_until
-           and any(p.get_subscription_count() == 0 for p in pubs.values())):
+    while time.monotonic() < waiting_until and any(p.get_subscription_count() == 0 for p in pubs.values()):
         if clock_pub is not None:
             _publish_clock(clock_pub, clock_cls, start_ns)
         _idle(node, period)
@@ -277,7 +307,7 @@ def main(argv: list[str] | None = None) -> int:
         for rx in (opts.regex, opts.exclude_regex):
             if rx:
                 re.compile(rx)
-    except ValueError as exc:   # re.error is a ValueError
+    except ValueError as exc:  # re.error is a ValueError
         return _fail(str(exc), 2)
     try:
         summary = read_summary(opts.bag, with_metadata=False)
@@ -285,8 +315,7 @@ def main(argv: list[str] | None = None) -> int:
     except BagError as exc:
         return _fail(str(exc))
     if opts.start_offset < 0 or opts.start_offset * 1e9 > summary.end_ns - summary.start_ns:
-        return _fail(f"--start-offset {opts.start_offset:g} s is outside the bag's "
-                     f"{summary.duration_s:.3f} s", 2)
+        return _fail(f"--start-offset {opts.start_offset:g} s is outside the bag's {summary.duration_s:.3f} s", 2)
     classes = {}
     for t in chosen:
         try:
@@ -312,16 +341,20 @@ def main(argv: list[str] | None = None) -> int:
             if t.topic in classes:
                 profiles = yaml.safe_load(t.metadata.get("offered_qos_profiles") or "[]") or [{}]
                 pubs[t.topic] = node.create_publisher(
-                    classes[t.topic], remaps.get(t.topic, t.topic), qos_from_dict(profiles[0], opts.qos_depth))
+                    classes[t.topic], remaps.get(t.topic, t.topic), qos_from_dict(profiles[0], opts.qos_depth)
+                )
         clock_pub = node.create_publisher(Clock, "/clock", 10) if opts.clock else None
         for n in notes:
             print(f"replay: {n}", file=sys.stderr, flush=True)
         pacer_ref = [None]
         _Control(node, pacer_ref)
         _wait_before_start(opts, summary, node, pubs, clock_pub, Clock)
-        print(f"replay: {summary.path}: {len(pubs)} topics, {summary.duration_s:.3f} s "
-              f"at rate {opts.rate:g}{' (loop)' if opts.loop else ''}"
-              + (" (paused: call /replay/resume)" if opts.start_paused else ""), flush=True)
+        print(
+            f"replay: {summary.path}: {len(pubs)} topics, {summary.duration_s:.3f} s "
+            f"at rate {opts.rate:g}{' (loop)' if opts.loop else ''}"
+            + (" (paused: call /replay/resume)" if opts.start_paused else ""),
+            flush=True,
+        )
         paused = opts.start_paused
         while True:
             sent = _play(opts, summary, node, pubs, clock_pub, Clock, pacer_ref, paused)

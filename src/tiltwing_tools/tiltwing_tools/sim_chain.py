@@ -17,14 +17,15 @@ field as 'y.<name>', 'u_cmd', 'u_actual', every numeric ControllerStatusData fie
 'status.<name>', every numeric FilterOutput field as 'cmd.<name>'; 'status.saturated' stays a list
 of lists. Used for batch runs, the closed-loop and mission tests and the graph comparison.
 """
+
 from __future__ import annotations
 
 import argparse
 import dataclasses
 import sys
+from collections.abc import Callable
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Callable
 
 import numpy as np
 
@@ -44,13 +45,20 @@ def _numeric_fields(cls) -> list[str]:
     return [f.name for f in dataclasses.fields(cls) if f.name not in skip]
 
 
-def run_closed_loop(commander: Callable[[float, object], FilterOutput], t_end_s: float,
-                    controller: Controller | None = None, model: TiltwingModel | None = None,
-                    vehicle=None, dt_s: float = 0.01, reset: dict | None = None,
-                    onboard: OnboardModel | None = None,
-                    controller_params: dict | None = None, log: bool = True,
-                    stop: Callable[[float, object], bool] | None = None,
-                    reset_controller: bool = True) -> dict:
+def run_closed_loop(
+    commander: Callable[[float, object], FilterOutput],
+    t_end_s: float,
+    controller: Controller | None = None,
+    model: TiltwingModel | None = None,
+    vehicle=None,
+    dt_s: float = 0.01,
+    reset: dict | None = None,
+    onboard: OnboardModel | None = None,
+    controller_params: dict | None = None,
+    log: bool = True,
+    stop: Callable[[float, object], bool] | None = None,
+    reset_controller: bool = True,
+) -> dict:
     """Run the loop for t_end_s seconds and return the logged trajectory (module docstring).
 
     controller/model may be passed already built (their dt must equal dt_s); otherwise the plant
@@ -80,17 +88,23 @@ def run_closed_loop(commander: Callable[[float, object], FilterOutput], t_end_s:
         if log:
             if out_names is None:
                 out_names = (_numeric_fields(type(y)), _numeric_fields(type(st)), _numeric_fields(type(c)))
-                for key in (["t", "u_cmd", "u_actual", "status.saturated", "status.solver_status_text"]
-                            + ["y." + k for k in out_names[0]] + ["status." + k for k in out_names[1]]
-                            + ["cmd." + k for k in out_names[2]]):
+                for key in (
+                    ["t", "u_cmd", "u_actual", "status.saturated", "status.solver_status_text"]
+                    + ["y." + k for k in out_names[0]]
+                    + ["status." + k for k in out_names[1]]
+                    + ["cmd." + k for k in out_names[2]]
+                ):
                     rows[key] = []
             rows["t"].append(model.t_s)
             rows["u_cmd"].append(u.copy())
             rows["u_actual"].append(model.u_actual)
             rows["status.saturated"].append(st.saturated)
             rows["status.solver_status_text"].append(st.solver_status_text)
-            for prefix, obj, names in (("y.", y, out_names[0]), ("status.", st, out_names[1]),
-                                       ("cmd.", c, out_names[2])):
+            for prefix, obj, names in (
+                ("y.", y, out_names[0]),
+                ("status.", st, out_names[1]),
+                ("cmd.", c, out_names[2]),
+            ):
                 for k in names:
                     v = getattr(obj, k)
                     rows[prefix + k].append(v.copy() if isinstance(v, np.ndarray) else v)
@@ -114,13 +128,15 @@ class ChainParams:
     active_stick: dict
 
     @classmethod
-    def from_dir(cls, params_dir: str | Path | None = None) -> "ChainParams":
+    def from_dir(cls, params_dir: str | Path | None = None) -> ChainParams:
         d = Path(params_dir or find_params_dir())
-        return cls(vehicle=load_vehicle(d / "aircraft.yaml"),
-                   onboard=OnboardModel.from_file(d / "onboard_model.yaml"),
-                   controller=load_params_file(d / "controller.yaml", CONTROLLER_SCHEMA),
-                   command_filter=load_params_file(d / "command_filter.yaml", COMMAND_FILTER_SCHEMA),
-                   active_stick=load_params_file(d / "force_feedback.yaml", ACTIVE_STICK_SCHEMA))
+        return cls(
+            vehicle=load_vehicle(d / "aircraft.yaml"),
+            onboard=OnboardModel.from_file(d / "onboard_model.yaml"),
+            controller=load_params_file(d / "controller.yaml", CONTROLLER_SCHEMA),
+            command_filter=load_params_file(d / "command_filter.yaml", COMMAND_FILTER_SCHEMA),
+            active_stick=load_params_file(d / "force_feedback.yaml", ACTIVE_STICK_SCHEMA),
+        )
 
 
 @dataclass
@@ -164,22 +180,23 @@ def build_chain(pilot, params: ChainParams | None = None, dt_s: float = 0.01, pl
     return commander, Controller(params.onboard, params.controller, dt_s), plant
 
 
-def fly(pilot, t_end_s: float, params: ChainParams | None = None, dt_s: float = 0.01,
-        reset: dict | None = None, stop=None) -> dict:
+def fly(
+    pilot, t_end_s: float, params: ChainParams | None = None, dt_s: float = 0.01, reset: dict | None = None, stop=None
+) -> dict:
     """Fly ``pilot`` for up to t_end_s seconds; returns the runner's trajectory plus 'stick.*'.
 
     ``stop(t_s, outputs) -> bool`` ends the run early (for example when a mission is complete).
     """
     commander, controller, model = build_chain(pilot, params, dt_s)
-    traj = run_closed_loop(commander, t_end_s, controller=controller, model=model, dt_s=dt_s,
-                           reset=reset, stop=stop)
+    traj = run_closed_loop(commander, t_end_s, controller=controller, model=model, dt_s=dt_s, reset=reset, stop=stop)
     for key, rows in commander.log.items():
         traj[f"stick.{key}"] = np.array(rows)
     return traj
 
 
-def fly_mission(path: str | Path | None = None, t_end_s: float = 900.0, params: ChainParams | None = None,
-                dt_s: float = 0.01) -> tuple[dict, ScriptedPilot]:
+def fly_mission(
+    path: str | Path | None = None, t_end_s: float = 900.0, params: ChainParams | None = None, dt_s: float = 0.01
+) -> tuple[dict, ScriptedPilot]:
     """Fly a mission script (default: the paper mission) until it ends; (trajectory, pilot)."""
     path = path or Path(find_params_dir()) / "missions" / "paper_mission.yaml"
     pilot = ScriptedPilot(load_mission(path))
@@ -188,8 +205,11 @@ def fly_mission(path: str | Path | None = None, t_end_s: float = 900.0, params: 
 
 
 def main(argv=None) -> int:
-    p = argparse.ArgumentParser(prog="tiltwing sim", description="Fly a mission in one process, without DDS "
-                                "(the same cores and parameter files as the ROS graph), and print its summary.")
+    p = argparse.ArgumentParser(
+        prog="tiltwing sim",
+        description="Fly a mission in one process, without DDS "
+        "(the same cores and parameter files as the ROS graph), and print its summary.",
+    )
     p.add_argument("--mission", type=Path, default=None, help="mission script (default: the paper mission)")
     p.add_argument("--rate-hz", type=float, default=100.0, help="integration and control rate, Hz")
     p.add_argument("--max-sim-time", type=float, default=900.0, metavar="S", help="simulated seconds at most")
@@ -204,8 +224,10 @@ def main(argv=None) -> int:
     wall = time.perf_counter() - t0
     series = series_from_trajectory(traj)
     summary = summarize(series, [(n, True, t) for n, t in pilot.progress.reached])
-    print(f"{pilot.progress.message or 'mission not complete'}; {traj['t'][-1]:.1f} s simulated in "
-          f"{wall:.1f} s wall ({traj['t'][-1] / wall:.0f}x real time)")
+    print(
+        f"{pilot.progress.message or 'mission not complete'}; {traj['t'][-1]:.1f} s simulated in "
+        f"{wall:.1f} s wall ({traj['t'][-1] / wall:.0f}x real time)"
+    )
     print("\n".join(summary.lines()))
     for msg in pilot.progress.timeouts:
         print(msg)

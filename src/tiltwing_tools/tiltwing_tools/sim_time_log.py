@@ -18,6 +18,7 @@ robot_description, transient local) are sent once at start-up, before time start
 without them shows no robot. A message of a run that never sent a /clock is not recorded; the
 count is kept in ``dropped``.
 """
+
 from __future__ import annotations
 
 import bisect
@@ -35,9 +36,9 @@ class SimTimeLog:
 
     def __init__(self, hold_s: float = 1.0, keep: int = 100_000) -> None:
         self.hold_s = float(hold_s)
-        self.keep = int(keep)           # /clock history kept for late messages (100 s at 1 kHz)
-        self._src: list[int] = []       # send times of the /clock messages, increasing
-        self._sim: list[int] = []       # their simulation times
+        self.keep = int(keep)  # /clock history kept for late messages (100 s at 1 kHz)
+        self._src: list[int] = []  # send times of the /clock messages, increasing
+        self._sim: list[int] = []  # their simulation times
         self._pending: list[tuple[int, Any, float]] = []
         self.dropped = 0
         self._pruned = False
@@ -49,7 +50,7 @@ class SimTimeLog:
     def on_clock(self, source_ns: int, sim_ns: int) -> list[tuple[Any, int]]:
         source_ns = int(source_ns)
         if self._src and source_ns < self._src[-1]:
-            return []                   # out of order (a second /clock publisher): ignored
+            return []  # out of order (a second /clock publisher): ignored
         self._src.append(source_ns)
         self._sim.append(int(sim_ns))
         if len(self._src) > self.keep:

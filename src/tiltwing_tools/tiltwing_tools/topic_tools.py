@@ -5,6 +5,7 @@ rosbag2's ``offered_qos_profiles`` dicts, the QoS a subscriber adapts to its pub
 type hashes as ``RIHS01_...`` strings. The pure parts (:func:`period_stats`, :func:`resolve_field`,
 :func:`to_plain`) take no ROS context; rclpy is imported only by the functions that need it.
 """
+
 from __future__ import annotations
 
 import argparse
@@ -13,11 +14,24 @@ import math
 import os
 import sys
 import time
-from typing import Any, Iterable, Sequence
+from collections.abc import Iterable, Sequence
+from typing import Any
 
-__all__ = ["import_message_class", "qos_to_dict", "qos_from_dict", "adapted_qos", "type_hash_str",
-           "period_stats", "resolve_field", "to_plain", "cmd_list", "cmd_echo", "cmd_hz",
-           "cmd_info", "add_subcommands"]
+__all__ = [
+    "import_message_class",
+    "qos_to_dict",
+    "qos_from_dict",
+    "adapted_qos",
+    "type_hash_str",
+    "period_stats",
+    "resolve_field",
+    "to_plain",
+    "cmd_list",
+    "cmd_echo",
+    "cmd_hz",
+    "cmd_info",
+    "add_subcommands",
+]
 
 
 # ------------------------------------------------------------------ pure helpers
@@ -39,8 +53,14 @@ def period_stats(times_s: Sequence[float]) -> dict | None:
     n = len(periods)
     mean = sum(periods) / n
     std = math.sqrt(sum((p - mean) ** 2 for p in periods) / n)
-    return {"rate_hz": (1.0 / mean) if mean > 0 else math.inf, "mean_s": mean,
-            "min_s": min(periods), "max_s": max(periods), "std_s": std, "window": n + 1}
+    return {
+        "rate_hz": (1.0 / mean) if mean > 0 else math.inf,
+        "mean_s": mean,
+        "min_s": min(periods),
+        "max_s": max(periods),
+        "std_s": std,
+        "window": n + 1,
+    }
 
 
 def _field_tokens(path: str) -> list:
@@ -70,8 +90,11 @@ def resolve_field(msg: Any, path: str) -> Any:
                 value = getattr(value, tok)
         except (AttributeError, IndexError, TypeError):
             where = ".".join(str(t) for t in done) or "the message"
-            fields = (", ".join(value.get_fields_and_field_types())
-                      if hasattr(value, "get_fields_and_field_types") else "no fields")
+            fields = (
+                ", ".join(value.get_fields_and_field_types())
+                if hasattr(value, "get_fields_and_field_types")
+                else "no fields"
+            )
             raise KeyError(f"no field {tok!r} in {where} (fields: {fields})") from None
         done.append(tok)
     return value
@@ -173,11 +196,12 @@ def qos_from_dict(d: dict | None, depth: int = 1000):
     d = d or {}
     rel = str(d.get("reliability", "reliable")).lower()
     dur = str(d.get("durability", "volatile")).lower()
-    return QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=depth,
-                      reliability=(ReliabilityPolicy.BEST_EFFORT if rel in ("best_effort", "2")
-                                   else ReliabilityPolicy.RELIABLE),
-                      durability=(DurabilityPolicy.TRANSIENT_LOCAL
-                                  if dur in ("transient_local", "1") else DurabilityPolicy.VOLATILE))
+    return QoSProfile(
+        history=HistoryPolicy.KEEP_LAST,
+        depth=depth,
+        reliability=(ReliabilityPolicy.BEST_EFFORT if rel in ("best_effort", "2") else ReliabilityPolicy.RELIABLE),
+        durability=(DurabilityPolicy.TRANSIENT_LOCAL if dur in ("transient_local", "1") else DurabilityPolicy.VOLATILE),
+    )
 
 
 def adapted_qos(publishers: Iterable, depth: int = 1000):
@@ -187,13 +211,13 @@ def adapted_qos(publishers: Iterable, depth: int = 1000):
 
     pubs = list(publishers)
     best_effort = any(p.qos_profile.reliability == ReliabilityPolicy.BEST_EFFORT for p in pubs)
-    latched = bool(pubs) and all(p.qos_profile.durability == DurabilityPolicy.TRANSIENT_LOCAL
-                                 for p in pubs)
-    return QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=depth,
-                      reliability=ReliabilityPolicy.BEST_EFFORT if best_effort
-                      else ReliabilityPolicy.RELIABLE,
-                      durability=DurabilityPolicy.TRANSIENT_LOCAL if latched
-                      else DurabilityPolicy.VOLATILE)
+    latched = bool(pubs) and all(p.qos_profile.durability == DurabilityPolicy.TRANSIENT_LOCAL for p in pubs)
+    return QoSProfile(
+        history=HistoryPolicy.KEEP_LAST,
+        depth=depth,
+        reliability=ReliabilityPolicy.BEST_EFFORT if best_effort else ReliabilityPolicy.RELIABLE,
+        durability=DurabilityPolicy.TRANSIENT_LOCAL if latched else DurabilityPolicy.VOLATILE,
+    )
 
 
 def type_hash_str(type_hash) -> str:
@@ -207,12 +231,12 @@ def type_hash_str(type_hash) -> str:
 # ------------------------------------------------------------------ commands
 def _ros_node(name: str):
     import rclpy
+
     from tiltwing_common.ros import apply_ros_env_defaults
 
     apply_ros_env_defaults()
     rclpy.init(args=["--ros-args", "--disable-rosout-logs"])
-    return rclpy.create_node(f"{name}_{os.getpid()}", enable_rosout=False,
-                             start_parameter_services=False)
+    return rclpy.create_node(f"{name}_{os.getpid()}", enable_rosout=False, start_parameter_services=False)
 
 
 def _shutdown(node) -> None:
@@ -226,8 +250,7 @@ def _shutdown(node) -> None:
 
 def _others(node, infos) -> list:
     """Endpoints that are not this command's own node."""
-    return [i for i in infos if not (i.node_name == node.get_name()
-                                     and i.node_namespace == node.get_namespace())]
+    return [i for i in infos if not (i.node_name == node.get_name() and i.node_namespace == node.get_namespace())]
 
 
 def _spin_for(node, seconds: float, settle_s: float = 1.0) -> None:
@@ -236,8 +259,10 @@ def _spin_for(node, seconds: float, settle_s: float = 1.0) -> None:
     import rclpy
 
     def snapshot():
-        return tuple((t, node.count_publishers(t), node.count_subscribers(t))
-                     for t, _ in sorted(node.get_topic_names_and_types()))
+        return tuple(
+            (t, node.count_publishers(t), node.count_subscribers(t))
+            for t, _ in sorted(node.get_topic_names_and_types())
+        )
 
     start = time.monotonic()
     last, changed = snapshot(), start
@@ -270,6 +295,7 @@ def _wait_for_type(node, topic: str, timeout: float | None) -> str | None:
 
 def _guard(fn):
     """Run a command body: Ctrl-C ends it quietly with status 0."""
+
     def wrapper(args) -> int:
         from rclpy.executors import ExternalShutdownException
 
@@ -277,6 +303,7 @@ def _guard(fn):
             return fn(args)
         except (KeyboardInterrupt, ExternalShutdownException):
             return 0
+
     wrapper.__doc__ = fn.__doc__
     return wrapper
 
@@ -296,7 +323,7 @@ def cmd_list(args) -> int:
             rows.append((topic, ", ".join(types), len(pubs), len(subs)))
     finally:
         _shutdown(node)
-    if args.show_types:         # ros2cli's form: one "topic [type]" a line
+    if args.show_types:  # ros2cli's form: one "topic [type]" a line
         for r in rows:
             print(f"{r[0]} [{r[1]}]")
         return 0
@@ -333,9 +360,11 @@ def cmd_info(args) -> int:
             for e in eps:
                 q = qos_to_dict(e.qos_profile)
                 ns = e.node_namespace.rstrip("/")
-                print(f"  node {ns}/{e.node_name}: {q['reliability']}, {q['durability']}, "
-                      f"{q['history']} depth {q['depth']}; type hash "
-                      f"{type_hash_str(e.topic_type_hash) or '?'}")
+                print(
+                    f"  node {ns}/{e.node_name}: {q['reliability']}, {q['durability']}, "
+                    f"{q['history']} depth {q['depth']}; type hash "
+                    f"{type_hash_str(e.topic_type_hash) or '?'}"
+                )
     return 0
 
 
@@ -382,8 +411,10 @@ def cmd_echo(args) -> int:
         start = time.monotonic()
         while not (args.n and count >= args.n):
             if args.timeout is not None and time.monotonic() - start > args.timeout:
-                print(f"error: {count} of {args.n or 'any'} messages on {args.topic} within "
-                      f"{args.timeout:g} s", file=sys.stderr)
+                print(
+                    f"error: {count} of {args.n or 'any'} messages on {args.topic} within {args.timeout:g} s",
+                    file=sys.stderr,
+                )
                 return 1
             rclpy.spin_once(node, timeout_sec=0.1)
         return 0
@@ -408,8 +439,8 @@ def cmd_hz(args) -> int:
         times: collections.deque = collections.deque(maxlen=args.window)
         if args.use_sim_time:
             # each message at the simulation time of /clock when it was sent (sim_time_log)
-            from rosgraph_msgs.msg import Clock
             from rclpy.qos import QoSProfile, ReliabilityPolicy
+            from rosgraph_msgs.msg import Clock
 
             from .sim_time_log import SimTimeLog
 
@@ -424,9 +455,11 @@ def cmd_hz(args) -> int:
             def on_clock(data, info) -> None:
                 take(sim_log.on_clock(info["source_timestamp"], clock_cdr_ns(data)))
 
-            node.create_subscription(Clock, "/clock", on_clock,
-                                     QoSProfile(depth=1000, reliability=ReliabilityPolicy.RELIABLE), raw=True)
+            node.create_subscription(
+                Clock, "/clock", on_clock, QoSProfile(depth=1000, reliability=ReliabilityPolicy.RELIABLE), raw=True
+            )
         else:
+
             def on_msg(_data, info) -> None:
                 times.append(info["received_timestamp"] * 1e-9)
 
@@ -445,9 +478,11 @@ def cmd_hz(args) -> int:
             if st is None:
                 print("no new messages", flush=True)
             else:
-                print(f"average rate: {st['rate_hz']:.3f}\n\tmin: {st['min_s']:.6f}s "
-                      f"max: {st['max_s']:.6f}s std dev: {st['std_s']:.6f}s window: {st['window']}",
-                      flush=True)
+                print(
+                    f"average rate: {st['rate_hz']:.3f}\n\tmin: {st['min_s']:.6f}s "
+                    f"max: {st['max_s']:.6f}s std dev: {st['std_s']:.6f}s window: {st['window']}",
+                    flush=True,
+                )
             reports += 1
         return 0
     finally:
@@ -457,11 +492,9 @@ def cmd_hz(args) -> int:
 def add_subcommands(sub) -> None:
     """Add list/echo/hz/info to an argparse subparsers object (used by ``tiltwing topic``)."""
     p = sub.add_parser("list", help="topics with types and publisher/subscriber counts")
-    p.add_argument("-t", "--show-types", action="store_true",
-                   help="one 'topic [type]' a line, as ros2 topic list -t")
+    p.add_argument("-t", "--show-types", action="store_true", help="one 'topic [type]' a line, as ros2 topic list -t")
     p.add_argument("--names", "-n", action="store_true", help="print topic names only")
-    p.add_argument("--spin-time", type=float, default=2.0,
-                   help="seconds to discover the graph first (default 2)")
+    p.add_argument("--spin-time", type=float, default=2.0, help="seconds to discover the graph first (default 2)")
     p.set_defaults(func=cmd_list)
 
     p = sub.add_parser("info", help="type, publishers and subscribers of one topic")
@@ -470,19 +503,25 @@ def add_subcommands(sub) -> None:
     p.add_argument("--spin-time", type=float, default=2.0)
     p.set_defaults(func=cmd_info)
 
-    p = sub.add_parser("echo", help="print messages (or one field) of a topic",
-                       description="Print messages of TOPIC as YAML, '---' after each (ros2 topic echo "
-                       "TOPIC [TYPE] --field F). A second positional without '/' is read as a field "
-                       "path (the older form echo TOPIC FIELD).")
+    p = sub.add_parser(
+        "echo",
+        help="print messages (or one field) of a topic",
+        description="Print messages of TOPIC as YAML, '---' after each (ros2 topic echo "
+        "TOPIC [TYPE] --field F). A second positional without '/' is read as a field "
+        "path (the older form echo TOPIC FIELD).",
+    )
     p.add_argument("topic")
-    p.add_argument("type_or_field", nargs="?", metavar="TYPE",
-                   help="message type, e.g. tiltwing_msgs/msg/AircraftState (default: taken from the graph)")
+    p.add_argument(
+        "type_or_field",
+        nargs="?",
+        metavar="TYPE",
+        help="message type, e.g. tiltwing_msgs/msg/AircraftState (default: taken from the graph)",
+    )
     p.add_argument("--field", help="print only this field path, e.g. v_c_mps.x or actuators.thrust_n[2]")
     p.add_argument("--n", "-n", type=int, default=0, help="stop after N messages (default: never)")
     p.add_argument("--once", dest="n", action="store_const", const=1, help="same as --n 1")
     p.add_argument("--type", help="message type, as the positional TYPE")
-    p.add_argument("--timeout", type=float, default=None,
-                   help="give up (exit 1) after this many seconds")
+    p.add_argument("--timeout", type=float, default=None, help="give up (exit 1) after this many seconds")
     p.set_defaults(func=cmd_echo)
 
     p = sub.add_parser("hz", help="receive rate and min/max/std of the period")
@@ -490,10 +529,14 @@ def add_subcommands(sub) -> None:
     p.add_argument("--window", "-w", type=int, default=10000, help="messages in the window")
     p.add_argument("--period", type=float, default=1.0, help="seconds between reports")
     p.add_argument("--count", type=int, default=0, help="stop after this many reports")
-    p.add_argument("--use-sim-time", action="store_true",
-                   help="periods in simulation time: each message at the /clock time it was sent")
-    p.add_argument("--timeout", type=float, default=None,
-                   help="give up (exit 1) if nothing is published within this many seconds")
+    p.add_argument(
+        "--use-sim-time",
+        action="store_true",
+        help="periods in simulation time: each message at the /clock time it was sent",
+    )
+    p.add_argument(
+        "--timeout", type=float, default=None, help="give up (exit 1) if nothing is published within this many seconds"
+    )
     p.set_defaults(func=cmd_hz)
 
 

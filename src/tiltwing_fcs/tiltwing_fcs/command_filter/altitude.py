@@ -17,13 +17,15 @@ floor of this implementation so that the quadratic HAT funnel still lets the air
 Envelope: |v^C_z,d| <= v_z_max, |vdot^C_z,d| <= vdot_z_max, h_com within h +- h_err_max, at most
 ground_margin below the terrain (h - h_HAT) and at most h_max.
 """
+
 from __future__ import annotations
 
 from .funnel import funnel_eta
 
 
-def climb_rate_command(dh: float, eta_hat: float, eta_dec: float, hdot_max: float, hdot_min: float,
-                       sink_touchdown: float) -> float:
+def climb_rate_command(
+    dh: float, eta_hat: float, eta_dec: float, hdot_max: float, hdot_min: float, sink_touchdown: float
+) -> float:
     """hdot_com (m/s, + up) for the conditioned heave input dh in [-1, 1]."""
     if dh >= 0.0:
         return dh * hdot_max
@@ -50,16 +52,15 @@ class AltitudeFilter:
         self.h_com = float(h_m)
         self.hdot_com = 0.0
 
-    def step(self, dh: float, eta_hat: float, vdot_x_d: float, h_m: float, h_hat_m: float,
-             v_c_z_mps: float, dt_s: float) -> tuple[float, float]:
+    def step(
+        self, dh: float, eta_hat: float, vdot_x_d: float, h_m: float, h_hat_m: float, v_c_z_mps: float, dt_s: float
+    ) -> tuple[float, float]:
         """Advance by dt_s; returns (v^C_z,d in m/s, vdot^C_z,d in m/s^2); h_com, hdot_com kept."""
         eta_dec = funnel_eta(vdot_x_d - self.vdot_x_min, self.decel_funnel)
-        self.hdot_com = climb_rate_command(dh, eta_hat, eta_dec, self.hdot_max, self.hdot_min,
-                                           self.sink_td)
+        self.hdot_com = climb_rate_command(dh, eta_hat, eta_dec, self.hdot_max, self.hdot_min, self.sink_td)
         upper = min(h_m + self.h_err, self.h_max)
         lower = min(max(h_m - self.h_err, h_m - h_hat_m - self.margin), upper)
         self.h_com = min(max(self.h_com + self.hdot_com * dt_s, lower), upper)
         v_z_d = -self.k_h * (self.h_com - h_m)
         vdot_z_d = -self.k_hdot * (self.hdot_com + v_c_z_mps)
-        return (min(max(v_z_d, -self.v_z_max), self.v_z_max),
-                min(max(vdot_z_d, -self.vdot_z_max), self.vdot_z_max))
+        return (min(max(v_z_d, -self.v_z_max), self.v_z_max), min(max(vdot_z_d, -self.vdot_z_max), self.vdot_z_max))

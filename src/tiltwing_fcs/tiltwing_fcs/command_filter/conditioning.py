@@ -5,6 +5,7 @@ is rescaled by 1/(1 - d) (= 1/0.9) so that full deflection stays 1, and is smoot
 first-order low-pass 1/(tau s + 1) with tau = 0.1 s, discretised exactly for a held input
 (y_k+1 = y_k + (1 - exp(-dt/tau)) (u_k - y_k)).
 """
+
 from __future__ import annotations
 
 import math

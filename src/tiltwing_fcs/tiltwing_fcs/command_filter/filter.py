@@ -10,6 +10,7 @@ is effective (v^C_x < V_h/t), else heading/course hold; the rest are velocity/an
 A released (or invalid, stale) stick is a centred stick: hover converges to stationary hover,
 transition and cruise keep speed, altitude and wings-level heading (requirement 2 of sec:req).
 """
+
 from __future__ import annotations
 
 import math
@@ -63,17 +64,30 @@ class CommandFilter:
         p = COMMAND_FILTER_SCHEMA.resolve(params or {})
         self.p = p
         self.dt_s = float(p["dt_s"] if dt_s is None else dt_s)
-        self.bounds = PhaseBoundaries(p["phase.v_min_mps"], p["phase.v_ht_mps"], p["phase.v_tc_mps"],
-                                      p["phase.v_max_mps"], p["phase.tilt_cruise_max_rad"])
+        self.bounds = PhaseBoundaries(
+            p["phase.v_min_mps"],
+            p["phase.v_ht_mps"],
+            p["phase.v_tc_mps"],
+            p["phase.v_max_mps"],
+            p["phase.tilt_cruise_max_rad"],
+        )
         self.cond = StickConditioner(p["stick.dead_zone"], p["stick.tau_s"])
-        self.forward = ForwardFilter(p["forward.vdot_max_mps2"], p["forward.vdot_min_mps2"],
-                                     p["forward.delta_th"], p["forward.k_omega"], p["phase.v_ht_mps"],
-                                     p["phase.v_min_mps"], p["phase.v_max_mps"], p["forward.k_envelope"])
+        self.forward = ForwardFilter(
+            p["forward.vdot_max_mps2"],
+            p["forward.vdot_min_mps2"],
+            p["forward.delta_th"],
+            p["forward.k_omega"],
+            p["phase.v_ht_mps"],
+            p["phase.v_min_mps"],
+            p["phase.v_max_mps"],
+            p["forward.k_envelope"],
+        )
         self.altitude = AltitudeFilter(p)
         self.lateral = LateralFilter(p)
         self.yaw = YawFilter(p)
-        self.hold = PositionHold(p["position_hold.k_p"], p["position_hold.v_max_mps"],
-                                 p["position_hold.capture_speed_mps"])
+        self.hold = PositionHold(
+            p["position_hold.k_p"], p["position_hold.v_max_mps"], p["position_hold.capture_speed_mps"]
+        )
         self._phi_prev: float | None = None
         self._t_prev: float | None = None
         self.initialised = False
@@ -109,8 +123,7 @@ class CommandFilter:
         self._t_prev = float(outputs.t_s)
         self.initialised = True
 
-    def step(self, stick, outputs: AircraftOutputs, released: bool = False,
-             dt_s: float | None = None) -> FilterOutput:
+    def step(self, stick, outputs: AircraftOutputs, released: bool = False, dt_s: float | None = None) -> FilterOutput:
         """One step with stick = (dx, dy, dz, dh) in [-1, 1] and the aircraft outputs at t_s.
 
         The step length is ``dt_s`` if given, else the time since the previous outputs when that is
@@ -151,11 +164,9 @@ class CommandFilter:
             dz = 0.0
 
         v_x_d, vdot_x_d = self.forward.step(dx, eta, dt)
-        v_z_d, vdot_z_d = self.altitude.step(dh, eta, vdot_x_d, outputs.altitude_m, outputs.h_hat_m,
-                                             v[2], dt)
+        v_z_d, vdot_z_d = self.altitude.step(dh, eta, vdot_x_d, outputs.altitude_m, outputs.h_hat_m, v[2], dt)
         centred = released or bool(np.all(np.abs(raw[:2]) <= p["stick.dead_zone"]))
-        hold_active = (p["position_hold.enabled"] and centred and self.forward.damped()
-                       and v[0] <= p["phase.v_ht_mps"])
+        hold_active = p["position_hold.enabled"] and centred and self.forward.damped() and v[0] <= p["phase.v_ht_mps"]
         dv = self.hold.step(hold_active, outputs.r_n_m, psi, v[:2])
         phi_d = self.lateral.step(dy, eta, v[0], v[1], vdot_z_d, dt, v_y_offset=float(dv[1]))
         beta_k = wind_correction_angle(psi, outputs.beta_rad, outputs.chi_rad)
@@ -166,14 +177,24 @@ class CommandFilter:
         self._phi_prev = phi_d
         return FilterOutput(
             t_s=float(outputs.t_s),
-            v_c_d_mps=np.array([min(max(v_x_d + dv[0], p["phase.v_min_mps"]), p["phase.v_max_mps"]),
-                                min(max(self.lateral.v_y_d + dv[1], -v_y_max), v_y_max), v_z_d]),
+            v_c_d_mps=np.array(
+                [
+                    min(max(v_x_d + dv[0], p["phase.v_min_mps"]), p["phase.v_max_mps"]),
+                    min(max(self.lateral.v_y_d + dv[1], -v_y_max), v_y_max),
+                    v_z_d,
+                ]
+            ),
             v_c_dot_d_mps2=np.array([vdot_x_d, self.lateral.v_y_d_dot, vdot_z_d]),
             euler_d_rad=np.array([phi_d, 0.0, psi_d]),
             euler_dot_d_radps=np.array([min(max(phi_dot_d, -phi_dot_max), phi_dot_max), 0.0, psi_dot_d]),
-            channel_mode=[CMD_VELOCITY if self.forward.damped() else CMD_ACCELERATION,
-                          CMD_VELOCITY, CMD_VELOCITY, CMD_ANGLE, CMD_ANGLE,
-                          CMD_RATE if yaw_fade(v[0], p["phase.v_ht_mps"]) > 0.0 else CMD_ANGLE],
+            channel_mode=[
+                CMD_VELOCITY if self.forward.damped() else CMD_ACCELERATION,
+                CMD_VELOCITY,
+                CMD_VELOCITY,
+                CMD_ANGLE,
+                CMD_ANGLE,
+                CMD_RATE if yaw_fade(v[0], p["phase.v_ht_mps"]) > 0.0 else CMD_ANGLE,
+            ],
             h_com_m=self.altitude.h_com,
             h_dot_com_mps=self.altitude.hdot_com,
             psi_dot_c_radps=self.lateral.psi_dot_c,

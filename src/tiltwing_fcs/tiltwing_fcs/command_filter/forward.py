@@ -16,6 +16,7 @@ ground by the funnel, are approached smoothly (the acceleration command has no j
 a funnel limit that falls below v^C_x,d is reached by decelerating, never by a jump.
 Units: m/s, m/s^2, frame C (eq:vc).
 """
+
 from __future__ import annotations
 
 from .hover_damping import HoverDamping
@@ -34,8 +35,17 @@ def forward_k_zeta(vdot_max: float, delta_th: float, v_ht: float) -> float:
 class ForwardFilter:
     """v^C_x,d and its derivative from the longitudinal stick."""
 
-    def __init__(self, vdot_max: float, vdot_min: float, delta_th: float, k_omega: float,
-                 v_ht: float, v_min: float, v_max: float, k_env: float = 1.0):
+    def __init__(
+        self,
+        vdot_max: float,
+        vdot_min: float,
+        delta_th: float,
+        k_omega: float,
+        v_ht: float,
+        v_min: float,
+        v_max: float,
+        k_env: float = 1.0,
+    ):
         self.vdot_max, self.vdot_min = float(vdot_max), float(vdot_min)
         self.v_min, self.v_max = float(v_min), float(v_max)
         self.k_env = float(k_env)
@@ -62,6 +72,6 @@ class ForwardFilter:
         rate = (self.hd.step(self.vdot_com, dt_s) - v_old) / dt_s
         hi = min(self.vdot_max, self.k_env * (eta * self.v_max - v_old))
         lo = max(self.vdot_min, self.k_env * (eta * self.v_min - v_old))
-        rate = max(min(rate, hi), lo)           # lo > hi above a funnel limit: decelerate at lo
+        rate = max(min(rate, hi), lo)  # lo > hi above a funnel limit: decelerate at lo
         self.hd.r = v_old + rate * dt_s
         return self.hd.r, rate

@@ -4,6 +4,7 @@ eta(h_HAT) = ([h_HAT / h_f]_0^1)^2: 0 on the ground, 1 at and above the funnel h
 The same shape scales the sink rate while decelerating (altitude command filter), with an
 acceleration (m/s^2) in place of the height.
 """
+
 from __future__ import annotations
 
 

@@ -10,6 +10,7 @@ A valid sample with hand_on false is used as it is: an active stick with the han
 zero point delta_0, and that deflection is an input the force feedback gives on purpose (case 2c
 of sec:res:ocp). The flag is kept for information only.
 """
+
 from __future__ import annotations
 
 import math
@@ -23,10 +24,10 @@ NONFINITE, CLIPPED, STALE, NO_SAMPLE = "nonfinite", "clipped", "stale", "no_samp
 
 @dataclass
 class GuardResult:
-    stick: np.ndarray   # dx, dy, dz, dh in [-1, 1] (zeros when released)
+    stick: np.ndarray  # dx, dy, dz, dh in [-1, 1] (zeros when released)
     released: bool
-    reason: str         # why released, for a warning ("" when valid)
-    kind: str = ""      # NO_SAMPLE, STALE, NONFINITE or "" (valid)
+    reason: str  # why released, for a warning ("" when valid)
+    kind: str = ""  # NO_SAMPLE, STALE, NONFINITE or "" (valid)
 
 
 class InceptorGuard:
@@ -44,7 +45,7 @@ class InceptorGuard:
         """Take one inceptor sample received at t_s (s); returns (kind, warning text): kind is
         NONFINITE, CLIPPED or "" (valid sample, empty text)."""
         v = np.asarray(values, dtype=float).reshape(4)
-        self._t_s = float(t_s)   # hand_on is information only (module docstring)
+        self._t_s = float(t_s)  # hand_on is information only (module docstring)
         if not np.all(np.isfinite(v)):
             self.n_nonfinite += 1
             self._valid = False
@@ -68,9 +69,9 @@ class InceptorGuard:
             if not self._stale:
                 self.n_stale += 1
             self._stale = True
-            return GuardResult(np.zeros(4), True,
-                               f"inceptor stale: last sample {age:.2f} s old (timeout {self.timeout_s:g} s)",
-                               STALE)
+            return GuardResult(
+                np.zeros(4), True, f"inceptor stale: last sample {age:.2f} s old (timeout {self.timeout_s:g} s)", STALE
+            )
         self._stale = False
         if not self._valid:
             return GuardResult(np.zeros(4), True, "last inceptor sample not finite", NONFINITE)

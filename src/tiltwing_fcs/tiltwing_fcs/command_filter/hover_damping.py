@@ -8,6 +8,7 @@ the effective input u = K_eff delta (which may be a nonlinear function of the st
 branch is integrated exactly for an input held over the step; the undamped branch is a pure
 integrator, so both are exact for piecewise-constant input. Units follow r (e.g. m/s for v^C_x).
 """
+
 from __future__ import annotations
 
 import math

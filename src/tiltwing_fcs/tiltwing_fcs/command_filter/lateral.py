@@ -18,6 +18,7 @@ w_c = [(v_x - V_h/t)/(V_t/c - V_h/t)]_0^1), as v^C_y is not controllable in crui
 
 (the paper's "g + vdot_z" with z up; C has z down). |phi_d| <= phi_max.
 """
+
 from __future__ import annotations
 
 import math
@@ -39,15 +40,15 @@ def course_blend(v_c_x: float, v_ht: float, v_tc: float) -> float:
     return clip01((v_c_x - v_ht) / (v_tc - v_ht))
 
 
-def lateral_effectiveness(v_c_x: float, a_hover: float, phi_turn_max: float, v_ht: float,
-                          v_tc: float) -> float:
+def lateral_effectiveness(v_c_x: float, a_hover: float, phi_turn_max: float, v_ht: float, v_tc: float) -> float:
     """a_y,max (m/s^2) at full lateral stick: a_hover in hover, g tan(phi_turn_max) in cruise."""
     w = course_blend(v_c_x, v_ht, v_tc)
     return (1.0 - w) * a_hover + w * G * math.tan(phi_turn_max)
 
 
-def roll_command(a_sideward: float, vdot_z_c: float, psi_dot_c: float, v_c_x: float,
-                 phi_max: float) -> tuple[float, float]:
+def roll_command(
+    a_sideward: float, vdot_z_c: float, psi_dot_c: float, v_c_x: float, phi_max: float
+) -> tuple[float, float]:
     """(phi_c, phi_d) in rad from the sideward acceleration (m/s^2), vdot^C_z (m/s^2, down) and the
     turn rate psi_dot_c (rad/s) at forward speed v^C_x (m/s); phi_d limited to +-phi_max."""
     phi_c = math.atan(a_sideward / (G - vdot_z_c))
@@ -66,8 +67,9 @@ class LateralFilter:
         self.phi_max = p["limits.phi_max_rad"]
         self.a_sd_max = p["lateral.vdot_y_max_mps2"]
         self.hd = HoverDamping(math.inf, p["lateral.k_omega"], self.a_hover / self.v_y_max)
-        self.trc = TrcFilter(p["lateral.trc_k_p"], p["lateral.trc_k_i"], p["lateral.trc_k_ff"],
-                             p["lateral.trc_tau_s"], self.a_sd_max)
+        self.trc = TrcFilter(
+            p["lateral.trc_k_p"], p["lateral.trc_k_i"], p["lateral.trc_k_ff"], p["lateral.trc_tau_s"], self.a_sd_max
+        )
         self.a_y_c = self.psi_dot_c = self.a_trc = 0.0
         self.v_y_d_dot = 0.0
 
@@ -81,8 +83,9 @@ class LateralFilter:
         self.trc.reset([v_c_y_mps])
         self.a_y_c = self.psi_dot_c = self.a_trc = self.v_y_d_dot = 0.0
 
-    def step(self, dy: float, eta: float, v_c_x: float, v_c_y: float, vdot_z_c: float, dt_s: float,
-             v_y_offset: float = 0.0) -> float:
+    def step(
+        self, dy: float, eta: float, v_c_x: float, v_c_y: float, vdot_z_c: float, dt_s: float, v_y_offset: float = 0.0
+    ) -> float:
         """Advance by dt_s; returns phi_d (rad). ``v_y_offset`` (m/s) is added to the TRC's v_y,d
         (outer position hold); psi_dot_c, v_y_d, a_trc and a_y_c are kept as attributes."""
         self.a_y_c = dy * lateral_effectiveness(v_c_x, self.a_hover, self.phi_turn, self.v_ht, self.v_tc)

@@ -5,6 +5,7 @@ While active, the horizontal position r^N_xy (m) is captured once |v^C_xy| < cap
 velocity correction dv^C_xy = K_p R_CN(psi) (r_hold - r^N_xy) (m/s), limited in norm to v_max, is
 returned for the forward and sideward velocity commands. Inactive: no correction, hold dropped.
 """
+
 from __future__ import annotations
 
 import math

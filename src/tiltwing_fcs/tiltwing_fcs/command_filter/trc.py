@@ -14,6 +14,7 @@ error uses the updated v_f; the integral is forward Euler. The PI part can be sc
 w in [0, 1] (the lateral filter fades the feedback out where v^C_y is not controllable, cruise);
 the integral then accumulates w e dt, so it does not wind up.
 """
+
 from __future__ import annotations
 
 import math
@@ -22,7 +23,7 @@ import numpy as np
 
 from tiltwing_common.frames import G_MPS2
 
-G = G_MPS2   # g of tab:nomenclature (tiltwing_common.frames)
+G = G_MPS2  # g of tab:nomenclature (tiltwing_common.frames)
 
 
 class TrcFilter:

@@ -13,6 +13,7 @@ heading; with wind it is the crab angle that keeps the course chi = psi'_d in cr
 (weight 0) the heading is held.
 psi_d is continuous (not wrapped). Units rad, rad/s.
 """
+
 from __future__ import annotations
 
 from tiltwing_common.frames import wrap_pi
@@ -46,8 +47,7 @@ class YawFilter:
         self.psi_prime = psi_rad - course_blend(v_c_x, self.v_ht, self.v_tc) * beta_k_rad
         self.psi_dot_com = 0.0
 
-    def step(self, dz: float, v_c_x: float, beta_k_rad: float, psi_dot_c: float,
-             dt_s: float) -> tuple[float, float]:
+    def step(self, dz: float, v_c_x: float, beta_k_rad: float, psi_dot_c: float, dt_s: float) -> tuple[float, float]:
         """Advance by dt_s; returns (psi_d in rad, psi_dot_d in rad/s)."""
         self.psi_dot_com = self.psi_dot_max * yaw_fade(v_c_x, self.v_ht) * dz
         rate = self.psi_dot_com + (psi_dot_c if self.integrate_turn else 0.0)
