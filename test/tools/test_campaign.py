@@ -141,10 +141,10 @@ def test_one_worker_two_workers_and_a_dask_cluster_give_the_same_rows(tmp_path):
 
 
 def test_an_interrupted_campaign_resumes_without_flying_a_finished_run_again(tmp_path):
-    """Ctrl-C after two of four runs: the table holds two complete rows (exit status 130); the
-    same command again flies only the two others, and refuses a changed spec."""
+    """Ctrl-C after two of six runs: the run in flight finishes and writes its row, no more start
+    (exit status 130); the same command again flies only the rest, and refuses a changed spec."""
     spec_path = tmp_path / "spec.yaml"
-    spec_path.write_text(SPEC.format(n=4))
+    spec_path.write_text(SPEC.format(n=6))
     out = tmp_path / "out"
     cmd = [sys.executable, "-m", "tiltwing_tools.cli", "campaign", str(spec_path), "--out", str(out), "--workers", "1"]
     proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, start_new_session=True)
@@ -155,16 +155,16 @@ def test_an_interrupted_campaign_resumes_without_flying_a_finished_run_again(tmp
     os.killpg(proc.pid, signal.SIGINT)
     assert proc.wait(timeout=120) == 130, proc.stdout.read().decode()
     first = read_rows(out / "results.csv")
-    assert 2 <= len(first) < 4
+    assert 2 <= len(first) < 6  # stopped early: runs were left to fly
     done = subprocess.run(cmd, capture_output=True, text=True, timeout=600)
     assert done.returncode in (0, 1), done.stdout + done.stderr
     assert f"{len(first)} already in" in done.stdout
     rows = read_rows(out / "results.csv")
-    assert sorted(r["run_id"] for r in rows) == ["r00000", "r00001", "r00002", "r00003"]
+    assert sorted(r["run_id"] for r in rows) == [f"r{i:05d}" for i in range(6)]
     assert rows[: len(first)] == first  # the finished rows are left as they were
     with open(out / "results.csv", newline="") as f:
-        assert len(list(csv.reader(f))) == 5  # header + 4 rows, none twice
+        assert len(list(csv.reader(f))) == 7  # header + 6 rows, none twice
     assert (out / "summary.png").stat().st_size > 5000
-    spec_path.write_text(SPEC.format(n=4).replace("seed: 11", "seed: 12"))
+    spec_path.write_text(SPEC.format(n=6).replace("seed: 11", "seed: 12"))
     refused = subprocess.run(cmd, capture_output=True, text=True, timeout=120)
     assert refused.returncode == 2 and "another spec" in refused.stderr

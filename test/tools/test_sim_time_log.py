@@ -38,3 +38,12 @@ def test_a_clock_running_backwards_in_send_time_is_ignored():
 def test_a_run_without_any_clock_records_nothing_and_counts_it():
     log = SimTimeLog()
     assert log.on_message(5, "a", 0.0) == [] and log.flush() == [] and log.dropped == 1
+
+
+def test_latched_messages_wait_for_the_first_clock_however_long_the_start_takes():
+    """A graph that holds its first step (the fdm waits for the recorder and the loop) sends its
+    latched topics long before /clock starts: they are not due, and the first /clock logs them."""
+    log = SimTimeLog(hold_s=1.0)
+    assert log.on_message(1, "tf_static", 0.0) == []
+    assert log.due(30.0) == [] and log.dropped == 0  # 30 s of start-up: still kept
+    assert log.on_clock(5, 0) == [("tf_static", 0)]

@@ -5,7 +5,8 @@ plant-model mismatch factors, parameter values and random stick sequences) is fl
 in-process chain and judged (tiltwing_tools.campaign_run); each finished run appends one row to
 ``OUT/results.csv`` at once (flushed), so a campaign that is interrupted (Ctrl-C, a lost machine)
 resumes where it stopped: the same command again skips the runs already in the table (the spec
-must be unchanged; its digest is kept in ``OUT/spec.json``). A run that fails keeps its inputs
+must be unchanged; its digest is kept in ``OUT/spec.json``). Ctrl-C (or SIGTERM, SIGHUP) lets the
+runs in flight finish and write their rows; a second Ctrl-C stops at once. A run that fails keeps its inputs
 and its error in its row (status ``error``, its traceback in ``OUT/errors/``).
 
 Where the runs go:
@@ -87,6 +88,7 @@ class Engine:
     def __init__(self, spec: CampaignSpec, params_dir: str | None, workers: int, scheduler: str | None):
         self.spec, self.params_dir, self.workers, self.scheduler = spec, params_dir, workers, scheduler
         self._pool = self._client = None
+        self._futures: list = []
         if scheduler:
             from distributed import Client
 
@@ -94,14 +96,15 @@ class Engine:
         elif workers > 1:
             from concurrent.futures import ProcessPoolExecutor
 
-            self._pool = ProcessPoolExecutor(max_workers=workers)
+            # the workers leave Ctrl-C to this process, which lets the runs in flight finish
+            self._pool = ProcessPoolExecutor(max_workers=workers, initializer=_ignore_interrupts)
 
     def rows(self, todo: list[dict]):
         args = (self.spec,)
         if self._client is not None:
             from distributed import as_completed
 
-            futs = [self._client.submit(run_case, *args, c, self.params_dir, pure=False) for c in todo]
+            futs = self._futures = [self._client.submit(run_case, *args, c, self.params_dir, pure=False) for c in todo]
             for fut in as_completed(futs):
                 yield fut.result()
         elif self._pool is not None:
@@ -116,9 +119,33 @@ class Engine:
 
     def close(self, cancel: bool) -> None:
         if self._pool is not None:
-            self._pool.shutdown(wait=not cancel, cancel_futures=cancel)
+            self._pool.shutdown(wait=True, cancel_futures=cancel)
         if self._client is not None:
+            if cancel and self._futures:
+                self._client.cancel(self._futures)  # nothing left running on the cluster
             self._client.close()
+
+
+def _ignore_interrupts() -> None:
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+
+
+class StopRequest:
+    """Ctrl-C, SIGTERM or SIGHUP once: stop after the runs in flight (their rows are written);
+    a second time: stop at once (the runs in flight are lost, the table stays complete)."""
+
+    def __init__(self) -> None:
+        self.requested = False
+
+    def install(self, say=print) -> None:
+        def on_signal(signum, frame):
+            if self.requested:
+                raise KeyboardInterrupt
+            self.requested = True
+            say("[campaign] stopping after the runs in flight (Ctrl-C again: stop now)")
+
+        for sig in (signal.SIGINT, signal.SIGTERM, signal.SIGHUP):
+            signal.signal(sig, on_signal)
 
 
 def run_campaign(
@@ -129,8 +156,10 @@ def run_campaign(
     params_dir: str | None = None,
     limit: int | None = None,
     progress=print,
+    stop: StopRequest | None = None,
 ) -> list[dict]:
-    """Fly every case not yet in OUT/results.csv; returns all rows of the table."""
+    """Fly every case not yet in OUT/results.csv; returns all rows of the table. Raises
+    KeyboardInterrupt when ``stop`` was requested (after the rows of the runs that finished)."""
     out.mkdir(parents=True, exist_ok=True)
     meta = out / "spec.json"
     if meta.is_file():
@@ -162,6 +191,8 @@ def run_campaign(
                 f"[campaign] {n}/{len(todo)} {row['run_id']} {row['status']}"
                 f"{' (' + row['error'] + ')' if row['error'] else ''} in {row['wall_s']:.1f} s; eta {eta:.0f} s"
             )
+            if stop is not None and stop.requested and n < len(todo):
+                raise KeyboardInterrupt
     except KeyboardInterrupt:
         cancel = True
         progress(
@@ -238,10 +269,17 @@ def main(argv=None) -> int:
         return 2
     root = Path(os.environ.get("TILTWING_ROOT", Path.cwd()))
     out = opts.out or root / "runs" / f"campaign-{spec.name}-{_dt.datetime.now().strftime('%Y%m%d-%H%M%S')}"
-    signal.signal(signal.SIGTERM, signal.default_int_handler)  # SIGTERM ends it like Ctrl-C
+    stop = StopRequest()
+    stop.install()
     try:
         rows = run_campaign(
-            spec, out, opts.workers, opts.scheduler, str(opts.params_dir) if opts.params_dir else None, opts.limit
+            spec,
+            out,
+            opts.workers,
+            opts.scheduler,
+            str(opts.params_dir) if opts.params_dir else None,
+            opts.limit,
+            stop=stop,
         )
     except SpecError as exc:
         print(f"error: {exc}", file=sys.stderr)

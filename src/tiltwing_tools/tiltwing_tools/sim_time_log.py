@@ -71,6 +71,11 @@ class SimTimeLog:
         return []
 
     def due(self, wall_s: float) -> list[tuple[Any, int]]:
+        """Messages pending longer than hold_s, with the last /clock known; before the first
+        /clock nothing is due (a graph that has not started its time yet: the latched start-up
+        messages wait for it however long the start takes)."""
+        if not self._sim:
+            return []
         return self._resolve(lambda s: True, older_than=wall_s - self.hold_s)
 
     def flush(self) -> list[tuple[Any, int]]:
