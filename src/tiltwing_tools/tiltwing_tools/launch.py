@@ -11,6 +11,12 @@ executor (tiltwing_tools.graph_process), with the same parameters.
 
 The bag is a rosbag2 bag folder, ``<run>/bag/`` (``metadata.yaml`` and ``bag_0.mcap``).
 
+The nodes, their parameter files and parameters come from tiltwing_tools.graph_description, which
+``ros2 launch tiltwing_tools tiltwing.launch.py`` builds from too. The launch arguments of that
+file are accepted here as well, ``name:=value`` beside the options: ``pilot:=``, ``mode:=``,
+``record:=true|false``, ``rate_hz:=``, ``namespace:=``, ``mission:=``, ``out:=``
+(``tiltwing launch pilot:=keyboard mode:=realtime``).
+
 No orphans: every node process gets the launcher's pid (``TILTWING_LAUNCHER_PID``) and asks the
 kernel for a SIGTERM when its parent dies (tiltwing_common.ros.follow_launcher), so a launcher
 that is killed in any way, SIGKILL included, takes its nodes with it within moments (the recorder
@@ -27,7 +33,6 @@ other terminals would then look at a different graph than the one they think of.
 from __future__ import annotations
 
 import argparse
-import datetime as _dt
 import json
 import os
 import signal
@@ -37,22 +42,22 @@ import time
 from dataclasses import dataclass
 from pathlib import Path
 
-from tiltwing_common.lockstep import lockstep_parameters
 from tiltwing_common.params import find_params_dir
 from tiltwing_common.ros import apply_ros_env_defaults
 
+from .graph_description import (
+    PILOT_PACKAGES,  # noqa: F401  (re-exported: the graph's pilots are named here too)
+    PILOTS,
+    NodeDescription,
+    default_run_dir,
+    describe_graph,
+    is_launch_argument,
+    launch_argv,
+    options_from_args,
+    ros_arguments,
+)
 from .processes import ManagedProcess, NodeSpec
 
-PILOTS = {
-    "scripted": "scripted_pilot",
-    "recorded": "recorded_pilot",
-    "joy": "joy_pilot",
-    "joystick": "joystick_pilot",
-    "keyboard": "keyboard_pilot",
-    "browser": "station",
-}
-# a pilot that is not of pilot_interface: the pilot station (the hand from the PFD page in the browser)
-PILOT_PACKAGES = {"browser": "tiltwing_station"}
 GRAPH_TOPICS = [
     "/fdm/state",
     "/fcs/command",
@@ -144,6 +149,13 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
     )
     p.add_argument("--out", type=Path, default=None, help="run folder for logs and bag (default: runs/<date-time>)")
     p.add_argument("--no-record", action="store_true", help="do not start the recorder")
+    p.add_argument(
+        "--namespace",
+        default="",
+        metavar="NS",
+        help="put every node under namespace NS (-r __ns:=/NS); topic names are absolute, so this "
+        "moves node names only and does not separate two graphs",
+    )
     p.add_argument("--params-dir", type=Path, default=None, help="folder of the parameter files (default: params/)")
     p.add_argument(
         "--startup-timeout",
@@ -182,107 +194,17 @@ class LaunchResult:
     wall_time_s: float
 
 
-def default_run_dir() -> Path:
-    root = Path(os.environ.get("TILTWING_ROOT", Path.cwd()))
-    return root / "runs" / _dt.datetime.now().strftime("%Y%m%d-%H%M%S")
-
-
-def _ros_value(value) -> str:
-    """A parameter value as rcl reads it after ``-p name:=``."""
-    if isinstance(value, (list, tuple)):
-        return "[" + ", ".join(str(v) for v in value) + "]"
-    return repr(value) if isinstance(value, float) else str(value)  # repr keeps a float a float
+def node_spec(n: NodeDescription) -> NodeSpec:
+    """The NodeSpec (process) of one node of the graph description."""
+    return NodeSpec(
+        n.name, n.package, n.executable, list(n.param_files), ros_arguments(n), list(n.arguments), ends_run=n.ends_run
+    )
 
 
 def graph_specs(opts, params_dir: Path, run_dir: Path) -> list[NodeSpec]:
-    """The node processes of one run, in start order. The waits and holds of the lockstep
-    protocol (and their reasons) come from tiltwing_common.lockstep."""
-    sim = ["-p", "use_sim_time:=true"]
-    rate = f"{opts.rate_hz:g}"
-    protocol = lockstep_parameters(opts.mode, not opts.no_record, opts.rate_hz)
-
-    def proto(node: str) -> list[str]:
-        return [a for k, v in protocol.get(node, {}).items() for a in ("-p", f"{k}:={_ros_value(v)}")]
-
-    specs = []
-    if not opts.no_record:
-        rec_args = [
-            "--output",
-            str(run_dir / "bag"),
-            "--params-files",
-            *[str(p) for p in sorted(params_dir.glob("*.yaml"))],
-        ]
-        if opts.mode == "lockstep":
-            rec_args.append("--use-sim-time")  # log times are simulation time (the bag's timeline)
-        specs.append(
-            NodeSpec(
-                "recorder",
-                "tiltwing_tools",
-                "recorder",
-                args=rec_args,
-                ros_args=["-p", "nice:=10"]  # the nodes of the loop get the CPU first
-                + proto("recorder"),
-            )
-        )
-    pilot_args = sim + ["-p", f"rate_hz:={rate}"]
-    keep_running = getattr(opts, "keep_running", False)
-    # the stick steps once per state, as in the in-process chain
-    stick_args = sim + ["-p", f"backend:={opts.stick}", "-p", f"rate_hz:={rate}", "-p", "trigger:=state"]
-    controller_args = sim + ["-p", f"rate_hz:={rate}"] + proto("controller")
-    if opts.pilot == "scripted":
-        mission = opts.mission or params_dir / "missions" / "paper_mission.yaml"
-        pilot_args += [
-            "-p",
-            f"script_path:={Path(mission).resolve()}",
-            "-p",
-            f"exit_when_done:={'false' if keep_running else 'true'}",
-        ]
-    if opts.pilot == "recorded":
-        hand = getattr(opts, "hand", None)
-        if hand is None:
-            raise SystemExit("error: --pilot recorded needs --hand CSV (a hand recording; tiltwing refly writes one)")
-        pilot_args += [
-            "-p",
-            f"hand_path:={Path(hand).resolve()}",
-            "-p",
-            f"exit_when_done:={'false' if keep_running else 'true'}",
-        ]
-    if opts.pilot == "browser":
-        pilot_args += ["-p", "pilot:=true"]
-    fdm_args = ["-p", f"mode:={opts.mode}", "-p", f"rate_hz:={rate}"] + proto("fdm")
-    # sources first, the fdm (the clock) last, so every input exists when time starts
-    pilot_pkg = PILOT_PACKAGES.get(opts.pilot, "pilot_interface")
-    if getattr(opts, "live", False) and opts.pilot != "browser":
-        specs.append(NodeSpec("station", "tiltwing_station", "station", [params_dir / "station.yaml"], sim))
-    specs += [
-        NodeSpec(
-            PILOTS[opts.pilot],
-            pilot_pkg,
-            PILOTS[opts.pilot],
-            [params_dir / ("station.yaml" if opts.pilot == "browser" else "pilot.yaml")],
-            pilot_args,
-            ends_run=opts.pilot in ("scripted", "recorded") and not keep_running,
-        ),
-        NodeSpec("active_stick", "force_feedback", "active_stick", [params_dir / "force_feedback.yaml"], stick_args),
-        NodeSpec(
-            "command_filter",
-            "tiltwing_fcs",
-            "command_filter",
-            [params_dir / "command_filter.yaml"],
-            sim + proto("command_filter"),
-        ),
-        NodeSpec(
-            "controller",
-            "tiltwing_fcs",
-            "controller",
-            [params_dir / "controller.yaml", params_dir / "onboard_model.yaml"],
-            controller_args,
-        ),
-        # the aircraft for rviz/Foxglove: /tf, /tf_static, robot_description, joint_states, fdm/imu
-        NodeSpec("state_publisher", "tiltwing_description", "state_publisher", [params_dir / "description.yaml"], sim),
-        NodeSpec("fdm", "tiltwing_fdm", "fdm", [params_dir / "aircraft.yaml"], fdm_args),
-    ]
-    return specs
+    """The node processes of one run, in start order, from the shared graph description
+    (tiltwing_tools.graph_description, which launch/tiltwing.launch.py builds from too)."""
+    return [node_spec(n) for n in describe_graph(options_from_args(opts), params_dir, run_dir)]
 
 
 def cdr_header_stamp_s(data: bytes) -> float:
@@ -578,6 +500,12 @@ def main(argv=None) -> int:
         prog="tiltwing launch", description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter
     )
     add_arguments(p)
+    argv = sys.argv[1:] if argv is None else list(argv)
+    if any(is_launch_argument(a) for a in argv):
+        try:
+            argv = launch_argv(argv)  # name:=value, as ros2 launch takes them
+        except ValueError as err:
+            p.error(str(err))
     opts = p.parse_args(argv)
     # the keyboard pilot draws its own status line (with the flight state) on this terminal:
     # progress lines of the launcher would break it

@@ -1,0 +1,273 @@
+"""The node graph of one run as data: which nodes, their executables, parameter files, parameters,
+remappings and which node ends the run. Pure Python (no rclpy, no launch).
+
+Two launchers build the same graph from :func:`describe_graph`:
+
+- ``tiltwing launch`` (tiltwing_tools.launch) turns each :class:`NodeDescription` into a
+  NodeSpec (``--ros-args --params-file F -p name:=value -r from:=to``) and supervises the
+  processes itself;
+- ``ros2 launch tiltwing_tools tiltwing.launch.py`` (``launch/tiltwing.launch.py``) turns each
+  into a ``launch_ros.actions.Node`` (``parameters=[files..., {name: value}]``,
+  ``remappings=[(from, to)]``) and ends the launch when the node with ``ends_run`` exits.
+
+The launch arguments both take (:data:`LAUNCH_ARGUMENTS`, ``name:=value``) map onto the options
+of ``tiltwing launch`` (:func:`launch_argv`), so ``tiltwing launch pilot:=keyboard mode:=realtime``
+and ``ros2 launch tiltwing_tools tiltwing.launch.py pilot:=keyboard mode:=realtime`` start the
+same nodes with the same parameters.
+
+Topic names are absolute today (``/fdm/state``): ``namespace`` moves the nodes' names (and any
+relative name) under it, but does not yet separate two graphs' topics.
+"""
+
+from __future__ import annotations
+
+import datetime as _dt
+import os
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+from tiltwing_common.lockstep import lockstep_parameters
+
+PILOTS = {
+    "scripted": "scripted_pilot",
+    "recorded": "recorded_pilot",
+    "joy": "joy_pilot",
+    "joystick": "joystick_pilot",
+    "keyboard": "keyboard_pilot",
+    "browser": "station",
+}
+# a pilot that is not of pilot_interface: the pilot station (the hand from the PFD page in the browser)
+PILOT_PACKAGES = {"browser": "tiltwing_station"}
+# pilots that fly a finite input and exit 0 at its end (unless keep_running): the run ends then
+FINITE_PILOTS = ("scripted", "recorded")
+STICKS = ("virtual", "evdev")
+MODES = ("lockstep", "realtime")
+
+
+@dataclass(frozen=True)
+class NodeDescription:
+    """One node of the graph. ``parameters`` (name -> value, in order) are given after the
+    ``param_files`` and so override them; ``arguments`` are the executable's own (non-ROS)
+    command-line arguments; ``remappings`` are (from, to) name pairs."""
+
+    name: str
+    package: str
+    executable: str
+    param_files: tuple[Path, ...] = ()
+    parameters: dict[str, Any] = field(default_factory=dict)
+    remappings: tuple[tuple[str, str], ...] = ()
+    arguments: tuple[str, ...] = ()
+    namespace: str = ""
+    ends_run: bool = False  # when this node exits 0, the run is complete
+
+
+@dataclass
+class GraphOptions:
+    """What decides the graph (the options of ``tiltwing launch`` that reach the nodes)."""
+
+    pilot: str = "scripted"
+    mode: str = "lockstep"
+    record: bool = True
+    rate_hz: float = 100.0
+    namespace: str = ""
+    mission: Path | None = None  # scripted pilot: default params/missions/paper_mission.yaml
+    hand: Path | None = None  # recorded pilot: the hand recording (CSV)
+    stick: str = "virtual"
+    keep_running: bool = False
+    live: bool = False  # also the pilot station
+
+
+def options_from_args(opts) -> GraphOptions:
+    """GraphOptions from the argparse namespace of ``tiltwing launch``."""
+    return GraphOptions(
+        pilot=opts.pilot,
+        mode=opts.mode,
+        record=not opts.no_record,
+        rate_hz=float(opts.rate_hz),
+        namespace=getattr(opts, "namespace", "") or "",
+        mission=opts.mission,
+        hand=getattr(opts, "hand", None),
+        stick=getattr(opts, "stick", "virtual"),
+        keep_running=bool(getattr(opts, "keep_running", False)),
+        live=bool(getattr(opts, "live", False)),
+    )
+
+
+def default_run_dir() -> Path:
+    """``runs/<date-time>`` under $TILTWING_ROOT (else the working directory)."""
+    root = Path(os.environ.get("TILTWING_ROOT", Path.cwd()))
+    return root / "runs" / _dt.datetime.now().strftime("%Y%m%d-%H%M%S")
+
+
+def describe_graph(o: GraphOptions, params_dir: Path, run_dir: Path) -> list[NodeDescription]:
+    """The nodes of one run, in start order: the recorder first (so it misses nothing), then the
+    sources of inputs, the fdm (the clock) last, so every input exists when time starts. The
+    waits and holds of the lockstep protocol (and their reasons) come from
+    tiltwing_common.lockstep.lockstep_parameters."""
+    if o.pilot not in PILOTS:
+        raise ValueError(f"unknown pilot {o.pilot!r}; one of {', '.join(sorted(PILOTS))}")
+    if o.mode not in MODES:
+        raise ValueError(f"unknown mode {o.mode!r}; one of {', '.join(MODES)}")
+    params_dir = Path(params_dir)
+    protocol = lockstep_parameters(o.mode, o.record, o.rate_hz)
+    sim = {"use_sim_time": True}
+    rate = {"rate_hz": float(o.rate_hz)}
+    ns = o.namespace
+
+    def node(name, pkg, exe, files, params, **kw) -> NodeDescription:
+        return NodeDescription(name, pkg, exe, tuple(Path(f) for f in files), dict(params), namespace=ns, **kw)
+
+    nodes = []
+    if o.record:
+        rec_args = [
+            "--output",
+            str(Path(run_dir) / "bag"),
+            "--params-files",
+            *map(str, sorted(params_dir.glob("*.yaml"))),
+        ]
+        if o.mode == "lockstep":
+            rec_args.append("--use-sim-time")  # log times are simulation time (the bag's timeline)
+        # nice 10: the nodes of the loop get the CPU first
+        nodes.append(
+            node(
+                "recorder",
+                "tiltwing_tools",
+                "recorder",
+                [],
+                {"nice": 10, **protocol.get("recorder", {})},
+                arguments=tuple(rec_args),
+            )
+        )
+    pilot_params: dict[str, Any] = {**sim, **rate}
+    if o.pilot == "scripted":
+        mission = o.mission or params_dir / "missions" / "paper_mission.yaml"
+        pilot_params["script_path"] = str(Path(mission).resolve())
+    if o.pilot == "recorded":
+        if o.hand is None:
+            raise SystemExit("error: --pilot recorded needs --hand CSV (a hand recording; tiltwing refly writes one)")
+        pilot_params["hand_path"] = str(Path(o.hand).resolve())
+    if o.pilot in FINITE_PILOTS:
+        pilot_params["exit_when_done"] = not o.keep_running
+    if o.pilot == "browser":
+        pilot_params["pilot"] = True
+    if o.live and o.pilot != "browser":
+        nodes.append(node("station", "tiltwing_station", "station", [params_dir / "station.yaml"], sim))
+    pilot_file = params_dir / ("station.yaml" if o.pilot == "browser" else "pilot.yaml")
+    nodes += [
+        node(
+            PILOTS[o.pilot],
+            PILOT_PACKAGES.get(o.pilot, "pilot_interface"),
+            PILOTS[o.pilot],
+            [pilot_file],
+            pilot_params,
+            ends_run=o.pilot in FINITE_PILOTS and not o.keep_running,
+        ),
+        # the stick steps once per state, as in the in-process chain
+        node(
+            "active_stick",
+            "force_feedback",
+            "active_stick",
+            [params_dir / "force_feedback.yaml"],
+            {**sim, "backend": o.stick, **rate, "trigger": "state"},
+        ),
+        node(
+            "command_filter",
+            "tiltwing_fcs",
+            "command_filter",
+            [params_dir / "command_filter.yaml"],
+            {**sim, **protocol.get("command_filter", {})},
+        ),
+        node(
+            "controller",
+            "tiltwing_fcs",
+            "controller",
+            [params_dir / "controller.yaml", params_dir / "onboard_model.yaml"],
+            {**sim, **rate, **protocol.get("controller", {})},
+        ),
+        # the aircraft for rviz/Foxglove: /tf, /tf_static, robot_description, joint_states, fdm/imu
+        node("state_publisher", "tiltwing_description", "state_publisher", [params_dir / "description.yaml"], sim),
+        node(
+            "fdm",
+            "tiltwing_fdm",
+            "fdm",
+            [params_dir / "aircraft.yaml"],
+            {"mode": o.mode, **rate, **protocol.get("fdm", {})},
+        ),
+    ]
+    return nodes
+
+
+def ros_value(value) -> str:
+    """A parameter value as rcl reads it after ``-p name:=`` (YAML): booleans lower case, a float
+    with its point (repr) so it stays a double, lists in brackets."""
+    if isinstance(value, bool):
+        return "true" if value else "false"
+    if isinstance(value, (list, tuple)):
+        return "[" + ", ".join(ros_value(v) for v in value) + "]"
+    return repr(value) if isinstance(value, float) else str(value)
+
+
+def ros_arguments(n: NodeDescription) -> list[str]:
+    """The ``--ros-args`` part after the parameter files: ``-p name:=value`` for each parameter,
+    ``-r from:=to`` for each remapping, ``-r __ns:=NS`` for a namespace."""
+    out = [a for k, v in n.parameters.items() for a in ("-p", f"{k}:={ros_value(v)}")]
+    out += [a for src, dst in n.remappings for a in ("-r", f"{src}:={dst}")]
+    if n.namespace:
+        out += ["-r", f"__ns:={'/' + n.namespace.strip('/')}"]
+    return out
+
+
+# name:=value launch arguments: (option of tiltwing launch, default as text, help). record is
+# the inverse of --no-record; the rest take the value as it is.
+LAUNCH_ARGUMENTS = {
+    "pilot": ("--pilot", "scripted", f"pilot source: {', '.join(sorted(PILOTS))}"),
+    "mode": ("--mode", "lockstep", "lockstep (as fast as the graph allows, deterministic) or realtime"),
+    "record": ("--no-record", "true", "true: record the run to <run>/bag (rosbag2 bag folder)"),
+    "rate_hz": ("--rate-hz", "100.0", "integration and control rate, Hz"),
+    "namespace": ("--namespace", "", "namespace of every node (empty: none)"),
+    "mission": ("--mission", "", "scripted pilot's mission file (empty: params/missions/paper_mission.yaml)"),
+    "out": ("--out", "", "run folder for logs and bag (empty: runs/<date-time>)"),
+}
+TRUE, FALSE = ("true", "1", "yes", "on"), ("false", "0", "no", "off")
+
+
+def is_launch_argument(arg: str) -> bool:
+    return ":=" in arg and not arg.startswith("-")
+
+
+def launch_argv(argv: list[str]) -> list[str]:
+    """``argv`` with every ``name:=value`` replaced by the option it stands for
+    (``pilot:=keyboard`` -> ``--pilot keyboard``, ``record:=false`` -> ``--no-record``); an
+    empty value leaves the default. Raises ValueError naming an unknown name or a bad boolean."""
+    out = []
+    for arg in argv:
+        if not is_launch_argument(arg):
+            out.append(arg)
+            continue
+        name, value = arg.split(":=", 1)
+        if name not in LAUNCH_ARGUMENTS:
+            raise ValueError(f"unknown launch argument {name!r}; known: {', '.join(LAUNCH_ARGUMENTS)}")
+        option = LAUNCH_ARGUMENTS[name][0]
+        if name == "record":
+            if value.lower() not in TRUE + FALSE:
+                raise ValueError(f"record:={value}: expected true or false")
+            out += [option] if value.lower() in FALSE else []
+        elif value != "":
+            out += [option, value]
+    return out
+
+
+def options_from_launch_arguments(values: dict[str, str]) -> GraphOptions:
+    """GraphOptions from the text values of the launch arguments (the launch file's side)."""
+    v = {k: d for k, (_, d, _) in LAUNCH_ARGUMENTS.items()} | {k: str(x) for k, x in values.items()}
+    if v["record"].lower() not in TRUE + FALSE:
+        raise ValueError(f"record:={v['record']}: expected true or false")
+    return GraphOptions(
+        pilot=v["pilot"],
+        mode=v["mode"],
+        record=v["record"].lower() in TRUE,
+        rate_hz=float(v["rate_hz"]),
+        namespace=v["namespace"],
+        mission=Path(v["mission"]) if v["mission"] else None,
+    )
