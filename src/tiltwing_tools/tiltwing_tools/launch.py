@@ -333,6 +333,8 @@ def run(opts, progress=None) -> LaunchResult:
             if not Path(p).is_file():
                 raise SystemExit(f"error: parameter file {p} not found")
     if getattr(opts, "single_process", False):
+        if getattr(opts, "namespace", ""):
+            raise SystemExit("error: --namespace is not supported with --single-process (the graph process takes none)")
         specs = single_process_specs(specs)
     bag = None if opts.no_record else run_dir / "bag"
     if bag is not None and bag.exists():
