@@ -49,12 +49,12 @@ class ActiveStickNode(Node):
         # trigger 'state' (lockstep): sim time from the state stamps, not /clock; 'timer' keeps
         # /clock, so the stick also runs where no /fdm/state is published
         self.set_time = clock_from_stamps(self) if p["trigger"] == "state" else (lambda stamp: None)
-        self.pub_stick = self.create_publisher(Inceptor, "/pilot/stick", publisher_qos())
-        self.pub_cue = self.create_publisher(ForceFeedbackCue, "/force_feedback/cue", publisher_qos())
+        self.pub_stick = self.create_publisher(Inceptor, "pilot/stick", publisher_qos())
+        self.pub_cue = self.create_publisher(ForceFeedbackCue, "force_feedback/cue", publisher_qos())
         # every input serialized and every output too (tiltwing_common.cdr says why)
-        self.create_subscription(PilotHand, "/pilot/hand", self.on_hand, 10, raw=True)
-        self.create_subscription(AircraftState, "/fdm/state", self.on_state, 10, raw=True)
-        self.create_subscription(FcsCommand, "/fcs/command", self.on_command, 10, raw=True)
+        self.create_subscription(PilotHand, "pilot/hand", self.on_hand, 10, raw=True)
+        self.create_subscription(AircraftState, "fdm/state", self.on_state, 10, raw=True)
+        self.create_subscription(FcsCommand, "fcs/command", self.on_command, 10, raw=True)
         if p["trigger"] == "timer":
             self.create_timer(1.0 / p["rate_hz"], lambda: self.tick(None))
         self.get_logger().info(f"active stick: backend {p['backend']}, trigger {p['trigger']}")

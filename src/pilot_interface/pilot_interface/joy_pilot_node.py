@@ -25,8 +25,8 @@ class JoyPilotNode(Node):
         super().__init__("joy_pilot", **node_options)
         self.p = declare_and_validate(self, JOY_SCHEMA)
         self.hand = None
-        self.pub = self.create_publisher(PilotHand, "/pilot/hand", publisher_qos())
-        self.create_subscription(Joy, "/joy", self.on_joy, 10)
+        self.pub = self.create_publisher(PilotHand, "pilot/hand", publisher_qos())
+        self.create_subscription(Joy, "joy", self.on_joy, 10)
         self.create_timer(1.0 / self.p["rate_hz"], self.publish)
         self.get_logger().info("waiting for sensor_msgs/Joy on /joy")
 

@@ -29,7 +29,7 @@ class JoystickPilotNode(Node):
         except (NoDeviceError, OSError) as exc:
             print(f"error: joystick_pilot: {exc}", file=sys.stderr, flush=True)
             raise SystemExit(1) from None
-        self.pub = self.create_publisher(PilotHand, "/pilot/hand", publisher_qos())
+        self.pub = self.create_publisher(PilotHand, "pilot/hand", publisher_qos())
         self.create_timer(1.0 / p["rate_hz"], self.tick)
         self.get_logger().info(f"reading joystick {self.stick.dev.path} '{self.stick.dev.name}'")
 

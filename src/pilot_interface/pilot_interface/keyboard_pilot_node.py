@@ -39,8 +39,8 @@ class KeyboardPilotNode(Node):
         # the terminal the keys come from, for the help and the status line (stdout may be a log)
         self.term = open(os.ttyname(self.fd), "w", buffering=1)
         self.flight: FlightStatus | None = None
-        self.pub = self.create_publisher(PilotHand, "/pilot/hand", publisher_qos())
-        self.create_subscription(AircraftState, "/fdm/state", self.on_state, 1)
+        self.pub = self.create_publisher(PilotHand, "pilot/hand", publisher_qos())
+        self.create_subscription(AircraftState, "fdm/state", self.on_state, 1)
         self.create_timer(1.0 / p["rate_hz"], self.tick)
         self.create_timer(1.0 / STATUS_HZ, self.draw)
         print(HELP, flush=True)

@@ -39,8 +39,8 @@ class RecordedPilotNode(Node):
             raise ParamError(str(exc)) from None
         self.have_state = False
         self.set_time = clock_from_stamps(self)  # sim time from the state stamps, not /clock
-        self.pub = self.create_publisher(PilotHand, "/pilot/hand", publisher_qos())
-        self.create_subscription(AircraftState, "/fdm/state", self.on_state, 10, raw=True)
+        self.pub = self.create_publisher(PilotHand, "pilot/hand", publisher_qos())
+        self.create_subscription(AircraftState, "fdm/state", self.on_state, 10, raw=True)
         self.create_timer(1.0 / p["rate_hz"], self.tick)
         self.get_logger().info(
             f"{len(self.pilot.recording)} hand samples to {self.pilot.end_s:.2f} s "

@@ -35,8 +35,8 @@ class ScriptedPilotNode(Node):
             raise ParamError(str(exc)) from None
         self.state = None
         self.set_time = clock_from_stamps(self)  # sim time from the state stamps, not /clock
-        self.pub = self.create_publisher(PilotHand, "/pilot/hand", publisher_qos())
-        self.create_subscription(AircraftState, "/fdm/state", self.on_state, 10, raw=True)
+        self.pub = self.create_publisher(PilotHand, "pilot/hand", publisher_qos())
+        self.create_subscription(AircraftState, "fdm/state", self.on_state, 10, raw=True)
         self.create_timer(1.0 / p["rate_hz"], self.tick)
         self.get_logger().info(
             f"mission {self.pilot.script.name!r} from {path}: "

@@ -96,7 +96,7 @@ class StatePublisherNode(Node):
         self.pub_static.publish(static_tf_message(joints, self.get_clock().now().to_msg()))
         self.create_subscription(
             AircraftState,
-            "/fdm/state",
+            "fdm/state",
             self.on_state,
             QoSProfile(depth=10, reliability=ReliabilityPolicy.RELIABLE),
             raw=True,

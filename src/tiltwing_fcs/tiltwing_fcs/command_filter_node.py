@@ -70,10 +70,10 @@ class CommandFilterNode(Node):
         self.set_time = clock_from_stamps(self)
         # states wait for the stick sample of their stamp; every state is answered (no dedupe)
         self.pairing = StampPairing(self.wait_s, keep=8, answer_once=False)
-        self.pub = self.create_publisher(FcsCommand, "/fcs/command", publisher_qos())
+        self.pub = self.create_publisher(FcsCommand, "fcs/command", publisher_qos())
         # serialized in and out on the lockstep chain (tiltwing_common.cdr says why)
-        self.create_subscription(Inceptor, "/pilot/stick", self.on_stick, 10, raw=True)
-        self.create_subscription(AircraftState, "/fdm/state", self.on_state, 10, raw=True)
+        self.create_subscription(Inceptor, "pilot/stick", self.on_stick, 10, raw=True)
+        self.create_subscription(AircraftState, "fdm/state", self.on_state, 10, raw=True)
         if self.wait_s > 0:
             self.create_timer(0.01, self.on_wait_timer, clock=Clock(clock_type=ClockType.STEADY_TIME))
         self.get_logger().info("command_filter ready: /pilot/stick + /fdm/state -> /fcs/command")

@@ -66,11 +66,11 @@ class ControllerNode(Node):
         self.set_time = clock_from_stamps(self)  # with use_sim_time: state stamps, not /clock
         self._t_prev, self._seq_prev = None, None
         qos = QoSProfile(depth=10, reliability=ReliabilityPolicy.RELIABLE)
-        self.pub_cmd = self.create_publisher(ActuatorCommand, "/fcs/actuator_command", publisher_qos())
-        self.pub_status = self.create_publisher(ControllerStatus, "/fcs/status", publisher_qos())
-        self.create_subscription(AircraftState, "/fdm/state", self.on_state, qos, raw=True)
+        self.pub_cmd = self.create_publisher(ActuatorCommand, "fcs/actuator_command", publisher_qos())
+        self.pub_status = self.create_publisher(ControllerStatus, "fcs/status", publisher_qos())
+        self.create_subscription(AircraftState, "fdm/state", self.on_state, qos, raw=True)
         # serialized in and out on the lockstep chain (tiltwing_common.cdr says why)
-        self.create_subscription(FcsCommand, "/fcs/command", self.on_command, qos, raw=True)
+        self.create_subscription(FcsCommand, "fcs/command", self.on_command, qos, raw=True)
         self.create_timer(0.01, self.poll, clock=Clock(clock_type=ClockType.STEADY_TIME))
         self.get_logger().info(f"controller ready (command wait {p['command_wait_s']:g} s)")
 

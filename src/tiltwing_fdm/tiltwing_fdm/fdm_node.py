@@ -75,11 +75,11 @@ class FdmNode(Node):
         self.gate = self.core.gate
         qos = QoSProfile(depth=10, reliability=ReliabilityPolicy.RELIABLE)
         pub_qos = publisher_qos()  # deep: the recorder may lag behind
-        self.pub_state = self.create_publisher(AircraftState, "/fdm/state", pub_qos)
+        self.pub_state = self.create_publisher(AircraftState, "fdm/state", pub_qos)
         self.pub_clock = self.create_publisher(ClockMsg, "/clock", pub_qos)
-        self.pub_odom = self.create_publisher(Odometry, "/fdm/odom", pub_qos)
+        self.pub_odom = self.create_publisher(Odometry, "fdm/odom", pub_qos)
         # serialized in and out on the lockstep chain (tiltwing_common.cdr says why)
-        self.create_subscription(ActuatorCommand, "/fcs/actuator_command", self.on_command, qos, raw=True)
+        self.create_subscription(ActuatorCommand, "fcs/actuator_command", self.on_command, qos, raw=True)
         self._pubs = {"/clock": self.pub_clock, "/fdm/state": self.pub_state, "/fdm/odom": self.pub_odom}
         steady = Clock(clock_type=ClockType.STEADY_TIME)
         self._last_pub_wall = time.monotonic()
@@ -110,7 +110,9 @@ class FdmNode(Node):
 
     def on_republish(self) -> None:
         if self.gate.waiting_for:
-            subscribed = {i.node_name for i in self.get_subscriptions_info_by_topic("/fdm/state")}
+            subscribed = {
+                i.node_name for i in self.get_subscriptions_info_by_topic(self.resolve_topic_name("fdm/state"))
+            }
             if self.gate.subscribed(subscribed):
                 # state 0 once more, now that they listen: its answer makes the first step
                 self.get_logger().info("every awaited node subscribed /fdm/state: stepping")
