@@ -192,3 +192,25 @@ def test_tiltwing_launch_main_refuses_an_unknown_launch_argument(capsys):
     with pytest.raises(SystemExit) as err:
         tw_launch.main(["pilto:=keyboard"])
     assert err.value.code == 2 and "unknown launch argument 'pilto'" in capsys.readouterr().err
+
+
+def test_a_namespaced_graph_keeps_its_topics_its_clock_and_its_bag_to_itself(tmp_path):
+    """Under namespace a1: every node remaps /tf, /tf_static and /clock into /a1, the recorder
+    records ^/a1/ only and holds /a1/fdm/state until the /a1 loop topics are there (the lockstep
+    hold names are the namespaced ones). Without a namespace nothing is remapped."""
+    from tiltwing_common.lockstep import HOLD_TOPIC, LOOP_TOPICS
+
+    ns = {d.name: d for d in describe_graph(GraphOptions(namespace="a1"), PARAMS, tmp_path)}
+    assert all(d.namespace == "a1" for d in ns.values())
+    assert all(
+        set(d.remappings) == {("/tf", "tf"), ("/tf_static", "tf_static"), ("/clock", "clock")} for d in ns.values()
+    )
+    rec = ns["recorder"]
+    assert rec.parameters["hold_topic"] == "/a1" + HOLD_TOPIC == "/a1/fdm/state"
+    assert rec.parameters["hold_until"] == ["/a1" + t for t in LOOP_TOPICS]
+    assert list(rec.arguments[-2:]) == ["--regex", "^/a1/"]
+    root = {d.name: d for d in describe_graph(GraphOptions(), PARAMS, tmp_path)}
+    assert all(d.remappings == () and d.namespace == "" for d in root.values())
+    assert root["recorder"].parameters["hold_topic"] == "/fdm/state" and "--regex" not in root["recorder"].arguments
+    with pytest.raises(ValueError, match="pilot station"):
+        describe_graph(GraphOptions(namespace="a1", live=True), PARAMS, tmp_path)

@@ -63,7 +63,8 @@ FDM_TIMEOUT_S = 1.0  # fdm: waits this long for the actuator command of its stat
 REPUBLISH_PERIOD_S = 0.5  # fdm: state 0 again until the first command (rule 6)
 RECORDER_HOLD_TIMEOUT_S = 10.0  # recorder: longest hold of HOLD_TOPIC (rule 6)
 
-# --- the recorder's hold (rule 6)
+# --- the recorder's hold (rule 6); names in the root namespace: a graph run under a namespace
+# passes them with its prefix (tiltwing_tools.graph_description), since the recorder matches names
 HOLD_TOPIC = "/fdm/state"
 LOOP_TOPICS = (
     "/pilot/hand",

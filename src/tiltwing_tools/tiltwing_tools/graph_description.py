@@ -15,8 +15,14 @@ of ``tiltwing launch`` (:func:`launch_argv`), so ``tiltwing launch pilot:=keyboa
 and ``ros2 launch tiltwing_tools tiltwing.launch.py pilot:=keyboard mode:=realtime`` start the
 same nodes with the same parameters.
 
-Topic names are absolute today (``/fdm/state``): ``namespace`` moves the nodes' names (and any
-relative name) under it, but does not yet separate two graphs' topics.
+Namespaces: every node names its topics relative (``fdm/state``), so ``namespace`` (``-r
+__ns:=/a1``) moves the whole graph under ``/a1`` (``/a1/fdm/state``). ``/tf``, ``/tf_static``
+and ``/clock`` are absolute in the nodes, as in ROS; in a namespace the graph remaps them into
+it (:data:`NAMESPACED_GLOBALS`), as multi-robot ROS launches do for tf: each graph's fdm owns
+its own simulation time in lockstep, so two graphs on one ``/clock`` would each step the
+other's clock, and two aircraft on one ``/tf`` would both be ``odom -> base_link``. The
+recorder of a namespaced graph records that namespace only, and its hold topics (lockstep
+rule 6) are the namespaced names.
 """
 
 from __future__ import annotations
@@ -43,6 +49,20 @@ PILOT_PACKAGES = {"browser": "tiltwing_station"}
 FINITE_PILOTS = ("scripted", "recorded")
 STICKS = ("virtual", "evdev")
 MODES = ("lockstep", "realtime")
+# absolute names that a namespaced graph remaps into its namespace (module docstring says why)
+NAMESPACED_GLOBALS = ("/tf", "/tf_static", "/clock")
+
+
+def namespace_prefix(namespace: str) -> str:
+    """``/a1`` for ``a1``, ``/a1`` or ``a1/``; ``""`` for no namespace."""
+    ns = namespace.strip("/")
+    return "/" + ns if ns else ""
+
+
+def graph_topic(topic: str, namespace: str) -> str:
+    """The fully qualified name of the graph topic ``topic`` (its name in the root namespace,
+    e.g. ``/fdm/state`` or ``/clock``) in a graph run under ``namespace``."""
+    return namespace_prefix(namespace) + topic
 
 
 @dataclass(frozen=True)
@@ -113,10 +133,13 @@ def describe_graph(o: GraphOptions, params_dir: Path, run_dir: Path) -> list[Nod
     protocol = lockstep_parameters(o.mode, o.record, o.rate_hz)
     sim = {"use_sim_time": True}
     rate = {"rate_hz": float(o.rate_hz)}
-    ns = o.namespace
+    ns = o.namespace.strip("/")
+    remaps = tuple((g, g.lstrip("/")) for g in NAMESPACED_GLOBALS) if ns else ()
+    if ns and (o.live or o.pilot == "browser"):
+        raise ValueError("the pilot station does not run in a namespace (its topic names are absolute)")
 
     def node(name, pkg, exe, files, params, **kw) -> NodeDescription:
-        return NodeDescription(name, pkg, exe, tuple(Path(f) for f in files), dict(params), namespace=ns, **kw)
+        return NodeDescription(name, pkg, exe, tuple(Path(f) for f in files), dict(params), remaps, namespace=ns, **kw)
 
     nodes = []
     if o.record:
@@ -128,6 +151,15 @@ def describe_graph(o: GraphOptions, params_dir: Path, run_dir: Path) -> list[Nod
         ]
         if o.mode == "lockstep":
             rec_args.append("--use-sim-time")  # log times are simulation time (the bag's timeline)
+        if ns:
+            rec_args += ["--regex", f"^/{ns}/"]  # this graph's topics only
+        hold = protocol.get("recorder", {})
+        if ns and hold:
+            hold = {
+                **hold,
+                "hold_topic": graph_topic(hold["hold_topic"], ns),
+                "hold_until": [graph_topic(t, ns) for t in hold["hold_until"]],
+            }
         # nice 10: the nodes of the loop get the CPU first
         nodes.append(
             node(
@@ -135,7 +167,7 @@ def describe_graph(o: GraphOptions, params_dir: Path, run_dir: Path) -> list[Nod
                 "tiltwing_tools",
                 "recorder",
                 [],
-                {"nice": 10, **protocol.get("recorder", {})},
+                {"nice": 10, **hold},
                 arguments=tuple(rec_args),
             )
         )

@@ -24,7 +24,9 @@ still finishes its bag).
 
 No cross-talk: before it starts a node the launcher looks at its DDS domain for
 :data:`DISCOVERY_WAIT_S` and refuses to start (exit status 3) if it finds another graph there:
-a node with one of the graph's node names, or any node publishing one of :data:`GRAPH_TOPICS`.
+a node in the launch's namespace with one of the graph's node names, or any node publishing
+one of :data:`GRAPH_TOPICS` in that namespace. A graph under another namespace
+(``--namespace``) is no cross-talk: its topics, /clock and /tf included, are its own.
 The message names them and says how to run beside them (another ``ROS_DOMAIN_ID``). The launcher
 does not move to a free domain by itself: the user's ``tiltwing topic`` and ``bag`` commands in
 other terminals would then look at a different graph than the one they think of.
@@ -51,8 +53,10 @@ from .graph_description import (
     NodeDescription,
     default_run_dir,
     describe_graph,
+    graph_topic,
     is_launch_argument,
     launch_argv,
+    namespace_prefix,
     options_from_args,
     ros_arguments,
 )
@@ -153,8 +157,9 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
         "--namespace",
         default="",
         metavar="NS",
-        help="put every node under namespace NS (-r __ns:=/NS); topic names are absolute, so this "
-        "moves node names only and does not separate two graphs",
+        help="run the whole graph under namespace NS (-r __ns:=/NS; /tf, /tf_static and /clock "
+        "remapped into it; the bag holds /NS topics only), so graphs of other namespaces can "
+        "run beside it in one ROS_DOMAIN_ID (not with --live or --pilot browser)",
     )
     p.add_argument("--params-dir", type=Path, default=None, help="folder of the parameter files (default: params/)")
     p.add_argument(
@@ -204,7 +209,11 @@ def node_spec(n: NodeDescription) -> NodeSpec:
 def graph_specs(opts, params_dir: Path, run_dir: Path) -> list[NodeSpec]:
     """The node processes of one run, in start order, from the shared graph description
     (tiltwing_tools.graph_description, which launch/tiltwing.launch.py builds from too)."""
-    return [node_spec(n) for n in describe_graph(options_from_args(opts), params_dir, run_dir)]
+    try:
+        nodes = describe_graph(options_from_args(opts), params_dir, run_dir)
+    except ValueError as err:
+        raise SystemExit(f"error: {err}") from None
+    return [node_spec(n) for n in nodes]
 
 
 def cdr_header_stamp_s(data: bytes) -> float:
@@ -263,12 +272,12 @@ class _Refused(_Stop):
     pass
 
 
-def other_graph_nodes(node, wait_s: float = DISCOVERY_WAIT_S) -> list[str]:
+def other_graph_nodes(node, wait_s: float = DISCOVERY_WAIT_S, namespace: str = "") -> list[str]:
     """The nodes of another graph on this node's DDS domain, each as ``/name`` with what gives it
     away: nodes named like ours (GRAPH_NODE_NAMES) and nodes that publish one of GRAPH_TOPICS.
     Listens ``wait_s`` (wall s); once something is found, on until the list has not grown for
     :data:`DISCOVERY_SETTLE_S` (DDS reports a graph's nodes one by one), at most ``wait_s``
-    more. ``node`` itself is left out."""
+    more. ``node`` itself is left out. Only the graph names under ``namespace`` count."""
     import rclpy
 
     own = (node.get_name(), node.get_namespace())
@@ -276,9 +285,9 @@ def other_graph_nodes(node, wait_s: float = DISCOVERY_WAIT_S) -> list[str]:
     def look() -> dict[str, list[str]]:
         found: dict[str, list[str]] = {}
         for name, ns in node.get_node_names_and_namespaces():
-            if (name, ns) != own and name in GRAPH_NODE_NAMES:
+            if (name, ns) != own and name in GRAPH_NODE_NAMES and ns == (namespace_prefix(namespace) or "/"):
                 found.setdefault(ns.rstrip("/") + "/" + name, []).append("a graph node name")
-        for topic in GRAPH_TOPICS:
+        for topic in (graph_topic(t, namespace) for t in GRAPH_TOPICS):
             for info in node.get_publishers_info_by_topic(topic):
                 if (info.node_name, info.node_namespace) != own:
                     key = (
@@ -354,7 +363,8 @@ def run(opts, progress=None) -> LaunchResult:
     old = {s: signal.signal(s, on_signal) for s in (signal.SIGINT, signal.SIGTERM, signal.SIGHUP)}
     procs: dict[str, ManagedProcess] = {}
     rclpy.init(args=[], signal_handler_options=rclpy.signals.SignalHandlerOptions.NO)
-    node = rclpy.create_node("tiltwing_launch")
+    namespace = getattr(opts, "namespace", "") or ""
+    node = rclpy.create_node("tiltwing_launch", namespace=namespace_prefix(namespace) or None)
     last = {"t": 0.0, "raw": None}
 
     def on_state(data: bytes):
@@ -362,18 +372,22 @@ def run(opts, progress=None) -> LaunchResult:
         last["t"], last["raw"] = cdr_header_stamp_s(data), data
 
     node.create_subscription(
-        AircraftState, "/fdm/state", on_state, QoSProfile(depth=1, reliability=ReliabilityPolicy.BEST_EFFORT), raw=True
+        AircraftState,
+        graph_topic("/fdm/state", namespace),
+        on_state,
+        QoSProfile(depth=1, reliability=ReliabilityPolicy.BEST_EFFORT),
+        raw=True,
     )
     t_wall0 = time.monotonic()
     status, reason = 0, "stopped"
     try:
-        others = other_graph_nodes(node)
+        others = other_graph_nodes(node, namespace=namespace)
         if others:
             domain = os.environ.get("ROS_DOMAIN_ID", "") or "0"
             raise _Refused(
                 f"ROS_DOMAIN_ID {domain} already holds another graph: {'; '.join(others)}. "
-                "Stop that graph first, or run this one beside it in another domain "
-                "(ROS_DOMAIN_ID=<n> tiltwing launch ...)"
+                "Stop that graph first, or run this one beside it under another namespace "
+                "(tiltwing launch --namespace <ns> ...) or in another domain (ROS_DOMAIN_ID=<n> tiltwing launch ...)"
             )
         (run_dir / "logs").mkdir(parents=True, exist_ok=True)
         print(
@@ -389,7 +403,7 @@ def run(opts, progress=None) -> LaunchResult:
             )
             if spec.name == "recorder":
                 time.sleep(0.5)
-        _wait_up(node, procs, specs, opts.startup_timeout)
+        _wait_up(node, procs, specs, opts.startup_timeout, namespace)
         if any(s.exe == "station" for s in specs):
             from tiltwing_common.params import read_params_section
 
@@ -466,10 +480,13 @@ def _say(text: str, stream=None) -> None:
         pass
 
 
-def _wait_up(node, procs, specs, timeout_s: float) -> None:
+def _wait_up(node, procs, specs, timeout_s: float, namespace: str = "") -> None:
     import rclpy
 
-    needed = ["/fdm/state", "/fcs/command", "/fcs/actuator_command", "/pilot/stick", "/pilot/hand"]
+    needed = [
+        graph_topic(t, namespace)
+        for t in ("/fdm/state", "/fcs/command", "/fcs/actuator_command", "/pilot/stick", "/pilot/hand")
+    ]
     end = time.monotonic() + timeout_s
     while time.monotonic() < end:
         rclpy.spin_once(node, timeout_sec=0.1)
