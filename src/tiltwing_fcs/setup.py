@@ -21,7 +21,12 @@ setup(
     data_files=[
         ("share/ament_index/resource_index/packages", ["resource/" + PACKAGE]),
         ("share/" + PACKAGE, ["package.xml"]),
-        ("share/" + PACKAGE + "/config", config("config/controller.yaml") + config("config/command_filter.yaml")),
+        (
+            "share/" + PACKAGE + "/config",
+            config("config/controller.yaml")
+            + config("config/command_filter.yaml")
+            + config("config/onboard_model.yaml"),
+        ),
     ],
     install_requires=["setuptools"],
     zip_safe=True,

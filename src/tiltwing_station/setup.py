@@ -13,6 +13,7 @@ setup(
     data_files=[
         ("share/ament_index/resource_index/packages", ["resource/" + PACKAGE]),
         ("share/" + PACKAGE, ["package.xml"]),
+        ("share/" + PACKAGE + "/config", ["config/station.yaml"]),  # a link to params/station.yaml
     ],
     install_requires=["setuptools"],
     zip_safe=False,

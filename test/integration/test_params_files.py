@@ -1,6 +1,8 @@
 """Shipped parameter files validate; a malformed file stops each node with a message naming the
 file and the key, and a non-zero exit status."""
 
+from pathlib import Path
+
 import pytest
 import yaml
 
@@ -54,3 +56,21 @@ def test_malformed_file_stops_node_naming_file_and_key(ros_proc, tmp_path, node)
     assert status != 0, out
     assert str(path) in out and key in out and "out of range" in out, out
     assert "Traceback" not in out, out
+
+
+def test_every_shipped_file_is_installed_and_an_installed_workspace_gets_them_all(tmp_path):
+    """Each file of params/ has an owning package that installs it to share/<pkg>/config, and the
+    folder tiltwing launch builds in an installed workspace (links to those copies) holds every
+    one of them with the content of params/ (the source)."""
+    from tiltwing_common.params import CONFIG_OWNERS, installed_params_view, workspace_params_dir
+
+    src = Path(workspace_params_dir())
+    assert {p.name for p in src.iterdir()} == set(CONFIG_OWNERS)
+    view = Path(installed_params_view(tmp_path / "params"))
+    for name in CONFIG_OWNERS:
+        installed, source = view / name, src / name
+        assert installed.exists(), name
+        if source.is_file():
+            assert installed.read_bytes() == source.read_bytes(), name
+        else:
+            assert sorted(p.name for p in installed.iterdir()) == sorted(p.name for p in source.iterdir())

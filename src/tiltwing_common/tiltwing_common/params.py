@@ -40,6 +40,8 @@ __all__ = [
     "find_params_dir",
     "find_params_file",
     "CONFIG_OWNERS",
+    "installed_params_view",
+    "workspace_params_dir",
     "ROS_BUILTIN_PARAMS",
     "is_ros_builtin",
 ]
@@ -317,6 +319,9 @@ CONFIG_OWNERS = {
     "force_feedback.yaml": "force_feedback",
     "pilot.yaml": "pilot_interface",
     "missions": "pilot_interface",
+    "onboard_model.yaml": "tiltwing_fcs",
+    "description.yaml": "tiltwing_description",
+    "station.yaml": "tiltwing_station",
 }
 
 
@@ -365,6 +370,27 @@ def find_params_file(name: str) -> str:
         f"cannot find the parameter file {name!r}: no params/ folder in the "
         "workspace and no installed share/<pkg>/config copy; set TILTWING_PARAMS_DIR"
     )
+
+
+def workspace_params_dir() -> str | None:
+    """The source tree's params/ folder (or $TILTWING_PARAMS_DIR), None in an installed workspace
+    without its sources."""
+    return _source_params_dir()
+
+
+def installed_params_view(dest: str | os.PathLike) -> str:
+    """A folder ``dest`` of links to every installed parameter file (share/<owner>/config of
+    :data:`CONFIG_OWNERS`, ament index), laid out as params/: what ``tiltwing launch`` gives its
+    nodes in an installed workspace without the sources. FileNotFoundError names a missing file."""
+    os.makedirs(dest, exist_ok=True)
+    for name in CONFIG_OWNERS:
+        src = _installed_config(name)
+        if src is None:
+            raise FileNotFoundError(f"parameter file {name!r} is not installed (share/{CONFIG_OWNERS[name]}/config)")
+        link = os.path.join(dest, name)
+        if not os.path.lexists(link):
+            os.symlink(os.path.realpath(src), link)
+    return os.fspath(dest)
 
 
 def find_params_dir() -> str:

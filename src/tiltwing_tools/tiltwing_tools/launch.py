@@ -44,7 +44,7 @@ import time
 from dataclasses import dataclass
 from pathlib import Path
 
-from tiltwing_common.params import find_params_dir
+from tiltwing_common.params import find_params_dir, installed_params_view, workspace_params_dir
 from tiltwing_common.ros import apply_ros_env_defaults
 
 from .graph_description import (
@@ -334,8 +334,16 @@ def _role(spec: NodeSpec) -> str:
 def run(opts, progress=None) -> LaunchResult:
     """Launch, supervise and stop the graph; ``progress(state_msg)`` is called on new states."""
     apply_ros_env_defaults()
-    params_dir = Path(opts.params_dir or find_params_dir())
     run_dir = Path(opts.out or default_run_dir())
+    if opts.params_dir:
+        params_dir = Path(opts.params_dir)
+    elif workspace_params_dir() is not None:
+        params_dir = Path(find_params_dir())
+    else:  # an installed workspace without its sources: each file from its package's share/<pkg>/config
+        try:
+            params_dir = Path(installed_params_view(run_dir / "params"))
+        except FileNotFoundError as exc:
+            raise SystemExit(f"error: {exc}; give the parameter files with --params-dir") from None
     specs = graph_specs(opts, params_dir, run_dir)
     for spec in specs:
         for p in spec.params:

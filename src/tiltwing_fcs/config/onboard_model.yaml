@@ -1,0 +1,1 @@
+../../../params/onboard_model.yaml
