@@ -83,7 +83,9 @@ def state_times(bag: Path, when: str = "log") -> tuple[np.ndarray, np.ndarray]:
 
 
 def graph_rtf(bag: Path) -> float:
-    sim, wall = state_times(bag)
+    """Simulated over wall seconds of a run, by the fdm's send times of /fdm/state: a lockstep
+    bag's log times are simulation time (recorder --use-sim-time), so they cannot serve."""
+    sim, wall = state_times(bag, "publish")
     moving = sim > 0.0
     return float((sim[moving][-1] - sim[moving][0]) / (wall[moving][-1] - wall[moving][0]))
 
