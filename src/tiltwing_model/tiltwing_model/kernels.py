@@ -117,7 +117,9 @@ def calibrated_airspeed(prm, v_tas_mps, h_m):
 
 @_jit
 def rotation_nb(phi, theta, psi):
-    """R_NB (body to N) as a row-major 9-tuple for the 3-2-1 Euler angles, rad."""
+    """R_NB (body to N) as a row-major 9-tuple for the 3-2-1 Euler angles, rad: the compiled copy
+    of tiltwing_common.frames.rotation_nb (numba's cache follows this file; test_fdm_kernels checks
+    that the two agree)."""
     cf, sf = math.cos(phi), math.sin(phi)
     ct, st = math.cos(theta), math.sin(theta)
     cp, sp = math.cos(psi), math.sin(psi)
