@@ -107,6 +107,8 @@ def chain_params(inputs: dict, params_dir: str | None):
     from tiltwing_fcs.command_filter import COMMAND_FILTER_SCHEMA
     from tiltwing_fcs.controller import CONTROLLER_SCHEMA
     from tiltwing_fcs.onboard_model import ONBOARD_MODEL_SCHEMA, PREFIX, OnboardModel
+    from tiltwing_fdm.sensors import PREFIX as SENSORS_PREFIX
+    from tiltwing_fdm.sensors import SENSORS_SCHEMA
     from tiltwing_fdm.vehicle import FDM_SCHEMA
 
     from .sim_chain import ChainParams
@@ -120,17 +122,20 @@ def chain_params(inputs: dict, params_dir: str | None):
         "controller": P.controller,
         "command_filter": P.command_filter,
         "force_feedback": P.active_stick,
+        "sensors": P.sensors,
     }
     schemas = {
         "aircraft": FDM_SCHEMA,
         "controller": CONTROLLER_SCHEMA,
         "command_filter": COMMAND_FILTER_SCHEMA,
         "force_feedback": ACTIVE_STICK_SCHEMA,
+        "sensors": SENSORS_SCHEMA,
     }
     for key, value in inputs.items():
         head, _, rest = key.partition(".")
         if head == "param":
             file, _, k = rest.partition(".")
+            k = SENSORS_PREFIX + k if file == "sensors" else k  # param.sensors.seed: sensors.seed
             where = f"campaign factor {key}"
             values[file][k] = _schema_param(schemas[file], k, where).check(value, where)
             if file == "aircraft" and PREFIX + k in onboard:
@@ -180,6 +185,7 @@ def _fly_and_judge(spec: CampaignSpec, inputs: dict, params_dir: str | None) -> 
     from tiltwing_eval.compare import envelope_margins
     from tiltwing_eval.envelope import check_envelope
     from tiltwing_eval.mission_series import series_from_trajectory
+    from tiltwing_fdm.sensors import sensors_or_none
 
     from .sim_chain import build_chain, run_closed_loop
 
@@ -211,7 +217,9 @@ def _fly_and_judge(spec: CampaignSpec, inputs: dict, params_dir: str | None) -> 
         return script is not None and script.progress.done
 
     commander, controller, model = build_chain(pilot, P, dt, plant_vehicle=plant)
-    traj = run_closed_loop(commander, t_end, controller=controller, model=model, dt_s=dt, stop=stop)
+    traj = run_closed_loop(
+        commander, t_end, controller=controller, model=model, dt_s=dt, stop=stop, sensors=sensors_or_none(P.sensors, dt)
+    )
     rep = check_envelope(traj)
     margins = envelope_margins(series_from_trajectory(traj))
     out = {

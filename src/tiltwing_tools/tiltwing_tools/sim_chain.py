@@ -12,6 +12,13 @@ deflection, the command filter's FilterOutput, then the controller and the model
 built from params/aircraft.yaml, the controller's onboard model from params/onboard_model.yaml
 (separate Vehicle objects: the controller meets whatever mismatch the two files hold).
 
+Sensors (tiltwing_fdm.sensors, params/sensors.yaml, off by default) sit between the model's
+outputs and the flight control system: with them, per step the sensed outputs s_k =
+sensors.sense(y_k) go to the commander (command filter, stick cue laws) and the controller, and
+the commander gets the true y_k beside them (``truth=``, for the pilot, who flies by what the
+mission script judges); the plant and the logged 'y.<name>' stay true, the sensed outputs are
+logged as 'sensed.<name>'. Without sensors the loop is the one above.
+
 The trajectory is a dict of numpy arrays, one row per step: 't', every numeric AircraftOutputs
 field as 'y.<name>', 'u_cmd', 'u_actual', every numeric ControllerStatusData field as
 'status.<name>', every numeric FilterOutput field as 'cmd.<name>'; 'status.saturated' stays a list
@@ -37,6 +44,7 @@ from tiltwing_fcs.controller import CONTROLLER_SCHEMA, Controller
 from tiltwing_fcs.interfaces import FilterOutput
 from tiltwing_fcs.onboard_model import OnboardModel
 from tiltwing_fdm.model import TiltwingModel
+from tiltwing_fdm.sensors import SENSORS_SCHEMA, Sensors, sensors_or_none
 from tiltwing_fdm.vehicle import load_vehicle
 
 
@@ -58,6 +66,7 @@ def run_closed_loop(
     log: bool = True,
     stop: Callable[[float, object], bool] | None = None,
     reset_controller: bool = True,
+    sensors: Sensors | None = None,
 ) -> dict:
     """Run the loop for t_end_s seconds and return the logged trajectory (module docstring).
 
@@ -68,7 +77,8 @@ def run_closed_loop(
     TiltwingModel.reset) re-initialises the model first; the controller is reset to the model's
     outputs at the start unless ``reset_controller`` is False (a run continued from a saved chain:
     references, integrators and hedge go on). ``stop(t_s, outputs) -> bool``, checked after every
-    step, ends the run early (the step that made it true is logged).
+    step, ends the run early (the step that made it true is logged). ``sensors`` (enabled) put
+    the sensor stage between the model and the commander and controller (module docstring).
     """
     model = model or TiltwingModel(vehicle if vehicle is not None else load_vehicle(), dt_s)
     controller = controller or Controller(onboard or OnboardModel.from_file(), controller_params, dt_s)
@@ -77,14 +87,15 @@ def run_closed_loop(
     if reset is not None:
         model.reset(**reset)
     y = model.outputs()
+    ys = _sense(sensors, y)
     if reset_controller:
-        controller.reset(y)
+        controller.reset(ys)
     n = int(round(t_end_s / dt_s))
     rows: dict[str, list] = {}
     out_names = None
     for _ in range(n):
-        c = commander(model.t_s, y)
-        u, st = controller.step(c, y)
+        c = commander(model.t_s, y) if ys is y else commander(model.t_s, ys, truth=y)
+        u, st = controller.step(c, ys)
         if log:
             if out_names is None:
                 out_names = (_numeric_fields(type(y)), _numeric_fields(type(st)), _numeric_fields(type(c)))
@@ -93,6 +104,7 @@ def run_closed_loop(
                     + ["y." + k for k in out_names[0]]
                     + ["status." + k for k in out_names[1]]
                     + ["cmd." + k for k in out_names[2]]
+                    + ([] if ys is y else ["sensed." + k for k in out_names[0]])
                 ):
                     rows[key] = []
             rows["t"].append(model.t_s)
@@ -104,6 +116,7 @@ def run_closed_loop(
                 ("y.", y, out_names[0]),
                 ("status.", st, out_names[1]),
                 ("cmd.", c, out_names[2]),
+                *(() if ys is y else (("sensed.", ys, out_names[0]),)),
             ):
                 for k in names:
                     v = getattr(obj, k)
@@ -112,20 +125,28 @@ def run_closed_loop(
         y = model.outputs()
         if stop is not None and stop(model.t_s, y):
             break
+        ys = _sense(sensors, y)
     keep_lists = {"status.saturated", "status.solver_status_text"}
     return {k: (v if k in keep_lists else np.array(v)) for k, v in rows.items()}
+
+
+def _sense(sensors: Sensors | None, y):
+    """The sensor stage: the sensed outputs of y (y itself without sensors or with them off)."""
+    return y if sensors is None else sensors.sense(y)
 
 
 @dataclass
 class ChainParams:
     """Validated parameters of every stage, from the files in ``params/``: the plant's vehicle
-    (aircraft.yaml) and the controller's onboard model (onboard_model.yaml) each from its own file."""
+    (aircraft.yaml) and the controller's onboard model (onboard_model.yaml) each from its own file;
+    the sensors (sensors.yaml, SENSORS_SCHEMA values; the defaults, off, where the file is absent)."""
 
     vehicle: object
     onboard: OnboardModel
     controller: dict
     command_filter: dict
     active_stick: dict
+    sensors: dict = field(default_factory=SENSORS_SCHEMA.defaults)
 
     @classmethod
     def from_dir(cls, params_dir: str | Path | None = None) -> ChainParams:
@@ -136,6 +157,9 @@ class ChainParams:
             controller=load_params_file(d / "controller.yaml", CONTROLLER_SCHEMA),
             command_filter=load_params_file(d / "command_filter.yaml", COMMAND_FILTER_SCHEMA),
             active_stick=load_params_file(d / "force_feedback.yaml", ACTIVE_STICK_SCHEMA),
+            sensors=load_params_file(d / "sensors.yaml", SENSORS_SCHEMA)
+            if (d / "sensors.yaml").is_file()
+            else SENSORS_SCHEMA.defaults(),
         )
 
 
@@ -153,8 +177,9 @@ class PilotedCommander:
     log: dict = field(default_factory=lambda: {"t": [], "stick": [], "zero_point": [], "resistance": []})
     _vdot_x_cmd: float = 0.0
 
-    def __call__(self, t_s: float, y):
-        hand = self.pilot.step(t_s, y)
+    def __call__(self, t_s: float, y, truth=None):
+        """FilterOutput for outputs y (sensed, with sensors); the pilot sees ``truth`` where given."""
+        hand = self.pilot.step(t_s, y if truth is None else truth)
         st = self.stick.step(hand, float(y.v_c_mps[0]), float(y.euler_rad[0]), self._vdot_x_cmd)
         stick4 = (*st.stick.deflection, st.stick.dh)
         cmd = self.command_filter.step(stick4, y, released=False)
@@ -187,8 +212,18 @@ def fly(
 
     ``stop(t_s, outputs) -> bool`` ends the run early (for example when a mission is complete).
     """
+    params = params or ChainParams.from_dir()
     commander, controller, model = build_chain(pilot, params, dt_s)
-    traj = run_closed_loop(commander, t_end_s, controller=controller, model=model, dt_s=dt_s, reset=reset, stop=stop)
+    traj = run_closed_loop(
+        commander,
+        t_end_s,
+        controller=controller,
+        model=model,
+        dt_s=dt_s,
+        reset=reset,
+        stop=stop,
+        sensors=sensors_or_none(params.sensors, dt_s),
+    )
     for key, rows in commander.log.items():
         traj[f"stick.{key}"] = np.array(rows)
     return traj
