@@ -8,7 +8,9 @@ rules below; the nodes call this module for the pairing and take their waits fro
 Rules
 -----
 1. **The fdm owns time.** Step k publishes, in this order (:data:`FDM_STEP_ORDER`): ``/clock``
-   = t_k, then ``/fdm/state`` (seq k, header.stamp t_k), then odometry (/tf comes from the state publisher, which follows /fdm/state). Clock first: a
+   = t_k, then ``/fdm/state`` (seq k, header.stamp t_k), with sensors on ``/fdm/sensed_state``
+   (the same seq and stamp: what the flight control system subscribes then), then odometry (/tf
+   comes from the state publisher, which follows /fdm/state). Clock first: a
    node or recorder that takes its time from /clock is at t_k before state k reaches it, so a
    log time taken from /clock equals the state's stamp (``recorder --use-sim-time``).
 2. **Every answer carries the state's stamp.** The active stick steps once per state and
@@ -51,7 +53,10 @@ from typing import Any
 MATCHED, LATEST, HOLD = "matched", "latest", "hold"
 
 # --- step order (rules 1 and 3)
-FDM_STEP_ORDER = ("/clock", "/fdm/state", "/fdm/odom")
+FDM_STEP_ORDER = ("/clock", "/fdm/state", "/fdm/sensed_state", "/fdm/odom")
+# with sensors on (tiltwing_fdm.sensors): the state the flight control system sees; the stick, the
+# command filter and the controller subscribe it under their name for the state (fdm/state remapped)
+SENSED_STATE_TOPIC = "/fdm/sensed_state"
 STICK_STEP_ORDER = ("/force_feedback/cue", "/pilot/stick")
 CONTROLLER_STEP_ORDER = ("/fcs/status", "/fcs/actuator_command")
 

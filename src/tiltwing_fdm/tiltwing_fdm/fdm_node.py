@@ -5,7 +5,11 @@ at every step, in the order of tiltwing_common.lockstep.FDM_STEP_ORDER (clock fi
 takes its time from /clock is at the state's time when the state arrives), /fdm/odom
 (nav_msgs/Odometry, odom -> base_link) every rate_hz/odom_rate_hz steps (odom_rate_hz 0: every
 step); /tf and the robot model come from tiltwing_description's state_publisher, which follows
-/fdm/state. The command is taken and the state and /clock published as serialized CDR
+/fdm/state. With ``sensors.enabled`` (params/sensors.yaml, tiltwing_fdm.sensors) it also publishes
+/fdm/sensed_state (AircraftState, the same seq and stamp) in the same step, right after /fdm/state:
+the state the flight control system sees (tiltwing launch remaps the stick's, the command
+filter's and the controller's fdm/state to it); the sensors step once per plant step (a state
+republished at the start is not sensed again). The command is taken and the state and /clock published as serialized CDR
 (tiltwing_common.state_convert *_cdr, tiltwing_common.cdr says why).
 mode 'realtime': a steady wall-clock timer at rate_hz; each tick steps until simulation time has
 caught up with the wall time since the first step, less half a step (at most MAX_CATCH_UP_S per
@@ -40,6 +44,7 @@ from tiltwing_common.state_convert import (
 )
 
 from .fdm_core import FdmCore
+from .sensors import SENSORS_SCHEMA, sensors_or_none
 from .vehicle import FDM_SCHEMA, RUN_SCHEMA
 
 NODE_SCHEMA = Schema(
@@ -54,7 +59,8 @@ NODE_SCHEMA = Schema(
             "Hz",
             "rate of /fdm/odom in simulation time (for visualisation); 0 = every step",
         ),
-    ],
+    ]
+    + SENSORS_SCHEMA.params,
 )
 MAX_CATCH_UP_S = 0.25  # realtime: most simulation time stepped in one tick after a stall
 REANCHOR_S = 1.0  # realtime: further behind than this, pacing restarts from now
@@ -70,6 +76,8 @@ class FdmNode(Node):
 
         p = declare_and_validate(self, NODE_SCHEMA)
         self.core = FdmCore(vehicle_from_params(p), {k: p[k] for k in RUN_SCHEMA.names()})
+        self.sensors = sensors_or_none({k: p[k] for k in SENSORS_SCHEMA.names()}, self.core.dt_s)
+        self._sensed = None  # sensed outputs of the last sensed step
         self.odom_every = 1 if p["odom_rate_hz"] <= 0 else max(1, round(p["rate_hz"] / p["odom_rate_hz"]))
         self.lockstep = p["mode"] == "lockstep"
         self.gate = self.core.gate
@@ -81,6 +89,8 @@ class FdmNode(Node):
         # serialized in and out on the lockstep chain (tiltwing_common.cdr says why)
         self.create_subscription(ActuatorCommand, "fcs/actuator_command", self.on_command, qos, raw=True)
         self._pubs = {"/clock": self.pub_clock, "/fdm/state": self.pub_state, "/fdm/odom": self.pub_odom}
+        if self.sensors is not None:
+            self._pubs["/fdm/sensed_state"] = self.create_publisher(AircraftState, "fdm/sensed_state", pub_qos)
         steady = Clock(clock_type=ClockType.STEADY_TIME)
         self._last_pub_wall = time.monotonic()
         if self.lockstep:
@@ -90,7 +100,8 @@ class FdmNode(Node):
             self._t0_wall = None  # wall time of simulation time 0 (realtime pacing)
             self.create_timer(self.core.dt_s, self.on_tick, clock=steady)
         self.publish(self.core.outputs())
-        self.get_logger().info(f"fdm running in {p['mode']} mode at {p['rate_hz']:g} Hz")
+        sensed = ", sensors on: fdm/sensed_state" if self.sensors is not None else ""
+        self.get_logger().info(f"fdm running in {p['mode']} mode at {p['rate_hz']:g} Hz{sensed}")
 
     def on_command(self, data: bytes) -> None:
         try:
@@ -166,6 +177,10 @@ class FdmNode(Node):
             return
         sec, nanosec = stamp_parts(out.t_s)
         messages = {"/clock": clock_cdr(sec, nanosec), "/fdm/state": outputs_to_state_cdr(out, sec, nanosec)}
+        if self.sensors is not None:
+            if self._sensed is None or self._sensed.seq != out.seq:
+                self._sensed = self.sensors.sense(out)
+            messages["/fdm/sensed_state"] = outputs_to_state_cdr(self._sensed, sec, nanosec)
         if out.seq % self.odom_every == 0:
             t = Time(sec=sec, nanosec=nanosec)
             messages["/fdm/odom"] = outputs_to_odometry(out, t)

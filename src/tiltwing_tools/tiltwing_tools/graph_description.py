@@ -33,7 +33,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-from tiltwing_common.lockstep import lockstep_parameters
+from tiltwing_common.lockstep import SENSED_STATE_TOPIC, lockstep_parameters
 
 PILOTS = {
     "scripted": "scripted_pilot",
@@ -120,17 +120,41 @@ def default_run_dir() -> Path:
     return root / "runs" / _dt.datetime.now().strftime("%Y%m%d-%H%M%S")
 
 
+def sensors_enabled(params_dir: Path) -> bool:
+    """``sensors.enabled`` of the graph's params/sensors.yaml (False where the file is absent)."""
+    path = Path(params_dir) / "sensors.yaml"
+    if not path.is_file():
+        return False
+    from tiltwing_common.params import load_params_file
+    from tiltwing_fdm.sensors import PREFIX, SENSORS_SCHEMA
+
+    return bool(load_params_file(path, SENSORS_SCHEMA)[PREFIX + "enabled"])
+
+
+def fcs_state_remap(sensed: bool) -> tuple[tuple[str, str], ...]:
+    """With sensors on, the flight control system's nodes (stick, command filter, controller) read
+    the sensed state: their ``fdm/state`` remapped to ``fdm/sensed_state`` (relative names, so the
+    remap holds in a namespace); with sensors off, none."""
+    return (("fdm/state", SENSED_STATE_TOPIC.lstrip("/")),) if sensed else ()
+
+
 def describe_graph(o: GraphOptions, params_dir: Path, run_dir: Path) -> list[NodeDescription]:
     """The nodes of one run, in start order: the recorder first (so it misses nothing), then the
     sources of inputs, the fdm (the clock) last, so every input exists when time starts. The
     waits and holds of the lockstep protocol (and their reasons) come from
-    tiltwing_common.lockstep.lockstep_parameters."""
+    tiltwing_common.lockstep.lockstep_parameters. With ``sensors.enabled`` in params/sensors.yaml
+    the FCS nodes read /fdm/sensed_state (:func:`fcs_state_remap`) and the recorder's hold waits
+    for it too."""
     if o.pilot not in PILOTS:
         raise ValueError(f"unknown pilot {o.pilot!r}; one of {', '.join(sorted(PILOTS))}")
     if o.mode not in MODES:
         raise ValueError(f"unknown mode {o.mode!r}; one of {', '.join(MODES)}")
     params_dir = Path(params_dir)
     protocol = lockstep_parameters(o.mode, o.record, o.rate_hz)
+    sensed = sensors_enabled(params_dir)
+    if sensed and "recorder" in protocol:
+        rec = protocol["recorder"]
+        protocol["recorder"] = {**rec, "hold_until": [*rec["hold_until"], SENSED_STATE_TOPIC]}
     sim = {"use_sim_time": True}
     rate = {"rate_hz": float(o.rate_hz)}
     ns = o.namespace.strip("/")
@@ -138,8 +162,12 @@ def describe_graph(o: GraphOptions, params_dir: Path, run_dir: Path) -> list[Nod
     if ns and (o.live or o.pilot == "browser"):
         raise ValueError("the pilot station does not run in a namespace (its topic names are absolute)")
 
-    def node(name, pkg, exe, files, params, **kw) -> NodeDescription:
-        return NodeDescription(name, pkg, exe, tuple(Path(f) for f in files), dict(params), remaps, namespace=ns, **kw)
+    def node(name, pkg, exe, files, params, extra_remaps=(), **kw) -> NodeDescription:
+        return NodeDescription(
+            name, pkg, exe, tuple(Path(f) for f in files), dict(params), remaps + extra_remaps, namespace=ns, **kw
+        )
+
+    fcs_remaps = fcs_state_remap(sensed)
 
     nodes = []
     if o.record:
@@ -202,6 +230,7 @@ def describe_graph(o: GraphOptions, params_dir: Path, run_dir: Path) -> list[Nod
             "active_stick",
             [params_dir / "force_feedback.yaml"],
             {**sim, "backend": o.stick, **rate, "trigger": "state"},
+            fcs_remaps,
         ),
         node(
             "command_filter",
@@ -209,6 +238,7 @@ def describe_graph(o: GraphOptions, params_dir: Path, run_dir: Path) -> list[Nod
             "command_filter",
             [params_dir / "command_filter.yaml"],
             {**sim, **protocol.get("command_filter", {})},
+            fcs_remaps,
         ),
         node(
             "controller",
@@ -216,6 +246,7 @@ def describe_graph(o: GraphOptions, params_dir: Path, run_dir: Path) -> list[Nod
             "controller",
             [params_dir / "controller.yaml", params_dir / "onboard_model.yaml"],
             {**sim, **rate, **protocol.get("controller", {})},
+            fcs_remaps,
         ),
         # the aircraft for rviz/Foxglove: /tf, /tf_static, robot_description, joint_states, fdm/imu
         node("state_publisher", "tiltwing_description", "state_publisher", [params_dir / "description.yaml"], sim),
@@ -223,7 +254,7 @@ def describe_graph(o: GraphOptions, params_dir: Path, run_dir: Path) -> list[Nod
             "fdm",
             "tiltwing_fdm",
             "fdm",
-            [params_dir / "aircraft.yaml"],
+            [params_dir / "aircraft.yaml", *[f for f in [params_dir / "sensors.yaml"] if f.is_file()]],
             {"mode": o.mode, **rate, **protocol.get("fdm", {})},
         ),
     ]
