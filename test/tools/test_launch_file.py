@@ -214,3 +214,26 @@ def test_a_namespaced_graph_keeps_its_topics_its_clock_and_its_bag_to_itself(tmp
     assert root["recorder"].parameters["hold_topic"] == "/fdm/state" and "--regex" not in root["recorder"].arguments
     with pytest.raises(ValueError, match="pilot station"):
         describe_graph(GraphOptions(namespace="a1", live=True), PARAMS, tmp_path)
+
+
+def test_sensors_on_remap_the_flight_control_nodes_to_the_sensed_state(tmp_path):
+    """Sensors off (the shipped file): no remap, the fdm reads sensors.yaml; on: the stick, the
+    command filter and the controller read fdm/sensed_state, nobody else does, and the recorder's
+    start hold waits for the sensed topic as well."""
+    import shutil
+
+    from tiltwing_common.lockstep import SENSED_STATE_TOPIC
+
+    off = {d.name: d for d in describe_graph(GraphOptions(), PARAMS, tmp_path / "run")}
+    assert all(("fdm/state", "fdm/sensed_state") not in d.remappings for d in off.values())
+    assert PARAMS / "sensors.yaml" in off["fdm"].param_files
+    assert SENSED_STATE_TOPIC not in off["recorder"].parameters["hold_until"]
+
+    pd = tmp_path / "params"
+    shutil.copytree(PARAMS, pd)
+    (pd / "sensors.yaml").write_text("fdm:\n  ros__parameters:\n    sensors:\n      enabled: true\n")
+    on = {d.name: d for d in describe_graph(GraphOptions(namespace="a1"), pd, tmp_path / "run")}
+    fcs = {"active_stick", "command_filter", "controller"}
+    for name, d in on.items():
+        assert (("fdm/state", "fdm/sensed_state") in d.remappings) == (name in fcs), name
+    assert "/a1" + SENSED_STATE_TOPIC in on["recorder"].parameters["hold_until"]
