@@ -99,6 +99,16 @@ def test_mismatch_factor_reaches_the_plant_and_not_the_controller():
     assert P2.onboard.mass_kg == plant2.values["mass_kg"] == 800.0
 
 
+def test_sensor_keys_reach_the_chain_sensors_and_are_checked():
+    from tiltwing_common.params import ParamError
+
+    P, _ = chain_params({"param.sensors.enabled": True, "param.sensors.seed": 5}, None)
+    assert P.sensors["sensors.enabled"] is True and P.sensors["sensors.seed"] == 5
+    assert chain_params({}, None)[0].sensors["sensors.enabled"] is False  # off as shipped
+    with pytest.raises(ParamError, match=r"param\.sensors\.velocity\.delay_s.*\[0, 1\] s"):
+        chain_params({"param.sensors.velocity.delay_s": 3.0}, None)
+
+
 def test_a_failing_run_keeps_its_inputs_and_its_error(tmp_path):
     spec = _spec(tmp_path)
     case = {"run_id": "r9", "seed": 5, "inputs": {"plant.mass_kg": 50.0}}  # 37 t: outside the schema
