@@ -28,3 +28,4 @@ float64 h_hat_m                        # height above terrain of the landing gea
 bool on_ground                         # true while any landing-gear leg carries load
 uint8 phase                            # PHASE_* above
 ActuatorState actuators                # actual actuator positions
+geometry_msgs/Vector3 wind_n_mps        # velocity of the air at the CG in N (steady + gust + turbulence), m/s; zeros when the environment is off

@@ -43,3 +43,6 @@ class AircraftOutputs:
     on_ground: bool = True  # gear carries load
     phase: int = 0  # tiltwing_common.phases HOVER/TRANSITION/CRUISE
     actuators: np.ndarray = field(default_factory=lambda: np.zeros(15))  # actual u (tiltwing_common.actuator_layout)
+    wind_n_mps: np.ndarray = field(
+        default_factory=_zeros3
+    )  # velocity of the air at the CG in N (steady + gust + turbulence), m/s; zeros in still air

@@ -11,6 +11,7 @@ Inputs are float64 numpy arrays and floats; besides the model's st, prm, gp (til
   rbp   (20)     rigid body: mass (kg), g (m/s^2), J (9, row-major, kg m^2), J^-1 (9)
   act   (4, 15)  actuators: lo, hi, gain 1 - exp(-dt/tau), rate limit * dt (tiltwing_common.actuator_layout)
   u_act (15)     actual actuators; u_cmd (15) commanded ones
+  wind_n (3)     velocity of the air at the CG in N, m/s (tiltwing_fdm.environment), held over a step
 Body velocity (vx, vy, vz) in m/s and body rate (p, q, r) in rad/s are the components of v^B and
 omega^B. Frames: N = North-East-Down, B = body. SI units, radians.
 
@@ -37,6 +38,7 @@ from tiltwing_model.kernels import (
     N_U,
     U_TILT_FRONT,
     U_TILT_REAR,
+    air_velocity_b,
     calibrated_airspeed,
     loads,
     loads_set,
@@ -76,7 +78,8 @@ _jit = numba.njit(cache=True)
 OUT_X, OUT_V_C, OUT_V_N, OUT_V_B_DOT, OUT_N_B = slice(0, 12), slice(12, 15), slice(15, 18), slice(18, 21), slice(21, 24)
 OUT_SCALARS = slice(24, 34)  # v_cas, v_tas, v_gnd, gamma, chi, alpha, beta, altitude, h_hat, on_ground
 OUT_U = slice(34, 49)
-N_OUT = 49
+OUT_WIND_N = slice(49, 52)  # the velocity of the air in N the outputs were computed with, m/s
+N_OUT = 52
 
 
 # ---- angles -------------------------------------------------------------------------------------
@@ -125,29 +128,31 @@ def rigid_body_derivative(rbp, x, fx, fy, fz, mx, my, mz, R):
 
 
 @_jit
-def state_derivative(x, sps, tl, dab, prm, gp, rbp):
-    """dx/dt of eq:sys6dof at state x with the loads of the per-step constants of setup()."""
+def state_derivative(x, sps, tl, dab, prm, gp, rbp, wind_n):
+    """dx/dt of eq:sys6dof at state x with the loads of the per-step constants of setup() in the
+    air moving at wind_n (3, m/s, N)."""
     R = rotation_nb(x[3], x[4], x[5])
-    fx, fy, fz, mx, my, mz, _ = loads_set(x, R, sps, tl, dab, prm, gp)
+    fx, fy, fz, mx, my, mz, _ = loads_set(x, R, sps, tl, dab, prm, gp, wind_n)
     return rigid_body_derivative(rbp, x, fx, fy, fz, mx, my, mz, R)
 
 
 @_jit
 def derivative(x, u_act, st, prm, gp, rbp):
-    """dx/dt of eq:sys6dof at state x (12) with actual actuators u_act (15)."""
+    """dx/dt of eq:sys6dof at state x (12) with actual actuators u_act (15), in still air."""
     sps, tl, dab = setup(st, prm, u_act)
-    return state_derivative(x, sps, tl, dab, prm, gp, rbp)
+    return state_derivative(x, sps, tl, dab, prm, gp, rbp, np.zeros(3))
 
 
 @_jit
-def rk4_step(x, u_act, dt, st, prm, gp, rbp):
-    """One classical fixed-step RK4 step of eq:sys6dof over dt (s), actuators u_act held constant."""
+def rk4_step(x, u_act, dt, st, prm, gp, rbp, wind_n):
+    """One classical fixed-step RK4 step of eq:sys6dof over dt (s), actuators u_act and the wind
+    wind_n (3, m/s, N) held constant over the four stages."""
     sps, tl, dab = setup(st, prm, u_act)
-    k1 = state_derivative(x, sps, tl, dab, prm, gp, rbp)
+    k1 = state_derivative(x, sps, tl, dab, prm, gp, rbp, wind_n)
     h = 0.5 * dt
-    k2 = state_derivative(x + h * k1, sps, tl, dab, prm, gp, rbp)
-    k3 = state_derivative(x + h * k2, sps, tl, dab, prm, gp, rbp)
-    k4 = state_derivative(x + dt * k3, sps, tl, dab, prm, gp, rbp)
+    k2 = state_derivative(x + h * k1, sps, tl, dab, prm, gp, rbp, wind_n)
+    k3 = state_derivative(x + h * k2, sps, tl, dab, prm, gp, rbp, wind_n)
+    k4 = state_derivative(x + dt * k3, sps, tl, dab, prm, gp, rbp, wind_n)
     s = dt / 6.0
     return x + s * (k1 + 2.0 * k2 + 2.0 * k3 + k4)
 
@@ -174,15 +179,16 @@ def actuator_step(u_act, u_cmd, act, aligned):
 
 
 @_jit
-def model_step(x, u_act, u_cmd, act, aligned, dt, st, prm, gp, rbp):
-    """TiltwingModel.step (sec:fdm): actuators from u_act towards u_cmd, then RK4 of eq:sys6dof holding them.
+def model_step(x, u_act, u_cmd, act, aligned, dt, st, prm, gp, rbp, wind_n):
+    """TiltwingModel.step (sec:fdm): actuators from u_act towards u_cmd, then RK4 of eq:sys6dof holding
+    them and the wind wind_n (3, m/s, N).
     Returns (x_new (12, psi wrapped to [-pi, pi)), u_new (15), status): status 0 done, 1 u_cmd not
     finite (nothing done), 2 the new state is not finite (x_new, u_new are not to be used)."""
     for j in range(u_cmd.shape[0]):
         if not math.isfinite(u_cmd[j]):
             return x, u_act, 1
     u_new = actuator_step(u_act, u_cmd, act, aligned)
-    x_new = rk4_step(x, u_new, dt, st, prm, gp, rbp)
+    x_new = rk4_step(x, u_new, dt, st, prm, gp, rbp, wind_n)
     for j in range(12):
         if not math.isfinite(x_new[j]):
             return x_new, u_new, 2
@@ -192,20 +198,24 @@ def model_step(x, u_act, u_cmd, act, aligned, dt, st, prm, gp, rbp):
 
 # ---- outputs (model.py) ----------------------------------------------------------------------------
 @_jit
-def outputs_vector(x, u_act, st, prm, gp, rbp):
-    """All numbers of AircraftOutputs at state x and actual actuators u_act, in one array (layout OUT_*):
-    x, v^C (eq:vc), v^N, d v^B/dt (eq:sys6dof_v), n^B (eq:loadfactor, specific force), V_CAS, V_TAS, V_gnd,
-    gamma, chi, alpha, beta, altitude, h_hat (lowest gear point's height), on_ground (1/0), u_act."""
+def outputs_vector(x, u_act, st, prm, gp, rbp, wind_n):
+    """All numbers of AircraftOutputs at state x and actual actuators u_act in the air moving at
+    wind_n (3, m/s, N), in one array (layout OUT_*): x, v^C (eq:vc, ground-relative), v^N, d v^B/dt
+    (eq:sys6dof_v), n^B (eq:loadfactor, specific force), V_CAS, V_TAS, V_gnd, gamma, chi, alpha, beta,
+    altitude, h_hat (lowest gear point's height), on_ground (1/0), u_act, wind_n. Air data (V_CAS,
+    V_TAS, alpha, beta) are of the air-relative velocity (air_velocity_b); gamma and chi of the
+    ground-relative v^N."""
     out = np.empty(N_OUT)
     R = rotation_nb(x[3], x[4], x[5])
-    fx, fy, fz, mx, my, mz, on_ground = loads(x, u_act, R, st, prm, gp)
+    fx, fy, fz, mx, my, mz, on_ground = loads(x, u_act, R, st, prm, gp, wind_n)
     xd = rigid_body_derivative(rbp, x, fx, fy, fz, mx, my, mz, R)
     g = rbp[1]
     vx, vy, vz = x[6], x[7], x[8]
     v_n0 = R[0] * vx + R[1] * vy + R[2] * vz
     v_n1 = R[3] * vx + R[4] * vy + R[5] * vz
     v_n2 = R[6] * vx + R[7] * vy + R[8] * vz
-    vt = math.sqrt(vx * vx + vy * vy + vz * vz)
+    ux, uy, uz = air_velocity_b(x, R, wind_n)
+    vt = math.sqrt(ux * ux + uy * uy + uz * uz)
     v_gnd = math.hypot(v_n0, v_n1)
     for j in range(12):
         out[j] = x[j]
@@ -226,10 +236,11 @@ def outputs_vector(x, u_act, st, prm, gp, rbp):
     out[24] = calibrated_airspeed(prm, vt, -x[2])
     out[25] = vt
     out[26] = v_gnd
-    out[27] = math.atan2(-v_n2, v_gnd) if vt > 1e-6 else 0.0
+    vg = math.sqrt(vx * vx + vy * vy + vz * vz)
+    out[27] = math.atan2(-v_n2, v_gnd) if vg > 1e-6 else 0.0
     out[28] = math.atan2(v_n1, v_n0) if v_gnd > 1e-6 else x[5]
-    out[29] = math.atan2(vz, vx) if vt > 1e-6 else 0.0
-    out[30] = math.asin(max(-1.0, min(1.0, vy / vt))) if vt > 1e-6 else 0.0
+    out[29] = math.atan2(uz, ux) if vt > 1e-6 else 0.0
+    out[30] = math.asin(max(-1.0, min(1.0, uy / vt))) if vt > 1e-6 else 0.0
     out[31] = -x[2]
     deepest = -math.inf
     for j in range(gp.shape[0]):  # ground.Gear.point_depths
@@ -238,7 +249,15 @@ def outputs_vector(x, u_act, st, prm, gp, rbp):
     out[33] = 1.0 if on_ground else 0.0
     for j in range(u_act.shape[0]):
         out[34 + j] = u_act[j]
+    out[49], out[50], out[51] = wind_n[0], wind_n[1], wind_n[2]
     return out
+
+
+@_jit
+def true_airspeed(x, wind_n):
+    """|v^B - R_BN w^N|, m/s: the true airspeed at state x (12) in the air moving at wind_n (3, m/s, N)."""
+    ux, uy, uz = air_velocity_b(x, rotation_nb(x[3], x[4], x[5]), wind_n)
+    return math.sqrt(ux * ux + uy * uy + uz * uz)
 
 
 @_jit
@@ -278,8 +297,10 @@ def warm_up() -> None:
     rigid_body_derivative(rbp, x, f, f, f, f, f, f, R)
     derivative(x, u_act, st, prm, gp, rbp)
     actuator_step(u_act, u_act, act, False)
-    model_step(x, u_act, u_act, act, False, 0.01, st, prm, gp, rbp)
-    outputs_vector(x, u_act, st, prm, gp, rbp)
+    w = np.zeros(3)
+    model_step(x, u_act, u_act, act, False, 0.01, st, prm, gp, rbp, w)
+    outputs_vector(x, u_act, st, prm, gp, rbp, w)
+    true_airspeed(x, w)
     _warm = True
 
 

@@ -7,6 +7,12 @@ outputs() gives tiltwing_common.aircraft_state.AircraftOutputs with n^B (eq:load
 (eq:vc).
 State x = [r^N, (phi, theta, psi), v^B, omega^B]; N = North-East-Down, B = body; SI units, rad.
 The step and the outputs are compiled kernels (tiltwing_fdm.kernels.model_step, outputs_vector).
+
+Wind (tiltwing_fdm.environment, off unless an Environment is given): the velocity of the air w^N
+is sampled once per step, at the step's start time and state, and held over the four RK4 stages
+(rotated into B with each stage's attitude); the strips, propeller inflow, fuselage, fins and air
+brake see v^B - R_BN w^N, the gear and v^C (eq:vc) the ground-relative v^B. outputs() at t_k
+report the w^N that the step from t_k will hold (``wind_n_mps``), and air data of that air.
 """
 
 from __future__ import annotations
@@ -47,10 +53,14 @@ def ground_rest_height(vehicle) -> float:
 class TiltwingModel:
     """6-DoF tandem tilt-wing with actuators, fixed step dt_s (s)."""
 
-    def __init__(self, vehicle, dt_s: float = 0.01) -> None:
+    def __init__(self, vehicle, dt_s: float = 0.01, environment=None) -> None:
+        """environment: a tiltwing_fdm.environment.Environment (None, or one with every part off:
+        still air, the loads exactly those without it)."""
         if not (0.0 < dt_s <= 0.1):
             raise ValueError(f"dt_s = {dt_s} s must be in (0, 0.1]")
         self.vehicle = vehicle
+        self.environment = environment if environment is not None and environment.enabled else None
+        self._wind_n = np.zeros(3)
         self.dt = float(dt_s)
         self.fm = force_model(vehicle)
         self.rb = RigidBody(vehicle.mass_kg, vehicle.inertia_kgm2, vehicle.g_mps2)
@@ -84,6 +94,21 @@ class TiltwingModel:
         self.t_s = float(t_s)
         self.seq = 0
         self._out = None
+        self._wind_n = np.zeros(3)
+        if self.environment is not None:
+            self.environment.reset()
+            self._sample_wind(0.0)
+
+    def _sample_wind(self, dt_s: float) -> None:
+        """The velocity of the air for the current time and state, dt_s after the last sample."""
+        x = self._x
+        v_air = K.true_airspeed(x, self._wind_n)
+        self._wind_n = self.environment.sample(self.t_s, dt_s, -float(x[2]), v_air, float(x[5]))
+
+    @property
+    def wind_n_mps(self) -> np.ndarray:
+        """Velocity of the air at the CG in N that the next step holds, m/s (copy; zeros in still air)."""
+        return self._wind_n.copy()
 
     @property
     def x(self) -> np.ndarray:
@@ -110,7 +135,7 @@ class TiltwingModel:
         if u_cmd.shape != (N_U,):
             raise ValueError(f"u_cmd must be {N_U} finite values (tiltwing_common.actuator_layout)")
         act = self.act
-        x_new, u_new, status = K.model_step(self._x, act.u, u_cmd, act.k, act.aligned, self.dt, *self._k)
+        x_new, u_new, status = K.model_step(self._x, act.u, u_cmd, act.k, act.aligned, self.dt, *self._k, self._wind_n)
         if status == 1:
             raise ValueError(f"u_cmd must be {N_U} finite values (tiltwing_common.actuator_layout)")
         if status == 2:
@@ -120,6 +145,8 @@ class TiltwingModel:
         self.t_s += self.dt
         self.seq += 1
         self._out = None
+        if self.environment is not None:
+            self._sample_wind(self.dt)
 
     # ---- outputs -----------------------------------------------------------------------------
     def outputs(self) -> AircraftOutputs:
@@ -127,7 +154,7 @@ class TiltwingModel:
         are views into one new array (kernels.outputs_vector), so they do not change later."""
         if self._out is not None:
             return self._out
-        o = K.outputs_vector(self._x, self._u, *self._k)
+        o = K.outputs_vector(self._x, self._u, *self._k, self._wind_n)
         v_cas, v_tas, v_gnd, gamma, chi, alpha, beta, alt, h_hat, on_ground = o[K.OUT_SCALARS].tolist()
         self._out = AircraftOutputs(
             t_s=self.t_s,
@@ -154,5 +181,6 @@ class TiltwingModel:
                 float(o[K.OUT_V_C.start]), 0.5 * (float(self._u[U_TILT_FRONT]) + float(self._u[U_TILT_REAR]))
             ),
             actuators=o[K.OUT_U],
+            wind_n_mps=o[K.OUT_WIND_N],
         )
         return self._out

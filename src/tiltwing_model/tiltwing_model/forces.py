@@ -186,13 +186,15 @@ class ForceModel:
         """d (f_x, f_z, m_x, m_y, m_z) / d delta_ab in B (per rad) of the air-brake drag of airframe()."""
         return K.airbrake_column(self.prm, float(vx), float(vy), float(vz), float(rho), float(delta_ab))
 
-    def loads(self, x, u_act, R: tuple | None = None) -> tuple:
+    def loads(self, x, u_act, R: tuple | None = None, wind_n_mps=None) -> tuple:
         """(f_b (3), m_b (3), on_ground) for state x (12) and actual actuators u_act (15); R = R_NB
-        of x if the caller has it."""
+        of x if the caller has it; wind_n_mps: the velocity of the air in N (3, m/s; None: still
+        air), which the aerodynamic loads see (kernels.loads_set)."""
         x = np.ascontiguousarray(x, dtype=float)
         R = K.rotation_nb(x[3], x[4], x[5]) if R is None else tuple(float(a) for a in R)
+        w = np.zeros(3) if wind_n_mps is None else np.ascontiguousarray(wind_n_mps, dtype=float)
         fx, fy, fz, mx, my, mz, on_ground = K.loads(
-            x, np.ascontiguousarray(u_act, dtype=float), R, self.st, self.prm, self.gp
+            x, np.ascontiguousarray(u_act, dtype=float), R, self.st, self.prm, self.gp, w
         )
         return (fx, fy, fz), (mx, my, mz), on_ground
 

@@ -306,16 +306,34 @@ def gear_loads(gp, prm, r_z, R, vx, vy, vz, p, q, r):
 
 
 @_jit
-def loads_set(x, R, sps, tl, dab, prm, gp):
+def air_velocity_b(x, R, wind_n):
+    """Air-relative velocity in B, m/s: v^B - R_BN w^N, for the ground-relative body velocity of
+    state x (12), R = R_NB of x and the velocity of the air w^N (3, m/s, N). With no wind
+    (w^N = 0) it is v^B itself, unchanged to the bit."""
+    wx, wy, wz = wind_n[0], wind_n[1], wind_n[2]
+    if wx == 0.0 and wy == 0.0 and wz == 0.0:
+        return x[6], x[7], x[8]
+    return (
+        x[6] - (R[0] * wx + R[3] * wy + R[6] * wz),
+        x[7] - (R[1] * wx + R[4] * wy + R[7] * wz),
+        x[8] - (R[2] * wx + R[5] * wy + R[8] * wz),
+    )
+
+
+@_jit
+def loads_set(x, R, sps, tl, dab, prm, gp, wind_n):
     """Non-gravitational body loads (f_x, f_y, f_z, m_x, m_y, m_z, on_ground) in B (N, N m) at
-    state x (12) with R = R_NB of x and the per-step constants of setup(): stations, airframe,
-    air brake and gear."""
+    state x (12) with R = R_NB of x, the velocity of the air wind_n (3, m/s, N) and the per-step
+    constants of setup(): stations, airframe, air brake and gear. The strips (their propellers'
+    inflow included), the fuselage, fins and air brake see the air-relative velocity
+    (air_velocity_b); the gear sees the ground-relative v^B."""
     vx, vy, vz, p, q, r = x[6], x[7], x[8], x[9], x[10], x[11]
+    wx, wy, wz = air_velocity_b(x, R, wind_n)
     rho = density(prm, -x[2])
-    ax, ay, az, amx, amy, amz = airframe(prm, vx, vy, vz, p, q, r, rho, dab)
+    ax, ay, az, amx, amy, amz = airframe(prm, wx, wy, wz, p, q, r, rho, dab)
     fx, fz, mx, my, mz = tl[0] + ax, tl[1] + az, tl[2] + amx, tl[3] + amy, tl[4] + amz
     for i in range(sps.shape[0]):
-        sfx, sfz, smx, smy, smz = strip_loads(sps[i], prm, vx, vy, vz, p, q, r, rho)
+        sfx, sfz, smx, smy, smz = strip_loads(sps[i], prm, wx, wy, wz, p, q, r, rho)
         fx += sfx
         fz += sfz
         mx += smx
@@ -326,10 +344,11 @@ def loads_set(x, R, sps, tl, dab, prm, gp):
 
 
 @_jit
-def loads(x, u_act, R, st, prm, gp):
-    """loads_set for actual actuators u_act (15), building their setup() here."""
+def loads(x, u_act, R, st, prm, gp, wind_n):
+    """loads_set for actual actuators u_act (15) and the velocity of the air wind_n (3, m/s, N),
+    building their setup() here."""
     sps, tl, dab = setup(st, prm, u_act)
-    return loads_set(x, R, sps, tl, dab, prm, gp)
+    return loads_set(x, R, sps, tl, dab, prm, gp, wind_n)
 
 
 # ---- effectiveness (effectiveness.py) ---------------------------------------------------------------
@@ -517,7 +536,8 @@ def warm_up() -> None:
     airframe(prm, f, f, f, f, f, f, f, f)
     airbrake_column(prm, f, f, f, f, f)
     gear_loads(gp, prm, f, R, f, f, f, f, f, f)
-    loads(x, u_act, R, st, prm, gp)
+    air_velocity_b(x, R, np.zeros(3))
+    loads(x, u_act, R, st, prm, gp, np.zeros(3))
     station_jacobian(st, prm, 0, f, f, f, f, f, f, f, f, f, f)
     effectiveness(x, u_act, st, prm)
     _warm = True
