@@ -21,7 +21,7 @@ setup(
     data_files=[
         ("share/ament_index/resource_index/packages", ["resource/" + PACKAGE]),
         ("share/" + PACKAGE, ["package.xml"]),
-        ("share/" + PACKAGE + "/config", config("config/aircraft.yaml")),
+        ("share/" + PACKAGE + "/config", config("config/aircraft.yaml") + config("config/environment.yaml")),
     ],
     install_requires=["setuptools"],
     zip_safe=True,

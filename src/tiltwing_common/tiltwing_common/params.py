@@ -314,6 +314,7 @@ def load_params_files(paths: Sequence[str | os.PathLike], schema: Schema) -> dic
 # shipped parameter file -> the package that installs it to share/<pkg>/config (its setup.py)
 CONFIG_OWNERS = {
     "aircraft.yaml": "tiltwing_fdm",
+    "environment.yaml": "tiltwing_fdm",
     "controller.yaml": "tiltwing_fcs",
     "command_filter.yaml": "tiltwing_fcs",
     "force_feedback.yaml": "force_feedback",

@@ -24,18 +24,20 @@ from tiltwing_common.actuator_layout import N_U
 from tiltwing_common.aircraft_state import AircraftOutputs
 from tiltwing_common.lockstep import StepGate
 
+from .environment import environment_from_params
 from .model import NonFiniteStateError, TiltwingModel, ground_rest_height
 from .trim import trim_hover
 
 
 class FdmCore:
-    """The fdm node's logic. params: the run parameters of tiltwing_fdm.vehicle.RUN_SCHEMA."""
+    """The fdm node's logic. params: the run parameters of tiltwing_fdm.vehicle.RUN_SCHEMA and,
+    where given, the environment's of tiltwing_fdm.environment.ENVIRONMENT_SCHEMA (absent: still air)."""
 
     def __init__(self, vehicle, params: Mapping[str, Any]) -> None:
         self.vehicle = vehicle
         self.params = dict(params)
         self.dt_s = 1.0 / float(params["rate_hz"])
-        self.model = TiltwingModel(vehicle, self.dt_s)
+        self.model = TiltwingModel(vehicle, self.dt_s, environment_from_params(params))
         self.lo, self.hi, _ = actuator_limits(vehicle)
         # solver round-off (OSQP eps ~1e-5 of a scaled range) must not reject a command: accept
         # 1e-4 of each range beyond a limit and clip it

@@ -39,12 +39,15 @@ from tiltwing_common.state_convert import (
     stamp_parts,
 )
 
+from .environment import ENVIRONMENT_SCHEMA
 from .fdm_core import FdmCore
 from .vehicle import FDM_SCHEMA, RUN_SCHEMA
 
+# aircraft.yaml (vehicle and run parameters) and environment.yaml (wind), both in section fdm
 NODE_SCHEMA = Schema(
     "fdm",
     FDM_SCHEMA.params
+    + ENVIRONMENT_SCHEMA.params
     + [
         Param(
             "odom_rate_hz",
@@ -69,7 +72,8 @@ class FdmNode(Node):
         from tiltwing_msgs.msg import ActuatorCommand, AircraftState
 
         p = declare_and_validate(self, NODE_SCHEMA)
-        self.core = FdmCore(vehicle_from_params(p), {k: p[k] for k in RUN_SCHEMA.names()})
+        keys = RUN_SCHEMA.names() + ENVIRONMENT_SCHEMA.names()
+        self.core = FdmCore(vehicle_from_params(p), {k: p[k] for k in keys})
         self.odom_every = 1 if p["odom_rate_hz"] <= 0 else max(1, round(p["rate_hz"] / p["odom_rate_hz"]))
         self.lockstep = p["mode"] == "lockstep"
         self.gate = self.core.gate

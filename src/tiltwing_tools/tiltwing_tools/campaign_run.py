@@ -107,6 +107,7 @@ def chain_params(inputs: dict, params_dir: str | None):
     from tiltwing_fcs.command_filter import COMMAND_FILTER_SCHEMA
     from tiltwing_fcs.controller import CONTROLLER_SCHEMA
     from tiltwing_fcs.onboard_model import ONBOARD_MODEL_SCHEMA, PREFIX, OnboardModel
+    from tiltwing_fdm.environment import ENVIRONMENT_SCHEMA
     from tiltwing_fdm.vehicle import FDM_SCHEMA
 
     from .sim_chain import ChainParams
@@ -120,12 +121,14 @@ def chain_params(inputs: dict, params_dir: str | None):
         "controller": P.controller,
         "command_filter": P.command_filter,
         "force_feedback": P.active_stick,
+        "environment": P.environment,
     }
     schemas = {
         "aircraft": FDM_SCHEMA,
         "controller": CONTROLLER_SCHEMA,
         "command_filter": COMMAND_FILTER_SCHEMA,
         "force_feedback": ACTIVE_STICK_SCHEMA,
+        "environment": ENVIRONMENT_SCHEMA,
     }
     for key, value in inputs.items():
         head, _, rest = key.partition(".")

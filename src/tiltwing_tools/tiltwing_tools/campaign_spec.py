@@ -25,7 +25,9 @@ Factors (each a value per case; grid values or a distribution {uniform: [a, b]},
 * ``plant.<aircraft key>``: a factor on that number of the plant (the simulated aircraft) only,
   so the controller's onboard model no longer matches it (model mismatch, e.g. plant.mass_kg).
 * ``param.<file>.<key>``: the value of a key of params/<file>.yaml (aircraft, controller,
-  command_filter, force_feedback) for plant and controller alike (a changed design).
+  command_filter, force_feedback) for plant and controller alike (a changed design); of
+  environment (``param.environment.turbulence.seed``, ``param.environment.wind.speed_mps``) for
+  the plant, the only reader of the wind.
 * ``sticks.seed``: random stick sequences (pilot random_sticks) are drawn from the case's own
   seed; ``sticks.pieces`` [min, max] pieces of ``sticks.piece_s`` [min, max] s each, after a
   ``sticks.climb_s`` (s, default 12) climb from the ground.
@@ -46,7 +48,7 @@ import numpy as np
 import yaml
 
 PILOTS = ("mission", "random_sticks")
-PARAM_FILES = ("aircraft", "controller", "command_filter", "force_feedback")
+PARAM_FILES = ("aircraft", "controller", "command_filter", "force_feedback", "environment")
 RELEASE_KEYS = ("release.at_v_c_x_mps", "release.direction", "release.settle_s")
 STICK_KEYS = ("sticks.pieces", "sticks.piece_s", "sticks.climb_s")
 DISTRIBUTIONS = ("uniform", "normal", "choice")

@@ -223,7 +223,7 @@ def describe_graph(o: GraphOptions, params_dir: Path, run_dir: Path) -> list[Nod
             "fdm",
             "tiltwing_fdm",
             "fdm",
-            [params_dir / "aircraft.yaml"],
+            [params_dir / "aircraft.yaml", params_dir / "environment.yaml"],
             {"mode": o.mode, **rate, **protocol.get("fdm", {})},
         ),
     ]

@@ -36,6 +36,7 @@ NODE_SCHEMAS = {
 # shipped file -> the nodes it configures
 SHIPPED = {
     "aircraft.yaml": ["fdm"],
+    "environment.yaml": ["fdm"],
     "controller.yaml": ["controller"],
     "onboard_model.yaml": ["controller"],
     "command_filter.yaml": ["command_filter"],

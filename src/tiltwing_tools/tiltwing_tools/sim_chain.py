@@ -9,8 +9,10 @@ commands, or pilot -> stick -> command filter chained into one: PilotedCommander
 The piloted chain (build_chain, fly, fly_mission): per step the pilot's hand input for the outputs
 y_k, the active stick's cue (from y_k and the previous command's forward acceleration) and
 deflection, the command filter's FilterOutput, then the controller and the model. The plant is
-built from params/aircraft.yaml, the controller's onboard model from params/onboard_model.yaml
-(separate Vehicle objects: the controller meets whatever mismatch the two files hold).
+built from params/aircraft.yaml and its air from params/environment.yaml (wind, gust, turbulence,
+as the fdm node; still air when the file is absent), the controller's onboard model from
+params/onboard_model.yaml (separate Vehicle objects: the controller meets whatever mismatch the two
+files hold; it never sees the wind).
 
 The trajectory is a dict of numpy arrays, one row per step: 't', every numeric AircraftOutputs
 field as 'y.<name>', 'u_cmd', 'u_actual', every numeric ControllerStatusData field as
@@ -36,6 +38,7 @@ from tiltwing_fcs.command_filter import COMMAND_FILTER_SCHEMA, CommandFilter
 from tiltwing_fcs.controller import CONTROLLER_SCHEMA, Controller
 from tiltwing_fcs.interfaces import FilterOutput
 from tiltwing_fcs.onboard_model import OnboardModel
+from tiltwing_fdm.environment import ENVIRONMENT_SCHEMA, Environment
 from tiltwing_fdm.model import TiltwingModel
 from tiltwing_fdm.vehicle import load_vehicle
 
@@ -119,23 +122,27 @@ def run_closed_loop(
 @dataclass
 class ChainParams:
     """Validated parameters of every stage, from the files in ``params/``: the plant's vehicle
-    (aircraft.yaml) and the controller's onboard model (onboard_model.yaml) each from its own file."""
+    (aircraft.yaml) and the controller's onboard model (onboard_model.yaml) each from its own file;
+    the plant's air (environment.yaml, ENVIRONMENT_SCHEMA values; default still air)."""
 
     vehicle: object
     onboard: OnboardModel
     controller: dict
     command_filter: dict
     active_stick: dict
+    environment: dict = field(default_factory=ENVIRONMENT_SCHEMA.defaults)
 
     @classmethod
     def from_dir(cls, params_dir: str | Path | None = None) -> ChainParams:
         d = Path(params_dir or find_params_dir())
+        env = d / "environment.yaml"
         return cls(
             vehicle=load_vehicle(d / "aircraft.yaml"),
             onboard=OnboardModel.from_file(d / "onboard_model.yaml"),
             controller=load_params_file(d / "controller.yaml", CONTROLLER_SCHEMA),
             command_filter=load_params_file(d / "command_filter.yaml", COMMAND_FILTER_SCHEMA),
             active_stick=load_params_file(d / "force_feedback.yaml", ACTIVE_STICK_SCHEMA),
+            environment=load_params_file(env, ENVIRONMENT_SCHEMA) if env.exists() else ENVIRONMENT_SCHEMA.defaults(),
         )
 
 
@@ -170,13 +177,16 @@ def build_chain(pilot, params: ChainParams | None = None, dt_s: float = 0.01, pl
     """(commander, controller, model) for one piloted run at step dt_s.
 
     The controller's onboard model is ``params.onboard``; the flight-dynamics model (the plant) is
-    built from ``plant_vehicle`` where given, else from ``params.vehicle``.
+    built from ``plant_vehicle`` where given, else from ``params.vehicle``, in the air of
+    ``params.environment``.
     """
     params = params or ChainParams.from_dir()
     stick = ActiveStick(params.active_stick, dt_s)
     cf = CommandFilter(params.command_filter, dt_s)
     commander = PilotedCommander(pilot, stick, cf)
-    plant = TiltwingModel(plant_vehicle if plant_vehicle is not None else params.vehicle, dt_s)
+    plant = TiltwingModel(
+        plant_vehicle if plant_vehicle is not None else params.vehicle, dt_s, Environment(params.environment)
+    )
     return commander, Controller(params.onboard, params.controller, dt_s), plant
 
 
