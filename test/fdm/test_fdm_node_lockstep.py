@@ -153,3 +153,44 @@ def test_fdm_node_bad_parameter_exits_with_message(ros_proc, params_dir):
     assert fdm.wait_exit(60.0) == 2
     out = fdm.output()
     assert "mass_kg" in out and "allowed" in out
+
+
+def test_fdm_node_reads_environment_file(ros_proc, ros_node, params_dir, tmp_path):
+    """The fdm node given environment.yaml after aircraft.yaml (as the launch passes them) flies in
+    that air: a 5 m/s wind from the east is the state's wind_n_mps (air moving west) and, hovering
+    still, its true airspeed: exactly at state 0, within 0.01 m/s over the first 20 steps (the
+    wind's drag accelerates the aircraft downwind by a few cm/s^2: about 1e-3 m/s in 0.2 s)."""
+    from tiltwing_common.state_convert import state_msg_to_outputs, u_to_actuator_msg
+    from tiltwing_fdm.trim import trim_hover
+    from tiltwing_fdm.vehicle import load_vehicle
+    from tiltwing_msgs.msg import ActuatorCommand, AircraftState
+
+    env = tmp_path / "environment.yaml"
+    env.write_text("fdm:\n  ros__parameters:\n    wind:\n      speed_mps: 5.0\n      from_deg: 90.0\n")
+    u_trim = trim_hover(load_vehicle(params_dir / "aircraft.yaml")).u
+    fdm = ros_proc(
+        "tiltwing_fdm",
+        "fdm",
+        "-p",
+        "mode:=lockstep",
+        "-p",
+        "init.on_ground:=false",
+        "-p",
+        "init.r_n_m:=[0.0, 0.0, -50.0]",
+        "-p",
+        "init.u:=hover_trim",
+        params=[params_dir / "aircraft.yaml", env],
+    )
+    node = ros_node.node
+    pub = node.create_publisher(ActuatorCommand, "/fcs/actuator_command", 10)
+    states = {}
+
+    def on_state(msg):
+        states.setdefault(msg.seq, state_msg_to_outputs(msg))
+        pub.publish(u_to_actuator_msg(u_trim, msg.header.stamp, msg.seq))
+
+    node.create_subscription(AircraftState, "/fdm/state", on_state, 10)
+    assert ros_node.spin_until(lambda: max(states, default=-1) >= 20, timeout_s=60.0), fdm.output()[-3000:]
+    for k in range(21):
+        assert np.allclose(states[k].wind_n_mps, [0.0, -5.0, 0.0], atol=1e-9)
+        assert states[k].v_tas_mps == pytest.approx(5.0, abs=0.0 if k == 0 else 0.01)
