@@ -99,6 +99,25 @@ def test_mismatch_factor_reaches_the_plant_and_not_the_controller():
     assert P2.onboard.mass_kg == plant2.values["mass_kg"] == 800.0
 
 
+def test_environment_keys_reach_the_plant(tmp_path):
+    """param.environment.* sets the plant's air (the chain builds its Environment from it); the
+    controller's parameters do not change; an out-of-range value fails naming the key."""
+    from tiltwing_common.params import ParamError
+    from tiltwing_tools.sim_chain import build_chain
+
+    P, _ = chain_params({"param.environment.turbulence.seed": 12, "param.environment.wind.speed_mps": 4.0}, None)
+    base, _ = chain_params({}, None)
+    assert P.environment["turbulence.seed"] == 12 and P.environment["wind.speed_mps"] == 4.0
+    assert base.environment["wind.speed_mps"] == 0.0 and P.controller == base.controller
+    _, _, model = build_chain(None, P)
+    assert model.wind_n_mps == pytest.approx([-4.0, 0.0, 0.0], abs=1e-12)  # from the north (0 deg)
+    assert build_chain(None, base)[2].environment is None
+    with pytest.raises(ParamError, match="wind.speed_mps"):
+        chain_params({"param.environment.wind.speed_mps": 100.0}, None)
+    spec = _spec(tmp_path, text="name: a\nseed: 1\ngrid:\n  param.environment.turbulence.seed: [1, 2]\n")
+    assert [c["inputs"]["param.environment.turbulence.seed"] for c in cases(spec)] == [1, 2]
+
+
 def test_a_failing_run_keeps_its_inputs_and_its_error(tmp_path):
     spec = _spec(tmp_path)
     case = {"run_id": "r9", "seed": 5, "inputs": {"plant.mass_kg": 50.0}}  # 37 t: outside the schema
