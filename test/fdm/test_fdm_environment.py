@@ -100,9 +100,10 @@ def test_dryden_spectra_match_mil_f_8785c(dt):
     Band: a Welch estimate with K segments (Hann, 50 % overlap) is sigma^2-distributed as
     chi^2_nu / nu with nu = 2 K / 1.056 per bin (Welch's variance factor for that overlap); Hann
     makes neighbouring bins correlated, so 16 bins are counted as 8 independent ones. Every band
-    must lie inside the chi^2 quantiles of probability 1e-5 and 1 - 1e-5 (with ~100 bands x 3
-    components x 2 steps a false failure has odds ~1e-2 over the whole test, never seen in the
-    seeds used: the same seeds fly every run)."""
+    must lie inside the chi^2 quantiles of probability 1e-5 and 1 - 1e-5 (+-6.5 % here; 57 bands
+    x 3 components x 2 step sizes: odds of a false failure under 1e-2, and the seeds are fixed, so
+    a run that passes passes again). Measured: band ratios 0.96..1.04, their spread 1.3 % against
+    the 1.5 % this count predicts (the per-bin spread, 4.2 %, is the chi^2 one: 4.3 %)."""
     n, nper = 150_000, 2048
     fs = 1.0 / dt
     su, sv, sw, lu, lv, lw = dryden_scales(H_M, "moderate")
