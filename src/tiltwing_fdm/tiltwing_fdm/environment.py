@@ -32,7 +32,8 @@ Time-discrete filters, exact at any step: each spectrum is the output of a linea
 white noise (u: first order, pole V/L; v, w: a double pole V/L with the zero L/(sqrt(3) V)). Over a
 step dt the filter state is advanced by its transition matrix Phi = exp(A dt) and a Gaussian
 increment with the covariance Q = P - Phi P Phi^T, where P is the stationary covariance (the exact
-discretisation of the continuous process, Van Loan's result for a stationary state): the samples
+discretisation of the continuous process: Q = int_0^dt e^(A s) B B^T e^(A^T s) ds equals that
+difference when P solves A P + P A^T + B B^T = 0): the samples
 have the Dryden autocorrelation at any dt, and the same statistics at 100 Hz as at 1 kHz (not the
 same sample path). The states are normalised to unit output variance, so P does not depend on V or
 L, and sigma scales the output: a change of airspeed or altitude changes the time scale and the
