@@ -107,6 +107,7 @@ def chain_params(inputs: dict, params_dir: str | None):
     from tiltwing_fcs.command_filter import COMMAND_FILTER_SCHEMA
     from tiltwing_fcs.controller import CONTROLLER_SCHEMA
     from tiltwing_fcs.onboard_model import ONBOARD_MODEL_SCHEMA, PREFIX, OnboardModel
+    from tiltwing_fdm.environment import ENVIRONMENT_SCHEMA
     from tiltwing_fdm.sensors import PREFIX as SENSORS_PREFIX
     from tiltwing_fdm.sensors import SENSORS_SCHEMA
     from tiltwing_fdm.vehicle import FDM_SCHEMA
@@ -123,6 +124,7 @@ def chain_params(inputs: dict, params_dir: str | None):
         "command_filter": P.command_filter,
         "force_feedback": P.active_stick,
         "sensors": P.sensors,
+        "environment": P.environment,
     }
     schemas = {
         "aircraft": FDM_SCHEMA,
@@ -130,6 +132,7 @@ def chain_params(inputs: dict, params_dir: str | None):
         "command_filter": COMMAND_FILTER_SCHEMA,
         "force_feedback": ACTIVE_STICK_SCHEMA,
         "sensors": SENSORS_SCHEMA,
+        "environment": ENVIRONMENT_SCHEMA,
     }
     for key, value in inputs.items():
         head, _, rest = key.partition(".")

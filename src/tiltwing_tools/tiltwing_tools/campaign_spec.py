@@ -26,7 +26,9 @@ Factors (each a value per case; grid values or a distribution {uniform: [a, b]},
   so the controller's onboard model no longer matches it (model mismatch, e.g. plant.mass_kg).
 * ``param.<file>.<key>``: the value of a key of params/<file>.yaml (aircraft, controller,
   command_filter, force_feedback, sensors) for plant and controller alike (a changed design);
-  ``param.sensors.<key>`` is the key ``sensors.<key>`` of sensors.yaml (``param.sensors.seed``).
+  ``param.sensors.<key>`` is the key ``sensors.<key>`` of sensors.yaml (``param.sensors.seed``);
+  of environment (``param.environment.turbulence.seed``, ``param.environment.wind.speed_mps``)
+  for the plant, the only reader of the wind.
 * ``sticks.seed``: random stick sequences (pilot random_sticks) are drawn from the case's own
   seed; ``sticks.pieces`` [min, max] pieces of ``sticks.piece_s`` [min, max] s each, after a
   ``sticks.climb_s`` (s, default 12) climb from the ground.
@@ -47,7 +49,7 @@ import numpy as np
 import yaml
 
 PILOTS = ("mission", "random_sticks")
-PARAM_FILES = ("aircraft", "controller", "command_filter", "force_feedback", "sensors")
+PARAM_FILES = ("aircraft", "controller", "command_filter", "force_feedback", "sensors", "environment")
 RELEASE_KEYS = ("release.at_v_c_x_mps", "release.direction", "release.settle_s")
 STICK_KEYS = ("sticks.pieces", "sticks.piece_s", "sticks.climb_s")
 DISTRIBUTIONS = ("uniform", "normal", "choice")

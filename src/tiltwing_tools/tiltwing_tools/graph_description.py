@@ -254,7 +254,10 @@ def describe_graph(o: GraphOptions, params_dir: Path, run_dir: Path) -> list[Nod
             "fdm",
             "tiltwing_fdm",
             "fdm",
-            [params_dir / "aircraft.yaml", *[f for f in [params_dir / "sensors.yaml"] if f.is_file()]],
+            [
+                params_dir / "aircraft.yaml",
+                *[f for f in [params_dir / "environment.yaml", params_dir / "sensors.yaml"] if f.is_file()],
+            ],
             {"mode": o.mode, **rate, **protocol.get("fdm", {})},
         ),
     ]

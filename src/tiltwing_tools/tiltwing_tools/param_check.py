@@ -37,6 +37,7 @@ NODE_SCHEMAS = {
 SHIPPED = {
     "aircraft.yaml": ["fdm"],
     "sensors.yaml": ["fdm"],
+    "environment.yaml": ["fdm"],
     "controller.yaml": ["controller"],
     "onboard_model.yaml": ["controller"],
     "command_filter.yaml": ["command_filter"],
