@@ -60,4 +60,5 @@ controller:
       liftoff_hdot_mps: 0.1  # on the ground, a commanded climb rate above this lifts off; at or below it the ground hold applies [m/s]
       idle_thrust_n: 0.0  # thrust per propeller at ground idle [N]
       thrust_down_rate_nps: 400.0  # each thrust falls to ground idle at this rate in the ground hold (2.3 s from hover thrust) [N/s]
+      thrust_equalise_rate_nps: 2000.0  # each thrust's difference from the mean of the eight closes at this rate in the ground hold [N/s]
     command_wait_s: 0.2  # wall time to wait for the FcsCommand of a state before using the latest one [s]

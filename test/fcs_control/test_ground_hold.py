@@ -1,6 +1,7 @@
 """The controller's ground hold (CONTROLLER.md "Ground handling"), one controller step at a time
 against hand-derived values: on the ground with no climb commanded each thrust falls towards
-ground idle by ground.thrust_down_rate_nps * dt per step, the tilt rises to 90 deg at its rate
+ground idle by ground.thrust_down_rate_nps * dt per step (their differences from the mean closing
+at ground.thrust_equalise_rate_nps), the tilt rises to 90 deg at its rate
 limit, elevons and air brake return to 0 at theirs, integrators and hedge are zero and the
 references sit on the measured state; a commanded climb (h_dot_com above ground.liftoff_hdot_mps)
 or the gear clear of the ground runs the normal law."""
@@ -48,7 +49,10 @@ def _touchdown_actuators(veh):
 def test_ground_hold_steps_towards_idle_and_hover_tilt(veh):
     u0 = _touchdown_actuators(veh)
     y = _landed(veh, u0)
-    ctl = Controller(OnboardModel(veh), {"ground.thrust_down_rate_nps": 400.0}, DT)
+    # equalising off: each thrust's own fall is checked here, the equalising in the next test
+    ctl = Controller(
+        OnboardModel(veh), {"ground.thrust_down_rate_nps": 400.0, "ground.thrust_equalise_rate_nps": 0.0}, DT
+    )
     ctl.reset(y)
     ctl.int_v = [1.0, -1.0, 2.0]
     ctl.hedge = np.ones(6)
@@ -87,3 +91,51 @@ def test_ground_hold_only_on_the_ground_without_a_commanded_climb(veh, h_dot_com
     _, st = ctl.step(FilterOutput(t_s=y.t_s, h_dot_com_mps=h_dot_com), y)
     assert ctl.ground_hold == hold
     assert st.solver_status_text.startswith("ground hold") == hold
+
+
+def test_ground_hold_closes_thrust_differences_at_the_equalise_rate(veh):
+    """Each thrust's difference from the mean of the eight shrinks by
+    ground.thrust_equalise_rate_nps * dt per step (hand-derived), while the mean falls by
+    ground.thrust_down_rate_nps * dt: a 300 N front/rear split is gone after 300 / 2000 s = 15 steps."""
+    u0 = trim_hover(veh).u.copy()
+    u0[:4] += 300.0
+    u0[4:8] -= 300.0
+    y = _landed(veh, u0)
+    ctl = Controller(
+        OnboardModel(veh), {"ground.thrust_down_rate_nps": 400.0, "ground.thrust_equalise_rate_nps": 2000.0}, DT
+    )
+    ctl.reset(y)
+    ctl.u_prev = u0.copy()
+    cmd = FilterOutput(t_s=y.t_s, h_dot_com_mps=0.0)
+    mean0, d0 = u0[:8].mean(), u0[:8] - u0[:8].mean()
+    for k in range(1, 31):
+        u, _ = ctl.step(cmd, y)
+        d_expected = np.sign(d0) * np.maximum(np.abs(d0) - 2000.0 * DT * k, 0.0)
+        np.testing.assert_allclose(u[:8], mean0 - 400.0 * DT * k + d_expected, rtol=0, atol=1e-9)
+
+
+@pytest.mark.parametrize("equalise_nps, upright", [(2000.0, True), (0.0, False)])
+def test_a_moment_commanded_at_touchdown_is_not_held_against_the_gear(veh, equalise_nps, upright):
+    """Plant and ground hold in closed loop: landed with 4/5 of the hover thrust split 300 N per rotor
+    front against rear (the air law's answer to a gust just before touchdown), the aircraft stays
+    within 3 deg of level when the split closes; held (rate 0), the split tips it over backwards
+    (beyond 30 deg): the test can tell the two apart."""
+    u0 = trim_hover(veh).u.copy()
+    u0[:8] *= 0.8
+    u0[:4] += 300.0
+    u0[4:8] -= 300.0
+    m = TiltwingModel(veh, DT)
+    m.reset(u=u0)
+    y = m.outputs()
+    ctl = Controller(
+        OnboardModel(veh), {"ground.thrust_down_rate_nps": 400.0, "ground.thrust_equalise_rate_nps": equalise_nps}, DT
+    )
+    ctl.reset(y)
+    ctl.u_prev = u0.copy()
+    worst = 0.0
+    for _ in range(400):
+        u, _ = ctl.step(FilterOutput(t_s=y.t_s, h_dot_com_mps=0.0), y)
+        m.step(u)
+        y = m.outputs()
+        worst = max(worst, abs(math.degrees(y.euler_rad[1])))
+    assert (worst < 3.0) if upright else (worst > 30.0), worst

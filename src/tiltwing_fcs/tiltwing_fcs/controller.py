@@ -251,6 +251,16 @@ CONTROLLER_SCHEMA = Schema(
             "rate at which each thrust falls to ground idle in the ground hold: from hover thrust (~920 N) in 2.3 s, so the "
             "weight and with it the skid friction pass onto the gear gradually (CONTROLLER.md \"Ground handling\")",
         ),
+        P(
+            "ground.thrust_equalise_rate_nps",
+            2000.0,
+            0.0,
+            20000.0,
+            "N/s",
+            "rate at which each thrust's difference from the mean of the eight closes in the ground hold: a moment "
+            "the air law commanded at touchdown (gusts, a bounce) is not held against the gear with no loop closed "
+            "(CONTROLLER.md \"Ground handling\"); 0 keeps the differences",
+        ),
         # node
         P(
             "command_wait_s",
@@ -413,6 +423,7 @@ class Controller:
         self._liftoff_hdot = float(p["ground.liftoff_hdot_mps"])
         self._idle_thrust = float(p["ground.idle_thrust_n"])
         self._thrust_down_step = float(p["ground.thrust_down_rate_nps"]) * self.dt
+        self._thrust_equalise_step = float(p["ground.thrust_equalise_rate_nps"]) * self.dt
         self.ground_hold = False
 
     def set_gains(self, changes: dict) -> None:
@@ -575,7 +586,9 @@ class Controller:
         """Ground hold (weight on wheels, no climb commanded; CONTROLLER.md "Ground handling").
 
         The gear fixes the height, the attitude and, through friction, the position, so no loop
-        is closed against it: each thrust falls to ground idle at ground.thrust_down_rate_nps,
+        is closed against it: the thrusts' differences from their mean close at
+        ground.thrust_equalise_rate_nps (no moment is held against the gear) and each falls to
+        ground idle at ground.thrust_down_rate_nps,
         the wings tilt to hover (90 deg) at the tilt rate limit, elevons and air brake return to
         neutral at their rate limits. The references are set to the measured v^C and attitude,
         the velocity integrators, the hedge and the pitch support to zero, so that a lift-off
@@ -585,9 +598,12 @@ class Controller:
         self.hedge = np.zeros(6)
         self.theta_support = 0.0
         u = self.u_prev.tolist()
-        rs, idle, down = self._rate_step, self._idle_thrust, self._thrust_down_step
+        rs, idle, down, eq = self._rate_step, self._idle_thrust, self._thrust_down_step, self._thrust_equalise_step
+        mean = sum(u[j] for j in THRUST_L) / len(THRUST_L)
         for j in THRUST_L:
-            u[j] = max(u[j] - down, idle) if u[j] > idle else min(u[j] + down, idle)
+            d = u[j] - mean
+            t = mean + (max(d - eq, 0.0) if d > 0.0 else min(d + eq, 0.0))
+            u[j] = max(t - down, idle) if t > idle else min(t + down, idle)
         self.tilt.reset(min(self.tilt.delta_cmd + rs[TILT_FRONT], self.tilt.hi))
         u[TILT_FRONT] = u[TILT_REAR] = self.tilt.delta_cmd
         for j in (*ELEVON_L, AIRBRAKE):
