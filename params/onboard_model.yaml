@@ -53,6 +53,21 @@ controller:
         slipstream_factor: 1.5    # wing sits ~1 radius behind the disc: slipstream between 1 w (disc) and 2 w (far)
         immersed_fraction: 0.9    # disc diameter 1.4 m over a 1.55 m strip
 
+      # ---- propeller map and motors (tiltwing_model.propulsion, docs/power.md) -------------------
+      # Generic fixed-pitch form of published propeller data (NACA TR-640; UIUC propeller database):
+      # C_T(J) = C_T0 (1 - J/J_0), C_P(J) = C_P0 (1 - k_P (J/J_0)^2), J = V_ax / (n D); the numbers are
+      # chosen (not fitted to a measured propeller) and C_P0 follows from momentum theory in hover.
+      # The controller does not use these numbers (the plant caps the thrust; the allocation meets it
+      # as saturation); they are here because the onboard file holds every vehicle number.
+      propulsion:
+        ct0: 0.15                 # static C_T = T / (rho n^2 D^4): the 919 N hover share at 36.1 rev/s (2170 rpm)
+        j_zero_thrust: 1.1        # zero thrust at J = 1.1 (pitch about D): 370 N per rotor left at 70 m/s = V_max
+        figure_of_merit: 0.7      # hover FM (good rotors 0.7-0.8, Leishman; less for a pitch fit for 70 m/s): C_P0 = 0.0662
+        cp_drop_at_j0: 0.75       # C_P at zero thrust 25 % of static, zero at 1.15 J_0; peak efficiency 0.83 at J 0.73
+        n_max_rev_per_s: 55.0     # 3300 rpm: tip speed 242 m/s (Mach 0.71), helical tip Mach 0.74 at 70 m/s
+        shaft_power_max_w: 40000.0  # the 1250 N thrust limit up to 10 m/s axial inflow (32.5 kW of it in hover)
+        efficiency_electric: 0.9  # permanent-magnet motor ~0.93 x motor controller ~0.97, constant over the load
+
       # ---- fuselage, fins, air brake ------------------------------------------------------------
       fuselage:
         cda_m2: 0.5               # drag area of a 1-seat pod with skids (cruise L/D ~ 10 at 50 m/s)

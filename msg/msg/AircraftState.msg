@@ -28,3 +28,5 @@ float64 h_hat_m                        # height above terrain of the landing gea
 bool on_ground                         # true while any landing-gear leg carries load
 uint8 phase                            # PHASE_* above
 ActuatorState actuators                # actual actuator positions
+float64 power_kw                       # total electrical power drawn by the motors, kW
+float64 energy_kwh                     # electrical energy used since the start, kWh

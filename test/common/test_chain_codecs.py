@@ -55,6 +55,8 @@ def test_state_bytes_are_the_state_message(seed):
         "beta_rad",
         "altitude_m",
         "h_hat_m",
+        "power_kw",
+        "energy_kwh",
     ):
         setattr(o, name, float(rng.normal()))
     o.on_ground, o.phase, o.actuators = bool(seed % 2), seed % 3, rng.normal(size=15)

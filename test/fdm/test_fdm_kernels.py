@@ -114,7 +114,8 @@ def test_loads_gear_and_effectiveness_equal_plain_python(veh):
 @pytest.mark.parametrize("aligned", [False, True])
 def test_model_steps_and_outputs_equal_plain_python(veh, aligned):
     """Along 60-step trajectories from 12 random states under random commands, every single step:
-    the interpreter's step from the compiled trajectory's state, outputs included; with the tilts
+    the interpreter's step from the compiled trajectory's state, outputs and the step's energy
+    included; with the tilts
     independent and aligned (actuator kernel)."""
     v = veh.replace(**{"wing.tilt_aligned": aligned}) if aligned else veh
     lo, hi, _ = actuator_limits(v)
@@ -130,6 +131,7 @@ def test_model_steps_and_outputs_equal_plain_python(veh, aligned):
             mb.reset(
                 r_n_m=xa[:3], euler_rad=xa[3:6], v_b_mps=xa[6:9], omega_b_radps=xa[9:12], u=ma.u_actual, t_s=ma.t_s
             )
+            e_before = ma.energy_j
             ma.step(cmd)
             oa = ma.outputs()
             with K.pure_python():
@@ -140,8 +142,9 @@ def test_model_steps_and_outputs_equal_plain_python(veh, aligned):
             phases.add((oa.on_ground, oa.phase))
             _close(ma.x, mb.x)
             _close(ma.u_actual, mb.u_actual)
+            _close(ma.energy_j - e_before, mb.energy_j)  # the energy of this step (mb restarts each step)
             for name, val in vars(ob).items():
-                if name == "seq":  # step counters: mb restarts each step
+                if name in ("seq", "energy_kwh"):  # step counters and energy: mb restarts each step
                     continue
                 if isinstance(val, (bool, int)):
                     assert getattr(oa, name) == val, name

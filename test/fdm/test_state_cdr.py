@@ -28,6 +28,8 @@ def test_raw_state_decodes_like_the_message(frame_id):
         "beta_rad",
         "altitude_m",
         "h_hat_m",
+        "power_kw",
+        "energy_kwh",
     ):
         setattr(o, name, float(rng.normal()))
     o.on_ground, o.phase, o.actuators = True, 2, rng.normal(size=15)

@@ -117,7 +117,7 @@ def _assert_same(a, b):
     assert a.keys() == b.keys()
     for rid in a:
         for k, v in a[rid].items():
-            if k.startswith("margin_") or k in ("t_end_s",):
+            if k.startswith("margin_") or k in ("t_end_s", "energy_kwh"):
                 assert abs(float(v) - float(b[rid][k])) <= SAME, (rid, k, v, b[rid][k])
             else:
                 assert v == b[rid][k], (rid, k, v, b[rid][k])
@@ -168,3 +168,18 @@ def test_an_interrupted_campaign_resumes_without_flying_a_finished_run_again(tmp
     spec_path.write_text(SPEC.format(n=6).replace("seed: 11", "seed: 12"))
     refused = subprocess.run(cmd, capture_output=True, text=True, timeout=120)
     assert refused.returncode == 2 and "another spec" in refused.stderr
+
+
+def test_summary_gives_the_energy_of_the_runs_flown():
+    """min, median and max of energy_kwh over the runs that flew (an error row has none)."""
+    from tiltwing_tools.campaign import summary_lines
+
+    base = {m: "1.0" for m in ("margin_phi_deg", "margin_theta_deg", "margin_v_max_mps")}
+    base.update(margin_v_min_mps="1.0", margin_sink_mps="1.0", error="")
+    rows = [
+        {**base, "run_id": "a", "status": "ok", "energy_kwh": "9.5"},
+        {**base, "run_id": "b", "status": "envelope", "energy_kwh": "11.0"},
+        {**base, "run_id": "c", "status": "ok", "energy_kwh": "10.25"},
+        {**base, "run_id": "d", "status": "error", "energy_kwh": "", "error": "x"},
+    ]
+    assert "energy_kwh over 3 runs: min 9.500, median 10.250, max 11.000 kWh" in summary_lines(rows)

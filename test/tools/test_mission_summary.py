@@ -64,6 +64,26 @@ def test_summary_figures_match_the_hand_values():
     assert "on ground after it         1.9 s: max ground speed 0.50 m/s, drift 0.95 m" in text
 
 
+def test_energy_per_segment_is_read_from_the_energy_series():
+    """Power 100 kW on the ground up to 2 s, 200 kW after, so the energy series is its integral:
+    E(t) = 100 t / 3600 kWh to 2 s, then 200/3600 (t - 2) kWh more. Segments ending at 3.0 s and
+    8.05 s (between samples: read linearly) and one not reached: 0.1111 kWh (0..3 s: 2 s at 100 kW
+    and 1 s at 200 kW), 0.28056 kWh (3..8.05 s at 200 kW); the total over the series to 9.9 s is
+    0.49444 kWh. Tolerance 1e-12 kWh: the series is exact at the samples and linear between."""
+    f = synthetic_flight()
+    t = f["state.t_s"]
+    f["state.power_kw"] = np.where(t < 2.0, 100.0, 200.0)
+    f["state.energy_kwh"] = np.where(t < 2.0, 100.0 * t, 200.0 + 200.0 * (t - 2.0)) / 3600.0
+    s = summarize(f, [("climb", True, 3.0), ("cruise", True, 8.05), ("land", False, None)])
+    assert s.segment_energy_kwh[0] == pytest.approx(400.0 / 3600.0, abs=1e-12)
+    assert s.segment_energy_kwh[1] == pytest.approx(200.0 * 5.05 / 3600.0, abs=1e-12)
+    assert s.segment_energy_kwh[2] is None
+    assert s.energy_kwh == pytest.approx((200.0 + 200.0 * 7.9) / 3600.0, abs=1e-12)
+    text = "\n".join(s.lines())
+    assert "energy used              0.494 kWh (max power 200.0 kW)" in text
+    assert "reached at     3.0 s,   0.111 kWh" in text and "land" in text and "NOT reached" in text
+
+
 def test_no_touchdown_is_said():
     f = synthetic_flight()
     f["state.on_ground"][f["state.t_s"] >= 8.0] = 0.0

@@ -43,3 +43,5 @@ class AircraftOutputs:
     on_ground: bool = True  # gear carries load
     phase: int = 0  # tiltwing_common.phases HOVER/TRANSITION/CRUISE
     actuators: np.ndarray = field(default_factory=lambda: np.zeros(15))  # actual u (tiltwing_common.actuator_layout)
+    power_kw: float = 0.0  # electrical power drawn by the eight motors, kW
+    energy_kwh: float = 0.0  # electrical energy drawn since the start, kWh

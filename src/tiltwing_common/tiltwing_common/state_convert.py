@@ -98,6 +98,7 @@ def outputs_to_state_msg(outputs: AircraftOutputs, stamp_t, msg=None):
     u = np.asarray(o.actuators, dtype=float)
     a.thrust_n, a.tilt_rad, a.elevon_rad = u[THRUST], u[TILT], u[ELEVON]  # copied by the setters
     a.airbrake_rad = float(u[AIRBRAKE])
+    m.power_kw, m.energy_kwh = float(o.power_kw), float(o.energy_kwh)
     return m
 
 
@@ -138,6 +139,8 @@ def state_msg_to_outputs(msg) -> AircraftOutputs:
         on_ground=bool(msg.on_ground),
         phase=int(msg.phase),
         actuators=u,
+        power_kw=msg.power_kw,
+        energy_kwh=msg.energy_kwh,
     )
 
 
@@ -146,11 +149,12 @@ _STATE_TYPE = "tiltwing_msgs/msg/AircraftState"
 
 @cache
 def _state_codec():
-    """(codec, i_seq, i_vec, i_on_ground, i_u) of AircraftState: the codec (tiltwing_common.cdr)
-    and the positions in its flat values of seq, of r_n_m.x (the 21 components of _STATE_VECTORS
-    and the 9 _STATE_SCALARS follow in that order), of on_ground (phase follows) and of
-    actuators.thrust_n[0] (the 15 entries of u follow in actuator_layout order). Checked against
-    the message definition, so a reordered .msg fails here rather than decoding wrong fields."""
+    """(codec, i_seq, i_vec, i_on_ground, i_u, i_power) of AircraftState: the codec
+    (tiltwing_common.cdr) and the positions in its flat values of seq, of r_n_m.x (the 21
+    components of _STATE_VECTORS and the 9 _STATE_SCALARS follow in that order), of on_ground
+    (phase follows), of actuators.thrust_n[0] (the 15 entries of u follow in actuator_layout order)
+    and of power_kw (energy_kwh follows). Checked against the message definition, so a reordered
+    .msg fails here rather than decoding wrong fields."""
     c = codec(_STATE_TYPE)
     fields = [f"{v}.{a}" for v in _STATE_VECTORS for a in "xyz"] + list(_STATE_SCALARS) + ["on_ground", "phase"]
     i_vec, i_u = c.index(fields[0]), c.index("actuators.thrust_n")
@@ -164,9 +168,10 @@ def _state_codec():
         c.names[:2] != ["header.stamp.sec", "header.stamp.nanosec"]
         or c.names[i_vec : i_vec + 32] != fields
         or c.names[i_u : i_u + N_U] != u_names
+        or c.names[i_u + N_U : i_u + N_U + 2] != ["power_kw", "energy_kwh"]
     ):
         raise TypeError(f"{_STATE_TYPE} does not have the field order state_cdr_to_outputs reads")
-    return c, c.index("seq"), i_vec, i_vec + 30, i_u
+    return c, c.index("seq"), i_vec, i_vec + 30, i_u, i_u + N_U
 
 
 def state_cdr_to_outputs(data) -> tuple[int, int, AircraftOutputs]:
@@ -174,7 +179,7 @@ def state_cdr_to_outputs(data) -> tuple[int, int, AircraftOutputs]:
     the same values as state_msg_to_outputs(deserialize_message(data)) (v_b_dot from eq:loadfactor
     likewise), decoded by the AircraftState codec of tiltwing_common.cdr. The vector fields are
     views into one array: read them, do not resize them. Raises tiltwing_common.cdr.CdrError."""
-    c, i_seq, i_vec, i_gnd, i_u = _state_codec()
+    c, i_seq, i_vec, i_gnd, i_u, i_p = _state_codec()
     v = c.decode(data)
     a = np.array(v[i_vec : i_vec + 21])  # the 7 vectors in _STATE_VECTORS order
     r_n, euler, v_b, omega_b, v_c, v_n, n_b = a[0:3], a[3:6], a[6:9], a[9:12], a[12:15], a[15:18], a[18:21]
@@ -202,6 +207,8 @@ def state_cdr_to_outputs(data) -> tuple[int, int, AircraftOutputs]:
         on_ground=bool(v[i_gnd]),
         phase=int(v[i_gnd + 1]),
         actuators=np.array(v[i_u : i_u + N_U]),
+        power_kw=v[i_p],
+        energy_kwh=v[i_p + 1],
     )
     return v[0], v[1], out
 
@@ -226,6 +233,8 @@ def outputs_to_state_cdr(o: AircraftOutputs, sec: int, nanosec: int) -> bytes:
             nanosec,
             "",
             *np.asarray(o.actuators, dtype=float).tolist(),
+            float(o.power_kw),
+            float(o.energy_kwh),
         )
     )
 

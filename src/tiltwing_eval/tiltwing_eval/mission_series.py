@@ -3,7 +3,9 @@
 The series are what fig:results_sim plots: forward velocity v^C_x, altitude h, roll phi, heading
 psi, load factor n^B (AircraftState.n_b: eq:loadfactor as the specific force, so n^B_y = 0 in a
 coordinated turn; tiltwing_common.load_factor) and the inceptors, each actual (from /fdm/state, /pilot/stick) and commanded
-(from /fcs/command). Times are simulation seconds (message header stamps), SI units, radians.
+(from /fcs/command), and the motors' electrical power (kW) and energy used (kWh), from which the
+summary gives the energy per segment. Times are simulation seconds (message header stamps), SI
+units, radians.
 The bag is decoded with mcap-ros2-support from the schemas it carries, so no message package has
 to be importable.
 """
@@ -53,6 +55,8 @@ def series_from_bag(path: str | Path) -> dict[str, np.ndarray]:
                     float(msg.seq),
                     msg.r_n_m.x,
                     msg.r_n_m.y,
+                    getattr(msg, "power_kw", math.nan),  # a bag recorded before the field existed: nan
+                    getattr(msg, "energy_kwh", math.nan),
                 )
             )
         elif m.channel.topic == "/fcs/command":
@@ -92,6 +96,8 @@ def series_from_bag(path: str | Path) -> dict[str, np.ndarray]:
             "seq",
             "x_n",
             "y_n",
+            "power_kw",
+            "energy_kwh",
         ],
         "cmd": ["t_s", "v_c_x", "h", "phi", "psi_d", "v_c_z", "phase", "psi_dot_c"],
         "stick": ["t_s", "dx", "dy", "dz", "dh"],
@@ -144,6 +150,9 @@ class MissionSummary:
     ground_max_v_gnd_mps: float = 0.0  # largest ground speed over that time, m/s
     ground_drift_m: float = 0.0  # largest horizontal distance from the touchdown point, m
     segments: list = field(default_factory=list)  # (name, reached: bool, t_s or None)
+    energy_kwh: float | None = None  # electrical energy drawn over the series, kWh (None: not recorded)
+    max_power_kw: float | None = None  # largest electrical power, kW
+    segment_energy_kwh: list = field(default_factory=list)  # per reached segment, from the previous one's end, kWh
 
     def lines(self) -> list[str]:
         out = [f"simulated time        {self.duration_s:8.1f} s"]
@@ -169,8 +178,12 @@ class MissionSummary:
             ]
         else:
             out.append("touchdown             not reached")
-        for name, reached, t in self.segments:
-            out.append(f"segment {name:24s} " + (f"reached at {t:7.1f} s" if reached else "NOT reached"))
+        if self.energy_kwh is not None:
+            out.append(f"energy used           {self.energy_kwh:8.3f} kWh (max power {self.max_power_kw:.1f} kW)")
+        energy = dict(enumerate(self.segment_energy_kwh))
+        for k, (name, reached, t) in enumerate(self.segments):
+            e = f", {energy[k]:7.3f} kWh" if reached and energy.get(k) is not None else ""
+            out.append(f"segment {name:24s} " + (f"reached at {t:7.1f} s{e}" if reached else "NOT reached"))
         return out
 
 
@@ -180,6 +193,11 @@ def summarize(s: dict[str, np.ndarray], segments=()) -> MissionSummary:
     out = MissionSummary(segments=list(segments))
     if t.size < 2:
         return out
+    energy = s.get("state.energy_kwh")
+    if energy is not None and energy.size == t.size and np.all(np.isfinite(energy)):
+        out.energy_kwh = float(energy[-1] - energy[0])
+        out.max_power_kw = float(np.max(s["state.power_kw"]))
+        out.segment_energy_kwh = segment_energy(t, energy, out.segments)
     dt = np.diff(t, append=t[-1])
     out.duration_s = float(t[-1] - t[0])
     out.phase_time_s = {PHASE_NAMES[p]: float(dt[s["state.phase"] == p].sum()) for p in PHASE_NAMES}
@@ -213,6 +231,21 @@ def summarize(s: dict[str, np.ndarray], segments=()) -> MissionSummary:
     return out
 
 
+def segment_energy(t_s: np.ndarray, energy_kwh: np.ndarray, segments) -> list:
+    """Energy (kWh) drawn in each segment (name, reached, t_end_s): from the end of the previous
+    reached segment (the series' start for the first) to its own end, the energy series read
+    linearly between samples; None for a segment not reached."""
+    out, e_prev = [], float(energy_kwh[0])
+    for _, reached, t_end in segments:
+        if not reached or t_end is None:
+            out.append(None)
+            continue
+        e = float(np.interp(t_end, t_s, energy_kwh))
+        out.append(e - e_prev)
+        e_prev = e
+    return out
+
+
 def series_from_trajectory(traj: dict) -> dict[str, np.ndarray]:
     """The same series as :func:`series_from_bag`, from an in-process runner trajectory
     (tiltwing_tools.sim_chain / tiltwing_tools.sim_chain), so plots and summaries treat both alike."""
@@ -239,6 +272,8 @@ def series_from_trajectory(traj: dict) -> dict[str, np.ndarray]:
         "state.seq": traj["y.seq"].astype(float),
         "state.x_n": traj["y.r_n_m"][:, 0],
         "state.y_n": traj["y.r_n_m"][:, 1],
+        "state.power_kw": traj.get("y.power_kw", np.full(t.size, np.nan)),
+        "state.energy_kwh": traj.get("y.energy_kwh", np.full(t.size, np.nan)),
         "cmd.t_s": t,
         "cmd.v_c_x": traj["cmd.v_c_d_mps"][:, 0],
         "cmd.h": traj["cmd.h_com_m"],

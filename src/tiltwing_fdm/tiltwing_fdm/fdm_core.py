@@ -111,6 +111,7 @@ class FdmCore:
             return None
         o = self.model.outputs()
         vals = [o.t_s, o.v_cas_mps, o.v_tas_mps, o.gamma_rad, o.chi_rad, o.alpha_rad, o.beta_rad, o.h_hat_m]
+        vals += [o.power_kw, o.energy_kwh]
         arrays = [o.r_n_m, o.euler_rad, o.v_b_mps, o.omega_b_radps, o.v_c_mps, o.v_n_mps, o.n_b, o.actuators]
         if not (all(math.isfinite(v) for v in vals) and all(np.all(np.isfinite(a)) for a in arrays)):
             self.stopped = f"non-finite output at t = {o.t_s:.3f} s"

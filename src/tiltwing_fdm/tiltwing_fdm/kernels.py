@@ -1,4 +1,5 @@
-"""Compiled kernels of the plant (numba): eq:sys6dof, RK4, actuators and the outputs (sec:fdm).
+"""Compiled kernels of the plant (numba): eq:sys6dof, RK4, actuators, thrust capped by the rotors,
+energy drawn, and the outputs (sec:fdm).
 
 The loads come from the aircraft model's kernels (tiltwing_model.kernels: stations, airframe,
 air brake, gear, ISA); this file adds what makes the model a simulation: the rigid-body equations
@@ -11,6 +12,7 @@ Inputs are float64 numpy arrays and floats; besides the model's st, prm, gp (til
   rbp   (20)     rigid body: mass (kg), g (m/s^2), J (9, row-major, kg m^2), J^-1 (9)
   act   (4, 15)  actuators: lo, hi, gain 1 - exp(-dt/tau), rate limit * dt (tiltwing_common.actuator_layout)
   u_act (15)     actual actuators; u_cmd (15) commanded ones
+  pp    (N_PP)   propeller map and motor limits (tiltwing_model.kernels PP_*, tiltwing_model.propulsion)
 Body velocity (vx, vy, vz) in m/s and body rate (p, q, r) in rad/s are the components of v^B and
 omega^B. Frames: N = North-East-Down, B = body. SI units, radians.
 
@@ -33,14 +35,19 @@ from pathlib import Path
 import numba
 import numpy as np
 from tiltwing_model.kernels import (
+    N_PP,
     N_PRM,
     N_U,
+    RT_T_AVAIL,
+    U_THRUST,
     U_TILT_FRONT,
     U_TILT_REAR,
     calibrated_airspeed,
+    electric_power,
     loads,
     loads_set,
     rotation_nb,
+    rotor_table,
     setup,
 )
 
@@ -174,20 +181,42 @@ def actuator_step(u_act, u_cmd, act, aligned):
 
 
 @_jit
-def model_step(x, u_act, u_cmd, act, aligned, dt, st, prm, gp, rbp):
-    """TiltwingModel.step (sec:fdm): actuators from u_act towards u_cmd, then RK4 of eq:sys6dof holding them.
-    Returns (x_new (12, psi wrapped to [-pi, pi)), u_new (15), status): status 0 done, 1 u_cmd not
-    finite (nothing done), 2 the new state is not finite (x_new, u_new are not to be used)."""
+def cap_thrust(x, u_new, st, prm, pp):
+    """Each propeller's thrust in u_new (15, changed in place) lowered to what its rotor can give at
+    state x (tiltwing_model.kernels.rotor_thrust_available: speed and shaft power limits at the
+    hub's axial inflow). Returns how many it lowered."""
+    rt = rotor_table(x, u_new, st, prm, pp)
+    n = 0
+    for i in range(rt.shape[0]):
+        if u_new[U_THRUST + i] > rt[i, RT_T_AVAIL]:
+            u_new[U_THRUST + i] = rt[i, RT_T_AVAIL]
+            n += 1
+    return n
+
+
+@_jit
+def model_step(x, u_act, u_cmd, act, aligned, dt, st, prm, gp, rbp, pp):
+    """TiltwingModel.step (sec:fdm): actuators from u_act towards u_cmd, each thrust capped to what
+    its rotor can give at x (cap_thrust), then RK4 of eq:sys6dof holding them.
+    Returns (x_new (12, psi wrapped to [-pi, pi)), u_new (15), status, power_w, energy_j, capped):
+    status 0 done, 1 u_cmd not finite (nothing done), 2 the new state is not finite (x_new, u_new
+    are not to be used); power_w the electrical power at (x_new, u_new), W; energy_j the energy
+    drawn over the step, J, by the trapezoidal rule dt (P(x, u_new) + P(x_new, u_new)) / 2 (the
+    thrust is held over the step, the inflow changes with the state); capped the number of
+    propellers whose thrust the rotor limits lowered."""
     for j in range(u_cmd.shape[0]):
         if not math.isfinite(u_cmd[j]):
-            return x, u_act, 1
+            return x, u_act, 1, 0.0, 0.0, 0
     u_new = actuator_step(u_act, u_cmd, act, aligned)
+    capped = cap_thrust(x, u_new, st, prm, pp)
+    p0 = electric_power(x, u_new, st, prm, pp)
     x_new = rk4_step(x, u_new, dt, st, prm, gp, rbp)
     for j in range(12):
         if not math.isfinite(x_new[j]):
-            return x_new, u_new, 2
+            return x_new, u_new, 2, 0.0, 0.0, capped
     x_new[5] = wrap_pi(x_new[5])
-    return x_new, u_new, 0
+    p1 = electric_power(x_new, u_new, st, prm, pp)
+    return x_new, u_new, 0, p1, 0.5 * dt * (p0 + p1), capped
 
 
 # ---- outputs (model.py) ----------------------------------------------------------------------------
@@ -278,7 +307,9 @@ def warm_up() -> None:
     rigid_body_derivative(rbp, x, f, f, f, f, f, f, R)
     derivative(x, u_act, st, prm, gp, rbp)
     actuator_step(u_act, u_act, act, False)
-    model_step(x, u_act, u_act, act, False, 0.01, st, prm, gp, rbp)
+    pp = np.full(N_PP, 0.5)
+    cap_thrust(x, u_act, st, prm, pp)
+    model_step(x, u_act, u_act, act, False, 0.01, st, prm, gp, rbp, pp)
     outputs_vector(x, u_act, st, prm, gp, rbp)
     _warm = True
 

@@ -1,10 +1,13 @@
 """The tandem tilt-wing flight dynamics model (sec:fdm, sec:config): actuators, loads, RK4 of eq:sys6dof.
 
 TiltwingModel.step(u_cmd) first advances the actuators (first-order, rate and position limits),
-then integrates eq:sys6dof over dt with fixed-step RK4 holding the actual actuators constant; the
-loads are the aircraft model's (tiltwing_model.forces, from the plant's vehicle, aircraft.yaml).
-outputs() gives tiltwing_common.aircraft_state.AircraftOutputs with n^B (eq:loadfactor) and v^C
-(eq:vc).
+lowers each propeller's thrust to what its rotor can give at the current axial inflow (speed and
+shaft power limits of tiltwing_model.propulsion), then integrates eq:sys6dof over dt with
+fixed-step RK4 holding the actual actuators constant; the loads are the aircraft model's
+(tiltwing_model.forces, from the plant's vehicle, aircraft.yaml). The motors' electrical power and
+the energy drawn (trapezoidal rule over each step, the thrust held) are the plant's too.
+outputs() gives tiltwing_common.aircraft_state.AircraftOutputs with n^B (eq:loadfactor), v^C
+(eq:vc), power (kW) and energy (kWh).
 State x = [r^N, (phi, theta, psi), v^B, omega^B]; N = North-East-Down, B = body; SI units, rad.
 The step and the outputs are compiled kernels (tiltwing_fdm.kernels.model_step, outputs_vector).
 """
@@ -84,6 +87,9 @@ class TiltwingModel:
         self.t_s = float(t_s)
         self.seq = 0
         self._out = None
+        self.power_w = self.fm.electric_power(self._x, self._u)  # electrical power of the motors, W
+        self.energy_j = 0.0  # electrical energy drawn since the reset, J
+        self.capped_steps = 0  # steps since the reset in which the rotor limits lowered some thrust
 
     @property
     def x(self) -> np.ndarray:
@@ -110,13 +116,18 @@ class TiltwingModel:
         if u_cmd.shape != (N_U,):
             raise ValueError(f"u_cmd must be {N_U} finite values (tiltwing_common.actuator_layout)")
         act = self.act
-        x_new, u_new, status = K.model_step(self._x, act.u, u_cmd, act.k, act.aligned, self.dt, *self._k)
+        x_new, u_new, status, power_w, energy_j, capped = K.model_step(
+            self._x, act.u, u_cmd, act.k, act.aligned, self.dt, *self._k, self.fm.pp
+        )
         if status == 1:
             raise ValueError(f"u_cmd must be {N_U} finite values (tiltwing_common.actuator_layout)")
         if status == 2:
             raise NonFiniteStateError(f"state became non-finite at t = {self.t_s + self.dt:.3f} s")
         act.u = self._u = u_new
         self._x = x_new
+        self.power_w = power_w
+        self.energy_j += energy_j
+        self.capped_steps += capped > 0
         self.t_s += self.dt
         self.seq += 1
         self._out = None
@@ -154,5 +165,12 @@ class TiltwingModel:
                 float(o[K.OUT_V_C.start]), 0.5 * (float(self._u[U_TILT_FRONT]) + float(self._u[U_TILT_REAR]))
             ),
             actuators=o[K.OUT_U],
+            power_kw=1e-3 * self.power_w,
+            energy_kwh=self.energy_j / 3.6e6,
         )
         return self._out
+
+    def rotor_table(self) -> np.ndarray:
+        """Per propeller (8 rows) at the current state and actual actuators: axial inflow (m/s),
+        rotor speed (rev/s), shaft power (W), thrust available (N) (tiltwing_model.propulsion)."""
+        return self.fm.rotor_table(self._x, self._u)

@@ -16,6 +16,7 @@ import numpy as np
 
 from . import atmosphere as A
 from . import kernels as K
+from . import propulsion
 from .aero import AeroCoeffs
 from .ground import Gear
 
@@ -76,6 +77,7 @@ class ForceModel:
         )
         self.prm = prm
         self.gp = self.gear.gp
+        self.pp = propulsion.pack(vehicle)  # propeller map and motor limits (tiltwing_model.propulsion)
         K.warm_up()
 
     def station_setup(self, i: int, thrust: float, tilt: float, de: float) -> tuple:
@@ -195,6 +197,26 @@ class ForceModel:
             x, np.ascontiguousarray(u_act, dtype=float), R, self.st, self.prm, self.gp
         )
         return (fx, fy, fz), (mx, my, mz), on_ground
+
+    def rotor_table(self, x, u_act) -> np.ndarray:
+        """Per propeller (8 rows, station order) at state x (12) and actual actuators u_act (15):
+        axial inflow (m/s), rotor speed (rev/s), shaft power (W), thrust available (N); columns
+        K.RT_* (tiltwing_model.propulsion)."""
+        return K.rotor_table(
+            np.ascontiguousarray(x, dtype=float), np.ascontiguousarray(u_act, dtype=float), self.st, self.prm, self.pp
+        )
+
+    def electric_power(self, x, u_act) -> float:
+        """Electrical power (W) of the eight motors at state x (12) and actual actuators u_act (15)."""
+        return float(
+            K.electric_power(
+                np.ascontiguousarray(x, dtype=float),
+                np.ascontiguousarray(u_act, dtype=float),
+                self.st,
+                self.prm,
+                self.pp,
+            )
+        )
 
     def effectiveness(self, x, u_act) -> tuple[np.ndarray, np.ndarray]:
         """(nu (5), B (5 x 15)) at state x (12) and actual actuators u_act (15): the pseudo-control

@@ -1,5 +1,6 @@
 """Compiled kernels of the aircraft model (numba): ISA, loads of stations, airframe, air brake and
-gear, and the pseudo-control effectiveness B (sec:config, sec:fdm).
+gear, the propellers' speed, power and available thrust, and the pseudo-control effectiveness B
+(sec:config, sec:fdm).
 
 These kernels are the model: the plant (tiltwing_fdm.kernels integrates eq:sys6dof with them) and
 the flight controller's onboard model (tiltwing_fcs.onboard_model, through ForceModel.effectiveness) run
@@ -13,6 +14,7 @@ Inputs are float64 numpy arrays and floats; the constants are packed once per ve
                  elevon (0..3)
   prm   (N_PRM)  load-model and ISA constants, named by the indices K_SS ... ISA_EXP below
   gp    (4, 3)   gear contact points in B, m
+  pp    (N_PP)   propeller map and motor limits, named by PP_CT0 ... PP_D (tiltwing_model.propulsion)
   u_act (15)     actual actuators, indices U_* (the layout of tiltwing_common.actuator_layout, checked equal by
                  test/fdm/test_fdm_kernels.py)
 Body velocity (vx, vy, vz) in m/s and body rate (p, q, r) in rad/s are the components of v^B and
@@ -177,6 +179,16 @@ def setup(st, prm, u_act):
 
 
 @_jit
+def hub_axial_inflow(sp, vx, vz, p, q, r):
+    """Axial inflow V_ax (m/s) of the propeller of station setup sp: the velocity of its hub (body
+    motion vx, vz m/s and p, q, r rad/s, at the hub (hx, y, hz) in B) along its thrust axis x_W,
+    + when the air comes into the disc from ahead. The one velocity both the slipstream
+    (strip_loads) and the propeller map (rotor_table) see."""
+    y, cd, sd, hx, hz = sp[1], sp[3], sp[4], sp[5], sp[6]
+    return (vx + q * hz - r * y) * cd - (vz + p * y - q * hx) * sd
+
+
+@_jit
 def strip_loads(sp, prm, vx, vy, vz, p, q, r, rho):
     """Loads (f_x, f_z, m_x, m_y, m_z) in B of the strip of station setup sp (sec:config).
 
@@ -191,11 +203,11 @@ def strip_loads(sp, prm, vx, vy, vz, p, q, r, rho):
     into a flat plate at a_f = alpha + tau_s de (C_L = cd90 sin a_f cos a_f, C_D = cd0 + cd90 sin^2 a_f,
     C_m = cm0 - cd90/4 sin a_f): continuous over alpha in -180..180 deg.
     X_W = q S (C_L sin a - C_D cos a), Z_W = -q S (C_L cos a + C_D sin a), M = q S c C_m, then W -> B."""
-    x, y, z, cd, sd, hx, hz, tk, de = sp[0], sp[1], sp[2], sp[3], sp[4], sp[5], sp[6], sp[7], sp[8]
+    x, y, z, cd, sd, tk, de = sp[0], sp[1], sp[2], sp[3], sp[4], sp[7], sp[8]
     k_ss, eta, area, chord = prm[K_SS], prm[ETA], prm[S_STRIP], prm[CHORD]
     cla, a0, als, blend, cd0, ki = prm[CL_A], prm[ALPHA0], prm[ALPHA_S], prm[BLEND], prm[CD0], prm[K_I]
     cd90, cm0, tau, cme, tau_s = prm[CD90], prm[CM0], prm[TAU_E], prm[CM_E], prm[TAU_ES]
-    h = 0.5 * ((vx + q * hz - r * y) * cd - (vz + p * y - q * hx) * sd)  # half the axial inflow
+    h = 0.5 * hub_axial_inflow(sp, vx, vz, p, q, r)  # half the axial inflow
     if h < 0.0:
         h = 0.0  # descent: hover value (docstring)
     u_slip = k_ss * (math.sqrt(h * h + tk / rho) - h)  # k * induced_velocity(T, 2 h, rho, A)
@@ -330,6 +342,89 @@ def loads(x, u_act, R, st, prm, gp):
     """loads_set for actual actuators u_act (15), building their setup() here."""
     sps, tl, dab = setup(st, prm, u_act)
     return loads_set(x, R, sps, tl, dab, prm, gp)
+
+
+# ---- propellers and motors (tiltwing_model.propulsion) ------------------------------------------
+# pp (N_PP): C_T0, J_0, C_P0, k_P, n_max (rev/s), shaft power limit (W), electrical efficiency, D (m)
+PP_CT0, PP_J0, PP_CP0, PP_KP, PP_NMAX, PP_PMAX, PP_ETA, PP_D, N_PP = range(9)
+# columns of rotor_table's rows
+RT_V_AX, RT_N, RT_P_SHAFT, RT_T_AVAIL, N_RT = range(5)
+
+
+@_jit
+def rotor_speed(pp, thrust, v_ax, rho):
+    """Rotor speed n (rev/s) that gives thrust (N) at axial inflow v_ax (m/s) and density rho:
+    C_T(J) = C_T0 (1 - J / J_0), J = V / (n D), so T = rho D^4 C_T0 (n^2 - b n) with b = V / (D J_0)
+    and n = b/2 + sqrt(b^2/4 + T / (rho D^4 C_T0)). V = max(v_ax, 0) (axial descent: the hover
+    value, as the slipstream); thrust <= 0: 0 (the motor stopped)."""
+    if thrust <= 0.0:
+        return 0.0
+    d = pp[PP_D]
+    b = max(v_ax, 0.0) / (d * pp[PP_J0])
+    return 0.5 * b + math.sqrt(0.25 * b * b + thrust / (rho * d**4 * pp[PP_CT0]))
+
+
+@_jit
+def rotor_shaft_power(pp, n, v_ax, rho):
+    """Shaft power (W) at rotor speed n (rev/s) and axial inflow v_ax (m/s): P = rho n^3 D^5 C_P(J),
+    C_P(J) = C_P0 (1 - k_P (J / J_0)^2), i.e. P = rho D^5 C_P0 n (n^2 - k_P b^2), b = V / (D J_0)."""
+    if n <= 0.0:
+        return 0.0
+    d = pp[PP_D]
+    b = max(v_ax, 0.0) / (d * pp[PP_J0])
+    return rho * d**5 * pp[PP_CP0] * n * (n * n - pp[PP_KP] * b * b)
+
+
+@_jit
+def rotor_thrust_available(pp, v_ax, rho):
+    """Largest thrust (N) the rotor gives at axial inflow v_ax (m/s): at the lower of the speed
+    limit n_max and the speed n_P at which the shaft power reaches its limit (P(n_P) = P_max, the
+    one root of n^3 - k_P b^2 n - P_max / (rho D^5 C_P0) above b, by Newton from above, where the
+    cubic is convex and increasing). 0 where that speed does not exceed b (J >= J_0)."""
+    d = pp[PP_D]
+    b = max(v_ax, 0.0) / (d * pp[PP_J0])
+    kb2 = pp[PP_KP] * b * b
+    pk = pp[PP_PMAX] / (rho * d**5 * pp[PP_CP0])
+    n = b + pk ** (1.0 / 3.0)  # f(n) > 0 here: above the root
+    for _ in range(50):
+        dn = (n * (n * n - kb2) - pk) / (3.0 * n * n - kb2)
+        n -= dn
+        if dn < 1e-12 * n:
+            break
+    n = min(n, pp[PP_NMAX])
+    if n <= b:
+        return 0.0
+    return rho * d**4 * pp[PP_CT0] * (n * n - b * n)
+
+
+@_jit
+def rotor_table(x, u_act, st, prm, pp):
+    """Per propeller (rows in station order) at state x (12) and actual actuators u_act (15):
+    axial inflow V_ax (m/s), rotor speed n (rev/s), shaft power (W) for its thrust u_act[i], and the
+    thrust available at that inflow (N); columns RT_*."""
+    sps, _, _ = setup(st, prm, u_act)
+    rho = density(prm, -x[2])
+    n_st = st.shape[0]
+    out = np.empty((n_st, N_RT))
+    for i in range(n_st):
+        v = hub_axial_inflow(sps[i], x[6], x[8], x[9], x[10], x[11])
+        n = rotor_speed(pp, u_act[U_THRUST + i], v, rho)
+        out[i, RT_V_AX] = v
+        out[i, RT_N] = n
+        out[i, RT_P_SHAFT] = rotor_shaft_power(pp, n, v, rho)
+        out[i, RT_T_AVAIL] = rotor_thrust_available(pp, v, rho)
+    return out
+
+
+@_jit
+def electric_power(x, u_act, st, prm, pp):
+    """Electrical power (W) the motors draw at state x and actual actuators u_act: the sum of the
+    shaft powers of rotor_table over the motor and controller efficiency."""
+    rt = rotor_table(x, u_act, st, prm, pp)
+    total = 0.0
+    for i in range(rt.shape[0]):
+        total += rt[i, RT_P_SHAFT]
+    return total / pp[PP_ETA]
 
 
 # ---- effectiveness (effectiveness.py) ---------------------------------------------------------------
@@ -518,6 +613,13 @@ def warm_up() -> None:
     airbrake_column(prm, f, f, f, f, f)
     gear_loads(gp, prm, f, R, f, f, f, f, f, f)
     loads(x, u_act, R, st, prm, gp)
+    pp = np.full(N_PP, 0.5)
+    hub_axial_inflow(sp, f, f, f, f, f)
+    rotor_speed(pp, f, f, f)
+    rotor_shaft_power(pp, f, f, f)
+    rotor_thrust_available(pp, f, f)
+    rotor_table(x, u_act, st, prm, pp)
+    electric_power(x, u_act, st, prm, pp)
     station_jacobian(st, prm, 0, f, f, f, f, f, f, f, f, f, f)
     effectiveness(x, u_act, st, prm)
     _warm = True

@@ -21,7 +21,7 @@ Where the runs go:
   (``source scripts/env.sh``), as the runs import its packages.
 
 Every run is deterministic per seed wherever it runs. At the end: ``OUT/summary.txt`` (counts by
-status, the worst margins with their inputs) and ``OUT/summary.png`` (a histogram per envelope
+status, the worst margins with their inputs, the energy drawn) and ``OUT/summary.png`` (a histogram per envelope
 margin, runs that failed in red).
 """
 
@@ -207,7 +207,8 @@ def run_campaign(
 
 
 def summary_lines(rows: list[dict]) -> list[str]:
-    """Counts by status and the worst margin of each kind with the run's inputs."""
+    """Counts by status, the worst margin of each kind with the run's inputs, and the energy the
+    runs drew (min, median, max over the runs flown)."""
     by = {}
     for r in rows:
         by[r["status"]] = by.get(r["status"], 0) + 1
@@ -220,6 +221,12 @@ def summary_lines(rows: list[dict]) -> list[str]:
         v, r = min(vals, key=lambda x: x[0])
         ins = ", ".join(f"{k[3:]}={r[k]}" for k in r if k.startswith("in."))
         lines.append(f"worst {m}: {v:.3f} in {r['run_id']} ({ins or 'no varied input'})")
+    energy = sorted(float(r["energy_kwh"]) for r in flown if r.get("energy_kwh") not in ("", None))
+    if energy:
+        lines.append(
+            f"energy_kwh over {len(energy)} runs: min {energy[0]:.3f}, median {energy[len(energy) // 2]:.3f}, "
+            f"max {energy[-1]:.3f} kWh"
+        )
     for r in rows:
         if r["status"] == "error":
             lines.append(f"error in {r['run_id']}: {r['error']}")

@@ -7,7 +7,8 @@ Results per row: status (ok: every segment reached and the envelope kept; envelo
 tab:Vars left; incomplete: the mission did not finish within t_max_s or a segment timed out;
 error: the run could not be flown), the envelope's violations and the margins of
 tiltwing_eval.compare.envelope_margins (deg, m/s; negative: outside), the mission time (s), the
-simulated and the wall time (s). No rclpy here.
+simulated and the wall time (s), the electrical energy the motors drew over the run (kWh,
+tiltwing_model.propulsion). No rclpy here.
 """
 
 from __future__ import annotations
@@ -26,6 +27,7 @@ RESULT_COLUMNS = (
     "error",
     "t_end_s",
     "mission_time_s",
+    "energy_kwh",
     "segments_reached",
     "segments_missing",
     "violations",
@@ -216,6 +218,7 @@ def _fly_and_judge(spec: CampaignSpec, inputs: dict, params_dir: str | None) -> 
     margins = envelope_margins(series_from_trajectory(traj))
     out = {
         "t_end_s": round(float(traj["t"][-1]), 4),
+        "energy_kwh": round(float(traj["y.energy_kwh"][-1]), 6),
         "violations": len(rep.violations),
         "first_violation": rep.violations[0] if rep.violations else "",
         **{_MARGIN_KEYS[k]: round(v, 6) for k, v in margins.items()},

@@ -24,7 +24,7 @@ from pilot_interface.mission_script import ScriptedPilot, load_mission
 from pilot_interface.random_pilot import Piece, SequencePilot
 from tiltwing_common.params import find_params_dir
 from tiltwing_eval.envelope import check_envelope
-from tiltwing_eval.mission_series import series_from_trajectory, summarize
+from tiltwing_eval.mission_series import segment_energy, series_from_trajectory, summarize
 
 from .chain_state import FirstTouchdown, fly_from, fly_recording
 
@@ -53,6 +53,13 @@ def _steady_bank_n_z(traj: dict, turn: np.ndarray) -> str:
     n_z = traj["y.n_b"][banked, 2]
     dev = np.abs(n_z + 1.0 / np.cos(phi[banked])).max()
     return f"{n_z.min():.3f}..{n_z.max():.3f} g (max |n^B_z + 1/cos phi| {dev:.4f} g)"
+
+
+def _first_hover_power(traj: dict) -> float:
+    """Electrical power (kW) at the first airborne sample above 5 m while |v^C| < 0.5 m/s."""
+    v = np.linalg.norm(traj["y.v_c_mps"], axis=1)
+    k = np.nonzero(~np.asarray(traj["y.on_ground"], bool) & (traj["y.altitude_m"] > 5.0) & (v < 0.5))[0]
+    return float(traj["y.power_kw"][k[0]]) if k.size else math.nan
 
 
 def report_lines(traj: dict, reached: list) -> list[str]:
@@ -94,9 +101,15 @@ def report_lines(traj: dict, reached: list) -> list[str]:
             f"above 30 m descending): {t[b] - t[a]:.1f} s ({t[a]:.1f} s to {t[b]:.1f} s)"
         )
     prev = 0.0
-    for name, t_end in reached:
-        out.append(f"  segment {name:26s}{t_end - prev:7.1f} s")
+    energy = segment_energy(t, traj["y.energy_kwh"], [(n, True, t_end) for n, t_end in reached])
+    for (name, t_end), e in zip(reached, energy):
+        out.append(f"  segment {name:26s}{t_end - prev:7.1f} s {e:7.3f} kWh")
         prev = t_end
+    p = traj["y.power_kw"]
+    out.append(
+        f"energy (electrical, eight motors): {traj['y.energy_kwh'][-1]:.3f} kWh in total; power max {p.max():.1f} kW, "
+        f"in the hover at the first climb {_first_hover_power(traj):.1f} kW"
+    )
     out.append(f"allocation fallbacks: {int(np.sum(np.asarray(traj['status.solver_status']) != 0))} of {t.size} steps")
     return out
 
