@@ -152,6 +152,8 @@ def test_energy_is_the_time_integral_of_the_power(hover):
     for _ in range(int(round(t_run / 0.01))):
         model.step(tr.u)
         powers.append(model.outputs().power_kw)
+    # the step's fast sum (motors_power) is the table's sum (electric_power): 1e-12, rounding
+    assert powers[-1] == pytest.approx(1e-3 * model.fm.electric_power(model.x, model.u_actual), rel=1e-12)
     spread = max(powers) - min(powers)
     assert spread < 1e-3 * p0
     e = model.outputs().energy_kwh

@@ -38,16 +38,13 @@ from tiltwing_model.kernels import (
     N_PP,
     N_PRM,
     N_U,
-    RT_T_AVAIL,
-    U_THRUST,
     U_TILT_FRONT,
     U_TILT_REAR,
     calibrated_airspeed,
-    electric_power,
     loads,
     loads_set,
+    motors_power,
     rotation_nb,
-    rotor_table,
     setup,
 )
 
@@ -181,23 +178,10 @@ def actuator_step(u_act, u_cmd, act, aligned):
 
 
 @_jit
-def cap_thrust(x, u_new, st, prm, pp):
-    """Each propeller's thrust in u_new (15, changed in place) lowered to what its rotor can give at
-    state x (tiltwing_model.kernels.rotor_thrust_available: speed and shaft power limits at the
-    hub's axial inflow). Returns how many it lowered."""
-    rt = rotor_table(x, u_new, st, prm, pp)
-    n = 0
-    for i in range(rt.shape[0]):
-        if u_new[U_THRUST + i] > rt[i, RT_T_AVAIL]:
-            u_new[U_THRUST + i] = rt[i, RT_T_AVAIL]
-            n += 1
-    return n
-
-
-@_jit
 def model_step(x, u_act, u_cmd, act, aligned, dt, st, prm, gp, rbp, pp):
-    """TiltwingModel.step (sec:fdm): actuators from u_act towards u_cmd, each thrust capped to what
-    its rotor can give at x (cap_thrust), then RK4 of eq:sys6dof holding them.
+    """TiltwingModel.step (sec:fdm): actuators from u_act towards u_cmd, each thrust lowered to what
+    its rotor can give at x (tiltwing_model.kernels.motors_power: speed and shaft power limits at
+    the hub's axial inflow), then RK4 of eq:sys6dof holding them.
     Returns (x_new (12, psi wrapped to [-pi, pi)), u_new (15), status, power_w, energy_j, capped):
     status 0 done, 1 u_cmd not finite (nothing done), 2 the new state is not finite (x_new, u_new
     are not to be used); power_w the electrical power at (x_new, u_new), W; energy_j the energy
@@ -208,14 +192,13 @@ def model_step(x, u_act, u_cmd, act, aligned, dt, st, prm, gp, rbp, pp):
         if not math.isfinite(u_cmd[j]):
             return x, u_act, 1, 0.0, 0.0, 0
     u_new = actuator_step(u_act, u_cmd, act, aligned)
-    capped = cap_thrust(x, u_new, st, prm, pp)
-    p0 = electric_power(x, u_new, st, prm, pp)
+    p0, capped = motors_power(x, u_new, st, prm, pp, True)
     x_new = rk4_step(x, u_new, dt, st, prm, gp, rbp)
     for j in range(12):
         if not math.isfinite(x_new[j]):
             return x_new, u_new, 2, 0.0, 0.0, capped
     x_new[5] = wrap_pi(x_new[5])
-    p1 = electric_power(x_new, u_new, st, prm, pp)
+    p1, _ = motors_power(x_new, u_new, st, prm, pp, False)
     return x_new, u_new, 0, p1, 0.5 * dt * (p0 + p1), capped
 
 
@@ -308,7 +291,6 @@ def warm_up() -> None:
     derivative(x, u_act, st, prm, gp, rbp)
     actuator_step(u_act, u_act, act, False)
     pp = np.full(N_PP, 0.5)
-    cap_thrust(x, u_act, st, prm, pp)
     model_step(x, u_act, u_act, act, False, 0.01, st, prm, gp, rbp, pp)
     outputs_vector(x, u_act, st, prm, gp, rbp)
     _warm = True

@@ -427,6 +427,37 @@ def electric_power(x, u_act, st, prm, pp):
     return total / pp[PP_ETA]
 
 
+@_jit
+def motors_power(x, u_act, st, prm, pp, cap):
+    """(electrical power (W), number of thrusts capped) of the motors at state x (12) and actuators
+    u_act (15): the sum over the propellers of rotor_shaft_power at rotor_speed for its thrust and
+    hub_axial_inflow, over the efficiency (what electric_power gives, without its tables). With
+    cap, each thrust in u_act whose rotor would exceed the speed or the shaft power limit is first
+    lowered in place to rotor_thrust_available (T and P grow with n above b, so the thrust is
+    within the limits exactly when its speed and power are)."""
+    rho = density(prm, -x[2])
+    c0, s0 = math.cos(u_act[U_TILT_FRONT]), math.sin(u_act[U_TILT_FRONT])
+    c1, s1 = math.cos(u_act[U_TILT_REAR]), math.sin(u_act[U_TILT_REAR])
+    total = 0.0
+    n_cap = 0
+    for i in range(st.shape[0]):
+        if int(st[i, ST_WING]) == 0:
+            cd, sd = c0, s0
+        else:
+            cd, sd = c1, s1
+        sp, _ = station_setup(st, prm, i, u_act[U_THRUST + i], cd, sd, 0.0)
+        v = hub_axial_inflow(sp, x[6], x[8], x[9], x[10], x[11])
+        n = rotor_speed(pp, u_act[U_THRUST + i], v, rho)
+        p = rotor_shaft_power(pp, n, v, rho)
+        if cap and (n > pp[PP_NMAX] or p > pp[PP_PMAX]):
+            u_act[U_THRUST + i] = rotor_thrust_available(pp, v, rho)
+            n = rotor_speed(pp, u_act[U_THRUST + i], v, rho)
+            p = rotor_shaft_power(pp, n, v, rho)
+            n_cap += 1
+        total += p
+    return total / pp[PP_ETA], n_cap
+
+
 # ---- effectiveness (effectiveness.py) ---------------------------------------------------------------
 @_jit
 def station_jacobian(st, prm, i, vx, vy, vz, p, q, r, rho, thrust, tilt, de):
@@ -620,6 +651,7 @@ def warm_up() -> None:
     rotor_thrust_available(pp, f, f)
     rotor_table(x, u_act, st, prm, pp)
     electric_power(x, u_act, st, prm, pp)
+    motors_power(x, u_act, st, prm, pp, True)
     station_jacobian(st, prm, 0, f, f, f, f, f, f, f, f, f, f)
     effectiveness(x, u_act, st, prm)
     _warm = True
