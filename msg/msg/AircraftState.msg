@@ -29,3 +29,5 @@ bool on_ground                         # true while any landing-gear leg carries
 uint8 phase                            # PHASE_* above
 ActuatorState actuators                # actual actuator positions
 geometry_msgs/Vector3 wind_n_mps        # velocity of the air at the CG in N (steady + gust + turbulence), m/s; zeros when the environment is off
+float64 power_kw                       # total electrical power drawn by the motors, kW
+float64 energy_kwh                     # electrical energy used since the start, kWh

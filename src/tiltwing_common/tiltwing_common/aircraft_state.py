@@ -46,3 +46,5 @@ class AircraftOutputs:
     wind_n_mps: np.ndarray = field(
         default_factory=_zeros3
     )  # velocity of the air at the CG in N (steady + gust + turbulence), m/s; zeros in still air
+    power_kw: float = 0.0  # electrical power drawn by the eight motors, kW
+    energy_kwh: float = 0.0  # electrical energy drawn since the start, kWh

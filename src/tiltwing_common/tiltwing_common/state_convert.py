@@ -100,6 +100,7 @@ def outputs_to_state_msg(outputs: AircraftOutputs, stamp_t, msg=None):
     a.airbrake_rad = float(u[AIRBRAKE])
     w = m.wind_n_mps
     w.x, w.y, w.z = np.asarray(o.wind_n_mps, dtype=float).tolist()
+    m.power_kw, m.energy_kwh = float(o.power_kw), float(o.energy_kwh)
     return m
 
 
@@ -141,6 +142,8 @@ def state_msg_to_outputs(msg) -> AircraftOutputs:
         phase=int(msg.phase),
         actuators=u,
         wind_n_mps=_arr(msg.wind_n_mps),
+        power_kw=msg.power_kw,
+        energy_kwh=msg.energy_kwh,
     )
 
 
@@ -149,12 +152,12 @@ _STATE_TYPE = "tiltwing_msgs/msg/AircraftState"
 
 @cache
 def _state_codec():
-    """(codec, i_seq, i_vec, i_on_ground, i_u, i_wind) of AircraftState: the codec
+    """(codec, i_seq, i_vec, i_on_ground, i_u, i_wind, i_power) of AircraftState: the codec
     (tiltwing_common.cdr) and the positions in its flat values of seq, of r_n_m.x (the 21
     components of _STATE_VECTORS and the 9 _STATE_SCALARS follow in that order), of on_ground
     (phase follows), of actuators.thrust_n[0] (the 15 entries of u follow in actuator_layout
-    order) and of wind_n_mps.x (y, z follow). Checked against the message definition, so a
-    reordered .msg fails here rather than decoding wrong fields."""
+    order), of wind_n_mps.x (y, z follow) and of power_kw (energy_kwh follows). Checked against
+    the message definition, so a reordered .msg fails here rather than decoding wrong fields."""
     c = codec(_STATE_TYPE)
     fields = [f"{v}.{a}" for v in _STATE_VECTORS for a in "xyz"] + list(_STATE_SCALARS) + ["on_ground", "phase"]
     i_vec, i_u, i_wind = c.index(fields[0]), c.index("actuators.thrust_n"), c.index("wind_n_mps.x")
@@ -169,9 +172,10 @@ def _state_codec():
         or c.names[i_vec : i_vec + 32] != fields
         or c.names[i_u : i_u + N_U] != u_names
         or c.names[i_wind : i_wind + 3] != ["wind_n_mps.x", "wind_n_mps.y", "wind_n_mps.z"]
+        or c.names[i_wind + 3 : i_wind + 5] != ["power_kw", "energy_kwh"]
     ):
         raise TypeError(f"{_STATE_TYPE} does not have the field order state_cdr_to_outputs reads")
-    return c, c.index("seq"), i_vec, i_vec + 30, i_u, i_wind
+    return c, c.index("seq"), i_vec, i_vec + 30, i_u, i_wind, i_wind + 3
 
 
 def state_cdr_to_outputs(data) -> tuple[int, int, AircraftOutputs]:
@@ -179,7 +183,7 @@ def state_cdr_to_outputs(data) -> tuple[int, int, AircraftOutputs]:
     the same values as state_msg_to_outputs(deserialize_message(data)) (v_b_dot from eq:loadfactor
     likewise), decoded by the AircraftState codec of tiltwing_common.cdr. The vector fields are
     views into one array: read them, do not resize them. Raises tiltwing_common.cdr.CdrError."""
-    c, i_seq, i_vec, i_gnd, i_u, i_wind = _state_codec()
+    c, i_seq, i_vec, i_gnd, i_u, i_wind, i_p = _state_codec()
     v = c.decode(data)
     a = np.array(v[i_vec : i_vec + 21])  # the 7 vectors in _STATE_VECTORS order
     r_n, euler, v_b, omega_b, v_c, v_n, n_b = a[0:3], a[3:6], a[6:9], a[9:12], a[12:15], a[15:18], a[18:21]
@@ -208,6 +212,8 @@ def state_cdr_to_outputs(data) -> tuple[int, int, AircraftOutputs]:
         phase=int(v[i_gnd + 1]),
         actuators=np.array(v[i_u : i_u + N_U]),
         wind_n_mps=np.array(v[i_wind : i_wind + 3]),
+        power_kw=v[i_p],
+        energy_kwh=v[i_p + 1],
     )
     return v[0], v[1], out
 
@@ -233,6 +239,8 @@ def outputs_to_state_cdr(o: AircraftOutputs, sec: int, nanosec: int) -> bytes:
             "",
             *np.asarray(o.actuators, dtype=float).tolist(),
             *np.asarray(o.wind_n_mps, dtype=float).tolist(),
+            float(o.power_kw),
+            float(o.energy_kwh),
         )
     )
 

@@ -1,4 +1,5 @@
-"""Compiled kernels of the plant (numba): eq:sys6dof, RK4, actuators and the outputs (sec:fdm).
+"""Compiled kernels of the plant (numba): eq:sys6dof, RK4, actuators, thrust capped by the rotors,
+energy drawn, and the outputs (sec:fdm).
 
 The loads come from the aircraft model's kernels (tiltwing_model.kernels: stations, airframe,
 air brake, gear, ISA); this file adds what makes the model a simulation: the rigid-body equations
@@ -12,6 +13,7 @@ Inputs are float64 numpy arrays and floats; besides the model's st, prm, gp (til
   act   (4, 15)  actuators: lo, hi, gain 1 - exp(-dt/tau), rate limit * dt (tiltwing_common.actuator_layout)
   u_act (15)     actual actuators; u_cmd (15) commanded ones
   wind_n (3)     velocity of the air at the CG in N, m/s (tiltwing_fdm.environment), held over a step
+  pp    (N_PP)   propeller map and motor limits (tiltwing_model.kernels PP_*, tiltwing_model.propulsion)
 Body velocity (vx, vy, vz) in m/s and body rate (p, q, r) in rad/s are the components of v^B and
 omega^B. Frames: N = North-East-Down, B = body. SI units, radians.
 
@@ -34,6 +36,7 @@ from pathlib import Path
 import numba
 import numpy as np
 from tiltwing_model.kernels import (
+    N_PP,
     N_PRM,
     N_U,
     U_TILT_FRONT,
@@ -42,6 +45,7 @@ from tiltwing_model.kernels import (
     calibrated_airspeed,
     loads,
     loads_set,
+    motors_power,
     rotation_nb,
     setup,
 )
@@ -179,21 +183,29 @@ def actuator_step(u_act, u_cmd, act, aligned):
 
 
 @_jit
-def model_step(x, u_act, u_cmd, act, aligned, dt, st, prm, gp, rbp, wind_n):
-    """TiltwingModel.step (sec:fdm): actuators from u_act towards u_cmd, then RK4 of eq:sys6dof holding
-    them and the wind wind_n (3, m/s, N).
-    Returns (x_new (12, psi wrapped to [-pi, pi)), u_new (15), status): status 0 done, 1 u_cmd not
-    finite (nothing done), 2 the new state is not finite (x_new, u_new are not to be used)."""
+def model_step(x, u_act, u_cmd, act, aligned, dt, st, prm, gp, rbp, pp, wind_n):
+    """TiltwingModel.step (sec:fdm): actuators from u_act towards u_cmd, each thrust lowered to what
+    its rotor can give at x (tiltwing_model.kernels.motors_power: speed and shaft power limits at
+    the hub's axial inflow, air-relative), then RK4 of eq:sys6dof holding them and the wind wind_n
+    (3, m/s, N).
+    Returns (x_new (12, psi wrapped to [-pi, pi)), u_new (15), status, power_w, energy_j, capped):
+    status 0 done, 1 u_cmd not finite (nothing done), 2 the new state is not finite (x_new, u_new
+    are not to be used); power_w the electrical power at (x_new, u_new), W; energy_j the energy
+    drawn over the step, J, by the trapezoidal rule dt (P(x, u_new) + P(x_new, u_new)) / 2 (the
+    thrust is held over the step, the inflow changes with the state); capped the number of
+    propellers whose thrust the rotor limits lowered."""
     for j in range(u_cmd.shape[0]):
         if not math.isfinite(u_cmd[j]):
-            return x, u_act, 1
+            return x, u_act, 1, 0.0, 0.0, 0
     u_new = actuator_step(u_act, u_cmd, act, aligned)
+    p0, capped = motors_power(x, u_new, st, prm, pp, True, wind_n)
     x_new = rk4_step(x, u_new, dt, st, prm, gp, rbp, wind_n)
     for j in range(12):
         if not math.isfinite(x_new[j]):
-            return x_new, u_new, 2
+            return x_new, u_new, 2, 0.0, 0.0, capped
     x_new[5] = wrap_pi(x_new[5])
-    return x_new, u_new, 0
+    p1, _ = motors_power(x_new, u_new, st, prm, pp, False, wind_n)
+    return x_new, u_new, 0, p1, 0.5 * dt * (p0 + p1), capped
 
 
 # ---- outputs (model.py) ----------------------------------------------------------------------------
@@ -298,7 +310,8 @@ def warm_up() -> None:
     derivative(x, u_act, st, prm, gp, rbp)
     actuator_step(u_act, u_act, act, False)
     w = np.zeros(3)
-    model_step(x, u_act, u_act, act, False, 0.01, st, prm, gp, rbp, w)
+    pp = np.full(N_PP, 0.5)
+    model_step(x, u_act, u_act, act, False, 0.01, st, prm, gp, rbp, pp, w)
     outputs_vector(x, u_act, st, prm, gp, rbp, w)
     true_airspeed(x, w)
     _warm = True
