@@ -10,15 +10,20 @@ step); /tf and the robot model come from tiltwing_description's state_publisher,
 mode 'realtime': a steady wall-clock timer at rate_hz; each tick steps until simulation time has
 caught up with the wall time since the first step, less half a step (at most MAX_CATCH_UP_S per
 tick; behind by more than REANCHOR_S, the node warns and restarts the pacing from now).
+With realtime_priority > 0 and where permitted, the node runs at that SCHED_FIFO priority
+(docs/performance.md: its stalls were waits on the run queue).
 mode 'lockstep': the protocol of tiltwing_common.lockstep (rules 4-6, the core's StepGate): step
 when the command for the last published state seq arrives, or after lockstep_timeout_s with the
 last valid command; until the first command, state 0 is republished every REPUBLISH_PERIOD_S.
 With lockstep_wait_for, the first step also waits until the named nodes (a recorder, say)
 subscribe /fdm/state. Timers run on the steady clock (the fdm is the source of simulation time).
+With $TILTWING_STEP_TRACE=<dir>, realtime ticks are traced (tiltwing_common.steptrace: wall and
+CPU time, run-queue wait, collections) and written to <dir>/fdm-<pid>.npz at the stop.
 """
 
 from __future__ import annotations
 
+import os
 import time
 
 from builtin_interfaces.msg import Time
@@ -27,6 +32,7 @@ from rclpy.node import Node
 from rclpy.qos import QoSProfile, ReliabilityPolicy
 from tiltwing_model.vehicle import vehicle_from_params
 
+from tiltwing_common import steptrace
 from tiltwing_common.cdr import CdrError
 from tiltwing_common.lockstep import FDM_STEP_ORDER, REPUBLISH_PERIOD_S, watchdog_period_s
 from tiltwing_common.params import Param, Schema
@@ -88,9 +94,25 @@ class FdmNode(Node):
             self.create_timer(watchdog_period_s(self.gate.timeout_s), self.on_watchdog, clock=steady)
         else:
             self._t0_wall = None  # wall time of simulation time 0 (realtime pacing)
+            self.trace = steptrace.from_env("fdm")  # $TILTWING_STEP_TRACE: per-tick trace
+            self._realtime_scheduling(int(p["realtime_priority"]))
             self.create_timer(self.core.dt_s, self.on_tick, clock=steady)
         self.publish(self.core.outputs())
         self.get_logger().info(f"fdm running in {p['mode']} mode at {p['rate_hz']:g} Hz")
+
+    def _realtime_scheduling(self, priority: int) -> None:
+        """SCHED_FIFO at ``priority`` for this thread, so the tick never waits on a run queue behind
+        the time-shared processes (the graph's other nodes that each state wakes, other jobs);
+        threads started later (the executor's timer thread) inherit it. Where the OS refuses
+        (no root, CAP_SYS_NICE or RLIMIT_RTPRIO), the node says so and runs time-shared."""
+        if priority <= 0 or not hasattr(os, "sched_setscheduler"):
+            return
+        try:
+            os.sched_setscheduler(0, os.SCHED_FIFO, os.sched_param(priority))
+        except OSError as exc:
+            self.get_logger().info(f"realtime_priority {priority}: not permitted here ({exc}); time-shared")
+            return
+        self.get_logger().info(f"ticking at SCHED_FIFO priority {priority}")
 
     def on_command(self, data: bytes) -> None:
         try:
@@ -136,6 +158,8 @@ class FdmNode(Node):
 
     def on_tick(self) -> None:
         """realtime: step until simulation time has caught up with wall time (module docstring)."""
+        if self.trace is not None:
+            self.trace.tick()
         now, dt = time.monotonic(), self.core.dt_s
         if self._t0_wall is None:
             # anchored half a step before the current state: each tick of this timer (period dt)
@@ -149,8 +173,18 @@ class FdmNode(Node):
                 throttle_duration_sec=5.0,
             )
             self._t0_wall, behind = now - (self.core.seq + 0.5) * dt, 1
-        for _ in range(min(behind, max(1, int(MAX_CATCH_UP_S / dt)))):
+        steps = max(0, min(behind, max(1, int(MAX_CATCH_UP_S / dt))))
+        for _ in range(steps):
             self.do_step()
+        if self.trace is not None:
+            self.trace.done(steps)
+
+    def close(self) -> None:
+        trace = getattr(self, "trace", None)
+        if trace is not None:
+            path = trace.save(os.environ[steptrace.TRACE_ENV])
+            trace.close()
+            self.get_logger().info(f"step trace written to {path}")
 
     def do_step(self) -> None:
         if self.core.stopped:

@@ -34,6 +34,16 @@ _RUN_PARAMS = [
         "wall time to wait for the matching command before stepping with the last one",
     ),
     P(
+        "realtime_priority",
+        10,
+        0,
+        99,
+        "",
+        "realtime mode: SCHED_FIFO priority of the fdm's thread (and the executor threads it starts) "
+        "where the OS permits it (root, CAP_SYS_NICE or RLIMIT_RTPRIO), so that its ticks never wait "
+        "behind the processes its states wake (docs/performance.md); 0 = the normal time-sharing scheduler",
+    ),
+    P(
         "lockstep_wait_for",
         "",
         doc="lockstep: comma-separated node names (e.g. 'recorder') that must subscribe "
