@@ -138,6 +138,13 @@ def main() -> int:
         metavar="P",
         help="the fdm's realtime_priority for this run (0: time-shared; default: params/aircraft.yaml)",
     )
+    ap.add_argument(
+        "--realtime-priority",
+        type=int,
+        default=None,
+        metavar="P",
+        help="tiltwing launch --realtime-priority P (the loop's SCHED_FIFO priority; 0: time-shared)",
+    )
     ap.add_argument("--out", type=Path, default=None, help="run folder (default: a new temporary one)")
     ap.add_argument("--sleep-loop", nargs=3, metavar=("RATE_HZ", "SECONDS", "DIR"), help=argparse.SUPPRESS)
     args = ap.parse_args()
@@ -163,6 +170,8 @@ def main() -> int:
     log = out / "launch.out"
     cmd = [sys.executable, "-m", "tiltwing_tools.cli", "launch", "--mode", "realtime"]
     cmd += ["--rate-hz", f"{args.rate_hz:g}", "--duration", f"{args.seconds:g}", "--keep-running"]
+    if args.realtime_priority is not None:
+        cmd += ["--realtime-priority", str(args.realtime_priority)]
     cmd += ["--params-dir", str(params), "--out", str(out / "run"), *(["--live"] if args.live else [])]
     print(f"output in {out}; machine: {os.cpu_count()} cores, load {os.getloadavg()}, niceness {os.nice(0)}")
     stop, loads = threading.Event(), []

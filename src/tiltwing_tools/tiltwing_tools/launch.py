@@ -183,6 +183,14 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
         "(params/station.yaml); --pilot browser starts it anyway, as the pilot",
     )
     p.add_argument(
+        "--realtime-priority",
+        type=int,
+        default=REALTIME_PRIORITY,
+        metavar="P",
+        help=f"--mode realtime: run the loop's nodes ({', '.join(LOOP_NODES)}) at SCHED_FIFO priority P "
+        f"where the OS permits it (root, CAP_SYS_NICE or RLIMIT_RTPRIO); 0 = time-shared (default {REALTIME_PRIORITY})",
+    )
+    p.add_argument(
         "--quiet",
         action="store_true",
         help="no progress lines (with --pilot keyboard the pilot's own status line replaces them)",
@@ -323,6 +331,38 @@ def _hang_up_output(log_path: Path) -> None:
     os.close(fd)
 
 
+REALTIME_PRIORITY = 10
+# the nodes each state passes through in real time (and the single-process graph that holds them)
+LOOP_NODES = ("fdm", "active_stick", "command_filter", "controller", "graph")
+
+
+def realtime_loop(procs: dict, specs: list[NodeSpec], priority: int) -> str:
+    """Put every thread of the loop's node processes (:data:`LOOP_NODES`) under SCHED_FIFO at
+    ``priority`` (threads they start later inherit it); a line saying what was done.
+
+    Why: in real time the fdm's late ticks were waits on the run queue: runnable, with the CPU
+    given to other time-shared processes, among them the nodes each of its states wakes
+    (docs/performance.md). A plant alone at real-time priority would run on with a starved
+    controller, so the whole loop gets it; the recorder, station, pilot and state publisher stay
+    time-shared (they are not waited for)."""
+    done, refused = [], ""
+    for spec in specs:
+        if spec.name not in LOOP_NODES or _role(spec) not in procs:
+            continue
+        pid = procs[_role(spec)].proc.pid
+        try:
+            tids = [int(t) for t in os.listdir(f"/proc/{pid}/task")]
+            for tid in tids:
+                os.sched_setscheduler(tid, os.SCHED_FIFO, os.sched_param(priority))
+        except (OSError, AttributeError) as exc:
+            refused = f"{type(exc).__name__}: {exc}"
+            break
+        done.append(spec.name)
+    if refused:
+        return f"[launch] the loop stays time-shared (SCHED_FIFO not permitted here: {refused})"
+    return f"[launch] SCHED_FIFO priority {priority} for {', '.join(done)}"
+
+
 def _role(spec: NodeSpec) -> str:
     return (
         "pilot"
@@ -427,6 +467,8 @@ def run(opts, progress=None) -> LaunchResult:
                 f"browser), Foxglove ws://{st['ws_host']}:{st['ws_port']}",
                 flush=True,
             )
+        if opts.mode == "realtime" and getattr(opts, "realtime_priority", 0) > 0:
+            print(realtime_loop(procs, specs, opts.realtime_priority), flush=True)
         os.nice(10)  # this process only watches progress: the loop's nodes get the CPU first
         print(
             f"[launch] graph up after {time.monotonic() - t_wall0:.1f} s: "
