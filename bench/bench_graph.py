@@ -141,13 +141,17 @@ def sleep_loop_result(proc: subprocess.Popen) -> dict:
     return json.loads(out)
 
 
-def stick_to_actuator_latency(bag: Path) -> tuple[float, float]:
-    """Median and p99 (ms) of the wall time from a stick message to the next actuator command."""
+def stick_to_actuator_latency(bag: Path, when: str = "log") -> tuple[float, float]:
+    """Median and p99 (ms) of the wall time from a stick message to the next actuator command, by
+    the recorder's receive times (when='log') or by the senders' times (when='publish', the DDS
+    source timestamps: the figure itself when the recorder, niced, lags behind and takes
+    messages in batches)."""
     from mcap_ros2.reader import read_ros2_messages
 
     stick, act = [], []
     for m in read_ros2_messages(str(bag), topics=["/pilot/stick", "/fcs/actuator_command"]):
-        (stick if m.channel.topic == "/pilot/stick" else act).append(m.log_time_ns * 1e-9)
+        ns = m.log_time_ns if when == "log" else m.publish_time_ns
+        (stick if m.channel.topic == "/pilot/stick" else act).append(ns * 1e-9)
     stick, act = np.array(stick), np.sort(np.array(act))
     k = np.searchsorted(act, stick)
     ok = k < act.size

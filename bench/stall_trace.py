@@ -200,7 +200,8 @@ def main() -> int:
     )
     bag = out / "run" / "bag" / "bag_0.mcap"
     rt = pacing(bag)
-    lat_med, lat_p99 = stick_to_actuator_latency(bag)
+    lat_med, lat_p99 = stick_to_actuator_latency(bag, "publish")
+    log_med, log_p99 = stick_to_actuator_latency(bag, "log")
     fdm_npz = next(trace_dir.glob("fdm-*.npz"))
     loop_npz = next(trace_dir.glob("sleep_loop-*.npz"))
     fdm_gaps = gap_table("fdm (main thread)", fdm_npz, args.gap_ms * 1e-3)
@@ -217,7 +218,10 @@ def main() -> int:
         f"| sleep loop alongside | {1e3 * np.std(lp):.2f} | {1e3 * np.percentile(lp, 99):.2f} | {1e3 * lp.max():.1f} |"
     )
     print(f"ratio of maxima fdm / sleep loop: {rt['period_max_ms'] / (1e3 * lp.max()):.2f}")
-    print(f"stick-to-actuator latency: median {lat_med:.2f} ms, p99 {lat_p99:.2f} ms")
+    print(
+        f"stick-to-actuator latency by send times: median {lat_med:.2f} ms, p99 {lat_p99:.2f} ms "
+        f"(by the recorder's receive times: {log_med:.2f} / {log_p99:.2f} ms)"
+    )
     summary = {
         "live": args.live,
         "seconds": args.seconds,
