@@ -11,6 +11,7 @@
   <exec_depend>tiltwing_model</exec_depend>
   <exec_depend>tiltwing_fdm</exec_depend>
   <exec_depend>tiltwing_fcs</exec_depend>
+  <exec_depend>force_feedback</exec_depend>
   <exec_depend>tiltwing_tools</exec_depend>
   <exec_depend>python3-numpy</exec_depend>
   <exec_depend>python3-matplotlib</exec_depend>

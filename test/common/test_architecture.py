@@ -69,8 +69,17 @@ ALLOWED = {
     # starts it by executable name, so nothing imports it
     "tiltwing_station": {MSGS, "tiltwing_common", "force_feedback", "pilot_interface", "tiltwing_tools"},
     # top layer beside the tools: the optimal-control study writes the simulation's model and
-    # control laws symbolically and re-flies its optima in the simulation (through tiltwing_ocp.sim)
-    "tiltwing_ocp": {MSGS, "tiltwing_common", "tiltwing_model", "tiltwing_fdm", "tiltwing_fcs", "tiltwing_tools"},
+    # control laws symbolically and re-flies its optima in the simulation (through tiltwing_ocp.sim);
+    # force_feedback for the cue laws it restates (case 2c) and the hand of its piloted re-flights
+    "tiltwing_ocp": {
+        MSGS,
+        "tiltwing_common",
+        "tiltwing_model",
+        "tiltwing_fdm",
+        "tiltwing_fcs",
+        "force_feedback",
+        "tiltwing_tools",
+    },
 }
 
 # (importing module pattern, imported module) allowed for now (docs/architecture.md,

@@ -17,7 +17,7 @@ import os
 import sys
 
 CASES = ("0", "1", "2a", "2b", "2c")
-BUILT = ("0", "1")
+BUILT = CASES
 
 
 def build(case: str, nodes: int, model):
@@ -32,7 +32,12 @@ def build(case: str, nodes: int, model):
 
         cl = ClosedLoop()
         return Transcription(model, cl.spec(model.vehicle), nodes, case="1", ext=cl)
-    raise NotImplementedError(f"case {case} is not built yet (docs/ocp.md says which cases are done)")
+    if case in ("2a", "2b", "2c"):
+        from .piloted import Piloted
+
+        pl = Piloted(case)
+        return Transcription(model, pl.spec(model.vehicle), nodes, case=case, ext=pl)
+    raise NotImplementedError(f"case {case} is not built (docs/ocp.md says which cases are done)")
 
 
 def solve_and_write(
@@ -44,19 +49,24 @@ def solve_and_write(
     verbose: bool = True,
     refly: bool = False,
     coarse: int = 0,
-) -> int:
-    """Solve one Transcription; on success write DIR/ocp_<case>.json and return 0, on failure
-    print IPOPT's status and the most violated constraint to stderr, write nothing, return 1."""
+    warm=None,
+):
+    """Solve one Transcription; on success write DIR/ocp_<case>.json and return (0, solution), on
+    failure print IPOPT's status and the most violated constraint to stderr, write nothing, return
+    (1, None). ``warm``: a solution of the previous case (WARM_FROM) to start from, else the trim
+    guess; with ``coarse`` the case is first solved on that many nodes per phase from there."""
     from .report import write_result
 
     case = tr.case
     print(f"case {case}: {tr.N} nodes per phase, {tr.w.shape[0]} variables, {tr.g.shape[0]} constraints", flush=True)
     w0, pre = None, None
+    if warm is not None:
+        print(f"case {case}: warm start from case {warm.case} ({warm.nodes} nodes per phase)", flush=True)
     if coarse and coarse < tr.N:
         from .collocation import Transcription
 
         tc = Transcription(tr.model, tr.spec, coarse, case=case, ext=tr.ext)
-        pre = tc.solve(max_iter=max_iter, print_every=print_every, verbose=False)
+        pre = tc.solve(w0=_warm_guess(tc, warm), max_iter=max_iter, print_every=print_every, verbose=False)
         print(
             f"case {case}: warm start from {coarse} nodes per phase: IPOPT {pre.status}, "
             f"{pre.iterations} iterations, {pre.solve_s:.1f} s, t_f = {pre.t_f:.2f} s",
@@ -64,6 +74,8 @@ def solve_and_write(
         )
         if pre.success:
             w0 = tr.guess_from(pre)
+    elif warm is not None:
+        w0 = _warm_guess(tr, warm)
     sol = tr.solve(w0=w0, max_iter=max_iter, print_every=print_every, verbose=verbose)
     if pre is not None and pre.success:
         sol.extra["warm_start"] = {
@@ -71,7 +83,10 @@ def solve_and_write(
             "iterations": pre.iterations,
             "solve_s": pre.solve_s,
             "t_f_s": pre.t_f,
+            "solve_cpu_s": pre.extra.get("solve_cpu_s"),
         }
+    if warm is not None:
+        sol.extra["warm_start_from_case"] = warm.case
     print(
         f"case {case}: IPOPT {sol.status} after {sol.iterations} iterations, {sol.solve_s:.1f} s "
         f"({sol.extra['solve_cpu_s']:.1f} s CPU)",
@@ -85,8 +100,19 @@ def solve_and_write(
             f"case {case}: FAILED, IPOPT status {sol.status}; most violated: {sol.worst}; no result file written",
             file=sys.stderr,
         )
-        return 1
+        return 1, None
     from .dynamics import difference_along
+
+    if hasattr(tr.ext, "commanded"):
+        from .piloted import filter_difference_along
+
+        sol.extra["commanded"] = tr.ext.commanded(sol)
+        sol.extra["filter_smoothing_along_optimum"] = fd = filter_difference_along(tr.ext, sol)
+        print(
+            f"case {case}: command filter and cue laws' stand-ins along the optimum, largest difference "
+            "from the simulation's: " + ", ".join(f"{k} {v:.3g}" for k, v in fd.items()),
+            flush=True,
+        )
 
     sol.extra["smoothing_along_optimum"] = difference_along(tr.model, sol.x, sol.u15)
     print(
@@ -108,7 +134,20 @@ def solve_and_write(
         + f" s -> {path}",
         flush=True,
     )
-    return 0
+    return 0, sol
+
+
+# the case each case is warm-started from (the issue allows warm starts from the previous case)
+WARM_FROM = {"2a": "1", "2b": "2a", "2c": "2a"}
+
+
+def _warm_guess(tr, warm):
+    """NLP start of tr from a solution of its WARM_FROM case (None: the trim guess)."""
+    if warm is None:
+        return None
+    if warm.case == tr.case or (warm.case != "1" and tr.case != "1" and warm.x_ext is not None):
+        return tr.guess_from(warm)
+    return tr.ext.guess_from_case1(tr, warm)
 
 
 def cases_of(arg: str) -> tuple:
@@ -158,6 +197,16 @@ def _refly_only(cases, out_dir: str) -> int:
     return rc
 
 
+def _load(out_dir: str, case: str):
+    """The Solution stored in DIR/ocp_<case>.json (None if there is none)."""
+    path = os.path.join(out_dir, f"ocp_{case}.json")
+    if not os.path.exists(path):
+        return None
+    from .refly import solution_from_file
+
+    return solution_from_file(path)[0]
+
+
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(prog="tiltwing ocp", description=__doc__.split("\n")[0])
     ap.add_argument("--case", default="0", choices=CASES + ("all",))
@@ -167,6 +216,12 @@ def main(argv=None) -> int:
     ap.add_argument("--print-every", type=int, default=25, help="IPOPT progress line every N iterations")
     ap.add_argument("--quiet", action="store_true", help="no IPOPT output")
     ap.add_argument("--no-refly", action="store_true", help="do not re-fly the optimum in the simulation")
+    ap.add_argument(
+        "--no-warm",
+        action="store_true",
+        help="cases 2a-c from the trim guess instead of the previous case's result (2a from 1, 2b and 2c from 2a, "
+        "in DIR or solved in the same run)",
+    )
     ap.add_argument(
         "--refly-only",
         action="store_true",
@@ -198,6 +253,7 @@ def main(argv=None) -> int:
     command = "tiltwing ocp " + " ".join(argv if argv is not None else sys.argv[1:])
     model = SymbolicModel()
     rc = 0
+    done = {}
     for case in cases:
         try:
             tr = build(case, args.nodes, model)
@@ -207,19 +263,25 @@ def main(argv=None) -> int:
         except NotImplementedError as exc:
             print(f"case {case}: {exc}", file=sys.stderr)
             return 2
-        rc = max(
-            rc,
-            solve_and_write(
-                tr,
-                args.out,
-                command,
-                max_iter=args.max_iter,
-                print_every=args.print_every,
-                verbose=not args.quiet,
-                refly=not args.no_refly,
-                coarse=args.coarse_start,
-            ),
+        warm = None
+        if case in WARM_FROM and not args.no_warm:
+            warm = done.get(WARM_FROM[case]) or _load(args.out, WARM_FROM[case])
+            if warm is None:
+                print(f"case {case}: no result of case {WARM_FROM[case]} in {args.out}: starting from the trim guess")
+        r, sol = solve_and_write(
+            tr,
+            args.out,
+            command,
+            max_iter=args.max_iter,
+            print_every=args.print_every,
+            verbose=not args.quiet,
+            refly=not args.no_refly,
+            coarse=args.coarse_start,
+            warm=warm,
         )
+        rc = max(rc, r)
+        if sol is not None:
+            done[case] = sol
     results = load_results(args.out) if os.path.isdir(args.out) else []
     if results:
         print(table(results))

@@ -176,6 +176,12 @@ class Transcription:
         rate_u_s = np.maximum(np.abs(rate_u_lo), np.abs(rate_u_hi))
         nur = len(ur)
         Xp, Up = [], []
+        L = None
+        if self.ext is not None and hasattr(self.ext, "lagrange"):
+            xs, us = ca.SX.sym("x", nx), ca.SX.sym("u", nu)
+            le = self.ext.lagrange(xs, us)
+            L = None if le is None else ca.Function("L", [xs, us], [le]).map(N)
+        J_int = ca.MX(0.0)
         for p in range(N_PHASES):
             X = ca.repmat(sx, 1, N) * Zx[p]
             U = ca.repmat(su, 1, N) * Zu[p]
@@ -183,6 +189,9 @@ class Transcription:
             Up.append(U)
             Fx = f_map(X, U)
             h = T[p] * T_SCALE_S / (N - 1)
+            if L is not None:
+                Lk = L(X, U)
+                J_int = J_int + 0.5 * h * (ca.sum2(Lk[:, 1:]) + ca.sum2(Lk[:, :-1]))
             defect = X[:, 1:] - X[:, :-1] - 0.5 * h * (Fx[:, 1:] + Fx[:, :-1])
             add(
                 f"defect phase {p + 1}",
@@ -227,8 +236,8 @@ class Transcription:
         add("t_f", tf, spec.tf_lo, spec.tf_hi)
         self.g = ca.vertcat(*g)
         self.lbg, self.ubg = np.concatenate(lbg), np.concatenate(ubg)
-        self.J = tf
-        self._unpack = ca.Function("unpack", [self.w], [T * T_SCALE_S, ca.horzcat(*Xp), ca.horzcat(*Up)])
+        self.J = tf + J_int  # J = t_f (+ the case's running cost, trapezoidal on the same grid)
+        self._unpack = ca.Function("unpack", [self.w], [T * T_SCALE_S, ca.horzcat(*Xp), ca.horzcat(*Up), self.J, J_int])
 
     # ---- initial guess ---------------------------------------------------------------------
     def guess(self, guess_T=(30.0, 15.0, 40.0)) -> np.ndarray:
@@ -330,6 +339,7 @@ class Transcription:
         self.w_opt = w
         sol = self._solution(w, status, success, int(st.get("iter_count", -1)), solve_s)
         sol.extra["solve_cpu_s"] = cpu_s  # this process's CPU time: comparable on a shared machine
+        sol.extra["J_integral"] = sol.J - sol.t_f
         return sol
 
     def most_violated(self, w) -> str:
@@ -344,7 +354,7 @@ class Transcription:
         return f"variable bound {self.w_names[j]}: value {w[j]:.4g} outside [{self.lbw[j]:.4g}, {self.ubw[j]:.4g}] (scaled) by {vw[j]:.3g}"
 
     def _solution(self, w, status, success, iters, solve_s) -> Solution:
-        T, X, U = (np.asarray(a) for a in self._unpack(w))
+        T, X, U, J, J_int = (np.asarray(a) for a in self._unpack(w))
         T = T.ravel()
         N = self.N
         t = np.concatenate([sum(T[:p]) + np.linspace(0.0, T[p], N) for p in range(N_PHASES)])
@@ -357,7 +367,7 @@ class Transcription:
             status=status,
             iterations=iters,
             solve_s=solve_s,
-            J=float(T.sum()),
+            J=float(np.ravel(J)[0]),
             phase_s=[float(v) for v in T],
             t_s=t,
             x=xt[:, :12],

@@ -52,6 +52,8 @@ def refly(sol: Solution, boundary: list[dict], dt_s: float = 0.01) -> dict:
             t, X = _fly_open_loop(vehicle, sol, reset, t_nodes, dt_s)
         elif sol.case == "1":
             t, X = _fly_closed_loop(vehicle, sol, reset, t_nodes, dt_s)
+        elif sol.case in ("2a", "2b", "2c"):
+            t, X = _fly_piloted(sol, reset, t_nodes, dt_s)
         else:
             return {"done": False, "note": f"no re-flight for case {sol.case}"}
     except sim.NonFiniteStateError as exc:
@@ -121,6 +123,7 @@ def solution_from_file(path: str) -> tuple[Solution, list]:
         r = json.load(fh)
     s = r["series"]
     names = list(s["controls"])
+    ext = s.get("x_ext") or {}
     sol = Solution(
         case=r["case"],
         success=True,
@@ -135,6 +138,8 @@ def solution_from_file(path: str) -> tuple[Solution, list]:
         u15=np.asarray(s["actuators_15"]),
         control_names=names,
         nodes=r["nodes_per_phase"],
+        x_ext=np.column_stack([ext[n] for n in ext]) if ext else None,
+        ext_names=list(ext),
     )
     return sol, boundary_conditions()
 
@@ -165,6 +170,30 @@ def _fly_closed_loop(vehicle, sol, reset, t_nodes, dt_s):
         )
 
     log = sim.run_closed_loop(commander, sol.t_f, controller=ctrl, vehicle=vehicle, dt_s=dt_s, reset=reset)
+    X = np.column_stack([log["y.r_n_m"], log["y.euler_rad"], log["y.v_b_mps"], log["y.omega_b_radps"]])
+    return log["t"], X
+
+
+class TabulatedHand:
+    """A recorded hand input: the optimum's inceptor history (linear between the nodes) held on
+    the active stick (HandInput.holding, MODE_POSITION through the grip), delta_h on the heave
+    switch. Deflections beyond the stick's +-1 (case 2c's bound) are held at the stick's end."""
+
+    def __init__(self, t_nodes, d_rows):
+        self.t, self.d = t_nodes, np.clip(d_rows, -1.0, 1.0)
+
+    def step(self, t_s, outputs):
+        dx, dy, dz, dh = _interp_rows(t_s, self.t, self.d)
+        return sim.HandInput.holding(float(dx), float(dy), float(dz), float(dh))
+
+
+def _fly_piloted(sol, reset, t_nodes, dt_s):
+    """Cases 2a-2c: the inceptor history through the piloted chain (sim.fly: pilot -> active
+    stick with its cue laws -> command filter -> controller -> model, params/ files)."""
+    names = sol.control_names
+    idx = [names.index(f"delta_{i}") for i in ("x", "y", "z", "h")]
+    pilot = TabulatedHand(t_nodes, _unique_rows(sol.t_s, sol.u[:, idx]))
+    log = sim.fly(pilot, sol.t_f, dt_s=dt_s, reset=reset)
     X = np.column_stack([log["y.r_n_m"], log["y.euler_rad"], log["y.v_b_mps"], log["y.omega_b_radps"]])
     return log["t"], X
 

@@ -54,6 +54,9 @@ def to_dict(sol: Solution, command: str) -> dict:
             "x": {n: sol.x[:, i].tolist() for i, n in enumerate(STATE_NAMES)},
             "v_c_mps": vc.tolist(),
             "controls": {n: sol.u[:, i].tolist() for i, n in enumerate(sol.control_names)},
+            "x_ext": {n: sol.x_ext[:, i].tolist() for i, n in enumerate(sol.ext_names)}
+            if sol.x_ext is not None
+            else {},
             "actuators_15": sol.u15.tolist(),
         },
         **sol.extra,
@@ -85,7 +88,7 @@ def load_results(out_dir: str) -> list[dict]:
 def table(results: list[dict]) -> str:
     """Markdown table: each case's t_f, J, phase durations beside the paper's, solve time, iterations."""
     lines = [
-        "| case | t_f (s) | paper t_f (s) | J | paper J | phases (s) | paper phases (s) | iterations | solve (s) | IPOPT |",
+        "| case | t_f (s) | paper t_f (s) | J | paper J | phases (s) | paper phases (s) | iterations | solve: wall (CPU) s | IPOPT |",
         "|---|---|---|---|---|---|---|---|---|---|",
     ]
     for r in results:
@@ -94,14 +97,15 @@ def table(results: list[dict]) -> str:
         pph = " / ".join(f"{v:.1f}" for v in p["phase_s"]) if p.get("phase_s") else "-"
         lines.append(
             f"| {r['case']} | {r['t_f_s']:.1f} | {p.get('t_f', '-')} | {r['J']:.1f} | {p.get('J', '-')} "
-            f"| {ph} | {pph} | {r['iterations']} | {r['solve_s']:.1f} | {r['ipopt_status']} |"
+            f"| {ph} | {pph} | {r['iterations']} | {r['solve_s']:.1f} ({r.get('solve_cpu_s', float('nan')):.1f}) "
+            f"| {r['ipopt_status']} |"
         )
     return "\n".join(lines)
 
 
 def figure(results: list[dict], path: str) -> str:
     """fig:results_ocp over normalised time t / t_f: v^C_x, h, phi (commanded dashed: case 1's
-    reference-model input) and
+    reference-model input, cases 2a-c's command-filter output) and
     the inputs (inceptors where the case has them, else tilt and T_sum / (m g))."""
     import matplotlib
 
@@ -123,6 +127,11 @@ def figure(results: list[dict], path: str) -> str:
         if "vx_d" in ctrl:  # case 1: the reference model's input, commanded (dashed)
             ax[0].plot(t, ctrl["vx_d"], color=c, ls="--", lw=0.8)
             ax[2].plot(t, np.degrees(ctrl["phi_d"]), color=c, ls="--", lw=0.8)
+        cmd = r.get("commanded")
+        if cmd:  # cases 2a-c: the command filter's output, commanded (dashed)
+            ax[0].plot(t, cmd["v_x_d_mps"], color=c, ls="--", lw=0.8)
+            ax[1].plot(t, cmd["h_com_m"], color=c, ls="--", lw=0.8)
+            ax[2].plot(t, np.degrees(cmd["phi_d_rad"]), color=c, ls="--", lw=0.8)
         if "delta_x" in ctrl:
             ax[3].plot(t, ctrl["delta_x"], color=c)
             ax[3].plot(t, ctrl["delta_y"], color=c)

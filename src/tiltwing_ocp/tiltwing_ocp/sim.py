@@ -14,6 +14,7 @@ import numpy as np
 from tiltwing_model.forces import force_model
 from tiltwing_model.limits import actuator_limits as _actuator_limits
 
+from force_feedback.hand import HandInput  # noqa: F401 (the re-flight's hand input)
 from tiltwing_common import actuator_layout as _layout
 from tiltwing_fcs.interfaces import FilterOutput
 from tiltwing_fdm import kernels as _FK
@@ -143,3 +144,60 @@ def run_closed_loop(commander, t_end_s: float, **kwargs) -> dict:
     from tiltwing_tools.sim_chain import run_closed_loop as _run
 
     return _run(commander, t_end_s, **kwargs)
+
+
+def command_filter_params() -> dict:
+    """The command filter's parameters from params/command_filter.yaml, validated by
+    tiltwing_fcs.command_filter.COMMAND_FILTER_SCHEMA as the command-filter node loads them."""
+    import os
+
+    from tiltwing_common.params import find_params_dir, load_params_file
+    from tiltwing_fcs.command_filter import COMMAND_FILTER_SCHEMA
+
+    return load_params_file(os.path.join(find_params_dir(), "command_filter.yaml"), COMMAND_FILTER_SCHEMA)
+
+
+def cue_params():
+    """The cue laws' parameters (force_feedback.cue_laws.CueParams) from params/force_feedback.yaml."""
+    import os
+
+    from force_feedback.active_stick import ACTIVE_STICK_SCHEMA
+    from force_feedback.cue_laws import cue_params as _cue_params
+    from tiltwing_common.params import find_params_dir, load_params_file
+
+    return _cue_params(load_params_file(os.path.join(find_params_dir(), "force_feedback.yaml"), ACTIVE_STICK_SCHEMA))
+
+
+def filter_functions() -> dict:
+    """The simulation's command-filter and cue-law functions that tiltwing_ocp.piloted restates
+    symbolically, by name (for the check of the statements against them)."""
+    from force_feedback.cue_laws import lateral_cue, longitudinal_cue
+    from tiltwing_fcs.command_filter.altitude import climb_rate_command
+    from tiltwing_fcs.command_filter.conditioning import dead_zone
+    from tiltwing_fcs.command_filter.forward import forward_acceleration_command
+    from tiltwing_fcs.command_filter.funnel import funnel_eta
+    from tiltwing_fcs.command_filter.hover_damping import hover_damping_rate
+    from tiltwing_fcs.command_filter.lateral import lateral_effectiveness, roll_command, turn_rate_command
+    from tiltwing_fcs.command_filter.yaw import yaw_fade
+
+    return {
+        "dead_zone": dead_zone,
+        "funnel_eta": funnel_eta,
+        "forward_acceleration_command": forward_acceleration_command,
+        "hover_damping_rate": hover_damping_rate,
+        "climb_rate_command": climb_rate_command,
+        "lateral_effectiveness": lateral_effectiveness,
+        "turn_rate_command": turn_rate_command,
+        "roll_command": roll_command,
+        "yaw_fade": yaw_fade,
+        "longitudinal_cue": longitudinal_cue,
+        "lateral_cue": lateral_cue,
+    }
+
+
+def fly(pilot, t_end_s: float, **kwargs) -> dict:
+    """The piloted in-process chain pilot -> active stick -> command filter -> controller -> model
+    (tiltwing_tools.sim_chain.fly, every stage from its params/ file)."""
+    from tiltwing_tools.sim_chain import fly as _fly
+
+    return _fly(pilot, t_end_s, **kwargs)
