@@ -27,7 +27,7 @@ BANDS = {
     # the command's error times K_omega (3) in the damped branch, the hover-damping tanh tail at 3
     # widths (0.5 (1 - tanh 3) = 0.0025) times the branches' difference (<= 25 m/s^2), and the rate
     # limits' smooth min/max (EPS_RATE / 2 each)
-    "forward filter rate (hover damping, envelope)": 3 * 1.25 * P.EPS_ABS + 0.0025 * 25 + P.EPS_RATE + 0.01,
+    "forward filter rate (hover damping, envelope)": 3 * 1.25 * P.EPS_ABS + 0.0025 * 25 + P.EPS_RATE + 0.02,
     # |dh| off by EPS_ABS times (hdot_max - k_neg)/2 <= 1.35 m/s; the sink gain's floor EPS_SINK/2
     # times |dh|; the deceleration funnel's EPS_SAT times hdot_min (4) m/s
     "climb-rate command": 1.35 * P.EPS_ABS + P.EPS_SINK_MPS / 2 + 4 * P.EPS_SAT + 0.01,
@@ -60,9 +60,12 @@ def test_the_symbolic_filter_steps_to_the_simulations_equilibria():
     fp = P.FilterParams()
     d = 0.5  # below delta_th = 0.7: the equilibrium lies in hover (V_h/t d / delta_th = 7.1 m/s)
     r_eq = P.forward_command_s(d, 1.0, fp) / fp.k_zeta_x
-    assert abs(r_eq - fp.v_ht * d / 0.7) < 1e-3  # 0.7 = forward.delta_th of params/command_filter.yaml
+    # 0.7 = forward.delta_th of params/command_filter.yaml; the smooth |d| is EPS_ABS short, times
+    # (vdot_max + vdot_min)/2 = 1.25 m/s^2, over K_zeta
+    assert abs(r_eq - fp.v_ht * d / 0.7) < 1.25 * P.EPS_ABS / fp.k_zeta_x * 1.01
     assert abs(P.forward_rate_s(d, 1.0, r_eq, fp)) < 1e-2  # tanh tail at 2.9 m/s = 5.8 widths
-    assert abs(P.forward_rate_s(-1.0, 1.0, 40.0, fp) - fp.vdot_min) < 0.02  # sabs' EPS_ABS times 1.25
+    # the command and its limit meet at vdot_min: the smooth max is EPS_RATE/2 above, plus sabs' error
+    assert abs(P.forward_rate_s(-1.0, 1.0, 40.0, fp) - fp.vdot_min) < P.EPS_RATE / 2 + 1.25 * P.EPS_ABS
 
 
 N = 8

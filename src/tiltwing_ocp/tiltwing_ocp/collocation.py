@@ -74,6 +74,9 @@ class Transcription:
             raise ValueError("nodes per phase must be >= 3")
         check_feasible(spec, N_PHASES)
         self.model, self.spec, self.N, self.case, self.ext = model, spec, int(nodes), case, ext
+        # IPOPT's Hessian: "exact", or "limited-memory" (L-BFGS) where the case extension asks for
+        # it (ext.hessian: the piloted cases, whose exact Hessian leaves the KKT system near singular)
+        self.hessian = getattr(ext, "hessian", "exact")
         self.mix = thrust_mixer(model.vehicle)
         self.nx, self.nu = len(spec.states), len(spec.controls)
         self.x_scale = np.concatenate([X_SCALE, [max(abs(b.lo), abs(b.hi), 1e-3) for b in spec.states[12:]]])
@@ -327,6 +330,8 @@ class Transcription:
             "ipopt.sb": "yes",
             "print_time": False,
         }
+        if self.hessian != "exact":
+            opts["ipopt.hessian_approximation"] = self.hessian
         solver = ca.nlpsol("ocp", "ipopt", nlp, opts)
         w0 = self.guess() if w0 is None else w0
         t0, c0 = time.perf_counter(), time.process_time()

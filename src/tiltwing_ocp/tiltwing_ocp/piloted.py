@@ -76,7 +76,7 @@ EPS_ABS = 0.02  # |delta| in the sign-dependent gains (deflection, 1)
 EPS_SAT = 0.02  # funnels [x]_0^1 (1) and the stick's +-1 clip (deflection, 1)
 EPS_SWITCH_MPS = 0.5  # phase switches at V_h/t (m/s): tanh width
 EPS_SIGN_MPS2 = 0.02  # sign of the commanded forward acceleration around its dead band (m/s^2)
-EPS_RATE = 0.2  # rate limits of the forward and sideward filters (m/s^2)
+EPS_RATE = 0.05  # rate limits of the forward and sideward filters (m/s^2)
 EPS_SINK_MPS = 0.05  # floor of the sink-rate gain at the touchdown sink rate (m/s)
 EPS_TURN_RADPS = 0.01  # turn-rate command's limit psi_dot_max (rad/s)
 EPS_PHI_RAD = 0.02  # roll command limit phi_max (rad)
@@ -246,7 +246,12 @@ def _tracked_vc(x):
 
 
 class Piloted(ClosedLoop):
-    """Case 2a/2b/2c extension of the collocation (module docstring)."""
+    """Case 2a/2b/2c extension of the collocation (module docstring).
+
+    IPOPT runs with a limited-memory (L-BFGS) Hessian here: with the exact Hessian it needed a
+    regularisation of 1e9-1e13 and stalled (docs/ocp.md, "Cases 2a-2c: solver status")."""
+
+    hessian = "limited-memory"
 
     def __init__(self, case: str = "2a", params: dict | None = None, fp: FilterParams | None = None) -> None:
         if case not in ("2a", "2b", "2c"):
