@@ -6,7 +6,8 @@ Per case: the feasibility pre-check (contradicting bounds are named, exit 2), IP
 progress line every --print-every iterations, status, iterations and solve time; on success
 DIR/ocp_<case>.json and DIR/ocp.png (every case in DIR), and the table beside the paper's. A
 failed solve prints IPOPT's status and the most violated constraint, writes no result file and
-exits 1. Cases not built yet exit 2 with a note.
+exits 1. Cases 2a-2c start from the previous case's result (2a from 1, 2b and 2c from 2a: solved
+in the same run or found in DIR; --no-warm: the trim guess).
 """
 
 from __future__ import annotations
