@@ -332,6 +332,7 @@ class Transcription:
         }
         if self.hessian != "exact":
             opts["ipopt.hessian_approximation"] = self.hessian
+        opts.update(getattr(self.ext, "ipopt_options", {}))
         solver = ca.nlpsol("ocp", "ipopt", nlp, opts)
         w0 = self.guess() if w0 is None else w0
         t0, c0 = time.perf_counter(), time.process_time()

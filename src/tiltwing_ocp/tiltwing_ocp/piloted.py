@@ -252,6 +252,17 @@ class Piloted(ClosedLoop):
     regularisation of 1e9-1e13 and stalled (docs/ocp.md, "Cases 2a-2c: solver status")."""
 
     hessian = "limited-memory"
+    # L-BFGS brings the constraints down but not the dual infeasibility to IPOPT's 1e-6: a point
+    # is accepted (status Solved_To_Acceptable_Level, said in the result) once for 10 iterations
+    # the scaled constraint violation is below 1e-3 (0.3 m in position, 0.05 m/s in speed at the
+    # scales of collocation.X_SCALE), the overall error below 0.1 and J changes by less than
+    # 1e-5 relative
+    ipopt_options = {
+        "ipopt.acceptable_tol": 1e-1,
+        "ipopt.acceptable_constr_viol_tol": 1e-3,
+        "ipopt.acceptable_obj_change_tol": 1e-5,
+        "ipopt.acceptable_iter": 10,
+    }
 
     def __init__(self, case: str = "2a", params: dict | None = None, fp: FilterParams | None = None) -> None:
         if case not in ("2a", "2b", "2c"):
