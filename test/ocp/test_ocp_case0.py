@@ -101,8 +101,8 @@ def test_unsolvable_problem_fails_loudly_and_writes_nothing(model, tmp_path, cap
     out = tmp_path / "out"
     out.mkdir()
     (out / "ocp_0.json").write_text("{}")  # a stale result from an earlier run must not survive
-    rc = solve_and_write(tr, str(out), "test", max_iter=150, verbose=False)
+    rc, sol = solve_and_write(tr, str(out), "test", max_iter=150, verbose=False)
     err = capsys.readouterr().err
-    assert rc == 1
+    assert rc == 1 and sol is None
     assert "FAILED, IPOPT status" in err and "most violated:" in err, err
     assert not os.path.exists(out / "ocp_0.json")
