@@ -84,7 +84,10 @@ def solved_2a():
     return s1, tr, tr.solve(w0=tr.ext.guess_from_case1(tr, s1), verbose=False)
 
 
-@pytest.mark.skip(reason="case 2a does not converge yet on 8 nodes per phase (docs/ocp.md, solver status)")
+@pytest.mark.skip(
+    reason="case 2a does not converge yet on 8 nodes per phase, whose grid does not resolve the forward "
+    "filter's hover damping either (docs/ocp.md, solver status)"
+)
 def test_case2a_coarse_grid_meets_the_boundary_conditions(solved_2a):
     from tiltwing_ocp.report import v_control_frame_np
 
