@@ -24,6 +24,7 @@ import argparse
 import dataclasses
 import sys
 from collections.abc import Callable
+from operator import attrgetter
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -80,40 +81,38 @@ def run_closed_loop(
     if reset_controller:
         controller.reset(y)
     n = int(round(t_end_s / dt_s))
-    rows: dict[str, list] = {}
-    out_names = None
+    # per step one tuple of references per record (operator.attrgetter, one C call); the columns
+    # are built once at the end. Every stage returns new objects and arrays each step (the
+    # model's outputs are views into one new array per step), so nothing logged changes later.
+    recs: list[tuple] = []
+    getters = None
     for _ in range(n):
         c = commander(model.t_s, y)
         u, st = controller.step(c, y)
         if log:
-            if out_names is None:
-                out_names = (_numeric_fields(type(y)), _numeric_fields(type(st)), _numeric_fields(type(c)))
-                for key in (
-                    ["t", "u_cmd", "u_actual", "status.saturated", "status.solver_status_text"]
-                    + ["y." + k for k in out_names[0]]
-                    + ["status." + k for k in out_names[1]]
-                    + ["cmd." + k for k in out_names[2]]
-                ):
-                    rows[key] = []
-            rows["t"].append(model.t_s)
-            rows["u_cmd"].append(u.copy())
-            rows["u_actual"].append(model.u_actual)
-            rows["status.saturated"].append(st.saturated)
-            rows["status.solver_status_text"].append(st.solver_status_text)
-            for prefix, obj, names in (
-                ("y.", y, out_names[0]),
-                ("status.", st, out_names[1]),
-                ("cmd.", c, out_names[2]),
-            ):
-                for k in names:
-                    v = getattr(obj, k)
-                    rows[prefix + k].append(v.copy() if isinstance(v, np.ndarray) else v)
+            if getters is None:
+                names = (_numeric_fields(type(y)), _numeric_fields(type(st)), _numeric_fields(type(c)))
+                getters = tuple(attrgetter(*k) for k in names)
+                get_y, get_st, get_c = getters
+            recs.append(
+                (model.t_s, u.copy(), model.u_actual, st.saturated, st.solver_status_text, get_y(y), get_st(st), get_c(c))
+            )
         model.step(u)
         y = model.outputs()
         if stop is not None and stop(model.t_s, y):
             break
-    keep_lists = {"status.saturated", "status.solver_status_text"}
-    return {k: (v if k in keep_lists else np.array(v)) for k, v in rows.items()}
+    return _columns(recs, names) if recs else {}
+
+
+def _columns(recs: list[tuple], names: tuple) -> dict:
+    """The trajectory dict of the module docstring from run_closed_loop's per-step records."""
+    t, u_cmd, u_actual, sat, text, vy, vst, vc = zip(*recs)
+    rows = {"t": np.array(t), "u_cmd": np.array(u_cmd), "u_actual": np.array(u_actual)}
+    rows["status.saturated"], rows["status.solver_status_text"] = list(sat), list(text)
+    for prefix, values, keys in (("y.", vy, names[0]), ("status.", vst, names[1]), ("cmd.", vc, names[2])):
+        for k, col in zip(keys, zip(*values) if len(keys) > 1 else [values]):
+            rows[prefix + k] = np.array(col)
+    return rows
 
 
 @dataclass
