@@ -24,8 +24,8 @@ import argparse
 import dataclasses
 import sys
 from collections.abc import Callable
-from operator import attrgetter
 from dataclasses import dataclass, field
+from operator import attrgetter
 from pathlib import Path
 
 import numpy as np
@@ -95,7 +95,16 @@ def run_closed_loop(
                 getters = tuple(attrgetter(*k) for k in names)
                 get_y, get_st, get_c = getters
             recs.append(
-                (model.t_s, u.copy(), model.u_actual, st.saturated, st.solver_status_text, get_y(y), get_st(st), get_c(c))
+                (
+                    model.t_s,
+                    u.copy(),
+                    model.u_actual,
+                    st.saturated,
+                    st.solver_status_text,
+                    get_y(y),
+                    get_st(st),
+                    get_c(c),
+                )
             )
         model.step(u)
         y = model.outputs()
