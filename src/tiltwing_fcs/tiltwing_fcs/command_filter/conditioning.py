@@ -32,11 +32,18 @@ class StickConditioner:
         """Set the low-pass state (default: zero, the released stick)."""
         self.y = np.zeros_like(self.y) if value is None else np.array(value, dtype=float)
 
-    def step(self, stick: np.ndarray, dt_s: float) -> np.ndarray:
-        """Conditioned stick after one step of dt_s seconds with the raw deflections ``stick``."""
-        u = dead_zone(np.clip(np.asarray(stick, dtype=float), -1.0, 1.0), self.width)
+    def step(self, stick, dt_s: float) -> np.ndarray:
+        """Conditioned stick after one step of dt_s seconds with the raw deflections ``stick``.
+        Per channel in plain floats (the same operations as dead_zone on the clipped array)."""
+        w = self.width
+        u = []
+        for d in stick.tolist() if isinstance(stick, np.ndarray) else stick:
+            d = min(max(float(d), -1.0), 1.0)
+            mag = max((abs(d) - w) / (1.0 - w), 0.0)
+            u.append(mag if d > 0.0 else -mag if d < 0.0 else 0.0)
         if self.tau_s <= 0.0:
-            self.y = u
+            self.y = np.array(u)
         else:
-            self.y = self.y + (1.0 - math.exp(-dt_s / self.tau_s)) * (u - self.y)
+            a = 1.0 - math.exp(-dt_s / self.tau_s)
+            self.y = np.array([y + a * (ui - y) for y, ui in zip(self.y.tolist(), u)])
         return self.y.copy()

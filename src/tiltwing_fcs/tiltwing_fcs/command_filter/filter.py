@@ -32,14 +32,23 @@ from .schema import COMMAND_FILTER_SCHEMA
 from .yaw import YawFilter, wind_correction_angle, yaw_fade
 
 
+def _floats(v) -> list:
+    """A vector (numpy array or sequence) as a list of Python floats."""
+    return v.tolist() if isinstance(v, np.ndarray) else [float(x) for x in v]
+
+
+def _all_finite(values) -> bool:
+    return all(math.isfinite(x) for x in values)
+
+
 def _check_finite(out: AircraftOutputs) -> None:
     for name in ("v_c_mps", "euler_rad", "r_n_m"):
-        if not np.all(np.isfinite(np.asarray(getattr(out, name), dtype=float))):
+        if not _all_finite(_floats(getattr(out, name))):
             raise ValueError(f"aircraft state {name} = {getattr(out, name)} is not finite")
     for name in ("altitude_m", "h_hat_m", "chi_rad", "beta_rad"):
         if not math.isfinite(float(getattr(out, name))):
             raise ValueError(f"aircraft state {name} = {getattr(out, name)} is not finite")
-    if not np.all(np.isfinite(np.asarray(out.actuators, dtype=float)[TILT])):
+    if not _all_finite(_floats(out.actuators[TILT])):
         raise ValueError(f"aircraft state tilt = {out.actuators[TILT]} is not finite")
 
 
@@ -141,18 +150,21 @@ class CommandFilter:
             dt = float(dt_s)
         self._t_prev = t
         p = self.p
-        raw = np.asarray(stick, dtype=float).reshape(4)
-        if released or not np.all(np.isfinite(raw)):
+        raw = _floats(stick)
+        if len(raw) != 4:
+            raise ValueError(f"stick = {stick} is not 4 deflections (dx, dy, dz, dh)")
+        if released or not _all_finite(raw):
             released = True
             self.cond.reset()
             dx = dy = dz = dh = 0.0
             cond = np.zeros(4)
         else:
             cond = self.cond.step(raw, dt)
-            dx, dy, dz, dh = (float(c) for c in cond)
-        v = np.asarray(outputs.v_c_mps, dtype=float)
+            dx, dy, dz, dh = cond.tolist()
+        v = _floats(outputs.v_c_mps)
         psi = float(outputs.euler_rad[2])
-        tilt = float(np.mean(np.asarray(outputs.actuators, dtype=float)[TILT]))
+        tilt_l = _floats(outputs.actuators[TILT])
+        tilt = sum(tilt_l) / len(tilt_l)
         eta = funnel_eta(max(0.0, float(outputs.h_hat_m)), p["funnel.h_f_m"])
         if bool(getattr(outputs, "on_ground", False)):
             # weight on wheels (CONTROLLER.md "Ground handling"): the heading is held at the one the
@@ -165,7 +177,7 @@ class CommandFilter:
 
         v_x_d, vdot_x_d = self.forward.step(dx, eta, dt)
         v_z_d, vdot_z_d = self.altitude.step(dh, eta, vdot_x_d, outputs.altitude_m, outputs.h_hat_m, v[2], dt)
-        centred = released or bool(np.all(np.abs(raw[:2]) <= p["stick.dead_zone"]))
+        centred = released or (abs(raw[0]) <= p["stick.dead_zone"] and abs(raw[1]) <= p["stick.dead_zone"])
         hold_active = p["position_hold.enabled"] and centred and self.forward.damped() and v[0] <= p["phase.v_ht_mps"]
         dv = self.hold.step(hold_active, outputs.r_n_m, psi, v[:2])
         phi_d = self.lateral.step(dy, eta, v[0], v[1], vdot_z_d, dt, v_y_offset=float(dv[1]))

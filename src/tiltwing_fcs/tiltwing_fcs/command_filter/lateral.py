@@ -99,6 +99,6 @@ class LateralFilter:
         self.hd.r = v_y_d
         self.v_y_d_dot = (v_y_d - v_old) / dt_s
         w_fb = 1.0 - course_blend(v_c_x, self.v_ht, self.v_tc)
-        a = float(self.trc.step([v_y_d + v_y_offset], [v_c_y], dt_s, w_fb)[0])
+        a = self.trc.step_scalar(v_y_d + v_y_offset, v_c_y, dt_s, w_fb)
         self.a_trc = min(max(a, -self.a_sd_max), self.a_sd_max)
         return roll_command(self.a_trc, vdot_z_c, self.psi_dot_c, v_c_x, self.phi_max)[1]

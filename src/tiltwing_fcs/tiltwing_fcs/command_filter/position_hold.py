@@ -23,10 +23,10 @@ class PositionHold:
 
     def step(self, active: bool, r_n_xy, psi_rad: float, v_c_xy) -> np.ndarray:
         """Velocity correction [dv_x, dv_y] in C (m/s)."""
-        r = np.asarray(r_n_xy, dtype=float)[:2]
         if not active:
             self.r_hold = None
             return np.zeros(2)
+        r = np.asarray(r_n_xy, dtype=float)[:2]
         if self.r_hold is None:
             if float(np.hypot(*np.asarray(v_c_xy, dtype=float)[:2])) >= self.capture:
                 return np.zeros(2)

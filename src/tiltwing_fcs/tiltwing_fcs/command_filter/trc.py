@@ -52,6 +52,20 @@ class TrcFilter:
             self.integ = np.clip(self.integ, -lim, lim)
         return w_fb * (self.k_p * e + self.k_i * self.integ) + ff
 
+    def step_scalar(self, v_d: float, v: float, dt_s: float, w_fb: float = 1.0) -> float:
+        """step() for a filter of one axis (n = 1) in plain floats: the same operations, without
+        the numpy calls that cost more than the arithmetic on one element."""
+        v_f, integ = float(self.v_f[0]), float(self.integ[0])
+        ff = self.k_ff * (v_d - v_f) / self.tau
+        v_f = v_f + (1.0 - math.exp(-dt_s / self.tau)) * (v_d - v_f)
+        e = v_f - v
+        integ = integ + w_fb * e * dt_s
+        if self.k_i > 0.0:
+            lim = self.a_max / self.k_i
+            integ = min(max(integ, -lim), lim)
+        self.v_f, self.integ = np.array([v_f]), np.array([integ])
+        return w_fb * (self.k_p * e + self.k_i * integ) + ff
+
 
 def trc_inversion(a_c_mps2, phi_rad: float, tilt_rad: float, g: float = G) -> tuple[float, float]:
     """(phi_c, theta_c) in rad from the commanded acceleration [x, y, z] in C (m/s^2, z down),
