@@ -63,7 +63,10 @@ def split(params: ChainParams) -> tuple[dict, int, float]:
         "command filter (CommandFilter.step)": Timed(commander.command_filter, "step"),
         "commander (pilot + stick + filter + its log)": Timed(commander, "__call__"),
         "controller (Controller.step)": Timed(ctl, "step"),
-        "  reference models (InnerReference.step)": Timed(ctl.ref, "step"),
+        # the controller calls step_lists where InnerReference has it (lists out), else step
+        "  reference models (InnerReference.step)": Timed(
+            ctl.ref, "step_lists" if hasattr(ctl.ref, "step_lists") else "step"
+        ),
         "  effectiveness (OnboardModel.effectiveness)": Timed(ctl.model, "effectiveness"),
         "  tilt control (TiltControl.step)": Timed(ctl.tilt, "step"),
         "  allocation (Allocator.solve)": Timed(ctl.alloc, "solve"),

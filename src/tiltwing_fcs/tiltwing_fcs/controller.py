@@ -463,23 +463,18 @@ class Controller:
         lim = p["ndi.roll_corr_max_rad"]
         a_y_corr = e_dot[2] * v_c[0] + p["ndi.k_vy_roll_per_s"] * e_vy
         roll_corr = (1.0 - fade) * min(max(math.atan(a_y_corr / g), -lim), lim)
-        euler_d = np.array([eul_d[0] + roll_corr, eul_d[1] + self.theta_support, eul_d[2]])
+        euler_d = [eul_d[0] + roll_corr, eul_d[1] + self.theta_support, eul_d[2]]
         # a desired velocity at or beyond the reference's bound (which sits a margin inside
         # tab:Vars) carries no outward feed-forward: the reference settles on its bound instead of
         # being pushed through it by the filter's rate
         lo_v, hi_v = self.ref.vel.lo, self.ref.vel.hi
-        v_dot_d = np.array(
-            [
-                0.0
-                if (v_d[i] <= lo_v[i] and v_dot_d[i] < 0.0) or (v_d[i] >= hi_v[i] and v_dot_d[i] > 0.0)
-                else v_dot_d[i]
-                for i in range(3)
-            ]
-        )
-        vref, aref = self.ref.step(np.array(v_d), v_dot_d, euler_d, np.array(eul_dot_d), self.hedge)
+        v_dot_d = [
+            0.0 if (v_d[i] <= lo_v[i] and v_dot_d[i] < 0.0) or (v_d[i] >= hi_v[i] and v_dot_d[i] > 0.0) else v_dot_d[i]
+            for i in range(3)
+        ]
+        (sv, svd, _), (sa, sad, sadd) = self.ref.step_lists(v_d, v_dot_d, euler_d, eul_dot_d, self.hedge)
 
         # 2a. velocity loop (incremental): required and measured specific force in B
-        sv, svd = _floats(vref.sigma), _floats(vref.sigma_dot)
         e_v = [sv[i] - v_c[i] for i in range(3)]
         imax = p["ndi.int_max_mps"]
         self.int_v = [min(max(self.int_v[i] + e_v[i] * dt, -imax), imax) for i in range(3)]
@@ -488,7 +483,6 @@ class Controller:
         s_meas = specific_force_measured(v_b_dot, omega, v_b, gravity_b(phi, th, g))
 
         # 2b. angular-rate loop (model-based)
-        sa, sad, sadd = _floats(aref.sigma), _floats(aref.sigma_dot), _floats(aref.sigma_ddot)
         e_ang = [sa[0] - euler[0], sa[1] - euler[1], wrap_pi(sa[2] - euler[2])]
         theta_ddot_d = [sadd[i] + self.k_d[i] * (sad[i] - e_dot[i]) + self.k_p[i] * e_ang[i] for i in range(3)]
         m_des, _ = desired_moment(theta_ddot_d, euler, omega, self._J_rows)
@@ -611,17 +605,17 @@ class Controller:
         return u_cmd, status
 
 
-def _floats(v) -> list:
-    """A vector as a list of Python floats (numpy array or sequence)."""
-    return v.tolist() if isinstance(v, np.ndarray) else [float(x) for x in v]
-
-
 def _three(obj, name: str, where: str) -> tuple:
     """obj.name as 3 finite floats, or ValueError naming where.name."""
     v = getattr(obj, name)
     try:
-        a, b, c = v.tolist() if isinstance(v, np.ndarray) else v
-        t = (float(a), float(b), float(c))
+        if isinstance(v, np.ndarray) and v.dtype == np.float64:
+            t = tuple(v.tolist())  # Python floats already (a shape other than (3,) fails below)
+            if len(t) != 3 or not isinstance(t[0], float):
+                raise ValueError
+        else:
+            a, b, c = v.tolist() if isinstance(v, np.ndarray) else v
+            t = (float(a), float(b), float(c))
     except (TypeError, ValueError):
         raise ValueError(f"{where}.{name} = {v} is not 3 finite numbers") from None
     if not (math.isfinite(t[0]) and math.isfinite(t[1]) and math.isfinite(t[2])):

@@ -254,6 +254,14 @@ class InnerReference:
     def step(self, v_c_d, v_c_dot_d, euler_d, euler_dot_d, hedge6) -> tuple[RefOutput, RefOutput]:
         """(velocity reference, Euler reference) at this step; hedge6 = [v_x, v_y, v_z (m/s^2),
         phi, theta, psi (rad/s^2)] from the last step's pseudo-control deficit."""
+        (v_s, v_sd, v_sdd), (a_s, a_sd, a_sdd) = self.step_lists(v_c_d, v_c_dot_d, euler_d, euler_dot_d, hedge6)
+        return (
+            RefOutput(np.array(v_s), np.array(v_sd), np.array(v_sdd)),
+            RefOutput(np.array(a_s), np.array(a_sd), np.array(a_sdd)),
+        )
+
+    def step_lists(self, v_c_d, v_c_dot_d, euler_d, euler_dot_d, hedge6) -> tuple[tuple, tuple]:
+        """step() with each output (sigma, sigma_dot, sigma_ddot) as lists of floats."""
         h = _floats(hedge6, 6)
         v_s, v_sd, v_sdd = self.vel.step_lists(v_c_d, v_c_dot_d, 0.0, h[:3])
         psi_model = self.ang.sigma[2]
@@ -270,7 +278,4 @@ class InnerReference:
         a_s[2] += self.psi_coord
         a_sd[2] += rate
         self.psi_coord += rate * self.dt
-        return (
-            RefOutput(np.array(v_s), np.array(v_sd), np.array(v_sdd)),
-            RefOutput(np.array(a_s), np.array(a_sd), np.array(a_sdd)),
-        )
+        return (v_s, v_sd, v_sdd), (a_s, a_sd, a_sdd)
