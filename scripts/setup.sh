@@ -127,20 +127,23 @@ if [[ "$(cat "$STAMPS/colcon" 2>/dev/null)" != "$want" || ! -f "$ROOT/install/se
 fi
 
 # ---------------------------------------------------------------- 4. compile the numba kernels
-# tiltwing_model.kernels (the loads), tiltwing_fdm.kernels (the plant's step) and
-# tiltwing_fcs.allocation_kernels cache their compiled code in the __pycache__ next to them;
+# tiltwing_model.kernels (the loads), tiltwing_fdm.kernels (the plant's step),
+# tiltwing_fcs.allocation_kernels and tiltwing_fcs.reference_kernels cache their compiled code in
+# the __pycache__ next to them;
 # compiled again when a kernel file or the installed packages changed, or a cache is gone.
 mdir="$ROOT/src/tiltwing_model/tiltwing_model"
 kdir="$ROOT/src/tiltwing_fdm/tiltwing_fdm"
 adir="$ROOT/src/tiltwing_fcs/tiltwing_fcs"
-want=$(hash_of "$mdir/kernels.py" "$kdir/kernels.py" "$adir/allocation_kernels.py")-$(cat "$STAMPS/pip")
+want=$(hash_of "$mdir/kernels.py" "$kdir/kernels.py" "$adir/allocation_kernels.py" "$adir/reference_kernels.py")-$(cat "$STAMPS/pip")
 if [[ "$(cat "$STAMPS/numba" 2>/dev/null)" != "$want" ]] || ! compgen -G "$mdir/__pycache__/kernels.*.nbi" >/dev/null \
         || ! compgen -G "$kdir/__pycache__/kernels.*.nbi" >/dev/null \
-        || ! compgen -G "$adir/__pycache__/allocation_kernels.*.nbi" >/dev/null; then
-    say "compiling the model, flight-dynamics and allocation kernels (numba, first run: about 10-30 s)"
+        || ! compgen -G "$adir/__pycache__/allocation_kernels.*.nbi" >/dev/null \
+        || ! compgen -G "$adir/__pycache__/reference_kernels.*.nbi" >/dev/null; then
+    say "compiling the model, flight-dynamics, allocation and reference-model kernels (numba, first run: about 10-30 s)"
     ( cd "$ROOT" && PYTHONPATH="$ROOT/src/tiltwing_common:$ROOT/src/tiltwing_model:$ROOT/src/tiltwing_fdm:$ROOT/src/tiltwing_fcs${PYTHONPATH:+:$PYTHONPATH}" \
         "$VENV/bin/python" -c "import tiltwing_fdm.kernels as k; k.warm_up()
-import tiltwing_fcs.allocation_kernels as a; a.warm_up()" ) \
+import tiltwing_fcs.allocation_kernels as a; a.warm_up()
+import tiltwing_fcs.reference_kernels as r; r.warm_up()" ) \
         || die "compiling the numba kernels failed (see the messages above)" \
                "NUMBA_DISABLE_JIT=1 runs the kernels as plain Python to debug them"
     echo "$want" > "$STAMPS/numba"

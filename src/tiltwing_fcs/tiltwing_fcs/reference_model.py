@@ -48,6 +48,8 @@ import numpy as np
 
 from tiltwing_common.frames import G_MPS2, wrap_pi  # g of tab:nomenclature, the same as the fdm's
 
+from .reference_kernels import HI, LO, pt2_step, warm_up
+
 
 @dataclass
 class RefOutput:
@@ -83,8 +85,9 @@ class LimitedSecondOrder:
 
     omega_rad_s, zeta: natural frequency (rad/s) and damping per channel; lo/hi: value bounds;
     rate_lo/rate_hi: bounds on sigma_dot; acc_lo/acc_hi: bounds on sigma_ddot (before hedging).
-    The state (sigma, sigma_dot) and the bounds are lists of Python floats: per step the law runs
-    on plain floats (a numpy call on a 3-vector costs more than its arithmetic), the outputs are numpy.
+    The step is compiled (reference_kernels.pt2_step) on the state and the parameters held as
+    arrays; sigma and sigma_dot read as lists of floats, the bounds are lists (set_value_bounds
+    changes a value bound while running), step() returns numpy, step_lists() lists.
     """
 
     def __init__(self, omega_rad_s, zeta, dt_s: float, lo, hi, rate_lo, rate_hi, acc_lo, acc_hi):
@@ -110,8 +113,36 @@ class LimitedSecondOrder:
                 raise ValueError(f"reference model {what} bounds: lower above upper")
         self._k_rate = [w / (2.0 * z) for w, z in zip(self.omega, self.zeta)]
         self._k_acc = [2.0 * z * w for w, z in zip(self.omega, self.zeta)]
-        self.sigma = [0.0] * n
-        self.sigma_dot = [0.0] * n
+        # the compiled step's arrays (reference_kernels.pt2_step): parameters, state, in, out
+        self._par = np.array(
+            [self.lo, self.hi, self.rate_lo, self.rate_hi, self.acc_lo, self.acc_hi, self._k_rate, self._k_acc]
+        )
+        self._x = np.zeros((2, n))
+        self._out = np.zeros((3, n))
+        warm_up()
+
+    @property
+    def sigma(self) -> list:
+        """The reference values of the current step (list of floats)."""
+        return self._x[0].tolist()
+
+    @sigma.setter
+    def sigma(self, value) -> None:
+        self._x[0] = value
+
+    @property
+    def sigma_dot(self) -> list:
+        """The reference rates of the model's state (list of floats; step() reports the hedged rate)."""
+        return self._x[1].tolist()
+
+    @sigma_dot.setter
+    def sigma_dot(self, value) -> None:
+        self._x[1] = value
+
+    def set_value_bounds(self, i: int, lo: float, hi: float) -> None:
+        """Value bounds of channel i from the next step on (lo <= hi)."""
+        self.lo[i], self.hi[i] = lo, hi
+        self._par[LO, i], self._par[HI, i] = lo, hi
 
     def reset(self, sigma, sigma_dot=None) -> None:
         """Start at sigma (clipped to the value bounds) with rate sigma_dot (default 0, clipped to
@@ -119,12 +150,13 @@ class LimitedSecondOrder:
         n = self.n
         s = _floats(sigma, n)
         sd = [0.0] * n if sigma_dot is None else _floats(sigma_dot, n)
-        self.sigma = [min(max(s[i], self.lo[i]), self.hi[i]) for i in range(n)]
-        self.sigma_dot = []
+        sigma = [min(max(s[i], self.lo[i]), self.hi[i]) for i in range(n)]
+        sigma_dot = []
         for i in range(n):
-            up = _braking_rate(self.hi[i] - self.sigma[i], self._k_rate[i], -self.acc_lo[i])
-            dn = -_braking_rate(self.sigma[i] - self.lo[i], self._k_rate[i], self.acc_hi[i])
-            self.sigma_dot.append(min(max(sd[i], self.rate_lo[i], dn), self.rate_hi[i], up))
+            up = _braking_rate(self.hi[i] - sigma[i], self._k_rate[i], -self.acc_lo[i])
+            dn = -_braking_rate(sigma[i] - self.lo[i], self._k_rate[i], self.acc_hi[i])
+            sigma_dot.append(min(max(sd[i], self.rate_lo[i], dn), self.rate_hi[i], up))
+        self.sigma, self.sigma_dot = sigma, sigma_dot
 
     def step(self, sigma_d, sigma_dot_d=0.0, hedge=0.0, hedge_rate=0.0) -> RefOutput:
         """Outputs at the current step for desired sigma_d (with feed-forward sigma_dot_d) and the
@@ -137,69 +169,12 @@ class LimitedSecondOrder:
         return RefOutput(*(np.array(v) for v in self.step_lists(sigma_d, sigma_dot_d, hedge, hedge_rate)))
 
     def step_lists(self, sigma_d, sigma_dot_d=0.0, hedge=0.0, hedge_rate=0.0) -> tuple:
-        """step() with the outputs (sigma, sigma_dot, sigma_ddot) as lists of floats."""
-        n, dt = self.n, self.dt
-        s_d, sd_d = _floats(sigma_d, n), _floats(sigma_dot_d, n)
-        h, hr = _floats(hedge, n), _floats(hedge_rate, n)
-        s_out, sd_out, acc_out, s_new, sd_new = [], [], [], [], []
-        sqrt = math.sqrt
-        # per channel; clip(x, a, b) written as two comparisons (cheaper than builtin min/max calls)
-        for s, sd, sdi, sddi, hi_, hri, lo, hi, r_lo, r_hi, a_lo, a_hi, kr, ka in zip(
-            self.sigma,
-            self.sigma_dot,
-            s_d,
-            sd_d,
-            h,
-            hr,
-            self.lo,
-            self.hi,
-            self.rate_lo,
-            self.rate_hi,
-            self.acc_lo,
-            self.acc_hi,
-            self._k_rate,
-            self._k_acc,
-        ):
-            x = lo if sdi < lo else sdi
-            e = (hi if x > hi else x) - s
-            x = kr * e + sddi
-            x = r_lo if x < r_lo else x
-            rate_c = r_hi if x > r_hi else x
-            x = ka * (rate_c - sd)
-            x = a_lo if x < a_lo else x
-            acc = (a_hi if x > a_hi else x) - hi_
-            # exact rate limit on sigma_dot after the step, hedge included, tightened near the value
-            # bounds to the braking rate b(d) (_braking_rate; no overshoot of lo/hi: module docstring)
-            s_pred = s + sd * dt
-            d = hi - s_pred
-            up = kr * d if d <= 0.0 else min(kr * d, sqrt(-a_lo * d))
-            up = r_lo if up < r_lo else (r_hi if up > r_hi else up)
-            d = s_pred - lo
-            dn = -(kr * d if d <= 0.0 else min(kr * d, sqrt(a_hi * d)))
-            dn = r_hi if dn > r_hi else (r_lo if dn < r_lo else dn)
-            x = (dn - sd) / dt
-            acc = x if acc < x else acc
-            x = (up - sd) / dt
-            acc = x if acc > x else acc
-            sd_next = sd + acc * dt
-            # the hedged rate obeys the same bounds (the reference never outruns tab:Vars)
-            d = hi - s
-            up = kr * d if d <= 0.0 else min(kr * d, sqrt(-a_lo * d))
-            up = r_lo if up < r_lo else (r_hi if up > r_hi else up)
-            d = s - lo
-            dn = -(kr * d if d <= 0.0 else min(kr * d, sqrt(a_hi * d)))
-            dn = r_hi if dn > r_hi else (r_lo if dn < r_lo else dn)
-            x = sd - hri
-            x = dn if x < dn else x
-            sd_out.append(up if x > up else x)
-            x = 0.5 * (sd + sd_next) - hri
-            x = dn if x < dn else x
-            s_new.append(s + (up if x > up else x) * dt)
-            s_out.append(s)
-            acc_out.append(acc)
-            sd_new.append(sd_next)
-        self.sigma, self.sigma_dot = s_new, sd_new
-        return s_out, sd_out, acc_out
+        """step() with the outputs (sigma, sigma_dot, sigma_ddot) as lists of floats; the law per
+        channel is reference_kernels.pt2_step (compiled)."""
+        n = self.n
+        inp = np.array([_floats(sigma_d, n), _floats(sigma_dot_d, n), _floats(hedge, n), _floats(hedge_rate, n)])
+        pt2_step(self._x, self._par, inp, self.dt, self._out)
+        return tuple(self._out.tolist())
 
 
 def coordination_rate(phi_ref_rad: float, v_x_ref_mps: float, v_min_mps: float, v_full_mps: float) -> float:
@@ -270,7 +245,7 @@ class InnerReference:
         # roll within the bank whose coordinated turn the psi rate bound allows (a value bound of the
         # roll reference, so it brakes onto it; measured: 33 deg at 21 m/s coordinated to 17 deg/s)
         b = self.coordinated_roll_bound(v_s[0])
-        self.ang.lo[0], self.ang.hi[0] = max(self.phi_lo, -b), min(self.phi_hi, b)
+        self.ang.set_value_bounds(0, max(self.phi_lo, -b), min(self.phi_hi, b))
         a_s, a_sd, a_sdd = self.ang.step_lists(e_d, euler_dot_d, h[3:])
         rate = coordination_rate(a_s[0], v_s[0], self.coord_v_min, self.coord_v_full)
         # the heading reference's rate (model plus coordination) stays within the psi rate bound
