@@ -139,8 +139,10 @@ def main(argv=None) -> int:
     t_sim = float(traj["t"][-1])
     wall, cpu = float(np.median(walls)), float(np.median(cpus))
     print(f"\nmission (fly_mission, logging on, median of {a.repeat}), {t_sim:.2f} s simulated:")
-    print(f"{'wall s':>10s} {'cpu s':>10s} {'x real time (wall)':>19s} {'x real time (cpu)':>18s}")
-    print(f"{wall:10.2f} {cpu:10.2f} {t_sim / wall:19.1f} {t_sim / cpu:18.1f}")
+    print(f"{'  wall time, s':52s} {wall:9.2f}")
+    print(f"{'  process CPU time, s':52s} {cpu:9.2f}")
+    print(f"{'  real-time factor, simulated / wall':52s} {t_sim / wall:9.1f}")
+    print(f"{'  real-time factor, simulated / CPU (one core)':52s} {t_sim / cpu:9.1f}")
     print("target: >= 50x real time at 100 Hz with wind, sensors and power on")
     return 0
 
