@@ -255,6 +255,11 @@ class Sensors:
             on_ground=y.on_ground,
             phase=flight_phase(float(v_c[0]), float(np.mean(u[TILT]))),
             actuators=y.actuators,
+            # not sensed, passed on as they are: the FCS reads none of them, and a recorded
+            # sensed state should not show still air or no power where there is
+            wind_n_mps=y.wind_n_mps,
+            power_kw=y.power_kw,
+            energy_kwh=y.energy_kwh,
         )
 
 
