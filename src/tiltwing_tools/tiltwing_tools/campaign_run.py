@@ -8,10 +8,17 @@ tab:Vars left; incomplete: the mission did not finish within t_max_s or a segmen
 error: the run could not be flown), the envelope's violations and the margins of
 tiltwing_eval.compare.envelope_margins (deg, m/s; negative: outside), the mission time (s), the
 simulated and the wall time (s). No rclpy here.
+
+A worker flies many runs of one campaign, so the parameter files and the mission script are read
+and validated once per process (and again only when a file changes: the cache is keyed by path,
+size and modification time); each run builds its own vehicles, models and controller from a copy
+of those values, so no state crosses runs. Reading them took about 0.3 s per run, 2 % of a
+paper-mission run.
 """
 
 from __future__ import annotations
 
+import copy
 import math
 import time
 import traceback
@@ -102,31 +109,15 @@ def chain_params(inputs: dict, params_dir: str | None):
     the plant's value only, so the onboard model no longer matches the aircraft it flies."""
     from tiltwing_model.vehicle import vehicle_from_params
 
-    from force_feedback.active_stick import ACTIVE_STICK_SCHEMA
-    from tiltwing_common.params import find_params_dir, load_params_file
-    from tiltwing_fcs.command_filter import COMMAND_FILTER_SCHEMA
-    from tiltwing_fcs.controller import CONTROLLER_SCHEMA
-    from tiltwing_fcs.onboard_model import ONBOARD_MODEL_SCHEMA, PREFIX, OnboardModel
+    from tiltwing_common.params import find_params_dir
+    from tiltwing_fcs.onboard_model import PREFIX, OnboardModel
     from tiltwing_fdm.vehicle import FDM_SCHEMA
 
     from .sim_chain import ChainParams
 
-    d = Path(params_dir or find_params_dir())
-    P = ChainParams.from_dir(d)
-    aircraft = load_params_file(d / "aircraft.yaml", FDM_SCHEMA)
-    onboard = load_params_file(d / "onboard_model.yaml", ONBOARD_MODEL_SCHEMA)
-    values = {
-        "aircraft": aircraft,
-        "controller": P.controller,
-        "command_filter": P.command_filter,
-        "force_feedback": P.active_stick,
-    }
-    schemas = {
-        "aircraft": FDM_SCHEMA,
-        "controller": CONTROLLER_SCHEMA,
-        "command_filter": COMMAND_FILTER_SCHEMA,
-        "force_feedback": ACTIVE_STICK_SCHEMA,
-    }
+    values = _param_values(Path(params_dir or find_params_dir()))
+    aircraft, onboard = values["aircraft"], values.pop("onboard_model")
+    schemas = _schemas()
     for key, value in inputs.items():
         head, _, rest = key.partition(".")
         if head == "param":
@@ -141,9 +132,73 @@ def chain_params(inputs: dict, params_dir: str | None):
         if head == "plant":
             where = f"campaign factor {key} (x{float(value):g})"
             plant[k] = _schema_param(FDM_SCHEMA, k, where).check(_scaled(plant[k], float(value)), where)
-    P.vehicle = vehicle_from_params(aircraft)
-    P.onboard = OnboardModel.from_params(onboard)
+    P = ChainParams(
+        vehicle=vehicle_from_params(aircraft),
+        onboard=OnboardModel.from_params(onboard),
+        controller=values["controller"],
+        command_filter=values["command_filter"],
+        active_stick=values["force_feedback"],
+    )
     return P, vehicle_from_params(plant)
+
+
+# the files a run reads (campaign name -> file in params/), each validated by its schema
+_FILES = {
+    "aircraft": "aircraft.yaml",
+    "onboard_model": "onboard_model.yaml",
+    "controller": "controller.yaml",
+    "command_filter": "command_filter.yaml",
+    "force_feedback": "force_feedback.yaml",
+}
+_cache: dict = {}
+
+
+def _schemas() -> dict:
+    from force_feedback.active_stick import ACTIVE_STICK_SCHEMA
+    from tiltwing_fcs.command_filter import COMMAND_FILTER_SCHEMA
+    from tiltwing_fcs.controller import CONTROLLER_SCHEMA
+    from tiltwing_fcs.onboard_model import ONBOARD_MODEL_SCHEMA
+    from tiltwing_fdm.vehicle import FDM_SCHEMA
+
+    return {
+        "aircraft": FDM_SCHEMA,
+        "onboard_model": ONBOARD_MODEL_SCHEMA,
+        "controller": CONTROLLER_SCHEMA,
+        "command_filter": COMMAND_FILTER_SCHEMA,
+        "force_feedback": ACTIVE_STICK_SCHEMA,
+    }
+
+
+def _stamp(path: Path) -> tuple:
+    st = path.stat()
+    return (str(path.resolve()), st.st_size, st.st_mtime_ns)
+
+
+def _cached(key: tuple, load):
+    """load() once per key in this process; every caller gets its own deep copy."""
+    if key not in _cache:
+        _cache[key] = load()
+    return copy.deepcopy(_cache[key])
+
+
+def _param_values(d: Path) -> dict:
+    """{name: validated values} of every file of _FILES in ``d`` (module docstring: read once)."""
+    from tiltwing_common.params import load_params_file
+
+    schemas = _schemas()
+    return {
+        name: _cached(("params", name, *_stamp(d / f)), lambda p=d / f, s=schemas[name]: load_params_file(p, s))
+        for name, f in _FILES.items()
+    }
+
+
+def _mission(path: Path):
+    """The mission script at ``path`` (its YAML read once per process, parsed for each run)."""
+    from pilot_interface.mission_script import MissionError, parse_mission
+    from tiltwing_common.params import read_yaml_file
+
+    doc = _cached(("mission", *_stamp(path)), lambda: read_yaml_file(path, "mission script", MissionError))
+    return parse_mission(doc, str(path))
 
 
 def _schema_param(schema, key: str, where: str):
@@ -175,7 +230,7 @@ def run_case(spec: CampaignSpec, case: dict, params_dir: str | None = None) -> d
 
 
 def _fly_and_judge(spec: CampaignSpec, inputs: dict, params_dir: str | None) -> dict:
-    from pilot_interface.mission_script import ScriptedPilot, load_mission
+    from pilot_interface.mission_script import ScriptedPilot
     from tiltwing_common.params import find_params_dir
     from tiltwing_eval.compare import envelope_margins
     from tiltwing_eval.envelope import check_envelope
@@ -188,7 +243,7 @@ def _fly_and_judge(spec: CampaignSpec, inputs: dict, params_dir: str | None) -> 
     script = None
     if spec.pilot == "mission":
         script = ScriptedPilot(
-            load_mission(spec.mission or Path(find_params_dir()) / "missions" / "paper_mission.yaml")
+            _mission(Path(spec.mission or Path(find_params_dir()) / "missions" / "paper_mission.yaml"))
         )
         pilot = script
     else:
