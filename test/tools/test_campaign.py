@@ -55,6 +55,10 @@ def _spec(tmp_path, n=3, text=None):
             "plant.mass_kg must be one of",
         ),
         ("name: a\nseed: 1\npilot: autopilot\n", "pilot = 'autopilot'"),
+        (
+            "name: a\nseed: 1\nrandom:\n  n: 2\n  factors:\n    param.controller.k: {integer: [0.5, 3]}\n",
+            "integer needs two whole numbers",
+        ),
     ],
 )
 def test_a_spec_that_cannot_run_is_refused_naming_file_and_key(tmp_path, text, message):
@@ -85,6 +89,34 @@ def test_cases_are_fixed_by_their_seeds(tmp_path):
         (20, "accelerating"),
         (20, "decelerating"),
     ]
+
+
+def test_integer_factor_draws_whole_numbers_both_ends_included(tmp_path):
+    """{integer: [0, 3]}: a seed of the run's own; 60 draws of 4 values see both ends (the chance
+    that one of them is missing is 2 (3/4)^60 < 1e-7)."""
+    spec = _spec(tmp_path, text="name: i\nseed: 3\nrandom:\n  n: 60\n  factors:\n    sticks.seed: {integer: [0, 3]}\n")
+    drawn = [c["inputs"]["sticks.seed"] for c in cases(spec)]
+    assert all(isinstance(v, int) and 0 <= v <= 3 for v in drawn)
+    assert {0, 3} <= set(drawn)
+
+
+def test_robustness_spec_reaches_the_plant_only_at_its_extreme_factors():
+    """campaigns/robustness.yaml: at least 200 runs of the paper mission; every plant.* factor
+    at 0.8 and at 1.2 is inside the vehicle schema and changes the plant, never the onboard model."""
+    spec = load_spec(ROOT / "campaigns" / "robustness.yaml")
+    all_cases = cases(spec)
+    assert len(all_cases) >= 200 and spec.pilot == "mission"
+    factors = [k for k in spec.random if k.startswith("plant.")]
+    assert {"plant.mass_kg", "plant.inertia.jxx_kgm2", "plant.aero.cl_alpha_2d_per_rad"} <= set(factors)
+    for key in factors:
+        assert spec.random[key] == ("uniform", [0.8, 1.2])
+    base, base_plant = chain_params({}, None)
+    for f in (0.8, 1.2):
+        P, plant = chain_params({k: f for k in factors}, None)
+        assert P.onboard.vehicle.values == base.onboard.vehicle.values
+        for key in factors:
+            k = key[len("plant.") :]
+            assert plant.values[k] == pytest.approx(f * base_plant.values[k], rel=1e-12), key
 
 
 def test_mismatch_factor_reaches_the_plant_and_not_the_controller():

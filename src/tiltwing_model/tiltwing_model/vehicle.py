@@ -47,7 +47,8 @@ VEHICLE_PARAMS = [
     P("wing.rear_z_m", -0.2, -2.0, 2.0, "m", "rear-wing pivot, body z (- above the CG)"),
     P("wing.tilt_aligned", False, unit="bool", doc="if true both wings follow the mean of the two tilt commands"),
     # airfoil / strip aerodynamics
-    P("aero.cl_alpha_2d_per_rad", 2.0 * math.pi, 3.0, 7.5, "1/rad", "section lift slope (thin-airfoil 2 pi)"),
+    # up to 8: thick sections reach 2 pi (1 + 0.77 t/c), and a campaign's +20 % plant mismatch 7.54
+    P("aero.cl_alpha_2d_per_rad", 2.0 * math.pi, 3.0, 8.0, "1/rad", "section lift slope (thin-airfoil 2 pi)"),
     P("aero.oswald", 0.9, 0.5, 1.0, "1", "span efficiency e for the 3D lift slope and induced drag"),
     P("aero.alpha0_rad", -0.035, -0.2, 0.1, "rad", "zero-lift angle of attack of the section"),
     P("aero.alpha_stall_rad", 0.28, 0.1, 0.5, "rad", "stall angle: centre of the blend to flat plate"),

@@ -17,7 +17,8 @@ A spec is a YAML file::
         release.direction: {choice: [accelerating, decelerating]}
 
 Factors (each a value per case; grid values or a distribution {uniform: [a, b]}, {normal:
-[mean, sd]}, {choice: [...]}):
+[mean, sd]}, {choice: [...]}, {integer: [a, b]} (a whole number a..b, both included: a seed of
+the run's own, e.g. param.environment.turbulence.seed)):
 
 * ``release.at_v_c_x_mps`` (m/s), ``release.direction`` (accelerating | decelerating),
   ``release.settle_s`` (s, default 30): the stick is let go (hand off, heave centred) the first
@@ -49,7 +50,7 @@ PILOTS = ("mission", "random_sticks")
 PARAM_FILES = ("aircraft", "controller", "command_filter", "force_feedback")
 RELEASE_KEYS = ("release.at_v_c_x_mps", "release.direction", "release.settle_s")
 STICK_KEYS = ("sticks.pieces", "sticks.piece_s", "sticks.climb_s")
-DISTRIBUTIONS = ("uniform", "normal", "choice")
+DISTRIBUTIONS = ("uniform", "normal", "choice", "integer")
 
 
 class SpecError(ValueError):
@@ -151,13 +152,20 @@ def load_spec(path: str | Path) -> CampaignSpec:
             if not (isinstance(dist, dict) and len(dist) == 1 and next(iter(dist)) in DISTRIBUTIONS):
                 raise SpecError(
                     f"{path}: random.factors.{key} must be one of "
-                    "{uniform: [a, b]}, {normal: [mean, sd]}, {choice: [...]}"
+                    "{uniform: [a, b]}, {normal: [mean, sd]}, {choice: [...]}, {integer: [a, b]}"
                 )
             kind, args = next(iter(dist.items()))
             if kind in ("uniform", "normal") and not (
                 isinstance(args, list) and len(args) == 2 and all(isinstance(a, (int, float)) for a in args)
             ):
                 raise SpecError(f"{path}: random.factors.{key}.{kind} needs two numbers")
+            if kind == "integer" and not (
+                isinstance(args, list)
+                and len(args) == 2
+                and all(isinstance(a, int) and not isinstance(a, bool) for a in args)
+                and args[0] <= args[1]
+            ):
+                raise SpecError(f"{path}: random.factors.{key}.integer needs two whole numbers a <= b")
             if kind == "choice" and not (isinstance(args, list) and args):
                 raise SpecError(f"{path}: random.factors.{key}.choice needs a non-empty list")
             spec.random[key] = (kind, args)
@@ -185,6 +193,8 @@ def _draw(rng: np.random.Generator, kind: str, args):
         return float(rng.uniform(args[0], args[1]))
     if kind == "normal":
         return float(rng.normal(args[0], args[1]))
+    if kind == "integer":
+        return int(rng.integers(args[0], args[1], endpoint=True))
     return args[int(rng.integers(len(args)))]
 
 
