@@ -29,6 +29,7 @@ DELEGATED = {
     "mission": ("tiltwing_tools.mission", "fly the paper mission: launch, record, plot, summary"),
     "plot": ("tiltwing_tools.plot", "plot a bag as the paper's fig:results_sim panels"),
     "campaign": ("tiltwing_tools.campaign", "clearance campaign: many in-process runs over a spec, one table"),
+    "campaign-report": ("tiltwing_tools.campaign_report", "Markdown report of a campaign's table (envelope, failures)"),
     "refly": ("tiltwing_tools.refly", "fly the recorded pilot of a bag again (graph or in process), compare"),
     "sim": ("tiltwing_tools.sim_chain", "fly a mission in one process without DDS, print its summary"),
     "params": ("tiltwing_tools.param_check", "params check [FILE...]: validate parameter files"),
