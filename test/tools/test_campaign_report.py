@@ -4,10 +4,11 @@ statistics, and the inputs that separate failing from ok runs, best separator fi
 
 import csv
 import json
+import math
 
 import pytest
 
-from tiltwing_tools.campaign_report import factor_separation, main, report, separation, stats
+from tiltwing_tools.campaign_report import factor_separation, main, report, sensitivity, separation, spearman, stats
 from tiltwing_tools.campaign_run import RESULT_COLUMNS
 
 COLS = ["run_id", "seed", "in.plant.aero.cd0", "in.plant.mass_kg", *RESULT_COLUMNS, "energy_kwh"]
@@ -69,6 +70,19 @@ def test_failing_inputs_sorted_by_separation(rows):
     assert mass["A"] == 1.0
     assert (mass["fail_min"], mass["fail_max"], mass["ok_min"], mass["ok_max"]) == (1.15, 1.25, 0.85, 1.05)
     assert sep[1]["A"] == pytest.approx(0.5, abs=1e-15)  # 4.5 / 9 pairs, exact in binary
+
+
+def test_rank_correlation_of_known_series(rows):
+    assert spearman([1, 2, 3, 4], [10, 20, 25, 100]) == pytest.approx(1.0, abs=1e-12)  # monotone
+    assert spearman([1, 2, 3], [3, 2, 1]) == pytest.approx(-1.0, abs=1e-12)
+    # ties: ranks (1.5, 1.5, 3) against (1, 2, 3): covariance 1/2, variances 1/2 and 2/3, so by
+    # hand rho = 0.5 / sqrt(1/3) = sqrt(3) / 2
+    assert spearman([5, 5, 7], [1, 2, 3]) == pytest.approx(math.sqrt(3.0) / 2.0, rel=1e-12)
+    assert math.isnan(spearman([1, 1, 1], [1, 2, 3]))
+    # the table's theta margin falls as the mass rises (5, 4, 3, -2.5, 1 over masses in order
+    # 0.85..1.19): ranks (5, 4, 3, 1, 2) against (1..5), 1 - 6 * 38 / (5 * 24) = -0.9 by hand
+    top = sensitivity(rows)["margin_theta_deg"]
+    assert top[0][0] == "plant.mass_kg" and top[0][1] == pytest.approx(-0.9, abs=1e-12)
 
 
 def test_stats_of_known_values():

@@ -8,6 +8,9 @@ writes the body of a report such as docs/robustness.md:
 * the inputs varied (factor ranges as drawn), and whether turbulence was among them;
 * per envelope margin (tiltwing_eval.compare.envelope_margins, deg or m/s, negative: outside):
   the distribution and the run with the worst margin, with its inputs;
+* which inputs each margin follows: the rank correlation (Spearman's rho, average ranks for
+  ties) of every numeric input with each margin over the flown runs, the three largest |rho| per
+  margin, so a sensitivity shows even when no run fails;
 * mission time (s) and, where the table has the column ``energy_kwh``, mission energy (kWh) of
   the completed runs;
 * the failing runs (status other than ok) and what they have in common: for each numeric input,
@@ -117,6 +120,50 @@ def factor_separation(rows: list[dict]) -> list[dict]:
     return out
 
 
+def _ranks(x: np.ndarray) -> np.ndarray:
+    """Ranks 1..n, ties given the mean of their ranks."""
+    order = np.argsort(x, kind="mergesort")
+    r = np.empty(x.size)
+    r[order] = np.arange(1, x.size + 1)
+    for v in np.unique(x):
+        tie = x == v
+        if tie.sum() > 1:
+            r[tie] = r[tie].mean()
+    return r
+
+
+def spearman(x, y) -> float:
+    """Spearman's rank correlation of x and y (the Pearson correlation of their ranks); nan with
+    fewer than 3 pairs or a constant series."""
+    x, y = np.asarray(x, float), np.asarray(y, float)
+    if x.size < 3:
+        return math.nan
+    rx, ry = _ranks(x), _ranks(y)
+    sx, sy = rx.std(), ry.std()
+    if sx == 0.0 or sy == 0.0:
+        return math.nan
+    return float(((rx - rx.mean()) * (ry - ry.mean())).mean() / (sx * sy))
+
+
+def sensitivity(rows: list[dict], top: int = 3) -> dict[str, list[tuple[str, float]]]:
+    """{margin: [(input, rho), ...]}: the ``top`` numeric inputs with the largest |rho| with that
+    margin over the flown runs (module docstring), largest first."""
+    flown = [r for r in rows if r.get("status") != "error"]
+    cols = [c for c in _inputs(rows) if _is_numeric(rows, c)]
+    out = {}
+    for m in MARGINS:
+        found = []
+        for c in cols:
+            pairs = [(_num(r.get(c)), _num(r.get(m))) for r in flown]
+            pairs = [(a, b) for a, b in pairs if a is not None and b is not None and math.isfinite(b)]
+            rho = spearman([a for a, _ in pairs], [b for _, b in pairs]) if pairs else math.nan
+            if math.isfinite(rho):
+                found.append((c[3:], rho))
+        found.sort(key=lambda t: (-abs(t[1]), t[0]))
+        out[m] = found[:top]
+    return out
+
+
 def stats(values: list[float]) -> dict:
     """n, mean, sd (n - 1), min, 5th percentile, median, 95th percentile, max."""
     a = np.asarray(values, float)
@@ -222,6 +269,20 @@ def report(rows: list[dict], meta: dict | None = None, command: str | None = Non
         for m, v, r in worst_rows:
             label, unit = MARGIN_LABELS.get(m, (m, ""))
             L.append(f"- {label} {v:.3f} {unit}, {r['run_id']} ({r.get('status')}): {_inputs_text(r, cols)}")
+    sens = sensitivity(rows)
+    if any(sens.values()):
+        L += [
+            "",
+            "Which inputs each margin follows (Spearman's rank correlation over the flown runs; rho > 0:",
+            "a larger factor, a larger margin):",
+            "",
+            "| margin | inputs, largest abs(rho) first |",
+            "|---|---|",
+        ]
+        for m, found in sens.items():
+            if found:
+                label, _ = MARGIN_LABELS.get(m, (m, ""))
+                L.append(f"| {label} | " + ", ".join(f"`{k}` {rho:+.2f}" for k, rho in found) + " |")
     L += ["", "## Mission time and energy", ""]
     times = [_num(r["mission_time_s"]) for r in done]
     rows_e = [_num(r.get("energy_kwh")) for r in done if _num(r.get("energy_kwh")) is not None]
