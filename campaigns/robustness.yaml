@@ -7,7 +7,7 @@
 # away from the one it inverts. plant.<key> reaches the plant only (tiltwing_tools.campaign_run).
 #
 # Run:    tiltwing campaign campaigns/robustness.yaml --workers 2 --out runs/robustness
-# Report: tiltwing campaign-report runs/robustness --spec campaigns/robustness.yaml > docs/robustness.md
+# Report: tiltwing campaign-report runs/robustness --command "<the command above>" (Markdown on stdout)
 name: robustness
 seed: 20261218
 pilot: mission
