@@ -1,6 +1,6 @@
 # Pilot station (package tiltwing_station), node 'station': Foxglove WebSocket bridge and PFD page.
 # Validated against tiltwing_station.station_schema.STATION_SCHEMA (units and ranges there).
-station:
+/**/station:                 # every namespace: a plain "station:" would not reach /NS/station
   ros__parameters:
     ws_host: "127.0.0.1"      # another address exposes the graph and its pilot input to that network
     ws_port: 8765

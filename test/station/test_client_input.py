@@ -4,7 +4,7 @@ other message dropped under its reason (tiltwing_station.client_input). Pure, no
 import json
 
 import pytest
-from tiltwing_station.client_input import ClientInputGuard, HandWatch, hand_from_json
+from tiltwing_station.client_input import ClientInputGuard, HandWatch, hand_from_json, pilot_inputs
 
 from force_feedback.hand import MODE_POSITION
 
@@ -56,6 +56,22 @@ def test_unknown_or_forbidden_channels_are_dropped():
     assert g.counts()["dropped"]["unknown_channel"] == 3
     g.advertise(1, 2, "/pilot/hand", "protobuf")
     assert g.accept(1, 2, GOOD) is None and g.counts()["dropped"]["encoding"] == 1
+
+
+def test_in_a_namespace_the_inputs_are_the_resolved_names_only():
+    """A station under /a1 (its names resolved by the node, here as rcl expands a relative name)
+    takes /a1/pilot/hand and /a1/joy, each as its kind; the root-namespace names are another
+    graph's topics and are refused like any other."""
+    inputs = pilot_inputs(lambda name: "/a1/" + name)
+    assert inputs == {"/a1/pilot/hand": "/pilot/hand", "/a1/joy": "/joy"}
+    g = ClientInputGuard(inputs=inputs)
+    assert g.advertise(1, 1, "/a1/pilot/hand", "json") is None
+    assert g.advertise(1, 2, "/pilot/hand", "json")  # refused with a reason
+    kind, hand = g.accept(1, 1, GOOD)
+    assert kind == "/pilot/hand" and hand.position == [0.5, -0.25, 0.0]
+    assert g.accept(1, 2, GOOD) is None and g.counts()["dropped"]["unknown_channel"] == 1
+    g.advertise(1, 3, "/a1/joy", "json")
+    assert g.accept(1, 3, json.dumps({"axes": [0.5], "buttons": [1]}).encode()) == ("/joy", ([0.5], [1]))
 
 
 def test_rate_above_the_bucket_is_dropped_and_the_channel_recovers():

@@ -32,7 +32,8 @@ def station_params(tmp: Path, src_params: Path) -> tuple[Path, int, int]:
     ws_port, http_port = free_port(), free_port()
     path = params / "station.yaml"
     doc = yaml.safe_load(path.read_text())
-    doc["station"]["ros__parameters"].update(ws_port=ws_port, http_port=http_port)
+    key = next(k for k in doc if str(k).rsplit("/", 1)[-1] == "station")  # "/**/station": any namespace
+    doc[key]["ros__parameters"].update(ws_port=ws_port, http_port=http_port)
     path.write_text(yaml.safe_dump(doc))
     return params, ws_port, http_port
 

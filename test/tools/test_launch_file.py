@@ -212,8 +212,10 @@ def test_a_namespaced_graph_keeps_its_topics_its_clock_and_its_bag_to_itself(tmp
     root = {d.name: d for d in describe_graph(GraphOptions(), PARAMS, tmp_path)}
     assert all(d.remappings == () and d.namespace == "" for d in root.values())
     assert root["recorder"].parameters["hold_topic"] == "/fdm/state" and "--regex" not in root["recorder"].arguments
-    with pytest.raises(ValueError, match="pilot station"):
-        describe_graph(GraphOptions(namespace="a1", live=True), PARAMS, tmp_path)
+    # the pilot station joins the namespace like every other node (as --live and as the pilot)
+    for opts in (GraphOptions(namespace="a1", live=True), GraphOptions(namespace="a1", pilot="browser")):
+        st = {d.name: d for d in describe_graph(opts, PARAMS, tmp_path)}["station"]
+        assert st.namespace == "a1" and ("/clock", "clock") in st.remappings
 
 
 def test_sensors_on_remap_the_flight_control_nodes_to_the_sensed_state(tmp_path):

@@ -2,7 +2,10 @@
 
 A Foxglove client publishes on a channel it advertised (topic, encoding). Only the pilot-input
 topics of :data:`PILOT_INPUTS` are accepted: ``/pilot/hand`` (tiltwing_msgs/PilotHand) and
-``/joy`` (sensor_msgs/Joy, which the joy pilot or the station in pilot mode turns into a hand).
+``/joy`` (sensor_msgs/Joy, which the joy pilot or the station in pilot mode turns into a hand),
+by their names as the station node resolves them: under a namespace ``/a1`` the client
+publishes on ``/a1/pilot/hand`` and ``/a1/joy`` (:func:`pilot_inputs`), as the graph's nodes name
+them, and the root-namespace names are refused there like any other topic.
 Each message is parsed into a value (a :class:`~force_feedback.hand.HandInput`, or Joy axes and
 buttons) that the node publishes as a new message; client bytes never reach the graph as they
 are. A message is dropped and counted under one reason of :data:`REASONS`:
@@ -30,6 +33,7 @@ from force_feedback.hand import MODE_FORCE, MODE_POSITION, HandInput, validate_h
 
 __all__ = [
     "PILOT_INPUTS",
+    "pilot_inputs",
     "REASONS",
     "ClientInputGuard",
     "HandWatch",
@@ -38,7 +42,7 @@ __all__ = [
     "ClientMessageError",
 ]
 
-HAND_TOPIC, JOY_TOPIC = "/pilot/hand", "/joy"
+HAND_TOPIC, JOY_TOPIC = "/pilot/hand", "/joy"  # root-namespace names: the kinds of pilot input
 PILOT_INPUTS = {HAND_TOPIC: "tiltwing_msgs/msg/PilotHand", JOY_TOPIC: "sensor_msgs/msg/Joy"}
 REASONS = ("unknown_channel", "encoding", "too_large", "rate", "parse")
 ENCODINGS = ("json", "cdr")
@@ -166,6 +170,13 @@ PARSERS = {
 }
 
 
+def pilot_inputs(resolve=lambda name: "/" + name) -> dict[str, str]:
+    """{fully qualified topic: kind (HAND_TOPIC or JOY_TOPIC)} of the pilot inputs, each relative
+    name (``pilot/hand``, ``joy``) resolved by ``resolve`` (the node's resolve_topic_name, which
+    applies its namespace and remappings; the default is the root namespace)."""
+    return {resolve(kind.lstrip("/")): kind for kind in PILOT_INPUTS}
+
+
 @dataclass
 class _Channel:
     topic: str
@@ -177,8 +188,18 @@ class _Channel:
 class ClientInputGuard:
     """Client channels, their token buckets and the drop counts (module docstring)."""
 
-    def __init__(self, rate_max_hz: float = 250.0, burst: int = 25, max_bytes: int = 4096, clock=time.monotonic):
+    def __init__(
+        self,
+        rate_max_hz: float = 250.0,
+        burst: int = 25,
+        max_bytes: int = 4096,
+        clock=time.monotonic,
+        inputs: dict[str, str] | None = None,
+    ):
+        """``inputs``: {topic a client may publish on: its kind} (:func:`pilot_inputs`; default
+        the root-namespace names)."""
         self.rate_max_hz, self.burst, self.max_bytes, self.clock = rate_max_hz, burst, max_bytes, clock
+        self.inputs = dict(inputs) if inputs is not None else pilot_inputs()
         self._channels: dict[tuple, _Channel] = {}
         self._lock = threading.Lock()
         self.dropped = {r: 0 for r in REASONS}
@@ -189,8 +210,8 @@ class ClientInputGuard:
         """Record a client channel; returns why its messages will be dropped, or None."""
         with self._lock:
             self._channels[(client_id, channel_id)] = _Channel(topic, encoding, float(self.burst), self.clock())
-        if topic not in PILOT_INPUTS:
-            return f"{topic} is not a pilot-input topic ({', '.join(PILOT_INPUTS)})"
+        if topic not in self.inputs:
+            return f"{topic} is not a pilot-input topic ({', '.join(self.inputs)})"
         if encoding not in ENCODINGS:
             return f"encoding {encoding!r} is not one of {', '.join(ENCODINGS)}"
         return None
@@ -209,10 +230,11 @@ class ClientInputGuard:
         self.last_error = f"{reason}: {why}" if why else reason
 
     def accept(self, client_id: int, channel_id: int, data: bytes):
-        """(topic, value) of a message to forward, or None when it is dropped (and counted)."""
+        """(kind, value) of a message to forward (kind: HAND_TOPIC or JOY_TOPIC, whatever name
+        the topic resolved to), or None when it is dropped (and counted)."""
         with self._lock:
             ch = self._channels.get((client_id, channel_id))
-            if ch is None or ch.topic not in PILOT_INPUTS:
+            if ch is None or ch.topic not in self.inputs:
                 self._drop("unknown_channel", ch.topic if ch else f"channel {channel_id}")
                 return None
             if ch.encoding not in ENCODINGS:
@@ -228,16 +250,16 @@ class ClientInputGuard:
                 self._drop("rate", ch.topic)
                 return None
             ch.tokens -= 1.0
-            topic, encoding = ch.topic, ch.encoding
+            topic, kind, encoding = ch.topic, self.inputs[ch.topic], ch.encoding
         try:
-            value = PARSERS[(topic, encoding)](data)
+            value = PARSERS[(kind, encoding)](data)
         except ClientMessageError as exc:
             with self._lock:
                 self._drop("parse", f"{topic}: {exc}")
             return None
         with self._lock:
             self.accepted += 1
-        return topic, value
+        return kind, value
 
     def counts(self) -> dict:
         """{'accepted': n, 'dropped': {reason: n}, 'last_error': text}: a snapshot."""

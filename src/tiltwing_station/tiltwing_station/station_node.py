@@ -15,6 +15,15 @@
   publishes /pilot/hand at rate_hz, hand off once the client has been silent for hand_timeout_s.
 * The page (web/) and ``/config.json`` on http_host:http_port.
 
+Namespaces: the station names its topics relative, as the other nodes do, so under ``-r
+__ns:=/a1`` (``tiltwing launch --namespace a1 --live``) it reads ``/a1/fdm/state``, publishes
+``/a1/pilot/hand`` and ``/a1/joy``, and takes client input on those resolved names only. It
+serves the topics under its namespace only (as the namespaced recorder records them), each
+channel under its resolved name; /tf and /tf_static are whatever the graph makes of them (the
+launchers remap them into the namespace, graph_description). ``/station/pfd`` and
+``/station/status`` are the server's own JSON channels, not graph topics: their names are the
+same in every namespace, and ``/config.json`` tells the page the hand topic to publish on.
+
 Listens on 127.0.0.1 (ws_port 8765, http_port 8080) unless ws_host / http_host say otherwise.
 """
 
@@ -43,12 +52,12 @@ from tiltwing_msgs.msg import PilotHand
 from tiltwing_tools.msg_definitions import DefinitionError, full_definition
 from tiltwing_tools.topic_tools import adapted_qos, import_message_class
 
-from .client_input import HAND_TOPIC, JOY_TOPIC, ClientInputGuard, HandWatch
+from .client_input import HAND_TOPIC, JOY_TOPIC, ClientInputGuard, HandWatch, pilot_inputs
 from .pfd_view import PFD_JSON_SCHEMA, PfdView, pfd_config
 from .station_schema import STATION_SCHEMA
 from .web_server import PageServer
 
-PFD_INPUTS = ("/fdm/state", "/force_feedback/cue", "/pilot/stick")
+PFD_INPUTS = ("/fdm/state", "/force_feedback/cue", "/pilot/stick")  # root-namespace names
 
 
 def _loopback(host: str) -> bool:
@@ -87,11 +96,17 @@ class StationNode(Node):
         super().__init__("station", **node_options)
         self.p = p = declare_and_validate(self, STATION_SCHEMA)
         wall = Clock(clock_type=ClockType.STEADY_TIME)
-        self.guard = ClientInputGuard(p["client_rate_max_hz"], p["client_burst"], p["client_max_bytes"])
+        ns = self.get_namespace()
+        self._prefix = "" if ns == "/" else ns + "/"  # only topics under it are served ("" = all)
+        inputs = pilot_inputs(self.resolve_topic_name)
+        self.guard = ClientInputGuard(p["client_rate_max_hz"], p["client_burst"], p["client_max_bytes"], inputs=inputs)
         self.watch = HandWatch(p["hand_timeout_s"])
         self.joy_params = JOY_SCHEMA.resolve({})  # the joy pilot's default mapping (pilot mode)
-        self.hand_pub = self.create_publisher(PilotHand, HAND_TOPIC, publisher_qos())
-        self.joy_pub = self.create_publisher(Joy, JOY_TOPIC, 10)
+        self.hand_topic = {k: t for t, k in inputs.items()}[HAND_TOPIC]
+        self.hand_pub = self.create_publisher(PilotHand, HAND_TOPIC.lstrip("/"), publisher_qos())
+        self.joy_pub = self.create_publisher(Joy, JOY_TOPIC.lstrip("/"), 10)
+        # resolved name -> root-namespace name of the PFD's inputs
+        self.pfd_inputs = {self.resolve_topic_name(t.lstrip("/")): t for t in PFD_INPUTS}
         self.view = PfdView()
         self._latest: dict[str, bytes] = {}
         self._pfd_period_ns = int(1e9 / p["pfd_rate_hz"])
@@ -129,6 +144,8 @@ class StationNode(Node):
                 pfd_config(
                     speeds,
                     ws_port=self.server.port,
+                    hand_topic=self.hand_topic,
+                    namespace=ns,
                     pilot=p["pilot"],
                     hand_timeout_s=p["hand_timeout_s"],
                     send_rate_hz=p["rate_hz"],
@@ -143,7 +160,7 @@ class StationNode(Node):
         self.get_logger().info(
             f"Foxglove WebSocket ws://{p['ws_host']}:{self.server.port}"
             + (f", PFD http://{p['http_host']}:{self.page.port}/" if self.page else "")
-            + (" (pilot source: /pilot/hand from the client)" if p["pilot"] else "")
+            + (f" (pilot source: {self.hand_topic} from the client)" if p["pilot"] else "")
         )
 
     # graph -> clients
@@ -152,6 +169,7 @@ class StationNode(Node):
             if (
                 topic in self._channels
                 or topic in self._skipped
+                or not topic.startswith(self._prefix)
                 or any(fnmatch.fnmatchcase(topic, pat) for pat in self.p["exclude"] if pat)
             ):
                 continue
@@ -176,7 +194,7 @@ class StationNode(Node):
         with self._lock:
             wanted = {t for t, n in self._wanted.items() if n > 0}
             joined, self._joined = self._joined, set()
-        needed = (wanted | set(PFD_INPUTS)) & set(self._channels)
+        needed = (wanted | set(self.pfd_inputs)) & set(self._channels)
         # a latched topic's samples came once, when the station subscribed: for a client that
         # joins later the subscription is made anew, so DDS delivers them again (to every
         # client of the channel; a repeated latched sample is harmless)
@@ -197,14 +215,14 @@ class StationNode(Node):
     def _forwarder(self, topic: str):
         channel = self._channels[topic]
         latest = self._latest
-        pfd_input = topic in PFD_INPUTS
-        is_state = topic == "/fdm/state"
+        kind = self.pfd_inputs.get(topic)  # its root-namespace name if the PFD reads it
+        is_state = kind == "/fdm/state"
 
         def on_message(data: bytes) -> None:
             now = time.time_ns()
             channel.log(data, log_time=now)
-            if pfd_input:
-                latest[topic] = data
+            if kind is not None:
+                latest[kind] = data
             if is_state and now >= self._pfd_next_ns:
                 self._pfd_next_ns = now + self._pfd_period_ns
                 self.pfd_channel.log(
@@ -220,9 +238,9 @@ class StationNode(Node):
         got = self.guard.accept(client_id, channel_id, data)
         if got is None:
             return
-        topic, value = got
+        kind, value = got
         stamp = self.get_clock().now().to_msg()
-        if topic == JOY_TOPIC:
+        if kind == JOY_TOPIC:
             axes, buttons = value
             msg = Joy()
             msg.header.stamp = stamp

@@ -22,7 +22,8 @@ it (:data:`NAMESPACED_GLOBALS`), as multi-robot ROS launches do for tf: each gra
 its own simulation time in lockstep, so two graphs on one ``/clock`` would each step the
 other's clock, and two aircraft on one ``/tf`` would both be ``odom -> base_link``. The
 recorder of a namespaced graph records that namespace only, and its hold topics (lockstep
-rule 6) are the namespaced names.
+rule 6) are the namespaced names; its pilot station serves that namespace only and takes client
+input on the namespaced pilot-input topics (tiltwing_station.station_node).
 """
 
 from __future__ import annotations
@@ -159,8 +160,6 @@ def describe_graph(o: GraphOptions, params_dir: Path, run_dir: Path) -> list[Nod
     rate = {"rate_hz": float(o.rate_hz)}
     ns = o.namespace.strip("/")
     remaps = tuple((g, g.lstrip("/")) for g in NAMESPACED_GLOBALS) if ns else ()
-    if ns and (o.live or o.pilot == "browser"):
-        raise ValueError("the pilot station does not run in a namespace (its topic names are absolute)")
 
     def node(name, pkg, exe, files, params, extra_remaps=(), **kw) -> NodeDescription:
         return NodeDescription(

@@ -159,7 +159,8 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
         metavar="NS",
         help="run the whole graph under namespace NS (-r __ns:=/NS; /tf, /tf_static and /clock "
         "remapped into it; the bag holds /NS topics only), so graphs of other namespaces can "
-        "run beside it in one ROS_DOMAIN_ID (not with --live or --pilot browser)",
+        "run beside it in one ROS_DOMAIN_ID (the pilot station of --live or --pilot browser "
+        "serves /NS; give each graph's station its own ports in params/station.yaml)",
     )
     p.add_argument("--params-dir", type=Path, default=None, help="folder of the parameter files (default: params/)")
     p.add_argument(

@@ -1,7 +1,8 @@
 // Primary flight display of the tiltwing pilot station. Data: the JSON frames of /station/pfd
 // (tiltwing_station.pfd_view: SI units and radians; degrees only on the display). Input: keys and
-// the browser Gamepad API -> tiltwing_msgs/PilotHand in JSON on /pilot/hand, sent at the
-// station's rate while the page has the focus; hand off on release, blur, hide and close.
+// the browser Gamepad API -> tiltwing_msgs/PilotHand in JSON on the hand topic (config.json
+// hand_topic: /pilot/hand, or /NS/pilot/hand in a namespace), sent at the station's rate while the
+// page has the focus; hand off on release, blur, hide and close.
 "use strict";
 
 const DEG = 180 / Math.PI;
@@ -52,10 +53,12 @@ function currentHand() {
   return { hand_on: src.on, mode: [1, 1, 1], position: src.pos, dh: heave, source: k.on ? "keys" : (p.on ? "gamepad" : "-") };
 }
 
+function handTopic() { return (pfd.cfg && pfd.cfg.hand_topic) || "/pilot/hand"; }
+
 function send(hand) {
   if (!client) return;
   const msg = { hand_on: hand.hand_on, mode: hand.mode, position: hand.position, dh: hand.dh };
-  if (client.publishJson("/pilot/hand", msg)) { pfd.sent += 1; pfd.hand = msg; pfd.lastSendMs = performance.now(); }
+  if (client.publishJson(handTopic(), msg)) { pfd.sent += 1; pfd.hand = msg; pfd.lastSendMs = performance.now(); }
 }
 
 function tick() {
@@ -95,7 +98,7 @@ fetch("config.json").then((r) => r.json()).then((cfg) => {
   pfd.cfg = cfg;
   client = new FoxgloveClient(`ws://${location.hostname}:${cfg.ws_port}`, ["/station/pfd"], onMessage,
                               (s) => { $("ro-link").textContent = s; });
-  client.advertise("/pilot/hand", "tiltwing_msgs/msg/PilotHand");
+  client.advertise(handTopic(), "tiltwing_msgs/msg/PilotHand");
   setInterval(tick, 1000 / (cfg.send_rate_hz || 50));
   requestAnimationFrame(draw);
 });
