@@ -7,7 +7,8 @@ coordinated turn; tiltwing_common.load_factor) and the inceptors, each actual (f
 summary gives the energy per segment. Times are simulation seconds (message header stamps), SI
 units, radians.
 The bag is decoded with mcap-ros2-support from the schemas it carries, so no message package has
-to be importable.
+to be importable. A namespaced graph's bag (``tiltwing launch --namespace a1``) holds the same
+topics under ``/a1`` (``/a1/fdm/state``); :func:`bag_namespace` finds it from the bag's channels.
 """
 
 from __future__ import annotations
@@ -25,14 +26,43 @@ def _stamp(msg) -> float:
     return msg.header.stamp.sec + 1e-9 * msg.header.stamp.nanosec
 
 
-def series_from_bag(path: str | Path) -> dict[str, np.ndarray]:
-    """Arrays keyed 'state.<signal>', 'cmd.<signal>', 'stick.<signal>' (each with its own '.t_s')."""
+STATE_TOPIC = "/fdm/state"
+
+
+def bag_namespace(path: str | Path, namespace: str | None = None) -> str:
+    """The namespace prefix of the graph a bag recorded: ``""`` for ``/fdm/state``, ``"/a1"`` for
+    ``/a1/fdm/state`` (the bag's channels, from its summary). ``namespace`` given (``a1``,
+    ``/a1``, ``""``) is taken as it is. Raises ValueError where the bag holds the states of
+    several namespaces (a root-namespace recorder beside namespaced graphs) and none is named;
+    a bag without a summary (truncated) is read as the root namespace's."""
+    if namespace is not None:
+        ns = namespace.strip("/")
+        return "/" + ns if ns else ""
+    from mcap.reader import make_reader
+
+    with open(path, "rb") as f:
+        summary = make_reader(f).get_summary()
+    if summary is None:
+        return ""
+    found = sorted({c.topic[: -len(STATE_TOPIC)] for c in summary.channels.values() if c.topic.endswith(STATE_TOPIC)})
+    if len(found) > 1:
+        raise ValueError(
+            f"{path}: states of several namespaces ({', '.join(n or '/' for n in found)}): name one (--namespace)"
+        )
+    return found[0] if found else ""
+
+
+def series_from_bag(path: str | Path, namespace: str | None = None) -> dict[str, np.ndarray]:
+    """Arrays keyed 'state.<signal>', 'cmd.<signal>', 'stick.<signal>' (each with its own '.t_s'),
+    from the topics of the graph in ``namespace`` (default: :func:`bag_namespace`)."""
     from mcap_ros2.reader import read_ros2_messages
 
+    ns = bag_namespace(path, namespace)
     rows: dict[str, list] = {"state": [], "cmd": [], "stick": []}
-    for m in read_ros2_messages(str(path), topics=["/fdm/state", "/fcs/command", "/pilot/stick"]):
+    for m in read_ros2_messages(str(path), topics=[ns + t for t in (STATE_TOPIC, "/fcs/command", "/pilot/stick")]):
         msg = m.ros_msg
-        if m.channel.topic == "/fdm/state":
+        topic = m.channel.topic[len(ns) :]
+        if topic == STATE_TOPIC:
             rows["state"].append(
                 (
                     _stamp(msg),
@@ -59,7 +89,7 @@ def series_from_bag(path: str | Path) -> dict[str, np.ndarray]:
                     getattr(msg, "energy_kwh", math.nan),
                 )
             )
-        elif m.channel.topic == "/fcs/command":
+        elif topic == "/fcs/command":
             rows["cmd"].append(
                 (
                     _stamp(msg),

@@ -44,6 +44,12 @@ def main(argv=None) -> int:
         help="PNG path (default: mission.png in the run folder, beside the bag)",
     )
     p.add_argument("--summary", action="store_true", help="also print the mission summary")
+    p.add_argument(
+        "--namespace",
+        default=None,
+        metavar="NS",
+        help="plot the graph of namespace NS (default: the namespace of the bag's /fdm/state topic)",
+    )
     opts = p.parse_args(argv)
     if not opts.bag.exists():
         print(f"error: {opts.bag}: no such file or folder", file=sys.stderr)
@@ -54,7 +60,7 @@ def main(argv=None) -> int:
         print(f"error: {exc}", file=sys.stderr)
         return 2
     try:
-        s = series_from_bag(mcap)
+        s = series_from_bag(mcap, opts.namespace)
     except Exception as exc:  # noqa: BLE001 - any reader failure is reported as one line
         print(
             f"error: {opts.bag}: cannot read the bag ({type(exc).__name__}: {exc}); "

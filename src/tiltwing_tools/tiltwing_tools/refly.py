@@ -28,19 +28,22 @@ import numpy as np
 from .bag_info import BagError, mcap_path
 
 
-def read_hand_recording(bag: Path):
-    """The HandRecording of a bag's /pilot/hand (stamps: the messages' header stamps, sim time)."""
+def read_hand_recording(bag: Path, namespace: str | None = None):
+    """The HandRecording of a bag's /pilot/hand, or /NS/pilot/hand of a namespaced graph's bag
+    (tiltwing_eval.mission_series.bag_namespace); stamps: the messages' header stamps, sim time."""
     from mcap_ros2.reader import read_ros2_messages
 
     from force_feedback.messages import hand_from_msg
     from pilot_interface.recorded_pilot import HandRecording
+    from tiltwing_eval.mission_series import bag_namespace
 
+    topic = bag_namespace(bag, namespace) + "/pilot/hand"
     stamped = [
         (m.ros_msg.header.stamp.sec + 1e-9 * m.ros_msg.header.stamp.nanosec, hand_from_msg(m.ros_msg))
-        for m in read_ros2_messages(str(bag), topics=["/pilot/hand"])
+        for m in read_ros2_messages(str(bag), topics=[topic])
     ]
     if not stamped:
-        raise BagError(f"{bag}: no /pilot/hand messages: nothing to fly again")
+        raise BagError(f"{bag}: no {topic} messages: nothing to fly again")
     return HandRecording.from_hands(stamped)
 
 
@@ -114,6 +117,13 @@ def main(argv=None) -> int:
         help="parameter files for the re-flight (default: the workspace params/)",
     )
     p.add_argument("--out", type=Path, default=None, help="output folder (default: runs/<date-time>-refly)")
+    p.add_argument(
+        "--namespace",
+        default=None,
+        metavar="NS",
+        help="read the recorded graph's /NS topics (default: the namespace of the bag's /fdm/state); "
+        "the re-flight runs in the root namespace",
+    )
     p.add_argument("--in-process", action="store_true", help="fly in the in-process chain (no DDS, no bag; fast)")
     p.add_argument(
         "--single-process", action="store_true", help="graph nodes in one process (tiltwing launch --single-process)"
@@ -124,8 +134,8 @@ def main(argv=None) -> int:
 
     try:
         recorded_mcap = Path(mcap_path(opts.bag))
-        recorded = series_from_bag(recorded_mcap)
-        hands = read_hand_recording(recorded_mcap)
+        recorded = series_from_bag(recorded_mcap, opts.namespace)
+        hands = read_hand_recording(recorded_mcap, opts.namespace)
         rate_hz = state_rate_hz(recorded)
     except BagError as exc:
         print(f"error: {exc}", file=sys.stderr)
