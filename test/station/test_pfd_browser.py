@@ -34,25 +34,28 @@ WAIT_S = 60.0
 
 
 class Watch:
-    """The newest /fdm/state and /pilot/hand, decoded, from a Foxglove client of the station."""
+    """The newest /fdm/state and /pilot/hand (of the graph in namespace ``ns``: /ns/fdm/state),
+    decoded, from a Foxglove client of the station; keyed by their root-namespace names."""
 
-    def __init__(self, client):
+    def __init__(self, client, ns: str = ""):
         from mcap_ros2._dynamic import generate_dynamic
 
         self.client, self.latest, self.by_seq = client, {}, {}
         self.decode = {
-            t: generate_dynamic(client.channels[t]["schemaName"], client.channels[t]["schema"])[
-                client.channels[t]["schemaName"]
+            ns + t: generate_dynamic(client.channels[ns + t]["schemaName"], client.channels[ns + t]["schema"])[
+                client.channels[ns + t]["schemaName"]
             ]
             for t in ("/fdm/state", "/pilot/hand")
         }
+        self.ns = ns
 
     async def run(self):
         while True:
             got = await self.client.recv(30.0)
             if got and got[0] in self.decode:
-                msg = self.latest[got[0]] = self.decode[got[0]](got[2])
-                if got[0] == "/fdm/state":
+                topic = got[0][len(self.ns) :]
+                msg = self.latest[topic] = self.decode[got[0]](got[2])
+                if topic == "/fdm/state":
                     self.by_seq[msg.seq] = msg
                     self.by_seq.pop(msg.seq - 2000, None)
 
@@ -161,6 +164,41 @@ def test_pfd_follows_the_state_and_flies_the_aircraft(tmp_path):
             await watch.until("gamepad after focus", lambda s, h: h.hand_on)
             await page.close()
             await watch.until("hand off after close", lambda s, h: not h.hand_on and h.dh == 0.0)
+            await browser.close()
+        task.cancel()
+        await client.close()
+
+    try:
+        asyncio.run(run())
+    finally:
+        assert graph.stop() == 0, graph.out.read_text(errors="replace")[-2000:]
+
+
+def test_pfd_flies_a_namespaced_graph(tmp_path):
+    """The same page, unchanged, on a graph under /a1 (tiltwing launch --namespace a1 --pilot
+    browser): it draws /a1's state and its keys reach /a1/pilot/hand and then the aircraft."""
+    from playwright.async_api import async_playwright
+
+    ns = "/a1"
+    graph = StationGraph(tmp_path, ROOT / "params", "--namespace", ns.strip("/"))
+
+    async def run():
+        client = await FoxgloveTestClient.connect(graph.ws_url)
+        await client.subscribe(ns + "/fdm/state", ns + "/pilot/hand")
+        watch = Watch(client, ns)
+        task = asyncio.create_task(watch.run())
+        async with async_playwright() as p:
+            browser = await p.chromium.launch(executable_path=CHROMIUM, headless=True, args=["--no-sandbox"])
+            page = await browser.new_page(viewport={"width": 1140, "height": 760})
+            await page.goto(graph.page_url)
+            await page.click("#pfd")
+            await page.wait_for_function("window.pfd.drawn.seq !== undefined", timeout=WAIT_S * 1000)
+            s0, _ = await watch.until("a state", lambda s, h: True)
+            await page.keyboard.press("r")  # heave switch to climb
+            await watch.until(f"heave switch climb on {ns}/pilot/hand", lambda s, h: h.dh == 1.0)
+            await watch.until("climbed 3 m", lambda s, h: s.altitude_m > s0.altitude_m + 3.0)
+            await page.wait_for_function(f"window.pfd.drawn.h_m > {s0.altitude_m + 3.0}", timeout=WAIT_S * 1000)
+            await page.keyboard.press("v")
             await browser.close()
         task.cancel()
         await client.close()
