@@ -212,8 +212,10 @@ def test_a_namespaced_graph_keeps_its_topics_its_clock_and_its_bag_to_itself(tmp
     root = {d.name: d for d in describe_graph(GraphOptions(), PARAMS, tmp_path)}
     assert all(d.remappings == () and d.namespace == "" for d in root.values())
     assert root["recorder"].parameters["hold_topic"] == "/fdm/state" and "--regex" not in root["recorder"].arguments
-    with pytest.raises(ValueError, match="pilot station"):
-        describe_graph(GraphOptions(namespace="a1", live=True), PARAMS, tmp_path)
+    # the pilot station joins the namespace like every other node (as --live and as the pilot)
+    for opts in (GraphOptions(namespace="a1", live=True), GraphOptions(namespace="a1", pilot="browser")):
+        st = {d.name: d for d in describe_graph(opts, PARAMS, tmp_path)}["station"]
+        assert st.namespace == "a1" and ("/clock", "clock") in st.remappings
 
 
 def test_sensors_on_remap_the_flight_control_nodes_to_the_sensed_state(tmp_path):
@@ -237,3 +239,24 @@ def test_sensors_on_remap_the_flight_control_nodes_to_the_sensed_state(tmp_path)
     for name, d in on.items():
         assert (("fdm/state", "fdm/sensed_state") in d.remappings) == (name in fcs), name
     assert "/a1" + SENSED_STATE_TOPIC in on["recorder"].parameters["hold_until"]
+
+
+def test_a_namespaced_graph_gives_its_nodes_their_parameter_files(tmp_path):
+    """rcl applies a plain section (``fdm:``) to the root node /fdm only, so under namespace a1 each
+    node gets a copy of its files with the section fully qualified (``/a1/fdm:``) and every value
+    unchanged; wildcard sections (``/**/station``) stay; without a namespace the files themselves."""
+    import yaml
+
+    ns = {d.name: d for d in describe_graph(GraphOptions(namespace="a1", live=True), PARAMS, tmp_path)}
+    checked = 0
+    for d in ns.values():
+        for f in d.param_files:
+            assert f.parent == tmp_path / "params-a1", (d.name, f)
+            original = yaml.safe_load((PARAMS / f.name).read_text())
+            copy = yaml.safe_load(f.read_text())
+            assert copy == {(k if k.startswith("/") else "/a1/" + k): v for k, v in original.items()}
+            checked += 1
+    assert "/a1/fdm" in yaml.safe_load(next(f for f in ns["fdm"].param_files if f.name == "aircraft.yaml").read_text())
+    assert checked >= 8  # aircraft, environment, sensors, controller, onboard model, filter, stick, ...
+    root = {d.name: d for d in describe_graph(GraphOptions(), PARAMS, tmp_path)}
+    assert all(f.parent == PARAMS for d in root.values() for f in d.param_files)

@@ -22,7 +22,8 @@ it (:data:`NAMESPACED_GLOBALS`), as multi-robot ROS launches do for tf: each gra
 its own simulation time in lockstep, so two graphs on one ``/clock`` would each step the
 other's clock, and two aircraft on one ``/tf`` would both be ``odom -> base_link``. The
 recorder of a namespaced graph records that namespace only, and its hold topics (lockstep
-rule 6) are the namespaced names.
+rule 6) are the namespaced names; its pilot station serves that namespace only and takes client
+input on the namespaced pilot-input topics (tiltwing_station.station_node).
 """
 
 from __future__ import annotations
@@ -138,6 +139,25 @@ def fcs_state_remap(sensed: bool) -> tuple[tuple[str, str], ...]:
     return (("fdm/state", SENSED_STATE_TOPIC.lstrip("/")),) if sensed else ()
 
 
+def namespaced_params_file(path: Path, ns: str, run_dir: Path) -> Path:
+    """A copy of the parameter file ``path`` for a graph under namespace ``ns``, in
+    ``run_dir/params-<ns>/``: each plain node section (``fdm:``) becomes the fully qualified
+    ``/<ns>/fdm:``, since rcl applies a plain section to the root node ``/fdm`` only (a namespaced
+    node would run on its schema's defaults); sections that already start with ``/`` (``/**/station``)
+    stay as they are."""
+    import yaml
+
+    path = Path(path)
+    doc = yaml.safe_load(path.read_text()) or {}
+    if not isinstance(doc, dict):
+        return path  # not a parameter file: the node's own check reports it
+    out = {(k if str(k).startswith("/") else f"/{ns}/{k}"): v for k, v in doc.items()}
+    target = Path(run_dir) / f"params-{ns.replace('/', '_')}" / path.name
+    target.parent.mkdir(parents=True, exist_ok=True)
+    target.write_text(f"# {path} for the namespace /{ns} (tiltwing_tools.graph_description)\n" + yaml.safe_dump(out))
+    return target
+
+
 def describe_graph(o: GraphOptions, params_dir: Path, run_dir: Path) -> list[NodeDescription]:
     """The nodes of one run, in start order: the recorder first (so it misses nothing), then the
     sources of inputs, the fdm (the clock) last, so every input exists when time starts. The
@@ -159,13 +179,10 @@ def describe_graph(o: GraphOptions, params_dir: Path, run_dir: Path) -> list[Nod
     rate = {"rate_hz": float(o.rate_hz)}
     ns = o.namespace.strip("/")
     remaps = tuple((g, g.lstrip("/")) for g in NAMESPACED_GLOBALS) if ns else ()
-    if ns and (o.live or o.pilot == "browser"):
-        raise ValueError("the pilot station does not run in a namespace (its topic names are absolute)")
 
     def node(name, pkg, exe, files, params, extra_remaps=(), **kw) -> NodeDescription:
-        return NodeDescription(
-            name, pkg, exe, tuple(Path(f) for f in files), dict(params), remaps + extra_remaps, namespace=ns, **kw
-        )
+        files = [namespaced_params_file(f, ns, run_dir) if ns else Path(f) for f in files]
+        return NodeDescription(name, pkg, exe, tuple(files), dict(params), remaps + extra_remaps, namespace=ns, **kw)
 
     fcs_remaps = fcs_state_remap(sensed)
 
