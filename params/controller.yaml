@@ -58,6 +58,7 @@ controller:
       max: [3.0, 3.0, 3.0, 1.0, 1.0, 1.0]  # bound of the hedge per channel [v_x, v_y, v_z, phi, theta, psi] [m/s^2, rad/s^2]
     ground:                 # weight on wheels (src/tiltwing_fcs/tiltwing_fcs/CONTROLLER.md "Ground handling")
       liftoff_hdot_mps: 0.1  # on the ground, a commanded climb rate above this lifts off; at or below it the ground hold applies [m/s]
+      level_rad: 0.0872664626  # the ground hold needs roll and pitch within this of level (5 deg) [rad]
       idle_thrust_n: 0.0  # thrust per propeller at ground idle [N]
       thrust_down_rate_nps: 400.0  # each thrust falls to ground idle at this rate in the ground hold (2.3 s from hover thrust) [N/s]
       thrust_equalise_rate_nps: 2000.0  # each thrust's difference from the mean of the eight closes at this rate in the ground hold [N/s]

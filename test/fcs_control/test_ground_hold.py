@@ -114,12 +114,18 @@ def test_ground_hold_closes_thrust_differences_at_the_equalise_rate(veh):
         np.testing.assert_allclose(u[:8], mean0 - 400.0 * DT * k + d_expected, rtol=0, atol=1e-9)
 
 
-@pytest.mark.parametrize("equalise_nps, upright", [(2000.0, True), (0.0, False)])
-def test_a_moment_commanded_at_touchdown_is_not_held_against_the_gear(veh, equalise_nps, upright):
-    """Plant and ground hold in closed loop: landed with 4/5 of the hover thrust split 300 N per rotor
-    front against rear (the air law's answer to a gust just before touchdown), the aircraft stays
-    within 3 deg of level when the split closes; held (rate 0), the split tips it over backwards
-    (beyond 30 deg): the test can tell the two apart."""
+@pytest.mark.parametrize(
+    "equalise_nps, level_rad, worst_range_deg",
+    [(2000.0, 0.0873, (0.0, 3.0)), (0.0, 0.5, (30.0, 360.0)), (0.0, 0.0873, (5.0, 15.0))],
+)
+def test_a_moment_commanded_at_touchdown_is_not_held_against_the_gear(veh, equalise_nps, level_rad, worst_range_deg):
+    """Plant and controller in closed loop: landed with 4/5 of the hover thrust split 300 N per rotor
+    front against rear (the air law's answer to a gust just before touchdown). With the split
+    closing (2000 N/s) the aircraft stays within 3 deg of level. Held (rate 0) with the level
+    condition out of the way (0.5 rad), the split tips it over backwards (beyond 30 deg): the test
+    can tell the two apart. Held, but with ground.level_rad at 5 deg, the ground hold lets go past
+    5 deg and the air law levels the aircraft again: more than 5 deg (it did pitch up), less than
+    15 deg (it caught it)."""
     u0 = trim_hover(veh).u.copy()
     u0[:8] *= 0.8
     u0[:4] += 300.0
@@ -128,7 +134,13 @@ def test_a_moment_commanded_at_touchdown_is_not_held_against_the_gear(veh, equal
     m.reset(u=u0)
     y = m.outputs()
     ctl = Controller(
-        OnboardModel(veh), {"ground.thrust_down_rate_nps": 400.0, "ground.thrust_equalise_rate_nps": equalise_nps}, DT
+        OnboardModel(veh),
+        {
+            "ground.thrust_down_rate_nps": 400.0,
+            "ground.thrust_equalise_rate_nps": equalise_nps,
+            "ground.level_rad": level_rad,
+        },
+        DT,
     )
     ctl.reset(y)
     ctl.u_prev = u0.copy()
@@ -138,4 +150,4 @@ def test_a_moment_commanded_at_touchdown_is_not_held_against_the_gear(veh, equal
         m.step(u)
         y = m.outputs()
         worst = max(worst, abs(math.degrees(y.euler_rad[1])))
-    assert (worst < 3.0) if upright else (worst > 30.0), worst
+    assert worst_range_deg[0] < worst < worst_range_deg[1], worst

@@ -235,6 +235,16 @@ CONTROLLER_SCHEMA = Schema(
             "at or below it the ground hold applies (thrust to ground idle, tilt to hover, no feedback against the gear)",
         ),
         P(
+            "ground.level_rad",
+            0.0872664626,
+            0.0,
+            0.5,
+            "rad",
+            "the ground hold needs the aircraft within this roll and pitch of level (5 deg): a touchdown on one skid, "
+            "banked or pitched (turbulence, drift), goes on under the air law, which levels the aircraft onto both skids, "
+            "instead of cutting the loop while the aircraft pivots on one (CONTROLLER.md \"Ground handling\")",
+        ),
+        P(
             "ground.idle_thrust_n",
             0.0,
             0.0,
@@ -422,6 +432,7 @@ class Controller:
         self._tilt_lo_tol, self._tilt_hi_tol = float(lo[TILT_FRONT]) + 1e-9, float(hi[TILT_FRONT]) - 1e-9
         self._liftoff_hdot = float(p["ground.liftoff_hdot_mps"])
         self._idle_thrust = float(p["ground.idle_thrust_n"])
+        self._ground_level = float(p["ground.level_rad"])
         self._thrust_down_step = float(p["ground.thrust_down_rate_nps"]) * self.dt
         self._thrust_equalise_step = float(p["ground.thrust_equalise_rate_nps"]) * self.dt
         self.ground_hold = False
@@ -458,7 +469,10 @@ class Controller:
         only where the effectiveness matrix and the allocation need it."""
         (v_d, v_dot_d, eul_d, eul_dot_d), (euler, v_c, v_b, omega, v_b_dot, r_n), u_act = _inputs(cmd, outputs)
         self.ground_hold = (
-            bool(getattr(outputs, "on_ground", False)) and not float(cmd.h_dot_com_mps) > self._liftoff_hdot
+            bool(getattr(outputs, "on_ground", False))
+            and not float(cmd.h_dot_com_mps) > self._liftoff_hdot
+            and abs(euler[0]) <= self._ground_level
+            and abs(euler[1]) <= self._ground_level
         )
         if self.ground_hold:
             return self._ground_step(outputs, euler, v_c, v_b, omega, v_b_dot)
