@@ -13,7 +13,11 @@ One run, two parts:
      (simulated / wall, and simulated / CPU: the machine is shared, CPU time is what one core
      spends), median of the repeats.
 
-    python bench/bench_chain.py [--repeat 3]
+    python bench/bench_chain.py [--repeat 3] [--wind] [--sensors]
+
+--wind flies the plant in a 5 m/s steady wind from the west with moderate Dryden turbulence
+(seed 0); --sensors turns the sensor stage on with the shipped noise of params/sensors.yaml; the
+power model is always on. Without them the parameters are those of params/ as shipped.
     python bench/compare_refs.py --base REF --rounds 3 -- bench/bench_chain.py
 
 Run by hand; no threshold is checked here or in a test.
@@ -29,6 +33,7 @@ import numpy as np
 
 from pilot_interface.mission_script import ScriptedPilot, load_mission
 from tiltwing_common.params import find_params_dir
+from tiltwing_fdm.sensors import sensors_or_none
 from tiltwing_tools.sim_chain import ChainParams, build_chain, fly_mission, run_closed_loop
 
 
@@ -57,6 +62,7 @@ def split(params: ChainParams) -> tuple[dict, int, float]:
     """Fly the paper mission with every stage timed: ({row: samples in s}, steps, simulated s)."""
     pilot = ScriptedPilot(load_mission(mission_path()))
     commander, ctl, model = build_chain(pilot, params)
+    sensors = sensors_or_none(params.sensors, 0.01)
     rows = {
         "pilot (ScriptedPilot.step)": Timed(pilot, "step"),
         "active stick (ActiveStick.step)": Timed(commander.stick, "step"),
@@ -74,15 +80,23 @@ def split(params: ChainParams) -> tuple[dict, int, float]:
         "model step (TiltwingModel.step)": Timed(model, "step"),
         "model outputs (TiltwingModel.outputs)": Timed(model, "outputs"),
     }
+    if sensors is not None:
+        rows["sensors (Sensors.sense)"] = Timed(sensors, "sense")
     # run_closed_loop calls commander(t, y), which looks __call__ up on the class: call the timed one
     timed_call = commander.__call__
 
-    def commander_fn(t_s, y):
-        return timed_call(t_s, y)
+    def commander_fn(t_s, y, truth=None):
+        return timed_call(t_s, y, truth)
 
     t0 = time.perf_counter()
     traj = run_closed_loop(
-        commander_fn, 900.0, controller=ctl, model=model, dt_s=0.01, stop=lambda t, y: pilot.progress.done
+        commander_fn,
+        900.0,
+        controller=ctl,
+        model=model,
+        dt_s=0.01,
+        stop=lambda t, y: pilot.progress.done,
+        sensors=sensors,
     )
     wall = time.perf_counter() - t0
     if not pilot.progress.done:
@@ -101,7 +115,10 @@ def split(params: ChainParams) -> tuple[dict, int, float]:
     out["  NDI and the rest of the step"] = np.array([(out["controller (Controller.step)"].sum() - ctl_parts) / n])
     stages = sum(
         out[k].sum()
-        for k in (
+        for k in out
+        if k
+        in (
+            "sensors (Sensors.sense)",
             "commander (pilot + stick + filter + its log)",
             "controller (Controller.step)",
             "model step (TiltwingModel.step)",
@@ -114,14 +131,34 @@ def split(params: ChainParams) -> tuple[dict, int, float]:
     return out, n, float(traj["t"][-1])
 
 
+def bench_params(wind: bool, sensors: bool) -> ChainParams:
+    """The chain's parameters from params/, with wind (5 m/s steady, moderate turbulence) and the
+    sensor stage (shipped noise) turned on where asked."""
+    params = ChainParams.from_dir()
+    if wind:
+        params.environment = {
+            **params.environment,
+            "wind.speed_mps": 5.0,
+            "wind.from_deg": 270.0,
+            "turbulence.intensity": "moderate",
+            "turbulence.seed": 0,
+        }
+    if sensors:
+        params.sensors = {**params.sensors, "sensors.enabled": True}
+    return params
+
+
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("--repeat", type=int, default=3, help="untimed mission runs (median reported)")
+    ap.add_argument("--wind", action="store_true", help="5 m/s steady wind and moderate turbulence")
+    ap.add_argument("--sensors", action="store_true", help="sensor stage on (shipped noise)")
     a = ap.parse_args(argv)
-    params = ChainParams.from_dir()
+    params = bench_params(a.wind, a.sensors)
     fly_mission(t_end_s=5.0, params=params)  # compiled kernels loaded, caches warm
 
     out, n, t_sim = split(params)
+    print(f"wind and turbulence: {'on' if a.wind else 'off'}; sensors: {'on' if a.sensors else 'off'}; power model on")
     print(f"paper mission, {n} steps at 100 Hz, {t_sim:.2f} s simulated; per step:\n")
     print(f"{'component':52s} {'median us':>9s} {'mean us':>9s}")
     for k, v in out.items():

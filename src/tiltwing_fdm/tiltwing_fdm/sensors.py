@@ -215,22 +215,29 @@ class Sensors:
         air = ch["air_data"].step([y.v_tas_mps, y.alpha_rad, y.beta_rad], t)
         d_v = float(air[0]) - float(y.v_tas_mps)
 
-        phi, th, psi = (float(a) for a in att)
+        # the kinematics below in plain floats: numpy's matmul, cross and norm on 3-vectors cost
+        # more than the arithmetic here
+        phi, th, psi = float(att[0]), float(att[1]), float(att[2])
         cf, sf, ct, st, cp, sp = math.cos(phi), math.sin(phi), math.cos(th), math.sin(th), math.cos(psi), math.sin(psi)
-        r_nb = np.array(
+        vn0, vn1, vn2 = float(v_n[0]), float(v_n[1]), float(v_n[2])
+        # v^B = R_NB^T v^N with R_NB = R_z(psi) R_y(theta) R_x(phi)
+        vb0 = ct * cp * vn0 + ct * sp * vn1 - st * vn2
+        vb1 = (sf * st * cp - cf * sp) * vn0 + (sf * st * sp + cf * cp) * vn1 + sf * ct * vn2
+        vb2 = (cf * st * cp + sf * sp) * vn0 + (cf * st * sp - sf * cp) * vn1 + cf * ct * vn2
+        v_b = np.array([vb0, vb1, vb2])
+        v_c = np.array([cp * vn0 + sp * vn1, -sp * vn0 + cp * vn1, vn2])  # R_z(psi)^T v^N, eq:vc
+        p_, q_, r_ = float(omega[0]), float(omega[1]), float(omega[2])
+        # eq:loadfactor solved for dv^B/dt: g n^B - omega^B x v^B + g^B
+        v_b_dot = np.array(
             [
-                [ct * cp, sf * st * cp - cf * sp, cf * st * cp + sf * sp],
-                [ct * sp, sf * st * sp + cf * cp, cf * st * sp - sf * cp],
-                [-st, sf * ct, cf * ct],
+                G_MPS2 * (float(n_b[0]) - st) - (q_ * vb2 - r_ * vb1),
+                G_MPS2 * (float(n_b[1]) + sf * ct) - (r_ * vb0 - p_ * vb2),
+                G_MPS2 * (float(n_b[2]) + cf * ct) - (p_ * vb1 - q_ * vb0),
             ]
         )
-        v_b = r_nb.T @ v_n
-        v_c = np.array([cp * v_n[0] + sp * v_n[1], -sp * v_n[0] + cp * v_n[1], v_n[2]])  # R_z(psi)^T v^N, eq:vc
-        g_b = G_MPS2 * np.array([-st, sf * ct, cf * ct])
-        v_b_dot = G_MPS2 * n_b - np.cross(omega, v_b) + g_b  # eq:loadfactor solved for dv^B/dt
-        v_gnd = math.hypot(float(v_n[0]), float(v_n[1]))
-        v_t = float(np.linalg.norm(v_n))
-        u = np.asarray(y.actuators, float)
+        v_gnd = math.hypot(vn0, vn1)
+        v_t = math.sqrt(vn0 * vn0 + vn1 * vn1 + vn2 * vn2)
+        u = y.actuators
         r_n = np.array([float(y.r_n_m[0]), float(y.r_n_m[1]), -alt])
         return AircraftOutputs(
             t_s=y.t_s,
@@ -246,14 +253,14 @@ class Sensors:
             v_cas_mps=max(0.0, float(y.v_cas_mps) + d_v),
             v_tas_mps=max(0.0, float(air[0])),
             v_gnd_mps=v_gnd,
-            gamma_rad=math.atan2(-float(v_n[2]), v_gnd) if v_t > 1e-6 else 0.0,
-            chi_rad=math.atan2(float(v_n[1]), float(v_n[0])) if v_gnd > 1e-6 else psi,
+            gamma_rad=math.atan2(-vn2, v_gnd) if v_t > 1e-6 else 0.0,
+            chi_rad=math.atan2(vn1, vn0) if v_gnd > 1e-6 else psi,
             alpha_rad=float(air[1]),
             beta_rad=float(air[2]),
             altitude_m=alt,
             h_hat_m=max(0.0, float(y.h_hat_m) + alt - float(y.altitude_m)),
             on_ground=y.on_ground,
-            phase=flight_phase(float(v_c[0]), float(np.mean(u[TILT]))),
+            phase=flight_phase(cp * vn0 + sp * vn1, 0.5 * (float(u[TILT.start]) + float(u[TILT.start + 1]))),
             actuators=y.actuators,
             # not sensed, passed on as they are: the FCS reads none of them, and a recorded
             # sensed state should not show still air or no power where there is
