@@ -5,6 +5,7 @@ in-process runner (tiltwing_tools.sim_chain) given the same commands."""
 
 import numpy as np
 import pytest
+from fdm_process import start_hover_fdm
 
 pytestmark = pytest.mark.ros
 
@@ -51,19 +52,7 @@ def test_controller_and_fdm_nodes_hold_commanded_hover(ros_proc, ros_node, param
     node.create_subscription(ActuatorCommand, "/fcs/actuator_command", lambda m: commands.append(m.state_seq), 10)
     node.create_subscription(ControllerStatus, "/fcs/status", statuses.append, 10)
     assert ros_node.wait_for_publishers("/fcs/actuator_command", 1, timeout_s=30.0)
-    fdm = ros_proc(
-        "tiltwing_fdm",
-        "fdm",
-        "-p",
-        "mode:=lockstep",
-        "-p",
-        "init.on_ground:=false",
-        "-p",
-        "init.r_n_m:=[0.0, 0.0, -50.0]",
-        "-p",
-        "init.u:=hover_trim",
-        params=[params_dir / "aircraft.yaml"],
-    )
+    fdm = start_hover_fdm(ros_proc, [params_dir / "aircraft.yaml"])
     # should discovery still be late, the controller answers a state with its hold command
     # (equal to hover_command before t = 1 s) and the test sees the run from a later state k0
     ok = ros_node.spin_until(lambda: len(states) > N_STEPS, timeout_s=120.0)

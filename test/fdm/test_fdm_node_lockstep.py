@@ -7,6 +7,7 @@ import struct
 
 import numpy as np
 import pytest
+from fdm_process import start_hover_fdm
 
 pytestmark = pytest.mark.ros
 
@@ -23,19 +24,7 @@ def test_fdm_node_holds_hover_in_lockstep_with_constant_trim_commands(ros_proc, 
     from tiltwing_msgs.msg import ActuatorCommand, AircraftState
 
     u_trim = trim_hover(load_vehicle(params_dir / "aircraft.yaml")).u
-    fdm = ros_proc(
-        "tiltwing_fdm",
-        "fdm",
-        "-p",
-        "mode:=lockstep",
-        "-p",
-        "init.on_ground:=false",
-        "-p",
-        "init.r_n_m:=[0.0, 0.0, -50.0]",
-        "-p",
-        "init.u:=hover_trim",
-        params=[params_dir / "aircraft.yaml"],
-    )
+    fdm = start_hover_fdm(ros_proc, [params_dir / "aircraft.yaml"])
     node = ros_node.node
     pub = node.create_publisher(ActuatorCommand, "/fcs/actuator_command", 10)
     states, clocks = {}, []
@@ -168,19 +157,7 @@ def test_fdm_node_reads_environment_file(ros_proc, ros_node, params_dir, tmp_pat
     env = tmp_path / "environment.yaml"
     env.write_text("fdm:\n  ros__parameters:\n    wind:\n      speed_mps: 5.0\n      from_deg: 90.0\n")
     u_trim = trim_hover(load_vehicle(params_dir / "aircraft.yaml")).u
-    fdm = ros_proc(
-        "tiltwing_fdm",
-        "fdm",
-        "-p",
-        "mode:=lockstep",
-        "-p",
-        "init.on_ground:=false",
-        "-p",
-        "init.r_n_m:=[0.0, 0.0, -50.0]",
-        "-p",
-        "init.u:=hover_trim",
-        params=[params_dir / "aircraft.yaml", env],
-    )
+    fdm = start_hover_fdm(ros_proc, [params_dir / "aircraft.yaml", env])
     node = ros_node.node
     pub = node.create_publisher(ActuatorCommand, "/fcs/actuator_command", 10)
     states = {}

@@ -9,6 +9,7 @@ noise off); the sensed roll is the true one plus the roll bias to 1e-9 rad.
 import math
 
 import pytest
+from fdm_process import start_hover_fdm
 
 pytestmark = pytest.mark.ros
 
@@ -35,19 +36,7 @@ def test_fdm_node_publishes_the_sensed_state_and_steps_on_its_answers(ros_proc, 
         f"      altitude.bias_m: {BIAS_M}\n      attitude.bias_deg: [{BIAS_DEG}, 0.0, 0.0]\n{quiet}\n"
     )
     u_trim = trim_hover(load_vehicle(params_dir / "aircraft.yaml")).u
-    fdm = ros_proc(
-        "tiltwing_fdm",
-        "fdm",
-        "-p",
-        "mode:=lockstep",
-        "-p",
-        "init.on_ground:=false",
-        "-p",
-        "init.r_n_m:=[0.0, 0.0, -50.0]",
-        "-p",
-        "init.u:=hover_trim",
-        params=[params_dir / "aircraft.yaml", sensors],
-    )
+    fdm = start_hover_fdm(ros_proc, [params_dir / "aircraft.yaml", sensors])
     node = ros_node.node
     pub = node.create_publisher(ActuatorCommand, "/fcs/actuator_command", 10)
     true, sensed = {}, {}
