@@ -50,6 +50,7 @@ command_filter:
       phi_max_rad: 0.785398163397   # rad (45 deg)
       theta_max_rad: 0.261799387799   # rad (15 deg)
       phi_dot_max_radps: 0.523598775598   # rad/s (30 deg/s)
+      phi_dot_tau_s: 0.1   # s: phi_dot_d = phi_d through s / (tau s + 1) (0: difference quotient); a ramp passes exactly, white noise on phi_d (the TRC answering sensor noise on v^C_y) 14x weaker than through the difference quotient
       theta_dot_max_radps: 0.0872664626   # rad/s (5 deg/s)
     position_hold:
       enabled: false

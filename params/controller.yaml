@@ -30,6 +30,7 @@ controller:
       k_v_per_s: [1.2, 1.0, 1.5]  # velocity error gain K_v (x, y, z in C) [1/s]
       k_i_v_per_s2: [0.2, 0.0, 0.3]  # velocity error integral gain K_i (x, y, z) [1/s^2]
       int_max_mps: 3.0  # bound of each velocity error integral [m/s]
+      force_residual_tau_s: 0.1  # low-pass time constant of the measured-minus-model body force f_x, f_z: gusts and model error reach the velocity loop below 1.6 Hz, not step by step through the actuator-lag credit (0: the measured force alone, purely incremental; CONTROLLER.md step 2) [s]
       k_p_att_per_s2: [16.0, 16.0, 6.0]  # Euler angle error gain K_p [1/s^2]
       k_d_att_per_s: [7.0, 7.0, 4.5]  # Euler rate error gain K_d [1/s]
       k_vy_roll_per_s: 0.0  # hover roll feedback per v^C_y error in atan((psi_dot v^C_x + k e_vy) / g); 0 behind the command filter, whose TRC (eq:trc_filter) is the v^C_y loop (0.3 or 0.5 on top of it diverged after lateral reversals in hover) [1/s]
@@ -56,6 +57,7 @@ controller:
       rho: 0.1  # OSQP ADMM step rho
     hedge:
       max: [3.0, 3.0, 3.0, 1.0, 1.0, 1.0]  # bound of the hedge per channel [v_x, v_y, v_z, phi, theta, psi] [m/s^2, rad/s^2]
+      relaxation: 0.5  # share k of the last deficit in the hedge, h <- (1 - k) h + k deficit: 0.5 settles a saturated channel in one step, where 1 (the deficit itself) rings at half the step rate (CONTROLLER.md step 6)
     ground:                 # weight on wheels (src/tiltwing_fcs/tiltwing_fcs/CONTROLLER.md "Ground handling")
       liftoff_hdot_mps: 0.1  # on the ground, a commanded climb rate above this lifts off; at or below it the ground hold applies [m/s]
       level_rad: 0.0872664626  # the ground hold needs roll and pitch within this of level (5 deg) [rad]

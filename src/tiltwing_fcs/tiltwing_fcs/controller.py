@@ -103,6 +103,14 @@ CONTROLLER_SCHEMA = Schema(
         P("ndi.k_v_per_s", [1.2, 1.0, 1.5], 0.0, 20.0, "1/s", "velocity error gain K_v (x, y, z in C)"),
         P("ndi.k_i_v_per_s2", [0.2, 0.0, 0.3], 0.0, 20.0, "1/s^2", "velocity error integral gain K_i (x, y, z)"),
         P("ndi.int_max_mps", 3.0, 0.0, 50.0, "m/s", "bound of each velocity error integral"),
+        P(
+            "ndi.force_residual_tau_s",
+            0.1,
+            0.0,
+            5.0,
+            "s",
+            "time constant of the low-pass on the measured-minus-model body force f_x, f_z of the velocity loop (CONTROLLER.md step 2); 0: the measured force alone, the purely incremental law",
+        ),
         P("ndi.k_p_att_per_s2", [16.0, 16.0, 6.0], 0.0, 400.0, "1/s^2", "Euler angle error gain K_p"),
         P("ndi.k_d_att_per_s", [7.0, 7.0, 4.5], 0.0, 50.0, "1/s", "Euler rate error gain K_d"),
         P(
@@ -224,6 +232,14 @@ CONTROLLER_SCHEMA = Schema(
             "bound of the hedge per channel [v_x, v_y, v_z, phi, theta, psi]",
             length=6,
         ),
+        P(
+            "hedge.relaxation",
+            0.5,
+            0.01,
+            1.0,
+            "",
+            "share k of the last step's deficit in the hedge, h <- (1 - k) h + k deficit; 1: the deficit itself, which with a saturated actuator rings at half the step rate (CONTROLLER.md step 6)",
+        ),
         # weight on wheels (CONTROLLER.md "Ground handling")
         P(
             "ground.liftoff_hdot_mps",
@@ -290,11 +306,13 @@ LIVE_GAINS = (
     "ndi.k_v_per_s",
     "ndi.k_i_v_per_s2",
     "ndi.int_max_mps",
+    "ndi.force_residual_tau_s",
     "ndi.k_p_att_per_s2",
     "ndi.k_d_att_per_s",
     "ndi.k_vy_roll_per_s",
     "ndi.roll_corr_max_rad",
     "hedge.max",
+    "hedge.relaxation",
 )
 
 ALLOC_IDX = np.r_[np.arange(N_U)[THRUST], np.arange(N_U)[ELEVON], AIRBRAKE]  # thrusts, elevons, air brake in u
@@ -423,6 +441,8 @@ class Controller:
         self.int_v = [0.0, 0.0, 0.0]
         self.hedge = np.zeros(6)
         self.theta_support = 0.0
+        self.force_residual = None  # filtered measured-minus-model f_x, f_z (N); None: take the next one as it is
+        self._set_residual_gain()
         # per-step constants as plain floats (controller step works on float tuples)
         self.k_v, self.k_i, self.k_p, self.k_d = (v.tolist() for v in (self.k_v, self.k_i, self.k_p, self.k_d))
         self._J_rows, self._J_inv_rows = self.J.tolist(), self.J_inv.tolist()
@@ -451,6 +471,12 @@ class Controller:
         self.k_p, self.k_d = _vec(p, "ndi.k_p_att_per_s2").tolist(), _vec(p, "ndi.k_d_att_per_s").tolist()
         self.hedge_max = np.asarray(p["hedge.max"], float)
         self._hedge_max = np.broadcast_to(self.hedge_max, (6,)).tolist()
+        self._set_residual_gain()
+
+    def _set_residual_gain(self) -> None:
+        """Per-step gain 1 - exp(-dt/tau) of the force-residual low-pass (1 for tau = 0)."""
+        tau = float(self.p["ndi.force_residual_tau_s"])
+        self._resid_gain = 1.0 if tau <= 0.0 else 1.0 - math.exp(-self.dt / tau)
 
     def reset(self, outputs) -> None:
         """Start from the aircraft's current state: references at rest on v^C and the attitude,
@@ -461,6 +487,7 @@ class Controller:
         self.int_v = [0.0, 0.0, 0.0]
         self.hedge = np.zeros(6)
         self.theta_support = 0.0
+        self.force_residual = None
 
     def step(self, cmd: FilterOutput, outputs) -> tuple[np.ndarray, ControllerStatusData]:
         """Actuator command u (15, tiltwing_common.actuator_layout) and status for one step. Raises
@@ -515,7 +542,9 @@ class Controller:
         # 3. onboard-model effectiveness, tilt from the force direction, pitch support
         nu_model, B = self.model.effectiveness(list(r_n + euler + v_b + omega), u_act)
         nu_des = [m * s_des[0], m * s_des[2], m_des[0], m_des[1], m_des[2]]
-        nu_now = [m * s_meas[0], m * s_meas[2], *nu_model.tolist()[2:]]
+        nu_model_l = nu_model.tolist()
+        on_gear = bool(getattr(outputs, "on_ground", False))
+        nu_now = [*self._force_now(m * s_meas[0], m * s_meas[2], nu_model_l, on_gear), *nu_model_l[2:]]
         b_fx, b_fz = B[0].tolist(), B[1].tolist()
         # the tilt also takes over the x-z force the elevons now produce (slow actuator relieves
         # the fast ones, which the allocation then returns towards their preferred 0)
@@ -558,8 +587,9 @@ class Controller:
         # 5. hedge: pseudo-control deficit as control-frame / Euler acceleration
         deficit = (dnu - res.dnu_achieved).tolist()
         a_def_c = c_from_b(phi, th, (deficit[0] / m, 0.0, deficit[1] / m))
-        hmax = self._hedge_max
+        hmax, k, h_old = self._hedge_max, float(self.p["hedge.relaxation"]), self.hedge.tolist()
         hedge = a_def_c + euler_accel_deficit(deficit[2:], euler, self._J_inv_rows)
+        hedge = [h_old[i] + k * (hedge[i] - h_old[i]) for i in range(6)]
         self.hedge = np.array([min(max(hedge[i], -hmax[i]), hmax[i]) for i in range(6)])
 
         flags = (res.at_position_limit | res.at_rate_limit).tolist()
@@ -590,6 +620,25 @@ class Controller:
         )
         return u_cmd, status
 
+    def _force_now(self, f_x_meas: float, f_z_meas: float, nu_model, on_gear: bool) -> tuple:
+        """Body force f_x, f_z (N) the velocity loop takes as the present one: the onboard model's
+        force at the actual actuators plus the low-passed measured-minus-model residual
+        (ndi.force_residual_tau_s). The model part answers the actuators within the step, the
+        residual carries wind, gusts and model error at the filter's bandwidth; tau = 0 gives the
+        measured force itself (purely incremental). With weight on the gear (a lift-off under way)
+        the measured force is taken as it is and not remembered: the gear's reaction is no
+        disturbance to average, it ends at lift-off, where the filter starts from the first
+        airborne residual. CONTROLLER.md step 2."""
+        if on_gear:
+            self.force_residual = None
+            return f_x_meas, f_z_meas
+        r_x, r_z = f_x_meas - nu_model[0], f_z_meas - nu_model[1]
+        if self.force_residual is not None:
+            k, (o_x, o_z) = self._resid_gain, self.force_residual
+            r_x, r_z = o_x + k * (r_x - o_x), o_z + k * (r_z - o_z)
+        self.force_residual = (r_x, r_z)
+        return nu_model[0] + r_x, nu_model[1] + r_z
+
     def _ground_step(self, outputs, euler, v_c, v_b, omega, v_b_dot) -> tuple[np.ndarray, ControllerStatusData]:
         """Ground hold (weight on wheels, no climb commanded; CONTROLLER.md "Ground handling").
 
@@ -603,6 +652,7 @@ class Controller:
         starts from rest at the ground attitude with nothing wound up."""
         self.ref.reset(v_c, euler)
         self.int_v = [0.0, 0.0, 0.0]
+        self.force_residual = None
         self.hedge = np.zeros(6)
         self.theta_support = 0.0
         u = self.u_prev.tolist()

@@ -117,6 +117,22 @@ class CommandFilter:
             setattr(obj, attr, value)
         self.p = {**self.p, **checked}
 
+    def _phi_rate(self, phi_d: float, dt: float) -> float:
+        """phi_dot_d (rad/s): phi_d (rad) through the derivative filter s / (tau s + 1),
+        tau = limits.phi_dot_tau_s, discretised as y_k = (phi_k - x_{k-1}) a / dt,
+        x_k = x_{k-1} + a (phi_k - x_{k-1}), a = 1 - exp(-dt / tau): a ramp of phi_d gives its
+        slope exactly once settled, a step decays by exp(-dt / tau) per step, and tau = 0 (a = 1)
+        is the difference quotient (phi_k - phi_{k-1}) / dt. 0 at the first step after a reset."""
+        x = self._phi_prev
+        if x is None or dt <= 0.0:
+            self._phi_prev = phi_d
+            return 0.0
+        tau = float(self.p["limits.phi_dot_tau_s"])
+        a = 1.0 if tau <= 0.0 else 1.0 - math.exp(-dt / tau)
+        e = phi_d - x
+        self._phi_prev = x + a * e
+        return e * a / dt
+
     def reset(self, outputs: AircraftOutputs) -> None:
         """Initialise every filter state with the current aircraft state (sec:pilotcontrol)."""
         _check_finite(outputs)
@@ -185,8 +201,7 @@ class CommandFilter:
         psi_d, psi_dot_d = self.yaw.step(dz, v[0], beta_k, self.lateral.psi_dot_c, dt)
 
         phi_dot_max, v_y_max = p["limits.phi_dot_max_radps"], p["lateral.v_y_max_mps"]
-        phi_dot_d = 0.0 if self._phi_prev is None else (phi_d - self._phi_prev) / dt
-        self._phi_prev = phi_d
+        phi_dot_d = self._phi_rate(phi_d, dt)
         return FilterOutput(
             t_s=float(outputs.t_s),
             v_c_d_mps=np.array(

@@ -173,6 +173,16 @@ COMMAND_FILTER_SCHEMA = Schema(
         Param("limits.phi_max_rad", 45.0 * D2R, 1.0 * D2R, 80.0 * D2R, "rad", "envelope |phi_d|"),
         Param("limits.theta_max_rad", 15.0 * D2R, 0.0, 45.0 * D2R, "rad", "envelope |theta_d|"),
         Param("limits.phi_dot_max_radps", 30.0 * D2R, 1.0 * D2R, 180.0 * D2R, "rad/s", "envelope |phi_dot_d|"),
+        Param(
+            "limits.phi_dot_tau_s",
+            0.1,
+            0.0,
+            1.0,
+            "s",
+            "time constant of the derivative filter s / (tau s + 1) that gives phi_dot_d from phi_d; "
+            "0: the plain difference quotient, which passes the noise of the measured v^C_y in the "
+            "TRC (eq:trc_filter) as noise / dt",
+        ),
         Param("limits.theta_dot_max_radps", 5.0 * D2R, 0.1 * D2R, 90.0 * D2R, "rad/s", "envelope |theta_dot_d|"),
         # optional outer position hold in hover (off by default)
         Param(
