@@ -231,6 +231,27 @@ def test_an_interrupted_campaign_resumes_without_flying_a_finished_run_again(tmp
     assert refused.returncode == 2 and "another spec" in refused.stderr
 
 
+def test_a_stop_request_keeps_the_row_of_every_run_in_flight(tmp_path):
+    """Two pool workers hold four runs in flight (two running, one queued each). A stop requested
+    when the first row arrives: nothing more is submitted, the three others finish and all four
+    rows are written, then KeyboardInterrupt; the resumed campaign flies only the other four."""
+    from tiltwing_tools.campaign import StopRequest
+
+    spec = _spec(tmp_path, n=8)
+    stop = StopRequest()
+
+    def progress(line):
+        if "/8 " in line:
+            stop.requested = True
+
+    with pytest.raises(KeyboardInterrupt):
+        run_campaign(spec, tmp_path / "out", workers=2, progress=progress, stop=stop)
+    first = read_rows(tmp_path / "out" / "results.csv")
+    assert sorted(r["run_id"] for r in first) == [f"r{i:05d}" for i in range(4)]
+    rest = run_campaign(spec, tmp_path / "out", workers=2, progress=lambda s: None)
+    assert sorted(r["run_id"] for r in rest) == [f"r{i:05d}" for i in range(8)]
+
+
 def test_summary_gives_the_energy_of_the_runs_flown():
     """min, median and max of energy_kwh over the runs that flew (an error row has none)."""
     from tiltwing_tools.campaign import summary_lines

@@ -4,15 +4,17 @@ One law from hover to cruise, no mode switch: per step
   1. reference models (reference_model.InnerReference) for v^C and the Euler angles from the
      command filter's desired values, hedged by the last step's pseudo-control deficit, with turn
      coordination; the pitch input carries the pitch support of the last step;
-  2. hybrid NDI (ndi.py): incremental velocity loop -> body specific force f_x, f_z; model-based
-     angular-rate loop -> moments (see ndi.py for which loop is which and why);
+  2. hybrid NDI (ndi.py): incremental velocity loop -> body specific force f_x, f_z (the present
+     force: onboard model plus the low-passed measured-minus-model residual,
+     ndi.force_residual_tau_s); model-based angular-rate loop -> moments (see ndi.py);
   3. tilt from the desired force direction with pitch-supported tilting (tilt_control.py);
   4. OSQP allocation of the remaining pseudo-control change onto thrusts, elevons, air brake
      (allocation.py), effectiveness from the onboard model at the current state
      (onboard_model.OnboardModel.effectiveness), each column scaled by the share
      of a commanded change the first-order actuator delivers within the step (alloc.lag_credit);
   5. hedge for the next step: the deficit nu_desired - nu_achieved, as control-frame
-     acceleration (v channels) and Euler acceleration (angle channels).
+     acceleration (v channels) and Euler acceleration (angle channels), relaxed by
+     hedge.relaxation (CONTROLLER.md step 6: the whole deficit rings at a saturated actuator).
 Lateral: body y force is not allocated; v^C_y is flown by the command filter's TRC (eq:trc_filter)
 through phi_d. C turns with the heading, so holding v^C_y while yawing needs the lateral
 acceleration psi_dot v^C_x (the y row of omega_C x v^C, eq:vc) that the TRC does not know of; in

@@ -82,13 +82,18 @@ class Table:
 
 
 class Engine:
-    """Where the runs go: rows(todo) yields the row of each case as its run finishes; close(cancel)
-    ends the engine (cancel: drop what has not started)."""
+    """Where the runs go: rows(todo, stopping) yields the row of each case as its run finishes;
+    close(cancel) ends the engine (cancel: drop what is in flight).
+
+    The pool and the cluster hold at most a window of runs submitted at a time (the workers plus
+    one queued each, so none waits for work): the runs in flight are exactly those submitted.
+    Once ``stopping()`` is true no run is submitted any more and the ones in flight finish and
+    are yielded, so a stop request loses no run that had started."""
 
     def __init__(self, spec: CampaignSpec, params_dir: str | None, workers: int, scheduler: str | None):
         self.spec, self.params_dir, self.workers, self.scheduler = spec, params_dir, workers, scheduler
         self._pool = self._client = None
-        self._futures: list = []
+        self._live: set = set()
         if scheduler:
             from distributed import Client
 
@@ -99,30 +104,53 @@ class Engine:
             # the workers leave Ctrl-C to this process, which lets the runs in flight finish
             self._pool = ProcessPoolExecutor(max_workers=workers, initializer=_ignore_interrupts)
 
-    def rows(self, todo: list[dict]):
-        args = (self.spec,)
-        if self._client is not None:
-            from distributed import as_completed
-
-            futs = self._futures = [self._client.submit(run_case, *args, c, self.params_dir, pure=False) for c in todo]
-            for fut in as_completed(futs):
-                yield fut.result()
-        elif self._pool is not None:
-            from concurrent.futures import as_completed
-
-            futs = [self._pool.submit(run_case, *args, c, self.params_dir) for c in todo]
-            for fut in as_completed(futs):
-                yield fut.result()
-        else:
+    def rows(self, todo: list[dict], stopping=lambda: False):
+        if self._pool is None and self._client is None:
             for c in todo:
+                if stopping():
+                    return
                 yield run_case(self.spec, c, self.params_dir)
+            return
+        if self._client is not None:
+            from distributed import wait
+
+            window = 2 * max(1, sum(self._client.nthreads().values()))
+
+            def submit(c):
+                return self._client.submit(run_case, self.spec, c, self.params_dir, pure=False)
+
+            def first_done(fs):
+                return wait(fs, return_when="FIRST_COMPLETED").done
+        else:
+            from concurrent.futures import FIRST_COMPLETED, wait
+
+            window = 2 * self.workers
+
+            def submit(c):
+                return self._pool.submit(run_case, self.spec, c, self.params_dir)
+
+            def first_done(fs):
+                return wait(fs, return_when=FIRST_COMPLETED).done
+
+        pending, live = iter(todo), self._live
+        while True:
+            while len(live) < window and not stopping():
+                c = next(pending, None)
+                if c is None:
+                    break
+                live.add(submit(c))
+            if not live:
+                return
+            for fut in first_done(list(live)):
+                live.discard(fut)
+                yield fut.result()
 
     def close(self, cancel: bool) -> None:
         if self._pool is not None:
             self._pool.shutdown(wait=True, cancel_futures=cancel)
         if self._client is not None:
-            if cancel and self._futures:
-                self._client.cancel(self._futures)  # nothing left running on the cluster
+            if cancel and self._live:
+                self._client.cancel(list(self._live))  # nothing left running on the cluster
             self._client.close()
 
 
@@ -179,8 +207,9 @@ def run_campaign(
     )
     engine = Engine(spec, params_dir, workers, scheduler)
     t0, n, cancel = time.monotonic(), 0, False
+    stopping = (lambda: stop.requested) if stop is not None else (lambda: False)
     try:
-        for row in engine.rows(todo):
+        for row in engine.rows(todo, stopping):
             if row.get("traceback"):
                 (out / "errors").mkdir(exist_ok=True)
                 (out / "errors" / f"{row['run_id']}.txt").write_text(row["traceback"])
@@ -191,8 +220,8 @@ def run_campaign(
                 f"[campaign] {n}/{len(todo)} {row['run_id']} {row['status']}"
                 f"{' (' + row['error'] + ')' if row['error'] else ''} in {row['wall_s']:.1f} s; eta {eta:.0f} s"
             )
-            if stop is not None and stop.requested and n < len(todo):
-                raise KeyboardInterrupt
+        if n < len(todo):  # stopped: the runs in flight have finished and are in the table
+            raise KeyboardInterrupt
     except KeyboardInterrupt:
         cancel = True
         progress(
