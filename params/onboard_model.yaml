@@ -108,3 +108,23 @@ controller:
         airbrake_max_rad: 1.5707963  # 0..90 deg, tab:Vars
         airbrake_rate_radps: 0.5235988 # 30 deg/s, tab:Vars
         airbrake_tau_s: 0.1
+
+    # ---- model mismatch: factors on the numbers above and a CG offset (all neutral here) -------------
+    # A study of model error sets these instead of editing the numbers: the controller then inverts
+    # an aircraft set apart from the one flown (aircraft.yaml) by these factors. Applied by
+    # tiltwing_fcs.onboard_model.apply_mismatch; a campaign draws them as
+    # param.onboard_model.mismatch.<key> (docs/robustness.md).
+    mismatch:
+      mass: 1.0                     # factor on mass_kg
+      inertia: [1.0, 1.0, 1.0]      # factors on jxx, jyy, jzz
+      cg_offset_m: [0.0, 0.0]       # the model's CG from the aircraft's, body x (forward), z (down) [m]
+      aero:
+        cl_alpha: 1.0               # factor on aero.cl_alpha_2d_per_rad
+        cd0: 1.0                    # factor on aero.cd0
+        cd90: 1.0                   # factor on aero.cd90
+        cm0: 1.0                    # factor on aero.cm0
+        elevon: 1.0                 # factor on aero.elevon_tau and aero.elevon_cm_per_rad
+      fuselage_cda: 1.0             # factor on fuselage.cda_m2
+      fin_cl_alpha: 1.0             # factor on fin.cl_alpha_per_rad
+      thrust_effectiveness: 1.0     # thrust the model believes per newton of actuator state
+      actuator_tau: [1.0, 1.0, 1.0, 1.0]  # factors on the thrust, tilt, elevon, air-brake time constants

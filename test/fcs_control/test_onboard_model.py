@@ -11,7 +11,7 @@ import yaml
 from tiltwing_model.vehicle import VEHICLE_PARAMS
 
 from tiltwing_common.params import ParamError, load_params_file, read_params_section
-from tiltwing_fcs.onboard_model import ONBOARD_MODEL_SCHEMA, PREFIX, OnboardModel
+from tiltwing_fcs.onboard_model import MISMATCH, ONBOARD_MODEL_SCHEMA, PREFIX, OnboardModel
 from tiltwing_fdm.model import forces_moments
 from tiltwing_fdm.trim import trim_cruise, trim_hover
 from tiltwing_fdm.vehicle import FDM_SCHEMA, load_vehicle
@@ -39,7 +39,10 @@ def test_onboard_file_holds_every_vehicle_value_of_the_plant(params_dir):
     equals the plant's in aircraft.yaml: the two differ only where someone makes them differ."""
     raw = read_params_section(params_dir / "onboard_model.yaml", "controller")
     names = [p.name for p in VEHICLE_PARAMS]
-    assert sorted(raw) == sorted(PREFIX + n for n in names)
+    assert sorted(k for k in raw if not k.startswith(MISMATCH)) == sorted(PREFIX + n for n in names)
+    assert sorted(k for k in raw if k.startswith(MISMATCH)) == sorted(
+        p.name for p in ONBOARD_MODEL_SCHEMA if p.name.startswith(MISMATCH)
+    )  # every mismatch factor written out (neutral: test_onboard_mismatch.py)
     onboard = load_params_file(params_dir / "onboard_model.yaml", ONBOARD_MODEL_SCHEMA)
     plant = load_params_file(params_dir / "aircraft.yaml", FDM_SCHEMA)
     differ = {n: (onboard[PREFIX + n], plant[n]) for n in names if onboard[PREFIX + n] != plant[n]}

@@ -21,13 +21,101 @@ from typing import Any
 import numpy as np
 from tiltwing_model.forces import ForceModel
 from tiltwing_model.limits import actuator_limits, actuator_step_gains
-from tiltwing_model.vehicle import Vehicle, vehicle_from_params, vehicle_schema
+from tiltwing_model.vehicle import VEHICLE_PARAMS, Vehicle, vehicle_schema
 
-from tiltwing_common.params import Schema, find_params_dir, load_params_file
+from tiltwing_common.actuator_layout import THRUST
+from tiltwing_common.params import Param, Schema, find_params_dir, load_params_file
 
 PREFIX = "model."
-# the vehicle numbers of the onboard model, as parameters of the controller node
-ONBOARD_MODEL_SCHEMA: Schema = vehicle_schema("controller", PREFIX)
+MISMATCH = "mismatch."
+# factors (and the CG offset) that set the onboard model apart from its own model. numbers: a study
+# of model mismatch changes these, not the vehicle numbers (MismatchFactors.apply)
+MISMATCH_PARAMS = [
+    Param(MISMATCH + "mass", 1.0, 0.2, 5.0, "", "factor on the model's mass_kg"),
+    Param(MISMATCH + "inertia", [1.0, 1.0, 1.0], 0.2, 5.0, "", "factors on jxx, jyy, jzz (jxz kept)", length=3),
+    Param(
+        MISMATCH + "cg_offset_m",
+        [0.0, 0.0],
+        -1.0,
+        1.0,
+        "m",
+        "where the model places the CG relative to the aircraft's, body x (forward) and z (down): every "
+        "x and z position of the model (wings, fin, air brake, gear) is measured from it",
+        length=2,
+    ),
+    Param(MISMATCH + "aero.cl_alpha", 1.0, 0.2, 5.0, "", "factor on aero.cl_alpha_2d_per_rad"),
+    Param(MISMATCH + "aero.cd0", 1.0, 0.2, 5.0, "", "factor on aero.cd0"),
+    Param(MISMATCH + "aero.cd90", 1.0, 0.2, 5.0, "", "factor on aero.cd90"),
+    Param(MISMATCH + "aero.cm0", 1.0, 0.2, 5.0, "", "factor on aero.cm0"),
+    Param(
+        MISMATCH + "aero.elevon",
+        1.0,
+        0.2,
+        5.0,
+        "",
+        "factor on the elevon's effectiveness (aero.elevon_tau, aero.elevon_cm_per_rad)",
+    ),
+    Param(MISMATCH + "fuselage_cda", 1.0, 0.2, 5.0, "", "factor on fuselage.cda_m2"),
+    Param(MISMATCH + "fin_cl_alpha", 1.0, 0.2, 5.0, "", "factor on fin.cl_alpha_per_rad"),
+    Param(
+        MISMATCH + "thrust_effectiveness",
+        1.0,
+        0.2,
+        5.0,
+        "",
+        "thrust the model believes a propeller gives per newton of its actuator state (the loads are "
+        "evaluated at k T, B's thrust columns scaled by k)",
+    ),
+    Param(
+        MISMATCH + "actuator_tau",
+        [1.0, 1.0, 1.0, 1.0],
+        0.2,
+        5.0,
+        "",
+        "factors on the time constants act.thrust_tau_s, act.tilt_tau_s, act.elevon_tau_s, act.airbrake_tau_s",
+        length=4,
+    ),
+]
+# the vehicle numbers of the onboard model and the mismatch factors, as parameters of the controller node
+ONBOARD_MODEL_SCHEMA: Schema = Schema("controller", vehicle_schema("controller", PREFIX).params + MISMATCH_PARAMS)
+_FACTOR_KEYS = {
+    "aero.cl_alpha": ("aero.cl_alpha_2d_per_rad",),
+    "aero.cd0": ("aero.cd0",),
+    "aero.cd90": ("aero.cd90",),
+    "aero.cm0": ("aero.cm0",),
+    "aero.elevon": ("aero.elevon_tau", "aero.elevon_cm_per_rad"),
+    "fuselage_cda": ("fuselage.cda_m2",),
+    "fin_cl_alpha": ("fin.cl_alpha_per_rad",),
+}
+_X_KEYS = ("wing.front_x_m", "wing.rear_x_m", "fin.x_m", "airbrake.x_m", "gear.x_m")
+_Z_KEYS = ("wing.front_z_m", "wing.rear_z_m", "fin.z_m", "airbrake.z_m", "gear.z_m")
+_TAU_KEYS = ("act.thrust_tau_s", "act.tilt_tau_s", "act.elevon_tau_s", "act.airbrake_tau_s")
+
+
+def apply_mismatch(vehicle_values: Mapping[str, Any], values: Mapping[str, Any]) -> dict[str, Any]:
+    """The vehicle numbers (flat names, no prefix) with the ``mismatch.`` factors and CG offset of
+    ``values`` applied (absent keys: no change). Returns a new dict; thrust_effectiveness is not a
+    vehicle number (OnboardModel applies it)."""
+    out = dict(vehicle_values)
+
+    def get(name, default):
+        return values.get(MISMATCH + name, default)
+
+    out["mass_kg"] = out["mass_kg"] * float(get("mass", 1.0))
+    for key, f in zip(("inertia.jxx_kgm2", "inertia.jyy_kgm2", "inertia.jzz_kgm2"), get("inertia", [1.0] * 3)):
+        out[key] = out[key] * float(f)
+    for name, keys in _FACTOR_KEYS.items():
+        f = float(get(name, 1.0))
+        for key in keys:
+            out[key] = out[key] * f
+    for key, f in zip(_TAU_KEYS, get("actuator_tau", [1.0] * 4)):
+        out[key] = out[key] * float(f)
+    dx, dz = (float(v) for v in get("cg_offset_m", [0.0, 0.0]))
+    for keys, d in ((_X_KEYS, dx), (_Z_KEYS, dz)):
+        for key in keys:
+            v = out[key]
+            out[key] = [float(a) - d for a in v] if isinstance(v, (list, tuple)) else float(v) - d
+    return out
 
 
 def default_onboard_model_path() -> str:
@@ -40,8 +128,9 @@ class OnboardModel:
 
     Builds its own ForceModel: a plant built from another Vehicle object shares nothing with it."""
 
-    def __init__(self, vehicle: Vehicle) -> None:
+    def __init__(self, vehicle: Vehicle, thrust_effectiveness: float = 1.0) -> None:
         self.vehicle = vehicle
+        self.thrust_effectiveness = float(thrust_effectiveness)
         self.mass_kg = float(vehicle.mass_kg)
         self.g_mps2 = float(vehicle.g_mps2)
         self.inertia_kgm2 = np.array(vehicle.inertia_kgm2, dtype=float)
@@ -50,9 +139,11 @@ class OnboardModel:
 
     @classmethod
     def from_params(cls, values: Mapping[str, Any]) -> OnboardModel:
-        """From a flat mapping holding every ONBOARD_MODEL_SCHEMA key (``model.`` prefix), e.g. the
-        controller node's validated parameters; other keys are ignored."""
-        return cls(vehicle_from_params(values, PREFIX))
+        """From a flat mapping holding every vehicle key of ONBOARD_MODEL_SCHEMA (``model.`` prefix)
+        and any of its ``mismatch.`` factors (absent: 1, no offset), e.g. the controller node's
+        validated parameters; other keys are ignored."""
+        numbers = apply_mismatch({p.name: values[PREFIX + p.name] for p in VEHICLE_PARAMS}, values)
+        return cls(Vehicle(numbers), float(values.get(MISMATCH + "thrust_effectiveness", 1.0)))
 
     @classmethod
     def from_file(cls, path: str | os.PathLike | None = None) -> OnboardModel:
@@ -63,8 +154,16 @@ class OnboardModel:
 
     def effectiveness(self, x, u_actual) -> tuple[np.ndarray, np.ndarray]:
         """(nu (5), B (5 x 15)) at state x (12) and actual actuators u (15)
-        (tiltwing_model.effectiveness: no gravity, no gear)."""
-        return self._fm.effectiveness(x, u_actual)
+        (tiltwing_model.effectiveness: no gravity, no gear). With a thrust effectiveness k != 1
+        the loads are those of the thrusts k T and B's thrust columns are scaled by k (chain rule)."""
+        k = self.thrust_effectiveness
+        if k == 1.0:
+            return self._fm.effectiveness(x, u_actual)
+        u = np.array(u_actual, float)
+        u[THRUST] *= k
+        nu, B = self._fm.effectiveness(x, u)
+        B[:, THRUST] *= k
+        return nu, B
 
     def limits(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """(lo, hi, rate_max), 15 each, N, rad, N/s, rad/s (copies)."""

@@ -108,7 +108,9 @@ def chain_params(inputs: dict, params_dir: str | None):
 
     ``param.aircraft.<key>`` is a changed design: the plant (aircraft.yaml) and the controller's
     onboard model (onboard_model.yaml, ``model.<key>``) both get the value. ``plant.<key>`` scales
-    the plant's value only, so the onboard model no longer matches the aircraft it flies."""
+    the plant's value only, so the onboard model no longer matches the aircraft it flies;
+    ``param.onboard_model.mismatch.<key>`` sets a mismatch factor of the onboard model only
+    (tiltwing_fcs.onboard_model.apply_mismatch), the other side of the same study."""
     from tiltwing_model.vehicle import vehicle_from_params
 
     from tiltwing_common.params import find_params_dir
@@ -119,7 +121,7 @@ def chain_params(inputs: dict, params_dir: str | None):
     from .sim_chain import ChainParams
 
     values = _param_values(Path(params_dir or find_params_dir()))
-    aircraft, onboard = values["aircraft"], values.pop("onboard_model")
+    aircraft, onboard = values["aircraft"], values["onboard_model"]
     schemas = _schemas()
     for key, value in inputs.items():
         head, _, rest = key.partition(".")

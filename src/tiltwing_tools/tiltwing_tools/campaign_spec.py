@@ -29,7 +29,9 @@ the run's own, e.g. param.environment.turbulence.seed)):
   command_filter, force_feedback, sensors) for plant and controller alike (a changed design);
   ``param.sensors.<key>`` is the key ``sensors.<key>`` of sensors.yaml (``param.sensors.seed``);
   of environment (``param.environment.turbulence.seed``, ``param.environment.wind.speed_mps``)
-  for the plant, the only reader of the wind.
+  for the plant, the only reader of the wind; of onboard_model for the controller's model only,
+  e.g. its mismatch factors (``param.onboard_model.mismatch.mass: {uniform: [0.8, 1.2]}``: the
+  controller inverts a lighter or heavier aircraft than it flies).
 * ``sticks.seed``: random stick sequences (pilot random_sticks) are drawn from the case's own
   seed; ``sticks.pieces`` [min, max] pieces of ``sticks.piece_s`` [min, max] s each, after a
   ``sticks.climb_s`` (s, default 12) climb from the ground.
@@ -50,7 +52,7 @@ import numpy as np
 import yaml
 
 PILOTS = ("mission", "random_sticks")
-PARAM_FILES = ("aircraft", "controller", "command_filter", "force_feedback", "sensors", "environment")
+PARAM_FILES = ("aircraft", "onboard_model", "controller", "command_filter", "force_feedback", "sensors", "environment")
 RELEASE_KEYS = ("release.at_v_c_x_mps", "release.direction", "release.settle_s")
 STICK_KEYS = ("sticks.pieces", "sticks.piece_s", "sticks.climb_s")
 DISTRIBUTIONS = ("uniform", "normal", "choice", "integer")
