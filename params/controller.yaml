@@ -38,6 +38,8 @@ controller:
     tilt:
       pitch_support_gain: 1.0  # pitch per radian of tilt deficit (0 disables pitch support)
       pitch_support_max_rad: 0.174533  # bound of the pitch support [rad]
+      pitch_support_h_full_m: 5.0  # gear height above terrain from which the full pitch support is allowed; it fades linearly below [m]
+      pitch_support_h_zero_m: 0.5  # gear height at and below which there is no pitch support: a touchdown level on the skids, not nose-up on the rear ones [m]
       schedule_v_mps: [0.0, 10.0, 15.0, 20.0, 25.0, 30.0, 35.0, 35.5, 37.0, 40.0, 50.0, 60.0, 70.0]  # speeds of the preferred-tilt schedule: the transition corridor (tiltwing_fdm.trim.trim_corridor, `tiltwing trim`) [m/s]
       schedule_rad: [1.5708, 1.2434, 1.0666, 0.8936, 0.7362, 0.6007, 0.4889, 0.4712, 0.2094, 0.1419, 0.0791, 0.0443, 0.0234]  # preferred tilt at those speeds (90, 71.2, 61.1, 51.2, 42.2, 34.4, 28.0, 27.0, 12.0, 8.1, 4.5, 2.5, 1.3 deg) [rad]
       schedule_weight: 2.0  # weight of the pull towards the scheduled tilt (relative to the force error in units of m g), times min(1, (v^C_x / v_direction_full)^2)
@@ -51,8 +53,8 @@ controller:
       lag_credit: 1.0  # share of the actuator lag the allocation counts (0: a commanded change arrives within the step; 1: only g = 1 - exp(-dt/tau) of it)
       pref_weight_elevon: 0.001  # weight of elevons at 0
       pref_weight_airbrake: 0.01  # weight of the air brake at 0
-      eps_abs: 1.0e-05  # OSQP absolute tolerance (scaled variables)
-      eps_rel: 1.0e-05  # OSQP relative tolerance
+      eps_abs: 1.0e-04  # OSQP absolute tolerance (scaled variables: 1e-4 of an actuator range, 0.125 N of thrust; 0.7 N and 0.4 N m of the pseudo-controls). With sensor noise and turbulence 1e-5 cost twice the iterations and ten times the fallbacks for no change the aircraft feels (docs/performance.md)
+      eps_rel: 1.0e-04  # OSQP relative tolerance
       max_iter: 4000  # OSQP iteration limit; beyond it the fallback is used
       rho: 0.1  # OSQP ADMM step rho
     hedge:

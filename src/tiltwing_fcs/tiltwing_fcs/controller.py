@@ -135,6 +135,22 @@ CONTROLLER_SCHEMA = Schema(
         P("tilt.pitch_support_gain", 1.0, 0.0, 2.0, "", "pitch per radian of tilt deficit (0 disables pitch support)"),
         P("tilt.pitch_support_max_rad", 10 * D2R, 0.0, 0.5, "rad", "bound of the pitch support"),
         P(
+            "tilt.pitch_support_h_full_m",
+            5.0,
+            0.0,
+            100.0,
+            "m",
+            "gear height above terrain (h_hat) from which the full pitch support is allowed; below it the support fades linearly to none at tilt.pitch_support_h_zero_m (a touchdown level on the skids, CONTROLLER.md step 4)",
+        ),
+        P(
+            "tilt.pitch_support_h_zero_m",
+            0.5,
+            0.0,
+            100.0,
+            "m",
+            "gear height above terrain at and below which the pitch support is 0",
+        ),
+        P(
             "tilt.schedule_v_mps",
             [0.0, 10.0, 15.0, 20.0, 25.0, 30.0, 35.0, 35.5, 37.0, 40.0, 50.0, 60.0, 70.0],
             -10.0,
@@ -220,8 +236,16 @@ CONTROLLER_SCHEMA = Schema(
             "share of the actuator lag the allocation counts: a commanded change c delivers (1 - k (1 - g)) c "
             "within the step, g = 1 - exp(-dt/tau) (0: all of c, the old assumption; 1: the first-order lag's g)",
         ),
-        P("alloc.eps_abs", 1e-5, 1e-9, 1e-1, "", "OSQP absolute tolerance (scaled variables)"),
-        P("alloc.eps_rel", 1e-5, 1e-9, 1e-1, "", "OSQP relative tolerance"),
+        P(
+            "alloc.eps_abs",
+            1e-4,
+            1e-9,
+            1e-1,
+            "",
+            "OSQP absolute tolerance (scaled variables: 1e-4 of each actuator's range, 0.125 N of thrust; "
+            "of each pseudo-control's row scale, 0.7 N and 0.4 N m)",
+        ),
+        P("alloc.eps_rel", 1e-4, 1e-9, 1e-1, "", "OSQP relative tolerance"),
         P("alloc.max_iter", 4000, 1, 100000, "", "OSQP iteration limit; beyond it the fallback is used"),
         P("alloc.rho", 0.1, 1e-6, 1e6, "", "OSQP ADMM step rho"),
         # hedging
@@ -452,6 +476,8 @@ class Controller:
         self._coord_v_min = p["ref.coord_v_min_mps"]
         self._coord_v_span = p["ref.coord_v_full_mps"] - p["ref.coord_v_min_mps"]
         self._tilt_lo_tol, self._tilt_hi_tol = float(lo[TILT_FRONT]) + 1e-9, float(hi[TILT_FRONT]) - 1e-9
+        self._support_h_zero = float(p["tilt.pitch_support_h_zero_m"])
+        self._support_h_full = float(p["tilt.pitch_support_h_full_m"])
         self._liftoff_hdot = float(p["ground.liftoff_hdot_mps"])
         self._idle_thrust = float(p["ground.idle_thrust_n"])
         self._ground_level = float(p["ground.level_rad"])
@@ -567,7 +593,7 @@ class Controller:
             eul_d[1],
             v_c[0],
         )
-        self.theta_support = t_out.theta_support_rad
+        self.theta_support = t_out.theta_support_rad * self._support_near_ground(outputs)
 
         # 4. allocation of the remaining change, each actuator credited with what of its commanded
         # change arrives within the step (alloc.lag_credit; the tilt step's share removed first)
@@ -615,12 +641,23 @@ class Controller:
             solve_time_s=res.solve_time_s,
             hedge=self.hedge.copy(),
             tilt_desired_rad=t_out.iota_desired_rad,
-            pitch_support_rad=t_out.theta_support_rad,
+            pitch_support_rad=self.theta_support,
             saturated=sat,
             v_c_ref_mps=np.array(sv),
             euler_ref_rad=np.array(sa),
         )
         return u_cmd, status
+
+    def _support_near_ground(self, outputs) -> float:
+        """Share (0..1) of the pitch support allowed at the gear's height above terrain h_hat (m):
+        1 from tilt.pitch_support_h_full_m up, 0 at tilt.pitch_support_h_zero_m and below, linear
+        between. Near the ground the aircraft lands level on its skids rather than pitched by
+        the support (CONTROLLER.md step 4)."""
+        h0, h1 = self._support_h_zero, self._support_h_full
+        h = float(getattr(outputs, "h_hat_m", h1))
+        if h1 <= h0:
+            return 1.0 if h > h0 else 0.0
+        return min(max((h - h0) / (h1 - h0), 0.0), 1.0)
 
     def _force_now(self, f_x_meas: float, f_z_meas: float, nu_model, on_gear: bool) -> tuple:
         """Body force f_x, f_z (N) the velocity loop takes as the present one: the onboard model's
