@@ -31,6 +31,7 @@ import argparse
 import csv
 import datetime as _dt
 import json
+import multiprocessing
 import os
 import signal
 import sys
@@ -147,7 +148,13 @@ class Engine:
 
     def close(self, cancel: bool) -> None:
         if self._pool is not None:
-            self._pool.shutdown(wait=True, cancel_futures=cancel)
+            if cancel:  # stop at once: the runs in flight are lost (their rows were never written)
+                self._pool.shutdown(wait=False, cancel_futures=True)
+                for proc in multiprocessing.active_children():
+                    proc.terminate()
+                    proc.join(timeout=5)
+            else:
+                self._pool.shutdown(wait=True)
         if self._client is not None:
             if cancel and self._live:
                 self._client.cancel(list(self._live))  # nothing left running on the cluster
@@ -155,7 +162,12 @@ class Engine:
 
 
 def _ignore_interrupts() -> None:
+    """Pool worker start: Ctrl-C is the campaign process's to handle (it lets the runs in flight
+    finish); SIGTERM and SIGHUP end the worker (a forked worker would otherwise inherit the
+    campaign's StopRequest handler and outlive a stop at once)."""
     signal.signal(signal.SIGINT, signal.SIG_IGN)
+    signal.signal(signal.SIGTERM, signal.SIG_DFL)
+    signal.signal(signal.SIGHUP, signal.SIG_DFL)
 
 
 class StopRequest:
