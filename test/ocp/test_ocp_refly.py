@@ -57,3 +57,29 @@ def test_thrust_deficit_is_flagged_not_reproduced():
     assert r["done"] and not r["reproduced"]
     assert r["at_boundaries"][-1]["r_n_z_m"] > 5.0  # sank (r_z grows downwards)
     assert "NOT reproduced" in r["note"]
+
+
+def test_tabulated_hand_gives_the_filter_the_optimums_conditioned_inputs():
+    """The piloted re-flight's hand (refly.TabulatedHand): between two nodes the stick's
+    dead-zoned value is linear between the nodes' (the trapezoidal rule's assumption), and the
+    three-position heave switch, pulsed, has the mean of the conditioned delta_h."""
+    from tiltwing_ocp.refly import HEAVE_PULSE_S, TabulatedHand
+
+    w = 0.1  # dead zone of the test (params/command_filter.yaml's stick.dead_zone is the same)
+    t_nodes = np.array([0.0, 10.0])
+    rows = np.array([[0.5, -0.05, 0.0, -0.64], [0.01, -1.0, 0.0, -0.64]])
+    hand = TabulatedHand(t_nodes, rows, dead_zone=w)
+    cond = lambda d: np.sign(d) * max(abs(d) - w, 0.0) / (1.0 - w)  # noqa: E731
+    dt = 0.01
+    dh = []
+    for k in range(1000):
+        h = hand.step(k * dt, None)
+        s = k * dt / 10.0
+        for j in (0, 1):
+            want = (1.0 - s) * cond(rows[0, j]) + s * cond(rows[1, j])
+            assert abs(cond(h.position[j]) - want) < 1e-9, (k, j)
+        assert h.dh in (-1.0, 0.0, 1.0)
+        dh.append(h.dh)
+    # sigma-delta: the running sum stays within one pulse of the target's, 100 pulses in 10 s
+    mean = np.mean(dh)
+    assert abs(mean - cond(-0.64)) < 1.0 / (10.0 / HEAVE_PULSE_S) + 1e-9, mean

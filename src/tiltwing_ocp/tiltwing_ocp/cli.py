@@ -6,8 +6,11 @@ Per case: the feasibility pre-check (contradicting bounds are named, exit 2), IP
 progress line every --print-every iterations, status, iterations and solve time; on success
 DIR/ocp_<case>.json and DIR/ocp.png (every case in DIR), and the table beside the paper's. A
 failed solve prints IPOPT's status and the most violated constraint, writes no result file and
-exits 1. Cases 2a-2c start from the previous case's result (2a from 1, 2b and 2c from 2a: solved
-in the same run or found in DIR; --no-warm: the trim guess).
+exits 1. Case 2b starts from the trim guess (with --coarse-start from its own coarse solve), 2c and
+2a from 2b's result (solved in the same run or found in DIR; --no-warm: the trim guess). Case 2a
+is solved with a small regularisation of its J = t_f (--eps-2a, tiltwing_ocp.piloted); its
+result reports J = t_f and the regularisation term apart. --start FILE: warm start from a stored
+result instead.
 """
 
 from __future__ import annotations
@@ -18,11 +21,11 @@ import os
 import sys
 
 CASES = ("0", "1", "2a", "2b", "2c")
-BUILT = CASES
+BUILT = ("0", "1", "2b", "2c", "2a")  # the order of --case all: each warm start before its case
 
 
-def build(case: str, nodes: int, model):
-    """The Transcription of one case."""
+def build(case: str, nodes: int, model, eps_2a: float | None = None):
+    """The Transcription of one case (eps_2a: case 2a's regularisation weight, None: EPS_2A)."""
     from .bounds import case0_spec
     from .collocation import Transcription
 
@@ -34,9 +37,9 @@ def build(case: str, nodes: int, model):
         cl = ClosedLoop()
         return Transcription(model, cl.spec(model.vehicle), nodes, case="1", ext=cl)
     if case in ("2a", "2b", "2c"):
-        from .piloted import Piloted
+        from .piloted import EPS_2A, Piloted
 
-        pl = Piloted(case)
+        pl = Piloted(case, eps_2a=EPS_2A if eps_2a is None else eps_2a)
         return Transcription(model, pl.spec(model.vehicle), nodes, case=case, ext=pl)
     raise NotImplementedError(f"case {case} is not built (docs/ocp.md says which cases are done)")
 
@@ -66,7 +69,8 @@ def solve_and_write(
     if coarse and coarse < tr.N:
         from .collocation import Transcription
 
-        tc = Transcription(tr.model, tr.spec, coarse, case=case, ext=tr.ext)
+        ext = tr.ext.coarse() if hasattr(tr.ext, "coarse") else tr.ext  # cases 2a-c: no crossing constraint
+        tc = Transcription(tr.model, tr.spec, coarse, case=case, ext=ext)
         pre = tc.solve(w0=_warm_guess(tc, warm), max_iter=max_iter, print_every=print_every, verbose=False)
         print(
             f"case {case}: warm start from {coarse} nodes per phase: IPOPT {pre.status}, "
@@ -78,6 +82,9 @@ def solve_and_write(
     elif warm is not None:
         w0 = _warm_guess(tr, warm)
     sol = tr.solve(w0=w0, max_iter=max_iter, print_every=print_every, verbose=verbose)
+    if case == "2a":  # J_2a = t_f; IPOPT minimised t_f + the regularisation (tiltwing_ocp.piloted)
+        sol.extra["regularisation"] = {"eps_per_s": tr.ext.eps_2a, "term": sol.J - sol.t_f}
+        sol.J = sol.t_f
     if pre is not None and pre.success:
         sol.extra["warm_start"] = {
             "nodes_per_phase": coarse,
@@ -139,7 +146,7 @@ def solve_and_write(
 
 
 # the case each case is warm-started from (the issue allows warm starts from the previous case)
-WARM_FROM = {"2a": "1", "2b": "2a", "2c": "2a"}
+WARM_FROM = {"2c": "2b", "2a": "2b"}
 
 
 def _warm_guess(tr, warm):
@@ -220,8 +227,7 @@ def main(argv=None) -> int:
     ap.add_argument(
         "--no-warm",
         action="store_true",
-        help="cases 2a-c from the trim guess instead of the previous case's result (2a from 1, 2b and 2c from 2a, "
-        "in DIR or solved in the same run)",
+        help="cases 2c and 2a from the trim guess instead of case 2b's result (in DIR or solved in the same run)",
     )
     ap.add_argument(
         "--refly-only",
@@ -234,6 +240,20 @@ def main(argv=None) -> int:
         default=0,
         metavar="N0",
         help="warm start from the same case solved on N0 nodes per phase (0: from the trim guess)",
+    )
+    ap.add_argument(
+        "--start",
+        default=None,
+        metavar="FILE",
+        help="warm start from this result file (ocp_<case>.json of the same case or, for 2a-c, of a piloted case), "
+        "instead of the previous case's",
+    )
+    ap.add_argument(
+        "--eps-2a",
+        type=float,
+        default=None,
+        help="case 2a's regularisation weight (1/s) on the integral of the squared inceptors "
+        "(default tiltwing_ocp.piloted.EPS_2A; 0: J = t_f alone)",
     )
     args = ap.parse_args(argv)
 
@@ -257,7 +277,7 @@ def main(argv=None) -> int:
     done = {}
     for case in cases:
         try:
-            tr = build(case, args.nodes, model)
+            tr = build(case, args.nodes, model, eps_2a=args.eps_2a)
         except InfeasibleBounds as exc:
             print(f"case {case}: rejected before solving: {exc}", file=sys.stderr)
             return 2
@@ -265,7 +285,11 @@ def main(argv=None) -> int:
             print(f"case {case}: {exc}", file=sys.stderr)
             return 2
         warm = None
-        if case in WARM_FROM and not args.no_warm:
+        if args.start:
+            from .refly import solution_from_file
+
+            warm = solution_from_file(args.start)[0]
+        elif case in WARM_FROM and not args.no_warm:
             warm = done.get(WARM_FROM[case]) or _load(args.out, WARM_FROM[case])
             if warm is None:
                 print(f"case {case}: no result of case {WARM_FROM[case]} in {args.out}: starting from the trim guess")

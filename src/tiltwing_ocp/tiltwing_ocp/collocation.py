@@ -9,6 +9,8 @@ name the most violated one):
   path        at every node: state_rate, f(x_k, u_k) within tab:Vars' rate bounds of the states;
               thrust, every propeller 0 <= T_i <= T_max (the mixed thrust variables); and the
               case extension's own (case 1: exact tracking of the reference model)
+  interval    the case extension's constraints on the two nodes of each interval (cases 2a-2c:
+              the forward filter's crossing of V_h/t, tiltwing_ocp.piloted)
   ctrl_rate   (u_{k+1} - u_k) / h within tab:Vars' rate bounds of the controls
   link        states and controls continuous across the phase boundaries
   v_c         v^C (eq:vc) at x_1, x_2, x_3
@@ -185,6 +187,15 @@ class Transcription:
             le = self.ext.lagrange(xs, us)
             L = None if le is None else ca.Function("L", [xs, us], [le]).map(N)
         J_int = ca.MX(0.0)
+        i_map, items = None, []
+        if self.ext is not None and hasattr(self.ext, "interval"):
+            xa, xb, ua, ub = (ca.SX.sym(n, m) for n, m in (("xa", nx), ("xb", nx), ("ua", nu), ("ub", nu)))
+            items = self.ext.interval(xa, xb, ua, ub)
+        if i_map is None and items:
+            i_names = [f"{n}[{j}]" for n, e, _, _ in items for j in range(e.shape[0])]
+            i_lo = np.concatenate([np.broadcast_to(np.asarray(lo, float), (e.shape[0],)) for _, e, lo, _ in items])
+            i_hi = np.concatenate([np.broadcast_to(np.asarray(hi, float), (e.shape[0],)) for _, e, _, hi in items])
+            i_map = ca.Function("I", [xa, xb, ua, ub], [ca.vertcat(*[e for _, e, _, _ in items])]).map(N - 1)
         for p in range(N_PHASES):
             X = ca.repmat(sx, 1, N) * Zx[p]
             U = ca.repmat(su, 1, N) * Zu[p]
@@ -210,6 +221,17 @@ class Transcription:
                 np.tile(p_hi[:, None], (1, N)),
                 [f"{p_names[i % len(p_names)]} node {i // len(p_names)}" for i in range(len(p_names) * N)],
             )
+            if i_map is not None:  # the extension's constraints on each interval's two nodes
+                add(
+                    f"interval phase {p + 1}",
+                    i_map(X[:, :-1], X[:, 1:], U[:, :-1], U[:, 1:]),
+                    np.tile(i_lo[:, None], (1, N - 1)),
+                    np.tile(i_hi[:, None], (1, N - 1)),
+                    [
+                        f"{i_names[i % len(i_names)]} interval {i // len(i_names)}"
+                        for i in range(len(i_names) * (N - 1))
+                    ],
+                )
             du = (U[ur, 1:] - U[ur, :-1]) / h
             add(
                 f"ctrl_rate phase {p + 1}",

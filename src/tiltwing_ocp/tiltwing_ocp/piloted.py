@@ -34,9 +34,27 @@ difference from the simulation's own functions, at random inputs, is measured by
   sqrt(x^2 + EPS_ABS^2) - EPS_ABS;
 * clip, min, max (funnels [.]_0^1, rate limits, the stick's +-1 for case 2c's doubled bound) as
   smooth min/max, (a + b -+ sqrt((a - b)^2 + eps^2)) / 2, each with its own width;
-* the phase switches (hover damping's r > V_h/t, the turn rate's v^C_x > V_h/t, the lateral cue's
-  v^C_x > V_h/t, the sign of the commanded acceleration with its dead band) as tanh steps of
-  width EPS_SWITCH_MPS (speed) and EPS_SIGN_MPS2 (acceleration).
+* the phase switches (the turn rate's v^C_x > V_h/t, the lateral cue's v^C_x > V_h/t, the sign of
+  the commanded acceleration with its dead band) as tanh steps of width EPS_SWITCH_MPS (speed)
+  and EPS_SIGN_MPS2 (acceleration);
+* hover damping's switch r > V_h/t as a narrower tanh step (EPS_HOVER_MPS = 0.25 m/s) centred
+  two widths above V_h/t, so the damped branch holds to 98 % at V_h/t and the undamped rate is
+  reached (98 %) 1 m/s above it. A step centred on V_h/t gives half the undamped rate at V_h/t:
+  an optimum then crossed V_h/t with a stick below the threshold delta_th, which the
+  simulation's sharp switch holds in hover (its equilibrium K_eff delta / K_zeta below V_h/t),
+  so its re-flight never left the hover. With the shifted step, crossing needs a damped rate
+  above 0 at V_h/t as in the simulation; between V_h/t and V_h/t + 1 m/s the problem is still
+  partly damped where the simulation is not (more decelerating there, on the way down);
+* the step alone is not enough on the grid: an interval of about 1 s can take v^C_x,d from below
+  V_h/t to above it at once (the trapezoidal rule averaging the damped rate at one node with the
+  undamped rate at the next) while the stick at the next node is already below delta_th, and the
+  simulation, flying the stick interpolated between the nodes, stays at the damped equilibrium.
+  A constraint on each interval (``interval``) therefore keeps the forward command
+  K_eff delta = eta delta_x,c vdot_max at both nodes of an interval that crosses V_h/t upwards
+  at least (1 + CROSS_MARGIN) K_zeta V_h/t (the damped equilibrium's command at V_h/t): then
+  the simulation's damped rate stays above 0 through the crossing, as the stick between the nodes
+  is too. "Crosses upwards" is the product of two tanh steps (EPS_CROSS_MPS), v_a below and v_b
+  above V_h/t; the decelerating crossing (downwards) is left free.
 
 Parts of the simulation that are bounds here instead of clips (the problem's trajectories keep
 them inactive, where the simulation and the problem agree): the commanded height h_com within
@@ -51,12 +69,21 @@ position hold (off in params/command_filter.yaml). Still air: the wind-correctio
 v^C_y. The reference models are case 1's PT2 stand-ins without the filter's feed-forward
 sigma_dot_d (closed_loop module docstring).
 
-Cost: J_2a = t_f; J_2b = J_2c = t_f + integral sum_i (delta_i - delta_0,i)^2, i in x, y, z, h,
+Cost: J_2a = t_f (solved as t_f + EPS_2A integral sum_i delta_i^2, below); J_2b = J_2c = t_f + integral sum_i (delta_i - delta_0,i)^2, i in x, y, z, h,
 with delta_0 = 0 for 2b and the cue laws' zero point for 2c (delta_0,x from v^C_x and the
 commanded forward acceleration, delta_0,y from phi and v^C_x, delta_0,z = delta_0,h = 0, as
 force_feedback.cue_laws). In 2c the filter sees the deflection clipped to +-1 (the simulation's
 stick conditioning clips it); the doubled bound therefore only lets the optimum sit beyond the
 stick's end where the penalty is smaller, which it never is (|delta_0| <= 1).
+
+Case 2a's regularisation (a departure from the paper's J_2a = t_f): with J = t_f alone the
+inceptors have directions without effect on J or the constraints (a stick inside its dead zone,
+the yaw stick above V_h/t where its fade is 0), the KKT matrix is near singular and IPOPT does not converge (docs/
+ocp.md). IPOPT therefore minimises t_f + EPS_2A integral sum_i delta_i^2 dt, i in x, y, z, h
+(case 2b's integral with weight EPS_2A); the result reports J_2a = t_f and the regularisation
+term apart. For global optima, t_f(eps) + eps I(eps) <= t_f(0) + eps I(0) bounds the change of
+t_f by eps I(0) <= eps 4 t_f (|delta_i| <= 1): 0.4 % for eps = 1e-3; solving with two epsilons
+measures it (docs/ocp.md).
 """
 
 from __future__ import annotations
@@ -75,11 +102,21 @@ EPS_DZ = 0.02  # dead-zone corner width (deflection, 1)
 EPS_ABS = 0.02  # |delta| in the sign-dependent gains (deflection, 1)
 EPS_SAT = 0.02  # funnels [x]_0^1 (1) and the stick's +-1 clip (deflection, 1)
 EPS_SWITCH_MPS = 0.5  # phase switches at V_h/t (m/s): tanh width
+# hover damping's switch at V_h/t (m/s): a narrower tanh, centred HOVER_SHIFT widths above V_h/t so
+# that at V_h/t itself the damped branch holds (98 %): crossing V_h/t then needs what the
+# simulation's sharp switch needs, a damped rate above 0 there (module docstring)
+EPS_HOVER_MPS = 0.25
+HOVER_SHIFT = 2.0
+# an interval whose v^C_x,d crosses V_h/t upwards keeps the forward command at both its nodes at
+# least CROSS_MARGIN above the damped branch's equilibrium command at V_h/t (module docstring)
+CROSS_MARGIN = 0.05
+EPS_CROSS_MPS = 0.25  # the crossing's tanh steps (m/s)
 EPS_SIGN_MPS2 = 0.02  # sign of the commanded forward acceleration around its dead band (m/s^2)
 EPS_RATE = 0.05  # rate limits of the forward and sideward filters (m/s^2)
 EPS_SINK_MPS = 0.05  # floor of the sink-rate gain at the touchdown sink rate (m/s)
 EPS_TURN_RADPS = 0.01  # turn-rate command's limit psi_dot_max (rad/s)
 EPS_PHI_RAD = 0.02  # roll command limit phi_max (rad)
+EPS_2A = 1e-3  # case 2a's regularisation weight (1/s): t_f changes by at most 0.4 % (docstring)
 INCEPTORS = ("x", "y", "z", "h")
 FILTER_STATES = ("psi_coord", "v_x_d", "h_com", "v_y_d", "trc_v_f", "trc_i", "psi_p")
 
@@ -186,7 +223,7 @@ def forward_command_s(dx, eta, fp: FilterParams):
 def forward_rate_s(dx, eta, v_x_d, fp: FilterParams):
     """d v^C_x,d/dt of the forward filter (eq:hover_damping with its envelope), m/s^2."""
     u = forward_command_s(dx, eta, fp)
-    s = step(v_x_d - fp.v_ht, EPS_SWITCH_MPS)
+    s = step(v_x_d - fp.v_ht - HOVER_SHIFT * EPS_HOVER_MPS, EPS_HOVER_MPS)
     rate = s * u + (1.0 - s) * fp.k_omega_x * (u - fp.k_zeta_x * v_x_d)
     hi = smin(fp.vdot_max, fp.k_env * (eta * fp.v_max - v_x_d), EPS_RATE)
     lo = smax(fp.vdot_min, fp.k_env * (eta * fp.v_min - v_x_d), EPS_RATE)
@@ -264,11 +301,20 @@ class Piloted(ClosedLoop):
         "ipopt.acceptable_iter": 10,
     }
 
-    def __init__(self, case: str = "2a", params: dict | None = None, fp: FilterParams | None = None) -> None:
+    def __init__(
+        self,
+        case: str = "2a",
+        params: dict | None = None,
+        fp: FilterParams | None = None,
+        eps_2a: float = EPS_2A,
+        crossing: bool = True,
+    ) -> None:
         if case not in ("2a", "2b", "2c"):
             raise ValueError(f"case {case}: not a piloted case")
         super().__init__(params)
         self.case = case
+        self.eps_2a = float(eps_2a)
+        self.crossing = bool(crossing)
         self.fp = FilterParams() if fp is None else fp
         self.d_lim = 2.0 if case == "2c" else 1.0
         self.n_ref = 2 * len(CHANNELS)
@@ -392,6 +438,36 @@ class Piloted(ClosedLoop):
             ("heading reference rate", total, -1.0, 1.0),
         ]
 
+    def interval(self, xa, xb, ua, ub):
+        """Constraints on an interval's two nodes (a, b): the forward filter's upward crossing of
+        V_h/t keeps the forward command above the damped equilibrium's (module docstring), as
+        w (K_eff delta - (1 + CROSS_MARGIN) K_zeta V_h/t) / vdot_max >= 0 at a and at b, w the
+        smooth indicator of v^C_x,d,a < V_h/t < v^C_x,d,b. None without the crossing constraint
+        (``coarse``)."""
+        if not self.crossing:
+            return []
+        fp = self.fp
+        i = self._i("v_x_d")
+        w = step(xb[i] - fp.v_ht, EPS_CROSS_MPS) * step(fp.v_ht - xa[i], EPS_CROSS_MPS)
+        need = (1.0 + CROSS_MARGIN) * fp.k_zeta_x * fp.v_ht
+        out = []
+        for x, u in ((xa, ua), (xb, ub)):
+            raw = stick_clip_s(u[11]) if self.d_lim > 1.0 else u[11]
+            cmd = forward_command_s(dead_zone_s(raw, fp.dz_w), funnel_s(-x[2], fp.h_f), fp)
+            out.append(w * (cmd - need) / fp.vdot_max)
+        return [("hover-damping crossing", ca.vertcat(*out), 0.0, ca.inf)]
+
+    def coarse(self) -> Piloted:
+        """The same case without the crossing constraint, for a coarse grid: on 8 nodes per phase
+        (an interval of 8-10 s, about ten time constants of the damped forward filter) the
+        trapezoidal step across V_h/t with the forward command above its threshold at both nodes
+        puts v^C_x,d near 40 m/s after one interval, and IPOPT finds the problem locally
+        infeasible (docs/ocp.md). A coarse point is a warm start and a test of the rest of the
+        problem, not a result (its re-flight cannot follow a filter the grid does not resolve)."""
+        c = Piloted(self.case, fp=self.fp, eps_2a=self.eps_2a, crossing=False)
+        c.lim = self.lim
+        return c
+
     def initial(self, x0, u0):
         """Controller and command filter reset to the aircraft at x_0 (Controller.reset,
         CommandFilter.reset): references at rest, no coordination offset, v^C_x,d = v^C_x, h_com = h, v_y,d = v_f = v^C_y, integral 0, psi'_d = psi."""
@@ -414,10 +490,11 @@ class Piloted(ClosedLoop):
         ]
 
     def lagrange(self, x, u):
-        """The running cost of J_2b/J_2c: sum_i (delta_i - delta_0,i)^2; None for 2a."""
-        if self.case == "2a":
-            return None
+        """The running cost of J_2b/J_2c: sum_i (delta_i - delta_0,i)^2; for 2a the regularisation
+        EPS_2A sum_i delta_i^2 (module docstring; None if eps_2a is 0)."""
         d = [u[11 + k] for k in range(4)]
+        if self.case == "2a":
+            return None if self.eps_2a == 0.0 else self.eps_2a * sum(dk * dk for dk in d)
         d0 = [0.0, 0.0, 0.0, 0.0]
         if self.case == "2c":
             o = self.outputs(x, u)
@@ -449,7 +526,10 @@ class Piloted(ClosedLoop):
     def guess(self, X, U) -> None:
         """Filter states and inceptors of an initial guess from its aircraft states (in place):
         the references as case 1's guess, v_x_d = v^C_x, h_com = h, heading filter = psi,
-        inceptors 0 (sec:pilotcontrol: a centred stick holds the state)."""
+        inceptors 0 (sec:pilotcontrol: a centred stick holds the state) but for the forward
+        stick of the accelerating transition, which is held beyond the hover-damping threshold
+        (at 1.2 delta_th past the dead zone) up to the first node above V_h/t, as the crossing
+        constraint (``interval``) asks."""
         nref = self.n_ref
         Xc = X[:, : 12 + nref]
         Uc = np.zeros((U.shape[0], 11 + len(CHANNELS), U.shape[2]))
@@ -458,6 +538,11 @@ class Piloted(ClosedLoop):
         X[:, : 12 + nref] = Xc
         self._fill_filter(X)
         U[:, 11:] = 0.0
+        fp = self.fp
+        below = np.flatnonzero(X[0, self._i("v_x_d")] <= fp.v_ht)
+        last = min(int(below[-1]) + 1 if below.size else 0, U.shape[2] - 1)
+        d_th = min(1.0, fp.dz_w + (1.0 - fp.dz_w) * 1.2 * fp.p["forward.delta_th"])
+        U[0, 11, : last + 1] = d_th
 
     def _fill_filter(self, X) -> None:
         """Filter states from aircraft and reference states (in place): the heading reference's
@@ -567,7 +652,8 @@ def check_filter_against_simulation(n: int = 300, seed: int = 2, fp: FilterParam
         (-1.0, 1.0),
         (0.5, 1.0),
         (-5.0, 60.0),
-        near=((2, fp.v_ht, sw),),
+        # the simulation's switch at V_h/t and the stand-in's step, 3 widths about V_h/t + 0.5 m/s
+        near=((2, fp.v_ht + HOVER_SHIFT * EPS_HOVER_MPS, 3.0 * EPS_HOVER_MPS + HOVER_SHIFT * EPS_HOVER_MPS),),
     )
 
     def climb_sim(d, e, a):

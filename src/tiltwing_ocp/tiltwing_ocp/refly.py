@@ -174,17 +174,44 @@ def _fly_closed_loop(vehicle, sol, reset, t_nodes, dt_s):
     return log["t"], X
 
 
-class TabulatedHand:
-    """A recorded hand input: the optimum's inceptor history (linear between the nodes) held on
-    the active stick (HandInput.holding, MODE_POSITION through the grip), delta_h on the heave
-    switch. Deflections beyond the stick's +-1 (case 2c's bound) are held at the stick's end."""
+# the hand holds each position of the heave switch for at least this long (s): a pulse of the
+# climb or sink rate (at most 4 m/s) moves the commanded height by at most 0.4 m
+HEAVE_PULSE_S = 0.1
 
-    def __init__(self, t_nodes, d_rows):
-        self.t, self.d = t_nodes, np.clip(d_rows, -1.0, 1.0)
+
+class TabulatedHand:
+    """A recorded hand input: the optimum's inceptor history held on the active stick
+    (HandInput.holding, MODE_POSITION through the grip). Deflections beyond the stick's +-1
+    (case 2c's bound) are held at the stick's end.
+
+    Between the nodes the problem knows only the nodes: its trapezoidal rule takes the command
+    filter's input as linear between the nodes' conditioned (dead-zoned) deflections. The hand
+    therefore holds, between two nodes, the deflection whose conditioned value is linear between
+    theirs (the dead zone inverted, stick.dead_zone); a deflection linear between the nodes would
+    give the filter less, the dead zone being convex on each side.
+
+    The heave input is a three-position switch (-1, 0, +1; force_feedback.virtual_stick), the
+    optimum's delta_h is continuous: the hand pulses the switch so that its mean follows the
+    optimum's conditioned delta_h (first-order sigma-delta, a position held HEAVE_PULSE_S at a
+    time). The altitude filter's climb rate is linear in it on each side of 0
+    (altitude.climb_rate_command), so the commanded height follows the optimum's to about a
+    pulse's 0.4 m."""
+
+    def __init__(self, t_nodes, d_rows, dead_zone: float | None = None):
+        w = sim.command_filter_params()["stick.dead_zone"] if dead_zone is None else float(dead_zone)
+        d = np.clip(d_rows, -1.0, 1.0)
+        self.w = w
+        self.t, self.c = t_nodes, np.sign(d) * np.maximum(np.abs(d) - w, 0.0) / (1.0 - w)
+        self._carry, self._dh, self._t_next = 0.0, 0.0, -math.inf
 
     def step(self, t_s, outputs):
-        dx, dy, dz, dh = _interp_rows(t_s, self.t, self.d)
-        return sim.HandInput.holding(float(dx), float(dy), float(dz), float(dh))
+        cx, cy, cz, ch = _interp_rows(t_s, self.t, self.c)
+        dx, dy, dz = (float(np.sign(c) * (abs(c) * (1.0 - self.w) + self.w)) if c != 0.0 else 0.0 for c in (cx, cy, cz))
+        if t_s >= self._t_next - 1e-9:
+            self._dh = float(np.clip(np.round(self._carry + ch), -1.0, 1.0))
+            self._carry += ch - self._dh
+            self._t_next = t_s + HEAVE_PULSE_S
+        return sim.HandInput.holding(dx, dy, dz, self._dh)
 
 
 def _fly_piloted(sol, reset, t_nodes, dt_s):
