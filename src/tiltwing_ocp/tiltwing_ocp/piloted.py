@@ -51,9 +51,12 @@ difference from the simulation's own functions, at random inputs, is measured by
   simulation, flying the stick interpolated between the nodes, stays at the damped equilibrium.
   A constraint on each interval (``interval``) therefore keeps the forward command
   K_eff delta = eta delta_x,c vdot_max at both nodes of an interval that crosses V_h/t upwards
-  at least (1 + CROSS_MARGIN) K_zeta V_h/t (the damped equilibrium's command at V_h/t): then
-  the simulation's damped rate stays above 0 through the crossing, as the stick between the nodes
-  is too. "Crosses upwards" is the product of two tanh steps (EPS_CROSS_MPS), v_a below and v_b
+  at least K_zeta (V_h/t + CROSS_DV_MPS), the command whose damped equilibrium lies 3 m/s above
+  V_h/t (0.93 of the stick past the dead zone): the simulation's damped branch approaches its
+  equilibrium with the time constant 1 / (K_omega K_zeta) = 0.95 s, so from 7.5 m/s it passes
+  V_h/t within about 0.6 s, inside the interval, as the stick between the nodes is as high. With
+  the equilibrium only 5 % above V_h/t the simulation, 0.24 m/s short of V_h/t when the stick
+  fell back after the interval, stayed in hover. "Crosses upwards" is the product of two tanh steps (EPS_CROSS_MPS), v_a below and v_b
   above V_h/t; the decelerating crossing (downwards) is left free.
 
 Parts of the simulation that are bounds here instead of clips (the problem's trajectories keep
@@ -108,8 +111,8 @@ EPS_SWITCH_MPS = 0.5  # phase switches at V_h/t (m/s): tanh width
 EPS_HOVER_MPS = 0.25
 HOVER_SHIFT = 2.0
 # an interval whose v^C_x,d crosses V_h/t upwards keeps the forward command at both its nodes at
-# least CROSS_MARGIN above the damped branch's equilibrium command at V_h/t (module docstring)
-CROSS_MARGIN = 0.05
+# least the damped branch's equilibrium command at V_h/t + CROSS_DV_MPS (m/s; module docstring)
+CROSS_DV_MPS = 3.0
 EPS_CROSS_MPS = 0.25  # the crossing's tanh steps (m/s)
 EPS_SIGN_MPS2 = 0.02  # sign of the commanded forward acceleration around its dead band (m/s^2)
 EPS_RATE = 0.05  # rate limits of the forward and sideward filters (m/s^2)
@@ -440,8 +443,8 @@ class Piloted(ClosedLoop):
 
     def interval(self, xa, xb, ua, ub):
         """Constraints on an interval's two nodes (a, b): the forward filter's upward crossing of
-        V_h/t keeps the forward command above the damped equilibrium's (module docstring), as
-        w (K_eff delta - (1 + CROSS_MARGIN) K_zeta V_h/t) / vdot_max >= 0 at a and at b, w the
+        V_h/t keeps the forward command high (module docstring), as
+        w (K_eff delta - K_zeta (V_h/t + CROSS_DV_MPS)) / vdot_max >= 0 at a and at b, w the
         smooth indicator of v^C_x,d,a < V_h/t < v^C_x,d,b. None without the crossing constraint
         (``coarse``)."""
         if not self.crossing:
@@ -449,7 +452,7 @@ class Piloted(ClosedLoop):
         fp = self.fp
         i = self._i("v_x_d")
         w = step(xb[i] - fp.v_ht, EPS_CROSS_MPS) * step(fp.v_ht - xa[i], EPS_CROSS_MPS)
-        need = (1.0 + CROSS_MARGIN) * fp.k_zeta_x * fp.v_ht
+        need = fp.k_zeta_x * (fp.v_ht + CROSS_DV_MPS)
         out = []
         for x, u in ((xa, ua), (xb, ub)):
             raw = stick_clip_s(u[11]) if self.d_lim > 1.0 else u[11]
@@ -527,9 +530,8 @@ class Piloted(ClosedLoop):
         """Filter states and inceptors of an initial guess from its aircraft states (in place):
         the references as case 1's guess, v_x_d = v^C_x, h_com = h, heading filter = psi,
         inceptors 0 (sec:pilotcontrol: a centred stick holds the state) but for the forward
-        stick of the accelerating transition, which is held beyond the hover-damping threshold
-        (at 1.2 delta_th past the dead zone) up to the first node above V_h/t, as the crossing
-        constraint (``interval``) asks."""
+        stick of the accelerating transition, which is held at full deflection up to the first
+        node above V_h/t, as the crossing constraint (``interval``) asks."""
         nref = self.n_ref
         Xc = X[:, : 12 + nref]
         Uc = np.zeros((U.shape[0], 11 + len(CHANNELS), U.shape[2]))
@@ -541,8 +543,7 @@ class Piloted(ClosedLoop):
         fp = self.fp
         below = np.flatnonzero(X[0, self._i("v_x_d")] <= fp.v_ht)
         last = min(int(below[-1]) + 1 if below.size else 0, U.shape[2] - 1)
-        d_th = min(1.0, fp.dz_w + (1.0 - fp.dz_w) * 1.2 * fp.p["forward.delta_th"])
-        U[0, 11, : last + 1] = d_th
+        U[0, 11, : last + 1] = 1.0
 
     def _fill_filter(self, X) -> None:
         """Filter states from aircraft and reference states (in place): the heading reference's
