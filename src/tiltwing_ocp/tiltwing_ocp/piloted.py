@@ -36,7 +36,10 @@ difference from the simulation's own functions, at random inputs, is measured by
   smooth min/max, (a + b -+ sqrt((a - b)^2 + eps^2)) / 2, each with its own width;
 * the phase switches (the turn rate's v^C_x > V_h/t, the lateral cue's v^C_x > V_h/t, the sign of
   the commanded acceleration with its dead band) as tanh steps of width EPS_SWITCH_MPS (speed)
-  and EPS_SIGN_MPS2 (acceleration);
+  and EPS_SIGN_MPS2 (acceleration). The sign's width, 0.1 m/s^2 (twice the cue's dead band of
+  0.05 m/s^2), is wider than the other steps: with 0.02 m/s^2 case 2c's cost jumps between
+  (delta_x - 1)^2 and (delta_x + 1)^2 wherever the optimum holds its speed inside the cue's speed
+  band, and IPOPT wandered without reaching its acceptable level (docs/ocp.md);
 * hover damping's switch r > V_h/t as a narrower tanh step (EPS_HOVER_MPS = 0.25 m/s) centred
   two widths above V_h/t, so the damped branch holds to 98 % at V_h/t and the undamped rate is
   reached (98 %) 1 m/s above it. A step centred on V_h/t gives half the undamped rate at V_h/t:
@@ -114,7 +117,7 @@ HOVER_SHIFT = 2.0
 # least the damped branch's equilibrium command at V_h/t + CROSS_DV_MPS (m/s; module docstring)
 CROSS_DV_MPS = 3.0
 EPS_CROSS_MPS = 0.25  # the crossing's tanh steps (m/s)
-EPS_SIGN_MPS2 = 0.02  # sign of the commanded forward acceleration around its dead band (m/s^2)
+EPS_SIGN_MPS2 = 0.1  # sign of the commanded forward acceleration around its dead band (m/s^2), docstring
 EPS_RATE = 0.05  # rate limits of the forward and sideward filters (m/s^2)
 EPS_SINK_MPS = 0.05  # floor of the sink-rate gain at the touchdown sink rate (m/s)
 EPS_TURN_RADPS = 0.01  # turn-rate command's limit psi_dot_max (rad/s)
