@@ -1,5 +1,5 @@
 """Cases 2a-2c (tiltwing_ocp.piloted): the symbolic command filter and cue laws against the
-simulation's own functions, and case 2a on a coarse grid meeting x_0..x_3.
+simulation's own functions (case 2b on a coarse grid: test_ocp_case2b.py).
 
 The statements are the smooth stand-ins of the piloted module docstring; each band below is the
 stand-in's own worst case (from its smoothing width), checked at random inputs away from the
