@@ -36,6 +36,7 @@ pattern), q, l and u, and warm-starts from the last solution. If OSQP does not r
 from __future__ import annotations
 
 import math
+import signal
 import time
 from dataclasses import dataclass
 
@@ -216,6 +217,16 @@ class Allocator:
         ext.update_data_mat(P_x=None, P_i=None, A_x=self._a_data, A_i=None)
         ext.solve()
         info = ext.info
+        for _ in range(3):
+            if info.status_val != osqp.SolverStatus.OSQP_SIGINT:
+                break
+            # OSQP holds its own Ctrl-C handler while it solves and swallows the signal: hand it on
+            # to the process's handler (a campaign's stop request, rclpy's shutdown, or
+            # KeyboardInterrupt) as if it had come a moment later, and solve the same QP again, so
+            # that a Ctrl-C does not change the step it fell into
+            signal.raise_signal(signal.SIGINT)
+            ext.solve()
+            info = ext.info
         return (
             ext.solution.x[: self.n].copy(),
             info.status_val == osqp.SolverStatus.OSQP_SOLVED,
