@@ -28,8 +28,18 @@ from tiltwing_common.params import Param, Schema, find_params_dir, load_params_f
 
 PREFIX = "model."
 MISMATCH = "mismatch."
-# factors (and the CG offset) that set the onboard model apart from its own model. numbers: a study
-# of model mismatch changes these, not the vehicle numbers (MismatchFactors.apply)
+# mismatch factor -> the vehicle numbers (without the prefix) it scales
+_FACTOR_KEYS = {
+    "aero.cl_alpha": ("aero.cl_alpha_2d_per_rad",),
+    "aero.cd0": ("aero.cd0",),
+    "aero.cd90": ("aero.cd90",),
+    "aero.cm0": ("aero.cm0",),
+    "aero.elevon": ("aero.elevon_tau", "aero.elevon_cm_per_rad"),
+    "fuselage_cda": ("fuselage.cda_m2",),
+    "fin_cl_alpha": ("fin.cl_alpha_per_rad",),
+}
+# the factors and the CG offset that set the onboard model apart from its own vehicle numbers: a
+# study of model mismatch changes these, not the numbers (apply_mismatch)
 MISMATCH_PARAMS = [
     Param(MISMATCH + "mass", 1.0, 0.2, 5.0, "", "factor on the model's mass_kg"),
     Param(MISMATCH + "inertia", [1.0, 1.0, 1.0], 0.2, 5.0, "", "factors on jxx, jyy, jzz (jxz kept)", length=3),
@@ -43,20 +53,7 @@ MISMATCH_PARAMS = [
         "x and z position of the model (wings, fin, air brake, gear) is measured from it",
         length=2,
     ),
-    Param(MISMATCH + "aero.cl_alpha", 1.0, 0.2, 5.0, "", "factor on aero.cl_alpha_2d_per_rad"),
-    Param(MISMATCH + "aero.cd0", 1.0, 0.2, 5.0, "", "factor on aero.cd0"),
-    Param(MISMATCH + "aero.cd90", 1.0, 0.2, 5.0, "", "factor on aero.cd90"),
-    Param(MISMATCH + "aero.cm0", 1.0, 0.2, 5.0, "", "factor on aero.cm0"),
-    Param(
-        MISMATCH + "aero.elevon",
-        1.0,
-        0.2,
-        5.0,
-        "",
-        "factor on the elevon's effectiveness (aero.elevon_tau, aero.elevon_cm_per_rad)",
-    ),
-    Param(MISMATCH + "fuselage_cda", 1.0, 0.2, 5.0, "", "factor on fuselage.cda_m2"),
-    Param(MISMATCH + "fin_cl_alpha", 1.0, 0.2, 5.0, "", "factor on fin.cl_alpha_per_rad"),
+    *(Param(MISMATCH + name, 1.0, 0.2, 5.0, "", "factor on " + ", ".join(keys)) for name, keys in _FACTOR_KEYS.items()),
     Param(
         MISMATCH + "thrust_effectiveness",
         1.0,
@@ -78,15 +75,6 @@ MISMATCH_PARAMS = [
 ]
 # the vehicle numbers of the onboard model and the mismatch factors, as parameters of the controller node
 ONBOARD_MODEL_SCHEMA: Schema = Schema("controller", vehicle_schema("controller", PREFIX).params + MISMATCH_PARAMS)
-_FACTOR_KEYS = {
-    "aero.cl_alpha": ("aero.cl_alpha_2d_per_rad",),
-    "aero.cd0": ("aero.cd0",),
-    "aero.cd90": ("aero.cd90",),
-    "aero.cm0": ("aero.cm0",),
-    "aero.elevon": ("aero.elevon_tau", "aero.elevon_cm_per_rad"),
-    "fuselage_cda": ("fuselage.cda_m2",),
-    "fin_cl_alpha": ("fin.cl_alpha_per_rad",),
-}
 _X_KEYS = ("wing.front_x_m", "wing.rear_x_m", "fin.x_m", "airbrake.x_m", "gear.x_m")
 _Z_KEYS = ("wing.front_z_m", "wing.rear_z_m", "fin.z_m", "airbrake.z_m", "gear.z_m")
 _TAU_KEYS = ("act.thrust_tau_s", "act.tilt_tau_s", "act.elevon_tau_s", "act.airbrake_tau_s")
