@@ -92,3 +92,25 @@ def test_warm_start_cuts_iterations_on_a_repeated_problem():
     first = alloc.solve(B, dnu, U0, U0, U_PREF).iterations
     again = alloc.solve(B, dnu, U0, U0, U_PREF).iterations
     assert again <= first
+
+
+def test_check_termination_reaches_osqp_and_stops_no_later():
+    """alloc.check_termination is handed to OSQP: it stops only at a check (a multiple of the
+    interval), and from the same cold start the ADMM iterates are the same sequence, so checking
+    every 5 iterations stops at the first check at or after convergence, never later than checking
+    every 25 (which overshot in still air, docs/performance.md); both meet the demand to 1e-4.
+    These cold problems converge between checks of 25 (in 65-70 iterations), so the interval of 5
+    must save iterations in total: without it reaching OSQP both would stop at 75."""
+    B = hover_effectiveness()
+    rng = np.random.default_rng(7)
+    saved = 0
+    for _ in range(10):
+        dnu = rng.uniform(-1, 1, 5) * np.array([60.0, 1500.0, 800.0, 800.0, 150.0])
+        r5 = make(rate_scale=100.0, check_termination=5).solve(B, dnu, U0, U0, U_PREF)
+        r25 = make(rate_scale=100.0, check_termination=25).solve(B, dnu, U0, U0, U_PREF)
+        assert r5.status == SOLVER_SOLVED and r25.status == SOLVER_SOLVED
+        assert r5.iterations % 5 == 0 and r25.iterations % 25 == 0
+        assert r5.iterations <= r25.iterations
+        assert rel_err(r5.dnu_achieved, dnu) < 1e-4 and rel_err(r25.dnu_achieved, dnu) < 1e-4
+        saved += r25.iterations - r5.iterations
+    assert saved > 0

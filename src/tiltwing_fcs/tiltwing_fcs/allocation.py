@@ -81,6 +81,7 @@ class AllocatorConfig:
     eps_rel: float = 1e-5
     max_iter: int = 4000
     rho: float = 0.1
+    check_termination: int = 25  # iterations between OSQP's termination checks
 
 
 class Allocator:
@@ -141,6 +142,7 @@ class Allocator:
             eps_rel=cfg.eps_rel,
             max_iter=int(cfg.max_iter),
             rho=cfg.rho,
+            check_termination=int(cfg.check_termination),
             polishing=False,
             warm_starting=True,
             verbose=False,

@@ -248,6 +248,15 @@ CONTROLLER_SCHEMA = Schema(
         P("alloc.eps_rel", 1e-4, 1e-9, 1e-1, "", "OSQP relative tolerance"),
         P("alloc.max_iter", 4000, 1, 100000, "", "OSQP iteration limit; beyond it the fallback is used"),
         P("alloc.rho", 0.1, 1e-6, 1e6, "", "OSQP ADMM step rho"),
+        P(
+            "alloc.check_termination",
+            5,
+            1,
+            1000,
+            "",
+            "OSQP checks its termination criteria every this many iterations (OSQP's default 25 stops a QP "
+            "solved in 6 iterations at 25; docs/performance.md)",
+        ),
         # hedging
         P(
             "hedge.max",
@@ -457,6 +466,7 @@ class Controller:
                 eps_rel=p["alloc.eps_rel"],
                 max_iter=p["alloc.max_iter"],
                 rho=p["alloc.rho"],
+                check_termination=p["alloc.check_termination"],
             ),
             self.dt,
         )
