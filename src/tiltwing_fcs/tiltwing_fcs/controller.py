@@ -38,16 +38,17 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
+from operator import attrgetter
 
 import numpy as np
 
 from tiltwing_common.actuator_layout import AIRBRAKE, ELEVON, N_U, NAMES, THRUST, TILT
-from tiltwing_common.frames import c_from_b, euler_rates, wrap_pi
 from tiltwing_common.params import Param, Schema
 
+from . import controller_kernels as K
 from .allocation import SOLVER_SOLVED, Allocator, AllocatorConfig
 from .interfaces import FilterOutput
-from .ndi import desired_moment, euler_accel_deficit, gravity_b, required_specific_force_b, specific_force_measured
+from .ndi import gravity_b, specific_force_measured
 from .onboard_model import OnboardModel
 from .reference_model import InnerReference
 from .tilt_control import TiltControl
@@ -464,18 +465,36 @@ class Controller:
         credit = 1.0 - float(p["alloc.lag_credit"]) * (1.0 - model.step_gains(self.dt))
         self._credit_alloc, self._credit_tilt = credit[ALLOC_IDX], float(credit[TILT][0])
         self.u_prev = np.zeros(N_U)
-        self.int_v = [0.0, 0.0, 0.0]
-        self.hedge = np.zeros(6)
-        self.theta_support = 0.0
-        self.force_residual = None  # filtered measured-minus-model f_x, f_z (N); None: take the next one as it is
+        # loop state (controller_kernels S_*): velocity integrators, hedge, pitch support, force
+        # residual (read and set through the properties int_v, hedge, theta_support, force_residual)
+        self._st = np.zeros(K.N_STATE)
         self._set_residual_gain()
-        # per-step constants as plain floats (controller step works on float tuples)
         self.k_v, self.k_i, self.k_p, self.k_d = (v.tolist() for v in (self.k_v, self.k_i, self.k_p, self.k_d))
-        self._J_rows, self._J_inv_rows = self.J.tolist(), self.J_inv.tolist()
         self._hedge_max = np.broadcast_to(self.hedge_max, (6,)).tolist()
         self._coord_v_min = p["ref.coord_v_min_mps"]
         self._coord_v_span = p["ref.coord_v_full_mps"] - p["ref.coord_v_min_mps"]
         self._tilt_lo_tol, self._tilt_hi_tol = float(lo[TILT_FRONT]) + 1e-9, float(hi[TILT_FRONT]) - 1e-9
+        # the compiled step's parameters (controller_kernels P_*; the live gains rewritten by set_gains)
+        par = np.zeros(K.N_PAR)
+        par[K.P_M], par[K.P_G], par[K.P_DT] = self.m, self.g, self.dt
+        par[K.P_CVMIN], par[K.P_CVSPAN] = self._coord_v_min, self._coord_v_span
+        par[K.P_TSUMMAX], par[K.P_CTILT] = self.t_sum_max, self._credit_tilt
+        par[K.P_TLO], par[K.P_THI] = self._tilt_lo_tol, self._tilt_hi_tol
+        par[K.P_J : K.P_J + 9], par[K.P_JINV : K.P_JINV + 9] = self.J.ravel(), self.J_inv.ravel()
+        self._par = par
+        self._set_live_par()
+        # work arrays of the step: pre_qp's results, the allocation's data (rewritten every step)
+        self._work = np.zeros(K.N_WORK)
+        self._b_alloc = np.zeros((5, ALLOC_IDX.size))
+        self._u_lin, self._u_prev_a, self._u_pref = (
+            np.zeros(ALLOC_IDX.size),
+            np.zeros(ALLOC_IDX.size),
+            np.zeros(ALLOC_IDX.size),
+        )
+        self._alloc_idx = ALLOC_IDX.astype(np.int64)
+        self._credit_alloc = np.ascontiguousarray(self._credit_alloc, dtype=float)
+        self._sat = {}  # bit mask of saturated u entries -> their names (allocated order, then the tilts)
+        K.warm_up()
         self._support_h_zero = float(p["tilt.pitch_support_h_zero_m"])
         self._support_h_full = float(p["tilt.pitch_support_h_full_m"])
         self._liftoff_hdot = float(p["ground.liftoff_hdot_mps"])
@@ -500,11 +519,61 @@ class Controller:
         self.hedge_max = np.asarray(p["hedge.max"], float)
         self._hedge_max = np.broadcast_to(self.hedge_max, (6,)).tolist()
         self._set_residual_gain()
+        self._set_live_par()
 
     def _set_residual_gain(self) -> None:
         """Per-step gain 1 - exp(-dt/tau) of the force-residual low-pass (1 for tau = 0)."""
         tau = float(self.p["ndi.force_residual_tau_s"])
         self._resid_gain = 1.0 if tau <= 0.0 else 1.0 - math.exp(-self.dt / tau)
+
+    def _set_live_par(self) -> None:
+        """The LIVE_GAINS into the compiled step's parameter array."""
+        par, p = self._par, self.p
+        par[K.P_KVY], par[K.P_LIM] = p["ndi.k_vy_roll_per_s"], p["ndi.roll_corr_max_rad"]
+        par[K.P_IMAX], par[K.P_RGAIN], par[K.P_RELAX] = p["ndi.int_max_mps"], self._resid_gain, p["hedge.relaxation"]
+        for i, v in ((K.P_KV, self.k_v), (K.P_KI, self.k_i), (K.P_KP, self.k_p), (K.P_KD, self.k_d)):
+            par[i : i + 3] = v
+        par[K.P_HMAX : K.P_HMAX + 6] = self._hedge_max
+
+    @property
+    def int_v(self) -> list:
+        """The velocity error integrals (x, y, z in C; m/s)."""
+        return self._st[K.S_INT : K.S_INT + 3].tolist()
+
+    @int_v.setter
+    def int_v(self, value) -> None:
+        self._st[K.S_INT : K.S_INT + 3] = value
+
+    @property
+    def hedge(self) -> np.ndarray:
+        """The hedge of the next step [v_x, v_y, v_z (m/s^2), phi, theta, psi (rad/s^2)] (a copy)."""
+        return self._st[K.S_HEDGE : K.S_HEDGE + 6].copy()
+
+    @hedge.setter
+    def hedge(self, value) -> None:
+        self._st[K.S_HEDGE : K.S_HEDGE + 6] = value
+
+    @property
+    def theta_support(self) -> float:
+        """The pitch support added to theta_d at the next step (rad)."""
+        return float(self._st[K.S_SUP])
+
+    @theta_support.setter
+    def theta_support(self, value: float) -> None:
+        self._st[K.S_SUP] = value
+
+    @property
+    def force_residual(self):
+        """The low-passed measured-minus-model f_x, f_z (N), or None: the next one is taken as it is."""
+        st = self._st
+        return (float(st[K.S_FRX]), float(st[K.S_FRZ])) if st[K.S_FRV] != 0.0 else None
+
+    @force_residual.setter
+    def force_residual(self, value) -> None:
+        if value is None:
+            self._st[K.S_FRV] = 0.0
+        else:
+            self._st[K.S_FRV], self._st[K.S_FRX], self._st[K.S_FRZ] = 1.0, value[0], value[1]
 
     def reset(self, outputs) -> None:
         """Start from the aircraft's current state: references at rest on v^C and the attitude,
@@ -520,131 +589,61 @@ class Controller:
     def step(self, cmd: FilterOutput, outputs) -> tuple[np.ndarray, ControllerStatusData]:
         """Actuator command u (15, tiltwing_common.actuator_layout) and status for one step. Raises
         ValueError for a non-finite command or state, before any internal state changes.
-        3-vectors are plain float tuples here (a numpy call on a 3-vector costs more than its arithmetic); numpy
-        only where the effectiveness matrix and the allocation need it."""
-        (v_d, v_dot_d, eul_d, eul_dot_d), (euler, v_c, v_b, omega, v_b_dot, r_n), u_act = _inputs(cmd, outputs)
-        self.ground_hold = (
-            bool(getattr(outputs, "on_ground", False))
-            and not float(cmd.h_dot_com_mps) > self._liftoff_hdot
-            and abs(euler[0]) <= self._ground_level
-            and abs(euler[1]) <= self._ground_level
-        )
-        if self.ground_hold:
-            return self._ground_step(outputs, euler, v_c, v_b, omega, v_b_dot)
-        p, m, g, dt = self.p, self.m, self.g, self.dt
-        phi, th = euler[0], euler[1]
-        u_l = u_act.tolist()
-
-        # 1. reference models (hedged), hover roll correction (frame rotation), pitch support
-        e_dot = euler_rates(phi, th, omega)
-        sig_v = self.ref.vel.sigma
-        fade = min(max((float(sig_v[0]) - self._coord_v_min) / self._coord_v_span, 0.0), 1.0)
-        e_vy = float(sig_v[1]) - v_c[1]
-        lim = p["ndi.roll_corr_max_rad"]
-        a_y_corr = e_dot[2] * v_c[0] + p["ndi.k_vy_roll_per_s"] * e_vy
-        roll_corr = (1.0 - fade) * min(max(math.atan(a_y_corr / g), -lim), lim)
-        euler_d = [eul_d[0] + roll_corr, eul_d[1] + self.theta_support, eul_d[2]]
-        # a desired velocity at or beyond the reference's bound (which sits a margin inside
-        # tab:Vars) carries no outward feed-forward: the reference settles on its bound instead of
-        # being pushed through it by the filter's rate
-        lo_v, hi_v = self.ref.vel.lo, self.ref.vel.hi
-        v_dot_d = [
-            0.0 if (v_d[i] <= lo_v[i] and v_dot_d[i] < 0.0) or (v_d[i] >= hi_v[i] and v_dot_d[i] > 0.0) else v_dot_d[i]
-            for i in range(3)
-        ]
-        (sv, svd, _), (sa, sad, sadd) = self.ref.step_lists(v_d, v_dot_d, euler_d, eul_dot_d, self.hedge)
-
-        # 2a. velocity loop (incremental): required and measured specific force in B
-        e_v = [sv[i] - v_c[i] for i in range(3)]
-        imax = p["ndi.int_max_mps"]
-        self.int_v = [min(max(self.int_v[i] + e_v[i] * dt, -imax), imax) for i in range(3)]
-        a_c = [svd[i] + self.k_v[i] * e_v[i] + self.k_i[i] * self.int_v[i] for i in range(3)]
-        s_des = required_specific_force_b(a_c, v_c, e_dot[2], phi, th, g)
-        s_meas = specific_force_measured(v_b_dot, omega, v_b, gravity_b(phi, th, g))
-
-        # 2b. angular-rate loop (model-based)
-        e_ang = [sa[0] - euler[0], sa[1] - euler[1], wrap_pi(sa[2] - euler[2])]
-        theta_ddot_d = [sadd[i] + self.k_d[i] * (sad[i] - e_dot[i]) + self.k_p[i] * e_ang[i] for i in range(3)]
-        m_des, _ = desired_moment(theta_ddot_d, euler, omega, self._J_rows)
-
-        # 3. onboard-model effectiveness, tilt from the force direction, pitch support
-        nu_model, B = self.model.effectiveness(list(r_n + euler + v_b + omega), u_act)
-        nu_des = [m * s_des[0], m * s_des[2], m_des[0], m_des[1], m_des[2]]
-        nu_model_l = nu_model.tolist()
+        The inputs are gathered into one float64 array (_gather); the arithmetic before the QP
+        (steps 1-4 of the module docstring) is controller_kernels.pre_qp, after it (step 5)
+        controller_kernels.post_qp; here stay the onboard model's effectiveness, the allocation
+        and the status."""
+        x = _gather(cmd, outputs)
         on_gear = bool(getattr(outputs, "on_ground", False))
-        nu_now = [*self._force_now(m * s_meas[0], m * s_meas[2], nu_model_l, on_gear), *nu_model_l[2:]]
-        b_fx, b_fz = B[0].tolist(), B[1].tolist()
-        # the tilt also takes over the x-z force the elevons now produce (slow actuator relieves
-        # the fast ones, which the allocation then returns towards their preferred 0)
-        e_tilt_x = nu_des[0] - nu_now[0] + sum(b_fx[j] * u_l[j] for j in ELEVON_L)
-        e_tilt_z = nu_des[1] - nu_now[1] + sum(b_fz[j] * u_l[j] for j in ELEVON_L)
-        t_sum = sum(u_l[j] for j in THRUST_L)
-        t_out = self.tilt.step(
-            e_tilt_x,
-            e_tilt_z,
-            sum(b_fx[j] for j in THRUST_L) / 8.0,
-            sum(b_fz[j] for j in THRUST_L) / 8.0,
-            b_fx[TILT_FRONT] + b_fx[TILT_REAR],
-            b_fz[TILT_FRONT] + b_fz[TILT_REAR],
-            t_sum,
-            self.t_sum_max,
-            0.5 * (u_l[TILT_FRONT] + u_l[TILT_REAR]),
-            th,
-            eul_d[1],
-            v_c[0],
-        )
-        self.theta_support = t_out.theta_support_rad * self._support_near_ground(outputs)
-
-        # 4. allocation of the remaining change, each actuator credited with what of its commanded
-        # change arrives within the step (alloc.lag_credit; the tilt step's share removed first)
-        ct = self._credit_tilt
-        d_t1, d_t2 = (t_out.delta_cmd_rad - u_l[TILT_FRONT]) * ct, (t_out.delta_cmd_rad - u_l[TILT_REAR]) * ct
-        b_t1, b_t2 = B[:, 8].tolist(), B[:, 9].tolist()
-        nu_tilt = [b_t1[i] * d_t1 + b_t2[i] * d_t2 for i in range(5)]
-        dnu = np.array([nu_des[i] - nu_now[i] - nu_tilt[i] for i in range(5)])
-        u_pref = np.zeros(13)
-        u_pref[:8] = t_sum / 8.0
-        res = self.alloc.solve(
-            B[:, ALLOC_IDX] * self._credit_alloc, dnu, u_act[ALLOC_IDX], self.u_prev[ALLOC_IDX], u_pref
-        )
-        u_cmd = self.u_prev.copy()
-        u_cmd[ALLOC_IDX] = res.u
-        u_cmd[TILT] = t_out.delta_cmd_rad
+        code = K.check_inputs(x, on_gear, float(cmd.h_dot_com_mps), self._liftoff_hdot, self._ground_level)
+        if code < 0:
+            _inputs(cmd, outputs)  # raises the ValueError naming the first non-finite input
+        self.ground_hold = code == 1
+        if self.ground_hold:
+            y = x.tolist()
+            return self._ground_step(
+                outputs, y[K.I_EUL : K.I_EUL + 3], y[K.I_VC : K.I_VC + 3], y[K.I_VB : K.I_VB + 3],
+                y[K.I_OM : K.I_OM + 3], y[K.I_VBD : K.I_VBD + 3],
+            )  # fmt: skip
+        st, par, work, ref, tilt = self._st, self._par, self._work, self.ref, self.tilt
+        vel, ang = ref.vel, ref.ang
+        # 3 (first part). onboard-model effectiveness at the actual actuators
+        nu_model, B = self.model.effectiveness(x[K.I_RN : K.I_RN + 12], x[K.I_U :])
+        # 1-4. reference models, NDI, force residual, tilt, allocation data (compiled)
+        K.pre_qp(
+            x, nu_model, B, st, par, self.u_prev, on_gear, self._support_near_ground(outputs),
+            vel._x, vel._par, ref._vin, vel._out, ang._x, ang._par, ref._ain, ang._out, ref._cst, ref._psi,
+            tilt._par, tilt._sched_v, tilt._sched_d, tilt._state,
+            self._alloc_idx, self._credit_alloc, work, self._b_alloc, self._u_lin, self._u_prev_a, self._u_pref,
+        )  # fmt: skip
+        # 4. allocation of the remaining change (the tilt step's share removed in pre_qp)
+        res = self.alloc.solve(self._b_alloc, work[K.W_DNU : K.W_DNU + 5], self._u_lin, self._u_prev_a, self._u_pref)
+        # 5. command, hedge for the next step, status numbers (compiled)
+        u_cmd, out, mask = K.post_qp(
+            x, st, par, work, self.u_prev, self._alloc_idx, res.u, res.dnu_achieved,
+            res.at_position_limit, res.at_rate_limit, vel._out, ang._out,
+        )  # fmt: skip
         self.u_prev = u_cmd
-
-        # 5. hedge: pseudo-control deficit as control-frame / Euler acceleration
-        deficit = (dnu - res.dnu_achieved).tolist()
-        a_def_c = c_from_b(phi, th, (deficit[0] / m, 0.0, deficit[1] / m))
-        hmax, k, h_old = self._hedge_max, float(self.p["hedge.relaxation"]), self.hedge.tolist()
-        hedge = a_def_c + euler_accel_deficit(deficit[2:], euler, self._J_inv_rows)
-        hedge = [h_old[i] + k * (hedge[i] - h_old[i]) for i in range(6)]
-        self.hedge = np.array([min(max(hedge[i], -hmax[i]), hmax[i]) for i in range(6)])
-
-        flags = (res.at_position_limit | res.at_rate_limit).tolist()
-        sat = [NAMES[i] for i, s in zip(ALLOC_IDX_L, flags) if s]
-        if (
-            t_out.delta_cmd_rad <= self._tilt_lo_tol
-            or t_out.delta_cmd_rad >= self._tilt_hi_tol
-            or abs(t_out.iota_desired_rad - t_out.delta_cmd_rad) > 1e-6
-        ):
-            sat += ["tilt_1", "tilt_2"]
-        ach = res.dnu_achieved.tolist()
+        sat = self._sat.get(mask)
+        if sat is None:
+            sat = self._sat[mask] = tuple(NAMES[j] for j in (*ALLOC_IDX_L, TILT_FRONT, TILT_REAR) if mask >> j & 1)
+        t_out = work[K.W_TILT : K.W_TILT + 3].tolist()
         status = ControllerStatusData(
-            t_s=float(outputs.t_s),
-            state_seq=int(outputs.seq),
-            nu_desired=np.array(nu_des),
-            nu_achieved=np.array([nu_now[i] + nu_tilt[i] + ach[i] for i in range(5)]),
-            residual_norm=res.residual_norm,
-            solver_status=res.status,
-            solver_status_text=res.status_text,
-            iterations=res.iterations,
-            solve_time_s=res.solve_time_s,
-            hedge=self.hedge.copy(),
-            tilt_desired_rad=t_out.iota_desired_rad,
-            pitch_support_rad=self.theta_support,
-            saturated=sat,
-            v_c_ref_mps=np.array(sv),
-            euler_ref_rad=np.array(sa),
+            float(outputs.t_s),
+            int(outputs.seq),
+            out[K.O_NUDES : K.O_NUDES + 5],
+            out[K.O_NUACH : K.O_NUACH + 5],
+            res.residual_norm,
+            res.status,
+            res.status_text,
+            res.iterations,
+            res.solve_time_s,
+            out[K.O_HEDGE : K.O_HEDGE + 6],
+            t_out[2],
+            float(st[K.S_SUP]),
+            list(sat),
+            out[K.O_VREF : K.O_VREF + 3],
+            out[K.O_EREF : K.O_EREF + 3],
         )
         return u_cmd, status
 
@@ -740,6 +739,28 @@ def _three(obj, name: str, where: str) -> tuple:
     if not (math.isfinite(t[0]) and math.isfinite(t[1]) and math.isfinite(t[2])):
         raise ValueError(f"{where}.{name} = {v} is not 3 finite numbers")
     return t
+
+
+_CMD_FIELDS = attrgetter("v_c_d_mps", "v_c_dot_d_mps2", "euler_d_rad", "euler_dot_d_radps")
+_Y_FIELDS = attrgetter("r_n_m", "euler_rad", "v_b_mps", "omega_b_radps", "v_c_mps", "v_b_dot_mps2", "actuators")
+_LENGTHS = [3] * 10 + [N_U]
+
+
+def _gather(cmd: FilterOutput, outputs) -> np.ndarray:
+    """The controller's inputs as one float64 array in the layout controller_kernels.I_*
+    (command 3-vectors, state 3-vectors, actual actuators); not yet checked for finite values
+    (controller_kernels.check_inputs). Sequences of the right lengths are joined in one call;
+    anything else goes through _inputs, which names the field that is not 3 (15) numbers."""
+    f = _CMD_FIELDS(cmd) + _Y_FIELDS(outputs)
+    try:
+        if list(map(len, f)) == _LENGTHS:
+            x = np.concatenate(f)
+            if x.dtype == np.float64 and x.shape == (K.N_IN,):
+                return x
+    except (TypeError, ValueError):
+        pass
+    (v_d, v_dot_d, eul_d, eul_dot_d), (euler, v_c, v_b, omega, v_b_dot, r_n), u = _inputs(cmd, outputs)
+    return np.array([*v_d, *v_dot_d, *eul_d, *eul_dot_d, *r_n, *euler, *v_b, *omega, *v_c, *v_b_dot, *u.tolist()])
 
 
 def _inputs(cmd: FilterOutput, outputs) -> tuple:

@@ -5,6 +5,9 @@ and the braking rate towards the value bounds; reference_model's module docstrin
 channel, on the state and parameters held as arrays. Per step and channel these are some forty
 scalar operations, which the interpreter spends most of its time dispatching.
 
+inner_step is one step of reference_model.InnerReference (both models, the heading unwrapped onto
+the running reference, the coordinated roll bound and the turn coordination), on the same arrays.
+
 All in one file for numba's cache (cache=True, __pycache__ next to this file). NUMBA_DISABLE_JIT=1
 runs it as plain Python; ``pt2_step.py_func`` is the interpreted reference the tests compare against.
 """
@@ -77,6 +80,64 @@ def pt2_step(x, par, inp, dt, out):
         x[1, i] = sd_next
 
 
+# entries of InnerReference's constant array: turn-coordination fade speeds, configured roll bounds, g
+C_VMIN, C_VFULL, C_PHI_LO, C_PHI_HI, C_G = range(5)
+
+
+@_jit
+def inner_step(vx, vpar, vin, vout, ax, apar, ain, aout, cst, psi, dt, v_d, v_dot_d, e_d, e_dot_d, hedge6):
+    """One step of InnerReference (reference_model.InnerReference.step_lists, module docstring
+    there): velocity model vx/vpar with the hedge on its rate, Euler model ax/apar with the hedge on
+    its acceleration; psi_d unwrapped onto the running heading reference, the roll value bound set
+    to the coordinated roll bound, the coordination rate (bounded by the psi rate bound) added to
+    the heading output and integrated in psi[0]. vin/ain (4, 3) are work arrays; the outputs are
+    vout/aout (3, 3): sigma, sigma_dot, sigma_ddot per channel."""
+    for i in range(3):
+        vin[0, i] = v_d[i]
+        vin[1, i] = v_dot_d[i]
+        vin[2, i] = 0.0
+        vin[3, i] = hedge6[i]
+    pt2_step(vx, vpar, vin, dt, vout)
+    psi_model = ax[0, 2]
+    a = e_d[2] - psi_model
+    e2 = psi_model + ((a + math.pi) % (2.0 * math.pi) - math.pi)  # frames.wrap_pi
+    v_min, v_full, g = cst[C_VMIN], cst[C_VFULL], cst[C_G]
+    span = v_full - v_min
+    span = 1e-9 if 1e-9 > span else span
+    v0 = vout[0, 0]
+    v_eff = v_min if v_min > v0 else v0  # max(v, v_min)
+    # coordinated roll bound (InnerReference.coordinated_roll_bound)
+    w = (v0 - v_min) / span
+    w = 0.0 if 0.0 > w else w
+    w = 1.0 if 1.0 < w else w
+    phi_lo, phi_hi = cst[C_PHI_LO], cst[C_PHI_HI]
+    full = -phi_lo
+    full = phi_hi if phi_hi > full else full
+    if w == 0.0:
+        b = full
+    else:
+        b = math.atan(apar[RATE_HI, 2] * v_eff / (g * w))
+        b = b if b < full else full
+    apar[LO, 0] = -b if -b > phi_lo else phi_lo
+    apar[HI, 0] = b if b < phi_hi else phi_hi
+    for i in range(3):
+        ain[0, i] = e_d[i]
+        ain[1, i] = e_dot_d[i]
+        ain[2, i] = hedge6[3 + i]
+        ain[3, i] = 0.0
+    ain[0, 2] = e2
+    pt2_step(ax, apar, ain, dt, aout)
+    # turn coordination (reference_model.coordination_rate), within the psi rate bound
+    rate = 0.0 if w == 0.0 else w * g * math.tan(aout[0, 0]) / v_eff
+    lo = apar[RATE_LO, 2] - aout[1, 2]
+    rate = lo if lo > rate else rate
+    hi = apar[RATE_HI, 2] - aout[1, 2]
+    rate = hi if hi < rate else rate
+    aout[0, 2] += psi[0]
+    aout[1, 2] += rate
+    psi[0] += rate * dt
+
+
 def warm_up() -> None:
     """Compile (first run: a few s) or load from the cache the kernel, with the argument types
     LimitedSecondOrder passes (C-ordered float64 arrays, float dt)."""
@@ -84,3 +145,12 @@ def warm_up() -> None:
     par = np.ones((8, n))
     par[LO], par[RATE_LO], par[ACC_LO] = -1.0, -1.0, -1.0
     pt2_step(np.zeros((2, n)), par, np.zeros((4, n)), 0.01, np.zeros((3, n)))
+    cst = np.array([10.0, 20.0, -0.5, 0.5, 9.81])
+    v3 = np.zeros(3)
+    for _ in range(2):  # first with fresh arrays, then with views (the controller's buffer slices)
+        inner_step(
+            np.zeros((2, n)), par.copy(), np.zeros((4, n)), np.zeros((3, n)),
+            np.zeros((2, n)), par.copy(), np.zeros((4, n)), np.zeros((3, n)),
+            cst, np.zeros(1), 0.01, v3, v3, v3, v3, np.zeros(6),
+        )  # fmt: skip
+        v3 = np.zeros(12)[3:6]

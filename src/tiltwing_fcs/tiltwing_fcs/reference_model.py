@@ -46,9 +46,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from tiltwing_common.frames import G_MPS2, wrap_pi  # g of tab:nomenclature, the same as the fdm's
+from tiltwing_common.frames import G_MPS2  # g of tab:nomenclature, the same as the fdm's
 
-from .reference_kernels import HI, LO, pt2_step, warm_up
+from .reference_kernels import C_G, C_PHI_HI, C_PHI_LO, C_VFULL, C_VMIN, HI, LO, inner_step, pt2_step, warm_up
 
 
 @dataclass
@@ -101,11 +101,11 @@ class LimitedSecondOrder:
         self.n = n
         self.omega, self.zeta = omega.tolist(), np.broadcast_to(zeta_, (n,)).tolist()
         self.dt = float(dt_s)
-        self.lo, self.hi, self.rate_lo, self.rate_hi, self.acc_lo, self.acc_hi = (
+        lo, hi, self.rate_lo, self.rate_hi, self.acc_lo, self.acc_hi = (
             np.broadcast_to(np.asarray(b, float), (n,)).tolist() for b in (lo, hi, rate_lo, rate_hi, acc_lo, acc_hi)
         )
         for a, b, what in (
-            (self.lo, self.hi, "value"),
+            (lo, hi, "value"),
             (self.rate_lo, self.rate_hi, "rate"),
             (self.acc_lo, self.acc_hi, "acceleration"),
         ):
@@ -114,12 +114,20 @@ class LimitedSecondOrder:
         self._k_rate = [w / (2.0 * z) for w, z in zip(self.omega, self.zeta)]
         self._k_acc = [2.0 * z * w for w, z in zip(self.omega, self.zeta)]
         # the compiled step's arrays (reference_kernels.pt2_step): parameters, state, in, out
-        self._par = np.array(
-            [self.lo, self.hi, self.rate_lo, self.rate_hi, self.acc_lo, self.acc_hi, self._k_rate, self._k_acc]
-        )
+        self._par = np.array([lo, hi, self.rate_lo, self.rate_hi, self.acc_lo, self.acc_hi, self._k_rate, self._k_acc])
         self._x = np.zeros((2, n))
         self._out = np.zeros((3, n))
         warm_up()
+
+    @property
+    def lo(self) -> list:
+        """The lower value bounds (list of floats; held in the compiled step's parameter array)."""
+        return self._par[LO].tolist()
+
+    @property
+    def hi(self) -> list:
+        """The upper value bounds (list of floats)."""
+        return self._par[HI].tolist()
 
     @property
     def sigma(self) -> list:
@@ -141,20 +149,19 @@ class LimitedSecondOrder:
 
     def set_value_bounds(self, i: int, lo: float, hi: float) -> None:
         """Value bounds of channel i from the next step on (lo <= hi)."""
-        self.lo[i], self.hi[i] = lo, hi
         self._par[LO, i], self._par[HI, i] = lo, hi
 
     def reset(self, sigma, sigma_dot=None) -> None:
         """Start at sigma (clipped to the value bounds) with rate sigma_dot (default 0, clipped to
         the rate bounds and to the braking rate towards the value bounds)."""
-        n = self.n
+        n, lo, hi = self.n, self.lo, self.hi
         s = _floats(sigma, n)
         sd = [0.0] * n if sigma_dot is None else _floats(sigma_dot, n)
-        sigma = [min(max(s[i], self.lo[i]), self.hi[i]) for i in range(n)]
+        sigma = [min(max(s[i], lo[i]), hi[i]) for i in range(n)]
         sigma_dot = []
         for i in range(n):
-            up = _braking_rate(self.hi[i] - sigma[i], self._k_rate[i], -self.acc_lo[i])
-            dn = -_braking_rate(sigma[i] - self.lo[i], self._k_rate[i], self.acc_hi[i])
+            up = _braking_rate(hi[i] - sigma[i], self._k_rate[i], -self.acc_lo[i])
+            dn = -_braking_rate(sigma[i] - lo[i], self._k_rate[i], self.acc_hi[i])
             sigma_dot.append(min(max(sd[i], self.rate_lo[i], dn), self.rate_hi[i], up))
         self.sigma, self.sigma_dot = sigma, sigma_dot
 
@@ -207,8 +214,27 @@ class InnerReference:
         self.ang = LimitedSecondOrder(dt_s=dt_s, **ang)
         self.coord_v_min = coord_v_min_mps
         self.coord_v_full = coord_v_full_mps
-        self.psi_coord = 0.0
         self.phi_lo, self.phi_hi = self.ang.lo[0], self.ang.hi[0]  # configured roll bounds
+        # the compiled step's (reference_kernels.inner_step) constants, heading offset and work arrays
+        cst = np.zeros(5)
+        cst[C_VMIN], cst[C_VFULL], cst[C_PHI_LO], cst[C_PHI_HI], cst[C_G] = (
+            coord_v_min_mps,
+            coord_v_full_mps,
+            self.phi_lo,
+            self.phi_hi,
+            G_MPS2,
+        )
+        self._cst, self._psi = cst, np.zeros(1)
+        self._vin, self._ain = np.zeros((4, 3)), np.zeros((4, 3))
+
+    @property
+    def psi_coord(self) -> float:
+        """The turn coordination's heading offset psi_coord (rad)."""
+        return float(self._psi[0])
+
+    @psi_coord.setter
+    def psi_coord(self, value: float) -> None:
+        self._psi[0] = value
 
     def coordinated_roll_bound(self, v_x_ref_mps: float) -> float:
         """Largest |phi_ref| (rad) whose coordinated turn rate (coordination_rate) stays within the
@@ -236,21 +262,21 @@ class InnerReference:
         )
 
     def step_lists(self, v_c_d, v_c_dot_d, euler_d, euler_dot_d, hedge6) -> tuple[tuple, tuple]:
-        """step() with each output (sigma, sigma_dot, sigma_ddot) as lists of floats."""
-        h = _floats(hedge6, 6)
-        v_s, v_sd, v_sdd = self.vel.step_lists(v_c_d, v_c_dot_d, 0.0, h[:3])
-        psi_model = self.ang.sigma[2]
-        e_d = _floats(euler_d, 3)
-        e_d[2] = psi_model + wrap_pi(e_d[2] - psi_model)
-        # roll within the bank whose coordinated turn the psi rate bound allows (a value bound of the
-        # roll reference, so it brakes onto it; measured: 33 deg at 21 m/s coordinated to 17 deg/s)
-        b = self.coordinated_roll_bound(v_s[0])
-        self.ang.set_value_bounds(0, max(self.phi_lo, -b), min(self.phi_hi, b))
-        a_s, a_sd, a_sdd = self.ang.step_lists(e_d, euler_dot_d, h[3:])
-        rate = coordination_rate(a_s[0], v_s[0], self.coord_v_min, self.coord_v_full)
-        # the heading reference's rate (model plus coordination) stays within the psi rate bound
-        rate = min(max(rate, self.ang.rate_lo[2] - a_sd[2]), self.ang.rate_hi[2] - a_sd[2])
-        a_s[2] += self.psi_coord
-        a_sd[2] += rate
-        self.psi_coord += rate * self.dt
-        return (v_s, v_sd, v_sdd), (a_s, a_sd, a_sdd)
+        """step() with each output (sigma, sigma_dot, sigma_ddot) as lists of floats; the law is
+        reference_kernels.inner_step (compiled): the heading's desired value unwrapped onto the
+        running reference psi_model; the roll within the bank whose coordinated turn the psi rate
+        bound allows (a value bound of the roll reference, so it brakes onto it; measured: 33 deg
+        at 21 m/s coordinated to 17 deg/s); the coordination rate kept with the model's rate
+        within the psi rate bound and added to the heading reference."""
+        v = np.array([_floats(v_c_d, 3), _floats(v_c_dot_d, 3), _floats(euler_d, 3), _floats(euler_dot_d, 3)])
+        self.step_arrays(v[0], v[1], v[2], v[3], np.array(_floats(hedge6, 6)))
+        return tuple(self.vel._out.tolist()), tuple(self.ang._out.tolist())
+
+    def step_arrays(self, v_c_d, v_c_dot_d, euler_d, euler_dot_d, hedge6) -> None:
+        """step() on float64 arrays (3, 3, 3, 3, 6), outputs left in self.vel._out and
+        self.ang._out (rows sigma, sigma_dot, sigma_ddot)."""
+        vel, ang = self.vel, self.ang
+        inner_step(
+            vel._x, vel._par, self._vin, vel._out, ang._x, ang._par, self._ain, ang._out,
+            self._cst, self._psi, self.dt, v_c_d, v_c_dot_d, euler_d, euler_dot_d, hedge6,
+        )  # fmt: skip

@@ -46,6 +46,24 @@ import math
 from bisect import bisect_left
 from dataclasses import dataclass
 
+import numpy as np
+
+from .controller_kernels import (
+    N_TPAR,
+    T_FREF,
+    T_HI,
+    T_KPS,
+    T_LO,
+    T_RATE,
+    T_STEPMAX,
+    T_SUPMAX,
+    T_VFULL,
+    T_VOFF,
+    T_WSCHED,
+    tilt_step,
+    warm_up,
+)
+
 
 @dataclass(slots=True)
 class TiltOutput:
@@ -89,7 +107,34 @@ class TiltControl:
         self.v_dir_full, self.v_dir_off = float(v_direction_full_mps), float(v_direction_off_mps)
         if not self.v_dir_off > self.v_dir_full:
             raise ValueError("tilt: v_direction_off must be above v_direction_full")
-        self.delta_cmd = self.hi
+        # the compiled step's (controller_kernels.tilt_step) constants, schedule and state [delta_cmd]
+        tp = np.zeros(N_TPAR)
+        tp[T_LO], tp[T_HI], tp[T_RATE], tp[T_KPS], tp[T_SUPMAX] = (
+            self.lo,
+            self.hi,
+            self.rate_step,
+            self.k_ps,
+            self.sup_max,
+        )
+        tp[T_STEPMAX], tp[T_FREF], tp[T_WSCHED], tp[T_VFULL], tp[T_VOFF] = (
+            self.step_max,
+            self.f_ref,
+            self.w_sched,
+            self.v_dir_full,
+            self.v_dir_off,
+        )
+        self._par, self._sched_v, self._sched_d = tp, np.array(self.sched_v), np.array(self.sched_d)
+        self._state = np.array([self.hi])
+        warm_up()
+
+    @property
+    def delta_cmd(self) -> float:
+        """The last tilt command (rad, both wings)."""
+        return float(self._state[0])
+
+    @delta_cmd.setter
+    def delta_cmd(self, value: float) -> None:
+        self._state[0] = value
 
     def reset(self, delta_rad: float) -> None:
         self.delta_cmd = min(max(float(delta_rad), self.lo), self.hi)
@@ -171,22 +216,15 @@ class TiltControl:
         v_x_mps: float,
     ) -> TiltOutput:
         """Tilt command and pitch support for the x-z force error (e_x, e_z) in B (N), with the
-        current total thrust t_sum and its maximum (N) and the forward speed v^C_x (m/s)."""
-        d_pref = self.scheduled(v_x_mps) - delta_actual_rad
-        r = v_x_mps / self.v_dir_full
-        w_pref = self.w_sched * min(1.0, r * r)
-        d_newton = self.newton_tilt_step(e_x, e_z, bT_x, bT_z, bd_x, bd_z, t_sum, t_sum_max, d_pref, w_pref)
-        beta = min(max((self.v_dir_off - v_x_mps) / (self.v_dir_off - self.v_dir_full), 0.0), 1.0)
-        beta *= beta
-        d_delta = d_newton
-        if beta > 0.0:
-            d_dir = self.direction_tilt_step(e_x, e_z, t_sum, delta_actual_rad)
-            d_delta = (1.0 - beta) * d_newton + beta * max(-self.step_max, min(self.step_max, d_dir))
-        iota = delta_actual_rad + d_delta + (theta_rad - theta_d_rad)
-        target = min(max(iota, self.lo), self.hi)
-        prev = self.delta_cmd
-        self.delta_cmd = min(max(target, prev - self.rate_step), prev + self.rate_step)
-        sup = self.k_ps * min(max(iota - self.delta_cmd, -self.sup_max), self.sup_max)
-        if not math.isfinite(sup):
-            sup = 0.0
-        return TiltOutput(self.delta_cmd, sup, iota)
+        current total thrust t_sum and its maximum (N) and the forward speed v^C_x (m/s): the pull
+        to the schedule scheduled(v_x) with weight w_s min(1, (v_x / v_direction_full)^2), the
+        Newton step (newton_tilt_step) blended with weight beta into the direction law
+        (direction_tilt_step), the demand iota_d, its clipped and rate-limited command and the
+        pitch support (0 if not finite). Compiled: controller_kernels.tilt_step, the same
+        arithmetic as the three methods above (a test compares)."""
+        cmd, sup, iota = tilt_step(
+            self._par, self._sched_v, self._sched_d, self._state,
+            *(float(v) for v in (e_x, e_z, bT_x, bT_z, bd_x, bd_z, t_sum, t_sum_max, delta_actual_rad, theta_rad)),
+            float(theta_d_rad), float(v_x_mps),
+        )  # fmt: skip
+        return TiltOutput(cmd, sup, iota)

@@ -1,0 +1,506 @@
+"""Compiled (numba) arithmetic of the controller's air step (controller.Controller.step).
+
+Three kernels, on float64 arrays the controller holds (loop state, parameters, work buffers):
+
+* ``tilt_step``: tilt_control.TiltControl.step (force-direction tilt feedback, pitch support);
+* ``pre_qp``: everything before the allocation QP (CONTROLLER.md steps 1-4): the hover roll
+  correction, the hedged reference models (reference_kernels.inner_step), the velocity loop with
+  its integrators, the required and measured specific force (ndi.py), the angular-rate loop's
+  desired moment, the force residual's low-pass (Controller._force_now), the tilt step and the
+  allocation's data (demanded change dnu, credited effectiveness, linearisation point, preferred
+  setting, last command);
+* ``post_qp``: after it (step 5): the command u, the hedge for the next step, the status numbers
+  and the saturation flags.
+
+Each line follows the Python it replaces (ndi.py, tilt_control.py, reference_model.py, the
+controller's step) term by term and in the same order of operations, and ``min``/``max`` are
+written as the comparisons Python's builtins make (``_mn``, ``_mx``), so the compiled step gives
+the interpreter's numbers (tests compare). Three-vectors are scalars here: per step these are some
+five hundred scalar operations, which the interpreter spends most of its time dispatching.
+
+All in one file for numba's cache (cache=True, __pycache__ next to this file). NUMBA_DISABLE_JIT=1
+runs them as plain Python; ``<kernel>.py_func`` is the interpreted reference.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numba
+import numpy as np
+
+from .reference_kernels import inner_step
+
+_jit = numba.njit(cache=True)
+
+# --- layout of the controller's arrays ------------------------------------------------------------
+# inputs (Controller._gather): command v^C_d, v_dot^C_d, Theta_d, Theta_dot_d; state r^N, Theta,
+# v^B, omega^B (these four contiguous: the effectiveness's x), v^C, v_dot^B; actual actuators u
+I_VD, I_VDD, I_ED, I_EDD, I_RN, I_EUL, I_VB, I_OM, I_VC, I_VBD, I_U = (0, 3, 6, 9, 12, 15, 18, 21, 24, 27, 30)
+N_IN = 45
+# loop state: velocity integrators, hedge, pitch support, force residual (valid flag, f_x, f_z)
+S_INT, S_HEDGE, S_SUP, S_FRV, S_FRX, S_FRZ = 0, 3, 9, 10, 11, 12
+N_STATE = 13
+# parameters: mass, g, dt, turn-coordination fade of the roll correction, live gains (LIVE_GAINS),
+# inertia and its inverse (row-major), tilt and support constants
+(
+    P_M,
+    P_G,
+    P_DT,
+    P_CVMIN,
+    P_CVSPAN,
+    P_KVY,
+    P_LIM,
+    P_IMAX,
+    P_RGAIN,
+    P_RELAX,
+    P_TSUMMAX,
+    P_CTILT,
+    P_H0,
+    P_H1,
+    P_TLO,
+    P_THI,
+) = range(16)
+P_KV, P_KI, P_KP, P_KD, P_HMAX, P_J, P_JINV = 16, 19, 22, 25, 28, 34, 43
+N_PAR = 52
+# work buffer written by pre_qp and read by post_qp: desired nu, present nu plus the tilt's share,
+# the demanded change, the tilt step's outputs (command, support, demand)
+W_NUDES, W_NUNOW, W_DNU, W_TILT = 0, 5, 10, 15
+N_WORK = 18
+# status numbers (post_qp's new array): nu_desired, nu_achieved, hedge, v^C_ref, Theta_ref
+O_NUDES, O_NUACH, O_HEDGE, O_VREF, O_EREF = 0, 5, 10, 16, 19
+N_OUT = 22
+# tilt_control arrays: constants; the schedule is two more arrays; the state is [delta_cmd]
+T_LO, T_HI, T_RATE, T_KPS, T_SUPMAX, T_STEPMAX, T_FREF, T_WSCHED, T_VFULL, T_VOFF = range(10)
+N_TPAR = 10
+# u layout (tiltwing_common.actuator_layout): thrusts 0..7, tilts 8, 9, elevons 10..13, air brake 14
+TILT_FRONT, TILT_REAR, ELEVON0 = 8, 9, 10
+
+
+@_jit
+def _mx(a, b):
+    """max(a, b) as Python's builtin: a unless b > a."""
+    return b if b > a else a
+
+
+@_jit
+def _mn(a, b):
+    """min(a, b) as Python's builtin: a unless b < a."""
+    return b if b < a else a
+
+
+@_jit
+def _hypot(a, b):
+    """math.hypot(a, b) as the interpreter computes it (CPython 3.10/3.11 vector_norm: scaling by
+    a power of two, Veltkamp-Dekker splitting, compensated sums, one square-root correction), not
+    the C library's hypot, which differs from it in the last bit for some inputs."""
+    x0, x1 = abs(a), abs(b)
+    mx = 0.0
+    if x0 > mx:
+        mx = x0
+    if x1 > mx:
+        mx = x1
+    if math.isinf(mx):
+        return mx
+    if math.isnan(x0) or math.isnan(x1):
+        return math.nan
+    if mx == 0.0:
+        return mx
+    _, max_e = math.frexp(mx)
+    csum, frac1, frac2, frac3 = 1.0, 0.0, 0.0, 0.0
+    if max_e < -1023:  # subnormal maximum: the plain compensated sum of (x / max)^2
+        for x in (x0, x1):
+            x = x / mx
+            x = x * x
+            old = csum
+            csum += x
+            frac1 += (old - csum) + x
+        return mx * math.sqrt(csum - 1.0 + frac1)
+    scale = math.ldexp(1.0, -max_e)
+    for x in (x0, x1):
+        x = x * scale
+        t = x * 134217729.0  # Veltkamp constant 2^27 + 1
+        hi = t - (t - x)
+        lo = x - hi
+        v = hi * hi
+        old = csum
+        csum += v
+        frac1 += (old - csum) + v
+        v = 2.0 * hi * lo
+        old = csum
+        csum += v
+        frac2 += (old - csum) + v
+        frac3 += lo * lo
+    h = math.sqrt(csum - 1.0 + (frac1 + frac2 + frac3))
+    t = h * 134217729.0
+    hi = t - (t - h)
+    lo = h - hi
+    v = -hi * hi
+    old = csum
+    csum += v
+    frac1 += (old - csum) + v
+    v = -2.0 * hi * lo
+    old = csum
+    csum += v
+    frac2 += (old - csum) + v
+    v = -lo * lo
+    old = csum
+    csum += v
+    frac3 += (old - csum) + v
+    v = csum - 1.0 + (frac1 + frac2 + frac3)
+    return (h + v / (2.0 * h)) / scale
+
+
+@_jit
+def tilt_step(tp, sched_v, sched_d, ts, e_x, e_z, bT_x, bT_z, bd_x, bd_z, t_sum, t_sum_max, delta, theta, theta_d, v_x):
+    """TiltControl.step (tilt_control.py, module docstring there): advances ts[0] (delta_cmd) and
+    returns (delta_cmd, theta_support, iota_d), rad. tp: the T_* constants; sched_v/sched_d the
+    preferred-tilt schedule (m/s, rad)."""
+    # scheduled tilt (TiltControl.scheduled: linear, held at the ends)
+    n = sched_v.shape[0]
+    if v_x <= sched_v[0]:
+        d_s = sched_d[0]
+    else:
+        i = 0
+        while i < n and sched_v[i] < v_x:  # bisect_left
+            i += 1
+        if i == n:
+            d_s = sched_d[n - 1]
+        else:
+            f = (v_x - sched_v[i - 1]) / (sched_v[i] - sched_v[i - 1])
+            d_s = sched_d[i - 1] + f * (sched_d[i] - sched_d[i - 1])
+    d_pref = d_s - delta
+    v_full, v_off, step_max, fr = tp[T_VFULL], tp[T_VOFF], tp[T_STEPMAX], tp[T_FREF]
+    r = v_x / v_full
+    w = tp[T_WSCHED] * _mn(1.0, r * r)
+    # Newton step (TiltControl.newton_tilt_step)
+    lam = 1e-4
+    a11 = bT_x * bT_x + bT_z * bT_z + lam
+    a12 = (bT_x * bd_x + bT_z * bd_z) / fr
+    a22 = (bd_x * bd_x + bd_z * bd_z) / (fr * fr) + w
+    r1 = bT_x * e_x + bT_z * e_z
+    r2 = (bd_x * e_x + bd_z * e_z) / fr + w * fr * d_pref
+    det = a11 * a22 - a12 * a12
+    if not det > 0.0:
+        d_newton = 0.0
+    else:
+        d_t = (a22 * r1 - a12 * r2) / det
+        d_scaled = (a11 * r2 - a12 * r1) / det
+        if not 0.0 <= t_sum + d_t <= t_sum_max:
+            d_t = _mn(_mx(t_sum + d_t, 0.0), t_sum_max) - t_sum
+            d_scaled = (r2 - a12 * d_t) / a22
+        d_newton = _mx(-step_max, _mn(step_max, d_scaled / fr))
+    beta = _mn(_mx((v_off - v_x) / (v_off - v_full), 0.0), 1.0)
+    beta *= beta
+    d_delta = d_newton
+    if beta > 0.0:
+        # direction law (TiltControl.direction_tilt_step)
+        cd, sd = math.cos(delta), math.sin(delta)
+        fx = e_x + t_sum * cd
+        fz = e_z - t_sum * sd
+        nrm = _hypot(fx, fz)
+        if nrm == 0.0:
+            d_dir = 0.0
+        else:
+            sin_a = (-fz * cd - fx * sd) / nrm
+            d_dir = math.asin(_mx(-1.0, _mn(1.0, sin_a))) * _mn(1.0, nrm / (0.1 * fr))
+        d_delta = (1.0 - beta) * d_newton + beta * _mx(-step_max, _mn(step_max, d_dir))
+    iota = delta + d_delta + (theta - theta_d)
+    target = _mn(_mx(iota, tp[T_LO]), tp[T_HI])
+    prev = ts[0]
+    cmd = _mn(_mx(target, prev - tp[T_RATE]), prev + tp[T_RATE])
+    ts[0] = cmd
+    sup = tp[T_KPS] * _mn(_mx(iota - cmd, -tp[T_SUPMAX]), tp[T_SUPMAX])
+    if not math.isfinite(sup):
+        sup = 0.0
+    return cmd, sup, iota
+
+
+@_jit
+def check_inputs(x, on_ground, h_dot_com, liftoff_hdot, level):
+    """-1 if an input is not finite (nothing is changed: the caller raises), 1 for the ground hold
+    (weight on wheels, no climb commanded, roll and pitch within ``level``), 0 for the air law."""
+    for i in range(x.shape[0]):
+        if not math.isfinite(x[i]):
+            return -1
+    if on_ground and not h_dot_com > liftoff_hdot and abs(x[I_EUL]) <= level and abs(x[I_EUL + 1]) <= level:
+        return 1
+    return 0
+
+
+@_jit
+def pre_qp(
+    x,
+    nu_model,
+    B,
+    st,
+    par,
+    u_prev,
+    on_gear,
+    support_share,
+    rvx,
+    rvpar,
+    rvin,
+    rvout,
+    rax,
+    rapar,
+    rain,
+    raout,
+    rcst,
+    rpsi,
+    tp,
+    sched_v,
+    sched_d,
+    ts,
+    alloc_idx,
+    credit_alloc,
+    work,
+    b_alloc,
+    u_lin,
+    u_prev_a,
+    u_pref,
+):
+    """Steps 1-4 of the air law (module docstring) on the checked inputs x (I_* layout) with the
+    onboard model's nu (5) and B (5 x 15) at the actual actuators. Advances the reference models,
+    the integrators, the force residual, the tilt command and the pitch support (st, ts); writes
+    work (W_*) and the allocation's data b_alloc (5 x 13), u_lin, u_prev_a, u_pref (13 each)."""
+    m, g, dt = par[P_M], par[P_G], par[P_DT]
+    phi, th = x[I_EUL], x[I_EUL + 1]
+    p_, q_, r_ = x[I_OM], x[I_OM + 1], x[I_OM + 2]
+    vc0, vc1 = x[I_VC], x[I_VC + 1]
+    sf, cf, ct, st_, tt = math.sin(phi), math.cos(phi), math.cos(th), math.sin(th), math.tan(th)
+    # Euler rates (frames.euler_rates)
+    sq_cr = sf * q_ + cf * r_
+    ed0, ed1, ed2 = p_ + sq_cr * tt, cf * q_ - sf * r_, sq_cr / ct
+
+    # 1. hover roll correction (frame rotation), pitch support, reference models (hedged)
+    fade = _mn(_mx((rvx[0, 0] - par[P_CVMIN]) / par[P_CVSPAN], 0.0), 1.0)
+    e_vy = rvx[0, 1] - vc1
+    lim = par[P_LIM]
+    a_y_corr = ed2 * vc0 + par[P_KVY] * e_vy
+    roll_corr = (1.0 - fade) * _mn(_mx(math.atan(a_y_corr / g), -lim), lim)
+    euler_d = np.empty(3)
+    euler_d[0] = x[I_ED] + roll_corr
+    euler_d[1] = x[I_ED + 1] + st[S_SUP]
+    euler_d[2] = x[I_ED + 2]
+    # no outward feed-forward at or beyond the velocity reference's bound (Controller.step)
+    v_dot_d = np.empty(3)
+    for i in range(3):
+        vd, vdd = x[I_VD + i], x[I_VDD + i]
+        if (vd <= rvpar[0, i] and vdd < 0.0) or (vd >= rvpar[1, i] and vdd > 0.0):
+            v_dot_d[i] = 0.0
+        else:
+            v_dot_d[i] = vdd
+    inner_step(
+        rvx,
+        rvpar,
+        rvin,
+        rvout,
+        rax,
+        rapar,
+        rain,
+        raout,
+        rcst,
+        rpsi,
+        dt,
+        x[I_VD : I_VD + 3],
+        v_dot_d,
+        euler_d,
+        x[I_EDD : I_EDD + 3],
+        st[S_HEDGE : S_HEDGE + 6],
+    )
+
+    # 2a. velocity loop (incremental): required specific force (ndi.required_specific_force_b)
+    imax = par[P_IMAX]
+    a_c = np.empty(3)
+    for i in range(3):
+        e_v = rvout[0, i] - x[I_VC + i]
+        st[S_INT + i] = _mn(_mx(st[S_INT + i] + e_v * dt, -imax), imax)
+        a_c[i] = rvout[1, i] + par[P_KV + i] * e_v + par[P_KI + i] * st[S_INT + i]
+    sx, sy, sz = a_c[0] - ed2 * vc1, a_c[1] + ed2 * vc0, a_c[2] - g
+    s_des0 = ct * sx - st_ * sz
+    s_des2 = cf * st_ * sx - sf * sy + cf * ct * sz
+    # measured specific force (ndi.specific_force_measured, ndi.gravity_b)
+    vb0, vb1, vb2 = x[I_VB], x[I_VB + 1], x[I_VB + 2]
+    c0 = q_ * vb2 - r_ * vb1
+    c2 = p_ * vb1 - q_ * vb0
+    gb0 = -g * math.sin(th)
+    gb2 = g * math.cos(phi) * ct
+    s_meas0 = x[I_VBD] + c0 - gb0
+    s_meas2 = x[I_VBD + 2] + c2 - gb2
+
+    # 2b. angular-rate loop (model-based): ndi.desired_moment
+    e0 = raout[0, 0] - x[I_EUL]
+    e1 = raout[0, 1] - x[I_EUL + 1]
+    a = raout[0, 2] - x[I_EUL + 2]
+    e2 = (a + math.pi) % (2.0 * math.pi) - math.pi  # frames.wrap_pi
+    tdd0 = raout[2, 0] + par[P_KD] * (raout[1, 0] - ed0) + par[P_KP] * e0
+    tdd1 = raout[2, 1] + par[P_KD + 1] * (raout[1, 1] - ed1) + par[P_KP + 1] * e1
+    tdd2 = raout[2, 2] + par[P_KD + 2] * (raout[1, 2] - ed2) + par[P_KP + 2] * e2
+    tt2, sec2 = st_ / ct, 1.0 / (ct * ct)
+    e_dot0, e_dot1 = p_ + (sf * q_ + cf * r_) * tt2, cf * q_ - sf * r_
+    w0 = (cf * q_ - sf * r_) * tt2 * e_dot0 + (sf * q_ + cf * r_) * sec2 * e_dot1
+    w1 = (-sf * q_ - cf * r_) * e_dot0
+    w2 = (cf * q_ - sf * r_) / ct * e_dot0 + (sf * q_ + cf * r_) * tt2 / ct * e_dot1
+    a0, a1, a2 = tdd0 - w0, tdd1 - w1, tdd2 - w2
+    od0, od1, od2 = a0 - st_ * a2, cf * a1 + sf * ct * a2, -sf * a1 + cf * ct * a2
+    J = par[P_J : P_J + 9]
+    jw0 = J[0] * p_ + J[1] * q_ + J[2] * r_
+    jw1 = J[3] * p_ + J[4] * q_ + J[5] * r_
+    jw2 = J[6] * p_ + J[7] * q_ + J[8] * r_
+    jwd0 = J[0] * od0 + J[1] * od1 + J[2] * od2
+    jwd1 = J[3] * od0 + J[4] * od1 + J[5] * od2
+    jwd2 = J[6] * od0 + J[7] * od1 + J[8] * od2
+    nu_des = work[W_NUDES : W_NUDES + 5]
+    nu_des[0] = m * s_des0
+    nu_des[1] = m * s_des2
+    nu_des[2] = jwd0 + (q_ * jw2 - r_ * jw1)
+    nu_des[3] = jwd1 + (r_ * jw0 - p_ * jw2)
+    nu_des[4] = jwd2 + (p_ * jw1 - q_ * jw0)
+
+    # 3. present force (Controller._force_now), tilt from the force direction, pitch support
+    f_x_meas, f_z_meas = m * s_meas0, m * s_meas2
+    if on_gear:
+        st[S_FRV] = 0.0
+        fx_now, fz_now = f_x_meas, f_z_meas
+    else:
+        rx, rz = f_x_meas - nu_model[0], f_z_meas - nu_model[1]
+        if st[S_FRV] != 0.0:
+            k, ox, oz = par[P_RGAIN], st[S_FRX], st[S_FRZ]
+            rx, rz = ox + k * (rx - ox), oz + k * (rz - oz)
+        st[S_FRV], st[S_FRX], st[S_FRZ] = 1.0, rx, rz
+        fx_now, fz_now = nu_model[0] + rx, nu_model[1] + rz
+    u = x[I_U : I_U + 15]
+    se_x, se_z, t_sum, bt_x, bt_z = 0.0, 0.0, 0.0, 0.0, 0.0
+    for j in range(ELEVON0, ELEVON0 + 4):
+        se_x += B[0, j] * u[j]
+        se_z += B[1, j] * u[j]
+    for j in range(8):
+        t_sum += u[j]
+        bt_x += B[0, j]
+        bt_z += B[1, j]
+    cmd, sup, iota = tilt_step(
+        tp,
+        sched_v,
+        sched_d,
+        ts,
+        nu_des[0] - fx_now + se_x,
+        nu_des[1] - fz_now + se_z,
+        bt_x / 8.0,
+        bt_z / 8.0,
+        B[0, TILT_FRONT] + B[0, TILT_REAR],
+        B[1, TILT_FRONT] + B[1, TILT_REAR],
+        t_sum,
+        par[P_TSUMMAX],
+        0.5 * (u[TILT_FRONT] + u[TILT_REAR]),
+        th,
+        x[I_ED + 1],
+        vc0,
+    )
+    st[S_SUP] = sup * support_share
+    work[W_TILT], work[W_TILT + 1], work[W_TILT + 2] = cmd, sup, iota
+
+    # 4. allocation data: the remaining change, each actuator credited with its in-step share
+    ctl = par[P_CTILT]
+    d_t1, d_t2 = (cmd - u[TILT_FRONT]) * ctl, (cmd - u[TILT_REAR]) * ctl
+    for i in range(5):
+        nu_now = nu_model[i]
+        if i == 0:
+            nu_now = fx_now
+        elif i == 1:
+            nu_now = fz_now
+        nu_tilt = B[i, TILT_FRONT] * d_t1 + B[i, TILT_REAR] * d_t2
+        work[W_NUNOW + i] = nu_now + nu_tilt
+        work[W_DNU + i] = nu_des[i] - nu_now - nu_tilt
+    t_mean = t_sum / 8.0
+    for k in range(alloc_idx.shape[0]):
+        j = alloc_idx[k]
+        for i in range(5):
+            b_alloc[i, k] = B[i, j] * credit_alloc[k]
+        u_lin[k] = u[j]
+        u_prev_a[k] = u_prev[j]
+        u_pref[k] = t_mean if k < 8 else 0.0
+
+
+@_jit
+def post_qp(x, st, par, work, u_prev, alloc_idx, u_alloc, dnu_ach, at_pos, at_rate, rvout, raout):
+    """Step 5 (module docstring) after the allocation's u_alloc (13) and dnu_achieved (5): returns
+    (u_cmd (15, new), status numbers (O_* layout, new), saturated-flag bit mask over u's entries).
+    The hedge in st becomes the relaxed, bounded pseudo-control deficit as control-frame and Euler
+    acceleration (frames.c_from_b, ndi.euler_accel_deficit)."""
+    m = par[P_M]
+    u_cmd = u_prev.copy()
+    mask = 0
+    for k in range(alloc_idx.shape[0]):
+        u_cmd[alloc_idx[k]] = u_alloc[k]
+        if at_pos[k] or at_rate[k]:
+            mask |= 1 << alloc_idx[k]
+    cmd = work[W_TILT]
+    u_cmd[TILT_FRONT] = cmd
+    u_cmd[TILT_REAR] = cmd
+    if cmd <= par[P_TLO] or cmd >= par[P_THI] or abs(work[W_TILT + 2] - cmd) > 1e-6:
+        mask |= (1 << TILT_FRONT) | (1 << TILT_REAR)
+    d = np.empty(5)
+    for i in range(5):
+        d[i] = work[W_DNU + i] - dnu_ach[i]
+    phi, th = x[I_EUL], x[I_EUL + 1]
+    cf, sf, ct, st_ = math.cos(phi), math.sin(phi), math.cos(th), math.sin(th)
+    vx, vy, vz = d[0] / m, 0.0, d[1] / m
+    h = np.empty(6)
+    h[0] = ct * vx + sf * st_ * vy + cf * st_ * vz
+    h[1] = cf * vy - sf * vz
+    h[2] = -st_ * vx + sf * ct * vy + cf * ct * vz
+    Ji = par[P_JINV : P_JINV + 9]
+    p_ = Ji[0] * d[2] + Ji[1] * d[3] + Ji[2] * d[4]
+    q_ = Ji[3] * d[2] + Ji[4] * d[3] + Ji[5] * d[4]
+    r_ = Ji[6] * d[2] + Ji[7] * d[3] + Ji[8] * d[4]
+    sq_cr = sf * q_ + cf * r_
+    h[3], h[4], h[5] = p_ + sq_cr * math.tan(th), cf * q_ - sf * r_, sq_cr / ct
+    k = par[P_RELAX]
+    out = np.empty(N_OUT)
+    for i in range(6):
+        ho = st[S_HEDGE + i]
+        hm = par[P_HMAX + i]
+        v = _mn(_mx(ho + k * (h[i] - ho), -hm), hm)
+        st[S_HEDGE + i] = v
+        out[O_HEDGE + i] = v
+    for i in range(5):
+        out[O_NUDES + i] = work[W_NUDES + i]
+        out[O_NUACH + i] = work[W_NUNOW + i] + dnu_ach[i]
+    for i in range(3):
+        out[O_VREF + i] = rvout[0, i]
+        out[O_EREF + i] = raout[0, i]
+    return u_cmd, out, mask
+
+
+def warm_up() -> None:
+    """Compile (first run: some 10 s) or load from the cache the kernels, with the argument types
+    the controller passes (float64 arrays, some of them views; int64 indices; bool flags)."""
+    from .reference_kernels import warm_up as ref_warm_up
+
+    ref_warm_up()
+    x = np.zeros(N_IN)
+    x[I_U + 8 : I_U + 10] = 1.0
+    par = np.ones(N_PAR)
+    par3 = np.ones((8, 3))
+    par3[0], par3[2], par3[4] = -1.0, -1.0, -1.0
+    tp = np.ones(N_TPAR)
+    tp[T_LO], tp[T_VOFF] = 0.0, 2.0
+    sv, sd = np.array([0.0, 1.0]), np.array([1.0, 0.5])
+    idx = np.arange(13)
+    idx[8:] = np.arange(10, 15)
+    st, ts, work = np.zeros(N_STATE), np.ones(1), np.zeros(N_WORK)
+    B = np.ones((5, 15))
+    check_inputs(x, True, 0.0, 0.1, 0.1)
+    tilt_step(tp, sv, sd, ts, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 2.0, 0.5, 0.0, 0.0, 0.5)
+    b_alloc, u13 = np.zeros((5, 13)), np.zeros(13)
+    rout = (np.zeros((3, 3)), np.zeros((3, 3)))
+    pre_qp(
+        x, np.zeros(5), B, st, par, np.zeros(15), False, 1.0,
+        np.zeros((2, 3)), par3.copy(), np.zeros((4, 3)), rout[0],
+        np.zeros((2, 3)), par3.copy(), np.zeros((4, 3)), rout[1],
+        np.array([1.0, 2.0, -1.0, 1.0, 9.81]), np.zeros(1),
+        tp, sv, sd, ts, idx, np.ones(13), work, b_alloc, u13, u13.copy(), u13.copy(),
+    )  # fmt: skip
+    flags = np.zeros(13, dtype=np.bool_)
+    post_qp(x, st, par, work, np.zeros(15), idx, u13, np.zeros(5), flags, flags, rout[0], rout[1])
