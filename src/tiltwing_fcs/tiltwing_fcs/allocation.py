@@ -129,6 +129,14 @@ class Allocator:
         tol = 1e-6 * self.range
         self._lo_tol, self._hi_tol, self._tol = self.lo + tol, self.hi - tol, tol
         self._blo, self._bhi = np.empty(n), np.empty(n)
+        # the arrays prepare() writes into and finish() reads, in their argument order after the
+        # step's data (allocation_kernels)
+        self.prepare_args = (
+            self.lo, self.hi, self._inv_range, self.rate_step, self.nu_scale, self._m_scale_t, self._neg_wp2,
+            self._a_mt, self._l, self._u, self._q, self._blo, self._bhi,
+        )  # fmt: skip
+        self.finish_args = (self.range, self.lo, self._blo, self._bhi)
+        self.finish_tols = (self.w_nu, self._lo_tol, self._hi_tol, self._tol)
         warm_up()  # compiled data preparation (allocation_kernels.py)
         self.solver = osqp.OSQP()
         self.solver.setup(
@@ -166,28 +174,17 @@ class Allocator:
         """Allocate dnu (5, N / N m) with effectiveness B (5 x n) around u_lin (n); see module.
         The QP data are written in place into the arrays OSQP was set up with (compiled,
         allocation_kernels.prepare); the solution is read out by allocation_kernels.finish."""
-        lo, l_, u_ = self.lo, self._l, self._u
-        blo, bhi = self._blo, self._bhi
-        prepare(
-            B,
-            dnu,
-            u_lin,
-            u_prev,
-            u_pref,
-            lo,
-            self.hi,
-            self._inv_range,
-            self.rate_step,
-            self.nu_scale,
-            self._m_scale_t,
-            self._neg_wp2,
-            self._a_mt,
-            l_,
-            u_,
-            self._q,
-            blo,
-            bhi,
-        )
+        prepare(B, dnu, u_lin, u_prev, u_pref, *self.prepare_args)
+        s, status, text, iters, t_solve = self.solve_prepared(u_prev, u_pref)
+        u, dnu_ach, at_pos, at_rate, r_norm = finish(s, *self.finish_args, B, u_lin, dnu, *self.finish_tols)
+        return AllocationResult(u, dnu_ach, r_norm, status, text, iters, t_solve, at_pos, at_rate)
+
+    def solve_prepared(self, u_prev: np.ndarray, u_pref: np.ndarray) -> tuple:
+        """Solve the QP whose data prepare() has written (solve(), or a caller that runs prepare
+        itself with ``prepare_args``): (scaled solution s, status, status text, iterations,
+        solve wall time in s); the fallback of the module docstring if OSQP does not solve it.
+        finish() (with ``finish_args``, ``finish_tols``) turns s into the commands."""
+        l_, u_, lo = self._l, self._u, self.lo
         t0 = time.perf_counter()
         s, ok, text, iters = self._osqp()
         t_solve = time.perf_counter() - t0
@@ -202,10 +199,7 @@ class Allocator:
             if not np.all(np.isfinite(s)):
                 s = np.clip((u_prev - lo) / self.range, sl, su)
                 status, text = SOLVER_ERROR, "no finite solution; last command held"
-        u, dnu_ach, at_pos, at_rate, r_norm = finish(
-            s, self.range, lo, blo, bhi, B, u_lin, dnu, self.w_nu, self._lo_tol, self._hi_tol, self._tol
-        )
-        return AllocationResult(u, dnu_ach, r_norm, status, text, iters, t_solve, at_pos, at_rate)
+        return s, status, text, iters, t_solve
 
     def _osqp(self) -> tuple[np.ndarray, bool, str, int]:
         """Hand the in-place QP data to OSQP, solve (warm start): (x[:n], solved, status, iterations).

@@ -609,19 +609,22 @@ class Controller:
         vel, ang = ref.vel, ref.ang
         # 3 (first part). onboard-model effectiveness at the actual actuators
         nu_model, B = self.model.effectiveness(x[K.I_RN : K.I_RN + 12], x[K.I_U :])
-        # 1-4. reference models, NDI, force residual, tilt, allocation data (compiled)
+        # 1-4. reference models, NDI, force residual, tilt, allocation data and the QP's (compiled)
+        alloc = self.alloc
         K.pre_qp(
             x, nu_model, B, st, par, self.u_prev, on_gear, self._support_near_ground(outputs),
             vel._x, vel._par, ref._vin, vel._out, ang._x, ang._par, ref._ain, ang._out, ref._cst, ref._psi,
             tilt._par, tilt._sched_v, tilt._sched_d, tilt._state,
             self._alloc_idx, self._credit_alloc, work, self._b_alloc, self._u_lin, self._u_prev_a, self._u_pref,
+            *alloc.prepare_args,
         )  # fmt: skip
-        # 4. allocation of the remaining change (the tilt step's share removed in pre_qp)
-        res = self.alloc.solve(self._b_alloc, work[K.W_DNU : K.W_DNU + 5], self._u_lin, self._u_prev_a, self._u_pref)
-        # 5. command, hedge for the next step, status numbers (compiled)
-        u_cmd, out, mask = K.post_qp(
-            x, st, par, work, self.u_prev, self._alloc_idx, res.u, res.dnu_achieved,
-            res.at_position_limit, res.at_rate_limit, vel._out, ang._out,
+        # 4. the allocation QP (OSQP; its fallback)
+        s, solver_status, solver_text, iterations, t_solve = alloc.solve_prepared(self._u_prev_a, self._u_pref)
+        # 5. allocated commands, command, hedge for the next step, status numbers (compiled)
+        u_cmd, out = np.empty(N_U), np.empty(K.N_OUT)
+        mask, r_norm = K.post_qp(
+            x, st, par, work, self.u_prev, self._alloc_idx, s, *alloc.finish_args, self._b_alloc, self._u_lin,
+            *alloc.finish_tols, vel._out, ang._out, u_cmd, out,
         )  # fmt: skip
         self.u_prev = u_cmd
         sat = self._sat.get(mask)
@@ -633,11 +636,11 @@ class Controller:
             int(outputs.seq),
             out[K.O_NUDES : K.O_NUDES + 5],
             out[K.O_NUACH : K.O_NUACH + 5],
-            res.residual_norm,
-            res.status,
-            res.status_text,
-            res.iterations,
-            res.solve_time_s,
+            r_norm,
+            solver_status,
+            solver_text,
+            iterations,
+            t_solve,
             out[K.O_HEDGE : K.O_HEDGE + 6],
             t_out[2],
             float(st[K.S_SUP]),

@@ -4,6 +4,8 @@ Three kernels, on float64 arrays the controller holds (loop state, parameters, w
 
 * ``pt2_step`` and ``inner_step``: the reference models, reference_model.LimitedSecondOrder and
   InnerReference (re-exported by reference_kernels, whose module docstring describes them);
+* ``prepare``, ``finish`` (``finish_into``): the allocation QP's data and read-out, allocation.py
+  (re-exported by allocation_kernels, whose module docstring gives the algebra);
 * ``tilt_step``: tilt_control.TiltControl.step (force-direction tilt feedback, pitch support);
 * ``pre_qp``: everything before the allocation QP (CONTROLLER.md steps 1-4): the hover roll
   correction, the hedged reference models (reference_kernels.inner_step), the velocity loop with
@@ -198,6 +200,86 @@ def inner_step(vx, vpar, vin, vout, ax, apar, ain, aout, cst, psi, dt, v_d, v_do
     psi[0] += rate * dt
 
 
+# --- allocation QP data and read-out (allocation.py, allocation_kernels' module docstring) ---------
+@_jit
+def prepare(
+    B,
+    dnu,
+    u_lin,
+    u_prev,
+    u_pref,
+    lo,
+    hi,
+    inv_range,
+    rate_step,
+    nu_scale,
+    m_scale_t,
+    neg_wp2,
+    a_mt,
+    l_,
+    u_,
+    q_,
+    blo,
+    bhi,
+):
+    """Write the step's QP data in place: a_mt (n x 5 view of A's data) = M^T, l_/u_ rows 0..4 = c,
+    rows 5.. = scaled box, q_[:n] = -W_p^2 s_pref (q_[n:], the residual part, stays 0); blo/bhi = the box in physical units."""
+    n, m = lo.shape[0], dnu.shape[0]
+    for j in range(n):
+        for i in range(m):
+            a_mt[j, i] = B[i, j] * m_scale_t[j, i]
+    for i in range(m):
+        acc = 0.0
+        for j in range(n):
+            acc += B[i, j] * (lo[j] - u_lin[j])
+        c = (dnu[i] - acc) / nu_scale[i]
+        l_[i] = c
+        u_[i] = c
+    for j in range(n):
+        q_[j] = neg_wp2[j] * ((u_pref[j] - lo[j]) * inv_range[j])
+        b_lo = max(lo[j], u_prev[j] - rate_step[j])
+        b_hi = min(hi[j], u_prev[j] + rate_step[j])
+        blo[j] = min(b_lo, b_hi)
+        bhi[j] = max(b_lo, b_hi)
+        l_[m + j] = (blo[j] - lo[j]) * inv_range[j]
+        u_[m + j] = (bhi[j] - lo[j]) * inv_range[j]
+
+
+@_jit
+def finish_into(s, rng, lo, blo, bhi, B, u_lin, dnu, w_nu, lo_tol, hi_tol, tol, u, dnu_ach, at_pos, at_rate):
+    """finish() writing u, dnu_achieved, at_position_limit, at_rate_limit into the given arrays;
+    returns the residual norm."""
+    n, m = lo.shape[0], dnu.shape[0]
+    for j in range(n):
+        v = min(max(rng[j] * s[j] + lo[j], blo[j]), bhi[j])
+        u[j] = v
+        at_pos[j] = v <= lo_tol[j] or v >= hi_tol[j]
+        at_rate[j] = (v <= blo[j] + tol[j] or v >= bhi[j] - tol[j]) and not at_pos[j]
+    rr = 0.0
+    for i in range(m):
+        acc = 0.0
+        for j in range(n):
+            acc += B[i, j] * (u[j] - u_lin[j])
+        dnu_ach[i] = acc
+        r = (acc - dnu[i]) * w_nu[i]
+        rr += r * r
+    return math.sqrt(rr)
+
+
+@_jit
+def finish(s, rng, lo, blo, bhi, B, u_lin, dnu, w_nu, lo_tol, hi_tol, tol):
+    """(u, dnu_achieved, at_position_limit, at_rate_limit, residual_norm) of the scaled solution s:
+    u = lo + range s clipped to the box, dnu_achieved = B (u - u_lin), residual
+    || w_nu (dnu_achieved - dnu) ||, flags within tol of a position / of a rate bound."""
+    n, m = lo.shape[0], dnu.shape[0]
+    u = np.empty(n)
+    at_pos = np.empty(n, dtype=np.bool_)
+    at_rate = np.empty(n, dtype=np.bool_)
+    dnu_ach = np.empty(m)
+    r_norm = finish_into(s, rng, lo, blo, bhi, B, u_lin, dnu, w_nu, lo_tol, hi_tol, tol, u, dnu_ach, at_pos, at_rate)
+    return u, dnu_ach, at_pos, at_rate, r_norm
+
+
 # --- controller ---------------------------------------------------------------------------------
 @_jit
 def _mx(a, b):
@@ -381,11 +463,25 @@ def pre_qp(
     u_lin,
     u_prev_a,
     u_pref,
+    qp_lo,
+    qp_hi,
+    qp_inv_range,
+    qp_rate_step,
+    qp_nu_scale,
+    qp_m_scale_t,
+    qp_neg_wp2,
+    qp_a_mt,
+    qp_l,
+    qp_u,
+    qp_q,
+    qp_blo,
+    qp_bhi,
 ):
     """Steps 1-4 of the air law (module docstring) on the checked inputs x (I_* layout) with the
     onboard model's nu (5) and B (5 x 15) at the actual actuators. Advances the reference models,
     the integrators, the force residual, the tilt command and the pitch support (st, ts); writes
-    work (W_*) and the allocation's data b_alloc (5 x 13), u_lin, u_prev_a, u_pref (13 each)."""
+    work (W_*), the allocation's data b_alloc (5 x 13), u_lin, u_prev_a, u_pref (13 each) and from
+    them the QP's data (prepare; qp_lo .. qp_bhi are Allocator.prepare_args)."""
     m, g, dt = par[P_M], par[P_G], par[P_DT]
     phi, th = x[I_EUL], x[I_EUL + 1]
     p_, q_, r_ = x[I_OM], x[I_OM + 1], x[I_OM + 2]
@@ -542,18 +638,70 @@ def pre_qp(
         u_lin[k] = u[j]
         u_prev_a[k] = u_prev[j]
         u_pref[k] = t_mean if k < 8 else 0.0
+    prepare(
+        b_alloc,
+        work[W_DNU : W_DNU + 5],
+        u_lin,
+        u_prev_a,
+        u_pref,
+        qp_lo,
+        qp_hi,
+        qp_inv_range,
+        qp_rate_step,
+        qp_nu_scale,
+        qp_m_scale_t,
+        qp_neg_wp2,
+        qp_a_mt,
+        qp_l,
+        qp_u,
+        qp_q,
+        qp_blo,
+        qp_bhi,
+    )
 
 
 @_jit
-def post_qp(x, st, par, work, u_prev, alloc_idx, u_alloc, dnu_ach, at_pos, at_rate, rvout, raout):
-    """Step 5 (module docstring) after the allocation's u_alloc (13) and dnu_achieved (5): returns
-    (u_cmd (15, new), status numbers (O_* layout, new), saturated-flag bit mask over u's entries).
-    The hedge in st becomes the relaxed, bounded pseudo-control deficit as control-frame and Euler
-    acceleration (frames.c_from_b, ndi.euler_accel_deficit)."""
+def post_qp(
+    x,
+    st,
+    par,
+    work,
+    u_prev,
+    alloc_idx,
+    s,
+    rng,
+    lo,
+    blo,
+    bhi,
+    b_alloc,
+    u_lin,
+    w_nu,
+    lo_tol,
+    hi_tol,
+    tol,
+    rvout,
+    raout,
+    u_cmd,
+    out,
+):
+    """Step 5 (module docstring) after the allocation QP's scaled solution s (13): the allocated
+    commands, their achieved pseudo-control change and limit flags (finish_into; rng .. bhi and
+    w_nu .. tol are Allocator.finish_args and finish_tols), the command u_cmd (15), the status
+    numbers out (O_* layout) and the hedge in st: the relaxed, bounded pseudo-control deficit as
+    control-frame and Euler acceleration (frames.c_from_b, ndi.euler_accel_deficit). Returns
+    (saturated-flag bit mask over u's entries, allocation residual norm)."""
     m = par[P_M]
-    u_cmd = u_prev.copy()
+    n = alloc_idx.shape[0]
+    u_alloc, dnu_ach = np.empty(n), np.empty(5)
+    at_pos, at_rate = np.empty(n, dtype=np.bool_), np.empty(n, dtype=np.bool_)
+    r_norm = finish_into(
+        s, rng, lo, blo, bhi, b_alloc, u_lin, work[W_DNU : W_DNU + 5], w_nu, lo_tol, hi_tol, tol,
+        u_alloc, dnu_ach, at_pos, at_rate,
+    )  # fmt: skip
+    for j in range(u_prev.shape[0]):
+        u_cmd[j] = u_prev[j]
     mask = 0
-    for k in range(alloc_idx.shape[0]):
+    for k in range(n):
         u_cmd[alloc_idx[k]] = u_alloc[k]
         if at_pos[k] or at_rate[k]:
             mask |= 1 << alloc_idx[k]
@@ -579,7 +727,6 @@ def post_qp(x, st, par, work, u_prev, alloc_idx, u_alloc, dnu_ach, at_pos, at_ra
     sq_cr = sf * q_ + cf * r_
     h[3], h[4], h[5] = p_ + sq_cr * math.tan(th), cf * q_ - sf * r_, sq_cr / ct
     k = par[P_RELAX]
-    out = np.empty(N_OUT)
     for i in range(6):
         ho = st[S_HEDGE + i]
         hm = par[P_HMAX + i]
@@ -592,7 +739,7 @@ def post_qp(x, st, par, work, u_prev, alloc_idx, u_alloc, dnu_ach, at_pos, at_ra
     for i in range(3):
         out[O_VREF + i] = rvout[0, i]
         out[O_EREF + i] = raout[0, i]
-    return u_cmd, out, mask
+    return mask, r_norm
 
 
 def warm_up_reference() -> None:
@@ -613,6 +760,20 @@ def warm_up_reference() -> None:
         v3 = np.zeros(12)[3:6]
 
 
+def warm_up_allocation() -> None:
+    """Compile (first run: a few s) or load from the cache the allocation kernels, with the argument
+    types allocation.Allocator passes (float64 arrays; a_mt a strided view; B C- or Fortran-ordered)."""
+    n, m = 13, 5
+    B, v5, vn = np.ones((m, n)), np.ones(m), np.ones(n)
+    data = np.zeros(n * (m + 1) + m)
+    a_mt = data[: n * (m + 1)].reshape(n, m + 1)[:, :m]
+    l_, u_, q_ = np.zeros(m + n), np.zeros(m + n), np.zeros(n + m)
+    blo, bhi = np.zeros(n), np.zeros(n)
+    for b in (B, np.asfortranarray(B)):  # the controller's B[:, ALLOC_IDX] is Fortran-ordered
+        prepare(b, v5, vn, vn, vn, vn * 0.0, vn, vn, vn, v5, np.ones((n, m)), -vn, a_mt, l_, u_, q_, blo, bhi)
+        finish(vn * 0.5, vn, vn * 0.0, blo, bhi, b, vn, v5, v5, vn * 1e-6, vn, vn * 1e-6)
+
+
 def warm_up() -> None:
     """Compile (first run: some 10 s) or load from the cache the kernels, with the argument types
     the controller passes (float64 arrays, some of them views; int64 indices; bool flags)."""
@@ -628,17 +789,24 @@ def warm_up() -> None:
     idx = np.arange(13)
     idx[8:] = np.arange(10, 15)
     st, ts, work = np.zeros(N_STATE), np.ones(1), np.zeros(N_WORK)
-    B = np.ones((5, 15))
+    B = np.asfortranarray(np.ones((5, 15)))  # the onboard model's effectiveness is B^T transposed (Fortran order)
     check_inputs(x, True, 0.0, 0.1, 0.1)
     tilt_step(tp, sv, sd, ts, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 2.0, 0.5, 0.0, 0.0, 0.5)
     b_alloc, u13 = np.zeros((5, 13)), np.zeros(13)
     rout = (np.zeros((3, 3)), np.zeros((3, 3)))
+    a_data = np.zeros(13 * 6 + 5)
+    a_mt = a_data[: 13 * 6].reshape(13, 6)[:, :5]
+    v13, v5 = np.ones(13), np.ones(5)
+    alloc = (v13 * 0.0, v13, v13, v13, v5, np.ones((13, 5)), -v13, a_mt, np.zeros(18), np.zeros(18), np.zeros(18))
+    blo, bhi = np.zeros(13), np.ones(13)
     pre_qp(
         x, np.zeros(5), B, st, par, np.zeros(15), False, 1.0,
         np.zeros((2, 3)), par3.copy(), np.zeros((4, 3)), rout[0],
         np.zeros((2, 3)), par3.copy(), np.zeros((4, 3)), rout[1],
         np.array([1.0, 2.0, -1.0, 1.0, 9.81]), np.zeros(1),
-        tp, sv, sd, ts, idx, np.ones(13), work, b_alloc, u13, u13.copy(), u13.copy(),
+        tp, sv, sd, ts, idx, np.ones(13), work, b_alloc, u13, u13.copy(), u13.copy(), *alloc, blo, bhi,
     )  # fmt: skip
-    flags = np.zeros(13, dtype=np.bool_)
-    post_qp(x, st, par, work, np.zeros(15), idx, u13, np.zeros(5), flags, flags, rout[0], rout[1])
+    post_qp(
+        x, st, par, work, np.zeros(15), idx, v13 * 0.5, v13, v13 * 0.0, blo, bhi, b_alloc, u13, v5,
+        v13 * 1e-6, v13, v13 * 1e-6, rout[0], rout[1], np.zeros(15), np.zeros(N_OUT),
+    )  # fmt: skip
