@@ -31,6 +31,9 @@ normalised to the smallest, = 1). Each step updates only the M block of A (in pl
 pattern), q, l and u, and warm-starts from the last solution. If OSQP does not report "solved"
 (for example max_iter reached), the fallback is the unconstrained minimiser of the same objective
 (regularised weighted pseudo-inverse) clipped to the bounds, flagged SOLVER_FALLBACK.
+solve() is prepare (compiled, allocation_kernels), solve_prepared (OSQP, fallback) and finish
+(compiled); the controller's compiled step calls prepare and finish itself (prepare_args,
+finish_args, finish_tols: the arrays they work on) and solve_prepared between them.
 """
 
 from __future__ import annotations

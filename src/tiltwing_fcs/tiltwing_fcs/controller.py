@@ -32,6 +32,15 @@ a commanded climb runs the law above from there. Not a pilot mode: the same stic
 the same on the ground and in the air (CONTROLLER.md "Ground handling").
 Parameters: CONTROLLER_SCHEMA (node 'controller', params/controller.yaml); what the controller knows
 of the aircraft is its OnboardModel (onboard_model.py, params/onboard_model.yaml). SI units, radians.
+Code: the air step's arithmetic is compiled (numba, controller_kernels.py): steps 1-4 up to the
+allocation QP's data in pre_qp, the command, the hedge (5) and the status numbers in post_qp, with
+the reference models' (reference_kernels), the tilt's (tilt_control) and the allocation's
+(allocation_kernels) kernels inside; each follows the formulas of ndi.py, reference_model.py,
+tilt_control.py and allocation.py operation for operation. Here stay the input check, the onboard
+model's effectiveness, OSQP (Allocator.solve_prepared) and the status. The loop state (velocity
+integrators, hedge, pitch support, force residual) is one float64 array (properties int_v, hedge,
+theta_support, force_residual read and set it); the status's arrays are views of one new array per
+step.
 """
 
 from __future__ import annotations
