@@ -21,20 +21,28 @@ def dead_zone(delta: np.ndarray | float, width: float) -> np.ndarray:
 
 
 class StickConditioner:
-    """Dead zone, rescale and low-pass of the four stick channels dx, dy, dz, dh."""
+    """Dead zone, rescale and low-pass of the four stick channels dx, dy, dz, dh.
+
+    The low-pass state is kept as a list of Python floats (``y`` gives it as an array)."""
 
     def __init__(self, dead_zone_width: float = 0.1, tau_s: float = 0.1, n: int = 4):
         self.width = float(dead_zone_width)
         self.tau_s = float(tau_s)
-        self.y = np.zeros(n)
+        self._y = [0.0] * n
+
+    @property
+    def y(self) -> np.ndarray:
+        """The low-pass state (conditioned deflections) as an array."""
+        return np.array(self._y)
 
     def reset(self, value: np.ndarray | None = None) -> None:
         """Set the low-pass state (default: zero, the released stick)."""
-        self.y = np.zeros_like(self.y) if value is None else np.array(value, dtype=float)
+        self._y = [0.0] * len(self._y) if value is None else [float(v) for v in np.asarray(value, dtype=float)]
 
-    def step(self, stick, dt_s: float) -> np.ndarray:
-        """Conditioned stick after one step of dt_s seconds with the raw deflections ``stick``.
-        Per channel in plain floats (the same operations as dead_zone on the clipped array)."""
+    def step(self, stick, dt_s: float) -> list:
+        """Conditioned stick (list of floats) after one step of dt_s seconds with the raw
+        deflections ``stick``. Per channel in plain floats (the same operations as dead_zone on the
+        clipped array)."""
         w = self.width
         u = []
         for d in stick.tolist() if isinstance(stick, np.ndarray) else stick:
@@ -42,8 +50,8 @@ class StickConditioner:
             mag = max((abs(d) - w) / (1.0 - w), 0.0)
             u.append(mag if d > 0.0 else -mag if d < 0.0 else 0.0)
         if self.tau_s <= 0.0:
-            self.y = np.array(u)
+            self._y = u
         else:
             a = 1.0 - math.exp(-dt_s / self.tau_s)
-            self.y = np.array([y + a * (ui - y) for y, ui in zip(self.y.tolist(), u)])
-        return self.y.copy()
+            self._y = [y + a * (ui - y) for y, ui in zip(self._y, u)]
+        return list(self._y)

@@ -153,12 +153,21 @@ class CommandFilter:
 
         The step length is ``dt_s`` if given, else the time since the previous outputs when that is
         in (0, 10 dt_nominal], else the nominal dt_s. Outputs older than the previous ones (a
-        restarted simulation) re-initialise the filter with the current state.
+        restarted simulation) re-initialise the filter with the current state. A non-finite
+        aircraft output is a ValueError naming the field, raised before any state changes; the
+        outputs are read (and checked) once, as Python floats, and the sub-filters get floats.
         """
+        v = _floats(outputs.v_c_mps)
+        euler = _floats(outputs.euler_rad)
+        r_n = _floats(outputs.r_n_m)
+        tilt_l = _floats(outputs.actuators[TILT])
+        h, h_hat = float(outputs.altitude_m), float(outputs.h_hat_m)
+        chi, beta = float(outputs.chi_rad), float(outputs.beta_rad)
+        if not all(map(math.isfinite, (*v, *euler, *r_n, *tilt_l, h, h_hat, chi, beta))):
+            _check_finite(outputs)  # raises, naming the field
         t = float(outputs.t_s)
         if not self.initialised or (self._t_prev is not None and t < self._t_prev):
             self.reset(outputs)
-        _check_finite(outputs)
         if dt_s is None:
             gap = t - self._t_prev
             dt = gap if 0.0 < gap <= 10.0 * self.dt_s else self.dt_s
@@ -169,64 +178,66 @@ class CommandFilter:
         raw = _floats(stick)
         if len(raw) != 4:
             raise ValueError(f"stick = {stick} is not 4 deflections (dx, dy, dz, dh)")
-        if released or not _all_finite(raw):
+        if released or not all(map(math.isfinite, raw)):
             released = True
             self.cond.reset()
             dx = dy = dz = dh = 0.0
-            cond = np.zeros(4)
+            cond = [0.0] * 4
         else:
             cond = self.cond.step(raw, dt)
-            dx, dy, dz, dh = cond.tolist()
-        v = _floats(outputs.v_c_mps)
-        psi = float(outputs.euler_rad[2])
-        tilt_l = _floats(outputs.actuators[TILT])
+            dx, dy, dz, dh = cond
+        v_x = v[0]
+        psi = euler[2]
         tilt = sum(tilt_l) / len(tilt_l)
-        eta = funnel_eta(max(0.0, float(outputs.h_hat_m)), p["funnel.h_f_m"])
-        if bool(getattr(outputs, "on_ground", False)):
+        eta = funnel_eta(max(0.0, h_hat), p["funnel.h_f_m"])
+        beta_k = wind_correction_angle(psi, beta, chi)
+        if getattr(outputs, "on_ground", False):
             # weight on wheels (CONTROLLER.md "Ground handling"): the heading is held at the one the
             # ground imposes and the yaw stick acts from lift-off (on the skids a yaw-rate command
             # only winds the heading reference up against the friction). The forward and sideward
             # commands need nothing: the HAT funnel gives none at h_HAT = 0, and they decay smoothly
-            self.yaw.reset(psi, wind_correction_angle(psi, outputs.beta_rad, outputs.chi_rad), v[0])
+            self.yaw.reset(psi, beta_k, v_x)
             self.hold.reset()
             dz = 0.0
 
-        v_x_d, vdot_x_d = self.forward.step(dx, eta, dt)
-        v_z_d, vdot_z_d = self.altitude.step(dh, eta, vdot_x_d, outputs.altitude_m, outputs.h_hat_m, v[2], dt)
-        centred = released or (abs(raw[0]) <= p["stick.dead_zone"] and abs(raw[1]) <= p["stick.dead_zone"])
-        hold_active = p["position_hold.enabled"] and centred and self.forward.damped() and v[0] <= p["phase.v_ht_mps"]
-        dv = self.hold.step(hold_active, outputs.r_n_m, psi, v[:2])
-        phi_d = self.lateral.step(dy, eta, v[0], v[1], vdot_z_d, dt, v_y_offset=float(dv[1]))
-        beta_k = wind_correction_angle(psi, outputs.beta_rad, outputs.chi_rad)
-        psi_d, psi_dot_d = self.yaw.step(dz, v[0], beta_k, self.lateral.psi_dot_c, dt)
+        forward, lateral = self.forward, self.lateral
+        v_x_d, vdot_x_d = forward.step(dx, eta, dt)
+        v_z_d, vdot_z_d = self.altitude.step(dh, eta, vdot_x_d, h, h_hat, v[2], dt)
+        damped = forward.damped()
+        dead = p["stick.dead_zone"]
+        centred = released or (abs(raw[0]) <= dead and abs(raw[1]) <= dead)
+        hold_active = p["position_hold.enabled"] and centred and damped and v_x <= p["phase.v_ht_mps"]
+        dv_x, dv_y = self.hold.step(hold_active, r_n, psi, v)
+        phi_d = lateral.step(dy, eta, v_x, v[1], vdot_z_d, dt, v_y_offset=dv_y)
+        psi_d, psi_dot_d = self.yaw.step(dz, v_x, beta_k, lateral.psi_dot_c, dt)
 
         phi_dot_max, v_y_max = p["limits.phi_dot_max_radps"], p["lateral.v_y_max_mps"]
         phi_dot_d = self._phi_rate(phi_d, dt)
         return FilterOutput(
-            t_s=float(outputs.t_s),
+            t_s=t,
             v_c_d_mps=np.array(
                 [
-                    min(max(v_x_d + dv[0], p["phase.v_min_mps"]), p["phase.v_max_mps"]),
-                    min(max(self.lateral.v_y_d + dv[1], -v_y_max), v_y_max),
+                    min(max(v_x_d + dv_x, p["phase.v_min_mps"]), p["phase.v_max_mps"]),
+                    min(max(lateral.v_y_d + dv_y, -v_y_max), v_y_max),
                     v_z_d,
                 ]
             ),
-            v_c_dot_d_mps2=np.array([vdot_x_d, self.lateral.v_y_d_dot, vdot_z_d]),
+            v_c_dot_d_mps2=np.array([vdot_x_d, lateral.v_y_d_dot, vdot_z_d]),
             euler_d_rad=np.array([phi_d, 0.0, psi_d]),
             euler_dot_d_radps=np.array([min(max(phi_dot_d, -phi_dot_max), phi_dot_max), 0.0, psi_dot_d]),
             channel_mode=[
-                CMD_VELOCITY if self.forward.damped() else CMD_ACCELERATION,
+                CMD_VELOCITY if damped else CMD_ACCELERATION,
                 CMD_VELOCITY,
                 CMD_VELOCITY,
                 CMD_ANGLE,
                 CMD_ANGLE,
-                CMD_RATE if yaw_fade(v[0], p["phase.v_ht_mps"]) > 0.0 else CMD_ANGLE,
+                CMD_RATE if yaw_fade(v_x, p["phase.v_ht_mps"]) > 0.0 else CMD_ANGLE,
             ],
             h_com_m=self.altitude.h_com,
             h_dot_com_mps=self.altitude.hdot_com,
-            psi_dot_c_radps=self.lateral.psi_dot_c,
-            phase=flight_phase(v[0], tilt, self.bounds),
+            psi_dot_c_radps=lateral.psi_dot_c,
+            phase=flight_phase(v_x, tilt, self.bounds),
             hat_funnel_eta=eta,
-            stick_conditioned=cond,
+            stick_conditioned=np.array(cond),
             stick_released=bool(released),
         )

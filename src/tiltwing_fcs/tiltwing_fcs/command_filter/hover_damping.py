@@ -45,9 +45,13 @@ class HoverDamping:
 
     def step(self, u: float, dt_s: float) -> float:
         """Advance r by dt_s with the held input u; returns the new r."""
-        if self.r > self.r_th or self.k_zeta <= 0.0:
-            self.r += self.rate(u) * dt_s
+        r = self.r
+        if r > self.r_th:
+            r += u * dt_s
+        elif self.k_zeta <= 0.0:
+            r += self.k_omega * (u - self.k_zeta * r) * dt_s
         else:
-            r_eq = hover_damping_equilibrium(u, self.k_zeta)
-            self.r = r_eq + (self.r - r_eq) * math.exp(-self.k_omega * self.k_zeta * dt_s)
-        return self.r
+            r_eq = u / self.k_zeta  # hover_damping_equilibrium
+            r = r_eq + (r - r_eq) * math.exp(-self.k_omega * self.k_zeta * dt_s)
+        self.r = r
+        return r

@@ -88,7 +88,9 @@ class LateralFilter:
     ) -> float:
         """Advance by dt_s; returns phi_d (rad). ``v_y_offset`` (m/s) is added to the TRC's v_y,d
         (outer position hold); psi_dot_c, v_y_d, a_trc and a_y_c are kept as attributes."""
-        self.a_y_c = dy * lateral_effectiveness(v_c_x, self.a_hover, self.phi_turn, self.v_ht, self.v_tc)
+        w_c = course_blend(v_c_x, self.v_ht, self.v_tc)
+        # lateral_effectiveness with the course blend w_c computed once for it and the TRC weight
+        self.a_y_c = dy * ((1.0 - w_c) * self.a_hover + w_c * G * math.tan(self.phi_turn))
         self.psi_dot_c = turn_rate_command(self.a_y_c, v_c_x, self.v_ht, self.psi_dot_max)
         a_turn = self.psi_dot_c * v_c_x
         sideward = eta * (self.a_y_c - a_turn)
@@ -98,7 +100,6 @@ class LateralFilter:
         v_y_d = min(max(v_y_d, -self.v_y_max), self.v_y_max)
         self.hd.r = v_y_d
         self.v_y_d_dot = (v_y_d - v_old) / dt_s
-        w_fb = 1.0 - course_blend(v_c_x, self.v_ht, self.v_tc)
-        a = self.trc.step_scalar(v_y_d + v_y_offset, v_c_y, dt_s, w_fb)
+        a = self.trc.step_scalar(v_y_d + v_y_offset, v_c_y, dt_s, 1.0 - w_c)
         self.a_trc = min(max(a, -self.a_sd_max), self.a_sd_max)
         return roll_command(self.a_trc, vdot_z_c, self.psi_dot_c, v_c_x, self.phi_max)[1]

@@ -21,18 +21,19 @@ class PositionHold:
     def reset(self) -> None:
         self.r_hold = None
 
-    def step(self, active: bool, r_n_xy, psi_rad: float, v_c_xy) -> np.ndarray:
-        """Velocity correction [dv_x, dv_y] in C (m/s)."""
+    def step(self, active: bool, r_n_xy, psi_rad: float, v_c_xy) -> tuple[float, float]:
+        """Velocity correction (dv_x, dv_y) in C (m/s), as Python floats."""
         if not active:
             self.r_hold = None
-            return np.zeros(2)
+            return 0.0, 0.0
         r = np.asarray(r_n_xy, dtype=float)[:2]
         if self.r_hold is None:
             if float(np.hypot(*np.asarray(v_c_xy, dtype=float)[:2])) >= self.capture:
-                return np.zeros(2)
+                return 0.0, 0.0
             self.r_hold = r.copy()
         e_n = self.r_hold - r
         c, s = math.cos(psi_rad), math.sin(psi_rad)
         dv = self.k_p * np.array([c * e_n[0] + s * e_n[1], -s * e_n[0] + c * e_n[1]])
         norm = float(np.hypot(*dv))
-        return dv * (self.v_max / norm) if norm > self.v_max else dv
+        dv = dv * (self.v_max / norm) if norm > self.v_max else dv
+        return float(dv[0]), float(dv[1])

@@ -54,8 +54,9 @@ class TrcFilter:
 
     def step_scalar(self, v_d: float, v: float, dt_s: float, w_fb: float = 1.0) -> float:
         """step() for a filter of one axis (n = 1) in plain floats: the same operations, without
-        the numpy calls that cost more than the arithmetic on one element."""
-        v_f, integ = float(self.v_f[0]), float(self.integ[0])
+        the numpy calls that cost more than the arithmetic on one element (the state arrays are
+        updated in place)."""
+        v_f, integ = self.v_f.item(0), self.integ.item(0)
         ff = self.k_ff * (v_d - v_f) / self.tau
         v_f = v_f + (1.0 - math.exp(-dt_s / self.tau)) * (v_d - v_f)
         e = v_f - v
@@ -63,7 +64,7 @@ class TrcFilter:
         if self.k_i > 0.0:
             lim = self.a_max / self.k_i
             integ = min(max(integ, -lim), lim)
-        self.v_f, self.integ = np.array([v_f]), np.array([integ])
+        self.v_f[0], self.integ[0] = v_f, integ
         return w_fb * (self.k_p * e + self.k_i * integ) + ff
 
 
