@@ -38,8 +38,39 @@ class HandInput:
         return cls(hand_on=True, mode=[MODE_POSITION] * 3, position=[x, y, z], dh=dh)
 
 
+_MODES = (MODE_FORCE, MODE_POSITION)
+
+
 def validate_hand(hand) -> None:
-    """Raise ValueError naming the field when a HandInput-like value is unusable (NaN, bad mode)."""
+    """Raise ValueError naming the field when a HandInput-like value is unusable (NaN, bad mode).
+
+    The common case (three modes, forces and positions, all valid) is checked in one pass; any
+    failure there is handed to the field-by-field check, which names what is wrong."""
+    try:
+        m0, m1, m2 = hand.mode
+        f0, f1, f2 = hand.force_n
+        p0, p1, p2 = hand.position
+        isfinite = math.isfinite
+        if (
+            int(m0) in _MODES
+            and int(m1) in _MODES
+            and int(m2) in _MODES
+            and isfinite(f0)
+            and isfinite(f1)
+            and isfinite(f2)
+            and isfinite(p0)
+            and isfinite(p1)
+            and isfinite(p2)
+            and isfinite(hand.dh)
+        ):
+            return
+    except (TypeError, ValueError):
+        pass
+    _validate_fields(hand)
+
+
+def _validate_fields(hand) -> None:
+    """validate_hand field by field: the first unusable field raises ValueError naming it."""
     for name in ("mode", "force_n", "position"):
         if len(getattr(hand, name)) != 3:
             raise ValueError(f"hand input: {name} needs 3 values (x, y, z)")

@@ -17,6 +17,7 @@ The felt force reported is f_hand, the force the hand exerts (and feels back), i
 Discretisation: with the inputs held over a step (zero-order hold) the linear system is propagated
 exactly (closed-form transition of the damped oscillator), so any step size and grip stiffness
 is stable and the samples equal the continuous response. Hard stops at +-1 are inelastic.
+The per-axis arithmetic is the compiled kernel stick_kernels.stick_axes (one call per step).
 The heave switch dh is a three-position switch (-1, 0, +1, threshold stick.heave_threshold) with
 no feedback; it stays where the hand set it, also with the hand off the stick. No rclpy here.
 """
@@ -32,6 +33,7 @@ from tiltwing_common.params import Param, Schema
 
 from .cue_laws import CUE_SCHEMA
 from .hand import MODE_POSITION, validate_hand
+from .stick_kernels import propagate, stick_axes, stiffness_law, warm_up
 
 __all__ = ["STICK_SCHEMA", "StickOutput", "VirtualStick", "heave_switch", "propagate"]
 
@@ -67,30 +69,6 @@ def heave_switch(dh: float, threshold: float = 0.5) -> float:
     return 1.0 if dh >= threshold else -1.0 if dh <= -threshold else 0.0
 
 
-def _cs(w2: float, t: float) -> tuple[float, float]:
-    """(C, S) with C = cos(sqrt(w2) t), S = sin(sqrt(w2) t)/sqrt(w2), continued to w2 <= 0."""
-    if w2 * t * t > 1e-8:
-        w = math.sqrt(w2)
-        return math.cos(w * t), math.sin(w * t) / w
-    if w2 * t * t < -1e-8:
-        w = math.sqrt(-w2)
-        return math.cosh(w * t), math.sinh(w * t) / w
-    return 1.0 - 0.5 * w2 * t * t, t - w2 * t**3 / 6.0
-
-
-def propagate(x: float, v: float, m: float, c: float, k: float, u: float, dt: float) -> tuple[float, float]:
-    """Exact solution after dt of m x'' + c x' + k x = u (u constant) from (x, v); k > 0, m > 0."""
-    x_eq = u / k
-    e = x - x_eq
-    sigma = 0.5 * c / m
-    wn2 = k / m
-    cc, ss = _cs(wn2 - sigma * sigma, dt)
-    decay = math.exp(-sigma * dt)
-    e1 = decay * (e * cc + (v + sigma * e) * ss)
-    v1 = decay * (v * cc - (sigma * v + wn2 * e) * ss)
-    return x_eq + e1, v1
-
-
 @dataclass
 class StickOutput:
     """Stick deflections [dx, dy, dz] in [-1, 1], heave switch dh, rates (1/s), felt force (N)."""
@@ -124,6 +102,7 @@ class VirtualStick:
         self.x = [0.0] * 3
         self.v = [0.0] * 3
         self.dh = 0.0
+        warm_up()
 
     def reset(self, deflection: Sequence[float] = (0.0, 0.0, 0.0), dh: float = 0.0) -> None:
         """Put the stick at rest at ``deflection`` (clipped to [-1, 1])."""
@@ -133,8 +112,7 @@ class VirtualStick:
 
     def stiffness(self, resistance: float) -> float:
         """Spring stiffness k(R) = k_max (r_0 + (1 - r_0) R), N per full deflection (R clipped to [0, 1])."""
-        r = min(1.0, max(0.0, resistance)) if math.isfinite(resistance) else 1.0
-        return self.k_max * (self.base_resistance + (1.0 - self.base_resistance) * r)
+        return stiffness_law(float(resistance), self.k_max, self.base_resistance)
 
     def step(
         self, hand, zero_point: Sequence[float], resistance: Sequence[float], dt_s: float | None = None
@@ -147,31 +125,15 @@ class VirtualStick:
         dt = self.dt_s if dt_s is None else float(dt_s)
         if not (dt >= 0.0 and math.isfinite(dt)):
             raise ValueError(f"virtual stick: dt_s = {dt_s!r} must be a non-negative number of seconds")
-        out = StickOutput(hand_on=bool(hand.hand_on))
-        for i in range(3):
-            d0 = float(zero_point[i]) if math.isfinite(zero_point[i]) else 0.0
-            d0 = max(-1.0, min(1.0, d0))
-            k = self.stiffness(float(resistance[i]))
-            c = 2.0 * self.zeta * math.sqrt(k * self.m)
-            kk, cc, u = k, c, k * d0
-            if hand.hand_on and int(hand.mode[i]) == MODE_POSITION:
-                p = max(-1.0, min(1.0, float(hand.position[i])))
-                kk, cc, u = k + self.k_g, c + self.c_g, u + self.k_g * p
-            elif hand.hand_on:
-                u += float(hand.force_n[i])
-            x, v = propagate(self.x[i], self.v[i], self.m, cc, kk, u, dt)
-            if abs(x) >= 1.0:
-                x = math.copysign(1.0, x)
-                if v * x > 0.0:
-                    v = 0.0
-            self.x[i], self.v[i] = x, v
-            if hand.hand_on and int(hand.mode[i]) == MODE_POSITION:
-                f = self.k_g * (p - x) - self.c_g * v
-            elif hand.hand_on:
-                f = float(hand.force_n[i])
-            else:
-                f = 0.0
-            out.deflection[i], out.rate_per_s[i], out.felt_force_n[i] = x, v, f
+        hand_on = bool(hand.hand_on)
+        mode, force, position = hand.mode, hand.force_n, hand.position
+        held = [hand_on and int(mi) == MODE_POSITION for mi in mode]
+        h = [float(position[i]) if held[i] else float(force[i]) if hand_on else 0.0 for i in range(3)]
+        x, v = self.x, self.v
+        x0, x1, x2, v0, v1, v2, f0, f1, f2 = stick_axes(
+            x[0], x[1], x[2], v[0], v[1], v[2], *zero_point, *resistance, hand_on, *held, *h, dt,
+            self.m, self.k_max, self.base_resistance, self.zeta, self.k_g, self.c_g,
+        )  # fmt: skip
+        self.x, self.v = [x0, x1, x2], [v0, v1, v2]
         self.dh = heave_switch(float(hand.dh), self.heave_threshold)
-        out.dh = self.dh
-        return out
+        return StickOutput([x0, x1, x2], [v0, v1, v2], [f0, f1, f2], self.dh, hand_on)
