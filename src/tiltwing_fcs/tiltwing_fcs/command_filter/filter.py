@@ -22,6 +22,7 @@ from tiltwing_common.aircraft_state import AircraftOutputs
 from tiltwing_common.phases import PhaseBoundaries, flight_phase
 
 from ..interfaces import CMD_ACCELERATION, CMD_ANGLE, CMD_RATE, CMD_VELOCITY, FilterOutput
+from . import filter_kernel as K
 from .altitude import AltitudeFilter
 from .conditioning import StickConditioner
 from .forward import ForwardFilter
@@ -100,6 +101,12 @@ class CommandFilter:
         self._phi_prev: float | None = None
         self._t_prev: float | None = None
         self.initialised = False
+        # the sub-filters' arithmetic as one compiled kernel (filter_kernel; False: the sub-filter
+        # objects step in the interpreter, as they always do with the position hold enabled)
+        self.compiled = True
+        self._kp = self._kernel_params()
+        self._ko = np.zeros(K.N_OUT)
+        K.warm_up()
 
     def set_gains(self, changes: dict) -> None:
         """Take new values of LIVE_GAINS (flat names) from the next step on, each checked against
@@ -116,6 +123,30 @@ class CommandFilter:
                 obj = getattr(obj, part)
             setattr(obj, attr, value)
         self.p = {**self.p, **checked}
+        self._kp = self._kernel_params()
+
+    def _kernel_params(self) -> np.ndarray:
+        """filter_kernel's parameter array from the sub-filters' (and the filter's) parameters."""
+        p, f, a, lat, t, y = self.p, self.forward, self.altitude, self.lateral, self.lateral.trc, self.yaw
+        k = np.zeros(K.N_PAR)
+        k[K.P_DEAD], k[K.P_TAU_STICK] = self.cond.width, self.cond.tau_s
+        k[K.P_F_VDOT_MAX], k[K.P_F_VDOT_MIN], k[K.P_F_V_MIN], k[K.P_F_V_MAX] = f.vdot_max, f.vdot_min, f.v_min, f.v_max
+        k[K.P_F_K_ENV], k[K.P_F_R_TH], k[K.P_F_K_OMEGA], k[K.P_F_K_ZETA] = f.k_env, f.hd.r_th, f.hd.k_omega, f.hd.k_zeta
+        k[K.P_A_HDOT_MAX], k[K.P_A_HDOT_MIN], k[K.P_A_K_H], k[K.P_A_K_HDOT] = a.hdot_max, a.hdot_min, a.k_h, a.k_hdot
+        k[K.P_A_DECEL], k[K.P_A_SINK_TD], k[K.P_A_MARGIN], k[K.P_A_H_ERR] = a.decel_funnel, a.sink_td, a.margin, a.h_err
+        k[K.P_A_H_MAX], k[K.P_A_V_Z_MAX], k[K.P_A_VDOT_Z_MAX] = a.h_max, a.v_z_max, a.vdot_z_max
+        k[K.P_A_VDOT_X_MIN] = a.vdot_x_min
+        k[K.P_L_V_HT], k[K.P_L_V_TC], k[K.P_L_A_HOVER], k[K.P_L_PHI_TURN] = lat.v_ht, lat.v_tc, lat.a_hover, lat.phi_turn
+        k[K.P_L_V_Y_MAX], k[K.P_L_PSI_DOT_MAX], k[K.P_L_PHI_MAX] = lat.v_y_max, lat.psi_dot_max, lat.phi_max
+        k[K.P_L_A_SD_MAX], k[K.P_L_R_TH], k[K.P_L_K_OMEGA] = lat.a_sd_max, lat.hd.r_th, lat.hd.k_omega
+        k[K.P_L_K_ZETA] = lat.hd.k_zeta
+        k[K.P_T_K_P], k[K.P_T_K_I], k[K.P_T_K_FF], k[K.P_T_TAU], k[K.P_T_A_MAX] = t.k_p, t.k_i, t.k_ff, t.tau, t.a_max
+        k[K.P_Y_V_HT], k[K.P_Y_V_TC], k[K.P_Y_PSI_DOT_MAX] = y.v_ht, y.v_tc, y.psi_dot_max
+        k[K.P_Y_INTEGRATE] = 1.0 if y.integrate_turn else 0.0
+        k[K.P_PHI_TAU], k[K.P_V_MIN], k[K.P_V_MAX] = p["limits.phi_dot_tau_s"], p["phase.v_min_mps"], p["phase.v_max_mps"]
+        k[K.P_V_Y_MAX], k[K.P_PHI_DOT_MAX] = p["lateral.v_y_max_mps"], p["limits.phi_dot_max_radps"]
+        k[K.P_V_HT] = p["phase.v_ht_mps"]
+        return k
 
     def _phi_rate(self, phi_d: float, dt: float) -> float:
         """phi_dot_d (rad/s): phi_d (rad) through the derivative filter s / (tau s + 1),
@@ -147,6 +178,7 @@ class CommandFilter:
         self._phi_prev = None
         self._t_prev = float(outputs.t_s)
         self.initialised = True
+        self._kp = self._kernel_params()
 
     def step(self, stick, outputs: AircraftOutputs, released: bool = False, dt_s: float | None = None) -> FilterOutput:
         """One step with stick = (dx, dy, dz, dh) in [-1, 1] and the aircraft outputs at t_s.
@@ -178,26 +210,31 @@ class CommandFilter:
         raw = _floats(stick)
         if len(raw) != 4:
             raise ValueError(f"stick = {stick} is not 4 deflections (dx, dy, dz, dh)")
-        if released or not all(map(math.isfinite, raw)):
-            released = True
+        released = released or not all(map(math.isfinite, raw))
+        if released:
             self.cond.reset()
-            dx = dy = dz = dh = 0.0
-            cond = [0.0] * 4
-        else:
-            cond = self.cond.step(raw, dt)
-            dx, dy, dz, dh = cond
         v_x = v[0]
         psi = euler[2]
         tilt = sum(tilt_l) / len(tilt_l)
         eta = funnel_eta(max(0.0, h_hat), p["funnel.h_f_m"])
         beta_k = wind_correction_angle(psi, beta, chi)
-        if getattr(outputs, "on_ground", False):
+        on_ground = bool(getattr(outputs, "on_ground", False))
+        if on_ground:
             # weight on wheels (CONTROLLER.md "Ground handling"): the heading is held at the one the
             # ground imposes and the yaw stick acts from lift-off (on the skids a yaw-rate command
             # only winds the heading reference up against the friction). The forward and sideward
             # commands need nothing: the HAT funnel gives none at h_HAT = 0, and they decay smoothly
             self.yaw.reset(psi, beta_k, v_x)
             self.hold.reset()
+        if self.compiled and not p["position_hold.enabled"]:
+            return self._step_compiled(t, raw, released, on_ground, dt, eta, h, h_hat, v, beta_k, tilt)
+        if released:
+            dx = dy = dz = dh = 0.0
+            cond = [0.0] * 4
+        else:
+            cond = self.cond.step(raw, dt)
+            dx, dy, dz, dh = cond
+        if on_ground:
             dz = 0.0
 
         forward, lateral = self.forward, self.lateral
@@ -239,5 +276,47 @@ class CommandFilter:
             phase=flight_phase(v_x, tilt, self.bounds),
             hat_funnel_eta=eta,
             stick_conditioned=np.array(cond),
+            stick_released=bool(released),
+        )
+
+    def _step_compiled(self, t, raw, released, on_ground, dt, eta, h, h_hat, v, beta_k, tilt) -> FilterOutput:
+        """The rest of step() without the position hold: the sub-filters' arithmetic in one call of
+        filter_kernel.filter_step on their state, which is written back to them."""
+        cond, fwd, alt, lat, trc, yaw = self.cond, self.forward, self.altitude, self.lateral, self.lateral.trc, self.yaw
+        y, o = cond._y, self._ko
+        phi_prev = self._phi_prev
+        K.filter_step(
+            self._kp, o, not released, not on_ground, *raw, *y, dt, eta, h, h_hat, *v, beta_k, fwd.hd.r, alt.h_com,
+            lat.hd.r, trc.v_f.item(0), trc.integ.item(0), yaw.psi_prime, phi_prev is not None,
+            0.0 if phi_prev is None else phi_prev,
+        )  # fmt: skip
+        (
+            y0, y1, y2, y3, fwd.hd.r, fwd.vdot_com, alt.h_com, alt.hdot_com, lat.hd.r, lat.a_y_c, psi_dot_c,
+            lat.a_trc, v_y_d_dot, trc.v_f[0], trc.integ[0], yaw.psi_prime, yaw.psi_dot_com, self._phi_prev,
+            v_x_d, v_y_d, v_z_d, vdot_x_d, vdot_z_d, phi_d, psi_d, phi_dot_d, psi_dot_d, fade,
+        ) = o.tolist()  # fmt: skip
+        lat.psi_dot_c, lat.v_y_d_dot = psi_dot_c, v_y_d_dot
+        cond._y = [y0, y1, y2, y3]
+        self.hold.r_hold = None
+        return FilterOutput(
+            t_s=t,
+            v_c_d_mps=np.array([v_x_d, v_y_d, v_z_d]),
+            v_c_dot_d_mps2=np.array([vdot_x_d, v_y_d_dot, vdot_z_d]),
+            euler_d_rad=np.array([phi_d, 0.0, psi_d]),
+            euler_dot_d_radps=np.array([phi_dot_d, 0.0, psi_dot_d]),
+            channel_mode=[
+                CMD_VELOCITY if fwd.hd.r <= fwd.hd.r_th else CMD_ACCELERATION,
+                CMD_VELOCITY,
+                CMD_VELOCITY,
+                CMD_ANGLE,
+                CMD_ANGLE,
+                CMD_RATE if fade > 0.0 else CMD_ANGLE,
+            ],
+            h_com_m=alt.h_com,
+            h_dot_com_mps=alt.hdot_com,
+            psi_dot_c_radps=psi_dot_c,
+            phase=flight_phase(v[0], tilt, self.bounds),
+            hat_funnel_eta=eta,
+            stick_conditioned=np.array([0.0] * 4 if released else cond._y),
             stick_released=bool(released),
         )
