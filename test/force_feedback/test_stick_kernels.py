@@ -18,6 +18,7 @@ import pytest
 
 from force_feedback.stick_kernels import propagate, stick_axes, stiffness_law
 
+
 def _py(f):
     """The interpreted function behind a kernel (the kernel itself under NUMBA_DISABLE_JIT=1)."""
     return getattr(f, "py_func", f)

@@ -260,4 +260,5 @@ class ScriptedPilot:
 
 
 def _copy(h: HandInput) -> HandInput:
-    return HandInput(hand_on=h.hand_on, mode=list(h.mode), force_n=list(h.force_n), position=list(h.position), dh=h.dh)
+    """A copy of the segment's hand input that the caller may change (positional: the cheapest call)."""
+    return HandInput(h.hand_on, h.mode[:], h.force_n[:], h.position[:], h.dh)

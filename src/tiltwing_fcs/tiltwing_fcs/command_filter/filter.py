@@ -136,14 +136,23 @@ class CommandFilter:
         k[K.P_A_DECEL], k[K.P_A_SINK_TD], k[K.P_A_MARGIN], k[K.P_A_H_ERR] = a.decel_funnel, a.sink_td, a.margin, a.h_err
         k[K.P_A_H_MAX], k[K.P_A_V_Z_MAX], k[K.P_A_VDOT_Z_MAX] = a.h_max, a.v_z_max, a.vdot_z_max
         k[K.P_A_VDOT_X_MIN] = a.vdot_x_min
-        k[K.P_L_V_HT], k[K.P_L_V_TC], k[K.P_L_A_HOVER], k[K.P_L_PHI_TURN] = lat.v_ht, lat.v_tc, lat.a_hover, lat.phi_turn
+        k[K.P_L_V_HT], k[K.P_L_V_TC], k[K.P_L_A_HOVER], k[K.P_L_PHI_TURN] = (
+            lat.v_ht,
+            lat.v_tc,
+            lat.a_hover,
+            lat.phi_turn,
+        )
         k[K.P_L_V_Y_MAX], k[K.P_L_PSI_DOT_MAX], k[K.P_L_PHI_MAX] = lat.v_y_max, lat.psi_dot_max, lat.phi_max
         k[K.P_L_A_SD_MAX], k[K.P_L_R_TH], k[K.P_L_K_OMEGA] = lat.a_sd_max, lat.hd.r_th, lat.hd.k_omega
         k[K.P_L_K_ZETA] = lat.hd.k_zeta
         k[K.P_T_K_P], k[K.P_T_K_I], k[K.P_T_K_FF], k[K.P_T_TAU], k[K.P_T_A_MAX] = t.k_p, t.k_i, t.k_ff, t.tau, t.a_max
         k[K.P_Y_V_HT], k[K.P_Y_V_TC], k[K.P_Y_PSI_DOT_MAX] = y.v_ht, y.v_tc, y.psi_dot_max
         k[K.P_Y_INTEGRATE] = 1.0 if y.integrate_turn else 0.0
-        k[K.P_PHI_TAU], k[K.P_V_MIN], k[K.P_V_MAX] = p["limits.phi_dot_tau_s"], p["phase.v_min_mps"], p["phase.v_max_mps"]
+        k[K.P_PHI_TAU], k[K.P_V_MIN], k[K.P_V_MAX] = (
+            p["limits.phi_dot_tau_s"],
+            p["phase.v_min_mps"],
+            p["phase.v_max_mps"],
+        )
         k[K.P_V_Y_MAX], k[K.P_PHI_DOT_MAX] = p["lateral.v_y_max_mps"], p["limits.phi_dot_max_radps"]
         k[K.P_V_HT] = p["phase.v_ht_mps"]
         return k
