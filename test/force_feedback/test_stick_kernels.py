@@ -81,3 +81,20 @@ def test_propagate_and_stiffness_compiled_match_interpreted():
         r = float(rng.uniform(-0.5, 1.5))
         assert stiffness_law(r, 40.0, 0.25) == pytest.approx(_py(stiffness_law)(r, 40.0, 0.25), rel=1e-15)
     assert stiffness_law(math.nan, 40.0, 0.25) == 40.0  # NaN resistance: full stiffness
+
+
+def test_critically_damped_axis_takes_the_series_branch_and_matches():
+    """zeta = 1: the oscillator's w2 = k/m - sigma^2 is round-off, |w2 t^2| <= 1e-8, and _cs takes
+    its series; the compiled step must still match the interpreted one (tolerance as above)."""
+    from force_feedback.stick_kernels import _cs
+
+    m, k_max, r0, _, k_g, c_g = STICK
+    for r in (0.0, 0.3, 1.0):
+        k = k_max * (r0 + (1.0 - r0) * r)
+        sigma = 0.5 * (2.0 * math.sqrt(k * m)) / m
+        w2 = k / m - sigma * sigma
+        assert abs(w2 * 0.01**2) <= 1e-8
+        np.testing.assert_allclose(_cs(w2, 0.01), (1.0 - 0.5 * w2 * 1e-4, 0.01 - w2 * 0.01**3 / 6.0), **TOL)
+        args = (0.3, -0.2, 0.0, 1.0, 0.0, 0.0, -0.5, 0.0, 0.0, r, r, r, False, False, False, False, 0.0, 0.0, 0.0,
+                0.01, m, k_max, r0, 1.0, k_g, c_g)  # fmt: skip
+        np.testing.assert_allclose(stick_axes(*args), _py(stick_axes)(*args), **TOL)

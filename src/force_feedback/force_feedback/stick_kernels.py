@@ -30,7 +30,9 @@ def _cs(w2: float, t: float) -> tuple[float, float]:
     if w2 * t * t < -1e-8:
         w = math.sqrt(-w2)
         return math.cosh(w * t), math.sinh(w * t) / w
-    return 1.0 - 0.5 * w2 * t * t, t - w2 * t**3 / 6.0
+    # t**3.0, a float exponent: the platform's pow as in the interpreter (an integer power compiles
+    # to multiplications, which differ from pow in the last bit)
+    return 1.0 - 0.5 * w2 * t * t, t - w2 * t**3.0 / 6.0
 
 
 @_jit

@@ -155,6 +155,7 @@ class CommandFilter:
         )
         k[K.P_V_Y_MAX], k[K.P_PHI_DOT_MAX] = p["lateral.v_y_max_mps"], p["limits.phi_dot_max_radps"]
         k[K.P_V_HT] = p["phase.v_ht_mps"]
+        k[K.P_TWO] = 2.0  # the exponent of the funnels' squares (filter_kernel._squared)
         return k
 
     def _phi_rate(self, phi_d: float, dt: float) -> float:

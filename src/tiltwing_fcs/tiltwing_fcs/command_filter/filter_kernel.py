@@ -32,9 +32,9 @@ _jit = numba.njit(cache=True)
     P_A_H_ERR, P_A_H_MAX, P_A_V_Z_MAX, P_A_VDOT_Z_MAX, P_A_VDOT_X_MIN, P_L_V_HT, P_L_V_TC, P_L_A_HOVER,
     P_L_PHI_TURN, P_L_V_Y_MAX, P_L_PSI_DOT_MAX, P_L_PHI_MAX, P_L_A_SD_MAX, P_L_R_TH, P_L_K_OMEGA, P_L_K_ZETA,
     P_T_K_P, P_T_K_I, P_T_K_FF, P_T_TAU, P_T_A_MAX, P_Y_V_HT, P_Y_V_TC, P_Y_PSI_DOT_MAX, P_Y_INTEGRATE,
-    P_PHI_TAU, P_V_MIN, P_V_MAX, P_V_Y_MAX, P_PHI_DOT_MAX, P_V_HT,
-) = range(48)  # fmt: skip
-N_PAR = 48
+    P_PHI_TAU, P_V_MIN, P_V_MAX, P_V_Y_MAX, P_PHI_DOT_MAX, P_V_HT, P_TWO,
+) = range(49)  # fmt: skip
+N_PAR = 49
 # entries of the output array: the sub-filters' new state, then the commands
 (
     O_Y0, O_Y1, O_Y2, O_Y3, O_F_R, O_F_VDOT_COM, O_A_H_COM, O_A_HDOT_COM, O_L_R, O_L_A_Y_C, O_L_PSI_DOT_C,
@@ -59,6 +59,14 @@ def _min(a, b):
 @_jit
 def _clip01(x):
     return _min(1.0, _max(0.0, x))
+
+
+@_jit
+def _squared(x, two):
+    """x ** 2 as the interpreter computes it, the platform's pow(x, 2.0): with the exponent a
+    run-time value (p[P_TWO] = 2.0) the compiler cannot turn it into x * x, which differs from
+    pow in the last bit for about one argument in a thousand."""
+    return x**two
 
 
 @_jit
@@ -112,7 +120,7 @@ def filter_step(p, out, use_stick, yaw_stick, s0, s1, s2, s3, y0, y1, y2, y3, dt
     v_x_d = v_old + vdot_x_d * dt
     out[O_F_R], out[O_F_VDOT_COM] = v_x_d, vdot_com
     # altitude.AltitudeFilter.step
-    eta_dec = _clip01((vdot_x_d - p[P_A_VDOT_X_MIN]) / p[P_A_DECEL]) ** 2.0
+    eta_dec = _squared(_clip01((vdot_x_d - p[P_A_VDOT_X_MIN]) / p[P_A_DECEL]), p[P_TWO])
     if dh >= 0.0:
         hdot_com = dh * p[P_A_HDOT_MAX]
     else:
@@ -162,7 +170,7 @@ def filter_step(p, out, use_stick, yaw_stick, s0, s1, s2, s3, y0, y1, y2, y3, dt
     out[O_L_V_Y_D_DOT], out[O_T_V_F], out[O_T_INTEG] = v_y_d_dot, v_f, integ
     # yaw.YawFilter.step
     y_v_ht, y_psi_dot_max = p[P_Y_V_HT], p[P_Y_PSI_DOT_MAX]
-    fade = _clip01(1.0 - v_x / y_v_ht) ** 2.0
+    fade = _squared(_clip01(1.0 - v_x / y_v_ht), p[P_TWO])
     psi_dot_com = y_psi_dot_max * fade * dz
     rate = psi_dot_com + (psi_dot_c if p[P_Y_INTEGRATE] != 0.0 else 0.0)
     rate = _min(_max(rate, -y_psi_dot_max), y_psi_dot_max)
@@ -185,7 +193,7 @@ def filter_step(p, out, use_stick, yaw_stick, s0, s1, s2, s3, y0, y1, y2, y3, dt
     out[O_V_Z_D], out[O_VDOT_X_D], out[O_VDOT_Z_D] = v_z_d, vdot_x_d, vdot_z_d
     out[O_PHI_D], out[O_PSI_D] = phi_d, psi_d
     out[O_PHI_DOT_D] = _min(_max(phi_dot_d, -p[P_PHI_DOT_MAX]), p[P_PHI_DOT_MAX])
-    out[O_PSI_DOT_D], out[O_YAW_FADE] = rate, _clip01(1.0 - v_x / p[P_V_HT]) ** 2.0
+    out[O_PSI_DOT_D], out[O_YAW_FADE] = rate, _squared(_clip01(1.0 - v_x / p[P_V_HT]), p[P_TWO])
 
 
 def warm_up() -> None:
@@ -193,5 +201,5 @@ def warm_up() -> None:
     CommandFilter passes (float64 arrays, Python floats and bools)."""
     p = np.ones(N_PAR)
     p[P_L_V_TC] = p[P_Y_V_TC] = 2.0  # V_t/c above V_h/t
-    p[P_DEAD] = 0.1
+    p[P_DEAD], p[P_TWO] = 0.1, 2.0
     filter_step(p, np.zeros(N_OUT), True, True, *([0.0] * 8), 0.01, *([0.0] * 13), True, 0.0)
