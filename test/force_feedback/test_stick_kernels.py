@@ -12,11 +12,13 @@ last bits only.
 from __future__ import annotations
 
 import math
+from dataclasses import astuple
 
 import numpy as np
 import pytest
 
-from force_feedback.stick_kernels import propagate, stick_axes, stiffness_law
+from force_feedback.cue_laws import cue, cue_params
+from force_feedback.stick_kernels import cue_xy, propagate, stick_axes, stiffness_law
 
 
 def _py(f):
@@ -98,3 +100,25 @@ def test_critically_damped_axis_takes_the_series_branch_and_matches():
         args = (0.3, -0.2, 0.0, 1.0, 0.0, 0.0, -0.5, 0.0, 0.0, r, r, r, False, False, False, False, 0.0, 0.0, 0.0,
                 0.01, m, k_max, r0, 1.0, k_g, c_g)  # fmt: skip
         np.testing.assert_allclose(stick_axes(*args), _py(stick_axes)(*args), **TOL)
+
+
+def test_compiled_cue_is_the_cue_law():
+    """stick_kernels.cue_xy against cue_laws.cue over speeds across every band edge, bank angles
+    beyond phi_lim, accelerations around the sign dead band, NaN inputs and both lateral zero-point
+    directions, and against its own interpreted code. Tolerance 1e-12 (as above: the same
+    operations)."""
+    rng = np.random.default_rng(13)
+    for direction in ("with_roll", "against_roll"):
+        p = cue_params({"cue.lat_zero_point_direction": direction})
+        for _ in range(3000):
+            v = float(rng.uniform(-5.0, 50.0))
+            phi = float(rng.uniform(-1.0, 1.0))
+            a = float(rng.choice([0.0, 0.04, -0.06, rng.normal(0.0, 1.0)]))
+            if rng.random() < 0.05:
+                v = math.nan
+            if rng.random() < 0.05:
+                phi = math.nan
+            d0, r = cue(v, phi, a, p)
+            d0x, d0y, rx, ry = cue_xy(v, phi, a, *astuple(p))
+            np.testing.assert_allclose([d0x, d0y, 0.0, rx, ry, 0.0], [*d0, *r], **TOL)
+            np.testing.assert_allclose(_py(cue_xy)(v, phi, a, *astuple(p)), (d0x, d0y, rx, ry), **TOL)

@@ -9,13 +9,14 @@ under the pilot's hand. Used by the active_stick node and by in-process runs ali
 from __future__ import annotations
 
 from collections.abc import Mapping
-from dataclasses import dataclass, field
+from dataclasses import astuple, dataclass, field
 from typing import Any
 
 from tiltwing_common.params import Param, Schema
 
 from .cue_laws import CUE_SCHEMA, cue, cue_params
 from .evdev_bridge import EVDEV_PARAMS
+from .stick_kernels import cue_xy
 from .virtual_stick import STICK_SCHEMA, StickOutput, VirtualStick
 
 __all__ = ["ACTIVE_STICK_SCHEMA", "LIVE_CUE", "ActiveStick", "ActiveStickOutput"]
@@ -65,6 +66,7 @@ class ActiveStick:
         self.cue_params = cue_params(params)
         self._cue_values = {k: params[k] for k in LIVE_CUE if k in params}
         self.stick = VirtualStick(params, dt_s)
+        self._cue_of, self._cue_args = None, ()
 
     def set_cue(self, changes: Mapping[str, Any]) -> None:
         """Take new cue-law values (CUE_SCHEMA names) from the next step on; ParamError (naming
@@ -82,7 +84,12 @@ class ActiveStick:
     def step(
         self, hand, v_c_x_mps: float, phi_rad: float, v_c_dot_x_cmd_mps2: float, dt_s: float | None = None
     ) -> ActiveStickOutput:
-        """One step: cue from the state and command, stick moved by the hand under that cue."""
-        d0, r = self.cue(v_c_x_mps, phi_rad, v_c_dot_x_cmd_mps2)
+        """One step: cue from the state and command (cue_laws.cue, compiled: stick_kernels.cue_xy),
+        stick moved by the hand under that cue."""
+        cp = self.cue_params
+        if cp is not self._cue_of:  # the CueParams values in their order, for the compiled cue
+            self._cue_of, self._cue_args = cp, astuple(cp)
+        d0x, d0y, rx, ry = cue_xy(v_c_x_mps, phi_rad, v_c_dot_x_cmd_mps2, *self._cue_args)
+        d0, r = [d0x, d0y, 0.0], [rx, ry, 0.0]
         out = self.stick.step(hand, d0, r, dt_s)
-        return ActiveStickOutput(out, d0, r, self.cue_params.base_resistance)
+        return ActiveStickOutput(out, d0, r, cp.base_resistance)

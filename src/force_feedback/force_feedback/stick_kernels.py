@@ -6,6 +6,8 @@ the hand's grip (MODE_POSITION) or force (MODE_FORCE), the exact zero-order-hold
 m delta'' + c delta' + k delta = u over dt (propagate), the inelastic hard stops at +-1 and the
 felt force (N). Per step these are some ninety scalar operations, which the interpreter spends
 most of its time dispatching; VirtualStick.step calls ``stick_axes`` once for all three axes.
+``cue_xy`` is cue_laws.cue (lateral and longitudinal laws, NaN handling, clipping) on the
+CueParams values, for ActiveStick.step; cue_laws stays the documented law.
 
 All in one file for numba's cache (cache=True, __pycache__ next to this file). NUMBA_DISABLE_JIT=1
 runs it as plain Python; ``stick_axes.py_func`` and ``propagate.py_func`` are the interpreted code
@@ -128,9 +130,56 @@ def stick_axes(
     return a0, a1, a2, b0, b1, b2, f0, f1, f2
 
 
+@_jit
+def _clip(x, lo, hi):
+    return lo if x < lo else hi if x > hi else x
+
+
+@numba.njit("UniTuple(f8, 4)(f8, f8, f8, f8, f8, f8, f8, f8, f8, f8, f8, f8)", cache=True)
+def cue_xy(v, phi, vdot, v_ht, v_tc, dv, cap, phi_lim, phi_max, base, deadband, lat_sign):
+    """(delta_0,x, delta_0,y, R_x, R_y) of cue_laws.cue from v^C_x (m/s), phi (rad) and the
+    commanded forward acceleration (m/s^2), with the CueParams fields in their order (``base``,
+    the base resistance, is not used here); the yaw axis has neither zero point nor resistance."""
+    if math.isnan(v):
+        v = -math.inf  # outside every band: no longitudinal or lateral zero-point shift
+    if math.isnan(phi):
+        d0y, ry = 0.0, 1.0
+    else:  # cue_laws.lateral_cue
+        a = abs(phi)
+        if v > v_ht and a > phi_lim:
+            d0 = lat_sign * math.copysign(1.0, phi) * (a - phi_lim) / (phi_max - phi_lim)
+        else:
+            d0 = 0.0
+        r = a / phi_lim if a <= phi_lim else 1.0
+        d0y, ry = _clip(d0, -1.0, 1.0), _clip(r, 0.0, 1.0)
+    # cue_laws.longitudinal_cue
+    lo, hi = v_ht, v_tc
+    lo0, hi0 = lo - cap, hi + cap
+    if lo0 <= v < lo0 + dv:
+        shape = (v - lo0) / dv
+    elif lo0 + dv <= v <= hi0 - dv:
+        shape = 1.0
+    elif hi0 - dv < v <= hi0:
+        shape = (hi0 - v) / dv
+    else:
+        shape = 0.0
+    s = 0.0 if not abs(vdot) > deadband else 1.0 if vdot > 0 else -1.0  # sign_with_deadband
+    d0 = s * shape
+    if lo - dv <= v < lo:
+        r = 1.0 + (v - lo) / dv
+    elif hi - dv <= v < hi:
+        r = (hi - v) / dv
+    elif lo <= v < hi - dv:
+        r = 1.0
+    else:
+        r = 0.0
+    return _clip(d0, -1.0, 1.0), d0y, _clip(r, 0.0, 1.0), ry
+
+
 def warm_up() -> None:
     """Load the compiled kernels from the cache (or compile them: first run, a few s) with the
-    argument types VirtualStick passes; stick_axes is compiled for its one signature at import."""
+    argument types VirtualStick passes; stick_axes and cue_xy are compiled for their one signature
+    at import."""
     propagate(0.0, 0.0, 1.0, 1.0, 1.0, 0.0, 0.01)
     stiffness_law(0.0, 1.0, 0.25)
     stick_axes(*([0.0] * 12), True, True, False, False, 0.0, 0.0, 0.0, 0.01, 0.2, 40.0, 0.25, 0.7, 2000.0, 1.0)
