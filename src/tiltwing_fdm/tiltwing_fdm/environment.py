@@ -41,8 +41,10 @@ intensity without a transient. The filter starts from a draw of its stationary d
 Taylor's frozen-field hypothesis behind omega = Omega V fails at low airspeed (hover): the time
 scale L / V uses V no lower than ``turbulence.min_airspeed_mps``.
 
-Pure numpy, no rclpy: the fdm node and tiltwing_tools.sim_chain build it from params/environment.yaml
-(ENVIRONMENT_SCHEMA, section ``fdm``); the plant (tiltwing_fdm.model.TiltwingModel) samples it once
+numpy, and numba for the per-step arithmetic (tiltwing_fdm.kernels: wind_sample, dryden_sample;
+the Python functions dryden_scales and second_order_step here are their reference), no rclpy: the
+fdm node and tiltwing_tools.sim_chain build it from params/environment.yaml (ENVIRONMENT_SCHEMA,
+section ``fdm``); the plant (tiltwing_fdm.model.TiltwingModel) samples it once
 per step. The controller never sees it.
 """
 
@@ -55,6 +57,8 @@ from typing import Any
 import numpy as np
 
 from tiltwing_common.params import Param, Schema
+
+from . import kernels as K
 
 FT_M = 0.3048  # m per ft
 KT_MPS = 1852.0 / 3600.0  # m/s per knot
@@ -168,7 +172,10 @@ def second_order_step(x: float) -> tuple[tuple[float, float, float], tuple[float
 
 
 class Dryden:
-    """Seeded Dryden turbulence (u_g, v_g, w_g) in the turbulence axes (module docstring), m/s."""
+    """Seeded Dryden turbulence (u_g, v_g, w_g) in the turbulence axes (module docstring), m/s.
+
+    The filters advance in a compiled kernel (tiltwing_fdm.kernels.dryden_sample, the arithmetic
+    of dryden_scales and second_order_step above) on the state z = (z_u, z_v (2), z_w (2))."""
 
     BLOCK = 512  # white-noise draws fetched at once (5 a step); the sequence does not depend on it
 
@@ -178,46 +185,52 @@ class Dryden:
         self.intensity = intensity
         self.seed = int(seed)
         self.min_airspeed_mps = float(min_airspeed_mps)
+        self.ep = _kernel_params(intensity, self.min_airspeed_mps)
+        K.warm_up()
         self.reset()
 
     def reset(self) -> None:
         """Back to the seed's first draw: the filter states from their stationary distribution."""
         self.rng = np.random.Generator(np.random.PCG64(self.seed))
-        self._noise, self._k = [], 0
+        self._noise, self._k = np.empty(0), 0
         n = self._normals()
-        self._zu = n[0]
         c11, c21, c22 = _P2_CHOL
-        self._zv = (c11 * n[1], c21 * n[1] + c22 * n[2])
-        self._zw = (c11 * n[3], c21 * n[3] + c22 * n[4])
+        self.z = np.array([n[0], c11 * n[1], c21 * n[1] + c22 * n[2], c11 * n[3], c21 * n[3] + c22 * n[4]])
 
-    def _normals(self) -> list[float]:
+    def _normals(self) -> np.ndarray:
         """The next 5 standard normal draws of the seeded sequence."""
-        if self._k >= len(self._noise):
-            self._noise, self._k = self.rng.standard_normal(5 * self.BLOCK).tolist(), 0
-        k = self._k
+        k = self._next()
         self._k = k + 5
         return self._noise[k : k + 5]
+
+    def _next(self) -> int:
+        """The index of the next 5 draws in the block (a new block when this one is used up)."""
+        if self._k >= self._noise.shape[0]:
+            self._noise, self._k = self.rng.standard_normal(5 * self.BLOCK), 0
+        return self._k
 
     def sample(self, dt_s: float, altitude_m: float, airspeed_mps: float) -> tuple[float, float, float]:
         """Advance the filters over dt_s (none for dt_s <= 0) with the time scales L / V at
         altitude_m and airspeed_mps, and return (u_g, v_g, w_g), m/s: the outputs scaled by the
         intensities there."""
-        su, sv, sw, lu, lv, lw = dryden_scales(altitude_m, self.intensity)
+        dt_s = float(dt_s)
+        k = self._next()
+        out = K.dryden_sample(self.z, self._noise, k, dt_s, float(altitude_m), float(airspeed_mps), self.ep)
         if dt_s > 0.0:
-            v = max(float(airspeed_mps), self.min_airspeed_mps)
-            n = self._normals()
-            xu = v * dt_s / lu
-            self._zu = math.exp(-xu) * self._zu + math.sqrt(-math.expm1(-2.0 * xu)) * n[0]
-            self._zv = self._second(self._zv, v * dt_s / lv, n[1], n[2])
-            self._zw = self._second(self._zw, v * dt_s / lw, n[3], n[4])
-        c0, c1 = _C2
-        zv, zw = self._zv, self._zw
-        return su * self._zu, sv * (c0 * zv[0] + c1 * zv[1]), sw * (c0 * zw[0] + c1 * zw[1])
+            self._k = k + 5
+        return out
 
-    @staticmethod
-    def _second(z, x, n1, n2):
-        (f11, f21, f22), (l11, l21, l22) = second_order_step(x)
-        return (f11 * z[0] + l11 * n1, f21 * z[0] + f22 * z[1] + l21 * n1 + l22 * n2)
+
+def _kernel_params(intensity: str, min_airspeed_mps: float = 5.0) -> np.ndarray:
+    """The kernels' environment parameter vector (tiltwing_fdm.kernels EP_*) for the turbulence
+    part: lowest airspeed of the time scale, sigma_w at low altitude and the high-altitude table."""
+    ep = np.zeros(K.N_EP)
+    ep[10] = min_airspeed_mps
+    if intensity != "off":
+        ep[11] = 0.1 * W20_KT[intensity] * KT_MPS
+        ep[K.EP_HIGH : K.EP_HIGH + K.EP_HIGH_N] = HIGH_ALT_FT
+        ep[K.EP_HIGH + K.EP_HIGH_N :] = HIGH_SIGMA_FTPS[intensity]
+    return ep
 
 
 def one_cosine(t_s: float, start_s: float, duration_s: float) -> float:
@@ -249,6 +262,18 @@ class Environment:
             None if intensity == "off" else Dryden(intensity, p["turbulence.seed"], p["turbulence.min_airspeed_mps"])
         )
         self.enabled = bool(spd > 0.0 or self.has_gust or self.turbulence is not None)
+        # the kernels' parameters (tiltwing_fdm.kernels.wind_sample): steady, gust, switches, turbulence
+        tb = self.turbulence
+        ep = tb.ep.copy() if tb is not None else _kernel_params("off")
+        ep[0:3], ep[3:6] = self.steady_n_mps, self.gust_n_mps
+        ep[6], ep[7], ep[8], ep[9] = (
+            self.gust_start_s,
+            self.gust_duration_s,
+            float(self.has_gust),
+            float(tb is not None),
+        )
+        self.ep = ep
+        self._z0, self._noise0 = np.zeros(5), np.zeros(5)  # stand-ins without turbulence
 
     def reset(self) -> None:
         """Back to the start of a run (the turbulence to its seed's first draw)."""
@@ -259,15 +284,37 @@ class Environment:
         """Velocity of the air at the CG in N, m/s (3, a new array), at time t_s, dt_s after the
         previous sample (0 for the first of a run), at altitude_m and airspeed_mps (the Dryden
         scales and time scale) with the aircraft's heading psi_rad (the turbulence axes)."""
-        w = self.steady_n_mps.copy()
-        if self.has_gust:
-            w += one_cosine(t_s, self.gust_start_s, self.gust_duration_s) * self.gust_n_mps
-        if self.turbulence is not None:
-            ug, vg, wg = self.turbulence.sample(dt_s, altitude_m, airspeed_mps)
-            c, s = math.cos(psi_rad), math.sin(psi_rad)
-            w[0] += c * ug - s * vg
-            w[1] += s * ug + c * vg
-            w[2] += wg
+        tb = self.turbulence
+        if tb is None:
+            return K.wind_sample(
+                float(t_s),
+                float(dt_s),
+                float(altitude_m),
+                float(airspeed_mps),
+                float(psi_rad),
+                self.ep,
+                self._z0,
+                self._noise0,
+                0,
+            )
+        k = tb._next()
+        w = K.wind_sample(
+            float(t_s), float(dt_s), float(altitude_m), float(airspeed_mps), float(psi_rad), self.ep, tb.z, tb._noise, k
+        )
+        if dt_s > 0.0:
+            tb._k = k + 5
+        return w
+
+    def sample_at_state(self, t_s: float, dt_s: float, x: np.ndarray, wind_prev_n_mps: np.ndarray) -> np.ndarray:
+        """sample() at the altitude, true airspeed (in the air wind_prev_n_mps, N, m/s) and heading
+        of the plant's state x (12, float64; tiltwing_fdm.model), in one kernel call."""
+        tb = self.turbulence
+        if tb is None:
+            return K.wind_at_state(t_s, dt_s, x, wind_prev_n_mps, self.ep, self._z0, self._noise0, 0)
+        k = tb._next()
+        w = K.wind_at_state(t_s, dt_s, x, wind_prev_n_mps, self.ep, tb.z, tb._noise, k)
+        if dt_s > 0.0:
+            tb._k = k + 5
         return w
 
 

@@ -272,6 +272,239 @@ def true_airspeed(x, wind_n):
     return math.sqrt(ux * ux + uy * uy + uz * uz)
 
 
+# ---- sensors (sensors.py) ------------------------------------------------------------------------
+# sensed outputs vector (sensors_step): r^N, attitude, v^B, omega^B, v^C, v^N, dv^B/dt, n^B, then
+# the scalars below
+SEN_R_N, SEN_EULER, SEN_V_B, SEN_OMEGA = slice(0, 3), slice(3, 6), slice(6, 9), slice(9, 12)
+SEN_V_C, SEN_V_N, SEN_V_B_DOT, SEN_N_B = slice(12, 15), slice(15, 18), slice(18, 21), slice(21, 24)
+SEN_SCALARS = slice(24, 33)  # v_cas, v_tas, v_gnd, gamma, chi, alpha, beta, altitude, h_hat
+N_SEN = 33
+# the AircraftOutputs fields in the outputs vector (outputs_vector) and the sensed one
+# (sensors_step): a slice for a vector field, an index for a scalar
+OUT_FIELDS = {
+    "r_n_m": slice(0, 3),
+    "euler_rad": slice(3, 6),
+    "v_b_mps": slice(6, 9),
+    "omega_b_radps": slice(9, 12),
+    "v_c_mps": OUT_V_C,
+    "v_n_mps": OUT_V_N,
+    "v_b_dot_mps2": OUT_V_B_DOT,
+    "n_b": OUT_N_B,
+    **{k: 24 + i for i, k in enumerate(("v_cas_mps", "v_tas_mps", "v_gnd_mps", "gamma_rad", "chi_rad"))},
+    **{k: 29 + i for i, k in enumerate(("alpha_rad", "beta_rad", "altitude_m", "h_hat_m"))},
+    "actuators": OUT_U,
+    "wind_n_mps": OUT_WIND_N,
+}
+SEN_FIELDS = {k: v for k, v in OUT_FIELDS.items() if k not in ("actuators", "wind_n_mps")}
+# sensor state integers (sensors_step's ist): [0] plant step k, then per channel c (N_CH of them)
+# its delay in steps at 1 + c, its last sample instant at 1 + N_CH + c, its next noise index at
+# 1 + 2 N_CH + c, its width (3 or 1) at 1 + 3 N_CH + c
+N_CH = 6
+J_NONE = -(2**62)  # the last sample instant before the first sample
+
+
+@_jit
+def sensors_step(buf, held, noise, sb, rate, ist, g, omega, euler, n_b, v_n, r_n, scal):
+    """One plant step of the sensor stage (sensors.py module docstring), in place on its state,
+    and the sensed outputs (N_SEN, layout SEN_*). Channels c = 0..5 in the order of
+    sensors.CHANNELS: rates omega (3), attitude euler (3), load factor n_b (3), velocity v_n (3),
+    altitude (1), air data (3: airspeed, alpha, beta). Per channel: buf[c] its ring buffer of
+    delay + 1 rows, held[c] its hold register, noise[c] its block of standard normal draws (in
+    the order of its Generator), sb[c] = (sigma (3), bias (3)) in SI, rate[c] its sample rate
+    (Hz, 0: every step). scal = (t_s, altitude_m, v_tas, alpha, beta, v_cas, h_hat); r_n the true
+    position (x, y pass through); g in m/s^2. Returns (sensed, refill): refill has bit c set
+    when channel c used the last draw of its block (sensors.py draws the next block)."""
+    t = scal[0]
+    k = ist[0]
+    refill = 0
+    for c in range(N_CH):
+        n = ist[1 + 3 * N_CH + c]
+        d = ist[1 + c]
+        m = d + 1
+        if c == 0:
+            x = omega
+        elif c == 1:
+            x = euler
+        elif c == 2:
+            x = n_b
+        elif c == 3:
+            x = v_n
+        elif c == 4:
+            x = scal[1:2]
+        else:
+            x = scal[2:5]
+        if k == 0:  # before the first delay: the value at the start
+            for r in range(m):
+                for i in range(n):
+                    buf[c, r, i] = x[i]
+        else:
+            for i in range(n):
+                buf[c, k % m, i] = x[i]
+        row = (k - d) % m if k >= d else 0
+        # sample instants j / rate; 1e-9 keeps an instant that falls on a step on that step
+        j = k + 1 if rate[c] <= 0.0 else math.floor(t * rate[c] + 1e-9)
+        if j != ist[1 + N_CH + c]:
+            ist[1 + N_CH + c] = j
+            q = ist[1 + 2 * N_CH + c]
+            for i in range(n):
+                held[c, i] = buf[c, row, i] + sb[c, 3 + i] + sb[c, i] * noise[c, q + i]
+            q += n
+            ist[1 + 2 * N_CH + c] = q
+            if q + n > noise.shape[1]:
+                refill |= 1 << c
+    ist[0] = k + 1
+    out = np.empty(N_SEN)
+    phi, th, psi = held[1, 0], held[1, 1], wrap_pi(held[1, 2])
+    cf, sf, ct, st, cp, sp = math.cos(phi), math.sin(phi), math.cos(th), math.sin(th), math.cos(psi), math.sin(psi)
+    vn0, vn1, vn2 = held[3, 0], held[3, 1], held[3, 2]
+    # v^B = R_NB^T v^N with R_NB = R_z(psi) R_y(theta) R_x(phi)
+    vb0 = ct * cp * vn0 + ct * sp * vn1 - st * vn2
+    vb1 = (sf * st * cp - cf * sp) * vn0 + (sf * st * sp + cf * cp) * vn1 + sf * ct * vn2
+    vb2 = (cf * st * cp + sf * sp) * vn0 + (cf * st * sp - sf * cp) * vn1 + cf * ct * vn2
+    alt = held[4, 0]
+    out[0], out[1], out[2] = r_n[0], r_n[1], -alt
+    out[3], out[4], out[5] = phi, th, psi
+    out[6], out[7], out[8] = vb0, vb1, vb2
+    p_, q_, r_ = held[0, 0], held[0, 1], held[0, 2]
+    out[9], out[10], out[11] = p_, q_, r_
+    out[12], out[13], out[14] = cp * vn0 + sp * vn1, -sp * vn0 + cp * vn1, vn2  # R_z(psi)^T v^N, eq:vc
+    out[15], out[16], out[17] = vn0, vn1, vn2
+    # eq:loadfactor solved for dv^B/dt: g n^B - omega^B x v^B + g^B
+    nb0, nb1, nb2 = held[2, 0], held[2, 1], held[2, 2]
+    out[18] = g * (nb0 - st) - (q_ * vb2 - r_ * vb1)
+    out[19] = g * (nb1 + sf * ct) - (r_ * vb0 - p_ * vb2)
+    out[20] = g * (nb2 + cf * ct) - (p_ * vb1 - q_ * vb0)
+    out[21], out[22], out[23] = nb0, nb1, nb2
+    air0 = held[5, 0]
+    out[24] = max(0.0, scal[5] + (air0 - scal[2]))
+    out[25] = max(0.0, air0)
+    # ground speed, gamma and chi: the caller's (sensors.py, math.hypot of the interpreter, whose
+    # last bit can differ from the compiled one); here |v^N| for its gamma condition
+    out[26] = math.sqrt(vn0 * vn0 + vn1 * vn1 + vn2 * vn2)
+    out[27] = 0.0
+    out[28] = 0.0
+    out[29], out[30] = held[5, 1], held[5, 2]
+    out[31] = alt
+    out[32] = max(0.0, scal[6] + alt - scal[1])
+    return out, refill
+
+
+# ---- air in motion (environment.py) ---------------------------------------------------------------
+# environment parameters (wind_sample's ep): steady wind in N (3), gust amplitude in N (3), gust
+# start and duration (s), gust on (1/0), turbulence on (1/0), lowest airspeed of the time scale,
+# sigma_w at low altitude (0.1 W_20, m/s), then the high-altitude table (EP_HIGH_N altitudes, ft,
+# and as many sigma, ft/s)
+EP_HIGH_N = 12
+EP_HIGH = 12
+N_EP = EP_HIGH + 2 * EP_HIGH_N
+_FT_M = 0.3048
+_SQ3 = math.sqrt(3.0)
+
+
+@_jit
+def _dryden_low(h_ft, sw):
+    """environment._low: (sigma_u, sigma_v, sigma_w, L_u, L_v, L_w) at h_ft <= 1000 ft."""
+    k = 0.177 + 0.000823 * h_ft
+    su = sw / k**0.4
+    lu = h_ft / k**1.2 * _FT_M
+    return su, su, sw, lu, lu, h_ft * _FT_M
+
+
+@_jit
+def _dryden_high(h_ft, ep):
+    """environment._high at h_ft >= 2000 ft."""
+    s = np.interp(h_ft, ep[EP_HIGH : EP_HIGH + EP_HIGH_N], ep[EP_HIGH + EP_HIGH_N : EP_HIGH + 2 * EP_HIGH_N]) * _FT_M
+    L = 1750.0 * _FT_M
+    return s, s, s, L, L, L
+
+
+@_jit
+def dryden_scales(altitude_m, ep):
+    """environment.dryden_scales for the intensity whose sigma_w (low) and table are in ep."""
+    h = max(altitude_m / _FT_M, 10.0)
+    if h <= 1000.0:
+        return _dryden_low(h, ep[11])
+    if h >= 2000.0:
+        return _dryden_high(h, ep)
+    lo, hi = _dryden_low(1000.0, ep[11]), _dryden_high(2000.0, ep)
+    f = (h - 1000.0) / (2000.0 - 1000.0)
+    return (
+        lo[0] + f * (hi[0] - lo[0]),
+        lo[1] + f * (hi[1] - lo[1]),
+        lo[2] + f * (hi[2] - lo[2]),
+        lo[3] + f * (hi[3] - lo[3]),
+        lo[4] + f * (hi[4] - lo[4]),
+        lo[5] + f * (hi[5] - lo[5]),
+    )
+
+
+@_jit
+def second_order_step(x):
+    """environment.second_order_step: (Phi_11, Phi_21, Phi_22, l_11, l_21, l_22) for x = lam dt."""
+    a = math.exp(-x)
+    e = a * a
+    one_e = -math.expm1(-2.0 * x)
+    q11 = 0.5 * one_e
+    q12 = 0.25 * one_e - 0.5 * e * x
+    q22 = 0.25 * one_e - e * (0.5 * x * x + 0.5 * x)
+    l11 = math.sqrt(q11)
+    l21 = q12 / l11 if l11 > 0.0 else 0.0
+    l22 = math.sqrt(max(q22 - l21 * l21, 0.0))
+    return a, a * x, a, l11, l21, l22
+
+
+@_jit
+def _second(z, s, x, n1, n2):
+    """Dryden._second in place on z[s], z[s + 1]."""
+    f11, f21, f22, l11, l21, l22 = second_order_step(x)
+    z0, z1 = z[s], z[s + 1]
+    z[s] = f11 * z0 + l11 * n1
+    z[s + 1] = f21 * z0 + f22 * z1 + l21 * n1 + l22 * n2
+
+
+@_jit
+def dryden_sample(z, noise, k, dt, altitude_m, airspeed_mps, ep):
+    """environment.Dryden.sample: advance the filter states z = (z_u, z_v (2), z_w (2)) in place
+    over dt (none for dt <= 0) with the next 5 draws noise[k:k + 5], and return (u_g, v_g, w_g),
+    m/s. The caller makes sure the block holds them."""
+    su, sv, sw, lu, lv, lw = dryden_scales(altitude_m, ep)
+    if dt > 0.0:
+        v = max(airspeed_mps, ep[10])
+        xu = v * dt / lu
+        z[0] = math.exp(-xu) * z[0] + math.sqrt(-math.expm1(-2.0 * xu)) * noise[k]
+        _second(z, 1, v * dt / lv, noise[k + 1], noise[k + 2])
+        _second(z, 3, v * dt / lw, noise[k + 3], noise[k + 4])
+    c0, c1 = _SQ3, 1.0 - _SQ3
+    return su * z[0], sv * (c0 * z[1] + c1 * z[2]), sw * (c0 * z[3] + c1 * z[4])
+
+
+@_jit
+def wind_sample(t, dt, altitude_m, airspeed_mps, psi, ep, z, noise, k):
+    """environment.Environment.sample: the velocity of the air in N (3, new array), m/s, from
+    the steady wind, the 1-cosine gust and the turbulence (advanced in place, draws from
+    noise[k:k + 5] when dt > 0)."""
+    w = np.empty(3)
+    w[0], w[1], w[2] = ep[0], ep[1], ep[2]
+    if ep[8] != 0.0:
+        tau = t - ep[6]
+        g = 0.0 if tau <= 0.0 or tau >= ep[7] else 0.5 * (1.0 - math.cos(2.0 * math.pi * tau / ep[7]))
+        for i in range(3):
+            w[i] = w[i] + g * ep[3 + i]
+    if ep[9] != 0.0:
+        ug, vg, wg = dryden_sample(z, noise, k, dt, altitude_m, airspeed_mps, ep)
+        c, s = math.cos(psi), math.sin(psi)
+        w[0] += c * ug - s * vg
+        w[1] += s * ug + c * vg
+        w[2] += wg
+    return w
+
+
+@_jit
+def wind_at_state(t, dt, x, wind_prev, ep, z, noise, k):
+    """wind_sample at the altitude, true airspeed (in the air wind_prev) and heading of state x."""
+    return wind_sample(t, dt, -x[2], true_airspeed(x, wind_prev), x[5], ep, z, noise, k)
+
+
 @_jit
 def all_finite(a):
     """True if every entry of the 1-D array a is finite."""
@@ -314,6 +547,15 @@ def warm_up() -> None:
     model_step(x, u_act, u_act, act, False, 0.01, st, prm, gp, rbp, pp, w)
     outputs_vector(x, u_act, st, prm, gp, rbp, w)
     true_airspeed(x, w)
+    ep, z, noise = np.zeros(N_EP), np.zeros(5), np.zeros(10)
+    ep[EP_HIGH : EP_HIGH + EP_HIGH_N] = np.arange(EP_HIGH_N)
+    wind_at_state(0.0, 0.01, x, w, ep, z, noise, 0)
+    wind_sample(0.0, 0.01, 1.0, 1.0, 0.0, ep, z, noise, 0)
+    dryden_sample(z, noise, 0, 0.01, 1.0, 1.0, ep)
+    buf, held, sb = np.zeros((N_CH, 1, 3)), np.zeros((N_CH, 3)), np.zeros((N_CH, 6))
+    ist = np.zeros(1 + 4 * N_CH, dtype=np.int64)
+    ist[1 + 3 * N_CH :] = 3
+    sensors_step(buf, held, np.zeros((N_CH, 3)), sb, np.zeros(N_CH), ist, 9.8, w, w, w, w, w, np.zeros(7))
     _warm = True
 
 

@@ -97,6 +97,7 @@ class TiltwingModel:
         self.t_s = float(t_s)
         self.seq = 0
         self._out = None
+        self.last_outputs_vector = None
         self._wind_n = np.zeros(3)
         if self.environment is not None:
             self.environment.reset()
@@ -107,9 +108,7 @@ class TiltwingModel:
 
     def _sample_wind(self, dt_s: float) -> None:
         """The velocity of the air for the current time and state, dt_s after the last sample."""
-        x = self._x
-        v_air = K.true_airspeed(x, self._wind_n)
-        self._wind_n = self.environment.sample(self.t_s, dt_s, -float(x[2]), v_air, float(x[5]))
+        self._wind_n = self.environment.sample_at_state(self.t_s, dt_s, self._x, self._wind_n)
 
     @property
     def wind_n_mps(self) -> np.ndarray:
@@ -162,10 +161,11 @@ class TiltwingModel:
     # ---- outputs -----------------------------------------------------------------------------
     def outputs(self) -> AircraftOutputs:
         """AircraftOutputs of the current state (eq:loadfactor, eq:vc, air data, phase). The vectors
-        are views into one new array (kernels.outputs_vector), so they do not change later."""
+        are views into one new array (kernels.outputs_vector), so they do not change later; that
+        array is ``last_outputs_vector`` (fields at kernels.OUT_FIELDS)."""
         if self._out is not None:
             return self._out
-        o = K.outputs_vector(self._x, self._u, *self._k, self._wind_n)
+        o = self.last_outputs_vector = K.outputs_vector(self._x, self._u, *self._k, self._wind_n)
         v_cas, v_tas, v_gnd, gamma, chi, alpha, beta, alt, h_hat, on_ground = o[K.OUT_SCALARS].tolist()
         self._out = AircraftOutputs(
             t_s=self.t_s,

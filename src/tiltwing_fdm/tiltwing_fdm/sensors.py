@@ -18,7 +18,8 @@ and holds that value until the next sample (sample-and-hold). The delay is a rin
 plant steps (delay_s rounded to the nearest step dt); before the first delay_s of a run the
 channel reports the value at the start. Noise is seeded: one numpy Generator per channel from
 ``SeedSequence(seed).spawn`` so a run repeats, and a channel's draws do not depend on the other
-channels' rates.
+channels' rates. (The six channels step in one compiled kernel, tiltwing_fdm.kernels.sensors_step;
+the noise is drawn from each Generator in blocks, the same sequence as one draw per sample.)
 
 What the flight control system needs beside the measured quantities is derived from them, as an
 onboard navigation would:
@@ -37,7 +38,7 @@ The weight-on-wheels switch (on_ground), the actual actuator positions, t_s and 
 Off (``sensors.enabled`` false, the default) :meth:`Sensors.sense` returns the true outputs
 object itself: the flight control system sees exactly the true state.
 
-Pure numpy, no rclpy. Parameters: :data:`SENSORS_SCHEMA` (node ``fdm``, keys ``sensors.*``),
+numpy and numba, no rclpy. Parameters: :data:`SENSORS_SCHEMA` (node ``fdm``, keys ``sensors.*``),
 shipped in params/sensors.yaml.
 """
 
@@ -52,9 +53,11 @@ import numpy as np
 
 from tiltwing_common.actuator_layout import TILT
 from tiltwing_common.aircraft_state import AircraftOutputs
-from tiltwing_common.frames import G_MPS2, wrap_pi
+from tiltwing_common.frames import G_MPS2
 from tiltwing_common.params import Param, Schema
 from tiltwing_common.phases import flight_phase
+
+from . import kernels as K
 
 PREFIX = "sensors."
 DEG = math.pi / 180.0
@@ -120,41 +123,18 @@ SENSORS_SCHEMA = Schema(
 )
 
 
-class _Channel:
-    """Delay (ring buffer in plant steps), sample-and-hold at rate_hz, bias and seeded noise."""
-
-    def __init__(self, n: int, sigma, bias, delay_steps: int, rate_hz: float, rng: np.random.Generator):
-        self.n = n
-        self.sigma = np.asarray(sigma, float).reshape(n)
-        self.bias = np.asarray(bias, float).reshape(n)
-        self.d = int(delay_steps)
-        self.rate_hz = float(rate_hz)
-        self.rng = rng
-        self.buf = np.zeros((self.d + 1, n))
-        self.k = 0
-        self.j = None  # index of the last sample instant taken
-        self.held = np.zeros(n)
-
-    def step(self, x, t_s: float) -> np.ndarray:
-        """The reported value at plant step k (time t_s) given the true value x at that step."""
-        m = self.d + 1
-        if self.k == 0:
-            self.buf[:] = x  # before the first delay_s: the value at the start
-        else:
-            self.buf[self.k % m] = x
-        delayed = self.buf[(self.k - self.d) % m] if self.k >= self.d else self.buf[0]
-        self.k += 1
-        # sample instants j / rate_hz; 1e-9 keeps an instant that falls on a step (t_s = j / rate
-        # up to round-off of t_s = seq dt) on that step
-        j = self.k if self.rate_hz <= 0.0 else math.floor(t_s * self.rate_hz + 1e-9)
-        if j != self.j:
-            self.j = j
-            self.held = delayed + self.bias + self.sigma * self.rng.standard_normal(self.n)
-        return self.held
-
-
 class Sensors:
-    """The sensor model of the module docstring at plant step dt_s; params: SENSORS_SCHEMA values."""
+    """The sensor model of the module docstring at plant step dt_s; params: SENSORS_SCHEMA values.
+
+    The six channels step together in one compiled kernel (tiltwing_fdm.kernels.sensors_step)
+    over preallocated arrays: ring buffers, hold registers, and per channel a block of
+    BLOCK_SAMPLES samples' standard normal draws from its Generator, drawn again when used up. A
+    Generator's standard_normal gives the same sequence whether drawn one sample (1 or 3 values)
+    at a time or a block at once, so the noise is that of one draw per sample instant."""
+
+    # last_vector: the numbers of the last sensed outputs in one array (tiltwing_fdm.kernels SEN_*,
+    # fields SEN_FIELDS), the array their vectors are views of
+    BLOCK_SAMPLES = 256  # samples of noise per block (3 values each; the altitude uses 1 per sample)
 
     def __init__(self, params: Mapping[str, Any], dt_s: float) -> None:
         full = SENSORS_SCHEMA.defaults()
@@ -164,6 +144,8 @@ class Sensors:
         self.enabled = bool(full[PREFIX + "enabled"])
         self.seed = int(full[PREFIX + "seed"])
         self.reset()
+        if self.enabled:
+            K.warm_up()
 
     @classmethod
     def from_file(cls, path, dt_s: float) -> Sensors:
@@ -179,88 +161,94 @@ class Sensors:
 
     def reset(self) -> None:
         """Empty the delay buffers and hold registers; the noise streams restart from the seed."""
-        rngs = [np.random.default_rng(s) for s in np.random.SeedSequence(self.seed).spawn(len(CHANNELS))]
-        self.channels: dict[str, _Channel] = {}
-        for c, rng in zip(CHANNELS, rngs, strict=True):
-            key = PREFIX + c.name + "."
+        nc = K.N_CH
+        self._rngs = [np.random.default_rng(s) for s in np.random.SeedSequence(self.seed).spawn(len(CHANNELS))]
+        delays = [self.delay_steps(c.name) for c in CHANNELS]
+        self._buf = np.zeros((nc, max(delays) + 1, 3))
+        self._held = np.zeros((nc, 3))
+        self._sb = np.zeros((nc, 6))  # sigma (3), bias (3) in SI
+        self._rate = np.zeros(nc)
+        self._ist = np.zeros(1 + 4 * nc, dtype=np.int64)
+        self._ist[1 : 1 + nc] = delays
+        self._ist[1 + nc : 1 + 2 * nc] = K.J_NONE
+        self._noise = np.empty((nc, 3 * self.BLOCK_SAMPLES))
+        self.last_vector = None
+        for c, spec in enumerate(CHANNELS):
+            key = PREFIX + spec.name + "."
             sig, bias = [], []
-            for part, unit, si, _, _ in c.parts:
+            for part, unit, si, _, _ in spec.parts:
                 sig.append(np.asarray(self.params[f"{key}{part}sigma_{unit}"], float) * si)
                 bias.append(np.asarray(self.params[f"{key}{part}bias_{unit}"], float) * si)
-            n = 3
-            if c.name == "altitude":
-                n = 1
-            self.channels[c.name] = _Channel(
-                n,
-                np.concatenate([np.atleast_1d(s) for s in sig]),
-                np.concatenate([np.atleast_1d(b) for b in bias]),
-                self.delay_steps(c.name),
-                self.params[key + "rate_hz"],
-                rng,
-            )
+            n = 1 if spec.name == "altitude" else 3
+            self._sb[c, :n] = np.concatenate([np.atleast_1d(v) for v in sig])
+            self._sb[c, 3 : 3 + n] = np.concatenate([np.atleast_1d(v) for v in bias])
+            self._rate[c] = float(self.params[key + "rate_hz"])
+            self._ist[1 + 3 * nc + c] = n
+            self._draw(c)
+
+    def _draw(self, c: int) -> None:
+        """Channel c's next block of noise from its Generator, read from its start."""
+        self._noise[c] = self._rngs[c].standard_normal(self._noise.shape[1])
+        self._ist[1 + 2 * K.N_CH + c] = 0
 
     def sense(self, y: AircraftOutputs) -> AircraftOutputs:
         """The sensed outputs for the true outputs y of one plant step (module docstring); y
         itself when the sensors are off. Call once per plant step, in step order."""
         if not self.enabled:
             return y
-        t = float(y.t_s)
-        ch = self.channels
-        omega = ch["rates"].step(y.omega_b_radps, t).copy()
-        att = ch["attitude"].step(y.euler_rad, t).copy()
-        att[2] = wrap_pi(float(att[2]))
-        n_b = ch["specific_force"].step(y.n_b, t).copy()
-        v_n = ch["velocity"].step(y.v_n_mps, t).copy()
-        alt = float(ch["altitude"].step([y.altitude_m], t)[0])
-        air = ch["air_data"].step([y.v_tas_mps, y.alpha_rad, y.beta_rad], t)
-        d_v = float(air[0]) - float(y.v_tas_mps)
-
-        # the kinematics below in plain floats: numpy's matmul, cross and norm on 3-vectors cost
-        # more than the arithmetic here
-        phi, th, psi = float(att[0]), float(att[1]), float(att[2])
-        cf, sf, ct, st, cp, sp = math.cos(phi), math.sin(phi), math.cos(th), math.sin(th), math.cos(psi), math.sin(psi)
-        vn0, vn1, vn2 = float(v_n[0]), float(v_n[1]), float(v_n[2])
-        # v^B = R_NB^T v^N with R_NB = R_z(psi) R_y(theta) R_x(phi)
-        vb0 = ct * cp * vn0 + ct * sp * vn1 - st * vn2
-        vb1 = (sf * st * cp - cf * sp) * vn0 + (sf * st * sp + cf * cp) * vn1 + sf * ct * vn2
-        vb2 = (cf * st * cp + sf * sp) * vn0 + (cf * st * sp - sf * cp) * vn1 + cf * ct * vn2
-        v_b = np.array([vb0, vb1, vb2])
-        v_c = np.array([cp * vn0 + sp * vn1, -sp * vn0 + cp * vn1, vn2])  # R_z(psi)^T v^N, eq:vc
-        p_, q_, r_ = float(omega[0]), float(omega[1]), float(omega[2])
-        # eq:loadfactor solved for dv^B/dt: g n^B - omega^B x v^B + g^B
-        v_b_dot = np.array(
-            [
-                G_MPS2 * (float(n_b[0]) - st) - (q_ * vb2 - r_ * vb1),
-                G_MPS2 * (float(n_b[1]) + sf * ct) - (r_ * vb0 - p_ * vb2),
-                G_MPS2 * (float(n_b[2]) + cf * ct) - (p_ * vb1 - q_ * vb0),
-            ]
+        f = np.ascontiguousarray
+        scal = np.array(
+            (y.t_s, y.altitude_m, y.v_tas_mps, y.alpha_rad, y.beta_rad, y.v_cas_mps, y.h_hat_m), dtype=float
         )
+        s, refill = K.sensors_step(
+            self._buf,
+            self._held,
+            self._noise,
+            self._sb,
+            self._rate,
+            self._ist,
+            G_MPS2,
+            f(y.omega_b_radps, dtype=float),
+            f(y.euler_rad, dtype=float),
+            f(y.n_b, dtype=float),
+            f(y.v_n_mps, dtype=float),
+            f(y.r_n_m, dtype=float),
+            scal,
+        )
+        if refill:
+            for c in range(K.N_CH):
+                if refill >> c & 1:
+                    self._draw(c)
+        v_cas, v_tas, v_t, _, _, alpha, beta, alt, h_hat = s[K.SEN_SCALARS].tolist()
+        vn0, vn1, vn2 = s[K.SEN_V_N].tolist()
         v_gnd = math.hypot(vn0, vn1)
-        v_t = math.sqrt(vn0 * vn0 + vn1 * vn1 + vn2 * vn2)
+        gamma = math.atan2(-vn2, v_gnd) if v_t > 1e-6 else 0.0
+        chi = math.atan2(vn1, vn0) if v_gnd > 1e-6 else float(s[K.SEN_EULER.start + 2])
+        s[24 + 2], s[24 + 3], s[24 + 4] = v_gnd, gamma, chi
+        self.last_vector = s
         u = y.actuators
-        r_n = np.array([float(y.r_n_m[0]), float(y.r_n_m[1]), -alt])
         return AircraftOutputs(
             t_s=y.t_s,
             seq=y.seq,
-            r_n_m=r_n,
-            euler_rad=att,
-            v_b_mps=v_b,
-            omega_b_radps=omega,
-            v_c_mps=v_c,
-            v_n_mps=v_n,
-            v_b_dot_mps2=v_b_dot,
-            n_b=n_b,
-            v_cas_mps=max(0.0, float(y.v_cas_mps) + d_v),
-            v_tas_mps=max(0.0, float(air[0])),
+            r_n_m=s[K.SEN_R_N],
+            euler_rad=s[K.SEN_EULER],
+            v_b_mps=s[K.SEN_V_B],
+            omega_b_radps=s[K.SEN_OMEGA],
+            v_c_mps=s[K.SEN_V_C],
+            v_n_mps=s[K.SEN_V_N],
+            v_b_dot_mps2=s[K.SEN_V_B_DOT],
+            n_b=s[K.SEN_N_B],
+            v_cas_mps=v_cas,
+            v_tas_mps=v_tas,
             v_gnd_mps=v_gnd,
-            gamma_rad=math.atan2(-vn2, v_gnd) if v_t > 1e-6 else 0.0,
-            chi_rad=math.atan2(vn1, vn0) if v_gnd > 1e-6 else psi,
-            alpha_rad=float(air[1]),
-            beta_rad=float(air[2]),
+            gamma_rad=gamma,
+            chi_rad=chi,
+            alpha_rad=alpha,
+            beta_rad=beta,
             altitude_m=alt,
-            h_hat_m=max(0.0, float(y.h_hat_m) + alt - float(y.altitude_m)),
+            h_hat_m=h_hat,
             on_ground=y.on_ground,
-            phase=flight_phase(cp * vn0 + sp * vn1, 0.5 * (float(u[TILT.start]) + float(u[TILT.start + 1]))),
+            phase=flight_phase(float(s[K.SEN_V_C.start]), 0.5 * (float(u[TILT.start]) + float(u[TILT.start + 1]))),
             actuators=y.actuators,
             # not sensed, passed on as they are: the FCS reads none of them, and a recorded
             # sensed state should not show still air or no power where there is

@@ -31,6 +31,7 @@ from __future__ import annotations
 
 import argparse
 import dataclasses
+import gc
 import sys
 from collections.abc import Callable
 from dataclasses import dataclass, field
@@ -41,12 +42,14 @@ import numpy as np
 
 from force_feedback.active_stick import ACTIVE_STICK_SCHEMA, ActiveStick
 from pilot_interface.mission_script import ScriptedPilot, load_mission
+from tiltwing_common.aircraft_state import AircraftOutputs
 from tiltwing_common.params import find_params_dir, load_params_file
 from tiltwing_fcs.command_filter import COMMAND_FILTER_SCHEMA, CommandFilter
 from tiltwing_fcs.controller import CONTROLLER_SCHEMA, Controller
 from tiltwing_fcs.interfaces import FilterOutput
 from tiltwing_fcs.onboard_model import OnboardModel
 from tiltwing_fdm.environment import ENVIRONMENT_SCHEMA, Environment
+from tiltwing_fdm.kernels import OUT_FIELDS, SEN_FIELDS
 from tiltwing_fdm.model import TiltwingModel
 from tiltwing_fdm.sensors import SENSORS_SCHEMA, Sensors, sensors_or_none
 from tiltwing_fdm.vehicle import load_vehicle
@@ -98,33 +101,62 @@ def run_closed_loop(
     # per step one tuple of references per record (operator.attrgetter, one C call); the columns
     # are built once at the end. Every stage returns new objects and arrays each step (the
     # model's outputs are views into one new array per step), so nothing logged changes later.
+    # The model's outputs are logged as that array (TiltwingModel.last_outputs_vector; with
+    # sensors, the sensed ones as Sensors.last_vector) and the fields it does not hold: one
+    # array per step where there are 19 numbers and arrays, the columns its slices at the end.
     recs: list[tuple] = []
     getters = None
+    vec = isinstance(model, TiltwingModel) and type(y) is AircraftOutputs
     for _ in range(n):
         c = commander(model.t_s, y) if ys is y else commander(model.t_s, ys, truth=y)
         u, st = controller.step(c, ys)
         if log:
             if getters is None:
                 names = (_numeric_fields(type(y)), _numeric_fields(type(st)), _numeric_fields(type(c)))
-                getters = tuple(attrgetter(*k) for k in names)
+                y_names = [k for k in names[0] if k not in OUT_FIELDS] if vec else names[0]
+                getters = tuple(attrgetter(*k) for k in (y_names, names[1], names[2]))
                 get_y, get_st, get_c = getters
-            rec = (
-                model.t_s,
-                u.copy(),
-                model.u_actual,
-                st.saturated,
-                st.solver_status_text,
-                get_y(y),
-                get_st(st),
-                get_c(c),
-            )
-            recs.append(rec if ys is y else (*rec, get_y(ys)))
+            if vec:
+                # u_actual is y.actuators: the model's actuators have not moved since its outputs
+                rec = (
+                    model.t_s,
+                    u.copy(),
+                    model.last_outputs_vector,
+                    st.saturated,
+                    st.solver_status_text,
+                    get_y(y),
+                    get_st(st),
+                    get_c(c),
+                )
+                recs.append(rec if ys is y else (*rec, sensors.last_vector, get_y(ys)))
+            else:
+                rec = (
+                    model.t_s,
+                    u.copy(),
+                    model.u_actual,
+                    st.saturated,
+                    st.solver_status_text,
+                    get_y(y),
+                    get_st(st),
+                    get_c(c),
+                )
+                recs.append(rec if ys is y else (*rec, get_y(ys)))
         model.step(u)
         y = model.outputs()
         if stop is not None and stop(model.t_s, y):
             break
         ys = _sense(sensors, y)
-    return _columns(recs, names) if recs else {}
+    if not recs:
+        return {}
+    # building the columns allocates many objects and frees none in a cycle: no collector passes
+    # over the records meanwhile
+    gc_was_on = gc.isenabled()
+    gc.disable()
+    try:
+        return _columns_vec(recs, names) if vec else _columns(recs, names)
+    finally:
+        if gc_was_on:
+            gc.enable()
 
 
 def _columns(recs: list[tuple], names: tuple) -> dict:
@@ -140,6 +172,37 @@ def _columns(recs: list[tuple], names: tuple) -> dict:
     for prefix, values, keys in groups:
         for k, col in zip(keys, zip(*values) if len(keys) > 1 else [values]):
             rows[prefix + k] = np.array(col)
+    return rows
+
+
+def _columns_vec(recs: list[tuple], names: tuple) -> dict:
+    """_columns for records whose outputs are the model's outputs vector (and the sensed one)
+    with the other fields (run_closed_loop): the same dict, the same values and types."""
+    cols = list(zip(*recs))
+    t, u_cmd, oy, sat, text, vy, vst, vc = cols[:8]
+    n = len(t)
+    big = np.concatenate(oy).reshape(n, -1)
+    rows = {"t": np.array(t), "u_cmd": np.array(u_cmd), "u_actual": big[:, OUT_FIELDS["actuators"]].copy()}
+    rows["status.saturated"], rows["status.solver_status_text"] = list(sat), list(text)
+
+    def outputs(prefix, vecs, others, fields):
+        arr = big if vecs is None else np.concatenate(vecs).reshape(n, -1)
+        rest = [k for k in names[0] if k not in OUT_FIELDS]
+        other = dict(zip(rest, zip(*others) if len(rest) > 1 else [others], strict=True))
+        for k in names[0]:
+            if k in fields:
+                rows[prefix + k] = arr[:, fields[k]].copy()
+            elif k in OUT_FIELDS:  # passed on by the sensors: the true outputs' column
+                rows[prefix + k] = rows["y." + k].copy()
+            else:
+                rows[prefix + k] = np.array(other[k])
+
+    outputs("y.", None, vy, OUT_FIELDS)
+    for prefix, values, keys in (("status.", vst, names[1]), ("cmd.", vc, names[2])):
+        for k, col in zip(keys, zip(*values) if len(keys) > 1 else [values]):
+            rows[prefix + k] = np.array(col)
+    if len(cols) > 8:
+        outputs("sensed.", cols[8], cols[9], SEN_FIELDS)
     return rows
 
 
