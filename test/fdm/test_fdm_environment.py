@@ -323,3 +323,46 @@ def test_hover_in_steady_wind_closed_loop(veh):
         va = log["y.v_b_mps"][i] - R.T @ log["y.wind_n_mps"][i]
         assert log["y.alpha_rad"][i] == pytest.approx(math.atan2(va[2], va[0]), abs=1e-9)
         assert log["y.beta_rad"][i] == pytest.approx(math.asin(va[1] / np.linalg.norm(va)), abs=1e-9)
+
+
+# ---- the compiled filters --------------------------------------------------------------------------
+def test_compiled_scales_and_filter_step_equal_the_python_formulas():
+    """The kernels' Dryden scales (low, medium and high altitude) and second-order step agree with
+    dryden_scales and second_order_step of the module (1e-12 relative: the same statements, the
+    compiler may fuse multiply-adds; both call the same libm)."""
+    from tiltwing_fdm.environment import _kernel_params, second_order_step
+
+    for intensity in ("light", "moderate", "severe"):
+        ep = _kernel_params(intensity)
+        for h in (0.0, 2.0, 50.0, 200.0, 304.8, 400.0, 609.6, 1500.0, 8000.0, 30000.0):
+            assert np.allclose(K.dryden_scales(h, ep), dryden_scales(h, intensity), rtol=1e-12, atol=0.0), (
+                h,
+                intensity,
+            )
+    for x in (0.0, 1e-9, 1e-4, 0.01, 0.3, 1.0, 5.0, 50.0):
+        (f11, f21, f22), (l11, l21, l22) = second_order_step(x)
+        assert np.allclose(K.second_order_step(x), (f11, f21, f22, l11, l21, l22), rtol=1e-12, atol=1e-300), x
+
+
+def test_compiled_environment_equals_plain_python():
+    """Environment.sample (steady wind, gust and severe turbulence) with the compiled kernels and
+    with their plain Python (kernels.pure_python), two environments side by side: the same
+    samples to round-off (1e-12 relative, as above) over 600 steps across block ends."""
+    if not K._KERNELS:
+        pytest.skip("NUMBA_DISABLE_JIT=1: nothing compiled to compare")
+    kw = dict(
+        wind__speed_mps=5.0,
+        wind__from_deg=270.0,
+        gust__amplitude_n_mps=[1.0, -2.0, -3.0],
+        gust__start_s=1.0,
+        gust__duration_s=2.0,
+        turbulence__intensity="severe",
+        turbulence__seed=4,
+    )
+    a, b = env(**kw), env(**kw)
+    for i in range(600):
+        args = (0.01 * i, 0.01 if i else 0.0, 20.0 + i, 3.0 + 0.1 * i, 0.01 * i)
+        wa = a.sample(*args)
+        with K.pure_python():
+            wb = b.sample(*args)
+        assert np.allclose(wa, wb, rtol=1e-12, atol=1e-12), i

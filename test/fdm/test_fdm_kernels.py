@@ -209,6 +209,20 @@ def test_warm_up_covers_the_argument_types_of_every_wrapper(veh):
     m.outputs()
     m.act.step(list(u))
     fm.effectiveness(list(x), tuple(u))
+    from tiltwing_fdm.environment import Environment
+    from tiltwing_fdm.sensors import SENSORS_SCHEMA, Sensors
+
+    for e in (Environment({"turbulence.intensity": "light", "gust.amplitude_n_mps": [1, 0, 0]}), Environment()):
+        e.sample(1, 0.01, 10, 3, 0)
+        e.sample(np.float32(1.0), np.float64(0.01), np.int64(10), 3.0, 0.5)
+        e.sample_at_state(1.0, 0.01, x, np.zeros(3))
+    mw = TiltwingModel(veh, 0.01, Environment({"wind.speed_mps": 3.0}))
+    mw.step(u)
+    sen = Sensors(SENSORS_SCHEMA.defaults() | {"sensors.enabled": True, "sensors.rates.delay_s": 0.02}, 0.01)
+    y = m.outputs()
+    sen.sense(y)
+    y.euler_rad, y.n_b, y.altitude_m, y.t_s = y.euler_rad.astype(np.float32), np.repeat(y.n_b, 2)[::2], 1, 0
+    sen.sense(y)
     after = [len(k.signatures) for k in kernels]
     assert after == before
 

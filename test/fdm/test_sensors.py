@@ -202,3 +202,71 @@ def test_shipped_file_is_off_and_errors_name_file_key_and_range(tmp_path):
     bad.write_text("fdm:\n  ros__parameters:\n    sensors:\n      velocity:\n        delay_s: 2.0\n")
     with pytest.raises(ParamError, match=r"sensors\.yaml.*sensors\.velocity\.delay_s.*\[0, 1\] s"):
         Sensors.from_file(bad, DT)
+
+
+# ---- the compiled sensor stage -------------------------------------------------------------------
+def test_block_drawn_noise_is_one_draw_per_sample():
+    """The noise drawn in blocks is each channel's Generator drawn one sample (3 values, 1 for the
+    altitude) per sample instant, in order, across block ends: with zero truth, unit sigma, no bias
+    and no delay the sensed value is the draw itself (0 + 0 + 1 w is w: exact)."""
+    p = quiet(
+        **{
+            "rates.sigma_degps": [1.0 / D2R] * 3,
+            "altitude.sigma_m": 1.0,
+            "velocity.rate_hz": 20.0,
+            "velocity.sigma_mps": [1.0, 1.0, 1.0],
+            "seed": 11,
+        }
+    )
+    s = Sensors(p, DT)
+    zero = dict(omega_b_radps=np.zeros(3), altitude_m=0.0, v_n_mps=np.zeros(3))
+    n_steps = 3 * 3 * Sensors.BLOCK_SAMPLES + 7  # past the ends of the rates' and altitude's blocks
+    outs = [s.sense(state(k, **zero)) for k in range(n_steps)]
+    rngs = [np.random.default_rng(q) for q in np.random.SeedSequence(11).spawn(6)]
+    rates = np.array([rngs[0].standard_normal(3) for _ in range(n_steps)])
+    alt = np.array([rngs[4].standard_normal(1)[0] for _ in range(n_steps)])
+    # velocity at 20 Hz: a new draw at every fifth step, held between
+    vel = [rngs[3].standard_normal(3) for _ in range(n_steps // 5 + 1)]
+    assert np.array_equal(np.array([o.omega_b_radps for o in outs]), rates)
+    assert np.array_equal(np.array([o.altitude_m for o in outs]), alt)
+    assert np.array_equal(np.array([o.v_n_mps for o in outs]), np.array([vel[k // 5] for k in range(n_steps)]))
+
+
+def test_compiled_stage_equals_plain_python():
+    """Sensors.sense with the compiled kernel and with its plain Python (kernels.pure_python) over
+    a run with delays, sample rates, noise and biases on every channel: the same numbers to
+    round-off (1e-12 relative: one evaluation of the same statements, the compiler may fuse
+    multiply-adds; the noise and the hold are exact)."""
+    from tiltwing_fdm import kernels as K
+
+    if not K._KERNELS:
+        pytest.skip("NUMBA_DISABLE_JIT=1: nothing compiled to compare")
+    p = SENSORS_SCHEMA.defaults() | {
+        PREFIX + "enabled": True,
+        PREFIX + "seed": 5,
+        PREFIX + "rates.delay_s": 0.03,
+        PREFIX + "attitude.rate_hz": 50.0,
+        PREFIX + "velocity.delay_s": 0.05,
+        PREFIX + "velocity.rate_hz": 10.0,
+        PREFIX + "altitude.delay_s": 0.02,
+        PREFIX + "air_data.rate_hz": 25.0,
+        PREFIX + "specific_force.bias_g": [0.01, -0.02, 0.03],
+    }
+    a, b = Sensors(p, DT), Sensors(p, DT)
+    for k in range(300):
+        y = state(
+            k,
+            euler_rad=np.array([0.1 * math.sin(0.05 * k), 0.05, 3.1 + 0.01 * k]),
+            v_n_mps=np.array([20.0 + 0.1 * k, 5.0, -1.0]),
+            altitude_m=100.0 + 0.3 * k,
+        )
+        oa = a.sense(y)
+        with K.pure_python():
+            ob = b.sense(y)
+        for name, val in vars(ob).items():
+            got = getattr(oa, name)
+            if isinstance(val, (bool, int)):
+                assert got == val, name
+            else:
+                va, vb = np.asarray(got, float), np.asarray(val, float)
+                assert np.all(np.abs(va - vb) <= 1e-12 * np.maximum(np.abs(vb), 1.0)), (k, name)
