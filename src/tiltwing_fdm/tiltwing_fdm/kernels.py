@@ -301,45 +301,36 @@ SEN_FIELDS = {k: v for k, v in OUT_FIELDS.items() if k not in ("actuators", "win
 # 1 + 2 N_CH + c, its width (3 or 1) at 1 + 3 N_CH + c
 N_CH = 6
 J_NONE = -(2**62)  # the last sample instant before the first sample
+# each channel's inputs in the outputs vector (OUT_*): omega^B, attitude, n^B, v^N, altitude
+# (its one value), air data (V_TAS, alpha, beta)
+SEN_IN = np.array([[9, 10, 11], [3, 4, 5], [21, 22, 23], [15, 16, 17], [31, 31, 31], [25, 29, 30]], dtype=np.int64)
 
 
 @_jit
-def sensors_step(buf, held, noise, sb, rate, ist, g, omega, euler, n_b, v_n, r_n, scal):
+def sensors_step(buf, held, noise, sb, rate, ist, g, t, o):
     """One plant step of the sensor stage (sensors.py module docstring), in place on its state,
-    and the sensed outputs (N_SEN, layout SEN_*). Channels c = 0..5 in the order of
-    sensors.CHANNELS: rates omega (3), attitude euler (3), load factor n_b (3), velocity v_n (3),
-    altitude (1), air data (3: airspeed, alpha, beta). Per channel: buf[c] its ring buffer of
+    and the sensed outputs (N_SEN, layout SEN_*) at time t (s) for the true outputs o (layout
+    OUT_* of outputs_vector; the fields read: r^N, attitude, v^N, n^B, omega^B, V_CAS, V_TAS,
+    alpha, beta, altitude, h_hat). Channels c = 0..5 in the order of sensors.CHANNELS: rates
+    omega (3), attitude (3), load factor n^B (3), velocity v^N (3), altitude (1), air data (3:
+    airspeed, alpha, beta), their inputs at SEN_IN[c]. Per channel: buf[c] its ring buffer of
     delay + 1 rows, held[c] its hold register, noise[c] its block of standard normal draws (in
     the order of its Generator), sb[c] = (sigma (3), bias (3)) in SI, rate[c] its sample rate
-    (Hz, 0: every step). scal = (t_s, altitude_m, v_tas, alpha, beta, v_cas, h_hat); r_n the true
-    position (x, y pass through); g in m/s^2. Returns (sensed, refill): refill has bit c set
-    when channel c used the last draw of its block (sensors.py draws the next block)."""
-    t = scal[0]
+    (Hz, 0: every step); r^N x, y pass through; g in m/s^2. Returns (sensed, refill): refill has
+    bit c set when channel c used the last draw of its block (sensors.py draws the next block)."""
     k = ist[0]
     refill = 0
     for c in range(N_CH):
         n = ist[1 + 3 * N_CH + c]
         d = ist[1 + c]
         m = d + 1
-        if c == 0:
-            x = omega
-        elif c == 1:
-            x = euler
-        elif c == 2:
-            x = n_b
-        elif c == 3:
-            x = v_n
-        elif c == 4:
-            x = scal[1:2]
-        else:
-            x = scal[2:5]
         if k == 0:  # before the first delay: the value at the start
             for r in range(m):
                 for i in range(n):
-                    buf[c, r, i] = x[i]
+                    buf[c, r, i] = o[SEN_IN[c, i]]
         else:
             for i in range(n):
-                buf[c, k % m, i] = x[i]
+                buf[c, k % m, i] = o[SEN_IN[c, i]]
         row = (k - d) % m if k >= d else 0
         # sample instants j / rate; 1e-9 keeps an instant that falls on a step on that step
         j = k + 1 if rate[c] <= 0.0 else math.floor(t * rate[c] + 1e-9)
@@ -362,7 +353,7 @@ def sensors_step(buf, held, noise, sb, rate, ist, g, omega, euler, n_b, v_n, r_n
     vb1 = (sf * st * cp - cf * sp) * vn0 + (sf * st * sp + cf * cp) * vn1 + sf * ct * vn2
     vb2 = (cf * st * cp + sf * sp) * vn0 + (cf * st * sp - sf * cp) * vn1 + cf * ct * vn2
     alt = held[4, 0]
-    out[0], out[1], out[2] = r_n[0], r_n[1], -alt
+    out[0], out[1], out[2] = o[0], o[1], -alt
     out[3], out[4], out[5] = phi, th, psi
     out[6], out[7], out[8] = vb0, vb1, vb2
     p_, q_, r_ = held[0, 0], held[0, 1], held[0, 2]
@@ -376,7 +367,7 @@ def sensors_step(buf, held, noise, sb, rate, ist, g, omega, euler, n_b, v_n, r_n
     out[20] = g * (nb2 + cf * ct) - (p_ * vb1 - q_ * vb0)
     out[21], out[22], out[23] = nb0, nb1, nb2
     air0 = held[5, 0]
-    out[24] = max(0.0, scal[5] + (air0 - scal[2]))
+    out[24] = max(0.0, o[24] + (air0 - o[25]))
     out[25] = max(0.0, air0)
     # ground speed, gamma and chi: the caller's (sensors.py, math.hypot of the interpreter, whose
     # last bit can differ from the compiled one); here |v^N| for its gamma condition
@@ -385,7 +376,7 @@ def sensors_step(buf, held, noise, sb, rate, ist, g, omega, euler, n_b, v_n, r_n
     out[28] = 0.0
     out[29], out[30] = held[5, 1], held[5, 2]
     out[31] = alt
-    out[32] = max(0.0, scal[6] + alt - scal[1])
+    out[32] = max(0.0, o[32] + alt - o[31])
     return out, refill
 
 
@@ -555,7 +546,7 @@ def warm_up() -> None:
     buf, held, sb = np.zeros((N_CH, 1, 3)), np.zeros((N_CH, 3)), np.zeros((N_CH, 6))
     ist = np.zeros(1 + 4 * N_CH, dtype=np.int64)
     ist[1 + 3 * N_CH :] = 3
-    sensors_step(buf, held, np.zeros((N_CH, 3)), sb, np.zeros(N_CH), ist, 9.8, w, w, w, w, w, np.zeros(7))
+    sensors_step(buf, held, np.zeros((N_CH, 3)), sb, np.zeros(N_CH), ist, 9.8, 0.0, np.zeros(N_OUT))
     _warm = True
 
 

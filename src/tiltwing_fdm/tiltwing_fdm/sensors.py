@@ -173,6 +173,7 @@ class Sensors:
         self._ist[1 + nc : 1 + 2 * nc] = K.J_NONE
         self._noise = np.empty((nc, 3 * self.BLOCK_SAMPLES))
         self.last_vector = None
+        self._yin = np.zeros(K.N_OUT)  # y's numbers in the layout of the outputs vector (sense)
         for c, spec in enumerate(CHANNELS):
             key = PREFIX + spec.name + "."
             sig, bias = [], []
@@ -191,29 +192,32 @@ class Sensors:
         self._noise[c] = self._rngs[c].standard_normal(self._noise.shape[1])
         self._ist[1 + 2 * K.N_CH + c] = 0
 
-    def sense(self, y: AircraftOutputs) -> AircraftOutputs:
+    def sense(self, y: AircraftOutputs, outputs_vector: np.ndarray | None = None) -> AircraftOutputs:
         """The sensed outputs for the true outputs y of one plant step (module docstring); y
-        itself when the sensors are off. Call once per plant step, in step order."""
+        itself when the sensors are off. Call once per plant step, in step order.
+        ``outputs_vector``: y's numbers in one array where the caller has it
+        (TiltwingModel.last_outputs_vector of the model whose outputs y are), read in place of
+        y's fields."""
         if not self.enabled:
             return y
-        f = np.ascontiguousarray
-        scal = np.array(
-            (y.t_s, y.altitude_m, y.v_tas_mps, y.alpha_rad, y.beta_rad, y.v_cas_mps, y.h_hat_m), dtype=float
-        )
+        o = outputs_vector
+        if o is None:
+            o = self._yin
+            o[K.OUT_FIELDS["r_n_m"]] = y.r_n_m
+            o[K.OUT_FIELDS["euler_rad"]] = y.euler_rad
+            o[K.OUT_FIELDS["omega_b_radps"]] = y.omega_b_radps
+            o[K.OUT_V_N] = y.v_n_mps
+            o[K.OUT_N_B] = y.n_b
+            o[24], o[25], o[29], o[30], o[31], o[32] = (
+                y.v_cas_mps,
+                y.v_tas_mps,
+                y.alpha_rad,
+                y.beta_rad,
+                y.altitude_m,
+                y.h_hat_m,
+            )
         s, refill = K.sensors_step(
-            self._buf,
-            self._held,
-            self._noise,
-            self._sb,
-            self._rate,
-            self._ist,
-            G_MPS2,
-            f(y.omega_b_radps, dtype=float),
-            f(y.euler_rad, dtype=float),
-            f(y.n_b, dtype=float),
-            f(y.v_n_mps, dtype=float),
-            f(y.r_n_m, dtype=float),
-            scal,
+            self._buf, self._held, self._noise, self._sb, self._rate, self._ist, G_MPS2, float(y.t_s), o
         )
         if refill:
             for c in range(K.N_CH):

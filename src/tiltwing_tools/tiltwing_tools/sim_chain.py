@@ -145,7 +145,7 @@ def run_closed_loop(
         y = model.outputs()
         if stop is not None and stop(model.t_s, y):
             break
-        ys = _sense(sensors, y)
+        ys = _sense(sensors, y, model.last_outputs_vector if vec else None)
     if not recs:
         return {}
     # building the columns allocates many objects and frees none in a cycle: no collector passes
@@ -206,9 +206,10 @@ def _columns_vec(recs: list[tuple], names: tuple) -> dict:
     return rows
 
 
-def _sense(sensors: Sensors | None, y):
-    """The sensor stage: the sensed outputs of y (y itself without sensors or with them off)."""
-    return y if sensors is None else sensors.sense(y)
+def _sense(sensors: Sensors | None, y, outputs_vector=None):
+    """The sensor stage: the sensed outputs of y (y itself without sensors or with them off);
+    outputs_vector: y's numbers in one array (TiltwingModel.last_outputs_vector) where known."""
+    return y if sensors is None else sensors.sense(y, outputs_vector)
 
 
 @dataclass
