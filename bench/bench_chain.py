@@ -5,9 +5,10 @@ One run, two parts:
      method of each instance; the wrapper adds about 0.1 us per call): the scripted pilot, the
      active stick, the command filter, Controller.step with its parts (reference models,
      onboard-model effectiveness, tilt control, Allocator.solve and OSQP's solve within it; "NDI
-     and the rest" is the controller step minus those), TiltwingModel.step and outputs, and the
-     loop with its logging (the loop body's time minus the stages). Median and mean per step in
-     microseconds; the mean is what sets the real-time factor.
+     and the rest" is the controller step minus those), TiltwingModel.step (with the wind and
+     turbulence sampled within it) and outputs, the sensors, and the loop with its logging (the
+     loop body's time minus the stages; of which the log's columns built at the end). Median
+     and mean per step in microseconds; the mean is what sets the real-time factor.
   2. the paper mission flown --repeat times without the timers (tiltwing_tools.sim_chain
      fly_mission, logging on, as `tiltwing sim`): wall and process CPU time, real-time factor
      (simulated / wall, and simulated / CPU: the machine is shared, CPU time is what one core
@@ -34,6 +35,7 @@ import numpy as np
 from pilot_interface.mission_script import ScriptedPilot, load_mission
 from tiltwing_common.params import find_params_dir
 from tiltwing_fdm.sensors import sensors_or_none
+from tiltwing_tools import sim_chain
 from tiltwing_tools.sim_chain import ChainParams, build_chain, fly_mission, run_closed_loop
 
 
@@ -42,7 +44,7 @@ class Timed:
 
     def __init__(self, obj, name: str):
         self.samples: list[float] = []
-        fn = getattr(obj, name)
+        fn = self.fn = getattr(obj, name)
         clock, add = time.perf_counter, self.samples.append
 
         def wrapper(*args, **kw):
@@ -82,6 +84,11 @@ def split(params: ChainParams) -> tuple[dict, int, float]:
     }
     if sensors is not None:
         rows["sensors (Sensors.sense)"] = Timed(sensors, "sense")
+    env = getattr(model, "environment", None)
+    if env is not None and hasattr(env, "sample_at_state"):
+        rows["  of which wind and turbulence (Environment.sample_at_state)"] = Timed(env, "sample_at_state")
+    # the log's columns, built once at the end of the run (sim_chain's _columns, _columns_vec)
+    columns = [Timed(sim_chain, name) for name in ("_columns", "_columns_vec") if hasattr(sim_chain, name)]
     # run_closed_loop calls commander(t, y), which looks __call__ up on the class: call the timed one
     timed_call = commander.__call__
 
@@ -99,6 +106,8 @@ def split(params: ChainParams) -> tuple[dict, int, float]:
         sensors=sensors,
     )
     wall = time.perf_counter() - t0
+    for tm, name in zip(columns, ("_columns", "_columns_vec"), strict=False):
+        setattr(sim_chain, name, tm.fn)
     if not pilot.progress.done:
         raise SystemExit("bench_chain: the paper mission did not complete")
     out = {k: np.asarray(v.samples) for k, v in rows.items()}
@@ -127,6 +136,7 @@ def split(params: ChainParams) -> tuple[dict, int, float]:
     )
     # one outputs() call before the loop; the 4 wrappers around the stages cost about 0.1 us each
     out["loop and logging (run_closed_loop minus stages)"] = np.array([(wall - stages) / n])
+    out["  of which the log's columns at the end of the run"] = np.array([sum(sum(c.samples) for c in columns) / n])
     out["whole step (wall / steps)"] = np.array([wall / n])
     return out, n, float(traj["t"][-1])
 

@@ -274,6 +274,8 @@ class Environment:
         )
         self.ep = ep
         self._z0, self._noise0 = np.zeros(5), np.zeros(5)  # stand-ins without turbulence
+        if self.enabled:
+            K.warm_up()  # compiled (or loaded) here, not in the first flight step
 
     def reset(self) -> None:
         """Back to the start of a run (the turbulence to its seed's first draw)."""
