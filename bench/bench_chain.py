@@ -5,8 +5,9 @@ One run, two parts:
      method of each instance; the wrapper adds about 0.1 us per call): the scripted pilot, the
      active stick, the command filter, Controller.step with its parts (reference models,
      onboard-model effectiveness, tilt control, Allocator.solve and OSQP's solve within it; "NDI
-     and the rest" is the controller step minus those), TiltwingModel.step (with the wind and
-     turbulence sampled within it) and outputs, the sensors, and the loop with its logging (the
+     and the rest" is the controller step minus those), TiltwingModel.step (which also samples
+     the air for the next step and computes the outputs' numbers) and TiltwingModel.outputs (the
+     AircraftOutputs of those numbers), the sensors, and the loop with its logging (the
      loop body's time minus the stages; of which the log's columns built at the end). Median
      and mean per step in microseconds; the mean is what sets the real-time factor.
   2. the paper mission flown --repeat times without the timers (tiltwing_tools.sim_chain
@@ -84,11 +85,8 @@ def split(params: ChainParams) -> tuple[dict, int, float]:
     }
     if sensors is not None:
         rows["sensors (Sensors.sense)"] = Timed(sensors, "sense")
-    env = getattr(model, "environment", None)
-    if env is not None and hasattr(env, "sample_at_state"):
-        rows["  of which wind and turbulence (Environment.sample_at_state)"] = Timed(env, "sample_at_state")
     # the log's columns, built once at the end of the run (sim_chain's _columns, _columns_vec)
-    columns = [Timed(sim_chain, name) for name in ("_columns", "_columns_vec") if hasattr(sim_chain, name)]
+    columns = {name: Timed(sim_chain, name) for name in ("_columns", "_columns_vec") if hasattr(sim_chain, name)}
     # run_closed_loop calls commander(t, y), which looks __call__ up on the class: call the timed one
     timed_call = commander.__call__
 
@@ -106,7 +104,7 @@ def split(params: ChainParams) -> tuple[dict, int, float]:
         sensors=sensors,
     )
     wall = time.perf_counter() - t0
-    for tm, name in zip(columns, ("_columns", "_columns_vec"), strict=False):
+    for name, tm in columns.items():
         setattr(sim_chain, name, tm.fn)
     if not pilot.progress.done:
         raise SystemExit("bench_chain: the paper mission did not complete")
@@ -136,7 +134,9 @@ def split(params: ChainParams) -> tuple[dict, int, float]:
     )
     # one outputs() call before the loop; the 4 wrappers around the stages cost about 0.1 us each
     out["loop and logging (run_closed_loop minus stages)"] = np.array([(wall - stages) / n])
-    out["  of which the log's columns at the end of the run"] = np.array([sum(sum(c.samples) for c in columns) / n])
+    out["  of which the log's columns at the end of the run"] = np.array(
+        [sum(sum(c.samples) for c in columns.values()) / n]
+    )
     out["whole step (wall / steps)"] = np.array([wall / n])
     return out, n, float(traj["t"][-1])
 

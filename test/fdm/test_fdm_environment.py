@@ -366,3 +366,23 @@ def test_compiled_environment_equals_plain_python():
         with K.pure_python():
             wb = b.sample(*args)
         assert np.allclose(wa, wb, rtol=1e-12, atol=1e-12), i
+
+
+def test_plant_samples_the_air_as_environment_sample(veh):
+    """The plant's air (sampled within its step's kernel) is Environment.sample at the plant's
+    time, altitude, true airspeed and heading, step after step across the turbulence's noise
+    blocks (Dryden.BLOCK steps each). Tolerance 1e-9 relative: the same statements compiled in
+    another kernel (round-off of one evaluation; a draw out of order differs by O(1))."""
+    kw = dict(wind__speed_mps=3.0, wind__from_deg=90.0, turbulence__intensity="severe", turbulence__seed=2)
+    m, ref = TiltwingModel(veh, 0.01, env(**kw)), env(**kw)
+    tr = trim_cruise(veh, 40.0)
+    x = tr.state()
+    m.reset(r_n_m=x[:3], euler_rad=x[3:6], v_b_mps=x[6:9], u=tr.u)
+    w = ref.sample(0.0, 0.0, -x[2], K.true_airspeed(x, np.zeros(3)), x[5])
+    assert np.allclose(m.wind_n_mps, w, rtol=1e-9, atol=1e-12)
+    for _ in range(2 * Dryden.BLOCK + 10):
+        m.step(tr.u)
+        x = m.x
+        w = ref.sample(m.t_s, 0.01, -x[2], K.true_airspeed(x, w), x[5])
+        assert np.allclose(m.wind_n_mps, w, rtol=1e-9, atol=1e-12), m.seq
+        assert np.allclose(m.outputs().wind_n_mps, w, rtol=1e-9, atol=1e-12)

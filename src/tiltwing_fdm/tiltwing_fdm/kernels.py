@@ -497,6 +497,22 @@ def wind_at_state(t, dt, x, wind_prev, ep, z, noise, k):
 
 
 @_jit
+def model_step_outputs(
+    x, u_act, u_cmd, act, aligned, dt, st, prm, gp, rbp, pp, wind_n, t_new, wind_on, ep, z, noise, k
+):
+    """model_step, then (wind_on) the air for the step after it (wind_at_state at t_new, dt
+    after the last sample: the turbulence advanced in place, draws noise[k:k + 5]) and the
+    outputs_vector of the new state in that air: TiltwingModel.step and outputs in one call.
+    Returns model_step's six values, the new wind (wind_n itself without wind_on) and the
+    outputs vector (empty where the status is not 0)."""
+    x_new, u_new, status, p1, e, capped = model_step(x, u_act, u_cmd, act, aligned, dt, st, prm, gp, rbp, pp, wind_n)
+    if status != 0:
+        return x_new, u_new, status, p1, e, capped, wind_n, np.empty(0)
+    w = wind_at_state(t_new, dt, x_new, wind_n, ep, z, noise, k) if wind_on else wind_n
+    return x_new, u_new, status, p1, e, capped, w, outputs_vector(x_new, u_new, st, prm, gp, rbp, w)
+
+
+@_jit
 def all_finite(a):
     """True if every entry of the 1-D array a is finite."""
     for j in range(a.shape[0]):
@@ -542,6 +558,8 @@ def warm_up() -> None:
     ep[EP_HIGH : EP_HIGH + EP_HIGH_N] = np.arange(EP_HIGH_N)
     wind_at_state(0.0, 0.01, x, w, ep, z, noise, 0)
     wind_sample(0.0, 0.01, 1.0, 1.0, 0.0, ep, z, noise, 0)
+    for on in (False, True):
+        model_step_outputs(x, u_act, u_act, act, False, 0.01, st, prm, gp, rbp, pp, w, 0.01, on, ep, z, noise, 0)
     dryden_sample(z, noise, 0, 0.01, 1.0, 1.0, ep)
     buf, held, sb = np.zeros((N_CH, 1, 3)), np.zeros((N_CH, 3)), np.zeros((N_CH, 6))
     ist = np.zeros(1 + 4 * N_CH, dtype=np.int64)

@@ -9,7 +9,8 @@ the energy drawn (trapezoidal rule over each step, the thrust held) are the plan
 outputs() gives tiltwing_common.aircraft_state.AircraftOutputs with n^B (eq:loadfactor), v^C
 (eq:vc), power (kW) and energy (kWh).
 State x = [r^N, (phi, theta, psi), v^B, omega^B]; N = North-East-Down, B = body; SI units, rad.
-The step and the outputs are compiled kernels (tiltwing_fdm.kernels.model_step, outputs_vector).
+The step and the outputs are compiled kernels (tiltwing_fdm.kernels.model_step, outputs_vector),
+called as one per step (model_step_outputs: the step, the air for the next one and the outputs).
 
 Wind (tiltwing_fdm.environment, off unless an Environment is given): the velocity of the air w^N
 is sampled once per step, at the step's start time and state, and held over the four RK4 stages
@@ -69,6 +70,7 @@ class TiltwingModel:
         self.rb = RigidBody(vehicle.mass_kg, vehicle.inertia_kgm2, vehicle.g_mps2)
         self.act = Actuators(vehicle, self.dt)
         self._k = (self.fm.st, self.fm.prm, self.fm.gp, self.rb.rbp)  # kernel constants
+        self._ep0, self._z0 = np.zeros(K.N_EP), np.zeros(5)  # the wind kernel's stand-ins in still air
         self.reset()
 
     # ---- state -------------------------------------------------------------------------------
@@ -98,6 +100,7 @@ class TiltwingModel:
         self.seq = 0
         self._out = None
         self.last_outputs_vector = None
+        self._next_vector = None  # the outputs vector of the current state, where step() made it
         self._wind_n = np.zeros(3)
         if self.environment is not None:
             self.environment.reset()
@@ -139,24 +142,51 @@ class TiltwingModel:
         u_cmd = np.ascontiguousarray(u_cmd, dtype=float)
         if u_cmd.shape != (N_U,):
             raise ValueError(f"u_cmd must be {N_U} finite values (tiltwing_common.actuator_layout)")
-        act = self.act
-        x_new, u_new, status, power_w, energy_j, capped = K.model_step(
-            self._x, act.u, u_cmd, act.k, act.aligned, self.dt, *self._k, self.fm.pp, self._wind_n
+        act, env = self.act, self.environment
+        t_new = self.t_s + self.dt
+        # the step, the air for the next one and the outputs of the new state in one kernel call
+        if env is None:
+            tb, ep, z, noise, k = None, self._ep0, self._z0, self._z0, 0
+        else:
+            tb, ep = env.turbulence, env.ep
+            if tb is None:
+                z, noise, k = env._z0, env._noise0, 0
+            else:
+                k = tb._next()  # first: it may draw the next block
+                z, noise = tb.z, tb._noise
+        x_new, u_new, status, power_w, energy_j, capped, wind_n, out = K.model_step_outputs(
+            self._x,
+            act.u,
+            u_cmd,
+            act.k,
+            act.aligned,
+            self.dt,
+            *self._k,
+            self.fm.pp,
+            self._wind_n,
+            t_new,
+            env is not None,
+            ep,
+            z,
+            noise,
+            k,
         )
         if status == 1:
             raise ValueError(f"u_cmd must be {N_U} finite values (tiltwing_common.actuator_layout)")
         if status == 2:
             raise NonFiniteStateError(f"state became non-finite at t = {self.t_s + self.dt:.3f} s")
+        if tb is not None:
+            tb._k = k + 5
         act.u = self._u = u_new
         self._x = x_new
         self.power_w = power_w
         self.energy_j += energy_j
         self.capped_steps += capped > 0
-        self.t_s += self.dt
+        self.t_s = t_new
         self.seq += 1
         self._out = None
-        if self.environment is not None:
-            self._sample_wind(self.dt)
+        self._wind_n = wind_n
+        self._next_vector = out
 
     # ---- outputs -----------------------------------------------------------------------------
     def outputs(self) -> AircraftOutputs:
@@ -165,7 +195,11 @@ class TiltwingModel:
         array is ``last_outputs_vector`` (fields at kernels.OUT_FIELDS)."""
         if self._out is not None:
             return self._out
-        o = self.last_outputs_vector = K.outputs_vector(self._x, self._u, *self._k, self._wind_n)
+        o = self._next_vector  # computed by step(); None after a reset
+        if o is None:
+            o = K.outputs_vector(self._x, self._u, *self._k, self._wind_n)
+        self.last_outputs_vector = o
+        self._next_vector = None
         v_cas, v_tas, v_gnd, gamma, chi, alpha, beta, alt, h_hat, on_ground = o[K.OUT_SCALARS].tolist()
         self._out = AircraftOutputs(
             t_s=self.t_s,
