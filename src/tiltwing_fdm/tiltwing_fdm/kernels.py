@@ -1,12 +1,14 @@
 """Compiled kernels of the plant (numba): eq:sys6dof, RK4, actuators, thrust capped by the rotors,
-energy drawn, and the outputs (sec:fdm).
+energy drawn, and the outputs (sec:fdm); the air in motion (environment.py: steady wind, gust,
+Dryden filters) and the sensor stage (sensors.py: delay, sample-and-hold, seeded noise, the
+derived quantities).
 
 The loads come from the aircraft model's kernels (tiltwing_model.kernels: stations, airframe,
 air brake, gear, ISA); this file adds what makes the model a simulation: the rigid-body equations
 eq:sys6dof, the fixed-step RK4 holding the actuators, the first-order rate- and position-limited
 actuators, and the AircraftOutputs numbers in one vector. The Python classes in rigid_body.py,
-actuators.py and model.py call these kernels (bench/bench_fdm.py gives their cost compiled and
-as plain Python).
+actuators.py, model.py, environment.py and sensors.py call these kernels (bench/bench_fdm.py
+gives the model's cost compiled and as plain Python).
 
 Inputs are float64 numpy arrays and floats; besides the model's st, prm, gp (tiltwing_model.kernels):
   rbp   (20)     rigid body: mass (kg), g (m/s^2), J (9, row-major, kg m^2), J^-1 (9)
