@@ -61,6 +61,16 @@ def mission_path() -> Path:
     return Path(find_params_dir()) / "missions" / "paper_mission.yaml"
 
 
+def _insert_after(rows: dict, after: str, key: str, value) -> dict:
+    """rows with key: value placed right after the row ``after`` (the printed order)."""
+    out = {}
+    for k, v in rows.items():
+        out[k] = v
+        if k == after:
+            out[key] = value
+    return out
+
+
 def split(params: ChainParams) -> tuple[dict, int, float]:
     """Fly the paper mission with every stage timed: ({row: samples in s}, steps, simulated s)."""
     pilot = ScriptedPilot(load_mission(mission_path()))
@@ -83,6 +93,14 @@ def split(params: ChainParams) -> tuple[dict, int, float]:
         "model step (TiltwingModel.step)": Timed(model, "step"),
         "model outputs (TiltwingModel.outputs)": Timed(model, "outputs"),
     }
+    if hasattr(ctl.alloc, "solve_prepared"):
+        # the compiled controller writes the QP's data itself and calls solve_prepared (OSQP, fallback)
+        rows = _insert_after(
+            rows,
+            "  allocation (Allocator.solve)",
+            "  allocation QP and fallback (Allocator.solve_prepared)",
+            Timed(ctl.alloc, "solve_prepared"),
+        )
     if sensors is not None:
         rows["sensors (Sensors.sense)"] = Timed(sensors, "sense")
     # the log's columns, built once at the end of the run (sim_chain's _columns, _columns_vec)
@@ -118,7 +136,7 @@ def split(params: ChainParams) -> tuple[dict, int, float]:
             "  tilt control (TiltControl.step)",
             "  allocation (Allocator.solve)",
         )
-    )
+    ) + sum(out[k].sum() for k in ("  allocation QP and fallback (Allocator.solve_prepared)",) if k in out)
     out["  NDI and the rest of the step"] = np.array([(out["controller (Controller.step)"].sum() - ctl_parts) / n])
     stages = sum(
         out[k].sum()
@@ -172,6 +190,9 @@ def main(argv=None) -> int:
     print(f"paper mission, {n} steps at 100 Hz, {t_sim:.2f} s simulated; per step:\n")
     print(f"{'component':52s} {'median us':>9s} {'mean us':>9s}")
     for k, v in out.items():
+        if v.size == 0:  # not called: compiled into the controller's kernels (controller_kernels)
+            print(f"{k:52s} {'-':>9s} {'-':>9s}")
+            continue
         med = f"{np.median(v) * 1e6:9.1f}" if v.size > 1 else f"{'':9s}"
         print(f"{k:52s} {med} {v.mean() * 1e6 if v.size > 1 else v[0] * 1e6:9.1f}")
 

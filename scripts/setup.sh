@@ -6,7 +6,7 @@
 #   2. The wheels' CMake exports made buildable on this machine (their include paths point at the
 #      machine that built them; rewritten inside the venv, nothing outside it is touched).
 #   3. colcon build --symlink-install of the workspace.
-#   4. The model's and flight dynamics' numba kernels compiled into their cache (so the first test or node
+#   4. The numba kernels (model, flight dynamics, controller, command filter, stick) compiled into their cache (so the first test or node
 #      does not pay the compile, tens of seconds).
 #   5. A browser for the pilot station's page test: Debian's chromium, installed with apt-get only
 #      when it is missing and apt-get may be used (root); otherwise that test skips and says why.
@@ -127,23 +127,29 @@ if [[ "$(cat "$STAMPS/colcon" 2>/dev/null)" != "$want" || ! -f "$ROOT/install/se
 fi
 
 # ---------------------------------------------------------------- 4. compile the numba kernels
-# tiltwing_model.kernels (the loads), tiltwing_fdm.kernels (the plant's step),
-# tiltwing_fcs.allocation_kernels and tiltwing_fcs.reference_kernels cache their compiled code in
-# the __pycache__ next to them;
+# tiltwing_model.kernels (the loads), tiltwing_fdm.kernels (the plant's step, air and sensors),
+# tiltwing_fcs.controller_kernels (the controller's step, reference models, allocation data),
+# tiltwing_fcs.command_filter.filter_kernel and force_feedback.stick_kernels cache their compiled
+# code in the __pycache__ next to them;
 # compiled again when a kernel file or the installed packages changed, or a cache is gone.
 mdir="$ROOT/src/tiltwing_model/tiltwing_model"
 kdir="$ROOT/src/tiltwing_fdm/tiltwing_fdm"
 adir="$ROOT/src/tiltwing_fcs/tiltwing_fcs"
-want=$(hash_of "$mdir/kernels.py" "$kdir/kernels.py" "$adir/allocation_kernels.py" "$adir/reference_kernels.py")-$(cat "$STAMPS/pip")
+cdir="$adir/command_filter"
+sdir="$ROOT/src/force_feedback/force_feedback"
+want=$(hash_of "$mdir/kernels.py" "$kdir/kernels.py" "$adir/controller_kernels.py" "$cdir/filter_kernel.py" \
+    "$sdir/stick_kernels.py")-$(cat "$STAMPS/pip")
 if [[ "$(cat "$STAMPS/numba" 2>/dev/null)" != "$want" ]] || ! compgen -G "$mdir/__pycache__/kernels.*.nbi" >/dev/null \
         || ! compgen -G "$kdir/__pycache__/kernels.*.nbi" >/dev/null \
-        || ! compgen -G "$adir/__pycache__/allocation_kernels.*.nbi" >/dev/null \
-        || ! compgen -G "$adir/__pycache__/reference_kernels.*.nbi" >/dev/null; then
-    say "compiling the model, flight-dynamics, allocation and reference-model kernels (numba, first run: about 10-30 s)"
-    ( cd "$ROOT" && PYTHONPATH="$ROOT/src/tiltwing_common:$ROOT/src/tiltwing_model:$ROOT/src/tiltwing_fdm:$ROOT/src/tiltwing_fcs${PYTHONPATH:+:$PYTHONPATH}" \
+        || ! compgen -G "$adir/__pycache__/controller_kernels.*.nbi" >/dev/null \
+        || ! compgen -G "$cdir/__pycache__/filter_kernel.*.nbi" >/dev/null \
+        || ! compgen -G "$sdir/__pycache__/stick_kernels.*.nbi" >/dev/null; then
+    say "compiling the model, flight-dynamics, controller, command-filter and stick kernels (numba, first run: about 30-60 s)"
+    ( cd "$ROOT" && PYTHONPATH="$ROOT/src/tiltwing_common:$ROOT/src/tiltwing_model:$ROOT/src/tiltwing_fdm:$ROOT/src/tiltwing_fcs:$ROOT/src/force_feedback${PYTHONPATH:+:$PYTHONPATH}" \
         "$VENV/bin/python" -c "import tiltwing_fdm.kernels as k; k.warm_up()
-import tiltwing_fcs.allocation_kernels as a; a.warm_up()
-import tiltwing_fcs.reference_kernels as r; r.warm_up()" ) \
+import tiltwing_fcs.controller_kernels as c; c.warm_up()
+import tiltwing_fcs.command_filter.filter_kernel as f; f.warm_up()
+import force_feedback.stick_kernels as s; s.warm_up()" ) \
         || die "compiling the numba kernels failed (see the messages above)" \
                "NUMBA_DISABLE_JIT=1 runs the kernels as plain Python to debug them"
     echo "$want" > "$STAMPS/numba"
