@@ -8,6 +8,7 @@ arithmetic in the same order, so every column is compared exactly (names, order,
 values), with the sensors off and on, in turbulence.
 """
 
+import gc
 from pathlib import Path
 
 import numpy as np
@@ -59,3 +60,29 @@ def test_array_log_equals_the_field_by_field_log(sensors):
         assert a[k].dtype == b[k].dtype and a[k].shape == b[k].shape, k
         assert np.array_equal(a[k], b[k]), k
     assert len(a["t"]) == 400 and a["y.on_ground"].dtype == bool
+
+
+def test_the_loop_makes_no_reference_cycle_and_restores_the_collector():
+    """run_closed_loop pauses the cyclic garbage collector for the run (sim_chain): that is only
+    sound while the chain makes no reference cycle, or a long run would keep its cyclic garbage
+    until the end. A piloted run in turbulence with the sensors on leaves nothing for the
+    collector (everything it allocated is freed by reference counting), and the collector is on
+    again afterwards, also when the run ends in an error."""
+    params = ChainParams.from_dir()
+    params.environment = {**params.environment, "wind.speed_mps": 4.0, "turbulence.intensity": "moderate"}
+    params.sensors = {**params.sensors, "sensors.enabled": True}
+    pilot = ScriptedPilot(load_mission(Path(find_params_dir()) / "missions" / "paper_mission.yaml"))
+    commander, controller, model = build_chain(pilot, params)
+    sensors = sensors_or_none(params.sensors, 0.01)
+    gc.collect()
+    traj = run_closed_loop(commander, 3.0, controller=controller, model=model, sensors=sensors)
+    assert gc.isenabled()
+    del traj
+    assert gc.collect() == 0  # unreachable objects found: the loop made a reference cycle
+
+    def failing(t_s, y, truth=None):
+        raise RuntimeError("commander failed")
+
+    with pytest.raises(RuntimeError, match="commander failed"):
+        run_closed_loop(failing, 1.0, controller=controller, model=model, sensors=sensors, reset_controller=False)
+    assert gc.isenabled()

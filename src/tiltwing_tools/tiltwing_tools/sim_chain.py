@@ -107,52 +107,54 @@ def run_closed_loop(
     recs: list[tuple] = []
     getters = None
     vec = isinstance(model, TiltwingModel) and type(y) is AircraftOutputs
-    for _ in range(n):
-        c = commander(model.t_s, y) if ys is y else commander(model.t_s, ys, truth=y)
-        u, st = controller.step(c, ys)
-        if log:
-            if getters is None:
-                names = (_numeric_fields(type(y)), _numeric_fields(type(st)), _numeric_fields(type(c)))
-                y_names = [k for k in names[0] if k not in OUT_FIELDS] if vec else names[0]
-                getters = tuple(attrgetter(*k) for k in (y_names, names[1], names[2]))
-                get_y, get_st, get_c = getters
-            if vec:
-                # u_actual is y.actuators: the model's actuators have not moved since its outputs
-                rec = (
-                    model.t_s,
-                    u.copy(),
-                    model.last_outputs_vector,
-                    st.saturated,
-                    st.solver_status_text,
-                    get_y(y),
-                    get_st(st),
-                    get_c(c),
-                )
-                recs.append(rec if ys is y else (*rec, sensors.last_vector, get_y(ys)))
-            else:
-                rec = (
-                    model.t_s,
-                    u.copy(),
-                    model.u_actual,
-                    st.saturated,
-                    st.solver_status_text,
-                    get_y(y),
-                    get_st(st),
-                    get_c(c),
-                )
-                recs.append(rec if ys is y else (*rec, get_y(ys)))
-        model.step(u)
-        y = model.outputs()
-        if stop is not None and stop(model.t_s, y):
-            break
-        ys = _sense(sensors, y, model.last_outputs_vector if vec else None)
-    if not recs:
-        return {}
-    # building the columns allocates many objects and frees none in a cycle: no collector passes
-    # over the records meanwhile
+    # the loop and the columns' build allocate many objects per step and make no reference cycle
+    # (test_sim_chain_log: a run leaves no cyclic garbage), so the cyclic collector is paused
+    # until the trajectory is built: its full passes walked the growing log (about 5 % of the
+    # paper mission's CPU time, docs/performance.md); its previous state is restored on any exit
     gc_was_on = gc.isenabled()
     gc.disable()
     try:
+        for _ in range(n):
+            c = commander(model.t_s, y) if ys is y else commander(model.t_s, ys, truth=y)
+            u, st = controller.step(c, ys)
+            if log:
+                if getters is None:
+                    names = (_numeric_fields(type(y)), _numeric_fields(type(st)), _numeric_fields(type(c)))
+                    y_names = [k for k in names[0] if k not in OUT_FIELDS] if vec else names[0]
+                    getters = tuple(attrgetter(*k) for k in (y_names, names[1], names[2]))
+                    get_y, get_st, get_c = getters
+                if vec:
+                    # u_actual is y.actuators: the model's actuators have not moved since its outputs
+                    rec = (
+                        model.t_s,
+                        u.copy(),
+                        model.last_outputs_vector,
+                        st.saturated,
+                        st.solver_status_text,
+                        get_y(y),
+                        get_st(st),
+                        get_c(c),
+                    )
+                    recs.append(rec if ys is y else (*rec, sensors.last_vector, get_y(ys)))
+                else:
+                    rec = (
+                        model.t_s,
+                        u.copy(),
+                        model.u_actual,
+                        st.saturated,
+                        st.solver_status_text,
+                        get_y(y),
+                        get_st(st),
+                        get_c(c),
+                    )
+                    recs.append(rec if ys is y else (*rec, get_y(ys)))
+            model.step(u)
+            y = model.outputs()
+            if stop is not None and stop(model.t_s, y):
+                break
+            ys = _sense(sensors, y, model.last_outputs_vector if vec else None)
+        if not recs:
+            return {}
         return _columns_vec(recs, names) if vec else _columns(recs, names)
     finally:
         if gc_was_on:
