@@ -681,23 +681,10 @@ class Controller:
         return min(max((h - h0) / (h1 - h0), 0.0), 1.0)
 
     def _force_now(self, f_x_meas: float, f_z_meas: float, nu_model, on_gear: bool) -> tuple:
-        """Body force f_x, f_z (N) the velocity loop takes as the present one: the onboard model's
-        force at the actual actuators plus the low-passed measured-minus-model residual
-        (ndi.force_residual_tau_s). The model part answers the actuators within the step, the
-        residual carries wind, gusts and model error at the filter's bandwidth; tau = 0 gives the
-        measured force itself (purely incremental). With weight on the gear (a lift-off under way)
-        the measured force is taken as it is and not remembered: the gear's reaction is no
-        disturbance to average, it ends at lift-off, where the filter starts from the first
-        airborne residual. CONTROLLER.md step 2."""
-        if on_gear:
-            self.force_residual = None
-            return f_x_meas, f_z_meas
-        r_x, r_z = f_x_meas - nu_model[0], f_z_meas - nu_model[1]
-        if self.force_residual is not None:
-            k, (o_x, o_z) = self._resid_gain, self.force_residual
-            r_x, r_z = o_x + k * (r_x - o_x), o_z + k * (r_z - o_z)
-        self.force_residual = (r_x, r_z)
-        return nu_model[0] + r_x, nu_model[1] + r_z
+        """Body force f_x, f_z (N) the velocity loop takes as the present one, from the measured
+        f_x, f_z and the onboard model's nu_model (N, N m), on the controller's own residual
+        state: the step's compiled law (controller_kernels.force_now, CONTROLLER.md step 2)."""
+        return K.force_now(self._st, self._par, f_x_meas, f_z_meas, nu_model[0], nu_model[1], on_gear)
 
     def _ground_step(self, outputs, euler, v_c, v_b, omega, v_b_dot) -> tuple[np.ndarray, ControllerStatusData]:
         """Ground hold (weight on wheels, no climb commanded; CONTROLLER.md "Ground handling").

@@ -10,7 +10,7 @@ Three kernels, on float64 arrays the controller holds (loop state, parameters, w
 * ``pre_qp``: everything before the allocation QP (CONTROLLER.md steps 1-4): the hover roll
   correction, the hedged reference models (reference_kernels.inner_step), the velocity loop with
   its integrators, the required and measured specific force (ndi.py), the angular-rate loop's
-  desired moment, the force residual's low-pass (Controller._force_now), the tilt step and the
+  desired moment, the force residual's low-pass (force_now), the tilt step and the
   allocation's data (demanded change dnu, credited effectiveness, linearisation point, preferred
   setting, last command);
 * ``post_qp``: after it (step 5): the command u, the hedge for the next step, the status numbers
@@ -433,6 +433,28 @@ def check_inputs(x, on_ground, h_dot_com, liftoff_hdot, level):
 
 
 @_jit
+def force_now(st, par, f_x_meas, f_z_meas, f_x_model, f_z_model, on_gear):
+    """Body force f_x, f_z (N) the velocity loop takes as the present one: the onboard model's
+    force at the actual actuators (f_*_model) plus the low-passed measured-minus-model residual
+    (gain par[P_RGAIN] = 1 - exp(-dt / ndi.force_residual_tau_s), state st[S_FRV, S_FRX, S_FRZ]:
+    whether a residual is held, and its f_x, f_z). The model part answers the actuators within the
+    step, the residual carries wind, gusts and model error at the filter's bandwidth; tau = 0
+    gives the measured force itself (purely incremental). With weight on the gear (a lift-off
+    under way) the measured force is taken as it is and not remembered: the gear's reaction is no
+    disturbance to average, it ends at lift-off, where the filter starts from the first airborne
+    residual. CONTROLLER.md step 2."""
+    if on_gear:
+        st[S_FRV] = 0.0
+        return f_x_meas, f_z_meas
+    rx, rz = f_x_meas - f_x_model, f_z_meas - f_z_model
+    if st[S_FRV] != 0.0:
+        k, ox, oz = par[P_RGAIN], st[S_FRX], st[S_FRZ]
+        rx, rz = ox + k * (rx - ox), oz + k * (rz - oz)
+    st[S_FRV], st[S_FRX], st[S_FRZ] = 1.0, rx, rz
+    return f_x_model + rx, f_z_model + rz
+
+
+@_jit
 def pre_qp(
     x,
     nu_model,
@@ -576,18 +598,8 @@ def pre_qp(
     nu_des[3] = jwd1 + (r_ * jw0 - p_ * jw2)
     nu_des[4] = jwd2 + (p_ * jw1 - q_ * jw0)
 
-    # 3. present force (Controller._force_now), tilt from the force direction, pitch support
-    f_x_meas, f_z_meas = m * s_meas0, m * s_meas2
-    if on_gear:
-        st[S_FRV] = 0.0
-        fx_now, fz_now = f_x_meas, f_z_meas
-    else:
-        rx, rz = f_x_meas - nu_model[0], f_z_meas - nu_model[1]
-        if st[S_FRV] != 0.0:
-            k, ox, oz = par[P_RGAIN], st[S_FRX], st[S_FRZ]
-            rx, rz = ox + k * (rx - ox), oz + k * (rz - oz)
-        st[S_FRV], st[S_FRX], st[S_FRZ] = 1.0, rx, rz
-        fx_now, fz_now = nu_model[0] + rx, nu_model[1] + rz
+    # 3. present force, tilt from the force direction, pitch support
+    fx_now, fz_now = force_now(st, par, m * s_meas0, m * s_meas2, nu_model[0], nu_model[1], on_gear)
     u = x[I_U : I_U + 15]
     se_x, se_z, t_sum, bt_x, bt_z = 0.0, 0.0, 0.0, 0.0, 0.0
     for j in range(ELEVON0, ELEVON0 + 4):
@@ -791,6 +803,7 @@ def warm_up() -> None:
     st, ts, work = np.zeros(N_STATE), np.ones(1), np.zeros(N_WORK)
     B = np.asfortranarray(np.ones((5, 15)))  # the onboard model's effectiveness is B^T transposed (Fortran order)
     check_inputs(x, True, 0.0, 0.1, 0.1)
+    force_now(np.zeros(N_STATE), np.ones(N_PAR), 1.0, 1.0, 0.5, 0.5, False)
     tilt_step(tp, sv, sd, ts, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 2.0, 0.5, 0.0, 0.0, 0.5)
     b_alloc, u13 = np.zeros((5, 13)), np.zeros(13)
     rout = (np.zeros((3, 3)), np.zeros((3, 3)))

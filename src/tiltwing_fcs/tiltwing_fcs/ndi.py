@@ -8,7 +8,7 @@ Velocity loop, INCREMENTAL (measured specific force; robust to the strip-model a
     s_C  = a_C + omega_C x v^C - g e_z,   omega_C = (0, 0, psi_dot)      (C turns with the heading)
     s_B  = R_BC s_C                                                      (required specific force)
     delta f = m s_B - f_now,  s_B,meas = v_dot^B + omega^B x v^B - R_BN g         (eq:sys6dof_v)
-    f_now = f_model(x, u) + LP_tau(m s_B,meas - f_model(x, u))  (Controller._force_now; tau = 0:
+    f_now = f_model(x, u) + LP_tau(m s_B,meas - f_model(x, u))  (controller_kernels.force_now; tau = 0:
     f_now = m s_B,meas, the purely incremental form)
 Only x and z are allocated; body y is reached through roll (the lateral loop adds a roll
 correction from the v^C_y error in hover, see Controller).
