@@ -70,6 +70,34 @@ def test_waits_nest_inside_the_fdm_timeout():
     assert "recorder" not in lockstep_parameters("lockstep", record=False, rate_hz=100.0)
 
 
+def test_a_pilot_on_simulation_time_is_waited_for_at_the_start(tmp_path):
+    """Rule 7: the fdm holds step 0 until a pilot that flies on simulation time subscribes the
+    state, beside the recorder; a human's pilot node is not waited for, and real time waits for
+    nobody."""
+    from tiltwing_common.params import find_params_dir
+    from tiltwing_tools.graph_description import GraphOptions, describe_graph
+
+    both = lockstep_parameters("lockstep", record=True, rate_hz=100.0, sim_time_pilot="scripted_pilot")
+    assert both["fdm"]["lockstep_wait_for"].split(",") == ["recorder", "scripted_pilot"]
+    alone = lockstep_parameters("lockstep", record=False, rate_hz=100.0, sim_time_pilot="recorded_pilot")
+    assert alone["fdm"]["lockstep_wait_for"] == "recorded_pilot"
+    assert "fdm" not in lockstep_parameters("realtime", record=True, rate_hz=100.0, sim_time_pilot="scripted_pilot")
+
+    hand = tmp_path / "hand.csv"  # the recorded pilot's file is only named here, not read
+    hand.write_text("")
+
+    def fdm_wait(pilot: str, mode: str = "lockstep") -> set:
+        options = GraphOptions(pilot=pilot, mode=mode, record=False, hand=hand)
+        nodes = describe_graph(options, find_params_dir(), tmp_path)
+        fdm = next(n for n in nodes if n.name == "fdm")
+        return set(filter(None, str(fdm.parameters.get("lockstep_wait_for", "")).split(",")))
+
+    assert fdm_wait("scripted") == {"scripted_pilot"}
+    assert fdm_wait("recorded") == {"recorded_pilot"}
+    assert fdm_wait("keyboard") == set() and fdm_wait("joy") == set()
+    assert fdm_wait("scripted", mode="realtime") == set()
+
+
 def test_step_order_sends_time_first_and_the_releasing_message_last():
     assert FDM_STEP_ORDER[:2] == ("/clock", "/fdm/state")
     assert STICK_STEP_ORDER[-1] == "/pilot/stick"  # releases the command filter

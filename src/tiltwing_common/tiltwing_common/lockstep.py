@@ -34,12 +34,17 @@ Rules
    :data:`REPUBLISH_PERIOD_S` (discovery is slow, a state sent before a node listens is lost);
    a repeated state is answered again with the cached answer (seq already answered); the fdm
    steps on the first answer, so answers to a repeat of state 0 can go out after step 1. With
-   ``lockstep_wait_for`` (tiltwing launch: the recorder) the fdm also holds step 0 until those
-   nodes subscribe /fdm/state, and the recorder subscribes /fdm/state (:data:`HOLD_TOPIC`) only
+   ``lockstep_wait_for`` (tiltwing launch: the recorder, and a pilot that flies on simulation
+   time, rule 7) the fdm also holds step 0 until those nodes subscribe /fdm/state, and the recorder subscribes /fdm/state (:data:`HOLD_TOPIC`) only
    once it records every other loop topic (:data:`LOOP_TOPICS`) with a publisher matched, at
    most :data:`RECORDER_HOLD_TIMEOUT_S`: every loop topic is in the bag from step 0.
-7. **The pilot is not waited for.** It answers each state with its hand input stamped t_k, but
-   the stick steps with the latest hand it holds, so the hand can be sent after t_{k+1}.
+7. **The pilot is not waited for, but at the start.** It answers each state with its hand input
+   stamped t_k, but the stick steps with the latest hand it holds, so the hand can be sent after
+   t_{k+1}. A pilot that flies on simulation time (the scripted and the recorded pilot: its input
+   starts at its first state) is waited for at step 0 (rule 6): the loop nodes alone answer state
+   0, and a pilot that subscribed late began its script where the loop had already flown on (0.85 s
+   into a run, seen), so the flight was the same script shifted in time, not the in-process
+   runner's.
 8. **Real time** uses none of the waits above but the stick wait: the fdm steps on the wall
    clock, the filter waits at most half a step for the stick sample of its state.
 """
@@ -93,8 +98,9 @@ def realtime_stick_wait_s(rate_hz: float) -> float:
     return 0.5 / rate_hz
 
 
-def lockstep_parameters(mode: str, record: bool, rate_hz: float) -> dict[str, dict[str, Any]]:
-    """{node name: {parameter: value}} that a launch passes so the nodes follow these rules."""
+def lockstep_parameters(mode: str, record: bool, rate_hz: float, sim_time_pilot: str = "") -> dict[str, dict[str, Any]]:
+    """{node name: {parameter: value}} that a launch passes so the nodes follow these rules;
+    ``sim_time_pilot`` the node name of a pilot that flies on simulation time (rule 7), or ''."""
     if mode != "lockstep":
         return {"command_filter": {"stick_wait_s": realtime_stick_wait_s(rate_hz)}}
     params = {
@@ -102,8 +108,10 @@ def lockstep_parameters(mode: str, record: bool, rate_hz: float) -> dict[str, di
         "controller": {"command_wait_s": COMMAND_WAIT_S},
         "fdm": {"lockstep_timeout_s": FDM_TIMEOUT_S},
     }
+    wait_for = (["recorder"] if record else []) + ([sim_time_pilot] if sim_time_pilot else [])
+    if wait_for:
+        params["fdm"]["lockstep_wait_for"] = ",".join(wait_for)
     if record:
-        params["fdm"]["lockstep_wait_for"] = "recorder"
         params["recorder"] = {
             "hold_topic": HOLD_TOPIC,
             "hold_until": list(LOOP_TOPICS),

@@ -46,7 +46,8 @@ PILOTS = {
 }
 # a pilot that is not of pilot_interface: the pilot station (the hand from the PFD page in the browser)
 PILOT_PACKAGES = {"browser": "tiltwing_station"}
-# pilots that fly a finite input and exit 0 at its end (unless keep_running): the run ends then
+# pilots that fly a finite input on simulation time and exit 0 at its end (unless keep_running): the
+# run ends then; in lockstep the fdm holds step 0 until they listen (tiltwing_common.lockstep rule 7)
 FINITE_PILOTS = ("scripted", "recorded")
 STICKS = ("virtual", "evdev")
 MODES = ("lockstep", "realtime")
@@ -170,7 +171,8 @@ def describe_graph(o: GraphOptions, params_dir: Path, run_dir: Path) -> list[Nod
     if o.mode not in MODES:
         raise ValueError(f"unknown mode {o.mode!r}; one of {', '.join(MODES)}")
     params_dir = Path(params_dir)
-    protocol = lockstep_parameters(o.mode, o.record, o.rate_hz)
+    # a pilot that flies on simulation time is waited for at the start (lockstep rule 7)
+    protocol = lockstep_parameters(o.mode, o.record, o.rate_hz, PILOTS[o.pilot] if o.pilot in FINITE_PILOTS else "")
     sensed = sensors_enabled(params_dir)
     if sensed and "recorder" in protocol:
         rec = protocol["recorder"]
