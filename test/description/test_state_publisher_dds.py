@@ -81,8 +81,12 @@ def bag(tmp_path_factory, _rclpy_session):
     tmp = tmp_path_factory.mktemp("tf")
     out = tmp / "bag"
     env = dict(os.environ)
+    # the recorder subscribes /fdm/state only once each of TOPICS has a publisher matched to it
+    # (its hold, lockstep rule 6): the states are sent after that, so no message of the first
+    # states is lost to discovery between the state publisher and the recorder
+    hold = ["-p", "hold_topic:=/fdm/state", "-p", "hold_until:=[" + ",".join(f"'{t}'" for t in TOPICS) + "]"]
     rec = ManagedProcess(
-        NodeSpec("recorder", "tiltwing_tools", "recorder", args=["-o", str(out), *TOPICS]),
+        NodeSpec("recorder", "tiltwing_tools", "recorder", args=["-o", str(out), *TOPICS, "/fdm/state"], ros_args=hold),
         tmp / "recorder.log",
         env=env,
     )
@@ -107,10 +111,17 @@ def bag(tmp_path_factory, _rclpy_session):
             AircraftState, "/fdm/state", QoSProfile(depth=100, reliability=ReliabilityPolicy.RELIABLE)
         )
 
-        def recorder_listens():
-            return all(any(i.node_name == "recorder" for i in node.get_subscriptions_info_by_topic(t)) for t in TOPICS)
+        def listens(name: str, topic: str) -> bool:
+            return any(i.node_name == name for i in node.get_subscriptions_info_by_topic(topic))
 
-        assert spin_until(lambda: pub.get_subscription_count() >= 1 and recorder_listens(), 60.0), logs()
+        def ready() -> bool:  # both subscribe the states, the recorder only once its hold is over
+            return (
+                pub.get_subscription_count() >= 2
+                and listens("recorder", "/fdm/state")
+                and listens("state_publisher", "/fdm/state")
+            )
+
+        assert spin_until(ready, 60.0), logs()
         for k in range(N_STATES):
             pub.publish(_state(k))
             ex.spin_once(timeout_sec=0.02)
@@ -150,7 +161,7 @@ def by_mcap_ros2(bag):
 
 
 def test_every_topic_is_in_the_bag_with_the_upstream_tf_type_hash(bag, by_rosbags):
-    assert set(by_rosbags) == set(TOPICS)
+    assert set(by_rosbags) == {*TOPICS, "/fdm/state"}  # the states too: the recorder's hold topic
     meta = yaml.safe_load((bag / "metadata.yaml").read_text())["rosbag2_bagfile_information"]
     topics = {t["topic_metadata"]["name"]: t["topic_metadata"] for t in meta["topics_with_message_count"]}
     assert topics["/tf"]["type"] == "tf2_msgs/msg/TFMessage"
