@@ -57,7 +57,7 @@ controller:
       eps_rel: 1.0e-04  # OSQP relative tolerance
       max_iter: 4000  # OSQP iteration limit; beyond it the fallback is used
       rho: 0.1  # OSQP ADMM step rho
-      check_termination: 5  # OSQP checks termination every this many iterations: in still air a QP needs about 10, at OSQP's default 25 it ran to 25 (docs/performance.md)
+      check_termination: 25  # OSQP checks termination every this many iterations (its default). 5 stopped a still-air QP at about 10 instead of 25 iterations but saved no time measurably (each check costs residuals and the duality gap) and, solving each QP only just to tolerance, cleared 12 fewer of the robustness campaign's 200 runs (docs/performance.md)
     hedge:
       max: [3.0, 3.0, 3.0, 1.0, 1.0, 1.0]  # bound of the hedge per channel [v_x, v_y, v_z, phi, theta, psi] [m/s^2, rad/s^2]
       relaxation: 0.5  # share k of the last deficit in the hedge, h <- (1 - k) h + k deficit: 0.5 settles a saturated channel in one step, where 1 (the deficit itself) rings at half the step rate (CONTROLLER.md step 6)

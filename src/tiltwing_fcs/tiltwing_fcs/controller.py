@@ -260,12 +260,12 @@ CONTROLLER_SCHEMA = Schema(
         P("alloc.rho", 0.1, 1e-6, 1e6, "", "OSQP ADMM step rho"),
         P(
             "alloc.check_termination",
-            5,
+            25,
             1,
             1000,
             "",
-            "OSQP checks its termination criteria every this many iterations (OSQP's default 25 stops a QP "
-            "solved in 6 iterations at 25; docs/performance.md)",
+            "OSQP checks its termination criteria every this many iterations (OSQP's default; fewer stop a QP "
+            "sooner at the same tolerances, measured in docs/performance.md)",
         ),
         # hedging
         P(
