@@ -9,6 +9,8 @@ values), with the sensors off and on, in turbulence.
 """
 
 import gc
+import subprocess
+import sys
 from pathlib import Path
 
 import numpy as np
@@ -62,27 +64,49 @@ def test_array_log_equals_the_field_by_field_log(sensors):
     assert len(a["t"]) == 400 and a["y.on_ground"].dtype == bool
 
 
+_NO_CYCLE_SCRIPT = """
+import gc
+import subprocess
+import sys
+from pathlib import Path
+from pilot_interface.mission_script import ScriptedPilot, load_mission
+from tiltwing_common.params import find_params_dir
+from tiltwing_fdm.sensors import sensors_or_none
+from tiltwing_tools.sim_chain import ChainParams, build_chain, run_closed_loop
+params = ChainParams.from_dir()
+params.environment = {**params.environment, "wind.speed_mps": 4.0, "turbulence.intensity": "moderate"}
+params.sensors = {**params.sensors, "sensors.enabled": True}
+pilot = ScriptedPilot(load_mission(Path(find_params_dir()) / "missions" / "paper_mission.yaml"))
+commander, controller, model = build_chain(pilot, params)
+sensors = sensors_or_none(params.sensors, 0.01)
+gc.collect()
+traj = run_closed_loop(commander, 3.0, controller=controller, model=model, sensors=sensors)
+assert gc.isenabled()
+del traj
+print("unreachable", gc.collect())
+"""
+
+
 def test_the_loop_makes_no_reference_cycle_and_restores_the_collector():
     """run_closed_loop pauses the cyclic garbage collector for the run (sim_chain): that is only
     sound while the chain makes no reference cycle, or a long run would keep its cyclic garbage
     until the end. A piloted run in turbulence with the sensors on leaves nothing for the
-    collector (everything it allocated is freed by reference counting), and the collector is on
-    again afterwards, also when the run ends in an error."""
+    collector (everything it allocated is freed by reference counting). Counted in a fresh
+    interpreter: in the test process other threads (the ROS tests' executors) make cyclic garbage
+    of their own meanwhile. The collector is on again afterwards, also when the run ends in an
+    error."""
+    out = subprocess.run([sys.executable, "-c", _NO_CYCLE_SCRIPT], capture_output=True, text=True, timeout=300)
+    assert out.returncode == 0, out.stderr[-3000:]
+    assert out.stdout.split()[-2:] == ["unreachable", "0"], out.stdout  # the loop made a reference cycle
+
     params = ChainParams.from_dir()
-    params.environment = {**params.environment, "wind.speed_mps": 4.0, "turbulence.intensity": "moderate"}
-    params.sensors = {**params.sensors, "sensors.enabled": True}
     pilot = ScriptedPilot(load_mission(Path(find_params_dir()) / "missions" / "paper_mission.yaml"))
     commander, controller, model = build_chain(pilot, params)
-    sensors = sensors_or_none(params.sensors, 0.01)
-    gc.collect()
-    traj = run_closed_loop(commander, 3.0, controller=controller, model=model, sensors=sensors)
-    assert gc.isenabled()
-    del traj
-    assert gc.collect() == 0  # unreachable objects found: the loop made a reference cycle
 
     def failing(t_s, y, truth=None):
         raise RuntimeError("commander failed")
 
+    assert gc.isenabled()
     with pytest.raises(RuntimeError, match="commander failed"):
-        run_closed_loop(failing, 1.0, controller=controller, model=model, sensors=sensors, reset_controller=False)
+        run_closed_loop(failing, 1.0, controller=controller, model=model)
     assert gc.isenabled()
