@@ -6,6 +6,7 @@ active_stick:
     rate_hz: 100.0            # stick step rate on simulation time (trigger: timer)
     trigger: timer            # timer, or state (one step per /fdm/state)
     hand_timeout_s: 0.5       # no /pilot/hand for this long: hand off
+    hand_wait_s: 0.0          # lockstep, trigger state: wall s a state waits for its hand (launch sets it)
     cue:
       v_ht_mps: 10.0          # V_h/t (sec:config)
       v_tc_mps: 37.0          # V_t/c (sec:config)

@@ -8,6 +8,7 @@ from tiltwing_common.lockstep import (
     CONTROLLER_STEP_ORDER,
     FDM_STEP_ORDER,
     FDM_TIMEOUT_S,
+    HAND_WAIT_S,
     HOLD,
     LATEST,
     LOOP_TOPICS,
@@ -61,6 +62,9 @@ def test_waits_nest_inside_the_fdm_timeout():
     fdm = params["fdm"]["lockstep_timeout_s"]
     assert (stick, command, fdm) == (STICK_WAIT_S, COMMAND_WAIT_S, FDM_TIMEOUT_S)
     assert stick < command < fdm  # each fallback answers before the outer one
+    assert "active_stick" not in params  # no pilot on simulation time: the stick waits for nobody
+    piloted = lockstep_parameters("lockstep", record=True, rate_hz=100.0, sim_time_pilot="scripted_pilot")
+    assert piloted["active_stick"]["hand_wait_s"] == HAND_WAIT_S < stick  # inside the filter's wait
     assert params["fdm"]["lockstep_wait_for"] == "recorder"
     assert params["recorder"]["hold_topic"] == "/fdm/state"
     assert set(params["recorder"]["hold_until"]) == set(LOOP_TOPICS)
@@ -70,10 +74,10 @@ def test_waits_nest_inside_the_fdm_timeout():
     assert "recorder" not in lockstep_parameters("lockstep", record=False, rate_hz=100.0)
 
 
-def test_a_pilot_on_simulation_time_is_waited_for_at_the_start(tmp_path):
+def test_a_pilot_on_simulation_time_is_waited_for_at_the_start_and_by_the_stick(tmp_path):
     """Rule 7: the fdm holds step 0 until a pilot that flies on simulation time subscribes the
-    state, beside the recorder; a human's pilot node is not waited for, and real time waits for
-    nobody."""
+    state, beside the recorder, and the stick waits for its hand at every state; a human's pilot
+    node is not waited for, and real time waits for nobody."""
     from tiltwing_common.params import find_params_dir
     from tiltwing_tools.graph_description import GraphOptions, describe_graph
 
@@ -86,16 +90,22 @@ def test_a_pilot_on_simulation_time_is_waited_for_at_the_start(tmp_path):
     hand = tmp_path / "hand.csv"  # the recorded pilot's file is only named here, not read
     hand.write_text("")
 
-    def fdm_wait(pilot: str, mode: str = "lockstep") -> set:
+    def node_params(pilot: str, mode: str, name: str) -> dict:
         options = GraphOptions(pilot=pilot, mode=mode, record=False, hand=hand)
-        nodes = describe_graph(options, find_params_dir(), tmp_path)
-        fdm = next(n for n in nodes if n.name == "fdm")
-        return set(filter(None, str(fdm.parameters.get("lockstep_wait_for", "")).split(",")))
+        return next(n for n in describe_graph(options, find_params_dir(), tmp_path) if n.name == name).parameters
+
+    def fdm_wait(pilot: str, mode: str = "lockstep") -> set:
+        return set(filter(None, str(node_params(pilot, mode, "fdm").get("lockstep_wait_for", "")).split(",")))
+
+    def hand_wait_s(pilot: str, mode: str = "lockstep") -> float:
+        return node_params(pilot, mode, "active_stick").get("hand_wait_s", 0.0)
 
     assert fdm_wait("scripted") == {"scripted_pilot"}
     assert fdm_wait("recorded") == {"recorded_pilot"}
     assert fdm_wait("keyboard") == set() and fdm_wait("joy") == set()
     assert fdm_wait("scripted", mode="realtime") == set()
+    assert hand_wait_s("scripted") == hand_wait_s("recorded") == HAND_WAIT_S
+    assert hand_wait_s("keyboard") == hand_wait_s("joy") == hand_wait_s("scripted", mode="realtime") == 0.0
 
 
 def test_step_order_sends_time_first_and_the_releasing_message_last():

@@ -13,7 +13,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from graph_bands import FLOORS, LatePilot, assert_within, bands, hand_lag_steps
+from graph_bands import FLOORS, LatePilot, assert_within, bands, graph_band, hand_lag_steps
 from waiting import wait_text
 
 HERE = Path(__file__).resolve().parent
@@ -246,15 +246,12 @@ def _hand_lag_steps(bag, dt_s: float = 0.01) -> int:
 
 
 def test_graph_and_runner_fly_the_same_script_alike(graph_run_20s):
-    """End to end from the same script: the pilot's hand reaches the stick through its own process,
-    and the stick steps on each state with the last hand it has, so a hand change lands some steps
-    later than in the runner when the pilot's process is slow (it depends on the machine's load).
-    The lag of this run is measured from the bag (_hand_lag_steps). Band: 1.5x the largest
-    deviation, from the runner with the hand on time, of runners whose hand arrives that many
-    steps late plus 2 (the recorder's receive order is a step or two off the stick's) and half as
-    many, which bracket any lag between none and the measured one; plus 1.5x the largest of the
-    variants of the stick-input comparison above (start 1e-9 m and m/s off, the solver
-    cold-started every 7 steps), which the end-to-end flight has on top of the lag."""
+    """End to end from the same script: the pilot's hand reaches the stick through its own
+    process, and the stick steps on state k once the hand of state k is there (lockstep rule 7),
+    so the graph flies the in-process chain's steps. Band: graph_bands.graph_band (rounding,
+    OSQP's history and waits that fell back under load, from in-process variants), with the hand
+    lag measured from the bag. Before the stick waited for the hand it stepped with the latest one
+    it held, and under load the two flights ended 8.5 m of altitude apart in 20 s."""
     from pilot_interface.mission_script import ScriptedPilot, load_mission
     from tiltwing_eval.mission_series import series_from_bag, series_from_trajectory
     from tiltwing_fcs.allocation import Allocator
@@ -263,7 +260,7 @@ def test_graph_and_runner_fly_the_same_script_alike(graph_run_20s):
 
     P = ChainParams.from_dir()
 
-    def runner(late_steps, eps=0.0, cold_every=0):
+    def runner(late_steps=0, eps=0.0, cold_every=0):
         commander, ctl, model = build_chain(LatePilot(ScriptedPilot(load_mission(MISSION)), late_steps), P)
         n = [0]
 
@@ -276,12 +273,11 @@ def test_graph_and_runner_fly_the_same_script_alike(graph_run_20s):
         model.reset(r_n_m=(eps, eps, -ground_rest_height(P.vehicle) + eps), v_b_mps=(eps, eps, eps))
         return series_from_trajectory(run_closed_loop(cmd, 20.0, controller=ctl, model=model, dt_s=model.dt))
 
-    lag = _hand_lag_steps(graph_run_20s) + 2
-    g, r = series_from_bag(graph_run_20s), runner(0)
-    late = _bands(r, [runner(lag), runner(max(lag // 2, 1))], 1.5, FLOORS)
-    other = _bands(r, [runner(0, eps=1e-9), runner(0, cold_every=7)], 1.5, FLOORS)
-    _compare(g, r, {k: late[k] + other[k] for k in late})
+    lag = _hand_lag_steps(graph_run_20s)
     assert lag <= 100, f"the pilot's hand lagged the stick by {lag} steps: the comparison would say little"
+    r, band, _ = graph_band(runner, lag, T_CMP)
+    _compare(series_from_bag(graph_run_20s), r, band)
+    assert r["state.h"].max() > 10.0 and r["state.v_c_x"].max() > 2.0  # the comparison saw motion
 
 
 def test_plot_and_summary_of_the_recorded_run(sigint_run, tmp_path):

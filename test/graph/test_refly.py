@@ -10,7 +10,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from graph_bands import LatePilot, assert_within, bands, deviation, hand_lag_steps
+from graph_bands import LatePilot, assert_within, deviation, graph_band, hand_lag_steps
 
 HERE = Path(__file__).resolve().parent
 MISSION = HERE / "short_mission.yaml"
@@ -116,21 +116,10 @@ def _in_process(hand_csv: Path, late_steps=0, eps=0.0, cold_every=0, params_dir=
     return series_from_trajectory(run_closed_loop(cmd, T_END_S, controller=ctl, model=model, dt_s=model.dt))
 
 
-def _band(hand_csv, lag_steps):
-    """1.5x the deviation, from the in-process flight with the hand on time, of flights whose hand
-    is lag_steps and half as many steps late (bracketing any lag of the graph between none and the
-    measured one), plus 1.5x that of flights started 1e-9 m and m/s off and with OSQP cold-started
-    every 7 steps (what a graph flight has on top of the lag)."""
-    r = _in_process(hand_csv)
-    late = bands(r, [_in_process(hand_csv, lag_steps), _in_process(hand_csv, max(lag_steps // 2, 1))], 1.5, T_CMP)
-    other = bands(r, [_in_process(hand_csv, eps=1e-9), _in_process(hand_csv, cold_every=7)], 1.5, T_CMP)
-    return r, {k: late[k] + other[k] for k in late}, other
-
-
 def test_reflown_graph_flight_matches_the_recorded_one_within_the_graph_band(recorded, reflown, tmp_path):
     """Both graph flights, the recorded and the re-flown, stay inside the graph-versus-runner band
-    of the in-process flight of the same hand recording (lag measured from each bag, + 2 steps as
-    in the graph test). A changed gain (the forward filter's k_omega halved) moves the in-process
+    of the in-process flight of the same hand recording (graph_bands.graph_band, the lag measured
+    from each bag). A changed gain (the forward filter's k_omega halved) moves the in-process
     flight of the same hand by more than 10x what a start offset and OSQP's history move it (the
     part of the band that does not depend on the machine's load), and refly reports a difference
     of that size."""
@@ -138,12 +127,9 @@ def test_reflown_graph_flight_matches_the_recorded_one_within_the_graph_band(rec
 
     out, _ = reflown
     hand_csv = out / "hand.csv"
-    lag = (
-        max(hand_lag_steps(recorded / "bag_0.mcap", T_CMP[-1]), hand_lag_steps(out / "bag" / "bag_0.mcap", T_CMP[-1]))
-        + 2
-    )
+    lag = max(hand_lag_steps(recorded / "bag_0.mcap", T_CMP[-1]), hand_lag_steps(out / "bag" / "bag_0.mcap", T_CMP[-1]))
     assert lag <= 100, f"the pilot's hand lagged the stick by {lag} steps: the comparison would say little"
-    r, band, other = _band(hand_csv, lag)
+    r, band, other = graph_band(lambda **kw: _in_process(hand_csv, **kw), lag, T_CMP)
     a, b = series_from_bag(recorded / "bag_0.mcap"), series_from_bag(out / "bag" / "bag_0.mcap")
     assert_within(a, r, band, T_CMP, "recorded graph flight and in-process flight of its hand")
     assert_within(b, r, band, T_CMP, "re-flown graph flight and in-process flight of the same hand")

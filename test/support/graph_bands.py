@@ -1,12 +1,13 @@
 """Bands for comparing a graph flight with in-process flights of the same pilot, derived from
 perturbation studies run in the test (the graph tests and the refly test use them).
 
-A graph flight differs from the in-process chain flying the same pilot by what the graph adds:
-the hand reaching the stick some steps late when the pilot's process is slow (measured from the
-bag, hand_lag_steps), rounding on another CPU and OSQP's warm-start history. The band of a
-quantity is a factor times the largest deviation, from the nominal in-process flight, of
-in-process variants that carry those effects, and at least a floor no instrument of the test
-could call wrong (FLOORS).
+A lockstep graph flight of a pilot on simulation time steps as the in-process chain does: the
+stick steps on state k with the hand of state k (tiltwing_common.lockstep, rule 7), the filter
+with the stick sample of state k. What the graph adds: rounding on another CPU, OSQP's warm-start
+history, and a wait that fell back under load (a hand or stick sample then one step late, with a
+warning from the node). The band of a quantity is a factor times the largest deviation, from the
+nominal in-process flight, of in-process variants that carry those effects (graph_band), and at
+least a floor no instrument of the test could call wrong (FLOORS).
 """
 
 from __future__ import annotations
@@ -83,3 +84,22 @@ def hand_lag_steps(bag, t_until_s: float, dt_s: float = 0.01) -> int:
     ok = (k >= 0) & (sticks[:, 1] <= t_until_s)
     lag_s = sticks[ok, 1] - hands[k[ok], 1]
     return int(np.ceil(max(float(np.max(lag_s)), 0.0) / dt_s - 1e-6))
+
+
+GRAPH_BAND_FACTOR = 4.0  # x the variants' largest deviation: their effects may add up in one run
+
+
+def graph_band(fly, lag_steps: int, t_cmp: np.ndarray, factor: float = GRAPH_BAND_FACTOR):
+    """(nominal, band, machine band) for a lockstep graph flight of the pilot that ``fly`` flies in
+    process: ``fly(late_steps=0, eps=0.0, cold_every=0)`` gives the series of the in-process chain
+    with the hand ``late_steps`` steps late, started ``eps`` m and m/s off, OSQP cold-started every
+    ``cold_every`` steps. band: factor x the largest deviation from the nominal of flights (a)
+    started 1e-9 off, (b) cold-started every 7 steps, (c) with the hand ``max(1, lag_steps)`` steps
+    late at every step: a wait that falls back leaves the hand one step late at the step it hits
+    (more than one only where they run on), and lag_steps, measured from the bag
+    (hand_lag_steps), exceeds 1 only there. machine band: (a) and (b) alone, what does not depend
+    on the machine's load."""
+    nominal = fly()
+    machine = bands(nominal, [fly(eps=1e-9), fly(cold_every=7)], factor, t_cmp)
+    late = bands(nominal, [fly(late_steps=max(1, int(lag_steps)))], factor, t_cmp)
+    return nominal, {k: max(late[k], machine[k]) for k in COMPARED}, machine

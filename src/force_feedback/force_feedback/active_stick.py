@@ -43,6 +43,16 @@ NODE_PARAMS = [
         "s",
         "no /pilot/hand for this long (simulation time) counts as hand off; 0 = never",
     ),
+    Param(
+        "hand_wait_s",
+        0.0,
+        0.0,
+        10.0,
+        "s",
+        "trigger 'state' (lockstep with a pilot on simulation time, tiltwing_common.lockstep rule 7): "
+        "wall time a state waits for the /pilot/hand stamped with its stamp before the stick steps "
+        "with the latest hand; 0 = step at once with the latest hand",
+    ),
 ]
 # the cue-law parameters may change while the stick runs (ActiveStick.set_cue); the stick model,
 # the backend and the rates are set at start-up

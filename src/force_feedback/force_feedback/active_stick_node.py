@@ -9,17 +9,24 @@ them serialized (force_feedback.messages *_cdr; tiltwing_common.cdr says why).
 The cue-law parameters (cue.*) may be set while the node runs; the rest is read-only.
 With use_sim_time and trigger 'state' the node's clock follows the state stamps
 (tiltwing_common.ros.clock_from_stamps); with trigger 'timer' it follows /clock.
+With trigger 'state' and hand_wait_s > 0 (lockstep with a pilot on simulation time) the step on a
+state waits until the /pilot/hand stamped with the state's stamp is there, at most hand_wait_s of
+wall time, then takes the latest hand (tiltwing_common.lockstep, rules 5 and 7, StampPairing);
+while no node publishes /pilot/hand it steps at once.
 """
 
 from __future__ import annotations
 
 import math
 import sys
+import time
 
 from builtin_interfaces.msg import Time
+from rclpy.clock import Clock, ClockType
 from rclpy.node import Node
 
 from tiltwing_common.cdr import CdrError
+from tiltwing_common.lockstep import MATCHED, StampPairing, stamp_ns
 from tiltwing_common.ros import clock_from_stamps, declare_and_validate, publisher_qos, run_node
 from tiltwing_common.state_convert import state_cdr_to_outputs
 from tiltwing_msgs.msg import AircraftState, FcsCommand, ForceFeedbackCue, Inceptor, PilotHand
@@ -27,7 +34,10 @@ from tiltwing_msgs.msg import AircraftState, FcsCommand, ForceFeedbackCue, Incep
 from .active_stick import ACTIVE_STICK_SCHEMA, LIVE_CUE, ActiveStick
 from .evdev_bridge import EvdevStick, NoDeviceError, find_joystick
 from .hand import HandInput, validate_hand
-from .messages import cue_cdr, forward_accel_from_cdr, hand_from_cdr, inceptor_cdr
+from .messages import cue_cdr, forward_accel_from_cdr, inceptor_cdr, stamped_hand_from_cdr
+
+WARN_PERIOD_S = 2.0
+PUBLISHER_CHECK_S = 1.0  # wall s between looks at whether a node publishes /pilot/hand (a graph query)
 
 
 class ActiveStickNode(Node):
@@ -52,31 +62,73 @@ class ActiveStickNode(Node):
         self.pub_stick = self.create_publisher(Inceptor, "pilot/stick", publisher_qos())
         self.pub_cue = self.create_publisher(ForceFeedbackCue, "force_feedback/cue", publisher_qos())
         # every input serialized and every output too (tiltwing_common.cdr says why)
-        self.create_subscription(PilotHand, "pilot/hand", self.on_hand, 10, raw=True)
+        self.hand_sub = self.create_subscription(PilotHand, "pilot/hand", self.on_hand, 10, raw=True)
         self.create_subscription(AircraftState, "fdm/state", self.on_state, 10, raw=True)
         self.create_subscription(FcsCommand, "fcs/command", self.on_command, 10, raw=True)
         if p["trigger"] == "timer":
             self.create_timer(1.0 / p["rate_hz"], lambda: self.tick(None))
+        # lockstep with a pilot on simulation time: a state waits for the hand of its stamp
+        self.wait_s = p["hand_wait_s"] if p["trigger"] == "state" else 0.0
+        self.pairing = StampPairing(self.wait_s, keep=8, answer_once=False)
+        self.pilot_seen_wall_s = -math.inf
+        if self.wait_s > 0:
+            self.create_timer(0.01, self.on_wait_timer, clock=Clock(clock_type=ClockType.STEADY_TIME))
         self.get_logger().info(f"active stick: backend {p['backend']}, trigger {p['trigger']}")
 
     def on_hand(self, data: bytes) -> None:
         try:
-            hand = hand_from_cdr(data)
+            stamp, hand = stamped_hand_from_cdr(data)
             validate_hand(hand)
         except (CdrError, ValueError) as exc:
             self.get_logger().warn(f"/pilot/hand ignored: {exc}", throttle_duration_sec=2.0)
             return
         self.hand, self.hand_t = hand, self.get_clock().now()
+        if self.wait_s > 0:
+            self.pairing.on_partner(stamp, True)
+            self._step_if_ready(self.pairing.ready(time.monotonic()))
 
     def on_state(self, data: bytes) -> None:
         """A serialized AircraftState (raw subscription, state_convert.state_cdr_to_outputs)."""
+        if self.wait_s > 0:  # a newer state: the waiting one steps now
+            self._step_if_ready(self.pairing.ready(time.monotonic(), force=True))
         sec, nanosec, out = state_cdr_to_outputs(data)
         stamp = Time(sec=sec, nanosec=nanosec)
         self.v_c_x, self.phi = float(out.v_c_mps[0]), float(out.euler_rad[0])
         self.set_time(stamp)
         t = out.t_s
         dt, self.state_t = (None if self.state_t is None else t - self.state_t), t
-        if self.p["trigger"] == "state" and dt is not None and dt > 0.0:
+        if self.p["trigger"] != "state" or dt is None or dt <= 0.0:
+            return
+        if self.wait_s <= 0 or not self._pilot_publishes():
+            self.tick(dt, stamp)
+            return
+        self.pairing.on_state(stamp_ns(sec, nanosec), (dt, stamp), out.seq, time.monotonic())
+        self._step_if_ready(self.pairing.ready(time.monotonic()))
+
+    def _pilot_publishes(self) -> bool:
+        """Whether a node publishes /pilot/hand (looked up at most every PUBLISHER_CHECK_S wall
+        seconds once one was seen; a pilot that exited is not waited for)."""
+        now = time.monotonic()
+        if now - self.pilot_seen_wall_s > PUBLISHER_CHECK_S:
+            if self.count_publishers(self.hand_sub.topic_name) == 0:
+                return False
+            self.pilot_seen_wall_s = now
+        return True
+
+    def on_wait_timer(self) -> None:
+        ready = self.pairing.ready(time.monotonic())
+        if ready is not None and ready[2] != MATCHED:
+            dt, stamp = ready[0]
+            self.get_logger().warn(
+                f"no /pilot/hand for the state at {stamp_ns(stamp.sec, stamp.nanosec) * 1e-9:.2f} s "
+                f"within {self.wait_s:g} s: using the latest (the run is no longer repeatable)",
+                throttle_duration_sec=WARN_PERIOD_S,
+            )
+        self._step_if_ready(ready)
+
+    def _step_if_ready(self, ready) -> None:
+        if ready is not None:
+            dt, stamp = ready[0]
             self.tick(dt, stamp)
 
     def on_command(self, data: bytes) -> None:

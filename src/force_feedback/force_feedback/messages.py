@@ -15,6 +15,7 @@ __all__ = [
     "inceptor_msg",
     "cue_msg",
     "hand_from_cdr",
+    "stamped_hand_from_cdr",
     "inceptor_cdr",
     "cue_cdr",
     "forward_accel_from_cdr",
@@ -55,8 +56,15 @@ def cue_msg(zero_point, resistance, base_resistance: float, stamp) -> ForceFeedb
 def hand_from_cdr(data) -> HandInput:
     """HandInput from a serialized tiltwing_msgs/PilotHand (the values of hand_from_msg).
     Raises tiltwing_common.cdr.CdrError."""
+    return stamped_hand_from_cdr(data)[1]
+
+
+def stamped_hand_from_cdr(data) -> tuple[int, HandInput]:
+    """(header stamp in integer nanoseconds, HandInput) from a serialized tiltwing_msgs/PilotHand.
+    Raises tiltwing_common.cdr.CdrError."""
     v = codec(PilotHand).decode(data)
-    return HandInput(hand_on=v[3], mode=list(v[4:7]), force_n=list(v[7:10]), position=list(v[10:13]), dh=v[13])
+    hand = HandInput(hand_on=v[3], mode=list(v[4:7]), force_n=list(v[7:10]), position=list(v[10:13]), dh=v[13])
+    return int(v[0]) * 1_000_000_000 + int(v[1]), hand
 
 
 def forward_accel_from_cdr(data) -> float:

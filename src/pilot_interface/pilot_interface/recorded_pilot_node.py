@@ -1,7 +1,7 @@
 """recorded_pilot node: flies the hand of an earlier run (pilot_interface.recorded_pilot) on sim time.
 
 Like scripted_pilot: subscribes /fdm/state, takes simulation time from its stamps, and publishes
-/pilot/hand at rate_hz once the first state has arrived: the recorded hand sample stamped at or
+/pilot/hand on the first state and then at rate_hz: the recorded hand sample stamped at or
 before that time. With exit_when_done the process exits 0 once the simulation time has passed the
 last sample (so a launch ends with the recording). ``tiltwing refly`` writes the recording from a
 bag and starts this node through ``tiltwing launch --pilot recorded --hand FILE``.
@@ -48,9 +48,12 @@ class RecordedPilotNode(Node):
         )
 
     def on_state(self, data: bytes) -> None:
+        first = not self.have_state
         sec, nanosec, _ = state_cdr_to_outputs(data)
         self.have_state = True
         self.set_time(Time(sec=sec, nanosec=nanosec))
+        if first:  # the timer's first tick is one period on: the recording starts at the first state
+            self.tick()
 
     def tick(self) -> None:
         if not self.have_state:

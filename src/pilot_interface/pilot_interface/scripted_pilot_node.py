@@ -1,7 +1,7 @@
 """scripted_pilot node: flies a mission script (default: the sec:res:sim mission) on sim time.
 
-Subscribes /fdm/state (AircraftState), publishes /pilot/hand (PilotHand) at rate_hz once the first
-state has arrived (with use_sim_time its clock follows the state stamps, see
+Subscribes /fdm/state (AircraftState), publishes /pilot/hand (PilotHand) on the first state and then
+at rate_hz (with use_sim_time its clock follows the state stamps, see
 tiltwing_common.ros.clock_from_stamps), logs each segment started / reached / timed out. With exit_when_done the
 process exits 0 when the script completes and 1 (segment named) when a segment timed out. State
 and hand are taken and published serialized (tiltwing_common.cdr says why).
@@ -45,8 +45,11 @@ class ScriptedPilotNode(Node):
 
     def on_state(self, data: bytes) -> None:
         """A serialized AircraftState (raw subscription, state_convert.state_cdr_to_outputs)."""
+        first = self.state is None
         sec, nanosec, self.state = state_cdr_to_outputs(data)
         self.set_time(Time(sec=sec, nanosec=nanosec))  # after the state: a tick at t_k flies y_k
+        if first:  # the timer's first tick is one period on: the script starts at the first state
+            self.tick()
 
     def tick(self) -> None:
         if self.state is None:

@@ -14,7 +14,8 @@ Rules
    node or recorder that takes its time from /clock is at t_k before state k reaches it, so a
    log time taken from /clock equals the state's stamp (``recorder --use-sim-time``).
 2. **Every answer carries the state's stamp.** The active stick steps once per state and
-   publishes ``/force_feedback/cue`` then ``/pilot/stick``, stamped t_k; the command filter
+   publishes ``/force_feedback/cue`` then ``/pilot/stick``, stamped t_k (with a pilot on
+   simulation time once the hand stamped t_k is there, rule 7); the command filter
    publishes ``/fcs/command`` stamped t_k once the stick sample stamped t_k is there
    (:class:`StampPairing`); the controller publishes ``/fcs/status`` then
    ``/fcs/actuator_command`` (``state_seq`` = k) once the command stamped t_k is there.
@@ -23,8 +24,9 @@ Rules
    is sent before the fdm can publish t_{k+1}, so it is logged at t_k.
 4. **The fdm steps** k -> k+1 when a valid actuator command with ``state_seq == k`` arrives
    (:class:`StepGate`), and then only.
-5. **Waits are bounded in wall time and nested** (:data:`STICK_WAIT_S` <
-   :data:`COMMAND_WAIT_S` < :data:`FDM_TIMEOUT_S`): a late stick sample lets the filter answer
+5. **Waits are bounded in wall time and nested** (:data:`HAND_WAIT_S` < :data:`STICK_WAIT_S` <
+   :data:`COMMAND_WAIT_S` < :data:`FDM_TIMEOUT_S`): a late hand lets the stick step with the
+   latest hand, a late stick sample lets the filter answer
    with the latest sample, a late command lets the controller answer with the latest command
    (or, none ever, a hold command), and only if the whole loop is silent does the fdm step with
    its last valid command. Each fallback is a warning: the run is then no longer repeatable.
@@ -38,13 +40,18 @@ Rules
    time, rule 7) the fdm also holds step 0 until those nodes subscribe /fdm/state, and the recorder subscribes /fdm/state (:data:`HOLD_TOPIC`) only
    once it records every other loop topic (:data:`LOOP_TOPICS`) with a publisher matched, at
    most :data:`RECORDER_HOLD_TIMEOUT_S`: every loop topic is in the bag from step 0.
-7. **The pilot is not waited for, but at the start.** It answers each state with its hand input
-   stamped t_k, but the stick steps with the latest hand it holds, so the hand can be sent after
-   t_{k+1}. A pilot that flies on simulation time (the scripted and the recorded pilot: its input
-   starts at its first state) is waited for at step 0 (rule 6): the loop nodes alone answer state
-   0, and a pilot that subscribed late began its script where the loop had already flown on (0.85 s
-   into a run, seen), so the flight was the same script shifted in time, not the in-process
-   runner's.
+7. **A pilot on simulation time is waited for; a human is not.** A pilot that flies on
+   simulation time (the scripted and the recorded pilot: its input starts at its first state)
+   answers each state with its hand input stamped t_k. The fdm holds step 0 until it subscribes
+   the state (rule 6): the loop nodes alone answer state 0, and a pilot that subscribed late began
+   its script where the loop had already flown on (0.85 s into a run, seen). And the stick steps
+   on state k once the hand stamped t_k is there (``hand_wait_s`` = :data:`HAND_WAIT_S`, rule 5),
+   so the hand of state k moves the stick of state k, as in the in-process chain. Before, the
+   stick took the latest hand it held: under load the pilot's process fell behind by up to tens
+   of steps, a lag that changed through the run, and two launches of one script ended metres
+   apart (8.5 m of altitude in 20 s, seen). The wait holds only while a pilot publishes
+   ``/pilot/hand`` (a pilot that exited is not waited for). A human's pilot node (joystick,
+   keyboard, browser) is not waited for: the stick steps with the latest hand it holds.
 8. **Real time** uses none of the waits above but the stick wait: the fdm steps on the wall
    clock, the filter waits at most half a step for the stick sample of its state.
 """
@@ -67,6 +74,7 @@ CONTROLLER_STEP_ORDER = ("/fcs/status", "/fcs/actuator_command")
 
 # --- timeouts (rule 5), wall seconds. The machine stalls for 50-140 ms now and then; waits of a
 # few stalls keep a run repeatable through them (0.1 s let a stalled stick sample go by).
+HAND_WAIT_S = 0.3  # active stick: a state waits this long for the hand of its stamp (pilot on sim time)
 STICK_WAIT_S = 0.5  # command filter: a state waits this long for the stick sample of its stamp
 COMMAND_WAIT_S = 0.7  # controller: a state waits this long for the FcsCommand of its stamp
 FDM_TIMEOUT_S = 1.0  # fdm: waits this long for the actuator command of its state
@@ -93,7 +101,7 @@ def watchdog_period_s(timeout_s: float) -> float:
 
 
 def realtime_stick_wait_s(rate_hz: float) -> float:
-    """Real time (rule 7): half a step, so the sample reaches the controller at once (low
+    """Real time (rule 8): half a step, so the sample reaches the controller at once (low
     stick-to-actuator latency) and a sample late by less than that is still taken."""
     return 0.5 / rate_hz
 
@@ -108,6 +116,8 @@ def lockstep_parameters(mode: str, record: bool, rate_hz: float, sim_time_pilot:
         "controller": {"command_wait_s": COMMAND_WAIT_S},
         "fdm": {"lockstep_timeout_s": FDM_TIMEOUT_S},
     }
+    if sim_time_pilot:
+        params["active_stick"] = {"hand_wait_s": HAND_WAIT_S}
     wait_for = (["recorder"] if record else []) + ([sim_time_pilot] if sim_time_pilot else [])
     if wait_for:
         params["fdm"]["lockstep_wait_for"] = ",".join(wait_for)

@@ -171,7 +171,7 @@ def describe_graph(o: GraphOptions, params_dir: Path, run_dir: Path) -> list[Nod
     if o.mode not in MODES:
         raise ValueError(f"unknown mode {o.mode!r}; one of {', '.join(MODES)}")
     params_dir = Path(params_dir)
-    # a pilot that flies on simulation time is waited for at the start (lockstep rule 7)
+    # a pilot that flies on simulation time is waited for at the start and by the stick (lockstep rule 7)
     protocol = lockstep_parameters(o.mode, o.record, o.rate_hz, PILOTS[o.pilot] if o.pilot in FINITE_PILOTS else "")
     sensed = sensors_enabled(params_dir)
     if sensed and "recorder" in protocol:
@@ -248,7 +248,7 @@ def describe_graph(o: GraphOptions, params_dir: Path, run_dir: Path) -> list[Nod
             "force_feedback",
             "active_stick",
             [params_dir / "force_feedback.yaml"],
-            {**sim, "backend": o.stick, **rate, "trigger": "state"},
+            {**sim, "backend": o.stick, **rate, "trigger": "state", **protocol.get("active_stick", {})},
             fcs_remaps,
         ),
         node(

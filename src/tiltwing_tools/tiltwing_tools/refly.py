@@ -8,9 +8,10 @@ its own process, recorded to ``DIR/bag/``) or, with ``--in-process``, through th
 dashed) and prints, and writes to ``DIR/refly.txt``, the largest differences and the envelope
 margins of both flights (tiltwing_eval.compare).
 
-Even with unchanged parameters a re-flown graph run is not bit-identical to the recorded one: the
-hand reaches the stick through its own process in both, some steps late when the machine is
-loaded, and OSQP's warm starts carry history (test/graph/test_refly.py derives the band). A
+With unchanged parameters a re-flown graph run flies the recorded one's steps: the stick steps
+on each state with the hand of that state (tiltwing_common.lockstep, rule 7). What may differ:
+rounding on another CPU, OSQP's warm starts, which carry history, and a wait that fell back on a
+loaded machine (a warning in the node's log; test/graph/test_refly.py derives the band). A
 changed gain (``--params-dir D``, a copy of params/ with the change) shows as differences far
 beyond that band.
 """
