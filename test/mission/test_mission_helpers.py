@@ -111,6 +111,20 @@ def test_envelope_flags_bank_speed_and_nan():
     assert check_envelope(bad).violations == ["non-finite value in y.euler_rad"]
 
 
+def test_envelope_tilt_rate_skips_repeated_samples_and_still_sees_a_fast_tilt():
+    """A bag's state 0 may be recorded more than once (lockstep rule 6: republished at the same
+    time): the tilt rate is taken between samples apart in time only, so no 0/0, and a tilt of
+    0.01 rad in one 10 ms step (1 rad/s) is still above the 30 deg/s bound (tab:Vars)."""
+    traj = _traj(n=4)
+    traj["t"] = np.array([0.0, 0.0, 0.01, 0.02])  # state 0 twice
+    with np.errstate(all="raise"):  # a 0/0 would raise here
+        assert check_envelope(traj).ok
+        traj["y.actuators"][3, 8] = 0.01
+        rep = check_envelope(traj)
+    assert [v for v in rep.violations if v.startswith("|tilt_rate|")], rep.violations
+    assert rep.used["|tilt_rate|"] == pytest.approx(1.0 / math.radians(30.0))
+
+
 def test_envelope_reports_the_fraction_of_each_bound_used():
     rep = check_envelope(_traj(phi=math.radians(-36), v_x=35.0))
     assert rep.used["|phi|"] == pytest.approx(36.0 / 45.0)  # tab:Vars |phi| <= 45 deg

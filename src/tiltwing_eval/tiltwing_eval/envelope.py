@@ -128,8 +128,11 @@ def check_envelope(traj: dict, env: Envelope = PAPER_ENVELOPE, t_from_s: float |
     e, w = traj["y.euler_rad"][sel], traj["y.omega_b_radps"][sel]
     ed = euler_rates_stack(e, w)
     tilt = traj["y.actuators"][sel][:, 8:10]
+    # rates between samples apart in time: a bag holds repeats of state 0 (lockstep rule 6), and
+    # 0/0 gave NaN rates, which no bound catches
     dt = np.diff(t[sel])
-    tilt_rate = (np.abs(np.diff(tilt, axis=0)) / dt[:, None]) if dt.size else np.zeros((0, 2))
+    apart = dt > 0.0
+    tilt_rate = np.abs(np.diff(tilt, axis=0))[apart] / dt[apart, None]
     v_x, v_down = traj["y.v_c_mps"][sel][:, 0], traj["y.v_n_mps"][sel][:, 2]
     checks = [
         ("|phi|", np.abs(e[:, 0]), env.phi_max_rad, "rad"),
