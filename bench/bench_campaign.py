@@ -9,16 +9,19 @@ flies it:
    imported and the numba kernels loaded before the clock starts, the best case for one worker);
 2. the local process pool (``--workers W``, default 2): a fresh pool, so its processes' start,
    imports and kernel loads are inside the time;
-3. a Dask LocalCluster of W single-threaded worker processes (started before the clock, as a
-   cluster exists before ``--scheduler ADDRESS`` is given; its workers import on their first run
-   like the pool's).
+3. a Dask LocalCluster of W single-threaded worker processes started with the campaign preload
+   (tiltwing_tools.campaign_preload, as the docs start a cluster's workers), before the clock, as
+   a cluster exists before ``--scheduler ADDRESS`` is given;
+4. the same cluster without the preload ("cold"): its workers import the workspace and load the
+   kernels on their first run (about 1 s each), inside the time.
 
 Printed: wall time of each, the speed-up of the pool over one worker (target: >= 1.8x with 2
 workers), and the cluster path's overhead per run: (T_dask - T_pool) W / N, the extra wall time
 of each run in a worker's timeline, as a percentage of one paper-mission run's wall time (T_1 / N,
-target <= 5 %). Also each engine's dispatch overhead per run, T W / N minus the mean of the runs'
-own wall_s (the time inside run_case). The machine is shared: --repeat R alternates the pool and
-the cluster R times and reports each pair and the median.
+target <= 5 %), for the preloaded cluster and the cold one. Also each engine's dispatch overhead
+per run, T W / N minus the mean of the runs' own wall_s (the time inside run_case). The machine
+is shared: --repeat R runs R rounds of all four, each ratio taken within its round, and reports
+each round and the median.
 
     python bench/bench_campaign.py [--runs 4] [--workers 2] [--t-max S] [--repeat 1]
 """
@@ -37,6 +40,8 @@ from tiltwing_common.params import find_params_dir
 from tiltwing_tools.campaign import run_campaign
 from tiltwing_tools.campaign_run import run_case
 from tiltwing_tools.campaign_spec import load_spec
+
+PRELOAD = "tiltwing_tools.campaign_preload"  # the workers' preload the docs give (dask worker --preload)
 
 SPEC = """name: bench
 seed: 7
@@ -67,7 +72,9 @@ def main(argv=None) -> int:
     ap.add_argument("--runs", type=int, default=4, help="runs in the campaign (N)")
     ap.add_argument("--workers", type=int, default=2, help="workers of the pool and of the cluster (W)")
     ap.add_argument("--t-max", type=float, default=400.0, help="simulated seconds at most per run (400: full mission)")
-    ap.add_argument("--repeat", type=int, default=1, help="pool / cluster pairs, alternated")
+    ap.add_argument(
+        "--repeat", type=int, default=1, help="rounds of pool, preloaded cluster and cold cluster, alternated"
+    )
     a = ap.parse_args(argv)
     from distributed import LocalCluster
 
@@ -84,52 +91,69 @@ def main(argv=None) -> int:
             flush=True,
         )
 
-        t1, rows1 = timed(spec, tmp / "one", workers=1)
-        mission_wall = t1 / a.runs
-        statuses = sorted({r["status"] for r in rows1})
-        print(
-            f"[bench] one worker: {t1:.1f} s ({mission_wall:.2f} s per run; statuses {', '.join(statuses)}; "
-            f"load average {os.getloadavg()[0]:.2f})",
-            flush=True,
-        )
-        pairs = []
+        rounds = []  # per round: engine -> (wall s, rows); each round has its own one-worker time
         for i in range(a.repeat):
+            t1, rows1 = timed(spec, tmp / f"one{i}", workers=1)
+            statuses = sorted({r["status"] for r in rows1})
+            print(
+                f"[bench] round {i + 1}: one worker {t1:.1f} s ({t1 / a.runs:.2f} s per run; statuses "
+                f"{', '.join(statuses)}; load average {os.getloadavg()[0]:.2f})",
+                flush=True,
+            )
             tp, rows_p = timed(spec, tmp / f"pool{i}", workers=a.workers)
-            print(f"[bench] pair {i + 1}: pool {tp:.1f} s (load average {os.getloadavg()[0]:.2f})", flush=True)
-            # a fresh cluster per pair, its workers cold as the pool's; started off the clock
-            with LocalCluster(
-                n_workers=a.workers, threads_per_worker=1, processes=True, host="127.0.0.1", dashboard_address=None
-            ) as cluster:
-                td, rows_d = timed(spec, tmp / f"dask{i}", scheduler=cluster.scheduler_address)
-            pairs.append((tp, td, rows_p, rows_d))
-            print(f"[bench] pair {i + 1}: cluster {td:.1f} s (load average {os.getloadavg()[0]:.2f})", flush=True)
+            print(f"[bench] round {i + 1}: pool {tp:.1f} s (load average {os.getloadavg()[0]:.2f})", flush=True)
+            # a fresh cluster per round, started off the clock: preloaded, then cold
+            runs = {}
+            for kind, preload in (("cluster", [PRELOAD]), ("cold cluster", [])):
+                with LocalCluster(
+                    n_workers=a.workers,
+                    threads_per_worker=1,
+                    processes=True,
+                    host="127.0.0.1",
+                    dashboard_address=None,
+                    preload=preload,
+                ) as cluster:
+                    runs[kind] = timed(spec, tmp / f"{kind.replace(' ', '_')}{i}", scheduler=cluster.scheduler_address)
+                print(
+                    f"[bench] round {i + 1}: {kind} {runs[kind][0]:.1f} s (load average {os.getloadavg()[0]:.2f})",
+                    flush=True,
+                )
+            rounds.append({"one": (t1, rows1), "pool": (tp, rows_p), **runs})
 
     print()
     print("| engine | wall (s) | per run (s) | dispatch per run (s) | speed-up over one worker |")
     print("|---|---|---|---|---|")
-    print(f"| 1 worker, in process | {t1:.1f} | {t1 / a.runs:.2f} | {dispatch_per_run(t1, 1, rows1):.3f} | 1.00x |")
-    for i, (tp, td, rows_p, rows_d) in enumerate(pairs):
+    names = {
+        "one": "1 worker, in process",
+        "pool": f"{a.workers} workers, process pool",
+        "cluster": f"Dask LocalCluster, {a.workers} workers, preloaded",
+        "cold cluster": f"Dask LocalCluster, {a.workers} workers, cold",
+    }
+    for i, rnd in enumerate(rounds):
         tag = f" ({i + 1})" if a.repeat > 1 else ""
-        print(
-            f"| {a.workers} workers, process pool{tag} | {tp:.1f} | {tp / a.runs:.2f} "
-            f"| {dispatch_per_run(tp, a.workers, rows_p):.3f} | {t1 / tp:.2f}x |"
-        )
-        print(
-            f"| Dask LocalCluster, {a.workers} workers{tag} | {td:.1f} | {td / a.runs:.2f} "
-            f"| {dispatch_per_run(td, a.workers, rows_d):.3f} | {t1 / td:.2f}x |"
-        )
-    speedups = [t1 / tp for tp, _, _, _ in pairs]
-    overheads = [100.0 * (td - tp) * a.workers / a.runs / mission_wall for tp, td, _, _ in pairs]
+        t1 = rnd["one"][0]
+        for kind, (t, rows) in rnd.items():
+            workers = 1 if kind == "one" else a.workers
+            print(
+                f"| {names[kind]}{tag} | {t:.1f} | {t / a.runs:.2f} | {dispatch_per_run(t, workers, rows):.3f} "
+                f"| {t1 / t:.2f}x |"
+            )
+
+    def summary(values, unit):
+        rounds_text = "; rounds " + ", ".join(f"{v:{unit}}" for v in values) if len(values) > 1 else ""
+        return f"{statistics.median(values):{unit}}", rounds_text
+
+    speedups = [rnd["one"][0] / rnd["pool"][0] for rnd in rounds]
+    med, each = summary(speedups, ".2f")
     print()
-    print(
-        f"pool speed-up, {a.workers} workers over 1: {statistics.median(speedups):.2f}x "
-        f"(target >= 1.8x with 2 workers){'; pairs ' + ', '.join(f'{s:.2f}x' for s in speedups) if a.repeat > 1 else ''}"
-    )
-    print(
-        f"cluster overhead per run: {statistics.median(overheads):+.1f} % of a run's wall time "
-        f"({mission_wall:.2f} s; target <= 5 %)"
-        f"{'; pairs ' + ', '.join(f'{o:+.1f} %' for o in overheads) if a.repeat > 1 else ''}"
-    )
+    print(f"pool speed-up, {a.workers} workers over 1 (same round): {med}x (target >= 1.8x with 2 workers){each}")
+    for kind in ("cluster", "cold cluster"):
+        overheads = [
+            100.0 * (rnd[kind][0] - rnd["pool"][0]) * a.workers / a.runs / (rnd["one"][0] / a.runs) for rnd in rounds
+        ]
+        med, each = summary(overheads, "+.1f")
+        target = "; target <= 5 %, workers preloaded as the docs start them" if kind == "cluster" else ""
+        print(f"{kind} overhead per run: {med} % of a run's wall time (one worker, same round{target}){each}")
     return 0
 
 

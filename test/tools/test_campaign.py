@@ -185,7 +185,18 @@ def _assert_same(a, b):
 
 
 def test_one_worker_two_workers_and_a_dask_cluster_give_the_same_rows(tmp_path):
-    from distributed import LocalCluster
+    """The same rows on every engine; the cluster's workers started with the campaign preload, as
+    docs/campaigns.md starts them: warmed up (the run module imported) and the profiler off."""
+    from distributed import Client, LocalCluster
+
+    from tiltwing_tools.campaign_preload import PROFILER_CALLBACKS
+
+    def worker_state(dask_worker):  # nested: sent by value, the workers cannot import this module
+        """The worker's periodic callbacks, and whether the campaign's run module was imported
+        before any task came."""
+        import sys
+
+        return sorted(dask_worker.periodic_callbacks), "tiltwing_tools.campaign_run" in sys.modules
 
     spec = _spec(tmp_path)
     one = run_campaign(spec, tmp_path / "one", workers=1, progress=lambda s: None)
@@ -194,9 +205,19 @@ def test_one_worker_two_workers_and_a_dask_cluster_give_the_same_rows(tmp_path):
     _assert_same(_comparable(one), _comparable(two))
     # loopback only, no dashboard: the cluster's traffic stays on this machine
     with LocalCluster(
-        n_workers=2, threads_per_worker=1, processes=True, host="127.0.0.1", dashboard_address=None
+        n_workers=2,
+        threads_per_worker=1,
+        processes=True,
+        host="127.0.0.1",
+        dashboard_address=None,
+        preload=["tiltwing_tools.campaign_preload"],
     ) as cluster:
         assert cluster.scheduler_address.startswith("tcp://127.0.0.1:")
+        with Client(cluster) as client:
+            states = client.run(worker_state)
+        assert len(states) == 2
+        for callbacks, warmed in states.values():
+            assert warmed and not set(PROFILER_CALLBACKS) & set(callbacks), (callbacks, warmed)
         dask_rows = run_campaign(spec, tmp_path / "dask", scheduler=cluster.scheduler_address, progress=lambda s: None)
     _assert_same(_comparable(one), _comparable(dask_rows))
 

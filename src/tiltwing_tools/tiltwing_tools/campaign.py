@@ -18,7 +18,14 @@ Where the runs go:
   processes started by ``dask worker`` (or ``LocalCluster``), and a campaign needs only
   submit-and-collect of independent tasks; Ray brings a C++ runtime, an object store and a
   dashboard per node, far heavier on a 2-core machine. Every worker needs this workspace
-  (``source scripts/env.sh``), as the runs import its packages.
+  (``source scripts/env.sh``), as the runs import its packages. Start the workers with the
+  campaign preload, one thread each::
+
+      dask scheduler --host 127.0.0.1
+      dask worker tcp://127.0.0.1:8786 --nworkers 2 --nthreads 1 --preload tiltwing_tools.campaign_preload
+
+  (tiltwing_tools.campaign_preload: the imports and kernel loads happen at worker start, not in
+  a campaign's first runs, and the worker's profiler, which cost a run about 10 %, is off).
 
 Every run is deterministic per seed wherever it runs. At the end: ``OUT/summary.txt`` (counts by
 status, the worst margins with their inputs, the energy drawn) and ``OUT/summary.png`` (a histogram per envelope
@@ -303,7 +310,11 @@ def main(argv=None) -> int:
     p.add_argument("--out", type=Path, default=None, help="output folder (default: runs/campaign-<name>-<date-time>)")
     p.add_argument("--workers", type=int, default=os.cpu_count() or 1, help="local worker processes (default: cores)")
     p.add_argument(
-        "--scheduler", default=None, metavar="ADDRESS", help="Dask scheduler address, e.g. tcp://127.0.0.1:8786"
+        "--scheduler",
+        default=None,
+        metavar="ADDRESS",
+        help="Dask scheduler address, e.g. tcp://127.0.0.1:8786 (workers: dask worker ADDRESS --nthreads 1 "
+        "--preload tiltwing_tools.campaign_preload)",
     )
     p.add_argument("--params-dir", type=Path, default=None, help="parameter files (default: the workspace params/)")
     p.add_argument("--limit", type=int, default=None, help="fly at most this many of the remaining runs")
