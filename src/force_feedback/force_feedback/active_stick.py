@@ -51,7 +51,8 @@ NODE_PARAMS = [
         "s",
         "trigger 'state' (lockstep with a pilot on simulation time, tiltwing_common.lockstep rule 7): "
         "wall time a state waits for the /pilot/hand stamped with its stamp before the stick steps "
-        "with the latest hand; 0 = step at once with the latest hand",
+        "with the latest hand (the pilot must answer every state: its rate_hz the loop's, as tiltwing launch "
+        "sets it); 0 = step at once with the latest hand",
     ),
 ]
 # the cue-law parameters may change while the stick runs (ActiveStick.set_cue); the stick model,
