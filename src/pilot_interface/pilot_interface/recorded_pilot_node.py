@@ -1,7 +1,8 @@
 """recorded_pilot node: flies the hand of an earlier run (pilot_interface.recorded_pilot) on sim time.
 
 Like scripted_pilot: subscribes /fdm/state, takes simulation time from its stamps, and publishes
-/pilot/hand on the first state and then at rate_hz: the recorded hand sample stamped at or
+/pilot/hand on the first state and then at rate_hz, in the state's callback (as scripted_pilot,
+which says why): the recorded hand sample stamped at or
 before that time. With exit_when_done the process exits 0 once the simulation time has passed the
 last sample (so a launch ends with the recording). ``tiltwing refly`` writes the recording from a
 bag and starts this node through ``tiltwing launch --pilot recorded --hand FILE``.
@@ -14,6 +15,7 @@ import sys
 from builtin_interfaces.msg import Time
 from rclpy.node import Node
 
+from tiltwing_common.lockstep import stamp_ns
 from tiltwing_common.params import ParamError
 from tiltwing_common.ros import clock_from_stamps, declare_and_validate, publisher_qos, request_exit, run_node
 from tiltwing_common.state_convert import state_cdr_to_outputs
@@ -37,22 +39,23 @@ class RecordedPilotNode(Node):
             self.pilot = RecordedPilot(HandRecording.load_csv(p["hand_path"]))
         except RecordingError as exc:
             raise ParamError(str(exc)) from None
-        self.have_state = False
+        self.have_state, self.next_tick_ns = False, None
+        self.period_ns = round(1e9 / p["rate_hz"])
         self.set_time = clock_from_stamps(self)  # sim time from the state stamps, not /clock
         self.pub = self.create_publisher(PilotHand, "pilot/hand", publisher_qos())
         self.create_subscription(AircraftState, "fdm/state", self.on_state, 10, raw=True)
-        self.create_timer(1.0 / p["rate_hz"], self.tick)
         self.get_logger().info(
             f"{len(self.pilot.recording)} hand samples to {self.pilot.end_s:.2f} s "
             f"from {p['hand_path']}; waiting for /fdm/state"
         )
 
     def on_state(self, data: bytes) -> None:
-        first = not self.have_state
         sec, nanosec, _ = state_cdr_to_outputs(data)
         self.have_state = True
         self.set_time(Time(sec=sec, nanosec=nanosec))
-        if first:  # the timer's first tick is one period on: the recording starts at the first state
+        t_ns = stamp_ns(sec, nanosec)
+        if self.next_tick_ns is None or t_ns >= self.next_tick_ns:  # the first state, then at rate_hz
+            self.next_tick_ns = t_ns + self.period_ns
             self.tick()
 
     def tick(self) -> None:

@@ -1,7 +1,10 @@
 """scripted_pilot node: flies a mission script (default: the sec:res:sim mission) on sim time.
 
 Subscribes /fdm/state (AircraftState), publishes /pilot/hand (PilotHand) on the first state and then
-at rate_hz (with use_sim_time its clock follows the state stamps, see
+at rate_hz, in the state's own callback: on each state stamped at least 1/rate_hz after the last
+hand, flying that state and stamped with it (tiltwing_common.lockstep, rule 7: the stick waits for
+it in lockstep; a sim-time timer answered some states late). With use_sim_time its clock
+follows the state stamps, see
 tiltwing_common.ros.clock_from_stamps), logs each segment started / reached / timed out. With exit_when_done the
 process exits 0 when the script completes and 1 (segment named) when a segment timed out. State
 and hand are taken and published serialized (tiltwing_common.cdr says why).
@@ -14,6 +17,7 @@ import sys
 from builtin_interfaces.msg import Time
 from rclpy.node import Node
 
+from tiltwing_common.lockstep import stamp_ns
 from tiltwing_common.params import ParamError, find_params_file
 from tiltwing_common.ros import clock_from_stamps, declare_and_validate, publisher_qos, request_exit, run_node
 from tiltwing_common.state_convert import state_cdr_to_outputs
@@ -33,11 +37,11 @@ class ScriptedPilotNode(Node):
             self.pilot = ScriptedPilot(load_mission(path))
         except MissionError as exc:
             raise ParamError(str(exc)) from None
-        self.state = None
+        self.state, self.next_tick_ns = None, None
+        self.period_ns = round(1e9 / p["rate_hz"])
         self.set_time = clock_from_stamps(self)  # sim time from the state stamps, not /clock
         self.pub = self.create_publisher(PilotHand, "pilot/hand", publisher_qos())
         self.create_subscription(AircraftState, "fdm/state", self.on_state, 10, raw=True)
-        self.create_timer(1.0 / p["rate_hz"], self.tick)
         self.get_logger().info(
             f"mission {self.pilot.script.name!r} from {path}: "
             f"{len(self.pilot.script.segments)} segments; waiting for /fdm/state"
@@ -45,10 +49,11 @@ class ScriptedPilotNode(Node):
 
     def on_state(self, data: bytes) -> None:
         """A serialized AircraftState (raw subscription, state_convert.state_cdr_to_outputs)."""
-        first = self.state is None
         sec, nanosec, self.state = state_cdr_to_outputs(data)
         self.set_time(Time(sec=sec, nanosec=nanosec))  # after the state: a tick at t_k flies y_k
-        if first:  # the timer's first tick is one period on: the script starts at the first state
+        t_ns = stamp_ns(sec, nanosec)
+        if self.next_tick_ns is None or t_ns >= self.next_tick_ns:  # the first state, then at rate_hz
+            self.next_tick_ns = t_ns + self.period_ns
             self.tick()
 
     def tick(self) -> None:
