@@ -16,6 +16,7 @@ from tiltwing_common.lockstep import (
     STICK_STEP_ORDER,
     STICK_WAIT_S,
     StampPairing,
+    StateRate,
     StepGate,
     lockstep_parameters,
 )
@@ -112,3 +113,13 @@ def test_step_order_sends_time_first_and_the_releasing_message_last():
     assert FDM_STEP_ORDER[:2] == ("/clock", "/fdm/state")
     assert STICK_STEP_ORDER[-1] == "/pilot/stick"  # releases the command filter
     assert CONTROLLER_STEP_ORDER[-1] == "/fcs/actuator_command"  # releases the fdm
+
+
+def test_a_pilot_answers_its_first_state_then_at_its_rate():
+    """Rule 7: a 50 Hz pilot on 100 Hz states answers every other one, from the first on, and a
+    repeated state is not answered again."""
+    rate = StateRate(50.0)
+    states_ns = [0, 0, 10_000_000, 20_000_000, 30_000_000, 40_000_000, 50_000_000]
+    assert [rate.due(t) for t in states_ns] == [True, False, False, True, False, True, False]
+    loop = StateRate(100.0)
+    assert all(loop.due(k * 10_000_000) for k in range(5))  # at the loop's rate: every state

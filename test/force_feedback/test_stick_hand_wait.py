@@ -13,18 +13,18 @@ import pytest
 
 pytestmark = pytest.mark.ros
 
-WAIT_S = 0.3  # the launch's HAND_WAIT_S; asserted equal below
+# far above the launch's HAND_WAIT_S (0.3 s) and the machine's stalls (50-140 ms, a few in a row
+# under load): a state is still waiting when this test sends its hand 0.1 s late, even if this
+# process stalls meanwhile; the mechanism is the same at any wait
+WAIT_S = 3.0
 
 
 def test_the_stick_steps_on_a_state_with_the_hand_of_its_stamp(ros_proc, ros_node, params_dir):
     from builtin_interfaces.msg import Time
 
     from force_feedback.hand import HandInput
-    from tiltwing_common.lockstep import HAND_WAIT_S
-    from tiltwing_msgs.msg import AircraftState, Inceptor, PilotHand
-
-    assert WAIT_S == HAND_WAIT_S
     from pilot_interface.messages import hand_to_msg
+    from tiltwing_msgs.msg import AircraftState, Inceptor, PilotHand
 
     stick = ros_proc(
         "force_feedback",
@@ -77,7 +77,7 @@ def test_the_stick_steps_on_a_state_with_the_hand_of_its_stamp(ros_proc, ros_nod
 
     # state 2 with no hand of its stamp: after the wait, the latest hand (dh 1), and a warning
     t_state = send_state(2)
-    assert ros_node.spin_until(lambda: 20_000_000 in samples, 10), stick.output()
+    assert ros_node.spin_until(lambda: 20_000_000 in samples, WAIT_S + 10), stick.output()
     dh, t_got = samples[20_000_000]
     assert dh == 1.0 and t_got - t_state >= WAIT_S, (samples, t_state, stick.output())  # waited, then latest
     assert stick.wait_output("no /pilot/hand for the state at 0.02 s", 10), stick.output()

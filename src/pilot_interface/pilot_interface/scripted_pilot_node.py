@@ -17,7 +17,7 @@ import sys
 from builtin_interfaces.msg import Time
 from rclpy.node import Node
 
-from tiltwing_common.lockstep import stamp_ns
+from tiltwing_common.lockstep import StateRate, stamp_ns
 from tiltwing_common.params import ParamError, find_params_file
 from tiltwing_common.ros import clock_from_stamps, declare_and_validate, publisher_qos, request_exit, run_node
 from tiltwing_common.state_convert import state_cdr_to_outputs
@@ -37,8 +37,8 @@ class ScriptedPilotNode(Node):
             self.pilot = ScriptedPilot(load_mission(path))
         except MissionError as exc:
             raise ParamError(str(exc)) from None
-        self.state, self.next_tick_ns = None, None
-        self.period_ns = round(1e9 / p["rate_hz"])
+        self.state = None
+        self.rate = StateRate(p["rate_hz"])
         self.set_time = clock_from_stamps(self)  # sim time from the state stamps, not /clock
         self.pub = self.create_publisher(PilotHand, "pilot/hand", publisher_qos())
         self.create_subscription(AircraftState, "fdm/state", self.on_state, 10, raw=True)
@@ -51,9 +51,7 @@ class ScriptedPilotNode(Node):
         """A serialized AircraftState (raw subscription, state_convert.state_cdr_to_outputs)."""
         sec, nanosec, self.state = state_cdr_to_outputs(data)
         self.set_time(Time(sec=sec, nanosec=nanosec))  # after the state: a tick at t_k flies y_k
-        t_ns = stamp_ns(sec, nanosec)
-        if self.next_tick_ns is None or t_ns >= self.next_tick_ns:  # the first state, then at rate_hz
-            self.next_tick_ns = t_ns + self.period_ns
+        if self.rate.due(stamp_ns(sec, nanosec)):  # the first state, then at rate_hz
             self.tick()
 
     def tick(self) -> None:

@@ -135,6 +135,22 @@ def stamp_ns(sec: int, nanosec: int) -> int:
     return int(sec) * 1_000_000_000 + int(nanosec)
 
 
+class StateRate:
+    """A pilot's answers on simulation time (rule 7): ``due(stamp_ns)`` is True for the first state
+    and then for each state stamped at least 1/rate_hz after the last due one; the pilot answers
+    those in the state's own callback, stamped with the state."""
+
+    def __init__(self, rate_hz: float) -> None:
+        self.period_ns = round(1e9 / float(rate_hz))
+        self.next_ns: int | None = None
+
+    def due(self, stamp_ns: int) -> bool:
+        if self.next_ns is not None and stamp_ns < self.next_ns:
+            return False
+        self.next_ns = int(stamp_ns) + self.period_ns
+        return True
+
+
 class StepGate:
     """The fdm's side (rules 4 and 6): whether the step after state ``seq`` may be taken.
 

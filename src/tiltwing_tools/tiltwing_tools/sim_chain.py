@@ -123,31 +123,21 @@ def run_closed_loop(
                     y_names = [k for k in names[0] if k not in OUT_FIELDS] if vec else names[0]
                     getters = tuple(attrgetter(*k) for k in (y_names, names[1], names[2]))
                     get_y, get_st, get_c = getters
-                if vec:
-                    # u_actual is y.actuators: the model's actuators have not moved since its outputs
-                    rec = (
-                        model.t_s,
-                        u.copy(),
-                        model.last_outputs_vector,
-                        st.saturated,
-                        st.solver_status_text,
-                        get_y(y),
-                        get_st(st),
-                        get_c(c),
-                    )
-                    recs.append(rec if ys is y else (*rec, sensors.last_vector, get_y(ys)))
-                else:
-                    rec = (
-                        model.t_s,
-                        u.copy(),
-                        model.u_actual,
-                        st.saturated,
-                        st.solver_status_text,
-                        get_y(y),
-                        get_st(st),
-                        get_c(c),
-                    )
-                    recs.append(rec if ys is y else (*rec, get_y(ys)))
+                # u_actual: with the vectorised model its outputs' vector (y.actuators: the
+                # actuators have not moved since its outputs), else the model's own
+                rec = (
+                    model.t_s,
+                    u.copy(),
+                    model.last_outputs_vector if vec else model.u_actual,
+                    st.saturated,
+                    st.solver_status_text,
+                    get_y(y),
+                    get_st(st),
+                    get_c(c),
+                )
+                if ys is not y:  # and the sensed state (the sensors' vector where the model is vectorised)
+                    rec = (*rec, sensors.last_vector, get_y(ys)) if vec else (*rec, get_y(ys))
+                recs.append(rec)
             model.step(u)
             y = model.outputs()
             if stop is not None and stop(model.t_s, y):
