@@ -78,6 +78,9 @@ def test_state_trigger_steps_once_per_state_with_its_stamp(ros_proc, ros_node, p
     node.create_subscription(Inceptor, "/pilot/stick", got.append, 1000)
     assert ros_node.wait_for_subscribers(state_pub, 1, timeout_s=30), proc.output()
     assert ros_node.wait_for_publishers("/pilot/stick", 1, timeout_s=30), proc.output()
+    # the command is sent once: a sample written before the stick's reader is matched is lost
+    # (volatile), and the stick then sees no commanded acceleration (delta_0,x = 0, seen in CI)
+    assert ros_node.wait_for_subscribers(cmd_pub, 1, timeout_s=30), proc.output()
     cmd = FcsCommand()
     cmd.v_c_dot_d_mps2.x = 1.0
     cmd_pub.publish(cmd)
