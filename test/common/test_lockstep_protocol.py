@@ -11,14 +11,20 @@ from tiltwing_common.lockstep import (
     HAND_WAIT_S,
     HOLD,
     LATEST,
+    LOOP_EDGES,
+    LOOP_NODES,
     LOOP_TOPICS,
     MATCHED,
+    PILOT,
     STICK_STEP_ORDER,
     STICK_WAIT_S,
+    PartnerHold,
     StampPairing,
     StateRate,
     StepGate,
     lockstep_parameters,
+    loop_partners,
+    parse_partner,
 )
 
 
@@ -63,10 +69,10 @@ def test_waits_nest_inside_the_fdm_timeout():
     fdm = params["fdm"]["lockstep_timeout_s"]
     assert (stick, command, fdm) == (STICK_WAIT_S, COMMAND_WAIT_S, FDM_TIMEOUT_S)
     assert stick < command < fdm  # each fallback answers before the outer one
-    assert "active_stick" not in params  # no pilot on simulation time: the stick waits for nobody
+    assert "hand_wait_s" not in params["active_stick"]  # no pilot on simulation time: the stick waits for nobody
     piloted = lockstep_parameters("lockstep", record=True, rate_hz=100.0, sim_time_pilot="scripted_pilot")
     assert piloted["active_stick"]["hand_wait_s"] == HAND_WAIT_S < stick  # inside the filter's wait
-    assert params["fdm"]["lockstep_wait_for"] == "recorder"
+    assert params["fdm"]["lockstep_wait_for"].split(",") == ["recorder", *LOOP_NODES]
     assert params["recorder"]["hold_topic"] == "/fdm/state"
     assert set(params["recorder"]["hold_until"]) == set(LOOP_TOPICS)
     assert "/fdm/state" not in LOOP_TOPICS  # the held topic waits for the others
@@ -82,10 +88,11 @@ def test_a_pilot_on_simulation_time_is_waited_for_at_the_start_and_by_the_stick(
     from tiltwing_common.params import find_params_dir
     from tiltwing_tools.graph_description import GraphOptions, describe_graph
 
+    loop = list(LOOP_NODES)
     both = lockstep_parameters("lockstep", record=True, rate_hz=100.0, sim_time_pilot="scripted_pilot")
-    assert both["fdm"]["lockstep_wait_for"].split(",") == ["recorder", "scripted_pilot"]
+    assert both["fdm"]["lockstep_wait_for"].split(",") == ["recorder", *loop, "scripted_pilot"]
     alone = lockstep_parameters("lockstep", record=False, rate_hz=100.0, sim_time_pilot="recorded_pilot")
-    assert alone["fdm"]["lockstep_wait_for"] == "recorded_pilot"
+    assert alone["fdm"]["lockstep_wait_for"].split(",") == [*loop, "recorded_pilot"]
     assert "fdm" not in lockstep_parameters("realtime", record=True, rate_hz=100.0, sim_time_pilot="scripted_pilot")
 
     hand = tmp_path / "hand.csv"  # the recorded pilot's file is only named here, not read
@@ -101,9 +108,9 @@ def test_a_pilot_on_simulation_time_is_waited_for_at_the_start_and_by_the_stick(
     def hand_wait_s(pilot: str, mode: str = "lockstep") -> float:
         return node_params(pilot, mode, "active_stick").get("hand_wait_s", 0.0)
 
-    assert fdm_wait("scripted") == {"scripted_pilot"}
-    assert fdm_wait("recorded") == {"recorded_pilot"}
-    assert fdm_wait("keyboard") == set() and fdm_wait("joy") == set()
+    assert fdm_wait("scripted") == {*loop, "scripted_pilot"}
+    assert fdm_wait("recorded") == {*loop, "recorded_pilot"}
+    assert fdm_wait("keyboard") == fdm_wait("joy") == set(loop)
     assert fdm_wait("scripted", mode="realtime") == set()
     assert hand_wait_s("scripted") == hand_wait_s("recorded") == HAND_WAIT_S
     assert hand_wait_s("keyboard") == hand_wait_s("joy") == hand_wait_s("scripted", mode="realtime") == 0.0
@@ -123,3 +130,57 @@ def test_a_pilot_answers_its_first_state_then_at_its_rate():
     assert [rate.due(t) for t in states_ns] == [True, False, False, True, False, True, False]
     loop = StateRate(100.0)
     assert all(loop.due(k * 10_000_000) for k in range(5))  # at the loop's rate: every state
+
+
+def test_every_edge_of_the_loop_is_held_at_both_ends(tmp_path):
+    """Rule 6: for each loop edge, its writer holds for 'topic>reader' and its reader for
+    'topic<writer' (the fdm's ends: it waits for its state's readers by name, and steps only on a
+    command that reached it); a human's pilot has no edges held, real time none at all; and
+    tiltwing launch passes every node its partners."""
+    from tiltwing_common.params import find_params_dir
+    from tiltwing_tools.graph_description import GraphOptions, describe_graph
+
+    pilot = "scripted_pilot"
+    params = lockstep_parameters("lockstep", record=True, rate_hz=100.0, sim_time_pilot=pilot)
+    held = {n: set(params[n]["lockstep_partners"]) for n in (*LOOP_NODES, pilot)}
+    for topic, writer, reader in LOOP_EDGES:
+        writer, reader = (pilot if n == PILOT else n for n in (writer, reader))
+        assert writer == "fdm" or f"{topic}>{reader}" in held[writer], (topic, writer, reader)
+        assert reader == "fdm" or f"{topic}<{writer}" in held[reader], (topic, writer, reader)
+        if writer == "fdm":
+            assert reader in params["fdm"]["lockstep_wait_for"].split(",")
+    assert sum(map(len, held.values())) == 2 * len(LOOP_EDGES) - 5  # 4 fdm/state + 1 actuator ends at the fdm
+    human = lockstep_parameters("lockstep", record=False, rate_hz=100.0)
+    assert "pilot/hand<" not in " ".join(human["active_stick"]["lockstep_partners"])
+    assert all("lockstep_partners" not in v for v in lockstep_parameters("realtime", True, 100.0, pilot).values())
+    assert "lockstep_partners" not in params["fdm"] and loop_partners("station", pilot) == []
+
+    graph = describe_graph(GraphOptions(pilot="scripted", record=False), find_params_dir(), tmp_path)
+    passed = {n.name: n.parameters.get("lockstep_partners") for n in graph}
+    assert all(passed[n] == params[n]["lockstep_partners"] for n in (*LOOP_NODES, pilot))
+
+
+def test_partner_hold_lists_the_partners_not_yet_seen():
+    """PartnerHold: 'topic<node' is seen when node publishes the topic, 'topic>node' when it
+    subscribes it; the hold expires timeout_s after its start."""
+    hold = PartnerHold(["pilot/stick<active_stick", "fcs/command>controller", ""], start_wall_s=100.0, timeout_s=10.0)
+    graph_pubs, graph_subs = {"pilot/stick": {"recorder"}}, {"fcs/command": {"active_stick"}}
+
+    def missing():
+        return hold.missing(lambda t: graph_pubs.get(t, set()), lambda t: graph_subs.get(t, set()))
+
+    assert missing() == ["pilot/stick<active_stick", "fcs/command>controller"]
+    graph_subs["pilot/stick"] = {"active_stick"}  # a reader named so is not the writer awaited
+    graph_pubs["pilot/stick"].add("active_stick")
+    assert missing() == ["fcs/command>controller"]
+    graph_subs["fcs/command"].add("controller")
+    assert missing() == []
+    assert not hold.expired(109.9) and hold.expired(110.0)
+    assert PartnerHold([""], 0.0).partners == []
+
+
+@pytest.mark.parametrize("entry", ["pilot/stick", "<active_stick", "pilot/stick<", "a<b>c", "a>b<c"])
+def test_a_malformed_partner_entry_is_refused_by_name(entry):
+    with pytest.raises(ValueError, match="lockstep_partners entry"):
+        parse_partner(entry)
+    assert parse_partner(" fdm/state < fdm ") == ("fdm/state", "<", "fdm")

@@ -12,6 +12,7 @@ from collections.abc import Mapping
 from dataclasses import astuple, dataclass, field
 from typing import Any
 
+from tiltwing_common.lockstep import PARTNERS_PARAM
 from tiltwing_common.params import Param, Schema
 
 from .cue_laws import CUE_SCHEMA, cue, cue_params
@@ -58,7 +59,9 @@ NODE_PARAMS = [
 # the cue-law parameters may change while the stick runs (ActiveStick.set_cue); the stick model,
 # the backend and the rates are set at start-up
 LIVE_CUE = tuple(CUE_SCHEMA.names())
-ACTIVE_STICK_SCHEMA = Schema("active_stick", NODE_PARAMS + list(CUE_SCHEMA) + list(STICK_SCHEMA) + EVDEV_PARAMS)
+ACTIVE_STICK_SCHEMA = Schema(
+    "active_stick", NODE_PARAMS + [PARTNERS_PARAM] + list(CUE_SCHEMA) + list(STICK_SCHEMA) + EVDEV_PARAMS
+)
 
 
 @dataclass

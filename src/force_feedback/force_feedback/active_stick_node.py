@@ -27,7 +27,7 @@ from rclpy.node import Node
 
 from tiltwing_common.cdr import CdrError
 from tiltwing_common.lockstep import MATCHED, StampPairing, stamp_ns
-from tiltwing_common.ros import clock_from_stamps, declare_and_validate, publisher_qos, run_node
+from tiltwing_common.ros import clock_from_stamps, declare_and_validate, hold_for_partners, publisher_qos, run_node
 from tiltwing_common.state_convert import state_cdr_to_outputs
 from tiltwing_msgs.msg import AircraftState, FcsCommand, ForceFeedbackCue, Inceptor, PilotHand
 
@@ -63,8 +63,12 @@ class ActiveStickNode(Node):
         self.pub_cue = self.create_publisher(ForceFeedbackCue, "force_feedback/cue", publisher_qos())
         # every input serialized and every output too (tiltwing_common.cdr says why)
         self.hand_sub = self.create_subscription(PilotHand, "pilot/hand", self.on_hand, 10, raw=True)
-        self.create_subscription(AircraftState, "fdm/state", self.on_state, 10, raw=True)
         self.create_subscription(FcsCommand, "fcs/command", self.on_command, 10, raw=True)
+        hold_for_partners(  # lockstep: the state once the loop's edges are matched (rule 6)
+            self,
+            p["lockstep_partners"],
+            lambda: self.create_subscription(AircraftState, "fdm/state", self.on_state, 10, raw=True),
+        )
         if p["trigger"] == "timer":
             self.create_timer(1.0 / p["rate_hz"], lambda: self.tick(None))
         # lockstep with a pilot on simulation time: a state waits for the hand of its stamp
@@ -119,6 +123,11 @@ class ActiveStickNode(Node):
         ready = self.pairing.ready(time.monotonic())
         if ready is not None and ready[2] != MATCHED:
             dt, stamp = ready[0]
+            if self.count_publishers(self.hand_sub.topic_name) == 0:  # the pilot has left (its end)
+                self.pilot_seen_wall_s = -math.inf
+                self.get_logger().info("the pilot has left: the stick steps with its last hand", once=True)
+                self._step_if_ready(ready)
+                return
             self.get_logger().warn(
                 f"no /pilot/hand for the state at {stamp_ns(stamp.sec, stamp.nanosec) * 1e-9:.2f} s "
                 f"within {self.wait_s:g} s: using the latest (the run is no longer repeatable)",

@@ -17,7 +17,14 @@ from rclpy.node import Node
 
 from tiltwing_common.lockstep import StateRate, stamp_ns
 from tiltwing_common.params import ParamError
-from tiltwing_common.ros import clock_from_stamps, declare_and_validate, publisher_qos, request_exit, run_node
+from tiltwing_common.ros import (
+    clock_from_stamps,
+    declare_and_validate,
+    hold_for_partners,
+    publisher_qos,
+    request_exit,
+    run_node,
+)
 from tiltwing_common.state_convert import state_cdr_to_outputs
 from tiltwing_msgs.msg import AircraftState, PilotHand
 
@@ -43,7 +50,11 @@ class RecordedPilotNode(Node):
         self.rate = StateRate(p["rate_hz"])
         self.set_time = clock_from_stamps(self)  # sim time from the state stamps, not /clock
         self.pub = self.create_publisher(PilotHand, "pilot/hand", publisher_qos())
-        self.create_subscription(AircraftState, "fdm/state", self.on_state, 10, raw=True)
+        hold_for_partners(  # lockstep: the state once the loop's edges are matched (rule 6)
+            self,
+            p["lockstep_partners"],
+            lambda: self.create_subscription(AircraftState, "fdm/state", self.on_state, 10, raw=True),
+        )
         self.get_logger().info(
             f"{len(self.pilot.recording)} hand samples to {self.pilot.end_s:.2f} s "
             f"from {p['hand_path']}; waiting for /fdm/state"

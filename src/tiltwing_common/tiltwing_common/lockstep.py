@@ -15,8 +15,9 @@ Rules
    log time taken from /clock equals the state's stamp (``recorder --use-sim-time``).
 2. **Every answer carries the state's stamp.** The active stick steps once per state and
    publishes ``/force_feedback/cue`` then ``/pilot/stick``, stamped t_k (with a pilot on
-   simulation time once the hand stamped t_k is there, rule 7); the command filter
-   publishes ``/fcs/command`` stamped t_k once the stick sample stamped t_k is there
+   simulation time once the hand stamped t_k is there, rule 7), from state 1 on (state 0 gives no
+   time step); the command filter publishes ``/fcs/command`` stamped t_k once the stick sample
+   stamped t_k is there (state 0 at once, stick released)
    (:class:`StampPairing`); the controller publishes ``/fcs/status`` then
    ``/fcs/actuator_command`` (``state_seq`` = k) once the command stamped t_k is there.
 3. **Releasing message last.** Each node publishes the message that releases the next stage
@@ -36,10 +37,21 @@ Rules
    :data:`REPUBLISH_PERIOD_S` (discovery is slow, a state sent before a node listens is lost);
    a repeated state is answered again with the cached answer (seq already answered); the fdm
    steps on the first answer, so answers to a repeat of state 0 can go out after step 1. With
-   ``lockstep_wait_for`` (tiltwing launch: the recorder, and a pilot that flies on simulation
-   time, rule 7) the fdm also holds step 0 until those nodes subscribe /fdm/state, and the recorder subscribes /fdm/state (:data:`HOLD_TOPIC`) only
-   once it records every other loop topic (:data:`LOOP_TOPICS`) with a publisher matched, at
+   ``lockstep_wait_for`` (tiltwing launch: the recorder, the loop nodes and a pilot that flies
+   on simulation time, rule 7) the fdm publishes no state until those nodes subscribe its state
+   (/fdm/state, or /fdm/sensed_state that the FCS nodes read with sensors on), and the recorder
+   subscribes /fdm/state (:data:`HOLD_TOPIC`) only once it records every other loop topic (:data:`LOOP_TOPICS`) with a publisher matched, at
    most :data:`RECORDER_HOLD_TIMEOUT_S`: every loop topic is in the bag from step 0.
+   **Every edge of the loop is matched before state 0** (:data:`LOOP_EDGES`). DDS matches a
+   writer with a reader when each side has discovered the other, and a sample written before
+   that is lost (volatile): a stick sample of state 1 that never reached the command filter,
+   its reader matched 1.5 s after the first step (2 launches in 10, seen). So each loop node
+   (the stick, the command filter, the controller, a pilot on simulation time) subscribes its
+   state only once it sees, on each of its loop topics, the partner node on the other side
+   (``lockstep_partners``, :func:`loop_partners`, :class:`PartnerHold`; at most
+   :data:`PARTNER_HOLD_TIMEOUT_S`, then with a warning), the fdm waits for all of them to
+   subscribe (``lockstep_wait_for``) and publishes its first state only then: every loop
+   node starts from the same state 0, with both ends of every edge matched.
 7. **A pilot on simulation time is waited for; a human is not.** A pilot that flies on
    simulation time (the scripted and the recorded pilot: its input starts at its first state)
    answers each state with its hand input stamped t_k. The fdm holds step 0 until it subscribes
@@ -62,6 +74,8 @@ from collections import OrderedDict
 from collections.abc import Callable, Iterable
 from typing import Any
 
+from .params import Param
+
 MATCHED, LATEST, HOLD = "matched", "latest", "hold"
 
 # --- step order (rules 1 and 3)
@@ -80,6 +94,7 @@ COMMAND_WAIT_S = 0.7  # controller: a state waits this long for the FcsCommand o
 FDM_TIMEOUT_S = 1.0  # fdm: waits this long for the actuator command of its state
 REPUBLISH_PERIOD_S = 0.5  # fdm: state 0 again until the first command (rule 6)
 RECORDER_HOLD_TIMEOUT_S = 10.0  # recorder: longest hold of HOLD_TOPIC (rule 6)
+PARTNER_HOLD_TIMEOUT_S = 10.0  # a loop node: longest hold of its state subscription (rule 6)
 
 # --- the recorder's hold (rule 6); names in the root namespace: a graph run under a namespace
 # passes them with its prefix (tiltwing_tools.graph_description), since the recorder matches names
@@ -92,6 +107,86 @@ LOOP_TOPICS = (
     "/fcs/actuator_command",
     "/fcs/status",
 )
+
+
+# --- the loop's edges (rule 6): (topic as the nodes name it, relative, so it resolves in the node's
+# namespace and through its remaps, writer node, reader node); PILOT is the pilot on simulation time
+# (rule 7), and its edges are left out without one. The fdm's own ends are checked by the fdm: it
+# waits for its readers to subscribe, and it steps only on a command that reached it.
+PILOT = "<pilot>"
+LOOP_NODES = ("active_stick", "command_filter", "controller")
+LOOP_EDGES = (
+    ("fdm/state", "fdm", "active_stick"),
+    ("fdm/state", "fdm", "command_filter"),
+    ("fdm/state", "fdm", "controller"),
+    ("fdm/state", "fdm", PILOT),
+    ("pilot/hand", PILOT, "active_stick"),
+    ("pilot/stick", "active_stick", "command_filter"),
+    ("fcs/command", "command_filter", "active_stick"),
+    ("fcs/command", "command_filter", "controller"),
+    ("fcs/actuator_command", "controller", "fdm"),
+)
+# the parameter of every node that holds (tiltwing launch sets it from loop_partners)
+PARTNERS_PARAM = Param(
+    "lockstep_partners",
+    [""],
+    doc="lockstep (tiltwing_common.lockstep rule 6): subscribe the state only once each partner is "
+    "seen: 'topic<node' (node publishes the topic this node reads), 'topic>node' (node subscribes "
+    "the topic this node writes); at most 10 s (PARTNER_HOLD_TIMEOUT_S); empty = subscribe at once",
+)
+
+
+def loop_partners(node: str, sim_time_pilot: str = "") -> list[str]:
+    """The ``lockstep_partners`` of ``node`` (its name; ``sim_time_pilot`` the node name of a pilot
+    on simulation time, or ''): ``'topic<writer'`` for each loop edge it reads, ``'topic>reader'``
+    for each it writes (rule 6)."""
+    out = []
+    for topic, writer, reader in LOOP_EDGES:
+        writer, reader = (sim_time_pilot if n == PILOT else n for n in (writer, reader))
+        if not writer or not reader:
+            continue
+        if reader == node:
+            out.append(f"{topic}<{writer}")
+        if writer == node:
+            out.append(f"{topic}>{reader}")
+    return out
+
+
+def parse_partner(entry: str) -> tuple[str, str, str]:
+    """``'topic<node'`` -> (topic, '<', node); ``'topic>node'`` -> (topic, '>', node).
+    ValueError naming the entry if it is neither."""
+    if entry.count("<") + entry.count(">") == 1:
+        direction = "<" if "<" in entry else ">"
+        topic, _, node = (part.strip() for part in entry.partition(direction))
+        if topic and node:
+            return topic, direction, node
+    raise ValueError(
+        f"lockstep_partners entry {entry!r}: expected 'topic<node' (node publishes topic) or 'topic>node' (node subscribes topic)"
+    )
+
+
+class PartnerHold:
+    """A loop node's hold of its state subscription (rule 6). Pure: the node passes what it sees.
+
+    ``entries`` as :func:`loop_partners` gives them (empty strings ignored); ``missing(writers_of,
+    readers_of)`` lists the entries not yet seen, where ``writers_of(topic)`` and
+    ``readers_of(topic)`` give the names of the nodes that publish and subscribe ``topic`` in the
+    node's view of the graph; ``expired(wall_s)`` is True ``timeout_s`` after ``start_wall_s``."""
+
+    def __init__(self, entries: Iterable[str], start_wall_s: float, timeout_s: float = PARTNER_HOLD_TIMEOUT_S) -> None:
+        self.partners = [parse_partner(e) for e in entries if e and e.strip()]
+        self.start_wall_s = float(start_wall_s)
+        self.timeout_s = float(timeout_s)
+
+    def missing(self, writers_of: Callable[[str], set[str]], readers_of: Callable[[str], set[str]]) -> list[str]:
+        return [
+            f"{topic}{d}{node}"
+            for topic, d, node in self.partners
+            if node not in (writers_of(topic) if d == "<" else readers_of(topic))
+        ]
+
+    def expired(self, wall_s: float) -> bool:
+        return wall_s - self.start_wall_s >= self.timeout_s
 
 
 def watchdog_period_s(timeout_s: float) -> float:
@@ -118,9 +213,11 @@ def lockstep_parameters(mode: str, record: bool, rate_hz: float, sim_time_pilot:
     }
     if sim_time_pilot:
         params["active_stick"] = {"hand_wait_s": HAND_WAIT_S}
-    wait_for = (["recorder"] if record else []) + ([sim_time_pilot] if sim_time_pilot else [])
-    if wait_for:
-        params["fdm"]["lockstep_wait_for"] = ",".join(wait_for)
+    holding = [*LOOP_NODES, *([sim_time_pilot] if sim_time_pilot else [])]
+    for node in holding:
+        params.setdefault(node, {})["lockstep_partners"] = loop_partners(node, sim_time_pilot)
+    wait_for = (["recorder"] if record else []) + holding
+    params["fdm"]["lockstep_wait_for"] = ",".join(wait_for)
     if record:
         params["recorder"] = {
             "hold_topic": HOLD_TOPIC,

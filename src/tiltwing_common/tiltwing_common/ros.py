@@ -533,3 +533,55 @@ def publisher_qos():
     from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
 
     return QoSProfile(depth=PUBLISH_DEPTH, reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.VOLATILE)
+
+
+PARTNER_POLL_S = 0.05  # wall s between looks at the graph while a loop node holds its state
+
+
+def hold_for_partners(node, entries: Sequence[str], subscribe: Callable[[], Any]) -> None:
+    """Lockstep rule 6: call ``subscribe()`` (the node subscribes its state) once every partner of
+    ``entries`` (``lockstep_partners``: ``'topic<writer'``, ``'topic>reader'``,
+    tiltwing_common.lockstep.PartnerHold) is in this node's view of the graph, so that DDS has
+    matched this node's end of each loop edge; after PARTNER_HOLD_TIMEOUT_S wall seconds it
+    subscribes anyway and warns, naming the partners not seen. No entries: at once. Topics are
+    resolved as the node's own endpoints are (namespace, remaps). A bad entry raises ParamError."""
+    import time
+
+    from rclpy.clock import Clock, ClockType
+
+    from .lockstep import PartnerHold
+
+    try:
+        hold = PartnerHold(entries, time.monotonic())
+    except ValueError as exc:
+        raise ParamError(f"node {node.get_name()!r} parameter lockstep_partners: {exc}") from None
+    if not hold.partners:
+        subscribe()
+        return
+
+    def names(infos) -> set[str]:
+        return {i.node_name for i in infos}
+
+    def writers_of(topic: str) -> set[str]:
+        return names(node.get_publishers_info_by_topic(node.resolve_topic_name(topic)))
+
+    def readers_of(topic: str) -> set[str]:
+        return names(node.get_subscriptions_info_by_topic(node.resolve_topic_name(topic)))
+
+    def check() -> None:
+        missing = hold.missing(writers_of, readers_of)
+        if missing and not hold.expired(time.monotonic()):
+            return
+        node.destroy_timer(timer)
+        if missing:
+            node.get_logger().warn(
+                f"after {hold.timeout_s:g} s still not seen: {', '.join(missing)} ('topic<node' "
+                "publishes, 'topic>node' subscribes); subscribing the state anyway: a sample "
+                "sent before its reader is matched is lost, and the run may not be repeatable"
+            )
+        else:
+            waited_s = time.monotonic() - hold.start_wall_s
+            node.get_logger().info(f"every loop partner seen after {waited_s:.2f} s: subscribing the state")
+        subscribe()
+
+    timer = node.create_timer(PARTNER_POLL_S, check, clock=Clock(clock_type=ClockType.STEADY_TIME))

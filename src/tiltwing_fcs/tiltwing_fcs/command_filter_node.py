@@ -9,7 +9,8 @@ so stick age is simulation time. With stick_wait_s > 0 (lockstep, where the acti
 per state and stamps its sample with the state's stamp) the answer to a state waits until the stick
 sample with the same stamp has arrived, at most stick_wait_s of wall time, then takes the latest
 (tiltwing_common.lockstep, rules 2 and 5, StampPairing): the command for state k then uses the
-stick of state k, as in the in-process chain.
+stick of state k, as in the in-process chain. State 0 is answered at once, stick released: the stick
+steps from state 1 on (it has no time step before), so no sample of state 0 ever comes.
 Every message is taken and published serialized (command_filter.convert *_cdr; tiltwing_common.cdr
 says why). Parameters: params/command_filter.yaml (COMMAND_FILTER_SCHEMA) and stick_wait_s; the
 feedback gains of command_filter.filter.LIVE_GAINS may be set while the node runs, the rest is
@@ -25,9 +26,9 @@ from rclpy.clock import Clock, ClockType
 from rclpy.node import Node
 
 from tiltwing_common.cdr import CdrError
-from tiltwing_common.lockstep import MATCHED, StampPairing, stamp_ns
+from tiltwing_common.lockstep import MATCHED, PARTNERS_PARAM, StampPairing, stamp_ns
 from tiltwing_common.params import Param, Schema
-from tiltwing_common.ros import clock_from_stamps, declare_and_validate, publisher_qos, run_node
+from tiltwing_common.ros import clock_from_stamps, declare_and_validate, hold_for_partners, publisher_qos, run_node
 from tiltwing_common.state_convert import state_cdr_to_outputs
 from tiltwing_msgs.msg import AircraftState, FcsCommand, Inceptor
 
@@ -50,6 +51,7 @@ NODE_SCHEMA = Schema(
             "lockstep: wall time a state waits for the stick "
             "sample with its stamp before the latest sample is used; 0 = answer at once",
         ),
+        PARTNERS_PARAM,
     ],
 )
 
@@ -73,7 +75,11 @@ class CommandFilterNode(Node):
         self.pub = self.create_publisher(FcsCommand, "fcs/command", publisher_qos())
         # serialized in and out on the lockstep chain (tiltwing_common.cdr says why)
         self.create_subscription(Inceptor, "pilot/stick", self.on_stick, 10, raw=True)
-        self.create_subscription(AircraftState, "fdm/state", self.on_state, 10, raw=True)
+        hold_for_partners(  # lockstep: the state once the loop's edges are matched (rule 6)
+            self,
+            p["lockstep_partners"],
+            lambda: self.create_subscription(AircraftState, "fdm/state", self.on_state, 10, raw=True),
+        )
         if self.wait_s > 0:
             self.create_timer(0.01, self.on_wait_timer, clock=Clock(clock_type=ClockType.STEADY_TIME))
         self.get_logger().info("command_filter ready: /pilot/stick + /fdm/state -> /fcs/command")
@@ -106,7 +112,7 @@ class CommandFilterNode(Node):
         sec, nanosec, outputs = state_cdr_to_outputs(data)
         stamp = Time(sec=sec, nanosec=nanosec)
         self.set_time(stamp)
-        if self.wait_s <= 0:
+        if self.wait_s <= 0 or outputs.seq == 0:  # the stick steps from state 1 on (no dt before)
             self.answer(stamp, outputs)
             return
         self.pairing.on_state(stamp_ns(sec, nanosec), (stamp, outputs), outputs.seq, time.monotonic())
@@ -132,7 +138,7 @@ class CommandFilterNode(Node):
         g = self.guard.evaluate(self._now_s())
         if g.kind == STALE:  # NONFINITE was reported on receipt
             self.get_logger().warn(f"{g.reason}: stick released", throttle_duration_sec=WARN_PERIOD_S)
-        elif g.kind == NO_SAMPLE:
+        elif g.kind == NO_SAMPLE and outputs.seq > 0:  # state 0 has no stick sample by design
             self.get_logger().warn(f"{g.reason}: stick released", throttle_duration_sec=WARN_PERIOD_S)
         try:
             out = self.core.step(g.stick, outputs, released=g.released)

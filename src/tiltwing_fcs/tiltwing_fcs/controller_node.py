@@ -23,8 +23,9 @@ from rclpy.node import Node
 from rclpy.qos import QoSProfile, ReliabilityPolicy
 
 from tiltwing_common.cdr import CdrError
+from tiltwing_common.lockstep import PARTNERS_PARAM
 from tiltwing_common.params import Param, Schema
-from tiltwing_common.ros import clock_from_stamps, declare_and_validate, publisher_qos, run_node
+from tiltwing_common.ros import clock_from_stamps, declare_and_validate, hold_for_partners, publisher_qos, run_node
 
 from .controller import CONTROLLER_SCHEMA, LIVE_GAINS, Controller
 from .controller_convert import stamp_ns, status_to_cdr
@@ -44,6 +45,7 @@ NODE_SCHEMA = Schema(
             "Hz",
             "control step rate: the fdm's rate_hz (tiltwing launch passes its --rate-hz to both)",
         ),
+        PARTNERS_PARAM,
     ],
 )
 
@@ -68,9 +70,13 @@ class ControllerNode(Node):
         qos = QoSProfile(depth=10, reliability=ReliabilityPolicy.RELIABLE)
         self.pub_cmd = self.create_publisher(ActuatorCommand, "fcs/actuator_command", publisher_qos())
         self.pub_status = self.create_publisher(ControllerStatus, "fcs/status", publisher_qos())
-        self.create_subscription(AircraftState, "fdm/state", self.on_state, qos, raw=True)
         # serialized in and out on the lockstep chain (tiltwing_common.cdr says why)
         self.create_subscription(FcsCommand, "fcs/command", self.on_command, qos, raw=True)
+        hold_for_partners(  # lockstep: the state once the loop's edges are matched (rule 6)
+            self,
+            p["lockstep_partners"],
+            lambda: self.create_subscription(AircraftState, "fdm/state", self.on_state, qos, raw=True),
+        )
         self.create_timer(0.01, self.poll, clock=Clock(clock_type=ClockType.STEADY_TIME))
         self.get_logger().info(f"controller ready (command wait {p['command_wait_s']:g} s)")
 

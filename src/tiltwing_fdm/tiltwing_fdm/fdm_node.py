@@ -19,8 +19,9 @@ With realtime_priority > 0 and where permitted, the node runs at that SCHED_FIFO
 mode 'lockstep': the protocol of tiltwing_common.lockstep (rules 4-6, the core's StepGate): step
 when the command for the last published state seq arrives, or after lockstep_timeout_s with the
 last valid command; until the first command, state 0 is republished every REPUBLISH_PERIOD_S.
-With lockstep_wait_for, the first step also waits until the named nodes (a recorder, say)
-subscribe /fdm/state. Timers run on the steady clock (the fdm is the source of simulation time).
+With lockstep_wait_for, the first state is published only once the named nodes (a recorder, the
+loop nodes) subscribe /fdm/state or /fdm/sensed_state (rule 6: each loop node subscribes once its
+loop topics are matched, so every node starts from the same state 0). Timers run on the steady clock (the fdm is the source of simulation time).
 With $TILTWING_STEP_TRACE=<dir>, realtime ticks are traced (tiltwing_common.steptrace: wall and
 CPU time, run-queue wait, collections) and written to <dir>/fdm-<pid>.npz at the stop.
 """
@@ -111,7 +112,8 @@ class FdmNode(Node):
             self.trace = steptrace.from_env("fdm")  # $TILTWING_STEP_TRACE: per-tick trace
             self._realtime_scheduling(int(p["realtime_priority"]))
             self.create_timer(self.core.dt_s, self.on_tick, clock=steady)
-        self.publish(self.core.outputs())
+        if not (self.lockstep and self.gate.waiting_for):  # else once they listen (on_republish)
+            self.publish(self.core.outputs())
         sensed = ", sensors on: fdm/sensed_state" if self.sensors is not None else ""
         self.get_logger().info(f"fdm running in {p['mode']} mode at {p['rate_hz']:g} Hz{sensed}")
 
@@ -148,17 +150,20 @@ class FdmNode(Node):
     def on_republish(self) -> None:
         if self.gate.waiting_for:
             subscribed = {
-                i.node_name for i in self.get_subscriptions_info_by_topic(self.resolve_topic_name("fdm/state"))
+                i.node_name
+                for topic in ("fdm/state", "fdm/sensed_state")  # the FCS nodes read the sensed one
+                for i in self.get_subscriptions_info_by_topic(self.resolve_topic_name(topic))
             }
             if self.gate.subscribed(subscribed):
-                # state 0 once more, now that they listen: its answer makes the first step
-                self.get_logger().info("every awaited node subscribed /fdm/state: stepping")
+                # the first state, now that they all listen: its answer makes the first step
+                self.get_logger().info("every awaited node subscribed the state: stepping")
                 self.publish(self.core.outputs())
                 return
             self.get_logger().info(
-                f"waiting for {', '.join(sorted(self.gate.waiting_for))} to subscribe /fdm/state",
+                f"waiting for {', '.join(sorted(self.gate.waiting_for))} to subscribe the state",
                 throttle_duration_sec=5.0,
             )
+            return
         if self.gate.republish() and not self.core.stopped:
             self.publish(self.core.outputs())
 

@@ -47,7 +47,8 @@ _RUN_PARAMS = [
         "lockstep_wait_for",
         "",
         doc="lockstep: comma-separated node names (e.g. 'recorder') that must subscribe "
-        "/fdm/state before the first step, so that they miss nothing; '' = start at the first command",
+        "/fdm/state or /fdm/sensed_state before the first state is published, so that they miss "
+        "nothing (tiltwing_common.lockstep rule 6); '' = publish state 0 at once",
     ),
     P(
         "init.r_n_m",

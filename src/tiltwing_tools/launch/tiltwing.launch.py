@@ -6,7 +6,7 @@ The nodes, executables, parameter files, parameters and remappings come from
 tiltwing_tools.graph_description, the description ``tiltwing launch`` builds its processes from,
 so both start the same graph. The launch ends (Shutdown) when the node that ends the run exits
 (the scripted or recorded pilot at the end of its input). What only ``tiltwing launch`` does: the
-ordered stop (pilot first, recorder last), the check for another graph on the domain, progress
+ordered stop (fdm first, then the pilot, recorder last), the check for another graph on the domain, progress
 lines, ``--duration`` and ``--single-process``.
 """
 

@@ -228,6 +228,7 @@ def describe_graph(o: GraphOptions, params_dir: Path, run_dir: Path) -> list[Nod
         pilot_params["hand_path"] = str(Path(o.hand).resolve())
     if o.pilot in FINITE_PILOTS:
         pilot_params["exit_when_done"] = not o.keep_running
+        pilot_params.update(protocol.get(PILOTS[o.pilot], {}))  # its lockstep_partners (rule 6)
     if o.pilot == "browser":
         pilot_params["pilot"] = True
     if o.live and o.pilot != "browser":

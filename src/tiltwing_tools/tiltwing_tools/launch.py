@@ -4,7 +4,7 @@ Starts the recorder first (so it misses nothing), then fdm, controller, command_
 active_stick and the chosen pilot, each with its parameter file from ``params/``; waits until
 every graph topic has its publisher; prints where logs and the bag go; reports progress; and on
 Ctrl-C, SIGTERM or SIGHUP (the terminal closed; later messages go to ``logs/launch.log``), or when
-the scripted mission ends, stops the nodes in order, pilot first and recorder last so its bag is
+the scripted mission ends, stops the nodes in order, the fdm first (time stops), then the pilot, the recorder last so its bag is
 finished, leaving no process behind. Exits 0 after such a stop and non-zero, naming the node, when
 a node dies. With ``--single-process`` every node but the recorder runs in one process and one
 executor (tiltwing_tools.graph_process), with the same parameters.
@@ -88,8 +88,11 @@ GRAPH_NODE_NAMES = {
 DISCOVERY_WAIT_S = 1.5
 DISCOVERY_SETTLE_S = 0.5
 REFUSED = 3  # exit status: another graph on the domain
-# stop order: the source of inputs first, the recorder last
+# stop order: the fdm first (simulation time ends: in lockstep, a loop that stepped on while its
+# pilot, stick or filter stopped fell back to the latest input on every state, and every run's log
+# ended in such warnings), then the source of inputs, the recorder last
 STOP_ORDER = [
+    "fdm",
     "pilot",
     "station",
     "active_stick",
