@@ -58,12 +58,14 @@ def test_controller_and_fdm_nodes_hold_commanded_hover(ros_proc, ros_node, param
     ok = ros_node.spin_until(lambda: len(states) > N_STEPS, timeout_s=120.0)
     logs = fdm.output()[-2000:] + ctl.output()[-2000:]
     assert ok, f"lockstep stalled at {len(states)} states\n{logs}"
-    ros_node.spin_for(0.5)  # commands and states come from different publishers: any order
     k0 = min(states)
     assert sorted(states)[: N_STEPS + 1] == list(range(k0, k0 + N_STEPS + 1))
     # exactly one actuator command per state, from the first one this process received
     c0 = max(k0, min(commands)) + 1
     assert c0 < k0 + 90, f"first command seen for state {c0 - 1}"
+    # commands and states come from different publishers, in any order: the last commands may
+    # still be on their way (10 s: far above the machine's stalls; if short, the check below fails)
+    ros_node.spin_until(lambda: set(range(c0, k0 + N_STEPS)) <= set(commands), timeout_s=10.0)
     seen = [s for s in commands if c0 <= s < k0 + N_STEPS]
     assert sorted(seen) == list(range(c0, k0 + N_STEPS)), logs
     last = states[k0 + N_STEPS]

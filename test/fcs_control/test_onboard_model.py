@@ -4,6 +4,7 @@ reaches the controller and not the plant, in process and in the controller node 
 malformed onboard parameter stops the node with a message naming file, key and allowed range."""
 
 import shutil
+import time
 
 import numpy as np
 import pytest
@@ -182,10 +183,20 @@ def test_controller_node_flies_with_the_onboard_file_it_is_given(ros_proc, ros_n
         stamp = Time(sec=0, nanosec=0)
         cmd = filter_output_to_msg(hold_command(out))
         cmd.header.stamp = stamp
-        pub_cmd.publish(cmd)
-        pub_state.publish(outputs_to_state_msg(out, stamp))
-        assert ros_node.spin_until(lambda: len(answers) > 0, timeout_s=30.0), ctl.output()[-2000:]
+        # resent until answered: a sample is lost if a writer has not matched its reader yet (in
+        # either direction), and the controller answers a repeated state with the same cached answer
+        end = time.monotonic() + 30.0  # as the discovery waits above
+        while not answers and time.monotonic() < end:
+            pub_cmd.publish(cmd)
+            pub_state.publish(outputs_to_state_msg(out, stamp))
+            ros_node.spin_until(lambda: len(answers) > 0, timeout_s=0.5)  # the resend period
+        assert answers, ctl.output()[-2000:]
         ctl.stop()
+        # unmatched before the next controller starts, else the waits above pass at once on this
+        # one's readers; 30 s: a lost removal lingers for the lease (about 20 s). The spinning also
+        # takes any late answer of this controller before the next run clears the list
+        gone = lambda: pub_state.get_subscription_count() == 0 and pub_cmd.get_subscription_count() == 0
+        assert ros_node.spin_until(gone, timeout_s=30.0), "the stopped controller is still matched"
         return np.array(answers[0].thrust_n, dtype=float)
 
     limited_dir = _with_onboard(params_dir, tmp_path, **{"act.thrust_max_n": 600.0})

@@ -26,6 +26,17 @@ def graph(ros_proc, ros_node, params_dir):
     for pub in pubs.values():
         assert ros_node.wait_for_subscribers(pub, 1, timeout_s=30), proc.output()
     assert ros_node.wait_for_publishers("/fcs/command", 1, timeout_s=30), proc.output()
+    # one command per state, never resent, so it is lost if the filter's writer has not matched
+    # our reader yet: state 0 (no stick yet: released, nothing conditioned) is resent until
+    # answered, which proves that match before the first asserted command
+    warm = _state(0)
+    key = (warm.header.stamp.sec, warm.header.stamp.nanosec)
+    answered = lambda: any((c.header.stamp.sec, c.header.stamp.nanosec) == key for c in received)
+    end = time.monotonic() + 30  # as the discovery waits above
+    while not answered() and time.monotonic() < end:
+        pubs["state"].publish(warm)
+        ros_node.spin_until(answered, timeout_s=0.5)  # the resend period, not a deadline
+    assert answered(), proc.output()
     return proc, ros_node, pubs, received
 
 
@@ -68,6 +79,9 @@ def test_commands_follow_states_and_bad_input_is_released(graph):
 
     _send_stick(ros, pubs, _stick(0.55))
     for k in range(2, 6):
+        # the same stick again: younger than stick.timeout_s (0.5 s wall) however slow the round
+        # trips; the conditioner steps once per state, not per sample, so its value is unchanged
+        pubs["stick"].publish(_stick(0.55))
         cmd = _exchange(ros, pubs, received, k)
     assert not cmd.stick_released
     assert cmd.stick_conditioned[0] == pytest.approx(0.5 * (1 - math.exp(-0.4)), rel=1e-6)
@@ -81,6 +95,7 @@ def test_commands_follow_states_and_bad_input_is_released(graph):
     assert "(2 so far)" not in proc.output()  # the second warning falls in the throttle period
 
     _send_stick(ros, pubs, _stick(2.0))
+    pubs["stick"].publish(_stick(2.0))  # fresh for state 8 (stick.timeout_s as above)
     cmd = _exchange(ros, pubs, received, 8)
     assert not cmd.stick_released
     assert cmd.stick_conditioned[0] == pytest.approx(1 - math.exp(-0.1), rel=1e-6)  # clipped to 1

@@ -82,10 +82,12 @@ def test_the_stick_steps_on_a_state_with_the_hand_of_its_stamp(ros_proc, ros_nod
     assert dh == 1.0 and t_got - t_state >= WAIT_S, (samples, t_state, stick.output())  # waited, then latest
     assert stick.wait_output("no /pilot/hand for the state at 0.02 s", 10), stick.output()
 
-    # no publisher of /pilot/hand: the stick steps at once (waited 2.5 s: the stick's look-up
-    # interval of 1 s and the warning's throttle of 2 s have run out, so a wait would warn again)
+    # no publisher of /pilot/hand: the stick steps at once (waited 5 s: the stick's look-up
+    # interval of 1 s and the warning's throttle of 2 s have run out, so a wait would warn again;
+    # the rest is for the stick to learn of the removal, late if its message is resent or the
+    # stick is starved, which this process cannot see in the stick's graph to wait on it)
     node.destroy_publisher(hand_pub)
-    ros_node.spin_for(2.5)
+    ros_node.spin_for(5.0)
     send_state(3)
     assert ros_node.spin_until(lambda: 30_000_000 in samples, 10), stick.output()
     ros_node.spin_for(WAIT_S + 0.2)

@@ -7,6 +7,7 @@ import math
 import os
 import subprocess
 import sys
+import time
 
 import pytest
 import yaml
@@ -169,6 +170,17 @@ def test_command_filter_gain_set_live_reaches_the_core(ros_proc, ros_node, param
     for pub in (pub_stick, pub_state):
         assert ros_node.wait_for_subscribers(pub, 1, timeout_s=30), proc.output()
     assert ros_node.wait_for_publishers("/fcs/command", 1, timeout_s=30), proc.output()
+    # one command per state, never resent, so it is lost if the filter's writer has not matched
+    # our reader yet: state 0 (no stick yet: released, the climb starts at state 1) is resent until
+    # answered, which proves that match before the first asserted command
+    warm = _state(0)
+    key = (warm.header.stamp.sec, warm.header.stamp.nanosec)
+    answered = lambda: any((c.header.stamp.sec, c.header.stamp.nanosec) == key for c in received)
+    end = time.monotonic() + 30  # as the discovery waits above
+    while not answered() and time.monotonic() < end:
+        pub_state.publish(warm)
+        ros_node.spin_until(answered, timeout_s=0.5)  # the resend period, not a deadline
+    assert answered(), proc.output()
     client = _client(ros_node, "command_filter")
     k_h = yaml.safe_load((params_dir / "command_filter.yaml").read_text())["command_filter"]["ros__parameters"][
         "altitude"

@@ -13,6 +13,7 @@ import time
 import pytest
 from msg_samples import message_class
 from rclpy.qos import QoSProfile
+from tools_readers import flushed_counts
 
 from tiltwing_tools import cli
 
@@ -80,7 +81,11 @@ def test_bag_record_info_repair_through_the_command_line(ros_node, tmp_path):
         for i in range(100):
             pub.publish(cls(dy=i * 0.01))
             time.sleep(0.002)
-        ros_node.spin_for(1.0)
+        # wait (not a timing assertion) until the recorder has flushed all 100: the stop drains only
+        # what its queues already hold (the lz4 chunks are read with the lz4 the recorder needs)
+        written, deadline = tmp_path / "cli" / "cli_0.mcap", time.monotonic() + 20
+        while flushed_counts(written).get("/cli_test/stick", 0) < 100 and time.monotonic() < deadline:
+            time.sleep(0.2)
         os.killpg(rec.pid, signal.SIGINT)
         out, _ = rec.communicate(timeout=20)
     finally:

@@ -12,7 +12,7 @@ import pytest
 import yaml
 from msg_samples import fill, message_class
 from rclpy.qos import QoSProfile, ReliabilityPolicy
-from tools_readers import first_difference, plain, read_mcap_ros2, read_rosbags
+from tools_readers import first_difference, flushed_counts, plain, read_mcap_ros2, read_rosbags
 
 from tiltwing_tools.bag_info import BagError, read_summary
 from tiltwing_tools.bag_repair import repair
@@ -22,25 +22,6 @@ pytestmark = pytest.mark.ros
 RATE_HZ = 200.0
 TOPICS = {"/rec_test/state": "AircraftState", "/rec_test/command": "FcsCommand", "/rec_test/stick": "Inceptor"}
 QOS = QoSProfile(depth=1000, reliability=ReliabilityPolicy.RELIABLE)
-
-
-def flushed_counts(path) -> dict[str, int]:
-    """Messages per topic readable so far from a file the recorder is still writing."""
-    from mcap.records import Channel, Message
-    from mcap.stream_reader import StreamReader
-
-    topics, counts = {}, {}
-    try:
-        with open(path, "rb") as fh:
-            for rec in StreamReader(fh).records:
-                if isinstance(rec, Channel):
-                    topics[rec.id] = rec.topic
-                elif isinstance(rec, Message):
-                    t = topics.get(rec.channel_id)
-                    counts[t] = counts.get(t, 0) + 1
-    except Exception:  # noqa: BLE001 - the unfinished end of the file
-        pass
-    return counts
 
 
 def start_recorder(ros_proc, path, *args):

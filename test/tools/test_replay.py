@@ -12,6 +12,7 @@ from msg_samples import message_class
 from rclpy.parameter import Parameter
 from rclpy.qos import QoSProfile
 from rclpy.serialization import deserialize_message, serialize_message
+from tools_readers import flushed_counts
 
 from tiltwing_tools.mcap_writer import BagWriter
 
@@ -214,7 +215,12 @@ def test_a_sim_time_bag_replayed_with_clock_drives_a_sim_time_node(ros_proc, ros
         m.header.stamp = c.clock
         pub_state.publish(m)
         time.sleep(dt_ns * 1e-9 / 5)
-    time.sleep(1.0)
+    # wait (not a timing assertion) until the recorder has flushed what was sent: the stop drains
+    # only what its queues already hold. n - 1: the last state, sent after the last /clock, may
+    # still wait for a newer one (the recorder's sim-time hold), and the stop writes it
+    deadline = time.monotonic() + 20
+    while flushed_counts(bag / "simbag_0.mcap").get("/replay_sim/state", 0) < n - 1 and time.monotonic() < deadline:
+        time.sleep(0.2)
     rec.signal(signal.SIGINT)
     assert rec.wait_exit(20) == 0, rec.output()
 

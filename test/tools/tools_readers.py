@@ -68,3 +68,22 @@ def read_mcap_ros2(path) -> dict[str, list]:
     for m in read_ros2_messages(os.fspath(path)):
         out.setdefault(m.channel.topic, []).append((m.log_time_ns, m.publish_time_ns, plain(m.ros_msg)))
     return out
+
+
+def flushed_counts(path) -> dict[str, int]:
+    """Messages per topic readable so far from a file the recorder is still writing."""
+    from mcap.records import Channel, Message
+    from mcap.stream_reader import StreamReader
+
+    topics, counts = {}, {}
+    try:
+        with open(path, "rb") as fh:
+            for rec in StreamReader(fh).records:
+                if isinstance(rec, Channel):
+                    topics[rec.id] = rec.topic
+                elif isinstance(rec, Message):
+                    t = topics.get(rec.channel_id)
+                    counts[t] = counts.get(t, 0) + 1
+    except Exception:  # noqa: BLE001 - the unfinished end of the file
+        pass
+    return counts
