@@ -9,7 +9,7 @@ fdm:
     rate_hz: 100.0              # fixed step (100-400 Hz usable); 100 Hz keeps tilt/gear modes well resolved by RK4
     lockstep_timeout_s: 1.0     # wall-clock wait for the command of the last state
     realtime_priority: 10       # realtime: SCHED_FIFO priority of the fdm where permitted, 0 = off (docs/performance.md)
-    lockstep_wait_for: ""       # lockstep: nodes that must subscribe /fdm/state first (launch sets "recorder")
+    lockstep_wait_for: ""       # lockstep: nodes that must subscribe the state before it is published (launch: the recorder, the loop nodes, a scripted pilot)
     init:
       r_n_m: [0.0, 0.0, 0.0]    # start at the origin; z replaced by the gear's static height when on_ground
       euler_rad: [0.0, 0.0, 0.0]

@@ -41,13 +41,18 @@ def test_gate_steps_only_on_the_command_of_the_current_state():
 
 
 def test_gate_holds_the_first_step_until_the_awaited_nodes_subscribe():
-    g = StepGate(timeout_s=0.1, wait_for=["recorder", " ", ""])
-    assert g.waiting_for == {"recorder"}
+    g = StepGate(timeout_s=0.1, wait_for=["recorder", " ", "", "fdm/sensed_state>controller"])
+    assert g.waiting_for == {("fdm/state", "recorder"), ("fdm/sensed_state", "controller")}
     g.on_command(0, 0)
     assert not g.step_now() and not g.timed_out(5.0) and g.republish()
-    assert not g.subscribed(["controller"])
-    assert g.subscribed(["controller", "recorder"])  # released by this call
-    assert g.step_now() and not g.subscribed(["recorder"])
+    readers = {"fdm/state": ["controller"], "fdm/sensed_state": ["recorder"]}
+    assert not g.subscribed(lambda t: readers[t])  # each on the other's topic: neither counts
+    assert g.awaited() == "controller (fdm/sensed_state), recorder"
+    readers["fdm/sensed_state"].append("controller")
+    assert not g.subscribed(lambda t: readers[t]) and g.awaited() == "recorder"
+    readers["fdm/state"].append("recorder")
+    assert g.subscribed(lambda t: readers[t])  # released by this call
+    assert g.step_now() and not g.subscribed(lambda t: readers[t])
 
 
 def test_pairing_matches_by_stamp_then_latest_then_fallback():
@@ -82,7 +87,7 @@ def test_waits_nest_inside_the_fdm_timeout():
 
 
 def test_a_pilot_on_simulation_time_is_waited_for_at_the_start_and_by_the_stick(tmp_path):
-    """Rule 7: the fdm holds step 0 until a pilot that flies on simulation time subscribes the
+    """Rule 7: the fdm publishes no state until a pilot that flies on simulation time subscribes the
     state, beside the recorder, and the stick waits for its hand at every state; a human's pilot
     node is not waited for, and real time waits for nobody."""
     from tiltwing_common.params import find_params_dir
@@ -184,3 +189,19 @@ def test_a_malformed_partner_entry_is_refused_by_name(entry):
     with pytest.raises(ValueError, match="lockstep_partners entry"):
         parse_partner(entry)
     assert parse_partner(" fdm/state < fdm ") == ("fdm/state", "<", "fdm")
+
+
+def test_with_sensors_the_fdm_waits_for_each_node_on_the_topic_it_reads():
+    """The FCS nodes read /fdm/sensed_state, the recorder and the pilot /fdm/state: the recorder's
+    early subscription of the sensed state must not count as its subscription of the state (its
+    hold subscribes the state last, and a bag missed 5 states when it counted)."""
+    params = lockstep_parameters("lockstep", record=True, rate_hz=100.0, sim_time_pilot="scripted_pilot", sensed=True)
+    gate = StepGate(wait_for=params["fdm"]["lockstep_wait_for"].split(","))
+    assert gate.waiting_for == {
+        ("fdm/state", "recorder"),
+        ("fdm/state", "scripted_pilot"),
+        *(("fdm/sensed_state", n) for n in LOOP_NODES),
+    }
+    assert "/fdm/sensed_state" in params["recorder"]["hold_until"]
+    plain = lockstep_parameters("lockstep", record=True, rate_hz=100.0, sensed=False)
+    assert "/fdm/sensed_state" not in plain["recorder"]["hold_until"]

@@ -101,11 +101,11 @@ def test_bag_holds_the_flight_from_its_first_step(sigint_run):
     assert np.all(steps == 1), "a state is missing from the bag"
     assert s["state.h"].max() > 10.0  # it climbed
     # the loop's other topics from the first steps too: in lockstep the recorder subscribes
-    # /fdm/state, for which the fdm holds its first step, only once it has matched a publisher on
+    # /fdm/state, for which the fdm holds its first state, only once it has matched a publisher on
     # each of them (recorder hold_topic); 5 steps allowed because a publisher learns of the
     # match a moment after the recorder does (the stick's first sample is for state 1). Counted
-    # up to the last command: the launcher stops the command filter before the fdm, and while the
-    # rest stops (longer under load) the fdm goes on stepping on the controller's latest command
+    # up to the last command (the launcher stops the fdm first; a 1 % margin for the states
+    # stepped while it stops)
     t_cmd = s["cmd.t_s"]
     assert t_cmd[0] < 0.05 and t_cmd[-1] >= 20.0, text
     assert t_cmd.size >= 0.99 * np.count_nonzero(s["state.t_s"] <= t_cmd[-1]), "commands missing from the bag"

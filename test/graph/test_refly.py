@@ -16,7 +16,7 @@ HERE = Path(__file__).resolve().parent
 MISSION = HERE / "short_mission.yaml"
 T_END_S = 20.0
 T_CMP = np.linspace(1.0, 19.0, 180)  # s: compared instants (the flight starts on the ground; the
-#                                         launcher stops the pilot first, so the end is left out)
+#                                         run stops at about 20 s, so the end is left out)
 pytestmark = pytest.mark.ros
 
 

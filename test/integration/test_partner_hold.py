@@ -1,16 +1,15 @@
 """Lockstep rule 6 over DDS: a loop node subscribes its state only once it sees the partners of its
-loop topics (``lockstep_partners``), or after PARTNER_HOLD_TIMEOUT_S with a warning naming the
-missing ones; a malformed entry stops the node with an error naming the parameter."""
+loop topics (``lockstep_partners``), or after ``lockstep_partner_timeout_s`` with a warning naming
+the missing ones; a malformed entry stops the node with an error naming the parameter."""
 
 import time
 
 import pytest
 
-from tiltwing_common.lockstep import PARTNER_HOLD_TIMEOUT_S
-
 pytestmark = pytest.mark.ros
 
 PROBE_S = 2.0  # s: the held node is seen not subscribing for this long (discovery takes < 1 s here)
+HOLD_S = 8.0  # s: the hold of the node whose partner never comes (the default, 30 s, is long for a test)
 
 
 def _state_readers(ros_node) -> set[str]:
@@ -28,6 +27,8 @@ def test_a_loop_node_subscribes_its_state_once_its_partner_is_seen_or_after_the_
             "command_filter",
             "-p",
             f"lockstep_partners:=['{partner}']",
+            "-p",
+            f"lockstep_partner_timeout_s:={HOLD_S}",
             params=[params_dir / "command_filter.yaml"],
             name=name,
         )
@@ -49,7 +50,7 @@ def test_a_loop_node_subscribes_its_state_once_its_partner_is_seen_or_after_the_
         assert ros_node.spin_until(lambda: "filter_waits" in _state_readers(ros_node), timeout_s=30), waits.output()
         # the other one waits for a node that never comes: it subscribes once its hold is over
         assert ros_node.spin_until(lambda: "filter_never" in _state_readers(ros_node), timeout_s=60), never.output()
-        assert time.monotonic() - t_start >= PARTNER_HOLD_TIMEOUT_S  # not before its hold ran out
+        assert time.monotonic() - t_start >= HOLD_S  # not before its hold ran out
         assert "still not seen: pilot/stick<nobody" in never.output()
         assert "still not seen" not in waits.output()
     finally:

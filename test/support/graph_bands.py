@@ -69,8 +69,8 @@ def hand_lag_steps(bag, t_until_s: float, dt_s: float = 0.01) -> int:
     """The largest number of steps by which the stick's step ran ahead of the newest pilot hand
     that had reached the recorder before it: for each /pilot/stick sample (stamped with its state's
     time) up to t_until_s the newest /pilot/hand logged before the sample, and the difference of
-    their stamps (the launcher stops the pilot first, so after the flown span the stick steps on
-    without hands)."""
+    their stamps (up to t_until_s: at the end of the run the pilot may stop before the stick's
+    last steps)."""
     from mcap_ros2.reader import read_ros2_messages
 
     def rows(topic):

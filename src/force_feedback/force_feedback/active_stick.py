@@ -12,7 +12,7 @@ from collections.abc import Mapping
 from dataclasses import astuple, dataclass, field
 from typing import Any
 
-from tiltwing_common.lockstep import PARTNERS_PARAM
+from tiltwing_common.lockstep import PARTNER_PARAMS
 from tiltwing_common.params import Param, Schema
 
 from .cue_laws import CUE_SCHEMA, cue, cue_params
@@ -60,7 +60,7 @@ NODE_PARAMS = [
 # the backend and the rates are set at start-up
 LIVE_CUE = tuple(CUE_SCHEMA.names())
 ACTIVE_STICK_SCHEMA = Schema(
-    "active_stick", NODE_PARAMS + [PARTNERS_PARAM] + list(CUE_SCHEMA) + list(STICK_SCHEMA) + EVDEV_PARAMS
+    "active_stick", NODE_PARAMS + PARTNER_PARAMS + list(CUE_SCHEMA) + list(STICK_SCHEMA) + EVDEV_PARAMS
 )
 
 

@@ -12,7 +12,8 @@ With use_sim_time and trigger 'state' the node's clock follows the state stamps
 With trigger 'state' and hand_wait_s > 0 (lockstep with a pilot on simulation time) the step on a
 state waits until the /pilot/hand stamped with the state's stamp is there, at most hand_wait_s of
 wall time, then takes the latest hand (tiltwing_common.lockstep, rules 5 and 7, StampPairing);
-while no node publishes /pilot/hand it steps at once.
+while the pilot does not publish /pilot/hand (the node named by its 'pilot/hand<...' entry of
+lockstep_partners, else any node) it steps at once: a pilot that left is not waited for.
 """
 
 from __future__ import annotations
@@ -26,7 +27,7 @@ from rclpy.clock import Clock, ClockType
 from rclpy.node import Node
 
 from tiltwing_common.cdr import CdrError
-from tiltwing_common.lockstep import MATCHED, StampPairing, stamp_ns
+from tiltwing_common.lockstep import MATCHED, StampPairing, parse_partner, stamp_ns
 from tiltwing_common.ros import clock_from_stamps, declare_and_validate, hold_for_partners, publisher_qos, run_node
 from tiltwing_common.state_convert import state_cdr_to_outputs
 from tiltwing_msgs.msg import AircraftState, FcsCommand, ForceFeedbackCue, Inceptor, PilotHand
@@ -68,6 +69,7 @@ class ActiveStickNode(Node):
             self,
             p["lockstep_partners"],
             lambda: self.create_subscription(AircraftState, "fdm/state", self.on_state, 10, raw=True),
+            p["lockstep_partner_timeout_s"],
         )
         if p["trigger"] == "timer":
             self.create_timer(1.0 / p["rate_hz"], lambda: self.tick(None))
@@ -75,6 +77,16 @@ class ActiveStickNode(Node):
         self.wait_s = p["hand_wait_s"] if p["trigger"] == "state" else 0.0
         self.pairing = StampPairing(self.wait_s, keep=8, answer_once=False)
         self.pilot_seen_wall_s = -math.inf
+        # the pilot waited for, by name where the launch names it ('pilot/hand<scripted_pilot'):
+        # another node on /pilot/hand (the live station) is not that pilot
+        self.pilot_name = next(
+            (
+                n
+                for t, d, n in map(parse_partner, filter(None, p["lockstep_partners"]))
+                if (t, d) == ("pilot/hand", "<")
+            ),
+            "",
+        )
         if self.wait_s > 0:
             self.create_timer(0.01, self.on_wait_timer, clock=Clock(clock_type=ClockType.STEADY_TIME))
         self.get_logger().info(f"active stick: backend {p['backend']}, trigger {p['trigger']}")
@@ -110,20 +122,26 @@ class ActiveStickNode(Node):
         self._step_if_ready(self.pairing.ready(time.monotonic()))
 
     def _pilot_publishes(self) -> bool:
-        """Whether a node publishes /pilot/hand (looked up at most every PUBLISHER_CHECK_S wall
-        seconds once one was seen; a pilot that exited is not waited for)."""
+        """Whether the pilot publishes /pilot/hand (looked up at most every PUBLISHER_CHECK_S wall
+        seconds once it was seen; a pilot that exited is not waited for)."""
         now = time.monotonic()
         if now - self.pilot_seen_wall_s > PUBLISHER_CHECK_S:
-            if self.count_publishers(self.hand_sub.topic_name) == 0:
+            if not self._pilot_there():
                 return False
             self.pilot_seen_wall_s = now
         return True
+
+    def _pilot_there(self) -> bool:
+        """The named pilot (lockstep_partners) among the publishers of /pilot/hand, else any node."""
+        if not self.pilot_name:
+            return self.count_publishers(self.hand_sub.topic_name) > 0
+        return self.pilot_name in {i.node_name for i in self.get_publishers_info_by_topic(self.hand_sub.topic_name)}
 
     def on_wait_timer(self) -> None:
         ready = self.pairing.ready(time.monotonic())
         if ready is not None and ready[2] != MATCHED:
             dt, stamp = ready[0]
-            if self.count_publishers(self.hand_sub.topic_name) == 0:  # the pilot has left (its end)
+            if not self._pilot_there():  # the pilot has left (the end of its input)
                 self.pilot_seen_wall_s = -math.inf
                 self.get_logger().info("the pilot has left: the stick steps with its last hand", once=True)
                 self._step_if_ready(ready)

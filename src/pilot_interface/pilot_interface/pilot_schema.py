@@ -4,7 +4,7 @@ joy_pilot, joystick_pilot, keyboard_pilot. No rclpy here."""
 from __future__ import annotations
 
 from force_feedback.evdev_bridge import EVDEV_PARAMS
-from tiltwing_common.lockstep import PARTNERS_PARAM
+from tiltwing_common.lockstep import PARTNER_PARAMS
 from tiltwing_common.params import Param, Schema
 
 from .joy_mapping import JOY_PARAMS
@@ -20,7 +20,7 @@ SCRIPTED_SCHEMA = Schema(
         RATE,
         Param("script_path", "", doc="mission script (YAML); empty: params/missions/paper_mission.yaml"),
         Param("exit_when_done", False, doc="exit when the script ends: 0 complete, 1 when a segment timed out"),
-        PARTNERS_PARAM,
+        *PARTNER_PARAMS,
     ],
 )
 RECORDED_SCHEMA = Schema(
@@ -33,7 +33,7 @@ RECORDED_SCHEMA = Schema(
             doc="hand recording to fly (CSV of pilot_interface.recorded_pilot, written by tiltwing refly)",
         ),
         Param("exit_when_done", False, doc="exit 0 once simulation time has passed the recording's last sample"),
-        PARTNERS_PARAM,
+        *PARTNER_PARAMS,
     ],
 )
 JOY_SCHEMA = Schema("joy_pilot", [RATE] + JOY_PARAMS)

@@ -54,6 +54,7 @@ class RecordedPilotNode(Node):
             self,
             p["lockstep_partners"],
             lambda: self.create_subscription(AircraftState, "fdm/state", self.on_state, 10, raw=True),
+            p["lockstep_partner_timeout_s"],
         )
         self.get_logger().info(
             f"{len(self.pilot.recording)} hand samples to {self.pilot.end_s:.2f} s "

@@ -52,6 +52,7 @@ class ScriptedPilotNode(Node):
             self,
             p["lockstep_partners"],
             lambda: self.create_subscription(AircraftState, "fdm/state", self.on_state, 10, raw=True),
+            p["lockstep_partner_timeout_s"],
         )
         self.get_logger().info(
             f"mission {self.pilot.script.name!r} from {path}: "

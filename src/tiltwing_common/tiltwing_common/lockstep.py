@@ -45,7 +45,7 @@ Rules
    **Every edge of the loop is matched before state 0** (:data:`LOOP_EDGES`). DDS matches a
    writer with a reader when each side has discovered the other, and a sample written before
    that is lost (volatile): a stick sample of state 1 that never reached the command filter,
-   its reader matched 1.5 s after the first step (2 launches in 10, seen). So each loop node
+   its reader matched 1.5 s after the first step (a start-up fallback in 2-3 launches of 10, seen). So each loop node
    (the stick, the command filter, the controller, a pilot on simulation time) subscribes its
    state only once it sees, on each of its loop topics, the partner node on the other side
    (``lockstep_partners``, :func:`loop_partners`, :class:`PartnerHold`; at most
@@ -54,7 +54,7 @@ Rules
    node starts from the same state 0, with both ends of every edge matched.
 7. **A pilot on simulation time is waited for; a human is not.** A pilot that flies on
    simulation time (the scripted and the recorded pilot: its input starts at its first state)
-   answers each state with its hand input stamped t_k. The fdm holds step 0 until it subscribes
+   answers each state with its hand input stamped t_k. The fdm publishes no state until it subscribes
    the state (rule 6): the loop nodes alone answer state 0, and a pilot that subscribed late began
    its script where the loop had already flown on (0.85 s into a run, seen). And the stick steps
    on state k once the hand stamped t_k is there (``hand_wait_s`` = :data:`HAND_WAIT_S`, rule 5),
@@ -83,6 +83,7 @@ FDM_STEP_ORDER = ("/clock", "/fdm/state", "/fdm/sensed_state", "/fdm/odom")
 # with sensors on (tiltwing_fdm.sensors): the state the flight control system sees; the stick, the
 # command filter and the controller subscribe it under their name for the state (fdm/state remapped)
 SENSED_STATE_TOPIC = "/fdm/sensed_state"
+STATE_TOPIC = "fdm/state"  # the state as the nodes name it (relative: it resolves in a namespace)
 STICK_STEP_ORDER = ("/force_feedback/cue", "/pilot/stick")
 CONTROLLER_STEP_ORDER = ("/fcs/status", "/fcs/actuator_command")
 
@@ -94,7 +95,10 @@ COMMAND_WAIT_S = 0.7  # controller: a state waits this long for the FcsCommand o
 FDM_TIMEOUT_S = 1.0  # fdm: waits this long for the actuator command of its state
 REPUBLISH_PERIOD_S = 0.5  # fdm: state 0 again until the first command (rule 6)
 RECORDER_HOLD_TIMEOUT_S = 10.0  # recorder: longest hold of HOLD_TOPIC (rule 6)
-PARTNER_HOLD_TIMEOUT_S = 10.0  # a loop node: longest hold of its state subscription (rule 6)
+# a loop node: longest hold of its state subscription (rule 6). The launcher starts the nodes one
+# after another, the fdm last; a node waited 2-4 s for its partners here, and a slow machine must
+# not run out of it (the hold is only a bound for a partner that never comes)
+PARTNER_HOLD_TIMEOUT_S = 30.0
 
 # --- the recorder's hold (rule 6); names in the root namespace: a graph run under a namespace
 # passes them with its prefix (tiltwing_tools.graph_description), since the recorder matches names
@@ -126,14 +130,24 @@ LOOP_EDGES = (
     ("fcs/command", "command_filter", "controller"),
     ("fcs/actuator_command", "controller", "fdm"),
 )
-# the parameter of every node that holds (tiltwing launch sets it from loop_partners)
-PARTNERS_PARAM = Param(
-    "lockstep_partners",
-    [""],
-    doc="lockstep (tiltwing_common.lockstep rule 6): subscribe the state only once each partner is "
-    "seen: 'topic<node' (node publishes the topic this node reads), 'topic>node' (node subscribes "
-    "the topic this node writes); at most 10 s (PARTNER_HOLD_TIMEOUT_S); empty = subscribe at once",
-)
+# the parameters of every node that holds (tiltwing launch sets the partners from loop_partners)
+PARTNER_PARAMS = [
+    Param(
+        "lockstep_partners",
+        [""],
+        doc="lockstep (tiltwing_common.lockstep rule 6): subscribe the state only once each partner "
+        "is seen: 'topic<node' (node publishes the topic this node reads), 'topic>node' (node "
+        "subscribes the topic this node writes); empty = subscribe at once",
+    ),
+    Param(
+        "lockstep_partner_timeout_s",
+        PARTNER_HOLD_TIMEOUT_S,
+        0.0,
+        3600.0,
+        "s",
+        "longest wall time the state waits for lockstep_partners; then it is subscribed with a warning",
+    ),
+]
 
 
 def loop_partners(node: str, sim_time_pilot: str = "") -> list[str]:
@@ -201,9 +215,12 @@ def realtime_stick_wait_s(rate_hz: float) -> float:
     return 0.5 / rate_hz
 
 
-def lockstep_parameters(mode: str, record: bool, rate_hz: float, sim_time_pilot: str = "") -> dict[str, dict[str, Any]]:
+def lockstep_parameters(
+    mode: str, record: bool, rate_hz: float, sim_time_pilot: str = "", sensed: bool = False
+) -> dict[str, dict[str, Any]]:
     """{node name: {parameter: value}} that a launch passes so the nodes follow these rules;
-    ``sim_time_pilot`` the node name of a pilot that flies on simulation time (rule 7), or ''."""
+    ``sim_time_pilot`` the node name of a pilot that flies on simulation time (rule 7), or '';
+    ``sensed``: sensors on, the FCS nodes read /fdm/sensed_state (remapped by the launch)."""
     if mode != "lockstep":
         return {"command_filter": {"stick_wait_s": realtime_stick_wait_s(rate_hz)}}
     params = {
@@ -216,12 +233,16 @@ def lockstep_parameters(mode: str, record: bool, rate_hz: float, sim_time_pilot:
     holding = [*LOOP_NODES, *([sim_time_pilot] if sim_time_pilot else [])]
     for node in holding:
         params.setdefault(node, {})["lockstep_partners"] = loop_partners(node, sim_time_pilot)
-    wait_for = (["recorder"] if record else []) + holding
+    # each awaited on the topic it reads: the recorder subscribes the sensed state first, and its
+    # subscription of that one must not count as the recorder's of the state (5 states were lost)
+    sensed_topic = SENSED_STATE_TOPIC.lstrip("/")
+    wait_for = (["recorder"] if record else []) + [f"{sensed_topic}>{n}" if sensed else n for n in LOOP_NODES]
+    wait_for += [sim_time_pilot] if sim_time_pilot else []
     params["fdm"]["lockstep_wait_for"] = ",".join(wait_for)
     if record:
         params["recorder"] = {
             "hold_topic": HOLD_TOPIC,
-            "hold_until": list(LOOP_TOPICS),
+            "hold_until": [*LOOP_TOPICS, *([SENSED_STATE_TOPIC] if sensed else [])],
             "hold_timeout_s": RECORDER_HOLD_TIMEOUT_S,
         }
     return params
@@ -252,12 +273,14 @@ class StepGate:
     """The fdm's side (rules 4 and 6): whether the step after state ``seq`` may be taken.
 
     ``on_command(state_seq, seq)`` for every valid command; ``matched`` is then True once a
-    command answering the current state arrived. ``waiting_for`` holds the nodes that must
-    subscribe the state before the first step (``subscribed`` removes them)."""
+    command answering the current state arrived. ``waiting_for`` holds the (topic, node) pairs,
+    a node that must subscribe a topic before the first state is published (the fdm node) and
+    the first step (``subscribed`` removes them); ``wait_for`` entries are ``'node'`` (the state,
+    ``fdm/state``) or ``'topic>node'`` (an FCS node that reads ``fdm/sensed_state``)."""
 
     def __init__(self, timeout_s: float = FDM_TIMEOUT_S, wait_for: Iterable[str] = ()) -> None:
         self.timeout_s = float(timeout_s)
-        self.waiting_for = {n.strip() for n in wait_for if n and n.strip()}
+        self.waiting_for = {_awaited(e) for e in wait_for if e and e.strip()}
         self.matched = False
         self.have_command = False
 
@@ -269,12 +292,20 @@ class StepGate:
     def on_step(self) -> None:
         self.matched = False
 
-    def subscribed(self, node_names: Iterable[str]) -> bool:
-        """Drop the awaited nodes that now subscribe; True if this released the last of them."""
+    def subscribed(self, readers_of: Callable[[str], Iterable[str]]) -> bool:
+        """Drop the awaited nodes that now subscribe their topic (``readers_of(topic)``: the names
+        of its subscribers); True if this released the last of them."""
         if not self.waiting_for:
             return False
-        self.waiting_for -= set(node_names)
+        readers = {topic: set(readers_of(topic)) for topic in {t for t, _ in self.waiting_for}}
+        self.waiting_for = {(t, n) for t, n in self.waiting_for if n not in readers[t]}
         return not self.waiting_for
+
+    def awaited(self) -> str:
+        """The awaited nodes, for a log line: 'recorder, controller (fdm/sensed_state)'."""
+        return ", ".join(
+            n if t == STATE_TOPIC else f"{n} ({t})" for t, n in sorted(self.waiting_for, key=lambda e: e[1])
+        )
 
     def step_now(self) -> bool:
         """A matching command is there and nothing else is awaited: step at once."""
@@ -287,6 +318,12 @@ class StepGate:
     def republish(self) -> bool:
         """State 0 again (rule 6): no command yet, or awaited nodes not yet subscribed."""
         return not self.have_command or bool(self.waiting_for)
+
+
+def _awaited(entry: str) -> tuple[str, str]:
+    """A lockstep_wait_for entry as (topic, node): ``'node'`` -> (STATE_TOPIC, node)."""
+    topic, sep, node = entry.strip().rpartition(">")
+    return (topic.strip() or STATE_TOPIC) if sep else STATE_TOPIC, node.strip()
 
 
 class StampPairing:

@@ -10,7 +10,8 @@ per state and stamps its sample with the state's stamp) the answer to a state wa
 sample with the same stamp has arrived, at most stick_wait_s of wall time, then takes the latest
 (tiltwing_common.lockstep, rules 2 and 5, StampPairing): the command for state k then uses the
 stick of state k, as in the in-process chain. State 0 is answered at once, stick released: the stick
-steps from state 1 on (it has no time step before), so no sample of state 0 ever comes.
+steps from state 1 on (it has no time step before), so no sample of state 0 ever comes; the same
+state 0 again (the fdm republishes it until its first command) gets the same command again.
 Every message is taken and published serialized (command_filter.convert *_cdr; tiltwing_common.cdr
 says why). Parameters: params/command_filter.yaml (COMMAND_FILTER_SCHEMA) and stick_wait_s; the
 feedback gains of command_filter.filter.LIVE_GAINS may be set while the node runs, the rest is
@@ -26,7 +27,7 @@ from rclpy.clock import Clock, ClockType
 from rclpy.node import Node
 
 from tiltwing_common.cdr import CdrError
-from tiltwing_common.lockstep import MATCHED, PARTNERS_PARAM, StampPairing, stamp_ns
+from tiltwing_common.lockstep import MATCHED, PARTNER_PARAMS, StampPairing, stamp_ns
 from tiltwing_common.params import Param, Schema
 from tiltwing_common.ros import clock_from_stamps, declare_and_validate, hold_for_partners, publisher_qos, run_node
 from tiltwing_common.state_convert import state_cdr_to_outputs
@@ -51,7 +52,7 @@ NODE_SCHEMA = Schema(
             "lockstep: wall time a state waits for the stick "
             "sample with its stamp before the latest sample is used; 0 = answer at once",
         ),
-        PARTNERS_PARAM,
+        *PARTNER_PARAMS,
     ],
 )
 
@@ -72,6 +73,7 @@ class CommandFilterNode(Node):
         self.set_time = clock_from_stamps(self)
         # states wait for the stick sample of their stamp; every state is answered (no dedupe)
         self.pairing = StampPairing(self.wait_s, keep=8, answer_once=False)
+        self.first = None  # (serialized state 0, its serialized command): a repeat gets it again
         self.pub = self.create_publisher(FcsCommand, "fcs/command", publisher_qos())
         # serialized in and out on the lockstep chain (tiltwing_common.cdr says why)
         self.create_subscription(Inceptor, "pilot/stick", self.on_stick, 10, raw=True)
@@ -79,6 +81,7 @@ class CommandFilterNode(Node):
             self,
             p["lockstep_partners"],
             lambda: self.create_subscription(AircraftState, "fdm/state", self.on_state, 10, raw=True),
+            p["lockstep_partner_timeout_s"],
         )
         if self.wait_s > 0:
             self.create_timer(0.01, self.on_wait_timer, clock=Clock(clock_type=ClockType.STEADY_TIME))
@@ -112,7 +115,14 @@ class CommandFilterNode(Node):
         sec, nanosec, outputs = state_cdr_to_outputs(data)
         stamp = Time(sec=sec, nanosec=nanosec)
         self.set_time(stamp)
-        if self.wait_s <= 0 or outputs.seq == 0:  # the stick steps from state 1 on (no dt before)
+        if outputs.seq == 0:  # the stick steps from state 1 on (no dt before): at once
+            if self.first is not None and self.first[0] == bytes(data):
+                self.pub.publish(self.first[1])  # the fdm's republish (rule 6): the same answer again
+            else:
+                cdr = self.answer(stamp, outputs)
+                self.first = None if cdr is None else (bytes(data), cdr)
+            return
+        if self.wait_s <= 0:
             self.answer(stamp, outputs)
             return
         self.pairing.on_state(stamp_ns(sec, nanosec), (stamp, outputs), outputs.seq, time.monotonic())
@@ -134,7 +144,8 @@ class CommandFilterNode(Node):
             )
         self.answer(stamp, outputs)
 
-    def answer(self, stamp, outputs) -> None:
+    def answer(self, stamp, outputs):
+        """Step the core on this state, publish the command; the serialized command, or None."""
         g = self.guard.evaluate(self._now_s())
         if g.kind == STALE:  # NONFINITE was reported on receipt
             self.get_logger().warn(f"{g.reason}: stick released", throttle_duration_sec=WARN_PERIOD_S)
@@ -144,8 +155,10 @@ class CommandFilterNode(Node):
             out = self.core.step(g.stick, outputs, released=g.released)
         except ValueError as exc:
             self.get_logger().warn(f"state skipped: {exc}", throttle_duration_sec=WARN_PERIOD_S)
-            return
-        self.pub.publish(filter_output_to_cdr(out, stamp.sec, stamp.nanosec))
+            return None
+        cdr = filter_output_to_cdr(out, stamp.sec, stamp.nanosec)
+        self.pub.publish(cdr)
+        return cdr
 
 
 def main(args=None) -> int:

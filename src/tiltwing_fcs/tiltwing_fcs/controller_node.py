@@ -23,7 +23,7 @@ from rclpy.node import Node
 from rclpy.qos import QoSProfile, ReliabilityPolicy
 
 from tiltwing_common.cdr import CdrError
-from tiltwing_common.lockstep import PARTNERS_PARAM
+from tiltwing_common.lockstep import PARTNER_PARAMS
 from tiltwing_common.params import Param, Schema
 from tiltwing_common.ros import clock_from_stamps, declare_and_validate, hold_for_partners, publisher_qos, run_node
 
@@ -45,7 +45,7 @@ NODE_SCHEMA = Schema(
             "Hz",
             "control step rate: the fdm's rate_hz (tiltwing launch passes its --rate-hz to both)",
         ),
-        PARTNERS_PARAM,
+        *PARTNER_PARAMS,
     ],
 )
 
@@ -76,6 +76,7 @@ class ControllerNode(Node):
             self,
             p["lockstep_partners"],
             lambda: self.create_subscription(AircraftState, "fdm/state", self.on_state, qos, raw=True),
+            p["lockstep_partner_timeout_s"],
         )
         self.create_timer(0.01, self.poll, clock=Clock(clock_type=ClockType.STEADY_TIME))
         self.get_logger().info(f"controller ready (command wait {p['command_wait_s']:g} s)")

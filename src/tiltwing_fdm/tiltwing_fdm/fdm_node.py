@@ -72,6 +72,7 @@ NODE_SCHEMA = Schema(
     ]
     + SENSORS_SCHEMA.params,
 )
+WAIT_FOR_POLL_S = 0.05  # lockstep_wait_for: wall s between looks at the graph
 MAX_CATCH_UP_S = 0.25  # realtime: most simulation time stepped in one tick after a stall
 REANCHOR_S = 1.0  # realtime: further behind than this, pacing restarts from now
 
@@ -105,6 +106,8 @@ class FdmNode(Node):
         steady = Clock(clock_type=ClockType.STEADY_TIME)
         self._last_pub_wall = time.monotonic()
         if self.lockstep:
+            if self.gate.waiting_for:  # a quick look at the graph until they all listen (rule 6)
+                self._wait_timer = self.create_timer(WAIT_FOR_POLL_S, self.on_wait_for, clock=steady)
             self.create_timer(REPUBLISH_PERIOD_S, self.on_republish, clock=steady)
             self.create_timer(watchdog_period_s(self.gate.timeout_s), self.on_watchdog, clock=steady)
         else:
@@ -112,7 +115,7 @@ class FdmNode(Node):
             self.trace = steptrace.from_env("fdm")  # $TILTWING_STEP_TRACE: per-tick trace
             self._realtime_scheduling(int(p["realtime_priority"]))
             self.create_timer(self.core.dt_s, self.on_tick, clock=steady)
-        if not (self.lockstep and self.gate.waiting_for):  # else once they listen (on_republish)
+        if not (self.lockstep and self.gate.waiting_for):  # else once they listen (on_wait_for)
             self.publish(self.core.outputs())
         sensed = ", sensors on: fdm/sensed_state" if self.sensors is not None else ""
         self.get_logger().info(f"fdm running in {p['mode']} mode at {p['rate_hz']:g} Hz{sensed}")
@@ -147,22 +150,25 @@ class FdmNode(Node):
         elif self.lockstep and self.gate.step_now():
             self.do_step()
 
-    def on_republish(self) -> None:
+    def on_wait_for(self) -> None:
+        """lockstep_wait_for: publish the first state once every awaited node subscribes it."""
         if self.gate.waiting_for:
-            subscribed = {
-                i.node_name
-                for topic in ("fdm/state", "fdm/sensed_state")  # the FCS nodes read the sensed one
-                for i in self.get_subscriptions_info_by_topic(self.resolve_topic_name(topic))
-            }
-            if self.gate.subscribed(subscribed):
-                # the first state, now that they all listen: its answer makes the first step
-                self.get_logger().info("every awaited node subscribed the state: stepping")
-                self.publish(self.core.outputs())
+            readers_of = lambda topic: [
+                i.node_name for i in self.get_subscriptions_info_by_topic(self.resolve_topic_name(topic))
+            ]
+            if not self.gate.subscribed(readers_of):
+                self.get_logger().info(
+                    f"waiting for {self.gate.awaited()} to subscribe the state",
+                    throttle_duration_sec=5.0,
+                )
                 return
-            self.get_logger().info(
-                f"waiting for {', '.join(sorted(self.gate.waiting_for))} to subscribe the state",
-                throttle_duration_sec=5.0,
-            )
+            # the first state, now that they all listen: its answer makes the first step
+            self.get_logger().info("every awaited node subscribed the state: stepping")
+            self.publish(self.core.outputs())
+        self.destroy_timer(self._wait_timer)
+
+    def on_republish(self) -> None:
+        if self.gate.waiting_for:  # no state before they all listen (on_wait_for)
             return
         if self.gate.republish() and not self.core.stopped:
             self.publish(self.core.outputs())

@@ -47,8 +47,9 @@ _RUN_PARAMS = [
         "lockstep_wait_for",
         "",
         doc="lockstep: comma-separated node names (e.g. 'recorder') that must subscribe "
-        "/fdm/state or /fdm/sensed_state before the first state is published, so that they miss "
-        "nothing (tiltwing_common.lockstep rule 6); '' = publish state 0 at once",
+        "fdm/state, or 'topic>node' entries for another topic (an FCS node reading "
+        "fdm/sensed_state), before the first state is published, so that they miss nothing "
+        "(tiltwing_common.lockstep rule 6); '' = publish state 0 at once",
     ),
     P(
         "init.r_n_m",

@@ -47,7 +47,7 @@ PILOTS = {
 # a pilot that is not of pilot_interface: the pilot station (the hand from the PFD page in the browser)
 PILOT_PACKAGES = {"browser": "tiltwing_station"}
 # pilots that fly a finite input on simulation time and exit 0 at its end (unless keep_running): the
-# run ends then; in lockstep the fdm holds step 0 until they listen (tiltwing_common.lockstep rule 7)
+# run ends then; in lockstep the fdm publishes no state until they listen (tiltwing_common.lockstep rule 7)
 FINITE_PILOTS = ("scripted", "recorded")
 STICKS = ("virtual", "evdev")
 MODES = ("lockstep", "realtime")
@@ -172,11 +172,9 @@ def describe_graph(o: GraphOptions, params_dir: Path, run_dir: Path) -> list[Nod
         raise ValueError(f"unknown mode {o.mode!r}; one of {', '.join(MODES)}")
     params_dir = Path(params_dir)
     # a pilot that flies on simulation time is waited for at the start and by the stick (lockstep rule 7)
-    protocol = lockstep_parameters(o.mode, o.record, o.rate_hz, PILOTS[o.pilot] if o.pilot in FINITE_PILOTS else "")
     sensed = sensors_enabled(params_dir)
-    if sensed and "recorder" in protocol:
-        rec = protocol["recorder"]
-        protocol["recorder"] = {**rec, "hold_until": [*rec["hold_until"], SENSED_STATE_TOPIC]}
+    pilot = PILOTS[o.pilot] if o.pilot in FINITE_PILOTS else ""
+    protocol = lockstep_parameters(o.mode, o.record, o.rate_hz, pilot, sensed=sensed)
     sim = {"use_sim_time": True}
     rate = {"rate_hz": float(o.rate_hz)}
     ns = o.namespace.strip("/")

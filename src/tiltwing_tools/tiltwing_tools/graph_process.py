@@ -2,9 +2,11 @@
 
     python -m tiltwing_tools.graph_process '<json>' --ros-args --params-file A.yaml --params-file B.yaml
 
-``<json>`` lists the nodes in start order, each ``{"name": <node>, "params": {name: value}}``;
-``name`` is one of :data:`NODE_CLASSES` (the node classes of the node executables, unchanged) and
-``params`` are that node's own overrides (what ``-p name:=value`` gives a node process). The
+``<json>`` lists the nodes in start order, each ``{"name": <node>, "params": {name: value},
+"remaps": [[from, to], ...]}``; ``name`` is one of :data:`NODE_CLASSES` (the node classes of the
+node executables, unchanged), ``params`` are that node's own overrides (what ``-p name:=value``
+gives a node process) and ``remaps`` its own remappings (``-r from:=to``; the FCS nodes read
+/fdm/sensed_state that way with sensors on). The
 parameter files are global: rclpy hands each node the section of its own name, and each node
 validates that section against its schema. The nodes still talk over DDS (rclpy has no
 intra-process transport), but deliveries between nodes of one process are much cheaper, and one
@@ -23,6 +25,7 @@ from tiltwing_common.ros import run_nodes
 
 NODE_CLASSES = {
     "scripted_pilot": "pilot_interface.scripted_pilot_node:ScriptedPilotNode",
+    "recorded_pilot": "pilot_interface.recorded_pilot_node:RecordedPilotNode",
     "joy_pilot": "pilot_interface.joy_pilot_node:JoyPilotNode",
     "joystick_pilot": "pilot_interface.joystick_pilot_node:JoystickPilotNode",
     "keyboard_pilot": "pilot_interface.keyboard_pilot_node:KeyboardPilotNode",
@@ -34,13 +37,14 @@ NODE_CLASSES = {
 }
 
 
-def make_node(name: str, params: dict):
-    """The node ``name`` of :data:`NODE_CLASSES` with its own parameter overrides."""
+def make_node(name: str, params: dict, remaps=()):
+    """The node ``name`` of :data:`NODE_CLASSES` with its own parameter overrides and remappings."""
     from rclpy.parameter import Parameter
 
     module, cls = NODE_CLASSES[name].split(":")
     node_cls = getattr(importlib.import_module(module), cls)
-    return node_cls(parameter_overrides=[Parameter(k, value=v) for k, v in params.items()])
+    cli_args = ["--ros-args", *(a for src, dst in remaps for a in ("-r", f"{src}:={dst}"))] if remaps else None
+    return node_cls(parameter_overrides=[Parameter(k, value=v) for k, v in params.items()], cli_args=cli_args)
 
 
 def parse_nodes(text: str) -> list[dict]:
@@ -53,6 +57,9 @@ def parse_nodes(text: str) -> list[dict]:
             raise ValueError(f"unknown node {n.get('name')!r}; known: {', '.join(NODE_CLASSES)}")
         if not isinstance(n.get("params", {}), dict):
             raise ValueError(f"node {n['name']}: params must be a mapping")
+        remaps = n.get("remaps", [])
+        if not isinstance(remaps, list) or not all(isinstance(r, list) and len(r) == 2 for r in remaps):
+            raise ValueError(f"node {n['name']}: remaps must be a list of [from, to] pairs")
     return nodes
 
 
@@ -66,7 +73,7 @@ def main(argv=None) -> int:
     except ValueError as exc:
         print(f"error: graph_process: {exc}", file=sys.stderr, flush=True)
         return 2
-    makers = [functools.partial(make_node, n["name"], n.get("params", {})) for n in nodes]
+    makers = [functools.partial(make_node, n["name"], n.get("params", {}), n.get("remaps", [])) for n in nodes]
     return run_nodes(makers, argv, executor="events")
 
 

@@ -78,7 +78,6 @@ GRAPH_NODE_NAMES = {
     "active_stick",
     "command_filter",
     "controller",
-    "fdm",
     "state_publisher",
     "recorder",
     "tiltwing_launch",
@@ -98,7 +97,6 @@ STOP_ORDER = [
     "active_stick",
     "command_filter",
     "controller",
-    "fdm",
     "state_publisher",
     "graph",
     "recorder",
@@ -243,7 +241,7 @@ class GraphProcessSpec(NodeSpec):
     nodes: list = None
 
     def argv(self) -> list[str]:
-        listing = [{"name": n.name, "params": _overrides(n.ros_args)} for n in self.nodes]
+        listing = [{"name": n.name, **graph_process_entry(n.ros_args)} for n in self.nodes]
         argv = [sys.executable, "-m", "tiltwing_tools.graph_process", json.dumps(listing), "--ros-args"]
         for n in self.nodes:
             for p in n.params:
@@ -251,18 +249,23 @@ class GraphProcessSpec(NodeSpec):
         return argv
 
 
-def _overrides(ros_args: list[str]) -> dict:
-    """{name: value} of the ``-p name:=value`` pairs of a node's ROS arguments (YAML values, as
-    rcl reads them)."""
+def graph_process_entry(ros_args: list[str]) -> dict:
+    """A node's ROS arguments as tiltwing_tools.graph_process takes them: ``params`` {name: value}
+    of its ``-p name:=value`` pairs (YAML values, as rcl reads them) and ``remaps`` [[from, to]]
+    of its ``-r from:=to`` pairs. ValueError for any other argument (a namespace, ``__ns``, is
+    refused before: the graph process takes none)."""
     import yaml
 
-    out = {}
+    params, remaps = {}, []
     for flag, arg in zip(ros_args[::2], ros_args[1::2]):
-        if flag not in ("-p", "--param"):
+        src, _, value = arg.partition(":=")
+        if flag in ("-p", "--param"):
+            params[src] = yaml.safe_load(value)
+        elif flag in ("-r", "--remap") and not src.startswith("__"):
+            remaps.append([src, value])
+        else:
             raise ValueError(f"graph process: unsupported ROS argument {flag} {arg}")
-        name, value = arg.split(":=", 1)
-        out[name] = yaml.safe_load(value)
-    return out
+    return {"params": params, "remaps": remaps}
 
 
 def single_process_specs(specs: list[NodeSpec]) -> list[NodeSpec]:
