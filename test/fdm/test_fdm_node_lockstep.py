@@ -7,7 +7,7 @@ import struct
 
 import numpy as np
 import pytest
-from fdm_process import start_hover_fdm
+from fdm_process import HOVER_50M_ARGS, start_hover_fdm
 
 pytestmark = pytest.mark.ros
 
@@ -171,3 +171,34 @@ def test_fdm_node_reads_environment_file(ros_proc, ros_node, params_dir, tmp_pat
     for k in range(21):
         assert np.allclose(states[k].wind_n_mps, [0.0, -5.0, 0.0], atol=1e-9)
         assert states[k].v_tas_mps == pytest.approx(5.0, abs=0.0 if k == 0 else 0.01)
+
+
+END_SEQ = 20  # the state of end_s = 0.2 s at 100 Hz
+
+
+def test_fdm_node_steps_no_further_than_end_s(ros_proc, ros_node, params_dir):
+    """end_s (tiltwing launch --duration): the state at end_s is the last one, however many
+    commands answer it and however long the fdm then waits."""
+    from tiltwing_common.state_convert import u_to_actuator_msg
+    from tiltwing_fdm.trim import trim_hover
+    from tiltwing_fdm.vehicle import load_vehicle
+    from tiltwing_msgs.msg import ActuatorCommand, AircraftState
+
+    u_trim = trim_hover(load_vehicle(params_dir / "aircraft.yaml")).u
+    fdm = ros_proc(
+        "tiltwing_fdm", "fdm", *HOVER_50M_ARGS, "-p", f"end_s:={END_SEQ * 0.01}", params=[params_dir / "aircraft.yaml"]
+    )
+    pub = ros_node.node.create_publisher(ActuatorCommand, "/fcs/actuator_command", 10)
+    seqs = []
+
+    def on_state(msg):
+        seqs.append(msg.seq)
+        pub.publish(u_to_actuator_msg(u_trim, msg.header.stamp, msg.seq))  # answer each, the last too
+
+    ros_node.node.create_subscription(AircraftState, "/fdm/state", on_state, 100)
+    assert ros_node.spin_until(lambda: END_SEQ in seqs, timeout_s=60.0), fdm.output()[-3000:]
+    # 3 s: past the fdm's 1 s lockstep timeout (it would step on with the last command) and its
+    # 0.5 s republish of state 0, both of which would show here as a later state
+    ros_node.spin_for(3.0)
+    assert max(seqs) == END_SEQ and sorted(set(seqs)) == list(range(END_SEQ + 1)), seqs
+    assert "end_s reached (state 20)" in fdm.output() and "stepping with the last valid command" not in fdm.output()

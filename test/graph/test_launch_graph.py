@@ -169,7 +169,16 @@ def graph_run_20s(tmp_path_factory):
     proc, out = _launch(tmp, "--duration", "20")
     status = proc.wait(timeout=400)
     assert status == 0, out.read_text()[-3000:]
-    return tmp / "run" / "bag" / "bag_0.mcap"
+    bag = tmp / "run" / "bag" / "bag_0.mcap"
+    from mcap_ros2.reader import read_ros2_messages
+
+    # --duration 20 is the fdm's end_s: the state at 20 s is the last, wherever the stop caught the loop
+    last = max(
+        m.ros_msg.header.stamp.sec * 10**9 + m.ros_msg.header.stamp.nanosec
+        for m in read_ros2_messages(str(bag), topics=["/fdm/state"])
+    )
+    assert last == 20_000_000_000, last
+    return bag
 
 
 def _stick_samples(bag):

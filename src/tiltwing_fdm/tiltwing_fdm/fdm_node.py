@@ -28,6 +28,7 @@ CPU time, run-queue wait, collections) and written to <dir>/fdm-<pid>.npz at the
 
 from __future__ import annotations
 
+import math
 import os
 import time
 
@@ -69,6 +70,15 @@ NODE_SCHEMA = Schema(
             "Hz",
             "rate of /fdm/odom in simulation time (for visualisation); 0 = every step",
         ),
+        Param(
+            "end_s",
+            0.0,
+            0.0,
+            1e7,
+            "s",
+            "simulation time of the last state: no step after it (tiltwing launch --duration passes "
+            "it, so a run ends on that state and not where the stop caught the loop); 0 = no end",
+        ),
     ]
     + SENSORS_SCHEMA.params,
 )
@@ -92,6 +102,8 @@ class FdmNode(Node):
         self._sensed = None  # sensed outputs of the last sensed step
         self.odom_every = 1 if p["odom_rate_hz"] <= 0 else max(1, round(p["rate_hz"] / p["odom_rate_hz"]))
         self.lockstep = p["mode"] == "lockstep"
+        # the last state: the first at or after end_s (1e-6 of a step: end_s given as a multiple of it)
+        self.end_seq = math.ceil(p["end_s"] / self.core.dt_s - 1e-6) if p["end_s"] > 0 else None
         self.gate = self.core.gate
         qos = QoSProfile(depth=10, reliability=ReliabilityPolicy.RELIABLE)
         pub_qos = publisher_qos()  # deep: the recorder may lag behind
@@ -174,6 +186,8 @@ class FdmNode(Node):
             self.publish(self.core.outputs())
 
     def on_watchdog(self) -> None:
+        if self._ended():
+            return
         if self.gate.timed_out(time.monotonic() - self._last_pub_wall):
             self.get_logger().warn(
                 f"no command for state {self.core.seq} within {self.gate.timeout_s:g} s; "
@@ -212,8 +226,14 @@ class FdmNode(Node):
             trace.close()
             self.get_logger().info(f"step trace written to {path}")
 
+    def _ended(self) -> bool:
+        return self.end_seq is not None and self.core.seq >= self.end_seq
+
     def do_step(self) -> None:
         if self.core.stopped:
+            return
+        if self._ended():
+            self.get_logger().info(f"end_s reached (state {self.core.seq}): no more steps", once=True)
             return
         out = self.core.step()
         if out is None:

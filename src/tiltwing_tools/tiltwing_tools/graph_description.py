@@ -98,6 +98,7 @@ class GraphOptions:
     stick: str = "virtual"
     keep_running: bool = False
     live: bool = False  # also the pilot station
+    duration_s: float | None = None  # s of simulation time: the fdm's last state (its end_s)
 
 
 def options_from_args(opts) -> GraphOptions:
@@ -113,6 +114,7 @@ def options_from_args(opts) -> GraphOptions:
         stick=getattr(opts, "stick", "virtual"),
         keep_running=bool(getattr(opts, "keep_running", False)),
         live=bool(getattr(opts, "live", False)),
+        duration_s=getattr(opts, "duration", None),
     )
 
 
@@ -276,7 +278,12 @@ def describe_graph(o: GraphOptions, params_dir: Path, run_dir: Path) -> list[Nod
                 params_dir / "aircraft.yaml",
                 *[f for f in [params_dir / "environment.yaml", params_dir / "sensors.yaml"] if f.is_file()],
             ],
-            {"mode": o.mode, **rate, **protocol.get("fdm", {})},
+            {
+                "mode": o.mode,
+                **rate,
+                **protocol.get("fdm", {}),
+                **({"end_s": float(o.duration_s)} if o.duration_s else {}),
+            },
         ),
     ]
     return nodes

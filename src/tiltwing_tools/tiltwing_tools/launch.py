@@ -150,7 +150,8 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
         type=float,
         default=None,
         metavar="S",
-        help="stop after S seconds of simulation time (default: until the mission ends or Ctrl-C)",
+        help="stop after S seconds of simulation time: the fdm steps no further (its end_s), so "
+        "the bag ends on the state at S (default: until the mission ends or Ctrl-C)",
     )
     p.add_argument("--out", type=Path, default=None, help="run folder for logs and bag (default: runs/<date-time>)")
     p.add_argument("--no-record", action="store_true", help="do not start the recorder")
@@ -495,7 +496,8 @@ def run(opts, progress=None) -> LaunchResult:
                 if spec.ends_run and rc == 0:
                     raise _Stop(f"{spec.name} finished")
                 raise _Stop(f"node {spec.name} died with exit status {rc}:\n" + procs[_role(spec)].tail())
-            if opts.duration is not None and last["t"] >= opts.duration:
+            # 1e-6 s: the fdm's last state (end_s) is the first at or after the duration, to 1e-6 of a step
+            if opts.duration is not None and last["t"] >= opts.duration - 1e-6:
                 raise _Stop(f"reached {opts.duration:g} s of simulation time")
             if last["raw"] is not None and last["t"] >= next_report:
                 if progress:
