@@ -20,8 +20,10 @@ mode 'lockstep': the protocol of tiltwing_common.lockstep (rules 4-6, the core's
 when the command for the last published state seq arrives, or after lockstep_timeout_s with the
 last valid command; until the first command, state 0 is republished every REPUBLISH_PERIOD_S.
 With lockstep_wait_for, the first state is published only once the named nodes (a recorder, the
-loop nodes) subscribe /fdm/state or /fdm/sensed_state (rule 6: each loop node subscribes once its
-loop topics are matched, so every node starts from the same state 0). Timers run on the steady clock (the fdm is the source of simulation time).
+loop nodes) subscribe the state they read, /fdm/state or, for a 'fdm/sensed_state>node' entry,
+the sensed one (rule 6: each loop node subscribes once its loop topics are matched, so every node
+starts from the same state 0). With end_s (tiltwing launch --duration) no step follows the first
+state at or after it. Timers run on the steady clock (the fdm is the source of simulation time).
 With $TILTWING_STEP_TRACE=<dir>, realtime ticks are traced (tiltwing_common.steptrace: wall and
 CPU time, run-queue wait, collections) and written to <dir>/fdm-<pid>.npz at the stop.
 """
