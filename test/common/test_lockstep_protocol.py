@@ -25,6 +25,7 @@ from tiltwing_common.lockstep import (
     lockstep_parameters,
     loop_partners,
     parse_partner,
+    partner_on,
 )
 
 
@@ -189,6 +190,15 @@ def test_a_malformed_partner_entry_is_refused_by_name(entry):
     with pytest.raises(ValueError, match="lockstep_partners entry"):
         parse_partner(entry)
     assert parse_partner(" fdm/state < fdm ") == ("fdm/state", "<", "fdm")
+
+
+def test_the_stick_finds_its_pilot_among_its_partners():
+    stick = loop_partners("active_stick", "recorded_pilot")
+    assert partner_on(stick, "pilot/hand", "<") == "recorded_pilot"
+    assert (
+        partner_on(stick, "pilot/hand", ">") == ""
+        and partner_on(loop_partners("active_stick"), "pilot/hand", "<") == ""
+    )
 
 
 def test_with_sensors_the_fdm_waits_for_each_node_on_the_topic_it_reads():

@@ -27,7 +27,7 @@ from rclpy.clock import Clock, ClockType
 from rclpy.node import Node
 
 from tiltwing_common.cdr import CdrError
-from tiltwing_common.lockstep import MATCHED, StampPairing, parse_partner, stamp_ns
+from tiltwing_common.lockstep import MATCHED, StampPairing, partner_on, stamp_ns
 from tiltwing_common.ros import clock_from_stamps, declare_and_validate, hold_for_partners, publisher_qos, run_node
 from tiltwing_common.state_convert import state_cdr_to_outputs
 from tiltwing_msgs.msg import AircraftState, FcsCommand, ForceFeedbackCue, Inceptor, PilotHand
@@ -65,11 +65,9 @@ class ActiveStickNode(Node):
         # every input serialized and every output too (tiltwing_common.cdr says why)
         self.hand_sub = self.create_subscription(PilotHand, "pilot/hand", self.on_hand, 10, raw=True)
         self.create_subscription(FcsCommand, "fcs/command", self.on_command, 10, raw=True)
-        hold_for_partners(  # lockstep: the state once the loop's edges are matched (rule 6)
-            self,
-            p["lockstep_partners"],
-            lambda: self.create_subscription(AircraftState, "fdm/state", self.on_state, 10, raw=True),
-            p["lockstep_partner_timeout_s"],
+        # lockstep: the state once the loop\'s edges are matched (rule 6)
+        hold_for_partners(
+            self, p, lambda: self.create_subscription(AircraftState, "fdm/state", self.on_state, 10, raw=True)
         )
         if p["trigger"] == "timer":
             self.create_timer(1.0 / p["rate_hz"], lambda: self.tick(None))
@@ -79,14 +77,7 @@ class ActiveStickNode(Node):
         self.pilot_seen_wall_s = -math.inf
         # the pilot waited for, by name where the launch names it ('pilot/hand<scripted_pilot'):
         # another node on /pilot/hand (the live station) is not that pilot
-        self.pilot_name = next(
-            (
-                n
-                for t, d, n in map(parse_partner, filter(None, p["lockstep_partners"]))
-                if (t, d) == ("pilot/hand", "<")
-            ),
-            "",
-        )
+        self.pilot_name = partner_on(p["lockstep_partners"], "pilot/hand", "<")
         if self.wait_s > 0:
             self.create_timer(0.01, self.on_wait_timer, clock=Clock(clock_type=ClockType.STEADY_TIME))
         self.get_logger().info(f"active stick: backend {p['backend']}, trigger {p['trigger']}")

@@ -48,11 +48,9 @@ class ScriptedPilotNode(Node):
         self.rate = StateRate(p["rate_hz"])
         self.set_time = clock_from_stamps(self)  # sim time from the state stamps, not /clock
         self.pub = self.create_publisher(PilotHand, "pilot/hand", publisher_qos())
-        hold_for_partners(  # lockstep: the state once the loop's edges are matched (rule 6)
-            self,
-            p["lockstep_partners"],
-            lambda: self.create_subscription(AircraftState, "fdm/state", self.on_state, 10, raw=True),
-            p["lockstep_partner_timeout_s"],
+        # lockstep: the state once the loop\'s edges are matched (rule 6)
+        hold_for_partners(
+            self, p, lambda: self.create_subscription(AircraftState, "fdm/state", self.on_state, 10, raw=True)
         )
         self.get_logger().info(
             f"mission {self.pilot.script.name!r} from {path}: "

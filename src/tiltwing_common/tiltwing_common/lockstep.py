@@ -179,6 +179,12 @@ def parse_partner(entry: str) -> tuple[str, str, str]:
     )
 
 
+def partner_on(entries: Iterable[str], topic: str, direction: str) -> str:
+    """The node named by the first ``lockstep_partners`` entry on ``topic`` in ``direction``
+    ('<': it writes the topic, '>': it reads it), or ''."""
+    return next((n for t, d, n in map(parse_partner, filter(None, entries)) if (t, d) == (topic, direction)), "")
+
+
 class PartnerHold:
     """A loop node's hold of its state subscription (rule 6). Pure: the node passes what it sees.
 

@@ -538,11 +538,12 @@ def publisher_qos():
 PARTNER_POLL_S = 0.05  # wall s between looks at the graph while a loop node holds its state
 
 
-def hold_for_partners(node, entries: Sequence[str], subscribe: Callable[[], Any], timeout_s: float) -> None:
+def hold_for_partners(node, params: dict, subscribe: Callable[[], Any]) -> None:
     """Lockstep rule 6: call ``subscribe()`` (the node subscribes its state) once every partner of
-    ``entries`` (``lockstep_partners``: ``'topic<writer'``, ``'topic>reader'``,
+    ``params["lockstep_partners"]`` (``'topic<writer'``, ``'topic>reader'``,
     tiltwing_common.lockstep.PartnerHold) is in this node's view of the graph, so that DDS has
-    matched this node's end of each loop edge; after ``timeout_s`` wall seconds it
+    matched this node's end of each loop edge; after ``params["lockstep_partner_timeout_s"]``
+    wall seconds it
     subscribes anyway and warns, naming the partners not seen. No entries: at once. Topics are
     resolved as the node's own endpoints are (namespace, remaps). A bad entry raises ParamError."""
     import time
@@ -552,7 +553,7 @@ def hold_for_partners(node, entries: Sequence[str], subscribe: Callable[[], Any]
     from .lockstep import PartnerHold
 
     try:
-        hold = PartnerHold(entries, time.monotonic(), timeout_s)
+        hold = PartnerHold(params["lockstep_partners"], time.monotonic(), params["lockstep_partner_timeout_s"])
     except ValueError as exc:
         raise ParamError(f"node {node.get_name()!r} parameter lockstep_partners: {exc}") from None
     if not hold.partners:

@@ -77,11 +77,9 @@ class CommandFilterNode(Node):
         self.pub = self.create_publisher(FcsCommand, "fcs/command", publisher_qos())
         # serialized in and out on the lockstep chain (tiltwing_common.cdr says why)
         self.create_subscription(Inceptor, "pilot/stick", self.on_stick, 10, raw=True)
-        hold_for_partners(  # lockstep: the state once the loop's edges are matched (rule 6)
-            self,
-            p["lockstep_partners"],
-            lambda: self.create_subscription(AircraftState, "fdm/state", self.on_state, 10, raw=True),
-            p["lockstep_partner_timeout_s"],
+        # lockstep: the state once the loop\'s edges are matched (rule 6)
+        hold_for_partners(
+            self, p, lambda: self.create_subscription(AircraftState, "fdm/state", self.on_state, 10, raw=True)
         )
         if self.wait_s > 0:
             self.create_timer(0.01, self.on_wait_timer, clock=Clock(clock_type=ClockType.STEADY_TIME))

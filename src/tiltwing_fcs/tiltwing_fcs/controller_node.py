@@ -72,11 +72,9 @@ class ControllerNode(Node):
         self.pub_status = self.create_publisher(ControllerStatus, "fcs/status", publisher_qos())
         # serialized in and out on the lockstep chain (tiltwing_common.cdr says why)
         self.create_subscription(FcsCommand, "fcs/command", self.on_command, qos, raw=True)
-        hold_for_partners(  # lockstep: the state once the loop's edges are matched (rule 6)
-            self,
-            p["lockstep_partners"],
-            lambda: self.create_subscription(AircraftState, "fdm/state", self.on_state, qos, raw=True),
-            p["lockstep_partner_timeout_s"],
+        # lockstep: the state once the loop\'s edges are matched (rule 6)
+        hold_for_partners(
+            self, p, lambda: self.create_subscription(AircraftState, "fdm/state", self.on_state, qos, raw=True)
         )
         self.create_timer(0.01, self.poll, clock=Clock(clock_type=ClockType.STEADY_TIME))
         self.get_logger().info(f"controller ready (command wait {p['command_wait_s']:g} s)")
